@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.25)
+project(friend_vision VERSION 0.1.0 LANGUAGES CXX)
+
+# The machine-vision framework of FRIEND II (see docs/architecture.md).
+# Dependency direction: skills, camera, worldmodel know nothing of CORBA;
+# server and client depend on them (and, later, on idl).
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  # Benchmarks and the demo are only meaningful optimised.
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+# Where scripts/setup puts the real opencv-doc sample images; the
+# FRIEND_VISION_DATA environment variable overrides it at run time.
+set(FV_SAMPLE_DIR "/var/cache/friend-vision/opencv-doc" CACHE PATH
+    "Folder holding the opencv-doc sample images")
+
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_subdirectory(skills)
+add_subdirectory(camera)
+add_subdirectory(client)
+
+option(FV_BUILD_TESTS "Build the tests" ON)
+option(FV_BUILD_BENCH "Build the benchmarks" ON)
+if(FV_BUILD_TESTS AND EXISTS ${PROJECT_SOURCE_DIR}/tests/CMakeLists.txt)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(FV_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

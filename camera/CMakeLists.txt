@@ -1,0 +1,2 @@
+# Stereo sources (libdc1394 Bumblebee, file pairs, synthetic scenes),
+# calibration and rectification: filled by the camera issue.

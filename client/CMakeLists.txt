@@ -1,0 +1,14 @@
+# The CLI (and, later, the Sequencer and HMI client).
+add_library(fv_client
+  output_files.cpp
+  segment_command.cpp
+  segmentation_json.cpp
+  segmentation_report.cpp
+)
+target_include_directories(fv_client PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fv_client PUBLIC fv_skills nlohmann_json::nlohmann_json)
+
+add_executable(friend-vision main.cpp)
+target_link_libraries(friend-vision PRIVATE fv_client CLI11::CLI11)
+# At the top of the build tree, where the README and tests expect it.
+set_target_properties(friend-vision PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,68 @@
+// friend-vision: the one front door (docs/cli.md).
+// Exit codes: 0 success, 1 run-time failure, 2 bad input or usage; on any
+// failure one line "friend-vision: <reason>" on stderr.
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <opencv2/core/utility.hpp>
+
+#include "client/segment_command.hpp"
+#include "skills/errors.hpp"
+
+namespace {
+
+constexpr int kRuntimeFailure = 1;
+constexpr int kBadInput = 2;
+
+void addSegment(CLI::App& app, fv::SegmentRequest& request) {
+  CLI::App* cmd = app.add_subcommand(
+      "segment", "Closed-loop segmentation of an image ROI: one hue interval, mask and blob "
+                 "features per object");
+  cmd->add_option("IMAGE", request.image, "colour image (PNG, JPEG, ...)")->required();
+  cmd->add_option("--roi", request.roi, "region of interest X,Y,W,H in image pixels (default: whole image)");
+  auto* paper = cmd->add_flag_function(
+      "--paper", [&](std::int64_t) { request.mode = fv::SegmentationMode::Paper; },
+      "the paper to the letter: linear hue, grey pixels kept, one object per local minimum");
+  auto* open = cmd->add_flag_function(
+      "--open-loop", [&](std::int64_t) { request.mode = fv::SegmentationMode::OpenLoop; },
+      "the paper's open-loop baseline: interval centred on the ROI's mean hue");
+  paper->excludes(open);
+  cmd->add_option("--width", request.width, "interval width in hue units (2 degrees each)")
+      ->default_val(20);
+  cmd->add_flag("--json", request.json, "print the result as JSON on stdout");
+  cmd->add_option("--masks", request.masksDir, "write one full-size mask PNG per object into DIR");
+  cmd->add_option("--report", request.reportFile, "write a one-picture report (PNG)");
+  cmd->callback([&] { fv::runSegment(request, std::cout); });
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // The measurements in docs/results.md are per core; OpenCV's own threads
+  // would only add noise to a ROI this size.
+  cv::setNumThreads(1);
+  CLI::App app{"friend-vision: machine vision of the FRIEND II assistive robot"};
+  app.require_subcommand(1);
+  fv::SegmentRequest segment;
+  addSegment(app, segment);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "friend-vision: " << e.what() << " (see --help)\n";
+    return kBadInput;
+  } catch (const fv::InvalidInput& e) {
+    std::cerr << "friend-vision: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const fv::RuntimeFailure& e) {
+    std::cerr << "friend-vision: " << e.what() << "\n";
+    return kRuntimeFailure;
+  } catch (const std::exception& e) {
+    std::cerr << "friend-vision: internal error: " << e.what() << "\n";
+    return kRuntimeFailure;
+  }
+  return 0;
+}

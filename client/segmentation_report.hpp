@@ -1,0 +1,17 @@
+#pragma once
+// The one-picture report of `friend-vision segment --report`: the image
+// with the ROI and each object's outline, box and label; the open-loop
+// baseline beside it (the paper's Figure 7); and the characteristic I(i)
+// and n(i) against the increment with the minima marked (Figure 5).
+#include <opencv2/core.hpp>
+
+#include "skills/segmentation.hpp"
+
+namespace fv {
+
+/// `closedLoop`: the result being reported; `openLoop`: the baseline on the
+/// same ROI. Returns a BGR image.
+cv::Mat renderReport(const cv::Mat& bgr, const Segmentation& closedLoop,
+                     const Segmentation& openLoop);
+
+}  // namespace fv

@@ -1,0 +1,9 @@
+# The algorithms: plain C++ on OpenCV and Eigen, no CORBA (DESIGN.md).
+add_library(fv_skills
+  colour.cpp
+  characteristic.cpp
+  features.cpp
+  segmentation.cpp
+)
+target_include_directories(fv_skills PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fv_skills PUBLIC ${OpenCV_LIBS} Eigen3::Eigen)

@@ -1,0 +1,59 @@
+#pragma once
+// RGB -> HSI colour conversion and the "hue codes" the segmentation runs on.
+//
+// Hue is the arccos form of HSI (DESIGN.md):
+//   theta = acos(((R-G)+(R-B))/2 / sqrt((R-G)^2 + (R-B)(G-B)))
+//   H = theta if B <= G else 360 - theta
+// reported in units of 2 degrees, rounded to nearest with halves up, mod 180,
+// so it shares OpenCV's 0..179 scale; grey pixels (R = G = B) get hue 0.
+#include <cstdint>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "skills/hue_interval.hpp"
+
+namespace fv {
+
+/// Hue-code value of a pixel that has no usable hue (robust mode only).
+constexpr std::uint8_t kAchromatic = 255;
+
+/// HSI hue of one pixel on the 0..179 scale, exactly as defined above.
+int hsiHue(int r, int g, int b);
+
+/// The three HSI planes, each CV_8UC1 of the input's size.
+/// hue: 0..179; saturation: round(255 * (1 - 3 min(R,G,B) / (R+G+B)));
+/// intensity: round((R+G+B) / 3).
+struct HsiImage {
+  cv::Mat hue;
+  cv::Mat saturation;
+  cv::Mat intensity;
+};
+
+/// Converts an 8-bit BGR image (OpenCV's channel order) to HSI.
+/// Throws InvalidInput for anything but a non-empty CV_8UC3 image.
+HsiImage toHsi(const cv::Mat& bgr);
+
+/// Which pixels carry no trustworthy hue. White, grey and black surfaces have
+/// a hue that is pure sensor noise; the paper segments them anyway (its grey
+/// pixels all get hue 0), robust mode does not.
+struct AchromaticLimits {
+  bool enabled = true;          ///< false: every pixel keeps its hue (paper)
+  double minSaturation = 0.15;  ///< HSI saturation below this: achromatic
+  int minIntensity = 30;        ///< HSI intensity (0..255) below this: achromatic
+};
+
+/// Hue codes of an 8-bit BGR image: the HSI hue 0..179, or kAchromatic
+/// where the limits say the pixel has no hue. CV_8UC1 of the input's size.
+/// One pass through a lookup table: no trigonometry per pixel.
+cv::Mat hueCodes(const cv::Mat& bgr, const AchromaticLimits& limits);
+
+/// Throws InvalidInput unless `image` is a non-empty 8-bit 3-channel image;
+/// `what` names it in the message ("image", "left frame", ...).
+void requireColourImage(const cv::Mat& image, const std::string& what);
+
+/// A plain colour word for the centre of a hue interval ("red", "green",
+/// "blue", ...). The bands are listed in colour.cpp with their reasons.
+std::string colourName(const HueInterval& interval);
+
+}  // namespace fv

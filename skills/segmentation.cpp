@@ -1,0 +1,309 @@
+#include "skills/segmentation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <opencv2/imgproc.hpp>
+
+#include "skills/errors.hpp"
+
+namespace fv {
+namespace {
+
+std::string describe(const cv::Rect& r) {
+  std::ostringstream s;
+  s << "x=" << r.x << ",y=" << r.y << ",width=" << r.width << ",height=" << r.height;
+  return s.str();
+}
+
+void validate(const SegmentationOptions& o) {
+  SweepSpec{o.width, false}.validate();
+  if (!(o.mergeOverlap > 0.0 && o.mergeOverlap <= 1.0))
+    throw InvalidInput("merge overlap must be in (0,1], got " + std::to_string(o.mergeOverlap));
+  if (!(o.maxUncertainty > 0.0))
+    throw InvalidInput("maximum uncertainty must be above 0, got " + std::to_string(o.maxUncertainty));
+  if (!(o.maxRoiShare > 0.0 && o.maxRoiShare <= 1.0))
+    throw InvalidInput("maximum ROI share must be in (0,1], got " + std::to_string(o.maxRoiShare));
+}
+
+/// Histogram of the codes of the ROI's inside (the pixels the
+/// characteristic counts), so that overlaps of two intervals' segmented
+/// sets need no pass over the image.
+std::vector<std::int64_t> insideHistogram(const cv::Mat& codes) {
+  std::vector<std::int64_t> histogram(256, 0);
+  for (int y = 1; y < codes.rows - 1; ++y) {
+    const std::uint8_t* c = codes.ptr<std::uint8_t>(y);
+    for (int x = 1; x < codes.cols - 1; ++x) ++histogram[c[x]];
+  }
+  return histogram;
+}
+
+std::int64_t countInside(const std::vector<std::int64_t>& histogram, const HueInterval& a,
+                         const HueInterval* b = nullptr) {
+  std::int64_t total = 0;
+  for (int h = 0; h < kHueLevels; ++h)
+    if (a.contains(h) && (!b || b->contains(h))) total += histogram[h];
+  return total;
+}
+
+/// Intersection over union of the pixel sets two intervals segment.
+double overlapOf(const std::vector<std::int64_t>& histogram, const HueInterval& a,
+                 const HueInterval& b) {
+  const std::int64_t both = countInside(histogram, a, &b);
+  const std::int64_t either = countInside(histogram, a) + countInside(histogram, b) - both;
+  return either == 0 ? 0.0 : static_cast<double>(both) / static_cast<double>(either);
+}
+
+cv::Mat thresholdCodes(const cv::Mat& codes, const HueInterval& interval) {
+  cv::Mat table = cv::Mat::zeros(1, 256, CV_8UC1);
+  for (int h = 0; h < kHueLevels; ++h)
+    if (interval.contains(h)) table.at<std::uint8_t>(h) = 255;
+  cv::Mat mask;
+  cv::LUT(codes, table, mask);
+  return mask;
+}
+
+SegmentedObject makeObject(const cv::Mat& codes, const CharacteristicSample& sample,
+                           const BlobFilter& filter, const cv::Rect& roi, bool dropNoise) {
+  SegmentedObject object;
+  object.increment = sample.increment;
+  object.interval = sample.interval;
+  object.uncertainty = sample.uncertainty;
+  object.colour = colourName(sample.interval);
+  const cv::Mat raw = thresholdCodes(codes, sample.interval);
+  object.blobs = extractBlobs(raw, filter, roi.tl(), dropNoise ? &object.mask : nullptr);
+  if (!dropNoise) object.mask = raw;
+  return object;
+}
+
+std::string percent(double share) {
+  return std::to_string(static_cast<int>(std::lround(100.0 * share))) + "%";
+}
+
+bool spansRoi(const Blob& blob, const cv::Rect& roi) { return blob.bbox == roi; }
+
+// ---- Robust mode --------------------------------------------------------
+// Each rule answers a failure of the paper-literal mode on real images
+// (docs/algorithm.md shows them on smarties.png):
+//  1. noise minima: a minimum with fewer surrounded pixels than a noise blob
+//     is a flicker of I in an almost empty tail, not an object;
+//  2. poor quality: a minimum whose I says most segmented pixels are not
+//     surrounded (I > maxUncertainty) is a fringe of colour along the edges
+//     of other objects (highlights, anti-aliasing), not an object;
+//  3. duplicates: minima whose segmented pixel sets overlap strongly are one
+//     object seen through a shifted interval; the lowest I wins;
+//  4. one pixel, one object: where the intervals of two objects overlap,
+//     the shared hues are split at the valley of the hue histogram, and each
+//     connected region of such hue neighbours goes whole to the object owning
+//     most of it. An object whose hues straddle an interval edge (a shaded
+//     blue candy, an orange candy with red shadows) stays one object;
+//  5. noise blobs below the noise size are dropped from features and mask;
+//  6. background: a segmentation covering most of the ROI, or spanning it
+//     wall to wall, is a coloured wall or shelf, not an object.
+
+struct Candidate {
+  CharacteristicSample sample;
+  HueInterval owned;  // the hues this object alone claims (rule 4)
+};
+
+std::vector<Candidate> acceptMinima(const std::vector<std::int64_t>& histogram,
+                                    const SegmentationOptions& options, Segmentation& result) {
+  std::vector<int> order;
+  for (int m : result.minima) {
+    const CharacteristicSample& s = result.characteristic[m];
+    if (s.surrounded < options.blobs.minArea)
+      result.rejected.push_back({m, s.interval, "noise: " + std::to_string(s.surrounded) +
+                                                    " surrounded pixels, need " +
+                                                    std::to_string(options.blobs.minArea)});
+    else if (s.uncertainty > options.maxUncertainty)
+      result.rejected.push_back({m, s.interval, "poor quality: I=" + std::to_string(s.uncertainty).substr(0, 5) +
+                                                    " above " + std::to_string(options.maxUncertainty).substr(0, 4)});
+    else
+      order.push_back(m);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return result.characteristic[a].uncertainty < result.characteristic[b].uncertainty;
+  });
+  std::vector<Candidate> accepted;
+  for (int m : order) {
+    const CharacteristicSample& s = result.characteristic[m];
+    const auto same = std::find_if(accepted.begin(), accepted.end(), [&](const Candidate& c) {
+      return overlapOf(histogram, c.sample.interval, s.interval) >= options.mergeOverlap;
+    });
+    if (same == accepted.end()) {
+      accepted.push_back({s, s.interval});
+      continue;
+    }
+    result.rejected.push_back({m, s.interval, "duplicate of " + toString(same->sample.interval) + " (overlap " +
+                                                  percent(overlapOf(histogram, same->sample.interval, s.interval)) + ")"});
+  }
+  std::sort(accepted.begin(), accepted.end(),
+            [](const Candidate& a, const Candidate& b) { return a.sample.increment < b.sample.increment; });
+  return accepted;
+}
+
+/// Rule 4, hues: neighbours on the circle whose intervals overlap split the
+/// shared hues at the least populated one. Returns, per hue, the index of
+/// the owning candidate or -1.
+std::vector<int> splitSharedHues(const std::vector<std::int64_t>& histogram,
+                                 std::vector<Candidate>& candidates) {
+  const int count = static_cast<int>(candidates.size());
+  for (int k = 0; count > 1 && k < count; ++k) {
+    Candidate& a = candidates[k];
+    Candidate& b = candidates[(k + 1) % count];
+    if (!a.owned.contains(b.owned.lo)) continue;  // no shared hues
+    // Shared hues run from b.lo to a.hi along the circle.
+    const int shared = (a.owned.hi - b.owned.lo + kHueLevels) % kHueLevels + 1;
+    int cut = b.owned.lo;
+    for (int step = 0; step < shared; ++step) {
+      const int h = (b.owned.lo + step) % kHueLevels;
+      if (histogram[h] < histogram[cut]) cut = h;
+    }
+    // a keeps the hues before the cut, b the cut and after; an interval
+    // whose whole extent was shared keeps at least its first hue.
+    if (cut != a.owned.lo) a.owned.hi = (cut + kHueLevels - 1) % kHueLevels;
+    b.owned.lo = cut == a.owned.lo ? (cut + 1) % kHueLevels : cut;
+  }
+  std::vector<int> owner(256, -1);
+  for (int k = 0; k < count; ++k)
+    for (int h = 0; h < kHueLevels; ++h)
+      if (candidates[k].owned.contains(h) && owner[h] < 0) owner[h] = k;
+  return owner;
+}
+
+/// Rule 4, regions: each connected region of pixels owned by hue-neighbour
+/// candidates goes whole to the candidate owning most of it. Returns the
+/// per-pixel owner (255 = none).
+cv::Mat assignRegions(const cv::Mat& codes, const std::vector<int>& hueOwner, int candidates) {
+  cv::Mat table(1, 256, CV_8UC1);
+  for (int v = 0; v < 256; ++v) table.at<std::uint8_t>(v) = hueOwner[v] < 0 ? 255 : hueOwner[v];
+  cv::Mat owner;
+  cv::LUT(codes, table, owner);
+  cv::Mat labels;
+  const int regions = cv::connectedComponents(owner != 255, labels, 8, CV_32S);
+  std::vector<int> votes(static_cast<std::size_t>(regions) * candidates, 0);
+  for (int y = 0; y < owner.rows; ++y) {
+    const std::uint8_t* o = owner.ptr<std::uint8_t>(y);
+    const int* l = labels.ptr<int>(y);
+    for (int x = 0; x < owner.cols; ++x)
+      if (o[x] != 255) ++votes[static_cast<std::size_t>(l[x]) * candidates + o[x]];
+  }
+  std::vector<std::uint8_t> winner(regions, 255);
+  for (int r = 1; r < regions; ++r) {
+    const auto first = votes.begin() + static_cast<std::ptrdiff_t>(r) * candidates;
+    winner[r] = static_cast<std::uint8_t>(std::max_element(first, first + candidates) - first);
+  }
+  for (int y = 0; y < owner.rows; ++y) {
+    std::uint8_t* o = owner.ptr<std::uint8_t>(y);
+    const int* l = labels.ptr<int>(y);
+    for (int x = 0; x < owner.cols; ++x) o[x] = winner[l[x]];
+  }
+  return owner;
+}
+
+void robustObjects(const cv::Mat& codes, const SegmentationOptions& options, Segmentation& result) {
+  const std::vector<std::int64_t> histogram = insideHistogram(codes);
+  std::vector<Candidate> candidates = acceptMinima(histogram, options, result);
+  if (candidates.size() > 254) candidates.resize(254);  // owner codes are 8-bit
+  const cv::Mat owner = assignRegions(codes, splitSharedHues(histogram, candidates),
+                                      static_cast<int>(candidates.size()));
+  std::vector<Regions> regions;
+  BlobFilter filter = options.blobs;
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    regions.push_back(labelRegions(owner == static_cast<int>(k)));
+    filter.largestArea = std::max(filter.largestArea, regions.back().largestArea());
+  }
+  const double roiPixels = static_cast<double>(result.roi.area());
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    const CharacteristicSample& s = candidates[k].sample;
+    SegmentedObject object;
+    object.increment = s.increment;
+    object.interval = s.interval;
+    object.uncertainty = s.uncertainty;
+    object.colour = colourName(s.interval);
+    object.blobs = describeBlobs(regions[k], filter, result.roi.tl(), &object.mask);
+    const double share = object.area() / roiPixels;
+    if (object.blobs.empty())
+      result.rejected.push_back({s.increment, s.interval,
+                                 "merged: its pixels are parts of other objects' regions"});
+    else if (share > options.maxRoiShare)
+      result.rejected.push_back({s.increment, s.interval, "background: covers " + percent(share) +
+                                                              " of the ROI, limit " + percent(options.maxRoiShare)});
+    else if (spansRoi(object.blobs.front(), result.roi))
+      result.rejected.push_back({s.increment, s.interval, "background: spans the whole ROI"});
+    else
+      result.objects.push_back(std::move(object));
+  }
+}
+
+/// The paper's open-loop baseline ([5], section 5): the threshold is the
+/// mean of the ROI's hue distribution; the interval of the chosen width is
+/// centred on it.
+int openLoopIncrement(const cv::Mat& codes, const SweepSpec& spec) {
+  const cv::Mat inside = codes(cv::Rect(1, 1, codes.cols - 2, codes.rows - 2));
+  const double mean = cv::mean(inside)[0];
+  const int increment = static_cast<int>(std::lround(mean)) - spec.width / 2;
+  return std::clamp(increment, 0, spec.increments() - 1);
+}
+
+}  // namespace
+
+const char* toString(SegmentationMode mode) {
+  switch (mode) {
+    case SegmentationMode::Robust: return "robust";
+    case SegmentationMode::Paper: return "paper";
+    case SegmentationMode::OpenLoop: return "open-loop";
+  }
+  return "?";
+}
+
+int SegmentedObject::area() const {
+  int total = 0;
+  for (const Blob& b : blobs) total += b.area;
+  return total;
+}
+
+void requireRoiInside(const cv::Rect& roi, const cv::Size& size) {
+  if (roi.width < 3 || roi.height < 3)
+    throw InvalidInput("ROI must be at least 3x3 pixels, got " + describe(roi));
+  if (roi.x < 0 || roi.y < 0 || roi.x + roi.width > size.width || roi.y + roi.height > size.height)
+    throw InvalidInput("ROI " + describe(roi) + " is not inside the " +
+                       std::to_string(size.width) + "x" + std::to_string(size.height) + " image");
+}
+
+Segmentation segment(const cv::Mat& bgr, const cv::Rect& roi, const SegmentationOptions& options) {
+  requireColourImage(bgr, "image");
+  requireRoiInside(roi, bgr.size());
+  validate(options);
+  const bool robust = options.mode == SegmentationMode::Robust;
+  const SweepSpec spec{options.width, robust};
+  AchromaticLimits limits = options.achromatic;
+  limits.enabled = robust && limits.enabled;
+  const cv::Mat codes = hueCodes(bgr(roi), limits);
+
+  Segmentation result;
+  result.roi = roi;
+  result.mode = options.mode;
+  result.width = options.width;
+  result.characteristic = characteristicOnePass(codes, spec);
+  result.minima = localMinima(result.characteristic, spec.circular);
+
+  const BlobFilter literal{options.blobs.minArea, 0.0};
+  switch (options.mode) {
+    case SegmentationMode::Paper:
+      for (int m : result.minima)
+        result.objects.push_back(makeObject(codes, result.characteristic[m], literal, roi, false));
+      break;
+    case SegmentationMode::OpenLoop:
+      result.objects.push_back(makeObject(
+          codes, result.characteristic[openLoopIncrement(codes, spec)], literal, roi, false));
+      break;
+    case SegmentationMode::Robust:
+      robustObjects(codes, options, result);
+      break;
+  }
+  return result;
+}
+
+}  // namespace fv

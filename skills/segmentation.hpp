@@ -1,0 +1,85 @@
+#pragma once
+// Closed-loop segmentation of an image ROI (the paper's section 3): the
+// threshold interval is the actuator, the uncertainty I of the segmented
+// ROI the controlled variable, and an extremum search over the
+// characteristic I(i) picks one interval per object (one per local minimum).
+//
+// Three modes:
+//  - Paper: the paper to the letter. Linear hue, grey pixels at hue 0,
+//    i in [0, 180 - width), one object per local minimum of I.
+//  - Robust (default): what the paper leaves open, done well; each rule is
+//    documented in segmentation.cpp and docs/algorithm.md with the failure
+//    it fixes.
+//  - OpenLoop: the paper's section 5 baseline. One interval centred on the
+//    mean hue of the ROI, no feedback.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "skills/characteristic.hpp"
+#include "skills/colour.hpp"
+#include "skills/features.hpp"
+
+namespace fv {
+
+enum class SegmentationMode { Robust, Paper, OpenLoop };
+
+/// "robust", "paper" or "open-loop".
+const char* toString(SegmentationMode mode);
+
+struct SegmentationOptions {
+  SegmentationMode mode = SegmentationMode::Robust;
+  int width = 20;                 ///< interval width, SweepSpec limits
+  AchromaticLimits achromatic;    ///< robust mode only; paper/open-loop ignore it
+  BlobFilter blobs{30, 0.1};      ///< noise filter (robust); paper keeps minArea only
+  /// Robust: two minima whose segmented pixel sets overlap by at least this
+  /// (intersection over union) are one object.
+  double mergeOverlap = 0.4;
+  /// Robust: a minimum with I above this (fewer than half its segmented
+  /// pixels surrounded) is a fringe along other objects' edges.
+  double maxUncertainty = 1.0;
+  /// Robust: a segmentation holding more than this share of the ROI's
+  /// pixels is background, not an object.
+  double maxRoiShare = 0.5;
+};
+
+/// One object: one interval, its mask and its blobs.
+struct SegmentedObject {
+  int increment = 0;           ///< u_opt, the chosen threshold increment
+  HueInterval interval;        ///< [u_opt, u_opt + width]
+  double uncertainty = 0.0;    ///< I at u_opt
+  std::string colour;          ///< colourName(interval)
+  cv::Mat mask;                ///< ROI-sized CV_8UC1, 255 = object pixel
+  std::vector<Blob> blobs;     ///< full-image coordinates, dominant first
+  int area() const;            ///< pixels of all blobs
+};
+
+/// A minimum that robust mode looked at and did not keep, with the reason.
+struct RejectedMinimum {
+  int increment = 0;
+  HueInterval interval;
+  std::string reason;
+};
+
+struct Segmentation {
+  cv::Rect roi;
+  SegmentationMode mode = SegmentationMode::Robust;
+  int width = 20;
+  Characteristic characteristic;  ///< I(i) over the ROI
+  std::vector<int> minima;        ///< every local minimum of I
+  std::vector<SegmentedObject> objects;
+  std::vector<RejectedMinimum> rejected;
+};
+
+/// Throws InvalidInput unless `roi` is non-empty, at least 3x3 and inside an
+/// image of `size`; the message gives both.
+void requireRoiInside(const cv::Rect& roi, const cv::Size& size);
+
+/// Segments the ROI of an 8-bit BGR image. Throws InvalidInput for a bad
+/// image, ROI or option; an ROI with no object gives an empty object list.
+Segmentation segment(const cv::Mat& bgr, const cv::Rect& roi,
+                     const SegmentationOptions& options = {});
+
+}  // namespace fv
