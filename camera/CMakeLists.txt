@@ -1,2 +1,10 @@
-# Stereo sources (libdc1394 Bumblebee, file pairs, synthetic scenes),
-# calibration and rectification: filled by the camera issue.
+# Stereo sources (libdc1394 Bumblebee, file pairs), the RAW16 decode path,
+# calibration and rectification. No CORBA here (DESIGN.md).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(DC1394 REQUIRED IMPORTED_TARGET libdc1394-2)
+
+add_library(fv_camera
+  raw16.cpp
+)
+target_include_directories(fv_camera PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fv_camera PUBLIC ${OpenCV_LIBS} Eigen3::Eigen PRIVATE PkgConfig::DC1394)

@@ -1,0 +1,189 @@
+#include "camera/raw16.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cstdio>
+
+#include <dc1394/conversions.h>
+#include <opencv2/imgproc.hpp>
+
+#include "skills/errors.hpp"
+
+namespace fv {
+namespace {
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+std::string sizeText(const cv::Mat& m) {
+  return std::to_string(m.cols) + "x" + std::to_string(m.rows);
+}
+
+struct TileName {
+  BayerTile tile;
+  const char* name;
+  std::uint32_t reg;  // the ASCII letters as the camera's register holds them
+};
+constexpr std::array<TileName, 5> kTiles{{
+    {BayerTile::RGGB, "RGGB", 0x52474742u},
+    {BayerTile::GBRG, "GBRG", 0x47425247u},
+    {BayerTile::GRBG, "GRBG", 0x47524247u},
+    {BayerTile::BGGR, "BGGR", 0x42474752u},
+    {BayerTile::Mono, "mono", 0x59595959u},
+}};
+
+constexpr std::array<const char*, 8> kMethods{
+    {"nearest", "simple", "bilinear", "hqlinear", "downsample", "edgesense", "vng", "ahd"}};
+
+dc1394color_filter_t toDc1394(BayerTile tile) {
+  switch (tile) {
+    case BayerTile::RGGB: return DC1394_COLOR_FILTER_RGGB;
+    case BayerTile::GBRG: return DC1394_COLOR_FILTER_GBRG;
+    case BayerTile::GRBG: return DC1394_COLOR_FILTER_GRBG;
+    case BayerTile::BGGR: return DC1394_COLOR_FILTER_BGGR;
+    case BayerTile::Mono: break;
+  }
+  throw InvalidInput("a mono frame has no Bayer tile to demosaic with");
+}
+
+dc1394bayer_method_t toDc1394(BayerMethod method) {
+  // The enum mirrors libdc1394's order, so the offset is the mapping.
+  return static_cast<dc1394bayer_method_t>(DC1394_BAYER_METHOD_MIN + static_cast<int>(method));
+}
+
+// BGR channel index (0 B, 1 G, 2 R) sampled at (row parity, column parity).
+int tileChannel(BayerTile tile, int y, int x) {
+  static constexpr int kLayout[4][2][2] = {
+      {{2, 1}, {1, 0}},  // RGGB
+      {{1, 0}, {2, 1}},  // GBRG
+      {{1, 2}, {0, 1}},  // GRBG
+      {{0, 1}, {1, 2}},  // BGGR
+  };
+  return kLayout[static_cast<int>(tile)][y & 1][x & 1];
+}
+
+// One 8-bit sensor image (W x H, contiguous) to BGR.
+cv::Mat demosaic(const std::uint8_t* samples, int width, int height, const Raw16Decoding& d) {
+  if (d.tile == BayerTile::Mono) {
+    cv::Mat grey(height, width, CV_8UC1, const_cast<std::uint8_t*>(samples));
+    cv::Mat bgr;
+    cv::cvtColor(grey, bgr, cv::COLOR_GRAY2BGR);
+    return bgr;
+  }
+  const bool half = d.method == BayerMethod::Downsample;
+  cv::Mat rgb(half ? height / 2 : height, half ? width / 2 : width, CV_8UC3);
+  const dc1394error_t err = dc1394_bayer_decoding_8bit(
+      samples, rgb.data, static_cast<std::uint32_t>(width), static_cast<std::uint32_t>(height),
+      toDc1394(d.tile), toDc1394(d.method));
+  if (err != DC1394_SUCCESS) {
+    throw RuntimeFailure("demosaicing (" + toString(d.method) + ", " + toString(d.tile) +
+                         ") failed: " + dc1394_error_get_string(err));
+  }
+  // libdc1394 writes RGB; the rest of friend-vision speaks OpenCV's BGR.
+  cv::cvtColor(rgb, rgb, cv::COLOR_RGB2BGR);
+  return rgb;
+}
+
+void requireEvenSize(int width, int height, const std::string& what) {
+  if (width <= 0 || height <= 0 || width % 2 != 0 || height % 2 != 0) {
+    throw InvalidInput(what + ": expected a non-empty even size (whole Bayer tiles), got " +
+                       std::to_string(width) + "x" + std::to_string(height));
+  }
+}
+
+}  // namespace
+
+BayerTile bayerTileFromRegister(std::uint32_t value) {
+  for (const auto& t : kTiles) {
+    if (t.reg == value) return t.tile;
+  }
+  char hex[16];
+  std::snprintf(hex, sizeof hex, "0x%08X", value);
+  throw InvalidInput(std::string("Bayer tile register 0x1040: expected RGGB, GBRG, GRBG, BGGR or "
+                                 "YYYY (mono) in ASCII, got ") + hex);
+}
+
+BayerTile parseBayerTile(const std::string& name) {
+  for (const auto& t : kTiles) {
+    if (lower(t.name) == lower(name)) return t.tile;
+  }
+  throw InvalidInput("Bayer tile: expected RGGB, GBRG, GRBG, BGGR or mono, got '" + name + "'");
+}
+
+std::string toString(BayerTile tile) { return kTiles[static_cast<std::size_t>(tile)].name; }
+
+BayerMethod parseBayerMethod(const std::string& name) {
+  for (std::size_t i = 0; i < kMethods.size(); ++i) {
+    if (kMethods[i] == lower(name)) return static_cast<BayerMethod>(i);
+  }
+  throw InvalidInput(
+      "Bayer method: expected nearest, simple, bilinear, hqlinear, downsample, edgesense, vng or "
+      "ahd, got '" + name + "'");
+}
+
+std::string toString(BayerMethod method) { return kMethods[static_cast<std::size_t>(method)]; }
+
+StereoPair decodeRaw16Stereo(const cv::Mat& raw, const Raw16Decoding& decoding) {
+  if (raw.empty() || raw.elemSize() != 2 || raw.channels() > 2) {
+    throw InvalidInput("RAW16 frame: expected a non-empty CV_8UC2 or CV_16UC1 image, got " +
+                       (raw.empty() ? std::string("an empty one")
+                                    : "type " + cv::typeToString(raw.type())));
+  }
+  if (decoding.tile != BayerTile::Mono) requireEvenSize(raw.cols, raw.rows, "RAW16 frame");
+  const cv::Mat src = raw.isContinuous() ? raw : raw.clone();
+  const int w = src.cols, h = src.rows;
+  // W x 2H bytes: the first sensor's image on top of the second's. Note 2*H:
+  // libdc1394 counts the deinterlaced height, not the frame's.
+  cv::Mat both(2 * h, w, CV_8UC1);
+  // dc1394_deinterlace_stereo only reads its source; the API just lacks const.
+  dc1394_deinterlace_stereo(const_cast<std::uint8_t*>(src.ptr<std::uint8_t>()), both.data,
+                            static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(2 * h));
+  // Each sensor is demosaiced on its own so the seam between the two halves
+  // does not bleed colour from one camera into the other.
+  cv::Mat first = demosaic(both.ptr<std::uint8_t>(0), w, h, decoding);
+  cv::Mat second = demosaic(both.ptr<std::uint8_t>(h), w, h, decoding);
+  if (decoding.firstIsLeft) return {first, second};
+  return {second, first};
+}
+
+cv::Mat encodeRaw16Stereo(const cv::Mat& left, const cv::Mat& right, BayerTile tile,
+                          bool firstIsLeft) {
+  for (const auto* img : {&left, &right}) {
+    if (img->empty() || img->type() != CV_8UC3) {
+      throw InvalidInput(std::string("RAW16 encoder: expected CV_8UC3 images, got ") +
+                         (img->empty() ? "an empty one" : cv::typeToString(img->type())) +
+                         (img == &left ? " (left)" : " (right)"));
+    }
+  }
+  if (left.size() != right.size()) {
+    throw InvalidInput("RAW16 encoder: the images differ in size: left " + sizeText(left) +
+                       ", right " + sizeText(right));
+  }
+  requireEvenSize(left.cols, left.rows, "RAW16 encoder");
+  const cv::Mat& first = firstIsLeft ? left : right;
+  const cv::Mat& second = firstIsLeft ? right : left;
+  cv::Mat firstGrey, secondGrey;
+  if (tile == BayerTile::Mono) {
+    cv::cvtColor(first, firstGrey, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(second, secondGrey, cv::COLOR_BGR2GRAY);
+  }
+  cv::Mat raw(left.rows, left.cols, CV_8UC2);
+  for (int y = 0; y < raw.rows; ++y) {
+    auto* out = raw.ptr<cv::Vec2b>(y);
+    for (int x = 0; x < raw.cols; ++x) {
+      if (tile == BayerTile::Mono) {
+        out[x] = {firstGrey.at<std::uint8_t>(y, x), secondGrey.at<std::uint8_t>(y, x)};
+      } else {
+        const int c = tileChannel(tile, y, x);
+        out[x] = {first.at<cv::Vec3b>(y, x)[c], second.at<cv::Vec3b>(y, x)[c]};
+      }
+    }
+  }
+  return raw;
+}
+
+}  // namespace fv

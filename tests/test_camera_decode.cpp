@@ -1,0 +1,196 @@
+// The RAW16 decode path on hand-built frames made from real stereo pairs:
+// encode a known pair as a Bumblebee would send it, decode it, compare.
+#include <cstdlib>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "camera/raw16.hpp"
+#include "skills/errors.hpp"
+
+namespace {
+
+std::string sampleDir() {
+  const char* env = std::getenv("FRIEND_VISION_DATA");
+  return env && *env ? env : FV_SAMPLE_DIR;
+}
+
+cv::Mat readSample(const std::string& name) {
+  cv::Mat img = cv::imread(sampleDir() + "/" + name, cv::IMREAD_COLOR);
+  if (img.empty()) ADD_FAILURE() << "cannot read sample " << sampleDir() << "/" << name;
+  return img;
+}
+
+// The Aloe pair cut to a BB2-08S2 frame (1024x768), so tiles are whole.
+fv::StereoPair aloePair() {
+  const cv::Rect bb2(100, 100, 1024, 768);
+  return {readSample("aloeL.jpg")(bb2).clone(), readSample("aloeR.jpg")(bb2).clone()};
+}
+
+// PSNR without the 3 px border the demosaicing blanks or guesses.
+double psnrInside(const cv::Mat& a, const cv::Mat& b) {
+  const int m = 3;
+  const cv::Rect inner(m, m, a.cols - 2 * m, a.rows - 2 * m);
+  return cv::PSNR(a(inner), b(inner));
+}
+
+struct Scores {
+  double left;
+  double right;
+};
+
+Scores roundTrip(const fv::StereoPair& pair, fv::BayerTile tile, fv::BayerMethod method,
+                 bool firstIsLeft) {
+  const cv::Mat raw = fv::encodeRaw16Stereo(pair.left, pair.right, tile, firstIsLeft);
+  const fv::StereoPair out = fv::decodeRaw16Stereo(raw, {tile, method, firstIsLeft});
+  EXPECT_EQ(out.left.size(), pair.left.size());
+  EXPECT_EQ(out.left.type(), CV_8UC3);
+  return {psnrInside(out.left, pair.left), psnrInside(out.right, pair.right)};
+}
+
+const fv::BayerTile kColourTiles[] = {fv::BayerTile::RGGB, fv::BayerTile::GBRG,
+                                      fv::BayerTile::GRBG, fv::BayerTile::BGGR};
+
+TEST(CameraDecode, BilinearAndHqlinearRecoverTheRealPairInEveryTile) {
+  const fv::StereoPair pair = aloePair();
+  for (auto tile : kColourTiles) {
+    for (auto method : {fv::BayerMethod::Bilinear, fv::BayerMethod::HqLinear}) {
+      for (bool firstIsLeft : {false, true}) {
+        const Scores s = roundTrip(pair, tile, method, firstIsLeft);
+        SCOPED_TRACE(fv::toString(tile) + " " + fv::toString(method));
+        EXPECT_GT(s.left, 30.0);
+        EXPECT_GT(s.right, 30.0);
+      }
+    }
+  }
+}
+
+TEST(CameraDecode, EveryMethodGivesAPlausibleImage) {
+  const fv::StereoPair pair = aloePair();
+  for (int m = 0; m <= static_cast<int>(fv::BayerMethod::Ahd); ++m) {
+    const auto method = static_cast<fv::BayerMethod>(m);
+    SCOPED_TRACE(fv::toString(method));
+    const cv::Mat raw = fv::encodeRaw16Stereo(pair.left, pair.right, fv::BayerTile::RGGB, false);
+    const fv::StereoPair out = fv::decodeRaw16Stereo(raw, {fv::BayerTile::RGGB, method, false});
+    if (method == fv::BayerMethod::Downsample) {
+      // One output pixel per 2x2 tile: compare with the halved originals.
+      ASSERT_EQ(out.left.size(), cv::Size(512, 384));
+      cv::Mat halfLeft;
+      cv::resize(pair.left, halfLeft, out.left.size(), 0, 0, cv::INTER_AREA);
+      EXPECT_GT(psnrInside(out.left, halfLeft), 25.0);
+    } else {
+      ASSERT_EQ(out.left.size(), pair.left.size());
+      EXPECT_GT(psnrInside(out.left, pair.left), 25.0);
+      EXPECT_GT(psnrInside(out.right, pair.right), 25.0);
+    }
+  }
+}
+
+TEST(CameraDecode, ASwappedPairIsDetected) {
+  const fv::StereoPair pair = aloePair();
+  const cv::Mat raw = fv::encodeRaw16Stereo(pair.left, pair.right, fv::BayerTile::BGGR, false);
+  const auto good = fv::decodeRaw16Stereo(raw, {fv::BayerTile::BGGR, fv::BayerMethod::HqLinear, false});
+  const auto swapped = fv::decodeRaw16Stereo(raw, {fv::BayerTile::BGGR, fv::BayerMethod::HqLinear, true});
+  const double goodScore = psnrInside(good.left, pair.left);
+  const double swappedScore = psnrInside(swapped.left, pair.left);
+  EXPECT_LT(swappedScore, 25.0);
+  EXPECT_GT(goodScore - swappedScore, 10.0) << "good " << goodScore << " swapped " << swappedScore;
+  // The swapped decode is exactly the other camera: nothing else went wrong.
+  EXPECT_GT(psnrInside(swapped.left, pair.right), 30.0);
+}
+
+TEST(CameraDecode, ASwappedChessboardPairIsDetected) {
+  // The grey calibration pair, as a colour camera would see it.
+  const fv::StereoPair pair{readSample("left01.jpg"), readSample("right01.jpg")};
+  const cv::Mat raw = fv::encodeRaw16Stereo(pair.left, pair.right, fv::BayerTile::GRBG, true);
+  const auto good = fv::decodeRaw16Stereo(raw, {fv::BayerTile::GRBG, fv::BayerMethod::Bilinear, true});
+  const auto swapped = fv::decodeRaw16Stereo(raw, {fv::BayerTile::GRBG, fv::BayerMethod::Bilinear, false});
+  EXPECT_GT(psnrInside(good.right, pair.right), 30.0);
+  EXPECT_GT(psnrInside(good.right, pair.right) - psnrInside(swapped.right, pair.right), 10.0);
+}
+
+TEST(CameraDecode, AWrongTileIsDetected) {
+  const fv::StereoPair pair = aloePair();
+  const cv::Mat raw = fv::encodeRaw16Stereo(pair.left, pair.right, fv::BayerTile::RGGB, false);
+  const double goodScore = psnrInside(
+      fv::decodeRaw16Stereo(raw, {fv::BayerTile::RGGB, fv::BayerMethod::HqLinear, false}).left,
+      pair.left);
+  for (auto wrong : {fv::BayerTile::GBRG, fv::BayerTile::GRBG, fv::BayerTile::BGGR}) {
+    const double wrongScore = psnrInside(
+        fv::decodeRaw16Stereo(raw, {wrong, fv::BayerMethod::HqLinear, false}).left, pair.left);
+    SCOPED_TRACE(fv::toString(wrong));
+    EXPECT_LT(wrongScore, 25.0);
+    EXPECT_GT(goodScore - wrongScore, 10.0) << "good " << goodScore << " wrong " << wrongScore;
+  }
+}
+
+TEST(CameraDecode, EvenBytesAreTheFirstImage) {
+  // Hand-laid bytes, independent of the encoder: pixel (x, y) carries
+  // first = 10 + x + 2y and second = 100 + x + 2y.
+  cv::Mat raw(2, 2, CV_8UC2);
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 2; ++x)
+      raw.at<cv::Vec2b>(y, x) = {static_cast<uchar>(10 + x + 2 * y), static_cast<uchar>(100 + x + 2 * y)};
+  const auto asLeft = fv::decodeRaw16Stereo(raw, {fv::BayerTile::Mono, fv::BayerMethod::Nearest, true});
+  EXPECT_EQ(asLeft.left.at<cv::Vec3b>(1, 0), cv::Vec3b(12, 12, 12));
+  EXPECT_EQ(asLeft.right.at<cv::Vec3b>(1, 1), cv::Vec3b(103, 103, 103));
+  const auto asRight = fv::decodeRaw16Stereo(raw, {fv::BayerTile::Mono, fv::BayerMethod::Nearest, false});
+  EXPECT_EQ(asRight.right.at<cv::Vec3b>(0, 1), cv::Vec3b(11, 11, 11));
+}
+
+TEST(CameraDecode, MonoRoundTripIsExact) {
+  const fv::StereoPair pair{readSample("left01.jpg"), readSample("right01.jpg")};
+  const cv::Mat raw = fv::encodeRaw16Stereo(pair.left, pair.right, fv::BayerTile::Mono, false);
+  const auto out = fv::decodeRaw16Stereo(raw, {fv::BayerTile::Mono, fv::BayerMethod::HqLinear, false});
+  EXPECT_EQ(cv::norm(out.left, pair.left, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(out.right, pair.right, cv::NORM_INF), 0.0);
+}
+
+TEST(CameraDecode, A16BitMatIsReadAsTheSameBytes) {
+  const fv::StereoPair pair = aloePair();
+  const cv::Mat raw = fv::encodeRaw16Stereo(pair.left, pair.right, fv::BayerTile::RGGB, false);
+  const cv::Mat as16(raw.rows, raw.cols, CV_16UC1, raw.data);
+  const fv::Raw16Decoding d{fv::BayerTile::RGGB, fv::BayerMethod::Bilinear, false};
+  EXPECT_EQ(cv::norm(fv::decodeRaw16Stereo(raw, d).left, fv::decodeRaw16Stereo(as16, d).left,
+                     cv::NORM_INF), 0.0);
+}
+
+TEST(CameraDecode, BadFramesAreRejectedWithWhatCame) {
+  const fv::Raw16Decoding d;
+  EXPECT_THROW(fv::decodeRaw16Stereo(cv::Mat(), d), fv::InvalidInput);
+  try {
+    fv::decodeRaw16Stereo(cv::Mat(4, 4, CV_8UC3), d);
+    FAIL() << "a 3-channel image was accepted";
+  } catch (const fv::InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("CV_8UC3"), std::string::npos) << e.what();
+  }
+  try {
+    fv::decodeRaw16Stereo(cv::Mat(5, 4, CV_8UC2), d);
+    FAIL() << "an odd height was accepted";
+  } catch (const fv::InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("4x5"), std::string::npos) << e.what();
+  }
+  try {
+    fv::encodeRaw16Stereo(cv::Mat(4, 4, CV_8UC3), cv::Mat(6, 4, CV_8UC3), fv::BayerTile::RGGB, false);
+    FAIL() << "a pair of different sizes was accepted";
+  } catch (const fv::InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("left 4x4, right 4x6"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CameraDecode, TileRegisterAndNamesMap) {
+  EXPECT_EQ(fv::bayerTileFromRegister(0x52474742u), fv::BayerTile::RGGB);
+  EXPECT_EQ(fv::bayerTileFromRegister(0x47425247u), fv::BayerTile::GBRG);
+  EXPECT_EQ(fv::bayerTileFromRegister(0x47524247u), fv::BayerTile::GRBG);
+  EXPECT_EQ(fv::bayerTileFromRegister(0x42474752u), fv::BayerTile::BGGR);
+  EXPECT_EQ(fv::bayerTileFromRegister(0x59595959u), fv::BayerTile::Mono);
+  EXPECT_THROW(fv::bayerTileFromRegister(0x12345678u), fv::InvalidInput);
+  EXPECT_EQ(fv::parseBayerTile("bggr"), fv::BayerTile::BGGR);
+  EXPECT_EQ(fv::parseBayerMethod("HQLinear"), fv::BayerMethod::HqLinear);
+  EXPECT_EQ(fv::toString(fv::BayerMethod::EdgeSense), "edgesense");
+  EXPECT_THROW(fv::parseBayerMethod("bicubic"), fv::InvalidInput);
+}
+
+}  // namespace
