@@ -1,0 +1,22 @@
+include(GoogleTest)
+
+# One executable per feature, named after its file (test_<feature>.cpp).
+function(fv_test name)
+  add_executable(${name} ${name}.cpp ${ARGN})
+  target_link_libraries(${name} PRIVATE fv_client GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    FV_SAMPLE_DIR="${FV_SAMPLE_DIR}"
+    FV_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
+    FV_CLI="$<TARGET_FILE:friend-vision>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+fv_test(test_colour)
+fv_test(test_characteristic)
+fv_test(test_features)
+fv_test(test_segmentation)
+fv_test(test_illumination)
+fv_test(test_cli)
+add_dependencies(test_cli friend-vision)
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/camera_tests.cmake OPTIONAL)

@@ -1,0 +1,155 @@
+// The front door as a user runs it: friend-vision segment, its JSON, its
+// files, and its one-line refusals with exit code 2 and no partial output.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "test_support.hpp"
+
+namespace fv {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+class Cli : public testing::Test {
+ protected:
+  void SetUp() override {
+    dir = fs::temp_directory_path() / ("fv-cli-" + std::to_string(::getpid()) + "-" +
+                                       testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    smarties = test::sampleDir() + "/smarties.png";
+  }
+  void TearDown() override { fs::remove_all(dir); }
+
+  CliRun run(const std::string& args) {
+    const std::string errFile = (dir / "stderr.txt").string();
+    const std::string command = std::string(FV_CLI) + " " + args + " 2>" + errFile;
+    CliRun r;
+    FILE* pipe = popen(command.c_str(), "r");
+    char buffer[4096];
+    std::size_t n;
+    while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, n);
+    const int status = pclose(pipe);
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::ifstream err(errFile);
+    r.err.assign(std::istreambuf_iterator<char>(err), {});
+    fs::remove(errFile);
+    return r;
+  }
+  std::size_t filesIn(const fs::path& folder) {
+    if (!fs::exists(folder)) return 0;
+    return std::distance(fs::directory_iterator(folder), fs::directory_iterator());
+  }
+  fs::path dir;
+  std::string smarties;
+};
+
+TEST_F(Cli, JsonHasTheContractKeysAndTheMasksExist) {
+  const fs::path masks = dir / "masks";
+  const CliRun r = run("segment " + smarties + " --json --masks " + masks.string() + " --report " +
+                    (dir / "report.png").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["roi"], (nlohmann::json{{"x", 0}, {"y", 0}, {"width", 413}, {"height", 356}}));
+  EXPECT_EQ(j["mode"], "robust");
+  ASSERT_EQ(j["characteristic"].size(), 180u);
+  const auto& s = j["characteristic"][5];
+  EXPECT_EQ(s["increment"], 5);
+  EXPECT_EQ(s["interval"], (nlohmann::json{5, 25}));
+  EXPECT_TRUE(s["segmented"].is_number_integer());
+  EXPECT_TRUE(s["surrounded"].is_number_integer());
+  EXPECT_TRUE(s["uncertainty"].is_number());
+  ASSERT_EQ(j["objects"].size(), 4u);
+  for (std::size_t k = 0; k < 4; ++k) {
+    const auto& o = j["objects"][k];
+    EXPECT_EQ(o["interval"].size(), 2u);
+    EXPECT_TRUE(o["color"].is_string());
+    EXPECT_EQ(o["mask"], (masks / ("object-" + std::to_string(k) + ".png")).string());
+    const cv::Mat mask = cv::imread(o["mask"].get<std::string>(), cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(mask.type(), CV_8UC1);
+    EXPECT_EQ(mask.size(), cv::Size(413, 356));
+    const auto& b = o["blobs"][0];
+    EXPECT_EQ(b["dominant"], true);
+    EXPECT_EQ(b["hu"].size(), 7u);
+    EXPECT_EQ(b["bbox"].size(), 4u);
+    EXPECT_EQ(b["centroid"].size(), 2u);
+    EXPECT_GE(b["area"].get<int>(), 30);
+  }
+  const cv::Mat report = cv::imread((dir / "report.png").string());
+  EXPECT_FALSE(report.empty());
+  EXPECT_EQ(filesIn(masks), 4u);  // no temporaries left behind
+}
+
+TEST_F(Cli, HumanSummaryNamesTheObjects) {
+  const CliRun r = run("segment " + smarties + " --roi 240,85,60,62");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("1 object from"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("object 0: green"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, PaperAndOpenLoopModesAreReported) {
+  for (const char* mode : {"paper", "open-loop"}) {
+    const CliRun r = run("segment " + smarties + " --json --" + mode);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["mode"], mode);
+    EXPECT_EQ(j["characteristic"].size(), 160u);
+  }
+}
+
+void expectRefusal(const CliRun& r, const std::string& reason) {
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(reason), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, BadInputIsOneLineExitTwoAndNoFiles) {
+  const std::string outputs =
+      " --masks " + (dir / "m").string() + " --report " + (dir / "r.png").string();
+  expectRefusal(run("segment " + (dir / "nope.png").string() + outputs), "does not exist");
+  std::ofstream(dir / "junk.png") << "not a png";
+  expectRefusal(run("segment " + (dir / "junk.png").string() + outputs), "cannot be read as an image");
+  cv::imwrite((dir / "grey1.png").string(), cv::Mat(20, 20, CV_8UC1, cv::Scalar(90)));
+  expectRefusal(run("segment " + (dir / "grey1.png").string() + outputs), "not a colour image: it has 1 channel");
+  cv::imwrite((dir / "grey3.png").string(), cv::Mat(20, 20, CV_8UC3, cv::Scalar(90, 90, 90)));
+  expectRefusal(run("segment " + (dir / "grey3.png").string() + outputs), "every pixel is grey");
+  expectRefusal(run("segment " + smarties + " --roi 400,10,50,50" + outputs), "is not inside the 413x356 image");
+  expectRefusal(run("segment " + smarties + " --roi 0,0,0,0" + outputs), "at least 3x3");
+  expectRefusal(run("segment " + smarties + " --roi 1,2,3" + outputs), "is not X,Y,W,H");
+  expectRefusal(run("segment " + smarties + " --width 0" + outputs), "interval width must be in [1,60], got 0");
+  expectRefusal(run("segment " + smarties + " --width 99" + outputs), "got 99");
+  expectRefusal(run("segment " + smarties + " --paper --open-loop" + outputs), "excludes");
+  expectRefusal(run("segment " + smarties + " --report " + (dir / "r.txt").string()), "cannot encode");
+  expectRefusal(run("frobnicate"), "frobnicate");
+  EXPECT_FALSE(fs::exists(dir / "m"));
+  EXPECT_FALSE(fs::exists(dir / "r.png"));
+}
+
+TEST_F(Cli, UnwritableOutputIsARuntimeFailureThatLeavesNothing) {
+  std::ofstream(dir / "file") << "x";
+  const CliRun r = run("segment " + smarties + " --masks " + (dir / "file" / "m").string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("cannot create mask folder"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, HelpIsNotAnError) {
+  const CliRun r = run("segment --help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("--open-loop"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace fv

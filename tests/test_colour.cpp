@@ -1,0 +1,127 @@
+// RGB -> HSI: the hue of DESIGN.md to the unit, achromatic codes, bad input.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "skills/colour.hpp"
+#include "skills/errors.hpp"
+#include "test_support.hpp"
+
+namespace fv {
+namespace {
+
+// The definition written out independently of the implementation's table.
+int literalHue(int r, int g, int b) {
+  if (r == g && g == b) return 0;
+  const double num = ((r - g) + (r - b)) / 2.0;
+  const double den = std::sqrt(double(r - g) * (r - g) + double(r - b) * (g - b));
+  const double theta = std::acos(std::max(-1.0, std::min(1.0, num / den))) * 180.0 / M_PI;
+  const double h = b <= g ? theta : 360.0 - theta;
+  return static_cast<int>(std::floor(h / 2.0 + 0.5)) % 180;
+}
+
+TEST(Colour, PrimariesAndSecondariesSitWhereHsiPutsThem) {
+  EXPECT_EQ(hsiHue(255, 0, 0), 0);
+  EXPECT_EQ(hsiHue(255, 255, 0), 30);
+  EXPECT_EQ(hsiHue(0, 255, 0), 60);
+  EXPECT_EQ(hsiHue(0, 255, 255), 90);
+  EXPECT_EQ(hsiHue(0, 0, 255), 120);
+  EXPECT_EQ(hsiHue(255, 0, 255), 150);
+}
+
+TEST(Colour, GreyHasHueZero) {
+  EXPECT_EQ(hsiHue(0, 0, 0), 0);
+  EXPECT_EQ(hsiHue(128, 128, 128), 0);
+  EXPECT_EQ(hsiHue(255, 255, 255), 0);
+}
+
+TEST(Colour, BlueAboveGreenGoesToTheLowerHalfAndWrapsToZero) {
+  // Just below 360 degrees rounds to 180 units, which is 0 mod 180.
+  EXPECT_EQ(hsiHue(255, 0, 1), 0);
+  EXPECT_GT(hsiHue(255, 0, 40), 160);
+}
+
+TEST(Colour, TableAgreesWithTheFormulaOnEveryDifferencePair) {
+  // Hue depends only on R-G and R-B: walking all pairs with R = 255 or
+  // G, B = 0 covers every table entry.
+  int checked = 0;
+  for (int rg = -255; rg <= 255; ++rg)
+    for (int rb = -255; rb <= 255; ++rb) {
+      const int r = std::max({0, rg, rb});
+      const int g = r - rg, b = r - rb;
+      if (g > 255 || b > 255) continue;
+      ASSERT_EQ(hsiHue(r, g, b), literalHue(r, g, b)) << r << "," << g << "," << b;
+      ++checked;
+    }
+  EXPECT_EQ(checked, 511 * 511 - 2 * (255 * 256 / 2));  // pairs reachable in 0..255
+}
+
+TEST(Colour, ToHsiPlanesMatchThePixelDefinitions) {
+  cv::Mat bgr(1, 3, CV_8UC3);
+  bgr.at<cv::Vec3b>(0, 0) = {0, 0, 255};      // red
+  bgr.at<cv::Vec3b>(0, 1) = {90, 60, 30};     // B=90 G=60 R=30
+  bgr.at<cv::Vec3b>(0, 2) = {0, 0, 0};        // black
+  const HsiImage hsi = toHsi(bgr);
+  EXPECT_EQ(hsi.hue.at<uchar>(0, 0), 0);
+  EXPECT_EQ(hsi.saturation.at<uchar>(0, 0), 255);
+  EXPECT_EQ(hsi.intensity.at<uchar>(0, 0), 85);
+  EXPECT_EQ(hsi.hue.at<uchar>(0, 1), literalHue(30, 60, 90));
+  EXPECT_EQ(hsi.saturation.at<uchar>(0, 1), 128);  // 255 * (1 - 90/180) = 127.5
+  EXPECT_EQ(hsi.intensity.at<uchar>(0, 1), 60);
+  EXPECT_EQ(hsi.saturation.at<uchar>(0, 2), 0);
+}
+
+TEST(Colour, RandomImageCodesEqualTheFormulaWhenNothingIsAchromatic) {
+  cv::Mat bgr(64, 64, CV_8UC3);
+  cv::RNG rng(7);
+  rng.fill(bgr, cv::RNG::UNIFORM, 0, 256);
+  const cv::Mat codes = hueCodes(bgr, AchromaticLimits{false, 0, 0});
+  for (int y = 0; y < bgr.rows; ++y)
+    for (int x = 0; x < bgr.cols; ++x) {
+      const cv::Vec3b p = bgr.at<cv::Vec3b>(y, x);
+      ASSERT_EQ(codes.at<uchar>(y, x), literalHue(p[2], p[1], p[0]));
+    }
+}
+
+TEST(Colour, AchromaticPixelsGetTheirOwnCode) {
+  cv::Mat bgr(1, 4, CV_8UC3);
+  bgr.at<cv::Vec3b>(0, 0) = {240, 240, 240};  // white
+  bgr.at<cv::Vec3b>(0, 1) = {10, 10, 20};     // nearly black
+  bgr.at<cv::Vec3b>(0, 2) = {120, 130, 140};  // grey with a hint of colour
+  bgr.at<cv::Vec3b>(0, 3) = {20, 200, 40};    // green
+  const cv::Mat codes = hueCodes(bgr, AchromaticLimits{});
+  EXPECT_EQ(codes.at<uchar>(0, 0), kAchromatic);
+  EXPECT_EQ(codes.at<uchar>(0, 1), kAchromatic);
+  EXPECT_EQ(codes.at<uchar>(0, 2), kAchromatic);
+  EXPECT_EQ(codes.at<uchar>(0, 3), hsiHue(40, 200, 20));
+}
+
+TEST(Colour, NonColourImagesAreRefusedWithWhatCame) {
+  try {
+    hueCodes(cv::Mat(4, 4, CV_8UC1, cv::Scalar(0)), AchromaticLimits{});
+    FAIL() << "expected InvalidInput";
+  } catch (const InvalidInput& e) {
+    EXPECT_STREQ(e.what(), "image must be 8-bit with 3 colour channels, got 1 channel(s) of depth CV_8UC1");
+  }
+  EXPECT_THROW(toHsi(cv::Mat()), InvalidInput);
+  EXPECT_THROW(hueCodes(cv::Mat(2, 2, CV_16UC3), AchromaticLimits{}), InvalidInput);
+  EXPECT_THROW(hueCodes(cv::Mat(2, 2, CV_8UC3), AchromaticLimits{true, 1.5, 0}), InvalidInput);
+}
+
+TEST(Colour, NamesFollowThePapersIntervals) {
+  EXPECT_EQ(colourName({0, 8}), "red");          // Table 1, the meal-tray handle
+  EXPECT_EQ(colourName({35, 55}), "green");      // Table 1, the bottle
+  EXPECT_EQ(colourName({97, 117}), "blue");      // Table 1, the glass
+  EXPECT_EQ(colourName({170, 10}), "red");       // wraps around 0
+  EXPECT_EQ(colourName({3, 23}), "orange");
+  EXPECT_EQ(colourName({20, 40}), "yellow");
+}
+
+TEST(Colour, CircularDistanceTakesTheShortWay) {
+  EXPECT_EQ(circularHueDistance(170, 5), 15);
+  EXPECT_EQ(circularHueDistance(5, 170), -15);
+  EXPECT_EQ(circularHueDistance(40, 60), 20);
+}
+
+}  // namespace
+}  // namespace fv

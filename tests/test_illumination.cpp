@@ -1,0 +1,70 @@
+// The paper's Figure 8: the same scene under other light gives the same
+// objects. smarties.png re-lit: darker, brighter, gamma, warm and cool lamp.
+#include <cmath>
+#include <map>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+
+#include "skills/segmentation.hpp"
+#include "smarties_truth.hpp"
+
+namespace fv {
+namespace {
+
+struct Lighting {
+  const char* name;
+  double gain;     // brightness
+  double gamma;    // out = in^gamma
+  double red, blue;  // colour temperature: channel gains
+};
+
+// Gains past 1 clip highlights, as a real sensor does.
+cv::Mat relight(const cv::Mat& bgr, const Lighting& l) {
+  cv::Mat table(1, 256, CV_8UC3);
+  for (int v = 0; v < 256; ++v) {
+    const double base = std::pow(v / 255.0, l.gamma) * 255.0 * l.gain;
+    table.at<cv::Vec3b>(v) = {cv::saturate_cast<uchar>(base * l.blue), cv::saturate_cast<uchar>(base),
+                              cv::saturate_cast<uchar>(base * l.red)};
+  }
+  cv::Mat out;
+  cv::LUT(bgr, table, out);
+  return out;
+}
+
+class Illumination : public testing::TestWithParam<Lighting> {};
+
+TEST_P(Illumination, SameObjectsSameIntervalsOverlappingMasks) {
+  const cv::Mat image = test::sampleImage("smarties.png");
+  ASSERT_FALSE(image.empty());
+  const cv::Rect roi({0, 0}, image.size());
+  const Segmentation reference = segment(image, roi);
+  const Segmentation relit = segment(relight(image, GetParam()), roi);
+
+  ASSERT_EQ(relit.objects.size(), reference.objects.size());
+  for (std::size_t k = 0; k < reference.objects.size(); ++k) {
+    const SegmentedObject& want = reference.objects[k];
+    const SegmentedObject& got = relit.objects[k];
+    SCOPED_TRACE(want.colour);
+    EXPECT_EQ(got.colour, want.colour);
+    const int shift = std::abs(circularHueDistance(want.interval.lo, got.interval.lo));
+    EXPECT_LE(shift, 6) << toString(want.interval) << " became " << toString(got.interval);
+    const double iou = test::intersectionOverUnion(want.mask, got.mask);
+    EXPECT_GE(iou, 0.8);
+    RecordProperty(want.colour + "_shift", shift);
+    RecordProperty(want.colour + "_iou_percent", static_cast<int>(std::lround(iou * 100)));
+    std::printf("  %-10s %-7s interval %-9s -> %-9s shift %d, mask IoU %.3f\n", GetParam().name,
+                want.colour.c_str(), toString(want.interval).c_str(), toString(got.interval).c_str(),
+                shift, iou);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Smarties, Illumination,
+    testing::Values(Lighting{"dark", 0.55, 1.0, 1.0, 1.0}, Lighting{"bright", 1.3, 1.0, 1.0, 1.0},
+                    Lighting{"gamma06", 1.0, 0.6, 1.0, 1.0}, Lighting{"gamma16", 1.0, 1.6, 1.0, 1.0},
+                    Lighting{"warm", 1.0, 1.0, 1.1, 0.85}, Lighting{"cool", 1.0, 1.0, 0.88, 1.1}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+}  // namespace
+}  // namespace fv

@@ -1,0 +1,187 @@
+// Closed-loop segmentation on the real photo smarties.png (hand-labelled
+// candies), on synthetic scenes, and its refusals of bad input.
+#include <algorithm>
+#include <map>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "skills/errors.hpp"
+#include "skills/segmentation.hpp"
+#include "smarties_truth.hpp"
+
+namespace fv {
+namespace {
+
+using test::Candy;
+
+class Smarties : public testing::Test {
+ protected:
+  void SetUp() override {
+    image = test::sampleImage("smarties.png");
+    ASSERT_FALSE(image.empty());
+    candies = test::smartiesCandies();
+    ASSERT_EQ(candies.size(), 14u);
+  }
+  Segmentation run(SegmentationMode mode) {
+    SegmentationOptions options;
+    options.mode = mode;
+    return segment(image, cv::Rect({0, 0}, image.size()), options);
+  }
+  const SegmentedObject* objectOfColour(const Segmentation& seg, const std::string& colour) {
+    for (const auto& o : seg.objects)
+      if (o.colour == colour) return &o;
+    return nullptr;
+  }
+  cv::Mat image;
+  std::vector<Candy> candies;
+};
+
+TEST_F(Smarties, RobustModeFindsOneObjectPerCandyColour) {
+  const Segmentation seg = run(SegmentationMode::Robust);
+  std::multiset<std::string> colours;
+  for (const auto& o : seg.objects) colours.insert(o.colour);
+  EXPECT_EQ(colours, (std::multiset<std::string>{"blue", "green", "orange", "red"}));
+}
+
+TEST_F(Smarties, RobustMasksCoverEveryCandyOfTheirColourAndNoOther) {
+  const Segmentation seg = run(SegmentationMode::Robust);
+  for (const Candy& candy : candies) {
+    if (candy.colour == "brown") continue;  // see the fixture: no hue of its own
+    SCOPED_TRACE(candy.colour + " candy at " + std::to_string(candy.centre.x) + "," +
+                 std::to_string(candy.centre.y));
+    const cv::Mat core = candy.core(image.size());
+    for (const auto& o : seg.objects) {
+      const double covered = test::coverage(core, test::fullMask(o, seg.roi, image.size()));
+      if (o.colour == candy.colour)
+        EXPECT_GE(covered, 0.9) << o.colour << " " << toString(o.interval);
+      else
+        EXPECT_LE(covered, 0.05) << o.colour << " " << toString(o.interval);
+    }
+  }
+}
+
+TEST_F(Smarties, EachCandyIsOneBlobOfItsObjectCentredOnIt) {
+  const Segmentation seg = run(SegmentationMode::Robust);
+  std::map<std::string, int> expected;
+  for (const Candy& candy : candies) {
+    if (candy.colour == "brown") continue;
+    const SegmentedObject* o = objectOfColour(seg, candy.colour);
+    ASSERT_NE(o, nullptr) << candy.colour;
+    const auto near = std::find_if(o->blobs.begin(), o->blobs.end(), [&](const Blob& b) {
+      return cv::norm(b.centroid - cv::Point2d(candy.centre)) < 0.35 * candy.radius;
+    });
+    EXPECT_NE(near, o->blobs.end()) << candy.colour << " candy at " << candy.centre;
+  }
+}
+
+TEST_F(Smarties, PaperModeFailsOnTheWhiteBackgroundAndSaysWhy) {
+  // The paper gives grey pixels hue 0, so [0,20] segments the white
+  // background: its best minimum is the background, not a candy.
+  const Segmentation seg = run(SegmentationMode::Paper);
+  ASSERT_FALSE(seg.objects.empty());
+  const auto best = std::min_element(seg.objects.begin(), seg.objects.end(), [](auto& a, auto& b) {
+    return a.uncertainty < b.uncertainty;
+  });
+  EXPECT_EQ(best->interval, (HueInterval{0, 20}));
+  EXPECT_GT(best->area(), image.total() / 2);
+  // And its many minima include empty and fragmentary ones.
+  EXPECT_GT(seg.objects.size(), 8u);
+}
+
+TEST_F(Smarties, OpenLoopMeanThresholdMissesTheCandies) {
+  const Segmentation seg = run(SegmentationMode::OpenLoop);
+  ASSERT_EQ(seg.objects.size(), 1u);
+  for (const Candy& candy : candies) {
+    const double covered =
+        test::coverage(candy.core(image.size()), test::fullMask(seg.objects[0], seg.roi, image.size()));
+    EXPECT_LT(covered, 0.2) << candy.colour << " at " << candy.centre;
+  }
+}
+
+TEST_F(Smarties, RoiAroundOneCandyGivesThatCandyInImageCoordinates) {
+  const cv::Rect roi(240, 85, 60, 62);  // the upper green candy
+  const Segmentation seg = segment(image, roi);
+  ASSERT_EQ(seg.objects.size(), 1u);
+  EXPECT_EQ(seg.objects[0].colour, "green");
+  ASSERT_FALSE(seg.objects[0].blobs.empty());
+  const Blob& dominant = seg.objects[0].blobs[0];
+  EXPECT_NEAR(dominant.centroid.x, 269, 3);
+  EXPECT_NEAR(dominant.centroid.y, 117, 3);
+  EXPECT_EQ(seg.objects[0].mask.size(), roi.size());
+  EXPECT_EQ(seg.characteristic.size(), 180u);
+}
+
+Segmentation segmentScene(const cv::Mat& bgr) { return segment(bgr, cv::Rect({0, 0}, bgr.size())); }
+
+cv::Mat shelfScene() {
+  // A grey shelf with a green bottle, a blue glass and a red handle whose
+  // hues straddle the 179 -> 0 seam, with sensor noise.
+  cv::Mat bgr(240, 320, CV_8UC3, cv::Scalar(200, 205, 210));
+  cv::rectangle(bgr, {40, 40}, {80, 200}, test::hsvColour(45), cv::FILLED);
+  cv::rectangle(bgr, {130, 120}, {170, 200}, test::hsvColour(107), cv::FILLED);
+  cv::rectangle(bgr, {220, 150}, {300, 170}, test::hsvColour(178), cv::FILLED);
+  cv::rectangle(bgr, {220, 170}, {300, 180}, test::hsvColour(3), cv::FILLED);
+  cv::Mat noise(bgr.size(), CV_8UC3);
+  cv::RNG(11).fill(noise, cv::RNG::NORMAL, 0, 6);
+  return bgr + noise;
+}
+
+TEST(Segmentation, SyntheticShelfGivesThePapersThreeObjects) {
+  const Segmentation seg = segmentScene(shelfScene());
+  ASSERT_EQ(seg.objects.size(), 3u);
+  EXPECT_EQ(seg.objects[0].colour, "green");
+  EXPECT_EQ(seg.objects[1].colour, "blue");
+  EXPECT_EQ(seg.objects[2].colour, "red");
+  const Blob& handle = seg.objects[2].blobs.at(0);
+  EXPECT_EQ(seg.objects[2].blobs.size(), 1u);  // both sides of the seam: one blob
+  EXPECT_NEAR(handle.bbox.width, 81, 1);
+  EXPECT_NEAR(handle.bbox.height, 31, 1);
+  EXPECT_NEAR(seg.objects[0].blobs.at(0).bbox.height, 161, 1);
+}
+
+TEST(Segmentation, ColouredWallIsBackgroundNotAnObject) {
+  cv::Mat bgr(200, 200, CV_8UC3, test::hsvColour(100, 200, 180));  // a blue wall
+  cv::circle(bgr, {100, 100}, 30, test::hsvColour(30), cv::FILLED);
+  const Segmentation seg = segmentScene(bgr);
+  ASSERT_EQ(seg.objects.size(), 1u);
+  EXPECT_EQ(seg.objects[0].colour, "yellow");
+  const bool wallRejected = std::any_of(seg.rejected.begin(), seg.rejected.end(), [](auto& r) {
+    return r.reason.rfind("background: covers", 0) == 0;
+  });
+  EXPECT_TRUE(wallRejected);
+}
+
+TEST(Segmentation, GreyRoiHasNoObject) {
+  cv::Mat bgr(50, 50, CV_8UC3, cv::Scalar(128, 128, 128));
+  EXPECT_TRUE(segmentScene(bgr).objects.empty());
+}
+
+TEST(Segmentation, RefusesRoisOutsideOrTooSmall) {
+  const cv::Mat bgr(100, 120, CV_8UC3, cv::Scalar(0, 0, 255));
+  try {
+    segment(bgr, cv::Rect(100, 10, 30, 30));
+    FAIL() << "expected InvalidInput";
+  } catch (const InvalidInput& e) {
+    EXPECT_STREQ(e.what(), "ROI x=100,y=10,width=30,height=30 is not inside the 120x100 image");
+  }
+  EXPECT_THROW(segment(bgr, cv::Rect(-1, 0, 10, 10)), InvalidInput);
+  EXPECT_THROW(segment(bgr, cv::Rect(0, 0, 2, 10)), InvalidInput);
+  EXPECT_THROW(segment(bgr, cv::Rect(0, 0, 0, 0)), InvalidInput);
+}
+
+TEST(Segmentation, RefusesBadOptionsAndImages) {
+  const cv::Mat bgr(100, 120, CV_8UC3, cv::Scalar(0, 0, 255));
+  SegmentationOptions options;
+  options.width = 0;
+  EXPECT_THROW(segment(bgr, {0, 0, 10, 10}, options), InvalidInput);
+  options.width = 61;
+  EXPECT_THROW(segment(bgr, {0, 0, 10, 10}, options), InvalidInput);
+  options = {};
+  options.mergeOverlap = 0;
+  EXPECT_THROW(segment(bgr, {0, 0, 10, 10}, options), InvalidInput);
+  EXPECT_THROW(segment(cv::Mat(10, 10, CV_8UC1), {0, 0, 5, 5}), InvalidInput);
+}
+
+}  // namespace
+}  // namespace fv
