@@ -4,6 +4,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(DC1394 REQUIRED IMPORTED_TARGET libdc1394-2)
 
 add_library(fv_camera
+  calibration.cpp
   raw16.cpp
 )
 target_include_directories(fv_camera PUBLIC ${PROJECT_SOURCE_DIR})
