@@ -9,6 +9,7 @@ add_library(fv_camera
   file_source.cpp
   raw16.cpp
   rectifying_source.cpp
+  stereo_order.cpp
 )
 target_include_directories(fv_camera PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fv_camera PUBLIC ${OpenCV_LIBS} Eigen3::Eigen PRIVATE PkgConfig::DC1394)

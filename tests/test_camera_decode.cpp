@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "camera/raw16.hpp"
+#include "camera/stereo_order.hpp"
 #include "skills/errors.hpp"
 
 namespace {
@@ -178,6 +179,26 @@ TEST(CameraDecode, BadFramesAreRejectedWithWhatCame) {
   } catch (const fv::InvalidInput& e) {
     EXPECT_NE(std::string(e.what()).find("left 4x4, right 4x6"), std::string::npos) << e.what();
   }
+}
+
+TEST(CameraDecode, StereoOrderIsCheckedFromTheImages) {
+  // The decoded real pair tells left from right by its disparity sign, so
+  // a camera opened with the wrong swap setting is caught on the first grab.
+  const fv::StereoPair pair = aloePair();
+  const cv::Mat raw = fv::encodeRaw16Stereo(pair.left, pair.right, fv::BayerTile::BGGR, false);
+  const fv::StereoPair good =
+      fv::decodeRaw16Stereo(raw, {fv::BayerTile::BGGR, fv::BayerMethod::Bilinear, false});
+  const fv::StereoOrderCheck ok = fv::checkStereoOrder(good.left, good.right);
+  EXPECT_TRUE(ok.decided) << ok.matches << " matches";
+  EXPECT_TRUE(ok.leftIsLeft) << "median disparity " << ok.medianDisparity;
+  const fv::StereoOrderCheck swapped = fv::checkStereoOrder(good.right, good.left);
+  EXPECT_TRUE(swapped.decided);
+  EXPECT_FALSE(swapped.leftIsLeft) << "median disparity " << swapped.medianDisparity;
+  EXPECT_LT(swapped.medianDisparity, 0.0);
+  // A featureless pair says nothing rather than guessing.
+  const cv::Mat flat(480, 640, CV_8UC3, cv::Scalar(90, 90, 90));
+  EXPECT_FALSE(fv::checkStereoOrder(flat, flat).decided);
+  EXPECT_THROW(fv::checkStereoOrder(flat, cv::Mat(10, 10, CV_8UC3)), fv::InvalidInput);
 }
 
 TEST(CameraDecode, TileRegisterAndNamesMap) {
