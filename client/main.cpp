@@ -35,6 +35,18 @@ void addSegment(CLI::App& app, fv::SegmentRequest& request) {
   cmd->callback([&] { fv::runSegment(request, std::cout); });
 }
 
+/// CLI11 reports an unknown first word only as "a subcommand is required";
+/// name it and the commands there are instead.
+void requireKnownCommand(CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return;
+  std::string known;
+  for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+    if (sub->get_name() == argv[1]) return;
+    known += (known.empty() ? "" : ", ") + sub->get_name();
+  }
+  throw fv::InvalidInput(std::string("unknown command '") + argv[1] + "' (commands: " + known + ")");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -46,6 +58,7 @@ int main(int argc, char** argv) {
   fv::SegmentRequest segment;
   addSegment(app, segment);
   try {
+    requireKnownCommand(app, argc, argv);
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);

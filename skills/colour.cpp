@@ -1,5 +1,6 @@
 #include "skills/colour.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <memory>
@@ -77,14 +78,76 @@ HsiImage toHsi(const cv::Mat& bgr) {
   return hsi;
 }
 
-cv::Mat hueCodes(const cv::Mat& bgr, const AchromaticLimits& limits) {
-  requireColourImage(bgr, "image");
+namespace {
+
+/// 256-entry table per channel: value -> gain * value, saturated.
+struct GainTables {
+  std::array<std::uint8_t, 256> blue{}, green{}, red{};
+  explicit GainTables(const ColourGains& g) {
+    for (int v = 0; v < 256; ++v) {
+      blue[v] = cv::saturate_cast<std::uint8_t>(v * g.blue);
+      green[v] = cv::saturate_cast<std::uint8_t>(v * g.green);
+      red[v] = cv::saturate_cast<std::uint8_t>(v * g.red);
+    }
+  }
+};
+
+void requireLimits(const AchromaticLimits& limits) {
   if (limits.minSaturation < 0.0 || limits.minSaturation > 1.0)
     throw InvalidInput("achromatic saturation limit must be in [0,1], got " +
                        std::to_string(limits.minSaturation));
   if (limits.minIntensity < 0 || limits.minIntensity > 255)
     throw InvalidInput("achromatic intensity limit must be in [0,255], got " +
                        std::to_string(limits.minIntensity));
+}
+
+}  // namespace
+
+ColourGains neutralGains(const cv::Mat& bgr, double minShare) {
+  requireColourImage(bgr, "image");
+  // Neutral: saturation below 0.25 (a cast adds some), intensity above 60
+  // (dark pixels' colour is noise). Every 4th pixel of every 4th row is
+  // plenty for three means.
+  constexpr int kStep = 4;
+  double sum[3] = {0, 0, 0};
+  std::int64_t neutral = 0, sampled = 0;
+  for (int y = 0; y < bgr.rows; y += kStep) {
+    const std::uint8_t* p = bgr.ptr<std::uint8_t>(y);
+    for (int x = 0; x < bgr.cols; x += kStep, ++sampled) {
+      const std::uint8_t* q = p + 3 * x;
+      const int total = q[0] + q[1] + q[2];
+      const int lowest = std::min(q[0], std::min(q[1], q[2]));
+      if (total < 3 * 60 || 4 * 3 * lowest < 3 * total) continue;  // S = 1 - 3 min / sum < 0.25
+      for (int c = 0; c < 3; ++c) sum[c] += q[c];
+      ++neutral;
+    }
+  }
+  if (neutral == 0 || neutral < minShare * sampled) return {};
+  const double grey = (sum[0] + sum[1] + sum[2]) / 3.0;
+  auto gain = [&](double channel) {
+    return std::clamp(channel > 0 ? grey / channel : kMaxGain, 1.0 / kMaxGain, kMaxGain);
+  };
+  return {gain(sum[0]), gain(sum[1]), gain(sum[2])};
+}
+
+cv::Mat hueCodes(const cv::Mat& bgr, const AchromaticLimits& limits, const ColourGains& gains) {
+  requireColourImage(bgr, "image");
+  requireLimits(limits);
+  if (!gains.identity()) {
+    // Rare path (a cast was found): correct a copy, then the plain pass.
+    const GainTables tables(gains);
+    cv::Mat corrected(bgr.size(), CV_8UC3);
+    for (int y = 0; y < bgr.rows; ++y) {
+      const std::uint8_t* p = bgr.ptr<std::uint8_t>(y);
+      std::uint8_t* q = corrected.ptr<std::uint8_t>(y);
+      for (int x = 0; x < 3 * bgr.cols; x += 3) {
+        q[x] = tables.blue[p[x]];
+        q[x + 1] = tables.green[p[x + 1]];
+        q[x + 2] = tables.red[p[x + 2]];
+      }
+    }
+    return hueCodes(corrected, limits);
+  }
   const std::uint8_t* table = hueTable().data();
   cv::Mat codes(bgr.size(), CV_8UC1);
   // saturation < s  <=>  3 min > (1 - s) sum;  intensity < i  <=>  sum < 3 i.

@@ -43,10 +43,27 @@ struct AchromaticLimits {
   int minIntensity = 30;        ///< HSI intensity (0..255) below this: achromatic
 };
 
+/// Per-channel gains that undo a lamp's colour cast.
+struct ColourGains {
+  double blue = 1.0, green = 1.0, red = 1.0;
+  bool identity() const { return blue == 1.0 && green == 1.0 && red == 1.0; }
+};
+
+/// The gains that make the image's neutral surfaces grey again: the mean
+/// colour of its bright, weakly saturated pixels (white walls, shelves,
+/// labels) is mapped to grey of the same intensity. A warm or cool lamp
+/// shifts every hue, and most at the red-orange end where objects are
+/// closest; this takes the shift out before the hue is measured. Identity
+/// when fewer than `minShare` of the pixels look neutral (nothing to trust),
+/// and never beyond [1/kMaxGain, kMaxGain].
+ColourGains neutralGains(const cv::Mat& bgr, double minShare = 0.02);
+constexpr double kMaxGain = 1.6;
+
 /// Hue codes of an 8-bit BGR image: the HSI hue 0..179, or kAchromatic
 /// where the limits say the pixel has no hue. CV_8UC1 of the input's size.
-/// One pass through a lookup table: no trigonometry per pixel.
-cv::Mat hueCodes(const cv::Mat& bgr, const AchromaticLimits& limits);
+/// `gains` are applied to the channels first. One pass through lookup
+/// tables: no trigonometry per pixel.
+cv::Mat hueCodes(const cv::Mat& bgr, const AchromaticLimits& limits, const ColourGains& gains = {});
 
 /// Throws InvalidInput unless `image` is a non-empty 8-bit 3-channel image;
 /// `what` names it in the message ("image", "left frame", ...).

@@ -28,6 +28,11 @@ Blob describeRegion(const cv::Mat& labels, int label, const cv::Rect& box, int a
 
 }  // namespace
 
+int BlobFilter::keepFrom(int largest) const {
+  const int reference = std::max(largestArea, largest);
+  return std::max(minArea, static_cast<int>(std::ceil(noiseFraction * reference)));
+}
+
 int Regions::largestArea() const {
   int largest = 0;
   for (int k = 1; k < count(); ++k) largest = std::max(largest, stats.at<int>(k, cv::CC_STAT_AREA));
@@ -58,9 +63,7 @@ std::vector<Blob> describeBlobs(const Regions& regions, const BlobFilter& filter
   const cv::Mat& labels = regions.labels;
   const cv::Mat& stats = regions.stats;
   const int count = regions.count();
-  const int largest = std::max(filter.largestArea, regions.largestArea());
-  const int keepFrom =
-      std::max(filter.minArea, static_cast<int>(std::ceil(filter.noiseFraction * largest)));
+  const int keepFrom = filter.keepFrom(regions.largestArea());
   std::vector<std::pair<int, int>> kept;  // (area, label)
   for (int k = 1; k < count; ++k) {
     const int area = stats.at<int>(k, cv::CC_STAT_AREA);

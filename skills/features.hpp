@@ -27,6 +27,8 @@ struct BlobFilter {
   int minArea = 30;
   double noiseFraction = 0.0;
   int largestArea = 0;
+  /// Smallest area kept in a mask whose own largest region has `largest` px.
+  int keepFrom(int largest) const;
 };
 
 /// The 8-connected regions of a mask, labelled once so that several steps

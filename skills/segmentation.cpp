@@ -21,6 +21,8 @@ void validate(const SegmentationOptions& o) {
   SweepSpec{o.width, false}.validate();
   if (!(o.mergeOverlap > 0.0 && o.mergeOverlap <= 1.0))
     throw InvalidInput("merge overlap must be in (0,1], got " + std::to_string(o.mergeOverlap));
+  if (!(o.floorTolerance >= 0.0))
+    throw InvalidInput("floor tolerance must be 0 or more, got " + std::to_string(o.floorTolerance));
   if (!(o.maxUncertainty > 0.0))
     throw InvalidInput("maximum uncertainty must be above 0, got " + std::to_string(o.maxUncertainty));
   if (!(o.maxRoiShare > 0.0 && o.maxRoiShare <= 1.0))
@@ -81,8 +83,6 @@ std::string percent(double share) {
   return std::to_string(static_cast<int>(std::lround(100.0 * share))) + "%";
 }
 
-bool spansRoi(const Blob& blob, const cv::Rect& roi) { return blob.bbox == roi; }
-
 // ---- Robust mode --------------------------------------------------------
 // Each rule answers a failure of the paper-literal mode on real images
 // (docs/algorithm.md shows them on smarties.png):
@@ -105,7 +105,27 @@ bool spansRoi(const Blob& blob, const cv::Rect& roi) { return blob.bbox == roi; 
 struct Candidate {
   CharacteristicSample sample;
   HueInterval owned;  // the hues this object alone claims (rule 4)
+  int group = 0;      // candidates whose intervals overlap share a group
 };
+
+/// Rule 3b: the increment at the middle of the minimum's basin floor. A
+/// uniformly coloured object narrower than the interval gives a flat floor
+/// of I whose exact lowest sample is decided by noise; its middle is not.
+int floorMiddle(const Characteristic& ch, int minimum, double tolerance, bool circular) {
+  const int n = static_cast<int>(ch.size());
+  // The floor ends where I rises past the tolerance, or falls below the
+  // minimum: that is the slope into another object's basin.
+  const double lowest = ch[minimum].uncertainty, ceiling = lowest + tolerance;
+  auto onFloor = [&](int i) {
+    return ch[i].measured() && ch[i].uncertainty <= ceiling && ch[i].uncertainty >= lowest;
+  };
+  auto step = [&](int i, int d) { return circular ? (i + d + n) % n : i + d; };
+  auto inside = [&](int i) { return circular || (i >= 0 && i < n); };
+  int left = 0, right = 0;
+  while (left < n / 2 && inside(step(minimum, -left - 1)) && onFloor(step(minimum, -left - 1))) ++left;
+  while (right < n / 2 && inside(step(minimum, right + 1)) && onFloor(step(minimum, right + 1))) ++right;
+  return step(minimum, (right - left) / 2);
+}
 
 std::vector<Candidate> acceptMinima(const std::vector<std::int64_t>& histogram,
                                     const SegmentationOptions& options, Segmentation& result) {
@@ -132,7 +152,9 @@ std::vector<Candidate> acceptMinima(const std::vector<std::int64_t>& histogram,
       return overlapOf(histogram, c.sample.interval, s.interval) >= options.mergeOverlap;
     });
     if (same == accepted.end()) {
-      accepted.push_back({s, s.interval});
+      const CharacteristicSample& chosen =
+          result.characteristic[floorMiddle(result.characteristic, m, options.floorTolerance, true)];
+      accepted.push_back({chosen, chosen.interval});
       continue;
     }
     result.rejected.push_back({m, s.interval, "duplicate of " + toString(same->sample.interval) + " (overlap " +
@@ -143,27 +165,67 @@ std::vector<Candidate> acceptMinima(const std::vector<std::int64_t>& histogram,
   return accepted;
 }
 
+/// Rule 4, groups: candidates next to each other on the hue circle (their
+/// intervals overlap, or leave a gap of at most half a width) are hue
+/// neighbours: one object's hues may straddle both (a shaded candy).
+void groupHueNeighbours(std::vector<Candidate>& candidates, int width) {
+  const int count = static_cast<int>(candidates.size());
+  for (int k = 0; k < count; ++k) candidates[k].group = k;
+  for (int k = 0; count > 1 && k < count; ++k) {
+    const HueInterval& a = candidates[k].sample.interval;
+    const HueInterval& b = candidates[(k + 1) % count].sample.interval;
+    const int gap = (b.lo - a.hi - 1 + kHueLevels) % kHueLevels;
+    if (!a.contains(b.lo) && gap > width / 2) continue;
+    const int from = candidates[(k + 1) % count].group, to = candidates[k].group;
+    const int joined = std::min(from, to);
+    for (Candidate& c : candidates)
+      if (c.group == from || c.group == to) c.group = joined;
+  }
+}
+
+/// The hue where b's owned interval starts when it overlaps a's: the cut
+/// inside the shared hues that best separates the two populations (Otsu's
+/// criterion over the hues of both intervals, largest between-class
+/// variance). A valley of the histogram is no guide here: where one object
+/// is much larger, the shared hues hold only the smaller one's tail.
+int otsuCut(const std::vector<std::int64_t>& histogram, const HueInterval& a, const HueInterval& b) {
+  // Positions along the circle from a.lo to b.hi; the cut c splits them
+  // into [0, c) for a and [c, span) for b.
+  const int span = (b.hi - a.lo + kHueLevels) % kHueLevels + 1;
+  const int firstCut = (b.lo - a.lo + kHueLevels) % kHueLevels;   // b.lo
+  const int lastCut = (a.hi - a.lo + kHueLevels) % kHueLevels + 1;  // a.hi + 1
+  auto count = [&](int t) { return static_cast<double>(histogram[(a.lo + t) % kHueLevels]); };
+  double total = 0, moment = 0;
+  for (int t = 0; t < span; ++t) { total += count(t); moment += t * count(t); }
+  double below = 0, belowMoment = 0, best = -1;
+  int cut = firstCut;
+  for (int t = 0; t < lastCut; ++t) {
+    if (t >= firstCut) {
+      const double above = total - below;
+      const double score = below > 0 && above > 0
+          ? below * above * std::pow(belowMoment / below - (moment - belowMoment) / above, 2)
+          : 0.0;
+      if (score > best) { best = score; cut = t; }
+    }
+    below += count(t);
+    belowMoment += t * count(t);
+  }
+  return (a.lo + std::max(cut, 1)) % kHueLevels;  // a keeps its first hue
+}
+
 /// Rule 4, hues: neighbours on the circle whose intervals overlap split the
-/// shared hues at the least populated one. Returns, per hue, the index of
-/// the owning candidate or -1.
+/// shared hues at otsuCut. Returns, per hue, the index of the owning
+/// candidate or -1.
 std::vector<int> splitSharedHues(const std::vector<std::int64_t>& histogram,
                                  std::vector<Candidate>& candidates) {
   const int count = static_cast<int>(candidates.size());
   for (int k = 0; count > 1 && k < count; ++k) {
     Candidate& a = candidates[k];
     Candidate& b = candidates[(k + 1) % count];
-    if (!a.owned.contains(b.owned.lo)) continue;  // no shared hues
-    // Shared hues run from b.lo to a.hi along the circle.
-    const int shared = (a.owned.hi - b.owned.lo + kHueLevels) % kHueLevels + 1;
-    int cut = b.owned.lo;
-    for (int step = 0; step < shared; ++step) {
-      const int h = (b.owned.lo + step) % kHueLevels;
-      if (histogram[h] < histogram[cut]) cut = h;
-    }
-    // a keeps the hues before the cut, b the cut and after; an interval
-    // whose whole extent was shared keeps at least its first hue.
-    if (cut != a.owned.lo) a.owned.hi = (cut + kHueLevels - 1) % kHueLevels;
-    b.owned.lo = cut == a.owned.lo ? (cut + 1) % kHueLevels : cut;
+    if (!a.owned.contains(b.owned.lo) || a.owned == b.owned) continue;  // no shared hues
+    const int cut = otsuCut(histogram, a.owned, b.owned);
+    a.owned.hi = (cut + kHueLevels - 1) % kHueLevels;
+    b.owned.lo = cut;
   }
   std::vector<int> owner(256, -1);
   for (int k = 0; k < count; ++k)
@@ -172,68 +234,111 @@ std::vector<int> splitSharedHues(const std::vector<std::int64_t>& histogram,
   return owner;
 }
 
-/// Rule 4, regions: each connected region of pixels owned by hue-neighbour
-/// candidates goes whole to the candidate owning most of it. Returns the
-/// per-pixel owner (255 = none).
-cv::Mat assignRegions(const cv::Mat& codes, const std::vector<int>& hueOwner, int candidates) {
+/// Per-pixel owner (255 = none) from the hue owners.
+cv::Mat ownerOfPixels(const cv::Mat& codes, const std::vector<int>& hueOwner) {
   cv::Mat table(1, 256, CV_8UC1);
   for (int v = 0; v < 256; ++v) table.at<std::uint8_t>(v) = hueOwner[v] < 0 ? 255 : hueOwner[v];
   cv::Mat owner;
   cv::LUT(codes, table, owner);
+  return owner;
+}
+
+/// Rule 4, regions: each connected region of pixels owned by one group of
+/// hue neighbours goes whole to the candidate owning most of it. Objects of
+/// unrelated hues that touch in the image are never merged.
+void assignRegions(const std::vector<Candidate>& candidates, int group, cv::Mat& owner) {
+  std::vector<std::uint8_t> inGroup(256, 0);
+  int members = 0;
+  for (std::size_t k = 0; k < candidates.size(); ++k)
+    if (candidates[k].group == group) { inGroup[k] = 255; ++members; }
+  if (members < 2) return;
+  cv::Mat groupMask;
+  cv::LUT(owner, cv::Mat(1, 256, CV_8UC1, inGroup.data()), groupMask);
   cv::Mat labels;
-  const int regions = cv::connectedComponents(owner != 255, labels, 8, CV_32S);
-  std::vector<int> votes(static_cast<std::size_t>(regions) * candidates, 0);
+  const int regions = cv::connectedComponents(groupMask, labels, 8, CV_32S);
+  const int count = static_cast<int>(candidates.size());
+  std::vector<int> votes(static_cast<std::size_t>(regions) * count, 0);
   for (int y = 0; y < owner.rows; ++y) {
     const std::uint8_t* o = owner.ptr<std::uint8_t>(y);
     const int* l = labels.ptr<int>(y);
     for (int x = 0; x < owner.cols; ++x)
-      if (o[x] != 255) ++votes[static_cast<std::size_t>(l[x]) * candidates + o[x]];
+      if (l[x] != 0) ++votes[static_cast<std::size_t>(l[x]) * count + o[x]];
   }
   std::vector<std::uint8_t> winner(regions, 255);
   for (int r = 1; r < regions; ++r) {
-    const auto first = votes.begin() + static_cast<std::ptrdiff_t>(r) * candidates;
-    winner[r] = static_cast<std::uint8_t>(std::max_element(first, first + candidates) - first);
+    const auto first = votes.begin() + static_cast<std::ptrdiff_t>(r) * count;
+    winner[r] = static_cast<std::uint8_t>(std::max_element(first, first + count) - first);
   }
   for (int y = 0; y < owner.rows; ++y) {
     std::uint8_t* o = owner.ptr<std::uint8_t>(y);
     const int* l = labels.ptr<int>(y);
-    for (int x = 0; x < owner.cols; ++x) o[x] = winner[l[x]];
+    for (int x = 0; x < owner.cols; ++x)
+      if (l[x] != 0) o[x] = winner[l[x]];
   }
-  return owner;
+}
+
+/// Rule 6: why a candidate is background, or "" when it is not. Judged by
+/// its largest region: reaching all four sides of the ROI, or three sides
+/// while the candidate covers more than maxShare of the ROI.
+std::string backgroundVerdict(const Regions& regions, const cv::Rect& roi, double maxShare,
+                              double roiPixels) {
+  if (regions.count() <= 1) return "";
+  int largest = 1, total = 0;
+  for (int k = 1; k < regions.count(); ++k) {
+    total += regions.stats.at<int>(k, cv::CC_STAT_AREA);
+    if (regions.stats.at<int>(k, cv::CC_STAT_AREA) > regions.stats.at<int>(largest, cv::CC_STAT_AREA)) largest = k;
+  }
+  const cv::Rect box(regions.stats.at<int>(largest, cv::CC_STAT_LEFT), regions.stats.at<int>(largest, cv::CC_STAT_TOP),
+                     regions.stats.at<int>(largest, cv::CC_STAT_WIDTH), regions.stats.at<int>(largest, cv::CC_STAT_HEIGHT));
+  const cv::Rect local({0, 0}, roi.size());
+  const int sides = (box.x == 0) + (box.y == 0) + (box.br().x == local.br().x) + (box.br().y == local.br().y);
+  const double share = total / roiPixels;
+  if (sides == 4) return "background: spans the whole ROI";
+  if (sides == 3 && share > maxShare)
+    return "background: covers " + percent(share) + " of the ROI from three of its sides";
+  return "";
 }
 
 void robustObjects(const cv::Mat& codes, const SegmentationOptions& options, Segmentation& result) {
   const std::vector<std::int64_t> histogram = insideHistogram(codes);
   std::vector<Candidate> candidates = acceptMinima(histogram, options, result);
   if (candidates.size() > 254) candidates.resize(254);  // owner codes are 8-bit
-  const cv::Mat owner = assignRegions(codes, splitSharedHues(histogram, candidates),
-                                      static_cast<int>(candidates.size()));
-  std::vector<Regions> regions;
+  groupHueNeighbours(candidates, options.width);
+  cv::Mat owner = ownerOfPixels(codes, splitSharedHues(histogram, candidates));
+  for (std::size_t k = 0; k < candidates.size(); ++k)
+    if (candidates[k].group == static_cast<int>(k)) assignRegions(candidates, static_cast<int>(k), owner);
+  // Background first (rule 6), so that a wall's size does not make every
+  // object look like noise next to it (rule 5 compares with the largest).
+  const double roiPixels = static_cast<double>(result.roi.area());
+  std::vector<Regions> regions(candidates.size());
+  std::vector<std::string> verdict(candidates.size());
   BlobFilter filter = options.blobs;
   for (std::size_t k = 0; k < candidates.size(); ++k) {
-    regions.push_back(labelRegions(owner == static_cast<int>(k)));
-    filter.largestArea = std::max(filter.largestArea, regions.back().largestArea());
+    regions[k] = labelRegions(owner == static_cast<int>(k));
+    verdict[k] = backgroundVerdict(regions[k], result.roi, options.maxRoiShare, roiPixels);
+    if (verdict[k].empty()) filter.largestArea = std::max(filter.largestArea, regions[k].largestArea());
   }
-  const double roiPixels = static_cast<double>(result.roi.area());
   for (std::size_t k = 0; k < candidates.size(); ++k) {
     const CharacteristicSample& s = candidates[k].sample;
+    if (!verdict[k].empty()) {
+      result.rejected.push_back({s.increment, s.interval, verdict[k]});
+      continue;
+    }
     SegmentedObject object;
     object.increment = s.increment;
     object.interval = s.interval;
     object.uncertainty = s.uncertainty;
     object.colour = colourName(s.interval);
     object.blobs = describeBlobs(regions[k], filter, result.roi.tl(), &object.mask);
-    const double share = object.area() / roiPixels;
-    if (object.blobs.empty())
+    if (!object.blobs.empty())
+      result.objects.push_back(std::move(object));
+    else if (regions[k].count() <= 1)
       result.rejected.push_back({s.increment, s.interval,
                                  "merged: its pixels are parts of other objects' regions"});
-    else if (share > options.maxRoiShare)
-      result.rejected.push_back({s.increment, s.interval, "background: covers " + percent(share) +
-                                                              " of the ROI, limit " + percent(options.maxRoiShare)});
-    else if (spansRoi(object.blobs.front(), result.roi))
-      result.rejected.push_back({s.increment, s.interval, "background: spans the whole ROI"});
     else
-      result.objects.push_back(std::move(object));
+      result.rejected.push_back({s.increment, s.interval,
+                                 "noise: no region above the noise size of " +
+                                     std::to_string(filter.keepFrom(0)) + " px"});
   }
 }
 
@@ -280,9 +385,11 @@ Segmentation segment(const cv::Mat& bgr, const cv::Rect& roi, const Segmentation
   const SweepSpec spec{options.width, robust};
   AchromaticLimits limits = options.achromatic;
   limits.enabled = robust && limits.enabled;
-  const cv::Mat codes = hueCodes(bgr(roi), limits);
-
   Segmentation result;
+  const cv::Mat crop = bgr(roi);
+  if (robust && options.removeColourCast) result.gains = neutralGains(crop);
+  const cv::Mat codes = hueCodes(crop, limits, result.gains);
+
   result.roi = roi;
   result.mode = options.mode;
   result.width = options.width;

@@ -33,15 +33,20 @@ struct SegmentationOptions {
   SegmentationMode mode = SegmentationMode::Robust;
   int width = 20;                 ///< interval width, SweepSpec limits
   AchromaticLimits achromatic;    ///< robust mode only; paper/open-loop ignore it
+  bool removeColourCast = true;   ///< robust mode: neutralGains() before the hue
   BlobFilter blobs{30, 0.1};      ///< noise filter (robust); paper keeps minArea only
   /// Robust: two minima whose segmented pixel sets overlap by at least this
   /// (intersection over union) are one object.
   double mergeOverlap = 0.4;
+  /// Robust: the chosen increment is the middle of the floor of its basin,
+  /// the increments around the minimum where I stays within this of it.
+  double floorTolerance = 0.1;
   /// Robust: a minimum with I above this (fewer than half its segmented
   /// pixels surrounded) is a fringe along other objects' edges.
   double maxUncertainty = 1.0;
-  /// Robust: a segmentation holding more than this share of the ROI's
-  /// pixels is background, not an object.
+  /// Robust: a segmentation reaching three sides of the ROI and holding
+  /// more than this share of its pixels is background (one reaching all
+  /// four sides always is); an object inside the ROI may fill it.
   double maxRoiShare = 0.5;
 };
 
@@ -67,6 +72,7 @@ struct Segmentation {
   cv::Rect roi;
   SegmentationMode mode = SegmentationMode::Robust;
   int width = 20;
+  ColourGains gains;              ///< colour cast removed first (robust)
   Characteristic characteristic;  ///< I(i) over the ROI
   std::vector<int> minima;        ///< every local minimum of I
   std::vector<SegmentedObject> objects;

@@ -147,7 +147,7 @@ TEST(Segmentation, ColouredWallIsBackgroundNotAnObject) {
   ASSERT_EQ(seg.objects.size(), 1u);
   EXPECT_EQ(seg.objects[0].colour, "yellow");
   const bool wallRejected = std::any_of(seg.rejected.begin(), seg.rejected.end(), [](auto& r) {
-    return r.reason.rfind("background: covers", 0) == 0;
+    return r.reason.rfind("background: spans the whole ROI", 0) == 0;
   });
   EXPECT_TRUE(wallRejected);
 }
