@@ -1,12 +1,13 @@
 # The CLI (and, later, the Sequencer and HMI client).
 add_library(fv_client
+  camera_commands.cpp
   output_files.cpp
   segment_command.cpp
   segmentation_json.cpp
   segmentation_report.cpp
 )
 target_include_directories(fv_client PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(fv_client PUBLIC fv_skills nlohmann_json::nlohmann_json)
+target_link_libraries(fv_client PUBLIC fv_skills fv_camera nlohmann_json::nlohmann_json CLI11::CLI11)
 
 add_executable(friend-vision main.cpp)
 target_link_libraries(friend-vision PRIVATE fv_client CLI11::CLI11)

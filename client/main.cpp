@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <opencv2/core/utility.hpp>
 
+#include "client/camera_commands.hpp"
 #include "client/segment_command.hpp"
 #include "skills/errors.hpp"
 
@@ -57,6 +58,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   fv::SegmentRequest segment;
   addSegment(app, segment);
+  fv::addCameraCommands(app);
   try {
     requireKnownCommand(app, argc, argv);
     app.parse(argc, argv);

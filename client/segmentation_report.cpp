@@ -28,6 +28,12 @@ cv::Scalar displayColour(const HueInterval& interval) {
 
 void label(cv::Mat& canvas, const std::string& text, cv::Point at, const cv::Scalar& colour,
            double scale = 0.5) {
+  // Keep the whole text on the canvas: labels of objects at the right or
+  // top edge would otherwise be cut off.
+  int baseline = 0;
+  const cv::Size size = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, scale, 3, &baseline);
+  at.x = std::clamp(at.x, 2, std::max(2, canvas.cols - size.width - 2));
+  at.y = std::clamp(at.y, size.height + 2, std::max(size.height + 2, canvas.rows - baseline - 2));
   cv::putText(canvas, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(255, 255, 255), 3,
               cv::LINE_AA);
   cv::putText(canvas, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, colour, 1, cv::LINE_AA);
@@ -78,7 +84,7 @@ cv::Mat overlayPanel(const cv::Mat& bgr, const Segmentation& seg, const std::str
 /// against the increment; objects as filled dots, rejected minima as rings.
 cv::Mat characteristicPlot(const Segmentation& seg, int width) {
   cv::Mat plot(kPlotHeight, width, CV_8UC3, kPaper);
-  const cv::Rect area(60, 34, width - 120, kPlotHeight - 80);
+  const cv::Rect area(60, 48, width - 120, kPlotHeight - 94);
   const Characteristic& ch = seg.characteristic;
   double maxI = 0.1;
   std::int64_t maxN = 1;

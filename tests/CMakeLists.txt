@@ -17,6 +17,8 @@ fv_test(test_features)
 fv_test(test_segmentation)
 fv_test(test_illumination)
 fv_test(test_cli)
+fv_test(test_cli_camera)
+add_dependencies(test_cli_camera friend-vision)
 add_dependencies(test_cli friend-vision)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/camera_tests.cmake OPTIONAL)

@@ -1,15 +1,15 @@
 // The front door as a user runs it: friend-vision segment, its JSON, its
 // files, and its one-line refusals with exit code 2 and no partial output.
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "cli_runner.hpp"
 #include "test_support.hpp"
 
 namespace fv {
@@ -17,41 +17,22 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
+using test::CliRun;
 
 class Cli : public testing::Test {
  protected:
   void SetUp() override {
-    dir = fs::temp_directory_path() / ("fv-cli-" + std::to_string(::getpid()) + "-" +
-                                       testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    scratch = std::make_unique<test::ScratchDir>(
+        std::string("cli-") + testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir = scratch->path();
     smarties = test::sampleDir() + "/smarties.png";
   }
-  void TearDown() override { fs::remove_all(dir); }
-
-  CliRun run(const std::string& args) {
-    const std::string errFile = (dir / "stderr.txt").string();
-    const std::string command = std::string(FV_CLI) + " " + args + " 2>" + errFile;
-    CliRun r;
-    FILE* pipe = popen(command.c_str(), "r");
-    char buffer[4096];
-    std::size_t n;
-    while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, n);
-    const int status = pclose(pipe);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::ifstream err(errFile);
-    r.err.assign(std::istreambuf_iterator<char>(err), {});
-    fs::remove(errFile);
-    return r;
-  }
+  CliRun run(const std::string& args) { return test::runCli(args, dir); }
   std::size_t filesIn(const fs::path& folder) {
     if (!fs::exists(folder)) return 0;
     return std::distance(fs::directory_iterator(folder), fs::directory_iterator());
   }
+  std::unique_ptr<test::ScratchDir> scratch;
   fs::path dir;
   std::string smarties;
 };

@@ -1,0 +1,54 @@
+#pragma once
+// Runs the friend-vision binary as a user would, capturing its stdout,
+// stderr and exit code.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+namespace fv::test {
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+/// `args` is appended to the binary's path in a shell command line;
+/// `scratch` is a folder for the captured stderr.
+inline CliRun runCli(const std::string& args, const std::filesystem::path& scratch) {
+  const std::string errFile = (scratch / "stderr.txt").string();
+  const std::string command = std::string(FV_CLI) + " " + args + " 2>" + errFile;
+  CliRun r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return r;
+  char buffer[4096];
+  std::size_t n;
+  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, n);
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream err(errFile);
+  r.err.assign(std::istreambuf_iterator<char>(err), {});
+  std::filesystem::remove(errFile);
+  return r;
+}
+
+/// A fresh folder named after the running test, removed by the destructor.
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& name)
+      : path_(std::filesystem::temp_directory_path() /
+              ("fv-" + name + "-" + std::to_string(::getpid()))) {
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~ScratchDir() { std::filesystem::remove_all(path_); }
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+}  // namespace fv::test
