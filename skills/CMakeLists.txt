@@ -4,6 +4,7 @@ add_library(fv_skills
   characteristic.cpp
   features.cpp
   segmentation.cpp
+  stereo.cpp
 )
 target_include_directories(fv_skills PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fv_skills PUBLIC ${OpenCV_LIBS} Eigen3::Eigen)

@@ -1,0 +1,62 @@
+#pragma once
+// Metric features from a rectified stereo pair (the Machine Vision
+// Framework's goal: where the object is and how big, in metres, for the
+// arm). The object segmented in the left image is looked for along the
+// epipolar line (the same rows) in the right image's segmentation with the
+// same interval, and triangulated.
+#include <optional>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "skills/features.hpp"
+
+namespace fv {
+
+/// A rectified pair: both cameras have focal length `focalPx` and principal
+/// point (cx, cy); the right camera sits `baseline` metres along +X of the
+/// left one, so a point at depth Z has disparity f * B / Z > 0.
+struct RectifiedGeometry {
+  double focalPx = 0.0;
+  double cx = 0.0, cy = 0.0;
+  double baseline = 0.0;
+
+  /// Throws InvalidInput unless focal length and baseline are positive.
+  void validate() const;
+  Eigen::Matrix<double, 3, 4> leftProjection() const;
+  Eigen::Matrix<double, 3, 4> rightProjection() const;
+};
+
+/// Linear (DLT) triangulation of one correspondence, in the left camera's
+/// frame, metres.
+Eigen::Vector3d triangulate(const RectifiedGeometry& geometry, const cv::Point2d& left,
+                            const cv::Point2d& right);
+
+struct StereoMatchOptions {
+  double minDisparity = 1.0;    ///< px: beyond this the object is "at infinity"
+  double maxDisparity = 400.0;  ///< px: about 0.25 m for f = 820, B = 0.12
+  double minOverlap = 0.5;      ///< IoU of the left blob and its match
+  double disparityResolution = 0.5;  ///< px, for the uncertainties
+};
+
+struct MetricFeatures {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< centroid, left camera frame, m
+  double disparity = 0.0;         ///< px, sub-pixel
+  double depthUncertainty = 0.0;  ///< m: Z^2 * dd / (f * B)
+  double height = 0.0;            ///< m: bounding-box height at the blob's depth
+  double width = 0.0;             ///< m
+  double sizeUncertainty = 0.0;   ///< m, on height and width
+  cv::Rect rightBox;              ///< the match in the right image
+  double overlap = 0.0;           ///< IoU of the left blob and its match
+};
+
+/// Finds the left blob (its pixels in `leftMask`, full image, CV_8UC1) in
+/// `rightMask` along the same rows and measures it. Empty when no shift
+/// within the disparity range overlaps it by `minOverlap`.
+/// Throws InvalidInput when the masks' sizes or types disagree.
+std::optional<MetricFeatures> measureBlob(const cv::Mat& leftMask, const Blob& leftBlob,
+                                          const cv::Mat& rightMask,
+                                          const RectifiedGeometry& geometry,
+                                          const StereoMatchOptions& options = {});
+
+}  // namespace fv
