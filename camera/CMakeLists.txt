@@ -9,7 +9,16 @@ add_library(fv_camera
   file_source.cpp
   raw16.cpp
   rectifying_source.cpp
+  scene.cpp
+  scene_renderer.cpp
+  scene_texture.cpp
+  scene_truth.cpp
   stereo_order.cpp
+  synthetic_scene.cpp
+  synthetic_source.cpp
 )
 target_include_directories(fv_camera PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(fv_camera PUBLIC ${OpenCV_LIBS} Eigen3::Eigen PRIVATE PkgConfig::DC1394)
+target_link_libraries(fv_camera PUBLIC ${OpenCV_LIBS} Eigen3::Eigen PRIVATE PkgConfig::DC1394 nlohmann_json::nlohmann_json)
+# The built-in synthetic scenes (camera/scenes/*.json) are read from the
+# source tree, so the demo runs without any configuration.
+target_compile_definitions(fv_camera PRIVATE FV_SCENE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenes")

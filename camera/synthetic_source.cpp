@@ -1,0 +1,46 @@
+#include "camera/synthetic_source.hpp"
+
+#include "skills/errors.hpp"
+
+namespace fv {
+
+SyntheticStereoSource::SyntheticStereoSource(const std::string& sceneName, const std::string& lightingName,
+                                             RenderOptions options)
+    : SyntheticStereoSource(loadBuiltinScene(sceneName), lightingByName(lightingName), options) {}
+
+SyntheticStereoSource::SyntheticStereoSource(Scene scene, Lighting lighting, RenderOptions options)
+    : scene_(std::move(scene)), lighting_(std::move(lighting)), options_(options) {}
+
+const RenderedScene& SyntheticStereoSource::rendered() {
+  // Rendering takes a good fraction of a second; a still scene needs it once.
+  if (!cache_) cache_ = renderScene(scene_, lighting_, options_);
+  return *cache_;
+}
+
+void SyntheticStereoSource::open() {
+  if (open_) return;
+  rendered();
+  open_ = true;
+  sequence_ = 0;
+}
+
+StereoFrame SyntheticStereoSource::grab() {
+  if (!open_) throw InvalidInput("synthetic source: expected open() before grab(), the source is closed");
+  const RenderedScene& r = *cache_;
+  StereoFrame frame;
+  // Copies: a caller drawing on its frame must not change the next one.
+  frame.left = r.left.clone();
+  frame.right = r.right.clone();
+  frame.stamp = std::chrono::system_clock::now();
+  frame.sequence = sequence_++;
+  frame.calibration = r.calibration;
+  frame.calibrationId = r.calibration->id;
+  frame.rectified = true;  // the rig is rectified by construction
+  return frame;
+}
+
+std::string SyntheticStereoSource::description() const {
+  return "synthetic scene '" + scene_.name + "', lighting '" + lighting_.name + "'";
+}
+
+}  // namespace fv

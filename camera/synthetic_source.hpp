@@ -1,0 +1,45 @@
+#pragma once
+// A StereoSource that renders a synthetic FRIEND scene: the default input
+// when no camera is attached. The pair is rendered once (on open) and every
+// grab returns it again with a fresh stamp, like a camera on a still scene.
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "camera/scene.hpp"
+#include "camera/stereo_source.hpp"
+#include "camera/synthetic_scene.hpp"
+
+namespace fv {
+
+class SyntheticStereoSource : public StereoSource {
+ public:
+  /// A built-in scene and lighting by name (builtinSceneNames(),
+  /// lightingNames()); InvalidInput at construction if either is unknown.
+  explicit SyntheticStereoSource(const std::string& sceneName, const std::string& lightingName = "neutral",
+                                 RenderOptions options = {});
+  SyntheticStereoSource(Scene scene, Lighting lighting, RenderOptions options = {});
+
+  /// Renders the pair (the first time only).
+  void open() override;
+  bool isOpen() const override { return open_; }
+  /// The rendered pair (copies), stamped now, rectified, with the exact
+  /// calibration of the rig. InvalidInput before open().
+  StereoFrame grab() override;
+  void close() noexcept override { open_ = false; }
+  /// "synthetic scene 'fridge', lighting 'warm'".
+  std::string description() const override;
+
+  /// The rendering with its ground truth; renders if not done yet.
+  const RenderedScene& rendered();
+
+ private:
+  Scene scene_;
+  Lighting lighting_;
+  RenderOptions options_;
+  std::optional<RenderedScene> cache_;
+  bool open_ = false;
+  std::uint64_t sequence_ = 0;
+};
+
+}  // namespace fv
