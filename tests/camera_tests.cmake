@@ -11,3 +11,12 @@ foreach(name IN ITEMS decode calibration dc1394 file_source)
     gtest_discover_tests(test_camera_${name} DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
+
+# The synthetic scenes: loader, renderer and ground truth, the source.
+foreach(name IN ITEMS loader render source)
+  if(EXISTS ${CMAKE_CURRENT_LIST_DIR}/test_scene_${name}.cpp)
+    add_executable(test_scene_${name} ${CMAKE_CURRENT_LIST_DIR}/test_scene_${name}.cpp)
+    target_link_libraries(test_scene_${name} PRIVATE fv_camera nlohmann_json::nlohmann_json GTest::gtest_main)
+    gtest_discover_tests(test_scene_${name} DISCOVERY_TIMEOUT 60)
+  endif()
+endforeach()
