@@ -24,8 +24,10 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
+add_subdirectory(idl)
 add_subdirectory(skills)
 add_subdirectory(camera)
+add_subdirectory(server)
 add_subdirectory(client)
 
 option(FV_BUILD_TESTS "Build the tests" ON)

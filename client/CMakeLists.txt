@@ -7,7 +7,7 @@ add_library(fv_client
   segmentation_report.cpp
 )
 target_include_directories(fv_client PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(fv_client PUBLIC fv_skills fv_camera nlohmann_json::nlohmann_json CLI11::CLI11)
+target_link_libraries(fv_client PUBLIC fv_skills fv_camera fv_server nlohmann_json::nlohmann_json CLI11::CLI11)
 
 add_executable(friend-vision main.cpp)
 target_link_libraries(friend-vision PRIVATE fv_client CLI11::CLI11)

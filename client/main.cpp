@@ -8,6 +8,7 @@
 
 #include "client/camera_commands.hpp"
 #include "client/segment_command.hpp"
+#include "server/serve.hpp"
 #include "skills/errors.hpp"
 
 namespace {
@@ -48,6 +49,27 @@ void requireKnownCommand(CLI::App& app, int argc, char** argv) {
   throw fv::InvalidInput(std::string("unknown command '") + argv[1] + "' (commands: " + known + ")");
 }
 
+void addServe(CLI::App& app, fv::ServeRequest& request) {
+  CLI::App* cmd = app.add_subcommand(
+      "serve", "Serve skills over CORBA: bind them in the naming service, print READY, serve until SIGTERM");
+  cmd->add_option("--skills", request.skills, "skills to serve (default: all)")->delimiter(',');
+  cmd->add_option("--naming", request.orb.naming, "naming service, corbaname::HOST:PORT")->required();
+  cmd->add_option("--endpoint", request.orb.endpoint, "where this server listens, giop:tcp:HOST:PORT")
+      ->default_val("giop:tcp:127.0.0.1:");
+  cmd->add_option("--root", request.orb.root, "first naming context")->default_val("FRIEND");
+  cmd->add_option("--source", request.source, "camera source of AcquireStereo (see docs/operations.md)")
+      ->default_val("synthetic");
+  cmd->add_option("--calibration", request.calibration, "stereo calibration YAML for the source");
+  auto* every = cmd->add_option_function<double>(
+      "--rebind-every", [&](double s) {
+        if (!(s > 0)) throw fv::InvalidInput("--rebind-every must be above 0 seconds");
+        request.orb.rebindEvery = std::chrono::milliseconds(static_cast<long>(s * 1000));
+      },
+      "seconds between re-registrations in the naming service (default 2)");
+  (void)every;
+  cmd->callback([&] { fv::runServe(request, std::cout); });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -59,6 +81,8 @@ int main(int argc, char** argv) {
   fv::SegmentRequest segment;
   addSegment(app, segment);
   fv::addCameraCommands(app);
+  fv::ServeRequest serve;
+  addServe(app, serve);
   try {
     requireKnownCommand(app, argc, argv);
     app.parse(argc, argv);

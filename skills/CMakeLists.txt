@@ -3,6 +3,7 @@ add_library(fv_skills
   colour.cpp
   characteristic.cpp
   features.cpp
+  object_features.cpp
   segmentation.cpp
   stereo.cpp
 )

@@ -377,6 +377,13 @@ void requireRoiInside(const cv::Rect& roi, const cv::Size& size) {
                        std::to_string(size.width) + "x" + std::to_string(size.height) + " image");
 }
 
+cv::Mat thresholdInterval(const cv::Mat& bgr, const HueInterval& interval, const AchromaticLimits& limits,
+                          const ColourGains& gains) {
+  if (interval.lo < 0 || interval.lo >= kHueLevels || interval.hi < 0 || interval.hi >= kHueLevels)
+    throw InvalidInput("hue interval " + toString(interval) + " is outside 0..179");
+  return thresholdCodes(hueCodes(bgr, limits, gains), interval);
+}
+
 Segmentation segment(const cv::Mat& bgr, const cv::Rect& roi, const SegmentationOptions& options) {
   requireColourImage(bgr, "image");
   requireRoiInside(roi, bgr.size());

@@ -83,6 +83,13 @@ struct Segmentation {
 /// image of `size`; the message gives both.
 void requireRoiInside(const cv::Rect& roi, const cv::Size& size);
 
+/// The mask (CV_8UC1, 255 = segmented) of `interval` on a BGR image, with
+/// the same achromatic limits and colour gains a robust segmentation used:
+/// how an object found in one image is looked for in another (the right
+/// image of the pair, a later frame).
+cv::Mat thresholdInterval(const cv::Mat& bgr, const HueInterval& interval,
+                          const AchromaticLimits& limits, const ColourGains& gains);
+
 /// Segments the ROI of an 8-bit BGR image. Throws InvalidInput for a bad
 /// image, ROI or option; an ROI with no object gives an empty object list.
 Segmentation segment(const cv::Mat& bgr, const cv::Rect& roi,

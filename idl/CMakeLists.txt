@@ -1,0 +1,20 @@
+# The IDL, compiled by omniidl at build time into stubs and skeletons.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OMNIORB REQUIRED IMPORTED_TARGET omniORB4)
+find_program(OMNIIDL omniidl REQUIRED)
+
+set(FV_IDL ${CMAKE_CURRENT_SOURCE_DIR}/friend_vision.idl)
+set(FV_IDL_GEN ${CMAKE_CURRENT_BINARY_DIR}/gen/idl)
+add_custom_command(
+  OUTPUT ${FV_IDL_GEN}/friend_vision.hh ${FV_IDL_GEN}/friend_visionSK.cc
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${FV_IDL_GEN}
+  COMMAND ${OMNIIDL} -bcxx -Wbh=.hh -Wbs=SK.cc -C${FV_IDL_GEN} ${FV_IDL}
+  DEPENDS ${FV_IDL}
+  COMMENT "omniidl friend_vision.idl")
+
+add_library(fv_idl ${FV_IDL_GEN}/friend_visionSK.cc ${FV_IDL_GEN}/friend_vision.hh)
+# "#include "idl/friend_vision.hh"" from the generated folder's parent.
+target_include_directories(fv_idl PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/gen)
+target_link_libraries(fv_idl PUBLIC PkgConfig::OMNIORB)
+# Generated code: not ours to warn about.
+target_compile_options(fv_idl PRIVATE -w)

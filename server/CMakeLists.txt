@@ -1,0 +1,11 @@
+# Servants (thin: IDL <-> skills types, errors to IDL exceptions), ORB and
+# naming-service bootstrap, and `friend-vision serve`.
+add_library(fv_server
+  idl_conversions.cpp
+  orb_runtime.cpp
+  serve.cpp
+  skill_servants.cpp
+  stereo_sources.cpp
+)
+target_include_directories(fv_server PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fv_server PUBLIC fv_idl fv_skills fv_camera)

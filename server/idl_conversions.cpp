@@ -1,0 +1,260 @@
+#include "server/idl_conversions.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "skills/errors.hpp"
+
+namespace fv::corba {
+namespace {
+
+int channelsOf(V::PixelFormat f) { return f == V::BGR8 ? 3 : 1; }
+
+std::string dims(unsigned long w, unsigned long h) { return std::to_string(w) + "x" + std::to_string(h); }
+
+void requireFinite(double v, const char* what) {
+  if (!std::isfinite(v)) throw InvalidInput(std::string(what) + " is not a finite number");
+}
+
+}  // namespace
+
+cv::Mat toMat(const V::Image& image, const char* what) {
+  const unsigned long w = image.width, h = image.height;
+  if (image.format != V::BGR8 && image.format != V::GRAY8)
+    throw InvalidInput(std::string(what) + ": unknown pixel format " + std::to_string(int(image.format)));
+  if (w == 0 || h == 0) throw InvalidInput(std::string(what) + " is empty (" + dims(w, h) + ")");
+  if (w > kMaxImageSide || h > kMaxImageSide || 1ull * w * h > kMaxImagePixels)
+    throw InvalidInput(std::string(what) + " is " + dims(w, h) + ", larger than the limit of " +
+                       std::to_string(kMaxImageSide) + " a side and " + std::to_string(kMaxImagePixels) +
+                       " pixels");
+  const unsigned long long expected = 1ull * w * h * channelsOf(image.format);
+  if (image.data.length() != expected)
+    throw InvalidInput(std::string(what) + " says " + dims(w, h) + (image.format == V::BGR8 ? " BGR8" : " GRAY8") +
+                       ", that is " + std::to_string(expected) + " bytes, but carries " +
+                       std::to_string(image.data.length()));
+  const int type = image.format == V::BGR8 ? CV_8UC3 : CV_8UC1;
+  // The servant only reads: a view is safe for the duration of the call.
+  return cv::Mat(static_cast<int>(h), static_cast<int>(w), type,
+                 const_cast<CORBA::Octet*>(image.data.get_buffer()));
+}
+
+V::Image toIdl(const cv::Mat& image) {
+  if (image.type() != CV_8UC3 && image.type() != CV_8UC1)
+    throw InvalidInput("only 8-bit BGR or grey images go on the wire, got " + cv::typeToString(image.type()));
+  const cv::Mat packed = image.isContinuous() ? image : image.clone();
+  V::Image out;
+  out.width = packed.cols;
+  out.height = packed.rows;
+  out.format = packed.channels() == 3 ? V::BGR8 : V::GRAY8;
+  const std::size_t bytes = packed.total() * packed.elemSize();
+  out.data.length(static_cast<CORBA::ULong>(bytes));
+  if (bytes) std::memcpy(out.data.get_buffer(), packed.data, bytes);
+  return out;
+}
+
+cv::Rect toRect(const V::Rect& r) {
+  if (r.width < 0 || r.height < 0)
+    throw InvalidInput("rectangle has a negative size: " + std::to_string(r.width) + "x" + std::to_string(r.height));
+  return {r.x, r.y, r.width, r.height};
+}
+
+V::Rect toIdl(const cv::Rect& r) { return {r.x, r.y, r.width, r.height}; }
+
+HueInterval toInterval(const V::HueInterval& i) {
+  if (i.lo < 0 || i.lo >= kHueLevels || i.hi < 0 || i.hi >= kHueLevels)
+    throw InvalidInput("hue interval [" + std::to_string(i.lo) + "," + std::to_string(i.hi) +
+                       "] is outside 0..179");
+  return {i.lo, i.hi};
+}
+
+V::HueInterval toIdl(const HueInterval& i) {
+  return {static_cast<CORBA::Short>(i.lo), static_cast<CORBA::Short>(i.hi)};
+}
+
+V::TimeStamp toIdl(std::chrono::system_clock::time_point t) {
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
+  return {static_cast<CORBA::LongLong>(ns / 1000000000), static_cast<CORBA::ULong>(ns % 1000000000)};
+}
+
+std::chrono::system_clock::time_point toTimePoint(const V::TimeStamp& t) {
+  return std::chrono::system_clock::time_point(std::chrono::duration_cast<std::chrono::system_clock::duration>(
+      std::chrono::seconds(t.seconds) + std::chrono::nanoseconds(t.nanoseconds)));
+}
+
+RectifiedGeometry toGeometry(const V::Geometry& g) {
+  requireFinite(g.focalPx, "focal length");
+  requireFinite(g.baseline, "baseline");
+  requireFinite(g.cx, "principal point x");
+  requireFinite(g.cy, "principal point y");
+  RectifiedGeometry out{g.focalPx, g.cx, g.cy, g.baseline};
+  out.validate();
+  return out;
+}
+
+V::Geometry toIdl(const RectifiedGeometry& g) { return {g.focalPx, g.cx, g.cy, g.baseline}; }
+
+SegmentationMode toMode(V::SegmentationMode m) {
+  switch (m) {
+    case V::ROBUST: return SegmentationMode::Robust;
+    case V::PAPER: return SegmentationMode::Paper;
+    case V::OPEN_LOOP: return SegmentationMode::OpenLoop;
+  }
+  throw InvalidInput("unknown segmentation mode " + std::to_string(int(m)));
+}
+
+V::SegmentationMode toIdl(SegmentationMode m) {
+  switch (m) {
+    case SegmentationMode::Robust: return V::ROBUST;
+    case SegmentationMode::Paper: return V::PAPER;
+    case SegmentationMode::OpenLoop: return V::OPEN_LOOP;
+  }
+  return V::ROBUST;
+}
+
+V::Blob toIdl(const Blob& b) {
+  V::Blob out;
+  out.area = b.area;
+  out.bbox = toIdl(b.bbox);
+  out.centroid = {b.centroid.x, b.centroid.y};
+  const cv::Moments& m = b.moments;
+  const double central[7] = {m.mu20, m.mu11, m.mu02, m.mu30, m.mu21, m.mu12, m.mu03};
+  for (int k = 0; k < 7; ++k) {
+    out.central[k] = central[k];
+    out.hu[k] = b.hu[k];
+  }
+  out.dominant = b.dominant;
+  return out;
+}
+
+Blob toBlob(const V::Blob& b) {
+  Blob out;
+  if (b.area < 0) throw InvalidInput("blob area is negative: " + std::to_string(b.area));
+  out.area = b.area;
+  out.bbox = toRect(b.bbox);
+  requireFinite(b.centroid.x, "blob centroid x");
+  requireFinite(b.centroid.y, "blob centroid y");
+  out.centroid = {b.centroid.x, b.centroid.y};
+  out.moments.m00 = b.area;
+  out.moments.mu20 = b.central[0];
+  out.moments.mu11 = b.central[1];
+  out.moments.mu02 = b.central[2];
+  out.moments.mu30 = b.central[3];
+  out.moments.mu21 = b.central[4];
+  out.moments.mu12 = b.central[5];
+  out.moments.mu03 = b.central[6];
+  for (int k = 0; k < 7; ++k) out.hu[k] = b.hu[k];
+  out.dominant = b.dominant;
+  return out;
+}
+
+V::Segmentation toIdl(const Segmentation& s) {
+  V::Segmentation out;
+  out.roi = toIdl(s.roi);
+  out.mode = toIdl(s.mode);
+  out.width = static_cast<CORBA::Short>(s.width);
+  out.gains[0] = s.gains.blue;
+  out.gains[1] = s.gains.green;
+  out.gains[2] = s.gains.red;
+  out.characteristic.length(static_cast<CORBA::ULong>(s.characteristic.size()));
+  for (std::size_t i = 0; i < s.characteristic.size(); ++i) {
+    const CharacteristicSample& c = s.characteristic[i];
+    out.characteristic[i] = {static_cast<CORBA::Short>(c.increment), toIdl(c.interval), c.segmented, c.surrounded,
+                             c.uncertainty};
+  }
+  out.objects.length(static_cast<CORBA::ULong>(s.objects.size()));
+  for (std::size_t k = 0; k < s.objects.size(); ++k) {
+    const SegmentedObject& o = s.objects[k];
+    V::SegmentedObject& t = out.objects[k];
+    t.increment = static_cast<CORBA::Short>(o.increment);
+    t.interval = toIdl(o.interval);
+    t.uncertainty = o.uncertainty;
+    t.colour = o.colour.c_str();
+    t.blobs.length(static_cast<CORBA::ULong>(o.blobs.size()));
+    for (std::size_t b = 0; b < o.blobs.size(); ++b) t.blobs[b] = toIdl(o.blobs[b]);
+    t.mask = toIdl(o.mask);
+  }
+  out.rejected.length(static_cast<CORBA::ULong>(s.rejected.size()));
+  for (std::size_t k = 0; k < s.rejected.size(); ++k)
+    out.rejected[k] = (toString(s.rejected[k].interval) + " " + s.rejected[k].reason).c_str();
+  return out;
+}
+
+Segmentation toSegmentation(const V::Segmentation& s) {
+  Segmentation out;
+  out.roi = toRect(s.roi);
+  out.mode = toMode(s.mode);
+  out.width = s.width;
+  for (int c = 0; c < 3; ++c) requireFinite(s.gains[c], "colour gain");
+  out.gains = {s.gains[0], s.gains[1], s.gains[2]};
+  for (CORBA::ULong k = 0; k < s.objects.length(); ++k) {
+    const V::SegmentedObject& o = s.objects[k];
+    SegmentedObject t;
+    t.increment = o.increment;
+    t.interval = toInterval(o.interval);
+    t.uncertainty = o.uncertainty;
+    t.colour = o.colour.in();
+    const cv::Mat mask = toMat(o.mask, "object mask");
+    if (mask.type() != CV_8UC1 || mask.size() != out.roi.size())
+      throw InvalidInput("object mask " + std::to_string(mask.cols) + "x" + std::to_string(mask.rows) +
+                         " must be GRAY8 of the ROI's size " + std::to_string(out.roi.width) + "x" +
+                         std::to_string(out.roi.height));
+    t.mask = mask.clone();
+    for (CORBA::ULong b = 0; b < o.blobs.length(); ++b) t.blobs.push_back(toBlob(o.blobs[b]));
+    out.objects.push_back(std::move(t));
+  }
+  return out;
+}
+
+V::ObjectFeatures toIdl(const ObjectFeatures& f) {
+  V::ObjectFeatures out;
+  out.colour = f.colour.c_str();
+  out.interval = toIdl(f.interval);
+  out.uncertainty = f.uncertainty;
+  out.area = f.area;
+  out.blobCount = f.blobCount;
+  out.dominant = toIdl(f.dominant);
+  out.metric = V::MetricFeatures{};
+  out.metric.known = f.metric.has_value();
+  if (f.metric) {
+    const MetricFeatures& m = *f.metric;
+    out.metric = {true, m.position.x(), m.position.y(), m.position.z(), m.height, m.width,
+                  m.depthUncertainty, m.sizeUncertainty, m.disparity};
+  }
+  return out;
+}
+
+ObjectFeatures toFeatures(const V::ObjectFeatures& f) {
+  ObjectFeatures out;
+  out.colour = f.colour.in();
+  out.interval = toInterval(f.interval);
+  out.uncertainty = f.uncertainty;
+  out.area = f.area;
+  out.blobCount = f.blobCount;
+  out.dominant = toBlob(f.dominant);
+  if (f.metric.known) {
+    MetricFeatures m;
+    m.position = {f.metric.x, f.metric.y, f.metric.z};
+    m.height = f.metric.height;
+    m.width = f.metric.width;
+    m.depthUncertainty = f.metric.depthUncertainty;
+    m.sizeUncertainty = f.metric.sizeUncertainty;
+    m.disparity = f.metric.disparity;
+    out.metric = m;
+  }
+  return out;
+}
+
+V::StereoFrame toIdl(const StereoFrame& frame, const RectifiedGeometry& geometry) {
+  V::StereoFrame out;
+  out.left = toIdl(frame.left);
+  out.right = toIdl(frame.right);
+  out.stamp = toIdl(frame.stamp);
+  out.frameNumber = frame.sequence;
+  out.calibrationId = frame.calibrationId.c_str();
+  out.rectified = frame.rectified;
+  out.pairGeometry = toIdl(geometry);
+  return out;
+}
+
+}  // namespace fv::corba

@@ -1,0 +1,54 @@
+#pragma once
+// IDL <-> skills types. Everything that comes from the wire is checked
+// here, before a byte is touched: sizes must agree with the byte count,
+// images must fit the limits, rectangles must be sane. A failed check
+// throws fv::InvalidInput, which the servants turn into InvalidArgument.
+#include <opencv2/core.hpp>
+
+#include "camera/stereo_source.hpp"
+#include "idl/friend_vision.hh"
+#include "skills/object_features.hpp"
+#include "skills/segmentation.hpp"
+
+namespace fv::corba {
+
+namespace V = ::FRIEND::Vision;
+
+/// Largest side and pixel count an image on the wire may have: room for a
+/// 1024x768 stereo pair many times over, but no allocation a malicious or
+/// broken peer could blow up.
+constexpr unsigned kMaxImageSide = 8192;
+constexpr unsigned long long kMaxImagePixels = 16ull * 1024 * 1024;
+
+/// A view of the IDL image's bytes (no copy), valid while `image` lives.
+/// `what` names the argument in messages.
+cv::Mat toMat(const V::Image& image, const char* what);
+V::Image toIdl(const cv::Mat& image);
+
+cv::Rect toRect(const V::Rect& r);
+V::Rect toIdl(const cv::Rect& r);
+HueInterval toInterval(const V::HueInterval& i);
+V::HueInterval toIdl(const HueInterval& i);
+V::TimeStamp toIdl(std::chrono::system_clock::time_point t);
+std::chrono::system_clock::time_point toTimePoint(const V::TimeStamp& t);
+
+RectifiedGeometry toGeometry(const V::Geometry& g);
+V::Geometry toIdl(const RectifiedGeometry& g);
+
+SegmentationMode toMode(V::SegmentationMode m);
+V::SegmentationMode toIdl(SegmentationMode m);
+
+V::Blob toIdl(const Blob& b);
+Blob toBlob(const V::Blob& b);
+
+V::Segmentation toIdl(const Segmentation& s);
+/// Checks every mask against the ROI's size.
+Segmentation toSegmentation(const V::Segmentation& s);
+
+V::ObjectFeatures toIdl(const ObjectFeatures& f);
+ObjectFeatures toFeatures(const V::ObjectFeatures& f);
+
+/// The geometry of a rectified calibration, or all zero when there is none.
+V::StereoFrame toIdl(const StereoFrame& frame, const RectifiedGeometry& geometry);
+
+}  // namespace fv::corba

@@ -1,0 +1,183 @@
+#include "server/orb_runtime.hpp"
+
+#include <pthread.h>
+#include <signal.h>
+
+#include <string>
+
+#include "skills/errors.hpp"
+
+namespace fv::corba {
+namespace {
+
+CosNaming::Name toName(const std::vector<std::string>& path, std::size_t count) {
+  CosNaming::Name name;
+  name.length(static_cast<CORBA::ULong>(count));
+  for (std::size_t k = 0; k < count; ++k) {
+    name[k].id = path[k].c_str();
+    name[k].kind = "";
+  }
+  return name;
+}
+
+void requirePrefix(const std::string& value, const std::string& prefix, const char* what) {
+  if (value.rfind(prefix, 0) != 0)
+    throw InvalidInput(std::string(what) + " '" + value + "' must start with " + prefix);
+}
+
+}  // namespace
+
+CORBA::ORB_ptr initOrb(const OrbConfig& config, const char* programName) {
+  if (!config.naming.empty()) requirePrefix(config.naming, "corbaname::", "naming service address");
+  requirePrefix(config.endpoint, "giop:", "endpoint");
+  const std::string initRef = "NameService=" + config.naming;
+  const std::string maxMessage = std::to_string(config.maxMessageBytes);
+  const std::string timeout = std::to_string(config.callTimeoutMs);
+  const char* options[][2] = {{"endPoint", config.endpoint.c_str()},
+                              {"giopMaxMsgSize", maxMessage.c_str()},
+                              {"clientCallTimeOutPeriod", timeout.c_str()},
+                              // A dead host should fail a call, not hang it.
+                              {"clientConnectTimeOutPeriod", "3000"},
+                              {config.naming.empty() ? nullptr : "InitRef", initRef.c_str()},
+                              {nullptr, nullptr}};
+  int argc = 1;
+  char* argv[] = {const_cast<char*>(programName), nullptr};
+  try {
+    return CORBA::ORB_init(argc, argv, "omniORB4", options);
+  } catch (const CORBA::INITIALIZE& e) {
+    throw InvalidInput("cannot start the ORB with endpoint '" + config.endpoint + "' and naming service '" +
+                       config.naming + "': " + e._name());
+  }
+}
+
+std::vector<std::string> skillPath(const std::string& root, const std::string& skill) {
+  return {root, "Vision", skill};
+}
+
+std::vector<std::string> worldModelPath(const std::string& root) { return {root, "WorldModel"}; }
+
+std::string joinPath(const std::vector<std::string>& path) {
+  std::string out;
+  for (const std::string& part : path) out += (out.empty() ? "" : "/") + part;
+  return out;
+}
+
+CosNaming::NamingContext_ptr namingRoot(CORBA::ORB_ptr orb) {
+  try {
+    CORBA::Object_var object = orb->resolve_initial_references("NameService");
+    CosNaming::NamingContext_var context = CosNaming::NamingContext::_narrow(object);
+    if (CORBA::is_nil(context)) throw RuntimeFailure("the NameService reference is not a naming context");
+    return context._retn();
+  } catch (const CORBA::ORB::InvalidName&) {
+    throw InvalidInput("no naming service configured: give --naming corbaname::HOST:PORT");
+  } catch (const CORBA::SystemException& e) {
+    throw RuntimeFailure(std::string("the naming service does not answer (") + e._name() + ")");
+  }
+}
+
+void bindPath(CosNaming::NamingContext_ptr root, const std::vector<std::string>& path, CORBA::Object_ptr object) {
+  CosNaming::NamingContext_var context = CosNaming::NamingContext::_duplicate(root);
+  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+    const CosNaming::Name step = toName({path[k]}, 1);
+    try {
+      context = context->bind_new_context(step);
+    } catch (const CosNaming::NamingContext::AlreadyBound&) {
+      CORBA::Object_var existing = context->resolve(step);
+      context = CosNaming::NamingContext::_narrow(existing);
+      if (CORBA::is_nil(context))
+        throw RuntimeFailure("'" + path[k] + "' is bound in the naming service, but not as a context");
+    }
+  }
+  context->rebind(toName({path.back()}, 1), object);
+}
+
+CORBA::Object_ptr resolvePath(CORBA::ORB_ptr orb, const std::vector<std::string>& path) {
+  CosNaming::NamingContext_var root = namingRoot(orb);
+  try {
+    return root->resolve(toName(path, path.size()));
+  } catch (const CosNaming::NamingContext::NotFound&) {
+    throw NotFound(joinPath(path) + " is not bound in the naming service");
+  } catch (const CORBA::SystemException& e) {
+    throw RuntimeFailure("the naming service does not answer while resolving " + joinPath(path) + " (" +
+                         e._name() + ")");
+  }
+}
+
+Server::Server(CORBA::ORB_ptr orb, const OrbConfig& config) : orb_(CORBA::ORB::_duplicate(orb)), config_(config) {
+  CORBA::Object_var object = orb_->resolve_initial_references("RootPOA");
+  PortableServer::POA_var root = PortableServer::POA::_narrow(object);
+  CORBA::PolicyList policies;
+  policies.length(2);
+  policies[0] = root->create_lifespan_policy(PortableServer::PERSISTENT);
+  policies[1] = root->create_id_assignment_policy(PortableServer::USER_ID);
+  PortableServer::POAManager_var manager = root->the_POAManager();
+  poa_ = root->create_POA("FriendVision", manager, policies);
+  for (CORBA::ULong k = 0; k < policies.length(); ++k) policies[k]->destroy();
+  manager->activate();
+}
+
+Server::~Server() { stopRebinding(); }
+
+void Server::serve(PortableServer::Servant servant, const std::string& id, const std::vector<std::string>& path) {
+  PortableServer::ObjectId_var oid = PortableServer::string_to_ObjectId(id.c_str());
+  poa_->activate_object_with_id(oid, servant);
+  entries_.push_back({path, poa_->id_to_reference(oid)});
+}
+
+void Server::rebindAll() {
+  CosNaming::NamingContext_var root = namingRoot(orb_);
+  for (const Entry& e : entries_) bindPath(root, e.path, e.object);
+}
+
+void Server::publish() {
+  rebindAll();
+  rebinder_ = std::thread([this] {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!wake_.wait_for(lock, config_.rebindEvery, [this] { return stopping_; })) {
+      lock.unlock();
+      try {
+        rebindAll();
+      } catch (...) {
+        // The naming service is down or restarting: try again next period.
+      }
+      lock.lock();
+    }
+  });
+}
+
+void Server::stopRebinding() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  if (rebinder_.joinable()) rebinder_.join();
+}
+
+void blockTerminationSignals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+}
+
+void runUntilSignal(CORBA::ORB_ptr orb) {
+  CORBA::ORB_var keep = CORBA::ORB::_duplicate(orb);
+  std::thread waiter([keep] {
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    int signal = 0;
+    sigwait(&set, &signal);
+    keep->shutdown(false);
+  });
+  orb->run();
+  // run() returned: either the signal came, or something else shut the ORB
+  // down; wake the waiter in the second case so it can be joined.
+  pthread_kill(waiter.native_handle(), SIGTERM);
+  waiter.join();
+}
+
+}  // namespace fv::corba

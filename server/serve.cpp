@@ -1,0 +1,73 @@
+#include "server/serve.hpp"
+
+#include <algorithm>
+#include <memory>
+#include <ostream>
+
+#include "server/skill_servants.hpp"
+#include "server/stereo_sources.hpp"
+#include "skills/errors.hpp"
+
+namespace fv {
+namespace {
+
+std::vector<std::string> chosenSkills(const std::vector<std::string>& asked) {
+  if (asked.empty()) return servableSkills();
+  for (const std::string& name : asked)
+    if (std::find(servableSkills().begin(), servableSkills().end(), name) == servableSkills().end()) {
+      std::string known;
+      for (const std::string& k : servableSkills()) known += (known.empty() ? "" : ", ") + k;
+      throw InvalidInput("unknown skill '" + name + "' (skills: " + known + ")");
+    }
+  return asked;
+}
+
+/// The servants of one process; the POA holds raw pointers, so they live
+/// here until the ORB is destroyed.
+struct Servants {
+  std::vector<std::unique_ptr<PortableServer::ServantBase>> owned;
+  template <class T, class... Args>
+  T* make(Args&&... args) {
+    auto servant = std::make_unique<T>(std::forward<Args>(args)...);
+    T* raw = servant.get();
+    owned.push_back(std::move(servant));
+    return raw;
+  }
+};
+
+PortableServer::Servant makeServant(const std::string& skill, const ServeRequest& request, Servants& servants) {
+  if (skill == "ClosedLoopSegment") return servants.make<corba::ClosedLoopSegmentServant>();
+  if (skill == "ExtractFeatures") return servants.make<corba::ExtractFeaturesServant>();
+  ConfiguredSource source = makeStereoSource(request.source, request.calibration);
+  return servants.make<corba::AcquireStereoServant>(std::move(source.source), source.geometry);
+}
+
+}  // namespace
+
+const std::vector<std::string>& servableSkills() {
+  static const std::vector<std::string> skills{"AcquireStereo", "ClosedLoopSegment", "ExtractFeatures"};
+  return skills;
+}
+
+void runServe(const ServeRequest& request, std::ostream& out) {
+  const std::vector<std::string> skills = chosenSkills(request.skills);
+  corba::blockTerminationSignals();
+  CORBA::ORB_var orb = corba::initOrb(request.orb, "friend-vision-serve");
+  Servants servants;
+  std::string ready = "READY";
+  {
+    corba::Server server(orb, request.orb);
+    for (const std::string& skill : skills) {
+      const auto path = corba::skillPath(request.orb.root, skill);
+      server.serve(makeServant(skill, request, servants), skill, path);
+      ready += " " + corba::joinPath(path);
+    }
+    server.publish();
+    out << ready << std::endl;
+    corba::runUntilSignal(orb);
+    server.stopRebinding();
+  }
+  orb->destroy();
+}
+
+}  // namespace fv

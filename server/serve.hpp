@@ -1,0 +1,26 @@
+#pragma once
+// `friend-vision serve`: activates the chosen skill servants, binds them in
+// the naming service, prints one READY line and serves until SIGTERM.
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "server/orb_runtime.hpp"
+
+namespace fv {
+
+struct ServeRequest {
+  std::vector<std::string> skills;  ///< empty: all of them
+  corba::OrbConfig orb;
+  std::string source = "synthetic";  ///< see server/stereo_sources.hpp
+  std::string calibration;           ///< YAML from `calibrate`, optional
+};
+
+/// Every skill `serve` knows, in the order they are served.
+const std::vector<std::string>& servableSkills();
+
+/// Throws InvalidInput for an unknown skill name or bad configuration,
+/// RuntimeFailure when the naming service cannot be reached.
+void runServe(const ServeRequest& request, std::ostream& out);
+
+}  // namespace fv

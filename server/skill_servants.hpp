@@ -1,0 +1,117 @@
+#pragma once
+// The skill servants: thin. Each converts IDL to skills types (checking
+// every argument, server/idl_conversions.hpp), calls the algorithm, and
+// maps errors to the operation's IDL exceptions with the reason. Nothing a
+// remote caller sends can crash the server: every exception is caught.
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "camera/stereo_source.hpp"
+#include "idl/friend_vision.hh"
+#include "skills/segmentation.hpp"
+#include "skills/stereo.hpp"
+
+namespace fv::corba {
+
+/// Name, state and version of every skill; the state is BUSY while a call
+/// runs and FAILED after a call failed at run time (not for bad input).
+class SkillCore {
+ public:
+  explicit SkillCore(std::string name) : name_(std::move(name)) {}
+  const std::string& name() const { return name_; }
+  ::FRIEND::Vision::SkillState state() const { return state_.load(); }
+
+  /// Which IDL user exceptions an operation may raise.
+  enum Raises : unsigned { kInvalidArgument = 1, kNotFound = 2, kCameraFailure = 4, kBusy = 8 };
+
+  /// Runs `work`, keeping the state and turning every C++ exception into
+  /// one the operation may raise (or a CORBA system exception).
+  template <class Work>
+  auto run(unsigned raises, Work&& work) -> decltype(work()) {
+    StateGuard guard(*this);
+    try {
+      auto result = work();
+      guard.succeeded();
+      return result;
+    } catch (...) {
+      guard.failed(currentIsRuntimeFailure());
+      rethrowAsIdl(raises);
+    }
+  }
+
+ private:
+  class StateGuard {
+   public:
+    explicit StateGuard(SkillCore& core);
+    ~StateGuard();
+    void succeeded() { outcome_ = ::FRIEND::Vision::IDLE; }
+    void failed(bool runtime) { outcome_ = runtime ? ::FRIEND::Vision::FAILED : ::FRIEND::Vision::IDLE; }
+
+   private:
+    SkillCore& core_;
+    ::FRIEND::Vision::SkillState outcome_ = ::FRIEND::Vision::FAILED;
+  };
+  /// False when the exception being handled says the caller's input was
+  /// bad: the skill itself is fine then.
+  static bool currentIsRuntimeFailure();
+  /// Translates the exception being handled into an IDL one.
+  [[noreturn]] void rethrowAsIdl(unsigned raises);
+
+  std::string name_;
+  std::atomic<int> running_{0};
+  std::atomic<::FRIEND::Vision::SkillState> state_{::FRIEND::Vision::IDLE};
+};
+
+/// The version every servant reports.
+const char* skillVersion();
+
+class ClosedLoopSegmentServant : public POA_FRIEND::Vision::ClosedLoopSegment {
+ public:
+  ClosedLoopSegmentServant() : core_("ClosedLoopSegment") {}
+  char* name() override { return CORBA::string_dup(core_.name().c_str()); }
+  ::FRIEND::Vision::SkillState state() override { return core_.state(); }
+  char* version() override { return CORBA::string_dup(skillVersion()); }
+  ::FRIEND::Vision::Segmentation* segment(const ::FRIEND::Vision::Image& crop, const ::FRIEND::Vision::Rect& region,
+                                          const ::FRIEND::Vision::SegmentRequest& request) override;
+
+ private:
+  SkillCore core_;
+};
+
+class ExtractFeaturesServant : public POA_FRIEND::Vision::ExtractFeatures {
+ public:
+  ExtractFeaturesServant() : core_("ExtractFeatures") {}
+  char* name() override { return CORBA::string_dup(core_.name().c_str()); }
+  ::FRIEND::Vision::SkillState state() override { return core_.state(); }
+  char* version() override { return CORBA::string_dup(skillVersion()); }
+  ::FRIEND::Vision::FeatureList* extract(const ::FRIEND::Vision::Segmentation& segmented,
+                                         const ::FRIEND::Vision::Image& rightBand,
+                                         const ::FRIEND::Vision::Rect& band,
+                                         const ::FRIEND::Vision::Geometry& stereo) override;
+
+ private:
+  SkillCore core_;
+};
+
+/// Serves one StereoSource; calls are serialised (a camera grabs one pair
+/// at a time), a second concurrent call gets SkillBusy.
+class AcquireStereoServant : public POA_FRIEND::Vision::AcquireStereo {
+ public:
+  AcquireStereoServant(std::unique_ptr<StereoSource> source, RectifiedGeometry geometry);
+  ~AcquireStereoServant() override;
+  char* name() override { return CORBA::string_dup(core_.name().c_str()); }
+  ::FRIEND::Vision::SkillState state() override { return core_.state(); }
+  char* version() override { return CORBA::string_dup(skillVersion()); }
+  ::FRIEND::Vision::StereoFrame* acquire() override;
+  char* sourceDescription() override;
+
+ private:
+  SkillCore core_;
+  std::unique_ptr<StereoSource> source_;
+  RectifiedGeometry geometry_;
+  std::mutex grabbing_;
+};
+
+}  // namespace fv::corba

@@ -1,0 +1,28 @@
+#pragma once
+// The camera sources the AcquireStereo skill can serve, by a spec string:
+//   synthetic[:SCENE[:LIGHTING]]   a rendered FRIEND scene (the default)
+//   files:LEFT_GLOB,RIGHT_GLOB     stereo pairs from files, looping
+//   folder:DIR                     the left* / right* files of a folder
+//   camera[:GUID]                  a Bumblebee on the IIDC bus
+// With a calibration file, pairs that are not rectified yet are rectified.
+#include <memory>
+#include <string>
+
+#include "camera/calibration.hpp"
+#include "camera/stereo_source.hpp"
+#include "skills/stereo.hpp"
+
+namespace fv {
+
+struct ConfiguredSource {
+  std::unique_ptr<StereoSource> source;
+  RectifiedGeometry geometry;  ///< all zero when the pairs carry none
+};
+
+/// Throws InvalidInput for an unknown or malformed spec.
+ConfiguredSource makeStereoSource(const std::string& spec, const std::string& calibrationFile = "");
+
+/// The rectified pair's geometry of a calibration (from P1 and P2).
+RectifiedGeometry geometryOf(const StereoCalibration& calibration);
+
+}  // namespace fv
