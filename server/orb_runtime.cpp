@@ -25,6 +25,24 @@ void requirePrefix(const std::string& value, const std::string& prefix, const ch
     throw InvalidInput(std::string(what) + " '" + value + "' must start with " + prefix);
 }
 
+/// Runs a naming-service call, again after a short pause when it fails on
+/// the connection: a naming service that restarted leaves a dead connection
+/// behind, the first call on it fails at once and the next one reconnects.
+template <class Call>
+auto retryOnDeadConnection(Call&& call) -> decltype(call()) {
+  constexpr int kAttempts = 3;
+  for (int attempt = 1;; ++attempt) {
+    try {
+      return call();
+    } catch (const CORBA::TRANSIENT&) {
+      if (attempt == kAttempts) throw;
+    } catch (const CORBA::COMM_FAILURE&) {
+      if (attempt == kAttempts) throw;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100 * attempt));
+  }
+}
+
 }  // namespace
 
 CORBA::ORB_ptr initOrb(const OrbConfig& config, const char* programName) {
@@ -65,7 +83,8 @@ std::string joinPath(const std::vector<std::string>& path) {
 CosNaming::NamingContext_ptr namingRoot(CORBA::ORB_ptr orb) {
   try {
     CORBA::Object_var object = orb->resolve_initial_references("NameService");
-    CosNaming::NamingContext_var context = CosNaming::NamingContext::_narrow(object);
+    CosNaming::NamingContext_var context =
+        retryOnDeadConnection([&] { return CosNaming::NamingContext::_narrow(object); });
     if (CORBA::is_nil(context)) throw RuntimeFailure("the NameService reference is not a naming context");
     return context._retn();
   } catch (const CORBA::ORB::InvalidName&) {
@@ -94,7 +113,7 @@ void bindPath(CosNaming::NamingContext_ptr root, const std::vector<std::string>&
 CORBA::Object_ptr resolvePath(CORBA::ORB_ptr orb, const std::vector<std::string>& path) {
   CosNaming::NamingContext_var root = namingRoot(orb);
   try {
-    return root->resolve(toName(path, path.size()));
+    return retryOnDeadConnection([&] { return root->resolve(toName(path, path.size())); });
   } catch (const CosNaming::NamingContext::NotFound&) {
     throw NotFound(joinPath(path) + " is not bound in the naming service");
   } catch (const CORBA::SystemException& e) {

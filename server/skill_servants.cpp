@@ -102,8 +102,10 @@ V::FeatureList* ExtractFeaturesServant::extract(const V::Segmentation& segmented
   return core_.run(SkillCore::kInvalidArgument, [&] {
     const Segmentation seg = toSegmentation(segmented);
     const cv::Mat right = toMat(rightBand, "right image band");
+    // A pair without calibration (all-zero geometry) gives 2D features only.
+    const bool uncalibrated = stereo.focalPx == 0 && stereo.baseline == 0;
     const std::vector<ObjectFeatures> features =
-        stereoFeatures(seg, right, toRect(band), toGeometry(stereo));
+        uncalibrated ? planarFeatures(seg) : stereoFeatures(seg, right, toRect(band), toGeometry(stereo));
     auto* out = new V::FeatureList;
     out->length(static_cast<CORBA::ULong>(features.size()));
     for (std::size_t k = 0; k < features.size(); ++k) (*out)[k] = toIdl(features[k]);

@@ -1,0 +1,187 @@
+// The skills over CORBA with a real omniNames: names listed by omniORB's
+// own nameclt, calls answered, bad input refused without harm, and a
+// restarted naming service healed by the server's re-registration.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <memory>
+
+#include "child_process.hpp"
+#include "cli_runner.hpp"
+#include "server/idl_conversions.hpp"
+#include "server/orb_runtime.hpp"
+#include "skills/errors.hpp"
+#include "test_support.hpp"
+
+namespace fv {
+namespace {
+
+namespace V = ::FRIEND::Vision;
+using namespace std::chrono_literals;
+
+std::string run(const std::string& command) {
+  std::string out;
+  FILE* pipe = popen(command.c_str(), "r");
+  char buffer[1024];
+  std::size_t n;
+  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
+  pclose(pipe);
+  return out;
+}
+
+class DistributedSkills : public testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    scratch = new test::ScratchDir("distributed");
+    naming = new test::NamingService(scratch->path() / "names");
+    const std::string d = test::sampleDir();
+    server = new test::ChildProcess(
+        {FV_CLI, "serve", "--naming", naming->address(), "--skills", "ClosedLoopSegment,ExtractFeatures,AcquireStereo",
+         "--source", "files:" + d + "/left0[1-3].jpg," + d + "/right0[1-3].jpg", "--rebind-every", "0.5"},
+        (scratch->path() / "server.log").string());
+    ready = server->waitForLine("READY", 20s);
+    corba::OrbConfig config;
+    config.naming = naming->address();
+    config.callTimeoutMs = 20000;
+    orb = corba::initOrb(config, "test");
+  }
+  static void TearDownTestSuite() {
+    delete server;
+    delete naming;
+    orb->destroy();
+    delete scratch;
+  }
+  template <class T>
+  typename T::_ptr_type resolve(const std::string& skill) {
+    CORBA::Object_var object = corba::resolvePath(orb, corba::skillPath("FRIEND", skill));
+    return T::_narrow(object);
+  }
+
+  static test::ScratchDir* scratch;
+  static test::NamingService* naming;
+  static test::ChildProcess* server;
+  static std::string ready;
+  static CORBA::ORB_ptr orb;
+};
+
+test::ScratchDir* DistributedSkills::scratch = nullptr;
+test::NamingService* DistributedSkills::naming = nullptr;
+test::ChildProcess* DistributedSkills::server = nullptr;
+std::string DistributedSkills::ready;
+CORBA::ORB_ptr DistributedSkills::orb = CORBA::ORB::_nil();
+
+TEST_F(DistributedSkills, ServerSaysReadyWithItsNames) {
+  EXPECT_EQ(ready,
+            "READY FRIEND/Vision/ClosedLoopSegment FRIEND/Vision/ExtractFeatures FRIEND/Vision/AcquireStereo");
+}
+
+TEST_F(DistributedSkills, NamecltListsEverySkillUnderTheDocumentedNames) {
+  const std::string listing =
+      run("nameclt -ORBInitRef NameService=" + naming->address() + " list FRIEND/Vision 2>&1 | sort");
+  EXPECT_EQ(listing, "AcquireStereo\nClosedLoopSegment\nExtractFeatures\n");
+}
+
+TEST_F(DistributedSkills, SegmentAnswersWithTheObjectsOfSmarties) {
+  V::ClosedLoopSegment_var segment = resolve<V::ClosedLoopSegment>("ClosedLoopSegment");
+  const cv::Mat image = test::sampleImage("smarties.png");
+  const cv::Rect roi(0, 0, image.cols, image.rows);
+  V::Segmentation_var result = segment->segment(corba::toIdl(image), corba::toIdl(roi), {V::ROBUST, 20});
+  ASSERT_EQ(result->objects.length(), 4u);
+  EXPECT_STREQ(result->objects[0].colour.in(), "orange");
+  EXPECT_EQ(result->characteristic.length(), 180u);
+  EXPECT_EQ(result->objects[0].mask.width, 413u);
+  CORBA::String_var name = segment->name();
+  EXPECT_STREQ(name.in(), "ClosedLoopSegment");
+  EXPECT_EQ(segment->state(), V::IDLE);
+}
+
+TEST_F(DistributedSkills, ACropOfAROIIsAnsweredInFullImageCoordinates) {
+  V::ClosedLoopSegment_var segment = resolve<V::ClosedLoopSegment>("ClosedLoopSegment");
+  const cv::Mat image = test::sampleImage("smarties.png");
+  const cv::Rect roi(240, 85, 60, 62);
+  V::Segmentation_var result = segment->segment(corba::toIdl(image(roi).clone()), corba::toIdl(roi), {V::ROBUST, 20});
+  ASSERT_EQ(result->objects.length(), 1u);
+  EXPECT_NEAR(result->objects[0].blobs[0].centroid.x, 269, 3);
+  EXPECT_NEAR(result->objects[0].blobs[0].centroid.y, 117, 3);
+}
+
+TEST_F(DistributedSkills, BadInputIsRefusedWithTheReasonAndHarmsNothing) {
+  V::ClosedLoopSegment_var segment = resolve<V::ClosedLoopSegment>("ClosedLoopSegment");
+  V::Image image = corba::toIdl(cv::Mat(10, 10, CV_8UC3, cv::Scalar(0, 0, 255)));
+  image.data.length(299);  // one byte short
+  try {
+    segment->segment(image, {0, 0, 10, 10}, {V::ROBUST, 20});
+    FAIL() << "expected InvalidArgument";
+  } catch (const V::InvalidArgument& e) {
+    EXPECT_STREQ(e.reason.in(), "ROI crop says 10x10 BGR8, that is 300 bytes, but carries 299");
+  }
+  image.data.length(300);
+  try {
+    segment->segment(image, {0, 0, 12, 10}, {V::ROBUST, 20});
+    FAIL() << "expected InvalidArgument";
+  } catch (const V::InvalidArgument& e) {
+    EXPECT_STREQ(e.reason.in(), "ROI crop is 10x10 but the ROI says 12x10");
+  }
+  try {
+    segment->segment(image, {0, 0, 10, 10}, {V::ROBUST, 0});
+    FAIL() << "expected InvalidArgument";
+  } catch (const V::InvalidArgument& e) {
+    EXPECT_STREQ(e.reason.in(), "interval width must be in [1,60], got 0");
+  }
+  V::Image huge;
+  huge.width = 100000;
+  huge.height = 100000;
+  huge.format = V::BGR8;
+  EXPECT_THROW(segment->segment(huge, {0, 0, 3, 3}, {V::ROBUST, 20}), V::InvalidArgument);
+  // Still serving, and not marked failed: the input was bad, not the skill.
+  EXPECT_EQ(segment->state(), V::IDLE);
+  V::Segmentation_var ok = segment->segment(image, {0, 0, 10, 10}, {V::ROBUST, 20});
+  EXPECT_EQ(ok->characteristic.length(), 180u);
+}
+
+TEST_F(DistributedSkills, AcquireServesTheConfiguredPairsAndFeaturesComeBack) {
+  V::AcquireStereo_var acquire = resolve<V::AcquireStereo>("AcquireStereo");
+  V::StereoFrame_var frame;
+  try {
+    frame = acquire->acquire();
+  } catch (const CORBA::Exception& e) {
+    FAIL() << e._name();
+  }
+  EXPECT_EQ(frame->left.width, 640u);
+  EXPECT_EQ(frame->right.height, 480u);
+  EXPECT_EQ(frame->frameNumber, 0u);
+  CORBA::String_var description = acquire->sourceDescription();
+  EXPECT_NE(std::string(description.in()).find("left01.jpg"), std::string::npos) << description.in();
+
+  // Features without stereo geometry: 2D only, metric unknown.
+  V::ExtractFeatures_var extract = resolve<V::ExtractFeatures>("ExtractFeatures");
+  V::ClosedLoopSegment_var segment = resolve<V::ClosedLoopSegment>("ClosedLoopSegment");
+  const cv::Mat image = test::sampleImage("smarties.png");
+  V::Segmentation_var seg = segment->segment(corba::toIdl(image), {0, 0, image.cols, image.rows}, {V::ROBUST, 20});
+  V::FeatureList_var features = extract->extract(seg.in(), corba::toIdl(image), {0, 0, image.cols, image.rows},
+                                                  {0, 0, 0, 0});
+  ASSERT_EQ(features->length(), 4u);
+  EXPECT_FALSE(features[0].metric.known);
+  EXPECT_EQ(features[0].blobCount, 2);
+}
+
+TEST_F(DistributedSkills, ARestartedNamingServiceIsHealedByReRegistration) {
+  naming->restartEmpty(scratch->path() / "names-after-crash");
+  EXPECT_EQ(run("nameclt -ORBInitRef NameService=" + naming->address() + " list 2>&1"), "");
+  CORBA::Object_var back;
+  for (int k = 0; k < 50 && CORBA::is_nil(back); ++k) {
+    std::this_thread::sleep_for(100ms);
+    try {
+      back = corba::resolvePath(orb, corba::skillPath("FRIEND", "ClosedLoopSegment"));
+    } catch (const fv::NotFound&) {
+    }
+  }
+  ASSERT_FALSE(CORBA::is_nil(back)) << "not re-bound within 5 s";
+  V::ClosedLoopSegment_var segment = V::ClosedLoopSegment::_narrow(back);
+  EXPECT_EQ(segment->state(), V::IDLE);
+  EXPECT_EQ(run("nameclt -ORBInitRef NameService=" + naming->address() + " list FRIEND/Vision 2>&1 | sort"),
+            "AcquireStereo\nClosedLoopSegment\nExtractFeatures\n");
+}
+
+}  // namespace
+}  // namespace fv
