@@ -21,6 +21,10 @@ void validate(const SegmentationOptions& o) {
   SweepSpec{o.width, false}.validate();
   if (!(o.mergeOverlap > 0.0 && o.mergeOverlap <= 1.0))
     throw InvalidInput("merge overlap must be in (0,1], got " + std::to_string(o.mergeOverlap));
+  if (o.seed && (o.seed->lo < 0 || o.seed->lo >= kHueLevels || o.seed->hi < 0 || o.seed->hi >= kHueLevels))
+    throw InvalidInput("seed interval " + toString(*o.seed) + " is outside 0..179");
+  if (o.seedRadius < 0 || o.seedRadius > kHueLevels / 2)
+    throw InvalidInput("seed radius must be in [0,90], got " + std::to_string(o.seedRadius));
   if (!(o.floorTolerance >= 0.0))
     throw InvalidInput("floor tolerance must be 0 or more, got " + std::to_string(o.floorTolerance));
   if (!(o.maxUncertainty > 0.0))
@@ -132,7 +136,9 @@ std::vector<Candidate> acceptMinima(const std::vector<std::int64_t>& histogram,
   std::vector<int> order;
   for (int m : result.minima) {
     const CharacteristicSample& s = result.characteristic[m];
-    if (s.surrounded < options.blobs.minArea)
+    if (options.seed && std::abs(circularHueDistance(options.seed->lo, m)) > options.seedRadius)
+      result.rejected.push_back({m, s.interval, "outside the search around the seed " + toString(*options.seed)});
+    else if (s.surrounded < options.blobs.minArea)
       result.rejected.push_back({m, s.interval, "noise: " + std::to_string(s.surrounded) +
                                                     " surrounded pixels, need " +
                                                     std::to_string(options.blobs.minArea)});

@@ -44,6 +44,12 @@ struct SegmentationOptions {
   /// Robust: a minimum with I above this (fewer than half its segmented
   /// pixels surrounded) is a fringe along other objects' edges.
   double maxUncertainty = 1.0;
+  /// Robust: start the search from a known interval (the World Model's, of
+  /// the same object seen earlier): only minima within `seedRadius`
+  /// increments of seed->lo are considered, so a cluttered ROI gives the
+  /// object that was asked for.
+  std::optional<HueInterval> seed;
+  int seedRadius = 15;
   /// Robust: a segmentation reaching three sides of the ROI and holding
   /// more than this share of its pixels is background (one reaching all
   /// four sides always is); an object inside the ROI may fill it.

@@ -112,6 +112,20 @@ TEST_F(Smarties, RoiAroundOneCandyGivesThatCandyInImageCoordinates) {
   EXPECT_EQ(seg.characteristic.size(), 180u);
 }
 
+TEST_F(Smarties, ASeedFromAnEarlierSightingKeepsTheSearchOnThatObject) {
+  SegmentationOptions options;
+  options.seed = HueInterval{60, 80};  // green, as a World Model would remember it
+  const Segmentation seg = segment(image, cv::Rect({0, 0}, image.size()), options);
+  ASSERT_EQ(seg.objects.size(), 1u);
+  EXPECT_EQ(seg.objects[0].colour, "green");
+  const auto outside = std::count_if(seg.rejected.begin(), seg.rejected.end(), [](const RejectedMinimum& r) {
+    return r.reason == "outside the search around the seed [60,80]";
+  });
+  EXPECT_GE(outside, 3);  // red, orange and blue at least
+  options.seed = HueInterval{60, 200};
+  EXPECT_THROW(segment(image, cv::Rect({0, 0}, image.size()), options), InvalidInput);
+}
+
 Segmentation segmentScene(const cv::Mat& bgr) { return segment(bgr, cv::Rect({0, 0}, bgr.size())); }
 
 cv::Mat shelfScene() {
