@@ -27,6 +27,7 @@ find_package(nlohmann_json 3 REQUIRED)
 add_subdirectory(idl)
 add_subdirectory(skills)
 add_subdirectory(camera)
+add_subdirectory(worldmodel)
 add_subdirectory(server)
 add_subdirectory(client)
 

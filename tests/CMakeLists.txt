@@ -27,3 +27,15 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/camera_tests.cmake OPTIONAL)
 # Integration: real omniNames and friend-vision servers (tests/child_process.hpp).
 fv_test(test_distributed_skills)
 add_dependencies(test_distributed_skills friend-vision)
+
+# The World Model (worldmodel/): store, query, faults, migration, concurrency.
+fv_test(test_worldmodel_store)
+target_link_libraries(test_worldmodel_store PRIVATE fv_worldmodel)
+fv_test(test_worldmodel_query)
+target_link_libraries(test_worldmodel_query PRIVATE fv_worldmodel)
+fv_test(test_worldmodel_faults)
+target_link_libraries(test_worldmodel_faults PRIVATE fv_worldmodel)
+fv_test(test_worldmodel_migration)
+target_link_libraries(test_worldmodel_migration PRIVATE fv_worldmodel)
+fv_test(test_worldmodel_concurrency)
+target_link_libraries(test_worldmodel_concurrency PRIVATE fv_worldmodel)

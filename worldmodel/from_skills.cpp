@@ -1,0 +1,65 @@
+#include "worldmodel/from_skills.hpp"
+
+#include "skills/errors.hpp"
+
+namespace fv {
+
+PixelRect toPixelRect(const cv::Rect& rect) { return {rect.x, rect.y, rect.width, rect.height}; }
+cv::Rect toCvRect(const PixelRect& rect) { return {rect.x, rect.y, rect.width, rect.height}; }
+
+double toSeconds(std::chrono::system_clock::time_point time) {
+  return std::chrono::duration<double>(time.time_since_epoch()).count();
+}
+
+SegmentationRecord toRecord(const Segmentation& segmentation, RowId frame,
+                            std::optional<RowId> roi) {
+  SegmentationRecord record;
+  record.frame = frame;
+  record.roi = roi;
+  record.mode = toString(segmentation.mode);
+  record.width = segmentation.width;
+  // The record keeps the samples by position, so the increments must be
+  // exactly that position; anything else would be silently renumbered.
+  for (std::size_t i = 0; i < segmentation.characteristic.size(); ++i) {
+    const CharacteristicSample& sample = segmentation.characteristic[i];
+    if (sample.increment != static_cast<int>(i))
+      throw InvalidInput("characteristic sample " + std::to_string(i) + " has increment " +
+                         std::to_string(sample.increment) + "; expected increments 0, 1, 2, ...");
+    record.characteristic.push_back({sample.segmented, sample.surrounded});
+  }
+  return record;
+}
+
+MetricRecord toRecord(const MetricFeatures& metric) {
+  return {metric.position.x(), metric.position.y(), metric.position.z(), metric.height,
+          metric.width,        metric.depthUncertainty, metric.sizeUncertainty};
+}
+
+ObjectRecord toRecord(const SegmentedObject& object, const std::string& objectClass,
+                      const std::optional<MetricFeatures>& metric) {
+  if (object.blobs.empty())
+    throw InvalidInput("object at increment " + std::to_string(object.increment) +
+                       " has no blob to take features from");
+  const Blob& dominant = object.blobs.front();  // blobs are dominant first
+  ObjectRecord record;
+  record.objectClass = objectClass;
+  record.colour = object.colour;
+  record.intervalLo = object.interval.lo;
+  record.intervalHi = object.interval.hi;
+  record.increment = object.increment;
+  record.uncertainty = object.uncertainty;
+  record.area = dominant.area;
+  record.bbox = toPixelRect(dominant.bbox);
+  record.centroid = {dominant.centroid.x, dominant.centroid.y};
+  std::copy(dominant.hu.begin(), dominant.hu.end(), record.hu.begin());
+  if (metric) record.metric = toRecord(*metric);
+  return record;
+}
+
+std::vector<ObjectRecord> objectRecords(const Segmentation& segmentation) {
+  std::vector<ObjectRecord> records;
+  for (const SegmentedObject& object : segmentation.objects) records.push_back(toRecord(object));
+  return records;
+}
+
+}  // namespace fv

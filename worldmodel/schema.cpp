@@ -1,0 +1,164 @@
+#include "worldmodel/schema.hpp"
+
+#include <string>
+
+#include "worldmodel/sqlite.hpp"
+#include "worldmodel/storage_failure.hpp"
+
+namespace fv {
+namespace {
+
+// Version 1: the tables of the first release. Names are never empty (the
+// store checks too; CHECKs keep hand-written rows honest). Blob-like data
+// is JSON text so that `sqlite3 file.db` and its json functions can read it.
+constexpr const char* kV1 = R"sql(
+CREATE TABLE runs (
+  id INTEGER PRIMARY KEY,
+  scenario TEXT NOT NULL CHECK (scenario <> ''),
+  started_at REAL NOT NULL,
+  ended_at REAL,
+  outcome TEXT
+);
+CREATE TABLE phases (
+  id INTEGER PRIMARY KEY,
+  run INTEGER NOT NULL REFERENCES runs(id),
+  name TEXT NOT NULL CHECK (name <> ''),
+  started_at REAL NOT NULL,
+  ended_at REAL,
+  outcome TEXT
+);
+CREATE TABLE events (
+  id INTEGER PRIMARY KEY,
+  run INTEGER NOT NULL REFERENCES runs(id),
+  phase INTEGER REFERENCES phases(id),
+  time REAL NOT NULL,
+  kind TEXT NOT NULL,
+  operation TEXT NOT NULL CHECK (operation <> ''),
+  detail TEXT NOT NULL DEFAULT ''
+);
+CREATE TABLE frames (
+  id INTEGER PRIMARY KEY,
+  stamp REAL NOT NULL,
+  source TEXT NOT NULL CHECK (source <> ''),
+  calibration TEXT NOT NULL DEFAULT '',
+  width INTEGER NOT NULL CHECK (width > 0),
+  height INTEGER NOT NULL CHECK (height > 0),
+  stored_at REAL NOT NULL
+);
+CREATE TABLE rois (
+  id INTEGER PRIMARY KEY,
+  frame INTEGER NOT NULL REFERENCES frames(id),
+  source TEXT NOT NULL CHECK (source IN ('container', 'pixel', 'truth')),
+  container TEXT,
+  x INTEGER NOT NULL, y INTEGER NOT NULL,
+  width INTEGER NOT NULL CHECK (width > 0), height INTEGER NOT NULL CHECK (height > 0),
+  corners TEXT NOT NULL DEFAULT '[]',
+  inliers INTEGER,
+  confidence REAL
+);
+CREATE TABLE segmentations (
+  id INTEGER PRIMARY KEY,
+  frame INTEGER NOT NULL REFERENCES frames(id),
+  roi INTEGER REFERENCES rois(id),
+  mode TEXT NOT NULL,
+  width INTEGER NOT NULL,
+  characteristic TEXT NOT NULL,
+  stored_at REAL NOT NULL
+);
+CREATE TABLE objects (
+  id INTEGER PRIMARY KEY,
+  segmentation INTEGER NOT NULL REFERENCES segmentations(id),
+  container TEXT,
+  class TEXT,
+  colour TEXT NOT NULL,
+  interval_lo INTEGER NOT NULL CHECK (interval_lo BETWEEN 0 AND 179),
+  interval_hi INTEGER NOT NULL CHECK (interval_hi BETWEEN 0 AND 179),
+  increment INTEGER NOT NULL,
+  uncertainty REAL NOT NULL,
+  area INTEGER NOT NULL CHECK (area > 0),
+  bbox_x INTEGER NOT NULL, bbox_y INTEGER NOT NULL,
+  bbox_width INTEGER NOT NULL, bbox_height INTEGER NOT NULL,
+  centroid_x REAL NOT NULL, centroid_y REAL NOT NULL,
+  hu1 REAL NOT NULL, hu2 REAL NOT NULL, hu3 REAL NOT NULL, hu4 REAL NOT NULL,
+  hu5 REAL NOT NULL, hu6 REAL NOT NULL, hu7 REAL NOT NULL
+);
+)sql";
+
+// Version 2: stereo measurement arrived after the first release; NULL means
+// "not matched in the right image", which rows from version 1 all are.
+constexpr const char* kV2 = R"sql(
+ALTER TABLE objects ADD COLUMN x REAL;
+ALTER TABLE objects ADD COLUMN y REAL;
+ALTER TABLE objects ADD COLUMN z REAL;
+ALTER TABLE objects ADD COLUMN metric_height REAL;
+ALTER TABLE objects ADD COLUMN metric_width REAL;
+ALTER TABLE objects ADD COLUMN depth_uncertainty REAL;
+ALTER TABLE objects ADD COLUMN size_uncertainty REAL;
+)sql";
+
+// Version 3: indexes for the queries a scenario makes (README.md lists
+// which query uses which), and for the foreign keys, which SQLite does not
+// index by itself.
+constexpr const char* kV3 = R"sql(
+CREATE INDEX phases_by_run ON phases(run, id);
+CREATE INDEX events_by_run ON events(run, time, id);
+CREATE INDEX events_by_phase ON events(phase);
+CREATE INDEX rois_by_frame ON rois(frame);
+CREATE INDEX rois_by_container ON rois(container, id);
+CREATE INDEX segmentations_by_frame ON segmentations(frame);
+CREATE INDEX segmentations_by_roi ON segmentations(roi, id);
+CREATE INDEX objects_by_segmentation ON objects(segmentation, id);
+CREATE INDEX objects_by_class ON objects(class, id);
+CREATE INDEX objects_by_colour ON objects(colour, id);
+)sql";
+
+void setVersion(sql::Connection& connection, int version) {
+  // PRAGMA takes no bound parameters; the number is one of our own
+  // constants, never a value from outside.
+  connection.exec("PRAGMA user_version = " + std::to_string(version), "setting the schema version");
+}
+
+}  // namespace
+
+const std::vector<Migration>& migrations() {
+  static const std::vector<Migration> steps = {
+      {1, "runs, phases, events, frames, ROIs, segmentations, objects", kV1},
+      {2, "metric 3D position and size of objects (stereo)", kV2},
+      {3, "indexes for the scenario queries", kV3},
+  };
+  return steps;
+}
+
+int schemaVersionOf(sql::Connection& connection) {
+  sql::Statement version(connection, "PRAGMA user_version");
+  return version.step() ? version.integer(0) : 0;
+}
+
+void migrate(sql::Connection& connection, bool readOnly) {
+  const auto refuseNewer = [&](int found) {
+    if (found > kSchemaVersion)
+      throw StorageFailure("world model '" + connection.path() + "' has schema version " +
+                           std::to_string(found) + ", newer than this build's " +
+                           std::to_string(kSchemaVersion) + "; use a newer friend-vision");
+  };
+  const int found = schemaVersionOf(connection);
+  refuseNewer(found);
+  if (found == kSchemaVersion) return;
+  if (readOnly)
+    throw StorageFailure("world model '" + connection.path() + "' has schema version " +
+                         std::to_string(found) + " and needs migrating to " +
+                         std::to_string(kSchemaVersion) + ", which a read-only open cannot do");
+  sql::Transaction transaction(connection, sql::Transaction::Kind::Write);
+  // Another process may have migrated between the read above and our lock.
+  const int locked = schemaVersionOf(connection);
+  refuseNewer(locked);
+  for (const Migration& step : migrations()) {
+    if (step.version <= locked) continue;
+    connection.exec(step.sql, "migrating to schema version " + std::to_string(step.version) +
+                                  " (" + step.why + ")");
+    setVersion(connection, step.version);
+  }
+  transaction.commit();
+}
+
+}  // namespace fv

@@ -1,0 +1,286 @@
+#include "worldmodel/world_model.hpp"
+
+#include <chrono>
+
+#include <nlohmann/json.hpp>
+#include <sqlite3.h>
+
+#include "skills/errors.hpp"
+#include "worldmodel/schema.hpp"
+#include "worldmodel/world_model_impl.hpp"
+
+namespace fv {
+namespace {
+
+using sql::Statement;
+
+std::string idText(const char* what, RowId id) { return std::string(what) + " " + std::to_string(id); }
+
+void setJournalModeWal(sql::Connection& db) {
+  // WAL lets the servant read while the Sequencer writes, and the other way
+  // round. An in-memory database stays "memory", which is fine: it is never
+  // shared.
+  Statement mode(db, "PRAGMA journal_mode = WAL");
+  const std::string got = mode.step() ? mode.text(0) : "";
+  if (got != "wal" && got != "memory")
+    throw StorageFailure("world model '" + db.path() + "' refused WAL journal mode (got '" + got + "')");
+}
+
+void setMaxPages(sql::Connection& db, std::int64_t pages) {
+  // PRAGMA takes no bound parameters; the text is made from a typed integer.
+  db.exec("PRAGMA max_page_count = " + std::to_string(pages), "limiting the file size");
+}
+
+/// An existing run or phase that has not ended; InvalidInput otherwise.
+void requireOpen(sql::Connection& db, const char* sql, const char* what, RowId id) {
+  Statement row(db, sql);
+  row.bindAll(id);
+  if (!row.step()) throw InvalidInput("unknown " + idText(what, id));
+  if (!row.isNull(0)) throw InvalidInput(idText(what, id) + " has already ended");
+}
+
+void end(sql::Connection& db, const char* sql, RowId id, double time, Outcome outcome) {
+  Statement(db, sql).bindAll(time, std::string(toString(outcome)), id).run();
+}
+
+std::string cornersJson(const std::vector<PixelPoint>& corners) {
+  nlohmann::json array = nlohmann::json::array();
+  for (const PixelPoint& p : corners) array.push_back({p.x, p.y});
+  return array.dump();
+}
+
+std::string characteristicJson(const std::vector<CharacteristicCount>& samples) {
+  nlohmann::json array = nlohmann::json::array();
+  for (const CharacteristicCount& c : samples) array.push_back({c.segmented, c.surrounded});
+  return array.dump();
+}
+
+struct FrameSize {
+  int width, height;
+};
+
+FrameSize frameSize(sql::Connection& db, RowId frame) {
+  Statement row(db, "SELECT width, height FROM frames WHERE id = ?1");
+  row.bindAll(frame);
+  if (!row.step()) throw InvalidInput("unknown " + idText("frame", frame));
+  return {row.integer(0), row.integer(1)};
+}
+
+void requireRectInside(const PixelRect& rect, FrameSize size, RowId frame) {
+  if (rect.x + rect.width > size.width || rect.y + rect.height > size.height)
+    throw InvalidInput("ROI rect (" + std::to_string(rect.x) + "," + std::to_string(rect.y) + " " +
+                       std::to_string(rect.width) + "x" + std::to_string(rect.height) +
+                       ") is not inside " + idText("frame", frame) + " of " +
+                       std::to_string(size.width) + "x" + std::to_string(size.height));
+}
+
+/// The container of the segmentation's ROI (empty if none), after checking
+/// that the ROI exists and belongs to the segmentation's frame.
+std::string roiContainer(sql::Connection& db, const SegmentationRecord& s) {
+  if (!s.roi) return {};
+  Statement row(db, "SELECT frame, container FROM rois WHERE id = ?1");
+  row.bindAll(*s.roi);
+  if (!row.step()) throw InvalidInput("unknown " + idText("ROI", *s.roi));
+  if (row.int64(0) != s.frame)
+    throw InvalidInput(idText("ROI", *s.roi) + " belongs to " + idText("frame", row.int64(0)) +
+                       ", not to the segmentation's " + idText("frame", s.frame));
+  return row.text(1);
+}
+
+/// Validates every object, naming it by position, and gives each the
+/// container of its ROI when it has none of its own.
+std::vector<ObjectRecord> checkedObjects(std::vector<ObjectRecord> objects,
+                                         const std::string& container) {
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    ObjectRecord& o = objects[i];
+    try {
+      validate(o);
+    } catch (const InvalidInput& e) {
+      throw InvalidInput("object " + std::to_string(i) + ": " + e.what());
+    }
+    if (o.container.empty()) o.container = container;
+    if (!container.empty() && o.container != container)
+      throw InvalidInput("object " + std::to_string(i) + " says container '" + o.container +
+                         "' but its ROI is of '" + container + "'");
+  }
+  return objects;
+}
+
+std::optional<std::string> nullIfEmpty(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  return text;
+}
+
+RowId insertObject(sql::Connection& db, RowId segmentation, const ObjectRecord& o) {
+  Statement insert(db,
+                   "INSERT INTO objects (segmentation, container, class, colour, interval_lo, "
+                   "interval_hi, increment, uncertainty, area, bbox_x, bbox_y, bbox_width, "
+                   "bbox_height, centroid_x, centroid_y, hu1, hu2, hu3, hu4, hu5, hu6, hu7, "
+                   "x, y, z, metric_height, metric_width, depth_uncertainty, size_uncertainty) "
+                   "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, "
+                   "?16, ?17, ?18, ?19, ?20, ?21, ?22, ?23, ?24, ?25, ?26, ?27, ?28, ?29)");
+  insert.bindAll(segmentation, nullIfEmpty(o.container), nullIfEmpty(o.objectClass), o.colour,
+                 o.intervalLo, o.intervalHi, o.increment, o.uncertainty, o.area, o.bbox.x,
+                 o.bbox.y, o.bbox.width, o.bbox.height, o.centroid.x, o.centroid.y, o.hu[0],
+                 o.hu[1], o.hu[2], o.hu[3], o.hu[4], o.hu[5], o.hu[6]);
+  // Stereo features are all there or all NULL (not matched).
+  const MetricRecord* m = o.metric ? &*o.metric : nullptr;
+  const auto orNull = [m](double MetricRecord::*field) -> std::optional<double> {
+    if (!m) return std::nullopt;
+    return m->*field;
+  };
+  insert.bind(23, orNull(&MetricRecord::x))
+      .bind(24, orNull(&MetricRecord::y))
+      .bind(25, orNull(&MetricRecord::z))
+      .bind(26, orNull(&MetricRecord::height))
+      .bind(27, orNull(&MetricRecord::width))
+      .bind(28, m ? m->depthUncertainty : std::nullopt)
+      .bind(29, m ? m->sizeUncertainty : std::nullopt);
+  insert.run();
+  return db.lastInsertId();
+}
+
+}  // namespace
+
+double systemSeconds() {
+  using namespace std::chrono;
+  return duration<double>(system_clock::now().time_since_epoch()).count();
+}
+
+WorldModel::Impl::Impl(const std::string& path, const WorldModelOptions& options)
+    : db(path, options.readOnly ? sql::Connection::Access::ReadOnly
+                                : sql::Connection::Access::ReadWrite),
+      clock(options.clock ? options.clock : WorldClock(systemSeconds)),
+      readOnly(options.readOnly) {
+  if (options.busyTimeoutMs < 0)
+    throw InvalidInput("busy timeout must not be negative, got " +
+                       std::to_string(options.busyTimeoutMs) + " ms");
+  if (options.maxPages < 0)
+    throw InvalidInput("max pages must not be negative, got " + std::to_string(options.maxPages));
+  // Set first: even switching to WAL and migrating may meet the other
+  // process's lock.
+  sqlite3_busy_timeout(db.handle(), options.busyTimeoutMs);
+  if (!readOnly) setJournalModeWal(db);
+  db.exec("PRAGMA foreign_keys = ON", "enabling foreign keys");
+  migrate(db, readOnly);
+  if (options.maxPages > 0) setMaxPages(db, options.maxPages);
+}
+
+WorldModel::WorldModel(const std::string& path, WorldModelOptions options)
+    : impl_(std::make_unique<Impl>(path, options)) {}
+WorldModel::~WorldModel() = default;
+WorldModel::WorldModel(WorldModel&&) noexcept = default;
+WorldModel& WorldModel::operator=(WorldModel&&) noexcept = default;
+
+const std::string& WorldModel::path() const { return impl_->db.path(); }
+
+RowId WorldModel::beginRun(const std::string& scenario) {
+  requireName(scenario, "scenario");
+  return impl_->write("beginning a run", [&] {
+    Statement(impl_->db, "INSERT INTO runs (scenario, started_at) VALUES (?1, ?2)")
+        .bindAll(scenario, impl_->now())
+        .run();
+    return impl_->db.lastInsertId();
+  });
+}
+
+void WorldModel::endRun(RowId run, Outcome outcome) {
+  impl_->write("ending a run", [&] {
+    requireOpen(impl_->db, "SELECT ended_at FROM runs WHERE id = ?1", "run", run);
+    end(impl_->db, "UPDATE runs SET ended_at = ?1, outcome = ?2 WHERE id = ?3", run, impl_->now(),
+        outcome);
+    return true;
+  });
+}
+
+RowId WorldModel::beginPhase(RowId run, const std::string& name) {
+  requireName(name, "phase name");
+  return impl_->write("beginning a phase", [&] {
+    requireOpen(impl_->db, "SELECT ended_at FROM runs WHERE id = ?1", "run", run);
+    Statement(impl_->db, "INSERT INTO phases (run, name, started_at) VALUES (?1, ?2, ?3)")
+        .bindAll(run, name, impl_->now())
+        .run();
+    return impl_->db.lastInsertId();
+  });
+}
+
+void WorldModel::endPhase(RowId phase, Outcome outcome) {
+  impl_->write("ending a phase", [&] {
+    requireOpen(impl_->db, "SELECT ended_at FROM phases WHERE id = ?1", "phase", phase);
+    end(impl_->db, "UPDATE phases SET ended_at = ?1, outcome = ?2 WHERE id = ?3", phase,
+        impl_->now(), outcome);
+    return true;
+  });
+}
+
+RowId WorldModel::logEvent(RowId run, std::optional<RowId> phase, EventKind kind,
+                           const std::string& operation, const std::string& detail) {
+  requireName(operation, "event operation");
+  return impl_->write("logging an event", [&] {
+    Statement runRow(impl_->db, "SELECT 1 FROM runs WHERE id = ?1");
+    if (!runRow.bindAll(run).step()) throw InvalidInput("unknown " + idText("run", run));
+    if (phase) {
+      Statement phaseRow(impl_->db, "SELECT run FROM phases WHERE id = ?1");
+      if (!phaseRow.bindAll(*phase).step()) throw InvalidInput("unknown " + idText("phase", *phase));
+      if (phaseRow.int64(0) != run)
+        throw InvalidInput(idText("phase", *phase) + " belongs to " +
+                           idText("run", phaseRow.int64(0)) + ", not to " + idText("run", run));
+    }
+    Statement(impl_->db,
+              "INSERT INTO events (run, phase, time, kind, operation, detail) "
+              "VALUES (?1, ?2, ?3, ?4, ?5, ?6)")
+        .bindAll(run, phase, impl_->now(), std::string(toString(kind)), operation, detail)
+        .run();
+    return impl_->db.lastInsertId();
+  });
+}
+
+RowId WorldModel::storeFrame(const FrameRecord& frame) {
+  validate(frame);
+  return impl_->write("storing a frame", [&] {
+    Statement(impl_->db,
+              "INSERT INTO frames (stamp, source, calibration, width, height, stored_at) "
+              "VALUES (?1, ?2, ?3, ?4, ?5, ?6)")
+        .bindAll(frame.stamp, frame.source, frame.calibrationId, frame.width, frame.height,
+                 impl_->now())
+        .run();
+    return impl_->db.lastInsertId();
+  });
+}
+
+RowId WorldModel::storeRoi(const RoiRecord& roi) {
+  validate(roi);
+  return impl_->write("storing a ROI", [&] {
+    requireRectInside(roi.rect, frameSize(impl_->db, roi.frame), roi.frame);
+    Statement(impl_->db,
+              "INSERT INTO rois (frame, source, container, x, y, width, height, corners, "
+              "inliers, confidence) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)")
+        .bindAll(roi.frame, std::string(toString(roi.source)), nullIfEmpty(roi.container),
+                 roi.rect.x, roi.rect.y, roi.rect.width, roi.rect.height, cornersJson(roi.corners),
+                 roi.inliers, roi.confidence)
+        .run();
+    return impl_->db.lastInsertId();
+  });
+}
+
+StoredSegmentation WorldModel::storeSegmentation(const SegmentationRecord& segmentation,
+                                                 const std::vector<ObjectRecord>& objects) {
+  validate(segmentation);
+  return impl_->write("storing a segmentation", [&] {
+    frameSize(impl_->db, segmentation.frame);  // the frame must exist
+    const auto checked = checkedObjects(objects, roiContainer(impl_->db, segmentation));
+    Statement(impl_->db,
+              "INSERT INTO segmentations (frame, roi, mode, width, characteristic, stored_at) "
+              "VALUES (?1, ?2, ?3, ?4, ?5, ?6)")
+        .bindAll(segmentation.frame, segmentation.roi, segmentation.mode, segmentation.width,
+                 characteristicJson(segmentation.characteristic), impl_->now())
+        .run();
+    StoredSegmentation stored;
+    stored.segmentation = impl_->db.lastInsertId();
+    for (const ObjectRecord& o : checked)
+      stored.objects.push_back(insertObject(impl_->db, stored.segmentation, o));
+    return stored;
+  });
+}
+
+}  // namespace fv

@@ -1,0 +1,108 @@
+#pragma once
+// The World Model: the "dynamical database" of the paper that keeps what
+// the vision skills extracted, so that a later phase (grasp after monitor)
+// or another scenario reuses it instead of looking again. One SQLite file,
+// shared by the Sequencer and the WorldModel servant in another process.
+//
+// Transactions: every store operation is one write transaction, all or
+// nothing; storeSegmentation writes the segmentation and all its objects
+// together. Queries that read several rows read one snapshot.
+// Errors: InvalidInput for misuse (unknown ids, empty names, NaN sizes, a
+// hue out of 0..179), StorageFailure when the file fails (full, locked past
+// the busy timeout, not a database, from a newer build, not writable).
+// One object is one connection: use it from one thread at a time, and give
+// each thread or process its own.
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "worldmodel/records.hpp"
+
+namespace fv {
+
+/// Seconds since the Unix epoch. Injectable so that tests control ages.
+using WorldClock = std::function<double()>;
+/// The system clock, as a WorldClock.
+double systemSeconds();
+
+struct WorldModelOptions {
+  bool readOnly = false;     ///< for viewers (`friend-vision query`); never migrates
+  int busyTimeoutMs = 5000;  ///< how long to wait for the other process's lock
+  WorldClock clock;          ///< empty: systemSeconds
+  /// Cap on the file's size in pages (0: none), e.g. a quota on the robot's
+  /// flash. SQLite reports the cap as "disk full", which the tests use.
+  std::int64_t maxPages = 0;
+};
+
+/// The latest hue interval stored for a colour or class (the grasp phase
+/// starts its interval search from it).
+struct StoredInterval {
+  int lo = 0, hi = 0;
+  RowId object = 0;
+  double ageSeconds = 0.0;
+};
+
+class WorldModel {
+ public:
+  /// Opens or creates `path` (":memory:" for a private in-memory store) and
+  /// migrates it to the current schema.
+  explicit WorldModel(const std::string& path, WorldModelOptions options = {});
+  ~WorldModel();
+  WorldModel(WorldModel&&) noexcept;
+  WorldModel& operator=(WorldModel&&) noexcept;
+
+  // --- runs, phases, events (the Sequencer's log) ---
+  RowId beginRun(const std::string& scenario);
+  void endRun(RowId run, Outcome outcome);
+  RowId beginPhase(RowId run, const std::string& name);
+  void endPhase(RowId phase, Outcome outcome);
+  /// `phase`, when given, must belong to `run`. The time is the clock's.
+  RowId logEvent(RowId run, std::optional<RowId> phase, EventKind kind,
+                 const std::string& operation, const std::string& detail = {});
+
+  // --- what the skills produced ---
+  RowId storeFrame(const FrameRecord& frame);
+  /// The ROI's frame must be stored and hold the rect.
+  RowId storeRoi(const RoiRecord& roi);
+  /// The segmentation and its objects in one transaction. An object with no
+  /// container takes its ROI's container, so that container queries find it.
+  StoredSegmentation storeSegmentation(const SegmentationRecord& segmentation,
+                                       const std::vector<ObjectRecord>& objects);
+
+  // --- reading back by id (InvalidInput for an unknown id) ---
+  RunRecord run(RowId id);
+  FrameRecord frame(RowId id);
+  RoiRecord roi(RowId id);
+  SegmentationRecord segmentation(RowId id);
+  std::vector<ObjectRecord> objectsOf(RowId segmentation);
+  std::vector<PhaseRecord> phasesOf(RowId run);
+  /// In time order, ties in logging order.
+  std::vector<EventRecord> eventsOf(RowId run);
+  /// Every run, oldest first.
+  std::vector<RunRecord> runs();
+
+  // --- the scenario queries (newest first, empty when nothing matches) ---
+  /// The objects of the latest segmentation of a ROI of `container`: what
+  /// the store believes is in the fridge now. Empty if that look found none.
+  std::vector<ObjectSighting> latestObjectsIn(const std::string& container);
+  std::vector<ObjectSighting> objectsOfClass(const std::string& objectClass,
+                                             std::size_t limit = 100);
+  std::vector<ObjectSighting> objectsOfColour(const std::string& colour,
+                                              std::size_t limit = 100);
+  std::optional<StoredInterval> latestIntervalOfClass(const std::string& objectClass);
+  std::optional<StoredInterval> latestIntervalOfColour(const std::string& colour);
+
+  WorldModelStats stats();
+  const std::string& path() const;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace fv

@@ -1,0 +1,255 @@
+// The World Model's reads: records by id, listings, and the scenario
+// queries. Every read of more than one statement runs in one snapshot.
+#include <nlohmann/json.hpp>
+
+#include "skills/errors.hpp"
+#include "worldmodel/schema.hpp"
+#include "worldmodel/world_model_impl.hpp"
+
+namespace fv {
+namespace {
+
+using sql::Statement;
+
+// The columns readObject() expects, then the segmentation's frame and time.
+#define FV_OBJECT_COLUMNS                                                               \
+  "o.id, o.segmentation, o.container, o.class, o.colour, o.interval_lo, o.interval_hi, " \
+  "o.increment, o.uncertainty, o.area, o.bbox_x, o.bbox_y, o.bbox_width, o.bbox_height, " \
+  "o.centroid_x, o.centroid_y, o.hu1, o.hu2, o.hu3, o.hu4, o.hu5, o.hu6, o.hu7, "         \
+  "o.x, o.y, o.z, o.metric_height, o.metric_width, o.depth_uncertainty, "                \
+  "o.size_uncertainty, s.frame, s.stored_at "                                            \
+  "FROM objects o JOIN segmentations s ON s.id = o.segmentation "
+constexpr int kFrameColumn = 30;
+constexpr int kStoredAtColumn = 31;
+
+std::string idText(const char* what, RowId id) { return std::string(what) + " " + std::to_string(id); }
+
+nlohmann::json parseJson(const std::string& text, const std::string& what) {
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw StorageFailure("corrupt " + what + " in the world model: " + e.what());
+  }
+}
+
+ObjectRecord readObject(const Statement& row) {
+  ObjectRecord o;
+  o.id = row.int64(0);
+  o.segmentation = row.int64(1);
+  o.container = row.text(2);
+  o.objectClass = row.text(3);
+  o.colour = row.text(4);
+  o.intervalLo = row.integer(5);
+  o.intervalHi = row.integer(6);
+  o.increment = row.integer(7);
+  o.uncertainty = row.real(8);
+  o.area = row.integer(9);
+  o.bbox = {row.integer(10), row.integer(11), row.integer(12), row.integer(13)};
+  o.centroid = {row.real(14), row.real(15)};
+  for (int k = 0; k < 7; ++k) o.hu[k] = row.real(16 + k);
+  if (!row.isNull(23)) {
+    o.metric = MetricRecord{row.real(23), row.real(24), row.real(25), row.real(26),
+                            row.real(27), row.optionalReal(28), row.optionalReal(29)};
+  }
+  return o;
+}
+
+std::vector<ObjectSighting> readSightings(Statement& rows, double now) {
+  std::vector<ObjectSighting> sightings;
+  while (rows.step()) {
+    const double storedAt = rows.real(kStoredAtColumn);
+    sightings.push_back({readObject(rows), rows.int64(kFrameColumn), storedAt, now - storedAt});
+  }
+  return sightings;
+}
+
+std::optional<Outcome> readOutcome(const Statement& row, int column) {
+  if (row.isNull(column)) return std::nullopt;
+  return outcomeFromString(row.text(column));
+}
+
+RunRecord readRun(const Statement& row) {
+  return {row.int64(0), row.text(1), row.real(2), row.optionalReal(3), readOutcome(row, 4)};
+}
+
+constexpr const char* kRunColumns = "SELECT id, scenario, started_at, ended_at, outcome FROM runs ";
+
+void requireRow(Statement& row, const char* what, RowId id) {
+  if (!row.step()) throw InvalidInput("unknown " + idText(what, id));
+}
+
+void requireRun(sql::Connection& db, RowId run) {
+  Statement row(db, "SELECT 1 FROM runs WHERE id = ?1");
+  row.bindAll(run);
+  requireRow(row, "run", run);
+}
+
+std::size_t checkedLimit(std::size_t limit) {
+  if (limit == 0) throw InvalidInput("a query limit must be at least 1");
+  return limit;
+}
+
+std::optional<StoredInterval> intervalOf(const std::vector<ObjectSighting>& latest) {
+  if (latest.empty()) return std::nullopt;
+  const ObjectSighting& s = latest.front();
+  return StoredInterval{s.object.intervalLo, s.object.intervalHi, s.object.id, s.ageSeconds};
+}
+
+std::int64_t countOf(sql::Connection& db, const char* sql) {
+  Statement count(db, sql);
+  return count.step() ? count.int64(0) : 0;
+}
+
+}  // namespace
+
+RunRecord WorldModel::run(RowId id) {
+  Statement row(impl_->db, (std::string(kRunColumns) + "WHERE id = ?1").c_str());
+  row.bindAll(id);
+  requireRow(row, "run", id);
+  return readRun(row);
+}
+
+std::vector<RunRecord> WorldModel::runs() {
+  Statement rows(impl_->db, (std::string(kRunColumns) + "ORDER BY id").c_str());
+  std::vector<RunRecord> runs;
+  while (rows.step()) runs.push_back(readRun(rows));
+  return runs;
+}
+
+std::vector<PhaseRecord> WorldModel::phasesOf(RowId run) {
+  return impl_->read([&] {
+    requireRun(impl_->db, run);
+    Statement rows(impl_->db,
+                   "SELECT id, run, name, started_at, ended_at, outcome FROM phases "
+                   "WHERE run = ?1 ORDER BY id");
+    rows.bindAll(run);
+    std::vector<PhaseRecord> phases;
+    while (rows.step())
+      phases.push_back({rows.int64(0), rows.int64(1), rows.text(2), rows.real(3),
+                        rows.optionalReal(4), readOutcome(rows, 5)});
+    return phases;
+  });
+}
+
+std::vector<EventRecord> WorldModel::eventsOf(RowId run) {
+  return impl_->read([&] {
+    requireRun(impl_->db, run);
+    Statement rows(impl_->db,
+                   "SELECT id, run, phase, time, kind, operation, detail FROM events "
+                   "WHERE run = ?1 ORDER BY time, id");
+    rows.bindAll(run);
+    std::vector<EventRecord> events;
+    while (rows.step())
+      events.push_back({rows.int64(0), rows.int64(1), rows.optionalInt64(2), rows.real(3),
+                        eventKindFromString(rows.text(4)), rows.text(5), rows.text(6)});
+    return events;
+  });
+}
+
+FrameRecord WorldModel::frame(RowId id) {
+  Statement row(impl_->db,
+                "SELECT id, stamp, source, calibration, width, height, stored_at FROM frames "
+                "WHERE id = ?1");
+  row.bindAll(id);
+  requireRow(row, "frame", id);
+  return {row.int64(0), row.real(1), row.text(2), row.text(3),
+          row.integer(4), row.integer(5), row.real(6)};
+}
+
+RoiRecord WorldModel::roi(RowId id) {
+  Statement row(impl_->db,
+                "SELECT id, frame, source, container, x, y, width, height, corners, inliers, "
+                "confidence FROM rois WHERE id = ?1");
+  row.bindAll(id);
+  requireRow(row, "ROI", id);
+  RoiRecord roi{row.int64(0), row.int64(1), roiSourceFromString(row.text(2)), row.text(3),
+                {row.integer(4), row.integer(5), row.integer(6), row.integer(7)}, {}, {},
+                row.optionalReal(10)};
+  for (const auto& p : parseJson(row.text(8), "corners of " + idText("ROI", id)))
+    roi.corners.push_back({p.at(0).get<double>(), p.at(1).get<double>()});
+  if (const auto inliers = row.optionalInt64(9)) roi.inliers = static_cast<int>(*inliers);
+  return roi;
+}
+
+SegmentationRecord WorldModel::segmentation(RowId id) {
+  Statement row(impl_->db,
+                "SELECT id, frame, roi, mode, width, characteristic, stored_at FROM segmentations "
+                "WHERE id = ?1");
+  row.bindAll(id);
+  requireRow(row, "segmentation", id);
+  SegmentationRecord s{row.int64(0), row.int64(1), row.optionalInt64(2), row.text(3),
+                       row.integer(4), {}, row.real(6)};
+  for (const auto& c : parseJson(row.text(5), "characteristic of " + idText("segmentation", id)))
+    s.characteristic.push_back({c.at(0).get<std::int64_t>(), c.at(1).get<std::int64_t>()});
+  return s;
+}
+
+std::vector<ObjectRecord> WorldModel::objectsOf(RowId segmentation) {
+  return impl_->read([&] {
+    Statement exists(impl_->db, "SELECT 1 FROM segmentations WHERE id = ?1");
+    exists.bindAll(segmentation);
+    requireRow(exists, "segmentation", segmentation);
+    Statement rows(impl_->db, "SELECT " FV_OBJECT_COLUMNS "WHERE o.segmentation = ?1 ORDER BY o.id");
+    rows.bindAll(segmentation);
+    std::vector<ObjectRecord> objects;
+    while (rows.step()) objects.push_back(readObject(rows));
+    return objects;
+  });
+}
+
+std::vector<ObjectSighting> WorldModel::latestObjectsIn(const std::string& container) {
+  requireName(container, "container name");
+  // The latest look at the container decides, even when it found nothing:
+  // an emptied fridge must not report the bottle seen an hour ago.
+  Statement rows(impl_->db,
+                 "SELECT " FV_OBJECT_COLUMNS
+                 "WHERE o.segmentation = (SELECT s2.id FROM segmentations s2 "
+                 "JOIN rois r ON r.id = s2.roi WHERE r.container = ?1 "
+                 "ORDER BY s2.id DESC LIMIT 1) ORDER BY o.id");
+  rows.bindAll(container);
+  return readSightings(rows, impl_->now());
+}
+
+std::vector<ObjectSighting> WorldModel::objectsOfClass(const std::string& objectClass,
+                                                       std::size_t limit) {
+  requireName(objectClass, "object class");
+  Statement rows(impl_->db,
+                 "SELECT " FV_OBJECT_COLUMNS "WHERE o.class = ?1 ORDER BY o.id DESC LIMIT ?2");
+  rows.bindAll(objectClass, static_cast<std::int64_t>(checkedLimit(limit)));
+  return readSightings(rows, impl_->now());
+}
+
+std::vector<ObjectSighting> WorldModel::objectsOfColour(const std::string& colour,
+                                                        std::size_t limit) {
+  requireName(colour, "colour");
+  Statement rows(impl_->db,
+                 "SELECT " FV_OBJECT_COLUMNS "WHERE o.colour = ?1 ORDER BY o.id DESC LIMIT ?2");
+  rows.bindAll(colour, static_cast<std::int64_t>(checkedLimit(limit)));
+  return readSightings(rows, impl_->now());
+}
+
+std::optional<StoredInterval> WorldModel::latestIntervalOfClass(const std::string& objectClass) {
+  return intervalOf(objectsOfClass(objectClass, 1));
+}
+
+std::optional<StoredInterval> WorldModel::latestIntervalOfColour(const std::string& colour) {
+  return intervalOf(objectsOfColour(colour, 1));
+}
+
+WorldModelStats WorldModel::stats() {
+  return impl_->read([&] {
+    sql::Connection& db = impl_->db;
+    WorldModelStats s;
+    s.schemaVersion = schemaVersionOf(db);
+    s.runs = countOf(db, "SELECT count(*) FROM runs");
+    s.phases = countOf(db, "SELECT count(*) FROM phases");
+    s.events = countOf(db, "SELECT count(*) FROM events");
+    s.frames = countOf(db, "SELECT count(*) FROM frames");
+    s.rois = countOf(db, "SELECT count(*) FROM rois");
+    s.segmentations = countOf(db, "SELECT count(*) FROM segmentations");
+    s.objects = countOf(db, "SELECT count(*) FROM objects");
+    return s;
+  });
+}
+
+}  // namespace fv
