@@ -1,0 +1,129 @@
+#pragma once
+// DefineROI from a container (the paper's section 2.2.1): a model image
+// fixed on the container (a label on the fridge door) is found in the scene
+// with SIFT, its pose follows from its metric size, and the container's 3D
+// box, known relative to the model, is projected into the image. The ROI is
+// the box's bounding rectangle, clipped to the image.
+//
+// Three ways to find the model, fastest first (docs/roi.md has the figures):
+//  - Confirm: with a prior homography (the World Model remembers where a
+//    container was; containers do not move), the model is tracked from that
+//    pose without any SIFT.
+//  - Pyramid (default): SIFT on a coarse level of the scene, then the coarse
+//    homography refined at full resolution by tracking the model's corners.
+//  - FullResolution: SIFT on the full-resolution scene, no refinement; the
+//    reference the fast paths are measured against.
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace fv {
+
+/// What a container ROI needs of a camera calibration: the pinhole matrix
+/// and the lens distortion (OpenCV order k1 k2 p1 p2 [k3 ...]). skills/ does
+/// not depend on camera/: callers copy K1 and D1 of a StereoCalibration.
+struct Intrinsics {
+  cv::Matx33d K = cv::Matx33d::eye();
+  std::vector<double> distortion;  ///< empty: no distortion
+
+  /// The default when no calibration is known: focal length 820 px for an
+  /// image 1024 px wide (the Bumblebee's 6 mm lens at 1024x768), scaled
+  /// with the width; principal point at the image centre; no distortion.
+  static Intrinsics defaultFor(const cv::Size& imageSize);
+};
+
+/// One catalogue entry (container_catalogue.hpp reads them from data files).
+/// The model frame: origin at the model image's top-left corner, x along
+/// its width, y along its height (down the image), z = x cross y, into the
+/// container (away from a camera that sees the model). Metres.
+struct ContainerSpec {
+  std::string name;
+  std::string modelImage;    ///< file of the model image
+  double modelWidth = 0.0;   ///< metres spanned by the model image's width
+  double modelHeight = 0.0;  ///< metres; 0 = from the image's aspect ratio
+  cv::Point3d boxMin, boxMax;  ///< the container's box in the model frame
+};
+
+/// A container ready to be recognised: its spec, its model image and the
+/// model's features, computed once here and reused by every search.
+class ContainerModel {
+ public:
+  /// Reads spec.modelImage. InvalidInput when the file is missing or not an
+  /// image, or the spec's sizes or box are not positive / ordered.
+  explicit ContainerModel(ContainerSpec spec);
+  /// Takes the model image (8-bit, 1 or 3 channels) as given.
+  ContainerModel(ContainerSpec spec, const cv::Mat& image);
+
+  const ContainerSpec& spec() const { return spec_; }
+  cv::Size imageSize() const;
+  /// The model image's width and height in metres.
+  cv::Size2d metricSize() const;
+
+  struct Features;  ///< keypoints, descriptors, tracking pyramid (container.cpp)
+  const Features& features() const { return *features_; }
+
+ private:
+  ContainerSpec spec_;
+  std::shared_ptr<const Features> features_;
+};
+
+/// A model made of a model image alone: the box is the model's own plane
+/// (depth 0), so the ROI is the model's quadrilateral; with no depth the
+/// metric size does not change the ROI. For `roi --model` without a
+/// catalogue entry.
+ContainerSpec modelOnlySpec(const std::string& modelImage, double modelWidth = 0.10);
+
+enum class FindPath { Confirm, Pyramid, FullResolution };
+const char* toString(FindPath path);
+
+struct FindOptions {
+  int minInliers = 15;           ///< fewer: NotFound
+  double ratio = 0.75;           ///< Lowe's ratio test
+  double ransacThreshold = 3.0;  ///< px, at the level SIFT ran on
+  double trackThreshold = 1.5;   ///< px, full resolution, when refining
+  double minCornerAngle = 30.0;  ///< degrees; the quadrilateral's angles lie in [a, 180 - a]
+  double minArea = 900.0;        ///< px^2 of the projected model quadrilateral
+  bool fullResolution = false;   ///< the reference path instead of the pyramid
+  /// Pyramid path: the scene is halved until its long side is at most this.
+  int detectLongSide = 320;
+  /// Model-to-scene homography of the last known pose. When given, the
+  /// model is first confirmed there (FindPath::Confirm); if that fails, the
+  /// search falls back to SIFT around `searchWindow`, then everywhere.
+  std::optional<cv::Matx33d> prior;
+  /// Where SIFT looks first (e.g. the last ROI); empty = the whole scene.
+  cv::Rect searchWindow;
+};
+
+struct ContainerRoi {
+  std::string name;
+  cv::Rect rect;  ///< the ROI: the projected box, clipped to the image
+  /// The model image's corners (0,0), (w,0), (w,h), (0,h) in the scene.
+  std::array<cv::Point2d, 4> corners;
+  /// The projected box outline (its vertices in front of the camera and
+  /// where its edges cross the near plane), before clipping.
+  std::vector<cv::Point2d> boxOutline;
+  cv::Matx33d homography;  ///< model image pixels -> scene pixels
+  cv::Vec3d rvec, tvec;    ///< model frame -> camera frame (solvePnP)
+  int inliers = 0;         ///< correspondences agreeing with the homography
+  int candidates = 0;      ///< correspondences tried (matches or tracks)
+  /// inliers / candidates, times min(1, inliers / (2 minInliers)): how
+  /// clean the fit is, damped when barely enough agree.
+  double confidence = 0.0;
+  FindPath path = FindPath::Pyramid;
+};
+
+/// Finds the container in an 8-bit scene (grey or BGR). InvalidInput for
+/// an empty or non-8-bit scene or bad options; NotFound with the figures
+/// ("12 inliers, need 15") when the model is not there or its geometry is
+/// degenerate. Never returns a made-up ROI.
+ContainerRoi findContainer(const ContainerModel& model, const cv::Mat& scene,
+                           const Intrinsics& intrinsics, const FindOptions& options = {});
+/// The same with Intrinsics::defaultFor(scene.size()).
+ContainerRoi findContainer(const ContainerModel& model, const cv::Mat& scene,
+                           const FindOptions& options = {});
+
+}  // namespace fv

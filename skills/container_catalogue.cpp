@@ -1,0 +1,115 @@
+#include "skills/container_catalogue.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+
+#include <opencv2/core/persistence.hpp>
+
+#include "skills/errors.hpp"
+
+namespace fv {
+namespace {
+
+namespace fs = std::filesystem;
+
+[[noreturn]] void bad(const std::string& file, const std::string& key, const std::string& what) {
+  throw InvalidInput("container catalogue '" + file + "', key '" + key + "': " + what);
+}
+
+double readNumber(const cv::FileNode& node, const std::string& file, const std::string& key) {
+  if (node.empty() || !(node.isReal() || node.isInt())) bad(file, key, "expected a number");
+  return double(node);
+}
+
+cv::Point3d readPoint(const cv::FileNode& node, const std::string& file, const std::string& key) {
+  if (!node.isSeq() || node.size() != 3) bad(file, key, "expected [x, y, z] in metres");
+  return {readNumber(node[0], file, key), readNumber(node[1], file, key),
+          readNumber(node[2], file, key)};
+}
+
+std::string readString(const cv::FileNode& node, const std::string& file, const std::string& key) {
+  if (node.empty() || !node.isString() || std::string(node).empty())
+    bad(file, key, "expected a non-empty string");
+  return std::string(node);
+}
+
+std::string substitute(std::string path, const PathVariables& variables, const std::string& file) {
+  for (size_t start; (start = path.find("${")) != std::string::npos;) {
+    const size_t end = path.find('}', start);
+    if (end == std::string::npos) bad(file, "model.image", "unclosed ${ in '" + path + "'");
+    const std::string name = path.substr(start + 2, end - start - 2);
+    std::string value;
+    if (const auto it = variables.find(name); it != variables.end()) {
+      value = it->second;
+    } else if (const char* env = std::getenv(name.c_str()); env && *env) {
+      value = env;
+    } else {
+      bad(file, "model.image", "no value for ${" + name + "} (give it, or set the environment variable)");
+    }
+    path.replace(start, end - start + 1, value);
+  }
+  return path;
+}
+
+}  // namespace
+
+ContainerSpec loadContainerSpec(const std::string& file, const PathVariables& variables) {
+  cv::FileStorage fsFile;
+  try {
+    fsFile.open(file, cv::FileStorage::READ);
+  } catch (const cv::Exception& e) {
+    throw InvalidInput("container catalogue '" + file + "' is not valid YAML: " + e.what());
+  }
+  if (!fsFile.isOpened()) throw InvalidInput("container catalogue '" + file + "' cannot be read");
+  ContainerSpec spec;
+  spec.name = readString(fsFile["name"], file, "name");
+  const cv::FileNode model = fsFile["model"];
+  fs::path image = substitute(readString(model["image"], file, "model.image"), variables, file);
+  if (image.is_relative()) image = fs::path(file).parent_path() / image;
+  spec.modelImage = image.lexically_normal().string();
+  spec.modelWidth = readNumber(model["width"], file, "model.width");
+  if (!model["height"].empty()) spec.modelHeight = readNumber(model["height"], file, "model.height");
+  spec.boxMin = readPoint(fsFile["box"]["min"], file, "box.min");
+  spec.boxMax = readPoint(fsFile["box"]["max"], file, "box.max");
+  return spec;
+}
+
+std::vector<ContainerSpec> loadCatalogue(const std::string& folder, const PathVariables& variables) {
+  if (!fs::is_directory(folder))
+    throw InvalidInput("container catalogue folder '" + folder + "' does not exist");
+  std::vector<std::string> files;
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    const std::string ext = entry.path().extension().string();
+    if (entry.is_regular_file() && (ext == ".yml" || ext == ".yaml"))
+      files.push_back(entry.path().string());
+  }
+  if (files.empty())
+    throw InvalidInput("container catalogue folder '" + folder + "' holds no .yml entry");
+  std::sort(files.begin(), files.end());
+  std::vector<ContainerSpec> catalogue;
+  for (const auto& file : files) {
+    catalogue.push_back(loadContainerSpec(file, variables));
+    for (size_t k = 0; k + 1 < catalogue.size(); ++k)
+      if (catalogue[k].name == catalogue.back().name)
+        throw InvalidInput("container catalogue '" + folder + "': two entries are called '" +
+                           catalogue.back().name + "' (" + file + ")");
+  }
+  return catalogue;
+}
+
+const ContainerSpec& findSpec(const std::vector<ContainerSpec>& catalogue, const std::string& name) {
+  std::string names;
+  for (const auto& spec : catalogue) {
+    if (spec.name == name) return spec;
+    names += (names.empty() ? "" : ", ") + spec.name;
+  }
+  throw InvalidInput("no container '" + name + "' in the catalogue; it has: " +
+                     (names.empty() ? "none" : names));
+}
+
+std::string sourceCatalogueDir() {
+  return (fs::path(__FILE__).parent_path() / "containers").string();
+}
+
+}  // namespace fv

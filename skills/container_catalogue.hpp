@@ -1,0 +1,36 @@
+#pragma once
+// The container catalogue: one YAML data file per container (model image,
+// its metric size, the container's 3D box in the model's frame), so that a
+// new container is a new file, not new code. The format is in docs/roi.md
+// and skills/containers/box.yml is an example.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "skills/container.hpp"
+
+namespace fv {
+
+/// `${NAME}` in a model image path is replaced by variables.at(NAME), else
+/// by the environment variable NAME (e.g. ${FRIEND_VISION_DATA}, the folder
+/// of the opencv-doc samples). A relative path is relative to the file.
+using PathVariables = std::map<std::string, std::string>;
+
+/// Reads one entry. InvalidInput naming the file and the key when the file
+/// cannot be read, a key is missing or malformed, or a placeholder has no
+/// value. The model image itself is read by ContainerModel.
+ContainerSpec loadContainerSpec(const std::string& file, const PathVariables& variables = {});
+
+/// Every *.yml / *.yaml file of `folder`, sorted by name. InvalidInput when
+/// the folder does not exist, holds no entry, or two entries share a name.
+std::vector<ContainerSpec> loadCatalogue(const std::string& folder,
+                                         const PathVariables& variables = {});
+
+/// The entry called `name`; InvalidInput listing the names there are.
+const ContainerSpec& findSpec(const std::vector<ContainerSpec>& catalogue, const std::string& name);
+
+/// skills/containers of the source tree this library was built from: the
+/// catalogue shipped with friend-vision, for tools run from a build tree.
+std::string sourceCatalogueDir();
+
+}  // namespace fv
