@@ -187,7 +187,10 @@ TEST(WorldModelFaults, ADiskFullRollsBackAndKeepsWhatWasStored) {
     // A segmentation with many objects fails half way through its inserts.
     std::vector<ObjectRecord> many(300, sampleObject("green", "glass"));
     const RowId frame = 1;
-    EXPECT_THROW(wm.storeSegmentation(sampleSegmentation(frame, std::nullopt), many), StorageFailure);
+    const auto full = messageOf<StorageFailure>(
+        [&] { wm.storeSegmentation(sampleSegmentation(frame, std::nullopt), many); });
+    EXPECT_TRUE(test::contains(full, "storing a segmentation failed, nothing of it was stored"));
+    EXPECT_TRUE(test::contains(full, "disk or the file's size limit is full"));
   }
   WorldModel wm(path);
   const WorldModelStats stats = wm.stats();
