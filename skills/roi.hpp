@@ -38,7 +38,7 @@ enum class PixelRoiStop {
 const char* toString(PixelRoiStop stop);
 
 struct PixelRoi {
-  cv::Rect roi;        ///< the final window: the object plus the margin, clipped
+  cv::Rect roi;        ///< the object plus the margin, clipped (after Iterations: the last proposed window)
   cv::Rect objectBox;  ///< the clicked object's region (holes filled) in the last window
   std::string colour;  ///< its colour name
   HueInterval interval;
