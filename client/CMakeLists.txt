@@ -1,10 +1,13 @@
 # The CLI (and, later, the Sequencer and HMI client).
 add_library(fv_client
   camera_commands.cpp
+  evaluate_command.cpp
   output_files.cpp
   segment_command.cpp
   segmentation_json.cpp
+  scene_commands.cpp
   segmentation_report.cpp
+  vision_cycle.cpp
 )
 target_include_directories(fv_client PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fv_client PUBLIC fv_skills fv_camera fv_server nlohmann_json::nlohmann_json CLI11::CLI11)

@@ -7,6 +7,7 @@
 #include <opencv2/core/utility.hpp>
 
 #include "client/camera_commands.hpp"
+#include "client/scene_commands.hpp"
 #include "client/segment_command.hpp"
 #include "server/serve.hpp"
 #include "skills/errors.hpp"
@@ -81,6 +82,7 @@ int main(int argc, char** argv) {
   fv::SegmentRequest segment;
   addSegment(app, segment);
   fv::addCameraCommands(app);
+  fv::addSceneCommands(app);
   fv::ServeRequest serve;
   addServe(app, serve);
   try {

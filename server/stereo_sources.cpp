@@ -3,6 +3,8 @@
 #include "camera/dc1394_source.hpp"
 #include "camera/file_source.hpp"
 #include "camera/rectifying_source.hpp"
+#include "camera/synthetic_scene.hpp"
+#include "camera/synthetic_source.hpp"
 #include "skills/errors.hpp"
 
 namespace fv {
@@ -28,6 +30,11 @@ std::unique_ptr<StereoSource> rawSource(const std::string& spec) {
     if (rest.empty()) throw InvalidInput("source '" + spec + "' must be folder:DIR");
     return FileStereoSource::fromFolder(rest, looping);
   }
+  if (kind == "synthetic") {
+    const auto [scene, lighting] = splitOnce(rest, ':');
+    return std::make_unique<SyntheticStereoSource>(scene.empty() ? "fridge" : scene,
+                                                   lighting.empty() ? "neutral" : lighting);
+  }
   if (kind == "camera") {
     Dc1394Options options;
     if (!rest.empty()) options.guid = parseGuid(rest);
@@ -48,6 +55,8 @@ RectifiedGeometry geometryOf(const StereoCalibration& c) {
 ConfiguredSource makeStereoSource(const std::string& spec, const std::string& calibrationFile) {
   ConfiguredSource out;
   out.source = rawSource(spec);
+  // The synthetic rig is rectified and its calibration exact.
+  if (spec.rfind("synthetic", 0) == 0) out.geometry = geometryOf(syntheticCalibration());
   if (!calibrationFile.empty()) {
     auto calibration = std::make_shared<const StereoCalibration>(loadCalibration(calibrationFile));
     out.geometry = geometryOf(*calibration);

@@ -250,9 +250,14 @@ cv::Mat ownerOfPixels(const cv::Mat& codes, const std::vector<int>& hueOwner) {
 }
 
 /// Rule 4, regions: each connected region of pixels owned by one group of
-/// hue neighbours goes whole to the candidate owning most of it. Objects of
-/// unrelated hues that touch in the image are never merged.
-void assignRegions(const std::vector<Candidate>& candidates, int group, cv::Mat& owner) {
+/// hue neighbours goes whole to the candidate owning most of it, when the
+/// hue changes smoothly across the seams between its owners (one object
+/// shaded across an interval edge: a mean step of at most `maxSeamStep`
+/// hue units between neighbouring pixels of different owners). Two objects
+/// of neighbouring hues that touch meet at a hue step and stay apart, and
+/// objects of unrelated hues are never merged.
+void assignRegions(const cv::Mat& codes, const std::vector<Candidate>& candidates, int group, double maxSeamStep,
+                   cv::Mat& owner) {
   std::vector<std::uint8_t> inGroup(256, 0);
   int members = 0;
   for (std::size_t k = 0; k < candidates.size(); ++k)
@@ -264,14 +269,38 @@ void assignRegions(const std::vector<Candidate>& candidates, int group, cv::Mat&
   const int regions = cv::connectedComponents(groupMask, labels, 8, CV_32S);
   const int count = static_cast<int>(candidates.size());
   std::vector<int> votes(static_cast<std::size_t>(regions) * count, 0);
+  std::vector<double> seamSteps(regions, 0.0);
+  std::vector<int> seamPairs(regions, 0);
+  // The hue step across each seam between owners, between the two pixels
+  // that meet there. (Measuring between pixels further apart, so that the
+  // blur of an edge counts whole, was tried: it made the shaded candies of
+  // smarties.png look like two objects more often than it told touching
+  // objects apart.)
+  constexpr int kReach = 0;
+  auto seam = [&](int label, std::uint8_t ownerA, std::uint8_t ownerB, cv::Point before, cv::Point after) {
+    if (ownerA == ownerB) return;
+    if (!cv::Rect({0, 0}, owner.size()).contains(before) || !cv::Rect({0, 0}, owner.size()).contains(after)) return;
+    if (labels.at<int>(before) != label || labels.at<int>(after) != label) return;
+    seamSteps[label] += std::abs(circularHueDistance(codes.at<std::uint8_t>(before), codes.at<std::uint8_t>(after)));
+    ++seamPairs[label];
+  };
   for (int y = 0; y < owner.rows; ++y) {
     const std::uint8_t* o = owner.ptr<std::uint8_t>(y);
     const int* l = labels.ptr<int>(y);
-    for (int x = 0; x < owner.cols; ++x)
-      if (l[x] != 0) ++votes[static_cast<std::size_t>(l[x]) * count + o[x]];
+    const bool hasBelow = y + 1 < owner.rows;
+    const std::uint8_t* oBelow = hasBelow ? owner.ptr<std::uint8_t>(y + 1) : nullptr;
+    const int* lBelow = hasBelow ? labels.ptr<int>(y + 1) : nullptr;
+    for (int x = 0; x < owner.cols; ++x) {
+      if (l[x] == 0) continue;
+      ++votes[static_cast<std::size_t>(l[x]) * count + o[x]];
+      if (x + 1 < owner.cols && l[x + 1] == l[x])
+        seam(l[x], o[x], o[x + 1], {x - kReach, y}, {x + 1 + kReach, y});
+      if (hasBelow && lBelow[x] == l[x]) seam(l[x], o[x], oBelow[x], {x, y - kReach}, {x, y + 1 + kReach});
+    }
   }
   std::vector<std::uint8_t> winner(regions, 255);
   for (int r = 1; r < regions; ++r) {
+    if (seamPairs[r] == 0 || seamSteps[r] / seamPairs[r] > maxSeamStep) continue;
     const auto first = votes.begin() + static_cast<std::ptrdiff_t>(r) * count;
     winner[r] = static_cast<std::uint8_t>(std::max_element(first, first + count) - first);
   }
@@ -279,7 +308,7 @@ void assignRegions(const std::vector<Candidate>& candidates, int group, cv::Mat&
     std::uint8_t* o = owner.ptr<std::uint8_t>(y);
     const int* l = labels.ptr<int>(y);
     for (int x = 0; x < owner.cols; ++x)
-      if (l[x] != 0) o[x] = winner[l[x]];
+      if (l[x] != 0 && winner[l[x]] != 255) o[x] = winner[l[x]];
   }
 }
 
@@ -312,7 +341,8 @@ void robustObjects(const cv::Mat& codes, const SegmentationOptions& options, Seg
   groupHueNeighbours(candidates, options.width);
   cv::Mat owner = ownerOfPixels(codes, splitSharedHues(histogram, candidates));
   for (std::size_t k = 0; k < candidates.size(); ++k)
-    if (candidates[k].group == static_cast<int>(k)) assignRegions(candidates, static_cast<int>(k), owner);
+    if (candidates[k].group == static_cast<int>(k))
+      assignRegions(codes, candidates, static_cast<int>(k), options.maxSeamStep, owner);
   // Background first (rule 6), so that a wall's size does not make every
   // object look like noise next to it (rule 5 compares with the largest).
   const double roiPixels = static_cast<double>(result.roi.area());

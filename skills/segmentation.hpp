@@ -41,6 +41,9 @@ struct SegmentationOptions {
   /// Robust: the chosen increment is the middle of the floor of its basin,
   /// the increments around the minimum where I stays within this of it.
   double floorTolerance = 0.1;
+  /// Robust: hue neighbours' pixels in one connected region are one object
+  /// when the hue steps across their seams by at most this on average.
+  double maxSeamStep = 8.0;
   /// Robust: a minimum with I above this (fewer than half its segmented
   /// pixels surrounded) is a fringe along other objects' edges.
   double maxUncertainty = 1.0;

@@ -112,6 +112,8 @@ TEST_F(Smarties, RoiAroundOneCandyGivesThatCandyInImageCoordinates) {
   EXPECT_EQ(seg.characteristic.size(), 180u);
 }
 
+Segmentation segmentScene(const cv::Mat& bgr) { return segment(bgr, cv::Rect({0, 0}, bgr.size())); }
+
 TEST_F(Smarties, ASeedFromAnEarlierSightingKeepsTheSearchOnThatObject) {
   SegmentationOptions options;
   options.seed = HueInterval{60, 80};  // green, as a World Model would remember it
@@ -125,8 +127,6 @@ TEST_F(Smarties, ASeedFromAnEarlierSightingKeepsTheSearchOnThatObject) {
   options.seed = HueInterval{60, 200};
   EXPECT_THROW(segment(image, cv::Rect({0, 0}, image.size()), options), InvalidInput);
 }
-
-Segmentation segmentScene(const cv::Mat& bgr) { return segment(bgr, cv::Rect({0, 0}, bgr.size())); }
 
 cv::Mat shelfScene() {
   // A grey shelf with a green bottle, a blue glass and a red handle whose
@@ -152,6 +152,37 @@ TEST(Segmentation, SyntheticShelfGivesThePapersThreeObjects) {
   EXPECT_NEAR(handle.bbox.width, 81, 1);
   EXPECT_NEAR(handle.bbox.height, 31, 1);
   EXPECT_NEAR(seg.objects[0].blobs.at(0).bbox.height, 161, 1);
+}
+
+cv::Mat withNoise(cv::Mat bgr, int seed) {
+  cv::Mat noise(bgr.size(), CV_8UC3);
+  cv::RNG(seed).fill(noise, cv::RNG::NORMAL, 0, 3);
+  return bgr + noise;
+}
+
+TEST(Segmentation, TouchingObjectsOfNeighbouringHuesStayTwo) {
+  // A red bar with an orange box standing on it: a sharp hue step.
+  cv::Mat bgr(200, 300, CV_8UC3, cv::Scalar(210, 210, 210));
+  cv::rectangle(bgr, cv::Rect(50, 60, 80, 80), test::hsvColour(18), cv::FILLED);
+  cv::rectangle(bgr, cv::Rect(30, 140, 200, 20), test::hsvColour(178), cv::FILLED);
+  const Segmentation seg = segmentScene(withNoise(bgr, 3));
+  ASSERT_EQ(seg.objects.size(), 2u);
+  EXPECT_EQ(seg.objects[0].blobs.at(0).bbox.height, 80);
+  EXPECT_EQ(seg.objects[1].blobs.at(0).bbox.width, 200);
+}
+
+TEST(Segmentation, AnObjectShadedAcrossAnIntervalEdgeStaysOne) {
+  // A disc whose hue runs smoothly from 0 (shadow) to 16 (lit side).
+  cv::Mat bgr(200, 200, CV_8UC3, cv::Scalar(220, 220, 220));
+  for (int y = 40; y < 160; ++y)
+    for (int x = 40; x < 160; ++x)
+      if ((x - 100) * (x - 100) + (y - 100) * (y - 100) < 60 * 60) {
+        const cv::Scalar c = test::hsvColour(16 - (y - 40) * 16 / 120);
+        bgr.at<cv::Vec3b>(y, x) = {uchar(c[0]), uchar(c[1]), uchar(c[2])};
+      }
+  const Segmentation seg = segmentScene(withNoise(bgr, 4));
+  ASSERT_EQ(seg.objects.size(), 1u);
+  EXPECT_GT(seg.objects[0].area(), 0.95 * M_PI * 60 * 60);
 }
 
 TEST(Segmentation, ColouredWallIsBackgroundNotAnObject) {

@@ -1,0 +1,166 @@
+#include "client/evaluate_command.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <ostream>
+
+#include "camera/scene.hpp"
+#include "camera/synthetic_scene.hpp"
+#include "client/vision_cycle.hpp"
+#include "server/stereo_sources.hpp"
+
+namespace fv {
+namespace {
+
+/// The paper's own Table 1, for comparison.
+struct PaperRow { const char* cls; const char* interval; int px; double cm, truthCm; };
+constexpr PaperRow kPaper[] = {{"glass", "[97,117]", 91, 14.0, 12.6},
+                               {"bottle", "[35,55]", 118, 27.7, 28.0},
+                               {"handle", "[0,8]", 111, 18.5, 18.0}};
+
+const PaperRow* paperRow(const std::string& cls) {
+  for (const PaperRow& row : kPaper)
+    if (cls == row.cls) return &row;
+  return nullptr;
+}
+
+bool isTarget(const ObjectTruth& o) { return o.cls != "clutter" && o.cls != "tray"; }
+
+double overlap(const cv::Mat& a, const cv::Mat& b) {
+  const int either = cv::countNonZero(a | b);
+  return either == 0 ? 0.0 : double(cv::countNonZero(a & b)) / either;
+}
+
+Evaluation evaluateObject(const ObjectTruth& truth, const CycleResult& cycle, const cv::Size& size) {
+  Evaluation e;
+  e.object = truth.name;
+  e.cls = truth.cls;
+  e.measure = truth.cls == "handle" ? "length" : "height";
+  e.truthCm = 100.0 * (truth.cls == "handle" ? truth.length : truth.height);
+  e.truthColour = truth.colour;
+  e.distance = truth.centre.z;
+  const Segmentation& seg = cycle.segmentation;
+  double best = 0.3;  // below this IoU the object was not found
+  for (std::size_t k = 0; k < seg.objects.size(); ++k) {
+    cv::Mat full = cv::Mat::zeros(size, CV_8UC1);
+    seg.objects[k].mask.copyTo(full(seg.roi));
+    const double o = overlap(full, truth.maskLeft);
+    if (o <= best) continue;
+    best = o;
+    const ObjectFeatures& f = cycle.features[k];
+    e.found = true;
+    e.colour = f.colour;
+    e.lo = f.interval.lo;
+    e.hi = f.interval.hi;
+    const bool lying = e.measure == "length";
+    e.sizePx = lying ? f.dominant.bbox.width : f.dominant.bbox.height;
+    e.sizeCm = f.metric ? 100.0 * (lying ? f.metric->width : f.metric->height) : 0.0;
+  }
+  return e;
+}
+
+std::string fixed(double v, int digits) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.*f", digits, v);
+  return text;
+}
+
+}  // namespace
+
+double Evaluation::errorPercent() const {
+  return found && sizeCm > 0 ? 100.0 * (sizeCm - truthCm) / truthCm : NAN;
+}
+
+std::vector<Evaluation> evaluateScenes(const EvaluateRequest& request) {
+  const std::vector<std::string> scenes = request.scenes.empty() ? builtinSceneNames() : request.scenes;
+  const std::vector<std::string> lightings = request.lightings.empty() ? lightingNames() : request.lightings;
+  const RectifiedGeometry geometry = geometryOf(syntheticCalibration());
+  std::vector<Evaluation> out;
+  for (const std::string& sceneName : scenes) {
+    const Scene scene = loadBuiltinScene(sceneName);
+    for (const std::string& lighting : lightings) {
+      const RenderedScene rendered = renderScene(scene, lightingByName(lighting));
+      const SceneTruth& truth = rendered.truth;
+      const cv::Rect roi = truth.containerBoxLeft.empty() ? cv::Rect({0, 0}, rendered.left.size())
+                                                          : truth.containerBoxLeft;
+      StereoFrame frame;
+      frame.left = rendered.left;
+      frame.right = rendered.right;
+      const CycleResult cycle = runCycle(frame, roi, geometry);
+      for (const ObjectTruth& object : truth.objects) {
+        if (!isTarget(object)) continue;
+        Evaluation e = evaluateObject(object, cycle, rendered.left.size());
+        e.scene = sceneName;
+        e.lighting = lighting;
+        out.push_back(e);
+      }
+    }
+  }
+  return out;
+}
+
+nlohmann::json toJson(const std::vector<Evaluation>& results) {
+  nlohmann::json rows = nlohmann::json::array();
+  int within = 0, measured = 0;
+  double worst = 0;
+  for (const Evaluation& e : results) {
+    nlohmann::json row = {{"scene", e.scene},     {"lighting", e.lighting}, {"object", e.object},
+                          {"class", e.cls},       {"found", e.found},       {"measure", e.measure},
+                          {"distance_m", e.distance},
+                          {"truth", {{"color", e.truthColour}, {"height_cm", e.truthCm}}}};
+    if (e.found) {
+      row["color"] = e.colour;
+      row["interval"] = {e.lo, e.hi};
+      row["height_px"] = e.sizePx;
+      row["height_cm"] = e.sizeCm;
+      if (!std::isnan(e.errorPercent())) {
+        row["error_percent"] = e.errorPercent();
+        ++measured;
+        within += std::abs(e.errorPercent()) <= 3.0;
+        worst = std::max(worst, std::abs(e.errorPercent()));
+      }
+    }
+    if (const PaperRow* p = paperRow(e.cls))
+      row["paper"] = {{"interval", p->interval}, {"height_px", p->px}, {"height_cm", p->cm}, {"truth_cm", p->truthCm}};
+    rows.push_back(row);
+  }
+  return {{"objects", rows},
+          {"summary", {{"objects", results.size()}, {"measured", measured}, {"within_3_percent", within},
+                       {"max_error_percent", worst}}}};
+}
+
+void runEvaluate(const EvaluateRequest& request, std::ostream& out) {
+  const std::vector<Evaluation> results = evaluateScenes(request);
+  const nlohmann::json j = toJson(results);
+  if (request.json) {
+    out << j.dump() << "\n";
+    return;
+  }
+  out << "scene    lighting object      colour   interval   px    cm      truth cm  error   paper (interval, px, cm / truth cm)\n";
+  for (const Evaluation& e : results) {
+    char line[256];
+    const PaperRow* p = paperRow(e.cls);
+    const std::string paper = p ? std::string(p->interval) + " " + std::to_string(p->px) + "px " + fixed(p->cm, 1) +
+                                      " / " + fixed(p->truthCm, 1)
+                                : "-";
+    if (!e.found) {
+      std::snprintf(line, sizeof line, "%-8s %-8s %-12s not found                                %-8s  %s\n",
+                    e.scene.c_str(), e.lighting.c_str(), e.object.c_str(), fixed(e.truthCm, 1).c_str(), paper.c_str());
+    } else {
+      const std::string interval = "[" + std::to_string(e.lo) + "," + std::to_string(e.hi) + "]";
+      const std::string error = std::isnan(e.errorPercent()) ? "-" : fixed(e.errorPercent(), 1) + "%";
+      std::snprintf(line, sizeof line, "%-8s %-8s %-12s %-8s %-10s %-5d %-7s %-9s %-7s %s\n", e.scene.c_str(),
+                    e.lighting.c_str(), e.object.c_str(), e.colour.c_str(), interval.c_str(), e.sizePx,
+                    e.sizeCm > 0 ? fixed(e.sizeCm, 1).c_str() : "-", fixed(e.truthCm, 1).c_str(), error.c_str(),
+                    paper.c_str());
+    }
+    out << line;
+  }
+  const auto& s = j["summary"];
+  out << s["within_3_percent"].get<int>() << " of " << s["measured"].get<int>() << " measured objects within 3% of the truth ("
+      << s["objects"].get<std::size_t>() << " targets); largest error " << fixed(s["max_error_percent"].get<double>(), 1)
+      << "%\n";
+}
+
+}  // namespace fv

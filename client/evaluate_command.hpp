@@ -1,0 +1,38 @@
+#pragma once
+// `friend-vision evaluate`: the paper's Table 1 on the synthetic FRIEND
+// scenes. The in-process pipeline (ROI, closed-loop segmentation, metric
+// features) against the scenes' ground truth, under every lighting.
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace fv {
+
+struct EvaluateRequest {
+  std::vector<std::string> scenes;     ///< empty: every built-in scene
+  std::vector<std::string> lightings;  ///< empty: every lighting
+  bool json = false;
+};
+
+/// One target object of one rendered scene.
+struct Evaluation {
+  std::string scene, lighting, object, cls;
+  std::string measure;         ///< "height" or "length" (a handle lies down)
+  bool found = false;
+  std::string colour;
+  int lo = 0, hi = 0;          ///< the interval found
+  int sizePx = 0;              ///< the dominant blob's box height (or width)
+  double sizeCm = 0.0;         ///< from stereo; 0 when not measured
+  double truthCm = 0.0;
+  std::string truthColour;
+  double distance = 0.0;       ///< truth depth, metres
+  double errorPercent() const;
+};
+
+std::vector<Evaluation> evaluateScenes(const EvaluateRequest& request);
+nlohmann::json toJson(const std::vector<Evaluation>& results);
+void runEvaluate(const EvaluateRequest& request, std::ostream& out);
+
+}  // namespace fv
