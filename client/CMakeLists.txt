@@ -3,14 +3,19 @@ add_library(fv_client
   camera_commands.cpp
   evaluate_command.cpp
   output_files.cpp
+  run_command.cpp
+  scenario.cpp
   segment_command.cpp
   segmentation_json.cpp
   scene_commands.cpp
   segmentation_report.cpp
+  sequencer.cpp
+  skill_directory.cpp
   vision_cycle.cpp
 )
 target_include_directories(fv_client PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(fv_client PUBLIC fv_skills fv_camera fv_server nlohmann_json::nlohmann_json CLI11::CLI11)
+target_link_libraries(fv_client PUBLIC fv_skills fv_camera fv_server fv_worldmodel nlohmann_json::nlohmann_json CLI11::CLI11)
+target_compile_definitions(fv_client PRIVATE FV_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
 
 add_executable(friend-vision main.cpp)
 target_link_libraries(friend-vision PRIVATE fv_client CLI11::CLI11)

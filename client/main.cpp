@@ -7,9 +7,11 @@
 #include <opencv2/core/utility.hpp>
 
 #include "client/camera_commands.hpp"
+#include "client/run_command.hpp"
 #include "client/scene_commands.hpp"
 #include "client/segment_command.hpp"
 #include "server/serve.hpp"
+#include "skills/container_catalogue.hpp"
 #include "skills/errors.hpp"
 
 namespace {
@@ -61,6 +63,8 @@ void addServe(CLI::App& app, fv::ServeRequest& request) {
   cmd->add_option("--source", request.source, "camera source of AcquireStereo (see docs/operations.md)")
       ->default_val("synthetic");
   cmd->add_option("--calibration", request.calibration, "stereo calibration YAML for the source");
+  request.catalogue = fv::sourceCatalogueDir();
+  cmd->add_option("--catalogue", request.catalogue, "container catalogue folder of DefineROI")->capture_default_str();
   auto* every = cmd->add_option_function<double>(
       "--rebind-every", [&](double s) {
         if (!(s > 0)) throw fv::InvalidInput("--rebind-every must be above 0 seconds");
@@ -83,6 +87,7 @@ int main(int argc, char** argv) {
   addSegment(app, segment);
   fv::addCameraCommands(app);
   fv::addSceneCommands(app);
+  fv::addRunCommand(app);
   fv::ServeRequest serve;
   addServe(app, serve);
   try {

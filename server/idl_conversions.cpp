@@ -187,6 +187,13 @@ Segmentation toSegmentation(const V::Segmentation& s) {
   out.width = s.width;
   for (int c = 0; c < 3; ++c) requireFinite(s.gains[c], "colour gain");
   out.gains = {s.gains[0], s.gains[1], s.gains[2]};
+  for (CORBA::ULong i = 0; i < s.characteristic.length(); ++i) {
+    const V::CharacteristicSample& c = s.characteristic[i];
+    if (c.segmented < 0 || c.surrounded < 0 || c.surrounded > c.segmented)
+      throw InvalidInput("characteristic sample " + std::to_string(i) + " has n=" + std::to_string(c.segmented) +
+                         ", n8=" + std::to_string(c.surrounded));
+    out.characteristic.push_back({c.increment, toInterval(c.interval), c.segmented, c.surrounded, c.uncertainty});
+  }
   for (CORBA::ULong k = 0; k < s.objects.length(); ++k) {
     const V::SegmentedObject& o = s.objects[k];
     SegmentedObject t;

@@ -6,6 +6,7 @@
 
 #include "server/skill_servants.hpp"
 #include "server/stereo_sources.hpp"
+#include "skills/container_catalogue.hpp"
 #include "skills/errors.hpp"
 
 namespace fv {
@@ -38,6 +39,7 @@ struct Servants {
 PortableServer::Servant makeServant(const std::string& skill, const ServeRequest& request, Servants& servants) {
   if (skill == "ClosedLoopSegment") return servants.make<corba::ClosedLoopSegmentServant>();
   if (skill == "ExtractFeatures") return servants.make<corba::ExtractFeaturesServant>();
+  if (skill == "DefineROI") return servants.make<corba::DefineROIServant>(request.catalogue);
   ConfiguredSource source = makeStereoSource(request.source, request.calibration);
   return servants.make<corba::AcquireStereoServant>(std::move(source.source), source.geometry);
 }
@@ -45,7 +47,7 @@ PortableServer::Servant makeServant(const std::string& skill, const ServeRequest
 }  // namespace
 
 const std::vector<std::string>& servableSkills() {
-  static const std::vector<std::string> skills{"AcquireStereo", "ClosedLoopSegment", "ExtractFeatures"};
+  static const std::vector<std::string> skills{"AcquireStereo", "DefineROI", "ClosedLoopSegment", "ExtractFeatures"};
   return skills;
 }
 

@@ -14,6 +14,7 @@ struct ServeRequest {
   corba::OrbConfig orb;
   std::string source = "synthetic";  ///< see server/stereo_sources.hpp
   std::string calibration;           ///< YAML from `calibrate`, optional
+  std::string catalogue;             ///< container catalogue folder (DefineROI)
 };
 
 /// Every skill `serve` knows, in the order they are served.

@@ -7,7 +7,9 @@
 #include "camera/errors.hpp"
 #include "server/idl_conversions.hpp"
 #include "skills/errors.hpp"
+#include "skills/container_catalogue.hpp"
 #include "skills/object_features.hpp"
+#include "skills/roi.hpp"
 
 namespace fv::corba {
 
@@ -84,6 +86,7 @@ V::Segmentation* ClosedLoopSegmentServant::segment(const V::Image& crop, const V
     SegmentationOptions options;
     options.mode = toMode(request.mode);
     options.width = request.width;
+    if (request.seeded) options.seed = toInterval(request.seed);
     // The crop is the whole ROI: segment it in its own coordinates, then
     // move the result to the full image's.
     Segmentation result = fv::segment(image, cv::Rect({0, 0}, image.size()), options);
@@ -129,6 +132,53 @@ V::StereoFrame* AcquireStereoServant::acquire() {
 
 char* AcquireStereoServant::sourceDescription() {
   return core_.run(0, [&] { return CORBA::string_dup(source_->description().c_str()); });
+}
+
+DefineROIServant::DefineROIServant(const std::string& catalogueDir)
+    : core_("DefineROI"), catalogue_(loadCatalogue(catalogueDir)) {}
+
+const ContainerModel& DefineROIServant::model(const std::string& container) {
+  auto found = models_.find(container);
+  if (found == models_.end())
+    found = models_.emplace(container, std::make_unique<ContainerModel>(findSpec(catalogue_, container))).first;
+  return *found->second;
+}
+
+V::ROI* DefineROIServant::fromContainer(const V::Image& scene, const char* container) {
+  return core_.run(SkillCore::kInvalidArgument | SkillCore::kNotFound, [&] {
+    const cv::Mat image = toMat(scene, "scene");
+    std::lock_guard<std::mutex> lock(mutex_);
+    FindOptions options;
+    if (auto pose = lastPose_.find(container); pose != lastPose_.end()) options.prior = pose->second;
+    const ContainerRoi found = findContainer(model(container), image, options);
+    lastPose_[container] = found.homography;
+    auto* out = new V::ROI;
+    out->box = toIdl(found.rect);
+    out->source = V::FROM_CONTAINER;
+    out->container = container;
+    out->corners.length(4);
+    for (CORBA::ULong k = 0; k < 4; ++k) out->corners[k] = {found.corners[k].x, found.corners[k].y};
+    out->inliers = found.inliers;
+    out->confidence = found.confidence;
+    out->iterations = 0;
+    return out;
+  });
+}
+
+V::ROI* DefineROIServant::fromPixel(const V::Image& scene, CORBA::Long x, CORBA::Long y) {
+  return core_.run(SkillCore::kInvalidArgument | SkillCore::kNotFound, [&] {
+    const cv::Mat image = toMat(scene, "scene");
+    const PixelRoi found = roiFromPixel(image, {x, y});
+    auto* out = new V::ROI;
+    out->box = toIdl(found.roi);
+    out->source = V::FROM_PIXEL;
+    out->container = "";
+    out->corners.length(0);
+    out->inliers = 0;
+    out->confidence = 1.0;
+    out->iterations = found.iterations;
+    return out;
+  });
 }
 
 }  // namespace fv::corba

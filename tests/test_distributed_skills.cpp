@@ -85,7 +85,7 @@ TEST_F(DistributedSkills, SegmentAnswersWithTheObjectsOfSmarties) {
   V::ClosedLoopSegment_var segment = resolve<V::ClosedLoopSegment>("ClosedLoopSegment");
   const cv::Mat image = test::sampleImage("smarties.png");
   const cv::Rect roi(0, 0, image.cols, image.rows);
-  V::Segmentation_var result = segment->segment(corba::toIdl(image), corba::toIdl(roi), {V::ROBUST, 20});
+  V::Segmentation_var result = segment->segment(corba::toIdl(image), corba::toIdl(roi), {V::ROBUST, 20, false, {0, 0}});
   ASSERT_EQ(result->objects.length(), 4u);
   EXPECT_STREQ(result->objects[0].colour.in(), "orange");
   EXPECT_EQ(result->characteristic.length(), 180u);
@@ -99,7 +99,7 @@ TEST_F(DistributedSkills, ACropOfAROIIsAnsweredInFullImageCoordinates) {
   V::ClosedLoopSegment_var segment = resolve<V::ClosedLoopSegment>("ClosedLoopSegment");
   const cv::Mat image = test::sampleImage("smarties.png");
   const cv::Rect roi(240, 85, 60, 62);
-  V::Segmentation_var result = segment->segment(corba::toIdl(image(roi).clone()), corba::toIdl(roi), {V::ROBUST, 20});
+  V::Segmentation_var result = segment->segment(corba::toIdl(image(roi).clone()), corba::toIdl(roi), {V::ROBUST, 20, false, {0, 0}});
   ASSERT_EQ(result->objects.length(), 1u);
   EXPECT_NEAR(result->objects[0].blobs[0].centroid.x, 269, 3);
   EXPECT_NEAR(result->objects[0].blobs[0].centroid.y, 117, 3);
@@ -110,20 +110,20 @@ TEST_F(DistributedSkills, BadInputIsRefusedWithTheReasonAndHarmsNothing) {
   V::Image image = corba::toIdl(cv::Mat(10, 10, CV_8UC3, cv::Scalar(0, 0, 255)));
   image.data.length(299);  // one byte short
   try {
-    segment->segment(image, {0, 0, 10, 10}, {V::ROBUST, 20});
+    segment->segment(image, {0, 0, 10, 10}, {V::ROBUST, 20, false, {0, 0}});
     FAIL() << "expected InvalidArgument";
   } catch (const V::InvalidArgument& e) {
     EXPECT_STREQ(e.reason.in(), "ROI crop says 10x10 BGR8, that is 300 bytes, but carries 299");
   }
   image.data.length(300);
   try {
-    segment->segment(image, {0, 0, 12, 10}, {V::ROBUST, 20});
+    segment->segment(image, {0, 0, 12, 10}, {V::ROBUST, 20, false, {0, 0}});
     FAIL() << "expected InvalidArgument";
   } catch (const V::InvalidArgument& e) {
     EXPECT_STREQ(e.reason.in(), "ROI crop is 10x10 but the ROI says 12x10");
   }
   try {
-    segment->segment(image, {0, 0, 10, 10}, {V::ROBUST, 0});
+    segment->segment(image, {0, 0, 10, 10}, {V::ROBUST, 0, false, {0, 0}});
     FAIL() << "expected InvalidArgument";
   } catch (const V::InvalidArgument& e) {
     EXPECT_STREQ(e.reason.in(), "interval width must be in [1,60], got 0");
@@ -132,10 +132,10 @@ TEST_F(DistributedSkills, BadInputIsRefusedWithTheReasonAndHarmsNothing) {
   huge.width = 100000;
   huge.height = 100000;
   huge.format = V::BGR8;
-  EXPECT_THROW(segment->segment(huge, {0, 0, 3, 3}, {V::ROBUST, 20}), V::InvalidArgument);
+  EXPECT_THROW(segment->segment(huge, {0, 0, 3, 3}, {V::ROBUST, 20, false, {0, 0}}), V::InvalidArgument);
   // Still serving, and not marked failed: the input was bad, not the skill.
   EXPECT_EQ(segment->state(), V::IDLE);
-  V::Segmentation_var ok = segment->segment(image, {0, 0, 10, 10}, {V::ROBUST, 20});
+  V::Segmentation_var ok = segment->segment(image, {0, 0, 10, 10}, {V::ROBUST, 20, false, {0, 0}});
   EXPECT_EQ(ok->characteristic.length(), 180u);
 }
 
@@ -157,7 +157,7 @@ TEST_F(DistributedSkills, AcquireServesTheConfiguredPairsAndFeaturesComeBack) {
   V::ExtractFeatures_var extract = resolve<V::ExtractFeatures>("ExtractFeatures");
   V::ClosedLoopSegment_var segment = resolve<V::ClosedLoopSegment>("ClosedLoopSegment");
   const cv::Mat image = test::sampleImage("smarties.png");
-  V::Segmentation_var seg = segment->segment(corba::toIdl(image), {0, 0, image.cols, image.rows}, {V::ROBUST, 20});
+  V::Segmentation_var seg = segment->segment(corba::toIdl(image), {0, 0, image.cols, image.rows}, {V::ROBUST, 20, false, {0, 0}});
   V::FeatureList_var features = extract->extract(seg.in(), corba::toIdl(image), {0, 0, image.cols, image.rows},
                                                   {0, 0, 0, 0});
   ASSERT_EQ(features->length(), 4u);

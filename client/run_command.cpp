@@ -1,0 +1,49 @@
+#include "client/run_command.hpp"
+
+#include <iostream>
+#include <memory>
+
+#include <CLI/CLI.hpp>
+
+#include "client/scenario.hpp"
+#include "client/sequencer.hpp"
+#include "server/orb_runtime.hpp"
+
+namespace fv {
+
+bool runScenario(const RunRequest& request, std::ostream& out) {
+  const Scenario scenario = loadScenario(scenarioPath(request.scenario));
+  if (!request.phase.empty()) scenario.phase(request.phase);  // fails early on an unknown phase
+  WorldModel world(request.db);
+  corba::OrbConfig config;
+  config.naming = request.naming;
+  CORBA::ORB_var orb = corba::initOrb(config, "friend-vision-run");
+  bool succeeded = false;
+  try {
+    SkillDirectory skills(orb, request.root);
+    Sequencer sequencer(scenario, skills, world, out);
+    const RunReport report = sequencer.run(request.phase);
+    succeeded = report.succeeded;
+    out << "run " << report.run << " " << (succeeded ? "succeeded" : "failed") << "; World Model: " << request.db << "\n";
+  } catch (...) {
+    orb->destroy();
+    throw;
+  }
+  orb->destroy();
+  return succeeded;
+}
+
+void addRunCommand(CLI::App& app) {
+  auto request = std::make_shared<RunRequest>();
+  CLI::App* cmd = app.add_subcommand("run", "Run a scenario's phases on the skills of a naming service");
+  cmd->add_option("SCENARIO", request->scenario, "serve-a-drink, library, or a scenario file")->required();
+  cmd->add_option("--phase", request->phase, "one phase only (default: all in order)");
+  cmd->add_option("--naming", request->naming, "naming service, corbaname::HOST:PORT")->required();
+  cmd->add_option("--root", request->root, "first naming context")->capture_default_str();
+  cmd->add_option("--db", request->db, "World Model file")->capture_default_str();
+  cmd->callback([request] {
+    if (!runScenario(*request, std::cout)) throw RuntimeFailure("scenario " + request->scenario + " failed");
+  });
+}
+
+}  // namespace fv

@@ -1,0 +1,50 @@
+#pragma once
+// The Sequencer: MASSiVE's discrete-event controller. It runs a scenario's
+// phases operation by operation, calling the skills through the naming
+// service (client/skill_directory.hpp), follows the events each operation
+// ends with (success, failure, timeout) to the next, spends retry budgets,
+// prints every event as it happens, and writes every event and result to
+// the World Model, which later phases and scenarios read back.
+#include <iosfwd>
+#include <optional>
+#include <string>
+
+#include "client/scenario.hpp"
+#include "client/skill_directory.hpp"
+#include "worldmodel/world_model.hpp"
+
+namespace fv {
+
+struct PhaseReport {
+  std::string phase;
+  Outcome outcome = Outcome::Failed;
+  std::string answer;  ///< the expect operation's sentence, or why it failed
+};
+
+struct RunReport {
+  RowId run = 0;
+  bool succeeded = false;
+  std::vector<PhaseReport> phases;
+};
+
+class Sequencer {
+ public:
+  Sequencer(const Scenario& scenario, SkillDirectory& skills, WorldModel& world, std::ostream& progress);
+  /// Runs one phase, or all in order (`phase` empty), stopping at the first
+  /// that fails. InvalidInput from a skill (bad arguments: a scenario or
+  /// configuration error, not a fault) stops the run with its reason.
+  RunReport run(const std::string& phase = {});
+
+ private:
+  struct Blackboard;
+  PhaseReport runPhase(const Phase& phase, RowId run);
+  void perform(const Operation& op, Blackboard& board, RowId run, RowId phase);
+  void log(RowId run, RowId phase, EventKind kind, const std::string& operation, const std::string& detail);
+
+  const Scenario& scenario_;
+  SkillDirectory& skills_;
+  WorldModel& world_;
+  std::ostream& progress_;
+};
+
+}  // namespace fv

@@ -1,0 +1,89 @@
+#pragma once
+// How the Sequencer reaches the skills: by name through the naming service,
+// with a timeout on every call, and recovery from the faults a distributed
+// robot sees (shared/notes/omniorb.md): a server down (TRANSIENT), killed
+// during a call (COMM_FAILURE) or restarted without its objects
+// (OBJECT_NOT_EXIST) -> re-resolve the name, back off, retry within the
+// budget. Every skill operation is idempotent, so a retry is safe.
+#include <chrono>
+#include <functional>
+#include <map>
+#include <stdexcept>
+#include <thread>
+#include <algorithm>
+#include <string>
+
+#include <omniORB4/CORBA.h>
+
+#include "skills/errors.hpp"
+
+namespace fv {
+
+/// The call did not answer within its timeout (CORBA::TIMEOUT).
+class OperationTimeout : public RuntimeFailure {
+ public:
+  using RuntimeFailure::RuntimeFailure;
+};
+
+class SkillDirectory {
+ public:
+  SkillDirectory(CORBA::ORB_ptr orb, std::string root);
+
+  /// Runs `call` on the skill's object (narrowed to T) with `timeoutMs`.
+  /// Connection faults: re-resolve and retry up to `attempts` times with a
+  /// growing pause, then RuntimeFailure. TIMEOUT: OperationTimeout. The
+  /// skill's own exceptions become InvalidInput (InvalidArgument), NotFound,
+  /// RuntimeFailure (CameraFailure, SkillBusy), with their reasons.
+  /// `onRetry` is told of each retry, for the event log.
+  template <class T, class Call>
+  auto call(const std::string& skill, int timeoutMs, int attempts, Call&& call,
+            const std::function<void(const std::string&)>& onRetry = {}) -> decltype(call(typename T::_ptr_type())) {
+    for (int attempt = 1;; ++attempt) {
+      try {
+        typename T::_var_type object = T::_narrow(resolve(skill));
+        if (CORBA::is_nil(object)) throw RuntimeFailure(skill + " is bound, but is not a " + skill);
+        omniORB::setClientCallTimeout(object, static_cast<CORBA::ULong>(timeoutMs));
+        return translate([&] { return call(object.in()); });
+      } catch (const ConnectionFault& fault) {
+        forget(skill);
+        if (attempt >= attempts) throw RuntimeFailure(skill + " is unreachable after " + std::to_string(attempt) + " attempts: " + fault.what());
+        if (onRetry) onRetry(std::string(fault.what()) + "; re-resolving " + skill + " and retrying");
+        std::this_thread::sleep_for(std::chrono::milliseconds(100 << std::min(attempt, 5)));
+      }
+    }
+  }
+
+ private:
+  class ConnectionFault : public std::runtime_error {
+   public:
+    using std::runtime_error::runtime_error;
+  };
+  CORBA::Object_ptr resolve(const std::string& skill);
+  void forget(const std::string& skill) { cache_.erase(skill); }
+  /// Runs a remote call, mapping CORBA exceptions as described above.
+  template <class Work>
+  static auto translate(Work&& work) -> decltype(work()) {
+    try {
+      return work();
+    } catch (const CORBA::TIMEOUT&) {
+      throw OperationTimeout("no answer within the timeout");
+    } catch (const CORBA::TRANSIENT& e) {
+      throw ConnectionFault(std::string("TRANSIENT (") + e.NP_minorString() + ")");
+    } catch (const CORBA::COMM_FAILURE& e) {
+      throw ConnectionFault("COMM_FAILURE");
+    } catch (const CORBA::OBJECT_NOT_EXIST&) {
+      throw ConnectionFault("OBJECT_NOT_EXIST");
+    } catch (const CORBA::UserException& e) {
+      rethrowUserException(e);
+    } catch (const CORBA::SystemException& e) {
+      throw RuntimeFailure(std::string("the skill failed: ") + e._name());
+    }
+  }
+  [[noreturn]] static void rethrowUserException(const CORBA::UserException& e);
+
+  CORBA::ORB_var orb_;
+  std::string root_;
+  std::map<std::string, CORBA::Object_var> cache_;
+};
+
+}  // namespace fv

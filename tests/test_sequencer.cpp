@@ -1,0 +1,124 @@
+// The Sequencer end to end with a real omniNames and a real skill server
+// process, and its faults with real dead and hung servers: the scenario's
+// events and results land in the SQLite World Model.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <memory>
+
+#include "child_process.hpp"
+#include "cli_runner.hpp"
+#include "test_support.hpp"
+#include "worldmodel/world_model.hpp"
+
+namespace fv {
+namespace {
+
+using namespace std::chrono_literals;
+
+class Sequencer : public testing::Test {
+ protected:
+  void SetUp() override {
+    scratch = std::make_unique<test::ScratchDir>(std::string("sequencer-") +
+                                                 testing::UnitTest::GetInstance()->current_test_info()->name());
+    naming = std::make_unique<test::NamingService>(scratch->path() / "names");
+    server = test::ChildProcess({FV_CLI, "serve", "--naming", naming->address()},
+                                (scratch->path() / "server.log").string());
+    ASSERT_FALSE(server.waitForLine("READY", 30s).empty()) << "the skill server did not start";
+    db = (scratch->path() / "world.db").string();
+  }
+  test::CliRun run(const std::string& scenario, const std::string& extra = "") {
+    return test::runCli("run " + test::fixture(scenario) + " --naming " + naming->address() + " --db " + db + extra,
+                        scratch->path());
+  }
+  std::vector<EventRecord> eventsOf(RowId run) { return WorldModel(db).eventsOf(run); }
+  int count(const std::vector<EventRecord>& events, EventKind kind, const std::string& op) {
+    return static_cast<int>(std::count_if(events.begin(), events.end(), [&](const EventRecord& e) {
+      return e.kind == kind && e.operation == op;
+    }));
+  }
+
+  std::unique_ptr<test::ScratchDir> scratch;
+  std::unique_ptr<test::NamingService> naming;
+  test::ChildProcess server;
+  std::string db;
+};
+
+TEST_F(Sequencer, BothPhasesRunEndToEndAndTheSecondReusesTheFirstsInterval) {
+  const test::CliRun r = run("scenario-glass.json");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("monitor: succeeded: a blue glass is in the fridge"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the search starts there"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("searched from the stored interval"), std::string::npos) << r.out;
+
+  WorldModel world(db);
+  const std::vector<RunRecord> runs = world.runs();
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].outcome, Outcome::Succeeded);
+  const std::vector<PhaseRecord> phases = world.phasesOf(runs[0].id);
+  ASSERT_EQ(phases.size(), 2u);
+  EXPECT_EQ(phases[0].name, "monitor");
+  EXPECT_EQ(phases[1].outcome, Outcome::Succeeded);
+  const auto glasses = world.objectsOfClass("glass", 10);
+  ASSERT_EQ(glasses.size(), 2u);  // one sighting per phase
+  ASSERT_TRUE(glasses[0].object.metric.has_value());
+  EXPECT_NEAR(glasses[0].object.metric->z, 0.86, 0.05);  // the scene's glass stands 0.86 m away
+  const std::vector<EventRecord> events = eventsOf(runs[0].id);
+  EXPECT_EQ(count(events, EventKind::Succeeded, "acquire"), 2);
+  EXPECT_EQ(count(events, EventKind::Succeeded, "recall"), 1);
+  EXPECT_EQ(count(events, EventKind::Failed, "answer"), 0);
+}
+
+TEST_F(Sequencer, AHungServerTimesOutAndThePhaseFailsCleanly) {
+  server.pause();  // SIGSTOP: the process is there but never answers
+  const test::CliRun r = run("scenario-glass.json", " --phase monitor");
+  server.resume();
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  WorldModel world(db);
+  const RunRecord runRecord = world.runs().at(0);
+  EXPECT_EQ(runRecord.outcome, Outcome::Failed);
+  const std::vector<EventRecord> events = eventsOf(runRecord.id);
+  EXPECT_EQ(count(events, EventKind::Timeout, "acquire"), 3);  // the first try and two retries
+  EXPECT_EQ(count(events, EventKind::Retry, "acquire"), 2);
+  EXPECT_EQ(world.stats().segmentations, 0);
+}
+
+TEST_F(Sequencer, ADeadServerIsRetriedThenReported) {
+  server.stop(SIGKILL);
+  const test::CliRun r = run("scenario-glass.json", " --phase monitor");
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("unreachable after"), std::string::npos) << r.out;
+  WorldModel world(db);
+  EXPECT_EQ(world.runs().at(0).outcome, Outcome::Failed);
+}
+
+TEST_F(Sequencer, AServerRestartedOnAnotherPortIsFoundByItsName) {
+  // Kill the server, start a new one on another port: the name now points
+  // at the new process and the Sequencer re-resolves it.
+  server.stop(SIGKILL);
+  server = test::ChildProcess({FV_CLI, "serve", "--naming", naming->address()}, (scratch->path() / "server2.log").string());
+  ASSERT_FALSE(server.waitForLine("READY", 30s).empty());
+  const test::CliRun r = run("scenario-glass.json", " --phase monitor");
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+}
+
+TEST_F(Sequencer, InvalidArgumentStopsTheScenarioWithTheReason) {
+  const test::CliRun r = run("scenario-bad-width.json");
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("interval width must be in [1,60], got 0"), std::string::npos) << r.err;
+  WorldModel world(db);
+  EXPECT_EQ(world.runs().at(0).outcome, Outcome::Aborted);
+  EXPECT_EQ(world.phasesOf(world.runs().at(0).id).at(0).outcome, Outcome::Aborted);
+}
+
+TEST_F(Sequencer, ABadScenarioFileIsRefusedBeforeAnythingRuns) {
+  const std::string file = (scratch->path() / "broken.json").string();
+  std::ofstream(file) << R"({"scenario":"x","phases":[{"name":"p","start":"a","operations":[{"id":"a","do":"fly","next":{"success":"succeed"}}]}]})";
+  const test::CliRun r = test::runCli("run " + file + " --naming " + naming->address() + " --db " + db, scratch->path());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("unknown action 'fly'"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace fv
