@@ -5,6 +5,7 @@ add_library(fv_client
   output_files.cpp
   run_command.cpp
   scenario.cpp
+  roi_command.cpp
   segment_command.cpp
   segmentation_json.cpp
   scene_commands.cpp

@@ -7,6 +7,7 @@
 #include <opencv2/core/utility.hpp>
 
 #include "client/camera_commands.hpp"
+#include "client/roi_command.hpp"
 #include "client/run_command.hpp"
 #include "client/scene_commands.hpp"
 #include "client/segment_command.hpp"
@@ -87,6 +88,7 @@ int main(int argc, char** argv) {
   addSegment(app, segment);
   fv::addCameraCommands(app);
   fv::addSceneCommands(app);
+  fv::addRoiCommand(app);
   fv::addRunCommand(app);
   fv::ServeRequest serve;
   addServe(app, serve);

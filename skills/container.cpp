@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "skills/container_catalogue.hpp"
 #include "skills/container_pose.hpp"
 #include "skills/errors.hpp"
 
@@ -294,16 +295,27 @@ int pyramidLevelFor(const cv::Size& size, int longSide) {
   return level;
 }
 
-/// SIFT on a coarse level of `window`, refined at full resolution. The
+/// SIFT on a coarse level of `window`, refined at full resolution. A model
+/// small in the scene (the fridge's label, 128 px wide at 1.3 m) has too
+/// few features on the coarse level: each failed level is retried one
+/// finer, down to full resolution, and the NotFound lists every level. The
 /// refinement is kept only when enough tracks agree with it; otherwise the
 /// coarse fit stands (a model with little corner texture).
 Fit pyramidSearch(const ContainerModel& model, const cv::Mat& gray, const cv::Rect& window,
                   const FindOptions& o) {
-  std::string stage;
-  const int level = pyramidLevelFor(window.size(), o.detectLongSide);
-  const Fit& coarse = accept(siftFit(model, gray, window, level, o, stage), model, o, stage);
-  Fit fine = refine(model, gray, coarse.H, o);
-  if (fine.inliers < o.minInliers || quadProblem(fine.H, model.imageSize(), o)) fine = coarse;
+  std::optional<Fit> coarse;
+  std::string failures;
+  for (int level = pyramidLevelFor(window.size(), o.detectLongSide); !coarse && level >= 0; --level) {
+    std::string stage;
+    try {
+      coarse = accept(siftFit(model, gray, window, level, o, stage), model, o, stage);
+    } catch (const NotFound& e) {
+      if (level == 0) throw NotFound(failures + e.what());
+      failures += std::string(e.what()) + "; ";
+    }
+  }
+  Fit fine = refine(model, gray, coarse->H, o);
+  if (fine.inliers < o.minInliers || quadProblem(fine.H, model.imageSize(), o)) fine = *coarse;
   fine.path = FindPath::Pyramid;
   return fine;
 }
@@ -374,6 +386,10 @@ Intrinsics Intrinsics::defaultFor(const cv::Size& imageSize) {
 
 ContainerModel::ContainerModel(ContainerSpec spec)
     : ContainerModel(spec, [&] {
+        if (hasPlaceholder(spec.modelImage))
+          throw InvalidInput("model image '" + spec.modelImage + "' of container '" + spec.name +
+                             "' has a placeholder with no value: give it when loading the "
+                             "catalogue, set the environment variable, or pass the image");
         const cv::Mat image = cv::imread(spec.modelImage, cv::IMREAD_GRAYSCALE);
         if (image.empty())
           throw InvalidInput("model image '" + spec.modelImage + "' of container '" + spec.name +

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 
 #include <opencv2/core/persistence.hpp>
@@ -34,25 +35,34 @@ std::string readString(const cv::FileNode& node, const std::string& file, const 
   return std::string(node);
 }
 
+/// Replaces every ${NAME} that has a value; one without is left as it is,
+/// so that a catalogue can be loaded for its sizes and boxes when some
+/// entries' images are elsewhere (a rendered scene's model image, given in
+/// memory). ContainerModel(spec) names the placeholder if the image is read.
 std::string substitute(std::string path, const PathVariables& variables, const std::string& file) {
-  for (size_t start; (start = path.find("${")) != std::string::npos;) {
+  for (size_t start = 0; (start = path.find("${", start)) != std::string::npos;) {
     const size_t end = path.find('}', start);
     if (end == std::string::npos) bad(file, "model.image", "unclosed ${ in '" + path + "'");
     const std::string name = path.substr(start + 2, end - start - 2);
-    std::string value;
+    const char* value = nullptr;
     if (const auto it = variables.find(name); it != variables.end()) {
-      value = it->second;
+      value = it->second.c_str();
     } else if (const char* env = std::getenv(name.c_str()); env && *env) {
       value = env;
-    } else {
-      bad(file, "model.image", "no value for ${" + name + "} (give it, or set the environment variable)");
+    }
+    if (!value) {
+      start = end + 1;
+      continue;
     }
     path.replace(start, end - start + 1, value);
+    start += std::strlen(value);
   }
   return path;
 }
 
 }  // namespace
+
+bool hasPlaceholder(const std::string& path) { return path.find("${") != std::string::npos; }
 
 ContainerSpec loadContainerSpec(const std::string& file, const PathVariables& variables) {
   cv::FileStorage fsFile;
@@ -66,7 +76,8 @@ ContainerSpec loadContainerSpec(const std::string& file, const PathVariables& va
   spec.name = readString(fsFile["name"], file, "name");
   const cv::FileNode model = fsFile["model"];
   fs::path image = substitute(readString(model["image"], file, "model.image"), variables, file);
-  if (image.is_relative()) image = fs::path(file).parent_path() / image;
+  if (image.is_relative() && !hasPlaceholder(image.string()))
+    image = fs::path(file).parent_path() / image;
   spec.modelImage = image.lexically_normal().string();
   spec.modelWidth = readNumber(model["width"], file, "model.width");
   if (!model["height"].empty()) spec.modelHeight = readNumber(model["height"], file, "model.height");

@@ -13,12 +13,15 @@ namespace fv {
 
 /// `${NAME}` in a model image path is replaced by variables.at(NAME), else
 /// by the environment variable NAME (e.g. ${FRIEND_VISION_DATA}, the folder
-/// of the opencv-doc samples). A relative path is relative to the file.
+/// of the opencv-doc samples). Without either it stays in the path: the
+/// entry still loads (for ContainerModel(spec, image) with an image in
+/// memory) and ContainerModel(spec) names the placeholder. A relative path
+/// is relative to the file.
 using PathVariables = std::map<std::string, std::string>;
 
 /// Reads one entry. InvalidInput naming the file and the key when the file
-/// cannot be read, a key is missing or malformed, or a placeholder has no
-/// value. The model image itself is read by ContainerModel.
+/// cannot be read or a key is missing or malformed. The model image itself
+/// is read by ContainerModel.
 ContainerSpec loadContainerSpec(const std::string& file, const PathVariables& variables = {});
 
 /// Every *.yml / *.yaml file of `folder`, sorted by name. InvalidInput when
@@ -32,5 +35,8 @@ const ContainerSpec& findSpec(const std::vector<ContainerSpec>& catalogue, const
 /// skills/containers of the source tree this library was built from: the
 /// catalogue shipped with friend-vision, for tools run from a build tree.
 std::string sourceCatalogueDir();
+
+/// True while `path` holds a ${NAME} that had no value at load.
+bool hasPlaceholder(const std::string& path);
 
 }  // namespace fv

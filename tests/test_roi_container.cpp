@@ -197,10 +197,10 @@ TEST(ContainerCatalogue, ReadsTheShippedEntry) {
   EXPECT_DOUBLE_EQ(box.modelWidth, 0.10);
   EXPECT_DOUBLE_EQ(box.boxMax.z, 0.03);
   try {
-    findSpec(catalogue, "fridge");
+    findSpec(catalogue, "microwave");
     FAIL();
   } catch (const InvalidInput& e) {
-    EXPECT_NE(std::string(e.what()).find("it has: box"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("it has: box, fridge, book-shelf"), std::string::npos) << e.what();
   }
 }
 
@@ -231,14 +231,18 @@ TEST_F(CatalogueFile, AMissingKeyIsNamed) {
   }
 }
 
-TEST_F(CatalogueFile, RelativeImagesAreBesideTheFileAndPlaceholdersNeedAValue) {
+TEST_F(CatalogueFile, RelativeImagesAreBesideTheFileAndPlaceholdersAreResolvedWhenGiven) {
   const std::string text = "name: shelf\nmodel:\n  image: label.png\n  width: 0.2\n"
                            "box:\n  min: [-0.1, 0, 0]\n  max: [0.5, 0.4, 0.3]\n";
   EXPECT_EQ(loadContainerSpec(write(text)).modelImage, (folder / "label.png").string());
   const std::string placeholder = "name: shelf\nmodel:\n  image: \"${FV_NO_SUCH_VARIABLE}/a.png\"\n"
                                   "  width: 0.2\nbox:\n  min: [0, 0, 0]\n  max: [1, 1, 1]\n";
+  // Without a value the entry still loads (its sizes and box serve a model
+  // image given in memory); reading the image from it names the placeholder.
+  const ContainerSpec unresolved = loadContainerSpec(write(placeholder));
+  EXPECT_EQ(unresolved.modelImage, "${FV_NO_SUCH_VARIABLE}/a.png");
   try {
-    loadContainerSpec(write(placeholder));
+    ContainerModel model(unresolved);
     FAIL();
   } catch (const InvalidInput& e) {
     EXPECT_NE(std::string(e.what()).find("${FV_NO_SUCH_VARIABLE}"), std::string::npos) << e.what();
