@@ -43,9 +43,15 @@ Regions labelRegions(const cv::Mat& mask) {
   if (mask.type() != CV_8UC1)
     throw InvalidInput("a segmented mask must be 8-bit single-channel, got " +
                        cv::typeToString(mask.type()));
+  // Label only the box around the non-zero pixels: an object is small in
+  // a large ROI, and labelling is the costliest step of a segmentation.
   Regions regions;
+  regions.maskSize = mask.size();
+  const cv::Rect box = cv::boundingRect(mask);
+  regions.origin = box.tl();
   cv::Mat centroids;
-  cv::connectedComponentsWithStats(mask, regions.labels, regions.stats, centroids, 8, CV_32S);
+  cv::connectedComponentsWithStats(box.empty() ? cv::Mat::zeros(1, 1, CV_8UC1) : mask(box), regions.labels,
+                                   regions.stats, centroids, 8, CV_32S);
   return regions;
 }
 
@@ -78,20 +84,22 @@ std::vector<Blob> describeBlobs(const Regions& regions, const BlobFilter& filter
   for (const auto& [area, label] : kept) {
     const cv::Rect box(stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
                        stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT));
-    blobs.push_back(describeRegion(labels, label, box, area, offset));
+    blobs.push_back(describeRegion(labels, label, box, area, offset + regions.origin));
   }
   if (!blobs.empty()) blobs.front().dominant = true;
 
   if (keptMask) {
     cv::Mat keep = cv::Mat::zeros(1, count, CV_8UC1);
     for (const auto& entry : kept) keep.at<std::uint8_t>(entry.second) = 255;
-    *keptMask = cv::Mat(labels.size(), CV_8UC1);
+    *keptMask = cv::Mat::zeros(regions.maskSize, CV_8UC1);
     const std::uint8_t* keepOf = keep.ptr<std::uint8_t>();
-    for (int y = 0; y < labels.rows; ++y) {
-      const int* l = labels.ptr<int>(y);
-      std::uint8_t* m = keptMask->ptr<std::uint8_t>(y);
-      for (int x = 0; x < labels.cols; ++x) m[x] = keepOf[l[x]];
-    }
+    const cv::Rect box(regions.origin, labels.size());
+    if (!blobs.empty())
+      for (int y = 0; y < labels.rows; ++y) {
+        const int* l = labels.ptr<int>(y);
+        std::uint8_t* m = keptMask->ptr<std::uint8_t>(y + box.y) + box.x;
+        for (int x = 0; x < labels.cols; ++x) m[x] = keepOf[l[x]];
+      }
   }
   return blobs;
 }

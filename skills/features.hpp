@@ -34,8 +34,10 @@ struct BlobFilter {
 /// The 8-connected regions of a mask, labelled once so that several steps
 /// (finding the largest region of a ROI, then describing) share the work.
 struct Regions {
-  cv::Mat labels;  ///< CV_32S, 0 = background
-  cv::Mat stats;   ///< cv::connectedComponentsWithStats layout
+  cv::Size maskSize;  ///< of the mask that was labelled
+  cv::Point origin;   ///< where `labels` sits in that mask
+  cv::Mat labels;     ///< CV_32S over the non-zero pixels' bounding box, 0 = background
+  cv::Mat stats;      ///< cv::connectedComponentsWithStats layout, `labels` coordinates
   int count() const { return stats.rows; }  ///< including the background
   int largestArea() const;
 };

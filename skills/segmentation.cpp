@@ -323,8 +323,9 @@ std::string backgroundVerdict(const Regions& regions, const cv::Rect& roi, doubl
     total += regions.stats.at<int>(k, cv::CC_STAT_AREA);
     if (regions.stats.at<int>(k, cv::CC_STAT_AREA) > regions.stats.at<int>(largest, cv::CC_STAT_AREA)) largest = k;
   }
-  const cv::Rect box(regions.stats.at<int>(largest, cv::CC_STAT_LEFT), regions.stats.at<int>(largest, cv::CC_STAT_TOP),
+  cv::Rect box(regions.stats.at<int>(largest, cv::CC_STAT_LEFT), regions.stats.at<int>(largest, cv::CC_STAT_TOP),
                      regions.stats.at<int>(largest, cv::CC_STAT_WIDTH), regions.stats.at<int>(largest, cv::CC_STAT_HEIGHT));
+  box += regions.origin;  // labels cover only the non-zero pixels' box
   const cv::Rect local({0, 0}, roi.size());
   const int sides = (box.x == 0) + (box.y == 0) + (box.br().x == local.br().x) + (box.br().y == local.br().y);
   const double share = total / roiPixels;
