@@ -1,3 +1,14 @@
+# Speed and memory of the closed-loop segmentation (docs/results.md,
+# "Segmentation speed (issue 2)"). Not registered with ctest: run it by hand,
+#   build/fv_bench --benchmark_min_time=0.5
+add_executable(fv_bench bench_segmentation.cpp)
+target_link_libraries(fv_bench PRIVATE fv_skills benchmark::benchmark)
+# The heap counter replaces malloc and friends in this executable; export
+# them so that OpenCV's and libstdc++'s allocations go through it too.
+set_target_properties(fv_bench PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
+  ENABLE_EXPORTS ON)
+
 # Speed and corner accuracy of DefineROI (docs/roi.md). Run by hand,
 #   build/fv_bench_roi --benchmark_min_time=1
 add_executable(fv_bench_roi bench_roi.cpp)
