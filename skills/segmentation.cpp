@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
+#include <tuple>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -251,13 +254,138 @@ cv::Mat ownerOfPixels(const cv::Mat& codes, const std::vector<int>& hueOwner) {
 
 /// Rule 4, regions: each connected region of pixels owned by one group of
 /// hue neighbours goes whole to the candidate owning most of it, when the
-/// hue changes smoothly across the seams between its owners (one object
-/// shaded across an interval edge: a mean step of at most `maxSeamStep`
-/// hue units between neighbouring pixels of different owners). Two objects
-/// of neighbouring hues that touch meet at a hue step and stay apart, and
+/// hue changes smoothly where its owners meet (one object shaded across an
+/// interval edge): a mean step of at most `maxSeamStep` hue units between
+/// neighbouring pixels of different owners, over the whole region and also
+/// where each other part meets the majority's body. Two objects of
+/// neighbouring hues that touch meet at a hue step and stay apart, and
 /// objects of unrelated hues are never merged.
-void assignRegions(const cv::Mat& codes, const std::vector<Candidate>& candidates, int group, double maxSeamStep,
-                   cv::Mat& owner) {
+///
+/// The second test is what keeps the fridge's red handle apart from the
+/// orange carton standing on it: the handle's own hues flicker across the
+/// 179/0 cut between two red candidates, thousands of seams of step 1 that
+/// made the region's mean smooth (3.3), while the 11 edges where handle and
+/// carton touch step by 10.6. Demanding instead that a part be wrapped by
+/// the body (a share of its outline) was tried: blue candies of
+/// smarties.png that touch at a corner are one object and failed it.
+struct RegionSeams {
+  std::vector<int> votes;       // [region * count + owner] pixels
+  std::vector<double> stepSum;  // [region] hue steps across the seams between owners
+  std::vector<int> seamPairs;   // [region]
+};
+
+/// Calls visit(a, b, bInside) once for every pair of 4-neighbours of an
+/// image of `size`, and for every pixel on its border with the outside.
+template <typename Visit>
+void forEachNeighbourPair(const cv::Size& size, Visit visit) {
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      if (x == 0) visit(cv::Point(x, y), cv::Point(x - 1, y), false);
+      if (y == 0) visit(cv::Point(x, y), cv::Point(x, y - 1), false);
+      visit(cv::Point(x, y), cv::Point(x + 1, y), x + 1 < size.width);
+      visit(cv::Point(x, y), cv::Point(x, y + 1), y + 1 < size.height);
+      if (x + 1 == size.width) visit(cv::Point(x, y), cv::Point(x + 1, y), false);
+      if (y + 1 == size.height) visit(cv::Point(x, y), cv::Point(x, y + 1), false);
+    }
+}
+
+RegionSeams measureSeams(const cv::Mat& codes, const cv::Mat& owner, const cv::Mat& labels, int regions, int count) {
+  RegionSeams m;
+  m.votes.assign(static_cast<std::size_t>(regions) * count, 0);
+  m.stepSum.assign(regions, 0.0);
+  m.seamPairs.assign(regions, 0);
+  for (int y = 0; y < owner.rows; ++y)
+    for (int x = 0; x < owner.cols; ++x)
+      if (const int l = labels.at<int>(y, x)) ++m.votes[static_cast<std::size_t>(l) * count + owner.at<std::uint8_t>(y, x)];
+  // The hue step between the two pixels that meet at a seam (a reach
+  // further across the edge's blur was tried: it made the shaded candies of
+  // smarties.png look like two objects more often than it told touching
+  // objects apart).
+  forEachNeighbourPair(owner.size(), [&](cv::Point a, cv::Point b, bool inside) {
+    if (!inside) return;
+    const int l = labels.at<int>(a);
+    if (l == 0 || labels.at<int>(b) != l || owner.at<std::uint8_t>(a) == owner.at<std::uint8_t>(b)) return;
+    m.stepSum[l] += std::abs(circularHueDistance(codes.at<std::uint8_t>(a), codes.at<std::uint8_t>(b)));
+    ++m.seamPairs[l];
+  });
+  return m;
+}
+
+/// The majority owner of each region whose seams are smooth, 255 where the
+/// region stays split by hue.
+std::vector<std::uint8_t> smoothWinners(const RegionSeams& m, int regions, int count, double maxSeamStep) {
+  std::vector<std::uint8_t> winner(regions, 255);
+  for (int r = 1; r < regions; ++r) {
+    if (m.seamPairs[r] == 0 || m.stepSum[r] / m.seamPairs[r] > maxSeamStep) continue;
+    const auto first = m.votes.begin() + static_cast<std::ptrdiff_t>(r) * count;
+    winner[r] = static_cast<std::uint8_t>(std::max_element(first, first + count) - first);
+  }
+  return winner;
+}
+
+/// The largest 8-connected part of each region's winner's pixels: the
+/// object's body, which its shaded parts (and the winner's own scattered
+/// pixels among them, a highlight's hue drift) must be wrapped by.
+cv::Mat winnerBodies(const cv::Mat& owner, const cv::Mat& labels, const std::vector<std::uint8_t>& winner) {
+  cv::Mat mask = cv::Mat::zeros(owner.size(), CV_8UC1);
+  for (int y = 0; y < owner.rows; ++y)
+    for (int x = 0; x < owner.cols; ++x) {
+      const int l = labels.at<int>(y, x);
+      if (l != 0 && winner[l] != 255 && owner.at<std::uint8_t>(y, x) == winner[l]) mask.at<std::uint8_t>(y, x) = 255;
+    }
+  cv::Mat parts, stats, centroids;
+  const int count = cv::connectedComponentsWithStats(mask, parts, stats, centroids, 8, CV_32S);
+  std::vector<int> body(winner.size(), 0);  // per region, its largest part
+  for (int y = 0; y < owner.rows; ++y)
+    for (int x = 0; x < owner.cols; ++x) {
+      const int part = parts.at<int>(y, x);
+      if (part == 0) continue;
+      int& b = body[labels.at<int>(y, x)];
+      if (b == 0 || stats.at<int>(part, cv::CC_STAT_AREA) > stats.at<int>(b, cv::CC_STAT_AREA)) b = part;
+    }
+  std::vector<std::uint8_t> isBody(count, 0);
+  for (int b : body) if (b != 0) isBody[b] = 255;
+  cv::Mat out(owner.size(), CV_8UC1);
+  for (int y = 0; y < owner.rows; ++y)
+    for (int x = 0; x < owner.cols; ++x) out.at<std::uint8_t>(y, x) = isBody[parts.at<int>(y, x)];
+  return out;
+}
+
+/// Clears the winner of each region with a part of other owners' pixels
+/// (8-connected, at least `minArea` px: smaller ones are fringe noise)
+/// that meets the winner's body at a hue step: more than `maxStep` on
+/// average across the edges where the two touch. Parts that touch the body
+/// only diagonally give no evidence and do not decide.
+void requireSmoothContact(const cv::Mat& codes, const cv::Mat& owner, const cv::Mat& labels, double maxStep,
+                          int minArea, std::vector<std::uint8_t>& winner) {
+  const cv::Mat body = winnerBodies(owner, labels, winner);
+  cv::Mat restMask = cv::Mat::zeros(owner.size(), CV_8UC1);
+  for (int y = 0; y < owner.rows; ++y)
+    for (int x = 0; x < owner.cols; ++x) {
+      const int l = labels.at<int>(y, x);
+      if (l != 0 && winner[l] != 255 && body.at<std::uint8_t>(y, x) == 0) restMask.at<std::uint8_t>(y, x) = 255;
+    }
+  cv::Mat parts, stats, centroids;
+  const int count = cv::connectedComponentsWithStats(restMask, parts, stats, centroids, 8, CV_32S);
+  std::vector<int> contacts(count, 0), regionOf(count, 0);
+  std::vector<double> steps(count, 0.0);
+  forEachNeighbourPair(owner.size(), [&](cv::Point a, cv::Point b, bool inside) {
+    if (!inside) return;
+    const int pa = parts.at<int>(a), pb = parts.at<int>(b);
+    const bool touch = (pa != 0 && body.at<std::uint8_t>(b) != 0) || (pb != 0 && body.at<std::uint8_t>(a) != 0);
+    if (!touch) return;
+    const int part = pa != 0 ? pa : pb;
+    ++contacts[part];
+    steps[part] += std::abs(circularHueDistance(codes.at<std::uint8_t>(a), codes.at<std::uint8_t>(b)));
+    regionOf[part] = labels.at<int>(a);
+  });
+  for (int part = 1; part < count; ++part)
+    if (stats.at<int>(part, cv::CC_STAT_AREA) >= minArea && contacts[part] > 0 && steps[part] / contacts[part] > maxStep)
+      winner[regionOf[part]] = 255;
+}
+
+void assignRegions(const cv::Mat& codes, const std::vector<Candidate>& candidates, int group,
+                   const SegmentationOptions& options, cv::Mat& owner) {
   std::vector<std::uint8_t> inGroup(256, 0);
   int members = 0;
   for (std::size_t k = 0; k < candidates.size(); ++k)
@@ -268,42 +396,9 @@ void assignRegions(const cv::Mat& codes, const std::vector<Candidate>& candidate
   cv::Mat labels;
   const int regions = cv::connectedComponents(groupMask, labels, 8, CV_32S);
   const int count = static_cast<int>(candidates.size());
-  std::vector<int> votes(static_cast<std::size_t>(regions) * count, 0);
-  std::vector<double> seamSteps(regions, 0.0);
-  std::vector<int> seamPairs(regions, 0);
-  // The hue step across each seam between owners, between the two pixels
-  // that meet there. (Measuring between pixels further apart, so that the
-  // blur of an edge counts whole, was tried: it made the shaded candies of
-  // smarties.png look like two objects more often than it told touching
-  // objects apart.)
-  constexpr int kReach = 0;
-  auto seam = [&](int label, std::uint8_t ownerA, std::uint8_t ownerB, cv::Point before, cv::Point after) {
-    if (ownerA == ownerB) return;
-    if (!cv::Rect({0, 0}, owner.size()).contains(before) || !cv::Rect({0, 0}, owner.size()).contains(after)) return;
-    if (labels.at<int>(before) != label || labels.at<int>(after) != label) return;
-    seamSteps[label] += std::abs(circularHueDistance(codes.at<std::uint8_t>(before), codes.at<std::uint8_t>(after)));
-    ++seamPairs[label];
-  };
-  for (int y = 0; y < owner.rows; ++y) {
-    const std::uint8_t* o = owner.ptr<std::uint8_t>(y);
-    const int* l = labels.ptr<int>(y);
-    const bool hasBelow = y + 1 < owner.rows;
-    const std::uint8_t* oBelow = hasBelow ? owner.ptr<std::uint8_t>(y + 1) : nullptr;
-    const int* lBelow = hasBelow ? labels.ptr<int>(y + 1) : nullptr;
-    for (int x = 0; x < owner.cols; ++x) {
-      if (l[x] == 0) continue;
-      ++votes[static_cast<std::size_t>(l[x]) * count + o[x]];
-      if (x + 1 < owner.cols && l[x + 1] == l[x])
-        seam(l[x], o[x], o[x + 1], {x - kReach, y}, {x + 1 + kReach, y});
-      if (hasBelow && lBelow[x] == l[x]) seam(l[x], o[x], oBelow[x], {x, y - kReach}, {x, y + 1 + kReach});
-    }
-  }
-  std::vector<std::uint8_t> winner(regions, 255);
-  for (int r = 1; r < regions; ++r) {
-    if (seamPairs[r] == 0 || seamSteps[r] / seamPairs[r] > maxSeamStep) continue;
-    const auto first = votes.begin() + static_cast<std::ptrdiff_t>(r) * count;
-    winner[r] = static_cast<std::uint8_t>(std::max_element(first, first + count) - first);
-  }
+  const RegionSeams seams = measureSeams(codes, owner, labels, regions, count);
+  std::vector<std::uint8_t> winner = smoothWinners(seams, regions, count, options.maxSeamStep);
+  requireSmoothContact(codes, owner, labels, options.maxSeamStep, options.blobs.minArea, winner);
   for (int y = 0; y < owner.rows; ++y) {
     std::uint8_t* o = owner.ptr<std::uint8_t>(y);
     const int* l = labels.ptr<int>(y);
@@ -343,7 +438,7 @@ void robustObjects(const cv::Mat& codes, const SegmentationOptions& options, Seg
   cv::Mat owner = ownerOfPixels(codes, splitSharedHues(histogram, candidates));
   for (std::size_t k = 0; k < candidates.size(); ++k)
     if (candidates[k].group == static_cast<int>(k))
-      assignRegions(codes, candidates, static_cast<int>(k), options.maxSeamStep, owner);
+      assignRegions(codes, candidates, static_cast<int>(k), options, owner);
   // Background first (rule 6), so that a wall's size does not make every
   // object look like noise next to it (rule 5 compares with the largest).
   const double roiPixels = static_cast<double>(result.roi.area());
@@ -366,7 +461,13 @@ void robustObjects(const cv::Mat& codes, const SegmentationOptions& options, Seg
     object.interval = s.interval;
     object.uncertainty = s.uncertainty;
     object.colour = colourName(s.interval);
-    object.blobs = describeBlobs(regions[k], filter, result.roi.tl(), &object.mask);
+    // Rule 5 in two steps: an object exists when its largest region is above
+    // the ROI's noise size; its other regions are kept against its own
+    // largest. A bottle cut in two by its label and a glass in front keeps
+    // its lower part (1900 px), which 10 % of the fridge's shelf edge
+    // (19600 px) dropped; skills/object_features groups such parts.
+    if (regions[k].largestArea() >= filter.keepFrom(0))
+      object.blobs = describeBlobs(regions[k], options.blobs, result.roi.tl(), &object.mask);
     if (!object.blobs.empty())
       result.objects.push_back(std::move(object));
     else if (regions[k].count() <= 1)
@@ -390,6 +491,44 @@ int openLoopIncrement(const cv::Mat& codes, const SweepSpec& spec) {
 }
 
 }  // namespace
+
+double whiteLevel(const cv::Mat& bgr) {
+  requireColourImage(bgr, "image");
+  // Weakly saturated: S = 1 - 3 min / sum below 0.25, as neutralGains()
+  // takes it (a lamp's cast adds some saturation to white).
+  constexpr int kStep = 4;
+  std::vector<std::int64_t> histogram(256, 0);
+  std::int64_t neutral = 0;
+  for (int y = 0; y < bgr.rows; y += kStep) {
+    const std::uint8_t* p = bgr.ptr<std::uint8_t>(y);
+    for (int x = 0; x < bgr.cols; x += kStep) {
+      const std::uint8_t* q = p + 3 * x;
+      const int total = q[0] + q[1] + q[2];
+      const int lowest = std::min(q[0], std::min(q[1], q[2]));
+      if (total == 0 || 4 * 3 * lowest < 3 * total) continue;
+      ++histogram[(total + 1) / 3];
+      ++neutral;
+    }
+  }
+  // The bright half: grey shadows and black are neutral too, but say
+  // nothing about how bright the light is.
+  std::int64_t seen = 0, count = 0;
+  double sum = 0;
+  for (int level = 255; level >= 0 && seen < (neutral + 1) / 2; --level) {
+    seen += histogram[level];
+    count += histogram[level];
+    sum += static_cast<double>(level) * histogram[level];
+  }
+  return count == 0 ? 0.0 : sum / count;
+}
+
+AchromaticLimits relativeToWhite(const AchromaticLimits& limits, double white) {
+  if (!(white > 0.0)) return limits;
+  AchromaticLimits scaled = limits;
+  const double scale = std::clamp(white / kNominalWhite, kMinWhiteScale, 1.0);
+  scaled.minIntensity = static_cast<int>(std::lround(limits.minIntensity * scale));
+  return scaled;
+}
 
 const char* toString(SegmentationMode mode) {
   switch (mode) {
@@ -432,6 +571,13 @@ Segmentation segment(const cv::Mat& bgr, const cv::Rect& roi, const Segmentation
   Segmentation result;
   const cv::Mat crop = bgr(roi);
   if (robust && options.removeColourCast) result.gains = neutralGains(crop);
+  // Robust: the intensity limit follows the light. A fixed limit of 30 made
+  // every object of the dim fridge (bottle at I~25 under a white of ~100)
+  // achromatic, so nothing was found.
+  if (limits.enabled) {
+    result.whiteLevel = whiteLevel(crop);
+    limits = relativeToWhite(limits, result.whiteLevel);
+  }
   const cv::Mat codes = hueCodes(crop, limits, result.gains);
 
   result.roi = roi;

@@ -42,7 +42,8 @@ struct SegmentationOptions {
   /// the increments around the minimum where I stays within this of it.
   double floorTolerance = 0.1;
   /// Robust: hue neighbours' pixels in one connected region are one object
-  /// when the hue steps across their seams by at most this on average.
+  /// when the hue steps across their seams by at most this on average, over
+  /// the region and where each part meets the majority's body.
   double maxSeamStep = 8.0;
   /// Robust: a minimum with I above this (fewer than half its segmented
   /// pixels surrounded) is a fringe along other objects' edges.
@@ -82,6 +83,9 @@ struct Segmentation {
   SegmentationMode mode = SegmentationMode::Robust;
   int width = 20;
   ColourGains gains;              ///< colour cast removed first (robust)
+  /// Robust: the scene's white level (whiteLevel()), 0 when not measured;
+  /// the achromatic intensity limit was scaled by it (relativeToWhite()).
+  double whiteLevel = 0.0;
   Characteristic characteristic;  ///< I(i) over the ROI
   std::vector<int> minima;        ///< every local minimum of I
   std::vector<SegmentedObject> objects;
@@ -91,6 +95,20 @@ struct Segmentation {
 /// Throws InvalidInput unless `roi` is non-empty, at least 3x3 and inside an
 /// image of `size`; the message gives both.
 void requireRoiInside(const cv::Rect& roi, const cv::Size& size);
+
+/// The white level of a scene: the mean HSI intensity of the bright half of
+/// its weakly saturated pixels (walls, shelves, labels), 0 when it has none.
+/// Every 4th pixel of every 4th row is sampled. Throws InvalidInput for
+/// anything but an 8-bit colour image.
+double whiteLevel(const cv::Mat& bgr);
+
+/// Robust mode: `limits` with the intensity limit scaled by the white level
+/// (white / kNominalWhite, within [kMinWhiteScale, 1]), so that in dim light
+/// objects darker than the fixed limit but well above the scene's black
+/// keep their hue. A white level of 0 (not measured) leaves them as they are.
+constexpr double kNominalWhite = 200.0;
+constexpr double kMinWhiteScale = 0.25;
+AchromaticLimits relativeToWhite(const AchromaticLimits& limits, double whiteLevel);
 
 /// The mask (CV_8UC1, 255 = segmented) of `interval` on a BGR image, with
 /// the same achromatic limits and colour gains a robust segmentation used:
