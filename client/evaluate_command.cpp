@@ -27,6 +27,13 @@ const PaperRow* paperRow(const std::string& cls) {
 
 bool isTarget(const ObjectTruth& o) { return o.cls != "clutter" && o.cls != "tray"; }
 
+/// What is compared with the truth, said in the output.
+constexpr const char* kMatching =
+    "each target is the segmented object whose mask overlaps its visible truth mask most (IoU above 0.3)";
+constexpr const char* kMeasure =
+    "height (length for a lying handle) of the box of the object's grouped blobs, in px; in cm from the top "
+    "and bottom edges triangulated with their own bands' disparities (length: box width at the centroid's depth)";
+
 double overlap(const cv::Mat& a, const cv::Mat& b) {
   const int either = cv::countNonZero(a | b);
   return either == 0 ? 0.0 : double(cv::countNonZero(a & b)) / either;
@@ -54,7 +61,7 @@ Evaluation evaluateObject(const ObjectTruth& truth, const CycleResult& cycle, co
     e.lo = f.interval.lo;
     e.hi = f.interval.hi;
     const bool lying = e.measure == "length";
-    e.sizePx = lying ? f.dominant.bbox.width : f.dominant.bbox.height;
+    e.sizePx = lying ? f.extent.bbox.width : f.extent.bbox.height;
     e.sizeCm = f.metric ? 100.0 * (lying ? f.metric->width : f.metric->height) : 0.0;
   }
   return e;
@@ -118,6 +125,7 @@ nlohmann::json toJson(const std::vector<Evaluation>& results) {
         row["error_percent"] = e.errorPercent();
         ++measured;
         within += std::abs(e.errorPercent()) <= 3.0;
+        row["within_3_percent"] = std::abs(e.errorPercent()) <= 3.0;
         worst = std::max(worst, std::abs(e.errorPercent()));
       }
     }
@@ -127,7 +135,7 @@ nlohmann::json toJson(const std::vector<Evaluation>& results) {
   }
   return {{"objects", rows},
           {"summary", {{"objects", results.size()}, {"measured", measured}, {"within_3_percent", within},
-                       {"max_error_percent", worst}}}};
+                       {"max_error_percent", worst}, {"matching", kMatching}, {"measure", kMeasure}}}};
 }
 
 void runEvaluate(const EvaluateRequest& request, std::ostream& out) {
@@ -160,7 +168,8 @@ void runEvaluate(const EvaluateRequest& request, std::ostream& out) {
   const auto& s = j["summary"];
   out << s["within_3_percent"].get<int>() << " of " << s["measured"].get<int>() << " measured objects within 3% of the truth ("
       << s["objects"].get<std::size_t>() << " targets); largest error " << fixed(s["max_error_percent"].get<double>(), 1)
-      << "%\n";
+      << "%\n"
+      << "matching: " << kMatching << "\nmeasure: " << kMeasure << "\n";
 }
 
 }  // namespace fv

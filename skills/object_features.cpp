@@ -1,5 +1,8 @@
 #include "skills/object_features.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "skills/colour.hpp"
 #include "skills/errors.hpp"
 
@@ -13,7 +16,7 @@ ObjectFeatures planar(const SegmentedObject& o) {
   f.uncertainty = o.uncertainty;
   f.area = o.area();
   f.blobCount = static_cast<int>(o.blobs.size());
-  if (!o.blobs.empty()) f.dominant = o.blobs.front();
+  if (!o.blobs.empty()) f.dominant = f.extent = o.blobs.front();
   return f;
 }
 
@@ -22,9 +25,63 @@ std::string describe(const cv::Rect& r) {
          std::to_string(r.y);
 }
 
+/// Whether `blob` continues `group` above or below it (see groupParts).
+bool continues(const cv::Rect& group, const cv::Rect& blob, const GroupingOptions& o) {
+  const int shared = std::min(group.br().x, blob.br().x) - std::max(group.x, blob.x);
+  if (shared < o.minColumnOverlap * std::min(group.width, blob.width)) return false;
+  const int gap = std::max(blob.y - group.br().y, group.y - blob.br().y);  // < 0: rows overlap
+  return gap <= o.maxGapPerWidth * group.width;
+}
+
+/// `blob` moved by `shift` (full image <-> band coordinates).
+Blob shifted(Blob blob, const cv::Point& shift) {
+  blob.bbox += shift;
+  blob.centroid += cv::Point2d(shift);
+  return blob;
+}
+
 }  // namespace
 
 cv::Rect rightBandFor(const cv::Rect& roi) { return {0, roi.y, roi.br().x, roi.height}; }
+
+std::vector<std::size_t> groupParts(const std::vector<Blob>& blobs, const std::vector<std::optional<double>>& d,
+                                    const GroupingOptions& o) {
+  if (blobs.size() != d.size())
+    throw InvalidInput("grouping needs one disparity per blob, got " + std::to_string(d.size()) + " for " +
+                       std::to_string(blobs.size()) + " blobs");
+  if (blobs.empty()) return {};
+  std::vector<std::size_t> members{0};
+  cv::Rect group = blobs[0].bbox;
+  std::vector<bool> taken(blobs.size(), false);
+  taken[0] = true;
+  // Grow until no blob joins: a piece may continue the group only once a
+  // piece between them has joined.
+  for (bool grew = d[0].has_value(); grew;) {
+    grew = false;
+    for (std::size_t k = 1; k < blobs.size(); ++k) {
+      if (taken[k] || !d[k] || std::abs(*d[k] - *d[0]) > o.maxDisparityShare * *d[0]) continue;
+      if (!continues(group, blobs[k].bbox, o)) continue;
+      taken[k] = grew = true;
+      members.push_back(k);
+      group |= blobs[k].bbox;
+    }
+  }
+  return members;
+}
+
+Blob unionOf(const std::vector<Blob>& blobs, const std::vector<std::size_t>& members) {
+  if (members.empty()) throw InvalidInput("a union of no blobs");
+  Blob out = blobs.at(members.front());
+  cv::Point2d weighted = out.centroid * out.area;
+  for (std::size_t i = 1; i < members.size(); ++i) {
+    const Blob& b = blobs.at(members[i]);
+    out.area += b.area;
+    out.bbox |= b.bbox;
+    weighted += b.centroid * b.area;
+  }
+  out.centroid = weighted / out.area;
+  return out;
+}
 
 std::vector<ObjectFeatures> planarFeatures(const Segmentation& segmentation) {
   std::vector<ObjectFeatures> out;
@@ -34,7 +91,7 @@ std::vector<ObjectFeatures> planarFeatures(const Segmentation& segmentation) {
 
 std::vector<ObjectFeatures> stereoFeatures(const Segmentation& seg, const cv::Mat& rightBand, const cv::Rect& band,
                                            const RectifiedGeometry& geometry, const AchromaticLimits& limits,
-                                           const StereoMatchOptions& match) {
+                                           const StereoMatchOptions& match, const GroupingOptions& grouping) {
   requireColourImage(rightBand, "right image band");
   if (rightBand.size() != band.size())
     throw InvalidInput("right image band is " + std::to_string(rightBand.cols) + "x" +
@@ -44,6 +101,9 @@ std::vector<ObjectFeatures> stereoFeatures(const Segmentation& seg, const cv::Ma
     throw InvalidInput("right image band " + describe(band) + " does not hold " + describe(needed) +
                        ", the ROI's rows left of its right edge");
   geometry.validate();
+  // The right image sees the same light: the same white-level limits (a
+  // fixed limit found the dim fridge's objects in the left image only).
+  const AchromaticLimits rightLimits = relativeToWhite(limits, seg.whiteLevel);
   // Work in the band's coordinates: the principal point moves with it.
   RectifiedGeometry local = geometry;
   local.cx -= band.x;
@@ -55,11 +115,16 @@ std::vector<ObjectFeatures> stereoFeatures(const Segmentation& seg, const cv::Ma
     if (!o.blobs.empty()) {
       cv::Mat leftMask = cv::Mat::zeros(band.size(), CV_8UC1);
       o.mask.copyTo(leftMask(seg.roi - origin));
-      const cv::Mat rightMask = thresholdInterval(rightBand, o.interval, limits, seg.gains);
-      Blob blob = o.blobs.front();
-      blob.bbox -= origin;
-      blob.centroid -= cv::Point2d(origin);
-      f.metric = measureBlob(leftMask, blob, rightMask, local, match);
+      const cv::Mat rightMask = thresholdInterval(rightBand, o.interval, rightLimits, seg.gains);
+      std::vector<std::optional<double>> disparities;
+      for (const Blob& blob : o.blobs) {
+        const auto m = measureBlob(leftMask, shifted(blob, -origin), rightMask, local, match);
+        disparities.push_back(m ? std::optional<double>(m->disparity) : std::nullopt);
+      }
+      const std::vector<std::size_t> members = groupParts(o.blobs, disparities, grouping);
+      f.extent = unionOf(o.blobs, members);
+      f.groupedBlobs = static_cast<int>(members.size());
+      f.metric = measureBlob(leftMask, shifted(f.extent, -origin), rightMask, local, match);
       if (f.metric) f.metric->rightBox += origin;
     }
     out.push_back(f);

@@ -21,8 +21,37 @@ struct ObjectFeatures {
   int area = 0;              ///< all blobs of the object
   int blobCount = 0;
   Blob dominant;             ///< full-image coordinates
-  std::optional<MetricFeatures> metric;  ///< empty: not found in the right image
+  /// The region of the physical object: the dominant blob and the blobs
+  /// grouped with it (groupParts), as one blob (area, union box,
+  /// area-weighted centroid; moments are the dominant's). The paper's
+  /// height is this box's. Planar features: the dominant blob alone.
+  Blob extent;
+  int groupedBlobs = 1;      ///< blobs in `extent`
+  std::optional<MetricFeatures> metric;  ///< of `extent`; empty: not found in the right image
 };
+
+/// When two blobs of one object are parts of one physical object: a label
+/// band, an occluder in front or a highlight cuts a bottle's colour region
+/// into pieces above each other, and the dominant piece alone is too short
+/// (the fridge's bottle: 15.7 cm of 28).
+struct GroupingOptions {
+  double minColumnOverlap = 0.5;  ///< of the narrower blob's columns
+  double maxGapPerWidth = 1.5;    ///< vertical gap over the group's width
+  double maxDisparityShare = 0.05;  ///< |d - d_dominant| / d_dominant
+};
+
+/// Indices of `blobs` (dominant first) that form one physical object with
+/// blobs[0]: grown from it by blobs whose columns overlap the group's, that
+/// are at most maxGapPerWidth x the group's width above or below it, and
+/// whose disparity (empty: not measured, never grouped) is close to the
+/// dominant's. Always holds 0 when `blobs` is not empty. Throws
+/// InvalidInput when the two lists differ in length.
+std::vector<std::size_t> groupParts(const std::vector<Blob>& blobs,
+                                    const std::vector<std::optional<double>>& disparities,
+                                    const GroupingOptions& options = {});
+
+/// The blobs `members` of `blobs` as one region (see ObjectFeatures::extent).
+Blob unionOf(const std::vector<Blob>& blobs, const std::vector<std::size_t>& members);
 
 /// The 2D features of every object of `segmentation` (no stereo).
 std::vector<ObjectFeatures> planarFeatures(const Segmentation& segmentation);
@@ -31,12 +60,14 @@ std::vector<ObjectFeatures> planarFeatures(const Segmentation& segmentation);
 /// the right image (full-image coordinates); it must hold the ROI's rows
 /// and every column left of the ROI's right edge, where the object can be
 /// seen (disparity > 0). `limits` are the achromatic limits the
-/// segmentation used. Throws InvalidInput when the band does not hold them
+/// segmentation was asked for; its white level scales them as it did for
+/// the left image (relativeToWhite), since both images see one light. Throws InvalidInput when the band does not hold them
 /// or is not a colour image.
 std::vector<ObjectFeatures> stereoFeatures(const Segmentation& segmentation, const cv::Mat& rightBand,
                                            const cv::Rect& band, const RectifiedGeometry& geometry,
                                            const AchromaticLimits& limits = {},
-                                           const StereoMatchOptions& match = {});
+                                           const StereoMatchOptions& match = {},
+                                           const GroupingOptions& grouping = {});
 
 /// The part of a right image that stereoFeatures needs for `roi`.
 cv::Rect rightBandFor(const cv::Rect& roi);

@@ -91,6 +91,45 @@ cv::Rect rightBoxOf(const cv::Mat& rightMask, const cv::Rect& leftBox, int d) {
   return points.empty() ? cv::Rect() : cv::boundingRect(points) + window.tl();
 }
 
+/// The rows of `box` that place its top (top = true) or bottom edge.
+cv::Rect bandOf(const cv::Rect& box, bool top, const StereoMatchOptions& o) {
+  const int rows = std::min(box.height, std::max(o.minBandRows, static_cast<int>(std::lround(o.bandShare * box.height))));
+  return {box.x, top ? box.y : box.br().y - rows, box.width, rows};
+}
+
+/// Sub-pixel disparity of one band, searched around the whole blob's.
+double bandDisparity(const cv::Mat& leftMask, const cv::Rect& band, const cv::Mat& rightMask, int around,
+                     const StereoMatchOptions& o) {
+  const int lo = std::max(1, around - o.bandSearch), hi = std::min(band.br().x - 1, around + o.bandSearch);
+  return refine(leftMask, band, rightMask, bestShift(leftMask, band, rightMask, lo, hi).first);
+}
+
+/// A point on the image row `y` (an edge: pixel centre -/+ 0.5) at the
+/// column `x`, at disparity d, in the left camera frame.
+Eigen::Vector3d pointAt(const RectifiedGeometry& g, double x, double y, double d) {
+  const double z = g.focalPx * g.baseline / d;
+  return {(x - g.cx) * z / g.focalPx, (y - g.cy) * z / g.focalPx, z};
+}
+
+/// Height from the top and bottom edges at their own depths. Uncertainty:
+/// Y = (y - cy) B / d, so each edge moves by (y - cy) B dd / d^2 with the
+/// disparity resolution dd, and by a pixel (Z / f) for the edge's place.
+void measureHeight(const cv::Mat& leftMask, const cv::Rect& box, const cv::Mat& rightMask,
+                   const RectifiedGeometry& g, const StereoMatchOptions& o, int shift, MetricFeatures& m) {
+  m.topDisparity = bandDisparity(leftMask, bandOf(box, true, o), rightMask, shift, o);
+  m.bottomDisparity = bandDisparity(leftMask, bandOf(box, false, o), rightMask, shift, o);
+  const double x = box.x + 0.5 * (box.width - 1);
+  const double yTop = box.y - 0.5, yBottom = box.br().y - 0.5;
+  m.top = pointAt(g, x, yTop, m.topDisparity);
+  m.bottom = pointAt(g, x, yBottom, m.bottomDisparity);
+  m.height = m.bottom.y() - m.top.y();
+  auto edgeError = [&](double y, double d, double z) {
+    return std::hypot((y - g.cy) * g.baseline * o.disparityResolution / (d * d), z / g.focalPx);
+  };
+  m.heightUncertainty = std::hypot(edgeError(yTop, m.topDisparity, m.top.z()),
+                                   edgeError(yBottom, m.bottomDisparity, m.bottom.z()));
+}
+
 }  // namespace
 
 void RectifiedGeometry::validate() const {
@@ -144,11 +183,11 @@ std::optional<MetricFeatures> measureBlob(const cv::Mat& leftMask, const Blob& b
   m.position = triangulate(g, blob.centroid, blob.centroid - cv::Point2d(m.disparity, 0));
   const double depth = m.position.z();
   const double metresPerPixel = depth / g.focalPx;
-  m.height = blob.bbox.height * metresPerPixel;
   m.width = blob.bbox.width * metresPerPixel;
   m.depthUncertainty = depth * depth * o.disparityResolution / (g.focalPx * g.baseline);
   // Scale error from depth, plus one pixel of box.
-  m.sizeUncertainty = std::hypot(m.height * m.depthUncertainty / depth, metresPerPixel);
+  m.sizeUncertainty = std::hypot(m.width * m.depthUncertainty / depth, metresPerPixel);
+  measureHeight(leftMask, box, rightMask, g, o, shift, m);
   return m;
 }
 

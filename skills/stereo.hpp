@@ -37,21 +37,39 @@ struct StereoMatchOptions {
   double maxDisparity = 400.0;  ///< px: about 0.25 m for f = 820, B = 0.12
   double minOverlap = 0.5;      ///< IoU of the left blob and its match
   double disparityResolution = 0.5;  ///< px, for the uncertainties
+  /// The top and bottom bands whose own disparities place the top and the
+  /// bottom of the object: this share of the box's rows, at least
+  /// `minBandRows`.
+  double bandShare = 0.03;
+  int minBandRows = 3;
+  /// px: a band's disparity is searched this far around the whole blob's
+  /// (an object is not deeper than it is wide or tall).
+  int bandSearch = 12;
 };
 
 struct MetricFeatures {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< centroid, left camera frame, m
   double disparity = 0.0;         ///< px, sub-pixel
   double depthUncertainty = 0.0;  ///< m: Z^2 * dd / (f * B)
-  double height = 0.0;            ///< m: bounding-box height at the blob's depth
-  double width = 0.0;             ///< m
-  double sizeUncertainty = 0.0;   ///< m, on height and width
+  /// The top and bottom edges of the box, each triangulated with the
+  /// disparity of its own band of rows (left camera frame, m; y down).
+  Eigen::Vector3d top = Eigen::Vector3d::Zero(), bottom = Eigen::Vector3d::Zero();
+  double topDisparity = 0.0, bottomDisparity = 0.0;  ///< px, sub-pixel
+  /// m: bottom.y - top.y. A camera looking down on a cylinder sees the far
+  /// rim of its top as the top of the box: that point is deeper than the
+  /// centroid, and the box height at the centroid's depth overestimates
+  /// (6 % for the fridge's glass, 15 % on the tray).
+  double height = 0.0;
+  double heightUncertainty = 0.0;  ///< m: both bands' disparity resolution and a pixel at each edge
+  double width = 0.0;             ///< m: box width at the centroid's depth
+  double sizeUncertainty = 0.0;   ///< m, on the width
   cv::Rect rightBox;              ///< the match in the right image
   double overlap = 0.0;           ///< IoU of the left blob and its match
 };
 
 /// Finds the left blob (its pixels in `leftMask`, full image, CV_8UC1) in
-/// `rightMask` along the same rows and measures it. Empty when no shift
+/// `rightMask` along the same rows and measures it: the whole blob's
+/// disparity places its centroid, its top and bottom bands' their edges. Empty when no shift
 /// within the disparity range overlaps it by `minOverlap`.
 /// Throws InvalidInput when the masks' sizes or types disagree.
 std::optional<MetricFeatures> measureBlob(const cv::Mat& leftMask, const Blob& leftBlob,
