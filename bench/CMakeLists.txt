@@ -17,3 +17,10 @@ target_compile_definitions(fv_bench_roi PRIVATE
   FV_SAMPLE_DIR="${FV_SAMPLE_DIR}"
   FV_FIXTURE_DIR="${PROJECT_SOURCE_DIR}/tests/fixtures")
 set_target_properties(fv_bench_roi PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# Speed of grab + decode + rectify and of the stereo measurement
+# (docs/results-metric.md). Run by hand,
+#   build/fv_bench_camera --benchmark_min_time=1
+add_executable(fv_bench_camera bench_camera.cpp)
+target_link_libraries(fv_bench_camera PRIVATE fv_camera fv_skills benchmark::benchmark)
+set_target_properties(fv_bench_camera PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
