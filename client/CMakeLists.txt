@@ -1,7 +1,9 @@
 # The CLI (and, later, the Sequencer and HMI client).
 add_library(fv_client
   camera_commands.cpp
+  demo_command.cpp
   evaluate_command.cpp
+  hmi_commands.cpp
   output_files.cpp
   run_command.cpp
   scenario.cpp

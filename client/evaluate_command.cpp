@@ -8,6 +8,8 @@
 #include "camera/scene.hpp"
 #include "camera/synthetic_scene.hpp"
 #include "client/vision_cycle.hpp"
+#include "skills/container.hpp"
+#include "skills/container_catalogue.hpp"
 #include "server/stereo_sources.hpp"
 
 namespace fv {
@@ -73,6 +75,22 @@ std::string fixed(double v, int digits) {
   return text;
 }
 
+/// The ROI the robot would have: the container found by its model image
+/// (DefineROI, issue 4) where the catalogue knows the scene's container;
+/// the whole view otherwise (the tray scene has no container). NotFound
+/// fails the evaluation: a missed container is a result, not a fallback.
+cv::Rect evaluationRoi(const RenderedScene& rendered, const std::vector<ContainerSpec>& catalogue) {
+  const SceneTruth& truth = rendered.truth;
+  const auto spec = std::find_if(catalogue.begin(), catalogue.end(),
+                                 [&](const ContainerSpec& s) { return s.name == truth.containerName; });
+  if (spec == catalogue.end() || rendered.modelImage.empty()) return cv::Rect({0, 0}, rendered.left.size());
+  const ContainerModel model(*spec, rendered.modelImage);
+  Intrinsics intrinsics;
+  intrinsics.K = cv::Matx33d(rendered.calibration->K1);
+  intrinsics.distortion.assign(rendered.calibration->D1.begin<double>(), rendered.calibration->D1.end<double>());
+  return findContainer(model, rendered.left, intrinsics).rect;
+}
+
 }  // namespace
 
 double Evaluation::errorPercent() const {
@@ -83,14 +101,14 @@ std::vector<Evaluation> evaluateScenes(const EvaluateRequest& request) {
   const std::vector<std::string> scenes = request.scenes.empty() ? builtinSceneNames() : request.scenes;
   const std::vector<std::string> lightings = request.lightings.empty() ? lightingNames() : request.lightings;
   const RectifiedGeometry geometry = geometryOf(syntheticCalibration());
+  const std::vector<ContainerSpec> catalogue = loadCatalogue(sourceCatalogueDir());
   std::vector<Evaluation> out;
   for (const std::string& sceneName : scenes) {
     const Scene scene = loadBuiltinScene(sceneName);
     for (const std::string& lighting : lightings) {
       const RenderedScene rendered = renderScene(scene, lightingByName(lighting));
       const SceneTruth& truth = rendered.truth;
-      const cv::Rect roi = truth.containerBoxLeft.empty() ? cv::Rect({0, 0}, rendered.left.size())
-                                                          : truth.containerBoxLeft;
+      const cv::Rect roi = evaluationRoi(rendered, catalogue);
       StereoFrame frame;
       frame.left = rendered.left;
       frame.right = rendered.right;
@@ -140,11 +158,15 @@ nlohmann::json toJson(const std::vector<Evaluation>& results) {
 
 void runEvaluate(const EvaluateRequest& request, std::ostream& out) {
   const std::vector<Evaluation> results = evaluateScenes(request);
-  const nlohmann::json j = toJson(results);
   if (request.json) {
-    out << j.dump() << "\n";
+    out << toJson(results).dump() << "\n";
     return;
   }
+  printEvaluationTable(results, out);
+}
+
+void printEvaluationTable(const std::vector<Evaluation>& results, std::ostream& out) {
+  const nlohmann::json j = toJson(results);
   out << "scene    lighting object      colour   interval   px    cm      truth cm  error   paper (interval, px, cm / truth cm)\n";
   for (const Evaluation& e : results) {
     char line[256];

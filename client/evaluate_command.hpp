@@ -34,5 +34,7 @@ struct Evaluation {
 std::vector<Evaluation> evaluateScenes(const EvaluateRequest& request);
 nlohmann::json toJson(const std::vector<Evaluation>& results);
 void runEvaluate(const EvaluateRequest& request, std::ostream& out);
+/// The table runEvaluate prints, with its summary lines.
+void printEvaluationTable(const std::vector<Evaluation>& results, std::ostream& out);
 
 }  // namespace fv

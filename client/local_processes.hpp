@@ -1,8 +1,9 @@
 #pragma once
-// Real processes for the integration tests: a private omniNames on a free
-// loopback port with a temporary data folder, and friend-vision servers.
-// Each child is stopped by its pid (SIGTERM, then SIGKILL after 5 s) and
-// reaped; children also die with the test (PR_SET_PDEATHSIG).
+// Processes this program starts and stops itself: a private omniNames on a
+// free loopback port with a data folder of its own, and friend-vision skill
+// servers (`friend-vision demo`, and the integration tests). Each child is
+// stopped by its pid (SIGTERM, then SIGKILL after 5 s) and reaped, never by
+// name; children also die with their parent (PR_SET_PDEATHSIG).
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netinet/in.h>
@@ -13,6 +14,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -21,7 +23,7 @@
 #include <thread>
 #include <vector>
 
-namespace fv::test {
+namespace fv {
 
 /// A free TCP port on 127.0.0.1 (bound and released; the caller binds it
 /// right after, so a race with another process is unlikely but possible).
@@ -58,6 +60,7 @@ class ChildProcess {
     if (::pipe(out) != 0) throw std::runtime_error("pipe failed");
     pid_ = ::fork();
     if (pid_ < 0) throw std::runtime_error("fork failed");
+    if (pid_ > 0) started().push_back(pid_);
     if (pid_ == 0) {
       ::prctl(PR_SET_PDEATHSIG, SIGTERM);
       ::dup2(out[1], STDOUT_FILENO);
@@ -126,9 +129,18 @@ class ChildProcess {
     return "";
   }
 
+  /// Every child started and not stopped yet, for a signal handler that
+  /// must stop them all (kill() is async-signal-safe).
+  static std::vector<pid_t>& started() {
+    static std::vector<pid_t> pids;
+    return pids;
+  }
+
   /// Sends `signal` and reaps the child; SIGKILL if it is still there after 5 s.
   void stop(int signal = SIGTERM) {
     if (pid_ > 0) {
+      auto& pids = started();
+      pids.erase(std::remove(pids.begin(), pids.end(), pid_), pids.end());
       ::kill(pid_, signal);
       for (int k = 0; k < 500; ++k) {
         if (::waitpid(pid_, nullptr, WNOHANG) == pid_) { pid_ = -1; break; }
@@ -193,4 +205,4 @@ class NamingService {
   ChildProcess process_;
 };
 
-}  // namespace fv::test
+}  // namespace fv

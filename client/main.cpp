@@ -8,6 +8,8 @@
 
 #include "client/camera_commands.hpp"
 #include "client/roi_command.hpp"
+#include "client/demo_command.hpp"
+#include "client/hmi_commands.hpp"
 #include "client/run_command.hpp"
 #include "client/scene_commands.hpp"
 #include "client/segment_command.hpp"
@@ -64,6 +66,7 @@ void addServe(CLI::App& app, fv::ServeRequest& request) {
   cmd->add_option("--source", request.source, "camera source of AcquireStereo (see docs/operations.md)")
       ->default_val("synthetic");
   cmd->add_option("--calibration", request.calibration, "stereo calibration YAML for the source");
+  cmd->add_option("--db", request.db, "World Model file: serve the WorldModel too");
   request.catalogue = fv::sourceCatalogueDir();
   cmd->add_option("--catalogue", request.catalogue, "container catalogue folder of DefineROI")->capture_default_str();
   auto* every = cmd->add_option_function<double>(
@@ -90,6 +93,8 @@ int main(int argc, char** argv) {
   fv::addSceneCommands(app);
   fv::addRoiCommand(app);
   fv::addRunCommand(app);
+  fv::addHmiCommands(app);
+  fv::addDemoCommand(app);
   fv::ServeRequest serve;
   addServe(app, serve);
   try {

@@ -6,6 +6,7 @@ add_library(fv_server
   serve.cpp
   skill_servants.cpp
   stereo_sources.cpp
+  world_model_servant.cpp
 )
 target_include_directories(fv_server PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(fv_server PUBLIC fv_idl fv_skills fv_camera)
+target_link_libraries(fv_server PUBLIC fv_idl fv_skills fv_camera fv_worldmodel)

@@ -5,6 +5,7 @@
 #include <ostream>
 
 #include "server/skill_servants.hpp"
+#include "server/world_model_servant.hpp"
 #include "server/stereo_sources.hpp"
 #include "skills/container_catalogue.hpp"
 #include "skills/errors.hpp"
@@ -12,8 +13,14 @@
 namespace fv {
 namespace {
 
-std::vector<std::string> chosenSkills(const std::vector<std::string>& asked) {
-  if (asked.empty()) return servableSkills();
+std::vector<std::string> chosenSkills(const std::vector<std::string>& asked, bool haveDb) {
+  if (asked.empty()) {
+    std::vector<std::string> all = servableSkills();
+    if (!haveDb) all.pop_back();  // the WorldModel, last: it needs its file
+    return all;
+  }
+  if (!haveDb && std::find(asked.begin(), asked.end(), "WorldModel") != asked.end())
+    throw InvalidInput("the WorldModel needs its file: give --db FILE");
   for (const std::string& name : asked)
     if (std::find(servableSkills().begin(), servableSkills().end(), name) == servableSkills().end()) {
       std::string known;
@@ -39,7 +46,9 @@ struct Servants {
 PortableServer::Servant makeServant(const std::string& skill, const ServeRequest& request, Servants& servants) {
   if (skill == "ClosedLoopSegment") return servants.make<corba::ClosedLoopSegmentServant>();
   if (skill == "ExtractFeatures") return servants.make<corba::ExtractFeaturesServant>();
-  if (skill == "DefineROI") return servants.make<corba::DefineROIServant>(request.catalogue);
+  if (skill == "WorldModel") return servants.make<corba::WorldModelServant>(request.db);
+  if (skill == "DefineROI")
+    return servants.make<corba::DefineROIServant>(request.catalogue, makeStereoSource(request.source).modelImages);
   ConfiguredSource source = makeStereoSource(request.source, request.calibration);
   return servants.make<corba::AcquireStereoServant>(std::move(source.source), source.geometry);
 }
@@ -47,12 +56,13 @@ PortableServer::Servant makeServant(const std::string& skill, const ServeRequest
 }  // namespace
 
 const std::vector<std::string>& servableSkills() {
-  static const std::vector<std::string> skills{"AcquireStereo", "DefineROI", "ClosedLoopSegment", "ExtractFeatures"};
+  static const std::vector<std::string> skills{"AcquireStereo", "DefineROI", "ClosedLoopSegment", "ExtractFeatures",
+                                               "WorldModel"};
   return skills;
 }
 
 void runServe(const ServeRequest& request, std::ostream& out) {
-  const std::vector<std::string> skills = chosenSkills(request.skills);
+  const std::vector<std::string> skills = chosenSkills(request.skills, !request.db.empty());
   corba::blockTerminationSignals();
   CORBA::ORB_var orb = corba::initOrb(request.orb, "friend-vision-serve");
   Servants servants;
@@ -60,7 +70,8 @@ void runServe(const ServeRequest& request, std::ostream& out) {
   {
     corba::Server server(orb, request.orb);
     for (const std::string& skill : skills) {
-      const auto path = corba::skillPath(request.orb.root, skill);
+      const auto path = skill == "WorldModel" ? corba::worldModelPath(request.orb.root)
+                                              : corba::skillPath(request.orb.root, skill);
       server.serve(makeServant(skill, request, servants), skill, path);
       ready += " " + corba::joinPath(path);
     }

@@ -15,6 +15,7 @@ struct ServeRequest {
   std::string source = "synthetic";  ///< see server/stereo_sources.hpp
   std::string calibration;           ///< YAML from `calibrate`, optional
   std::string catalogue;             ///< container catalogue folder (DefineROI)
+  std::string db;                    ///< World Model file; without it no WorldModel
 };
 
 /// Every skill `serve` knows, in the order they are served.

@@ -134,13 +134,18 @@ char* AcquireStereoServant::sourceDescription() {
   return core_.run(0, [&] { return CORBA::string_dup(source_->description().c_str()); });
 }
 
-DefineROIServant::DefineROIServant(const std::string& catalogueDir)
-    : core_("DefineROI"), catalogue_(loadCatalogue(catalogueDir)) {}
+DefineROIServant::DefineROIServant(const std::string& catalogueDir, std::map<std::string, cv::Mat> modelImages)
+    : core_("DefineROI"), catalogue_(loadCatalogue(catalogueDir)), modelImages_(std::move(modelImages)) {}
 
 const ContainerModel& DefineROIServant::model(const std::string& container) {
   auto found = models_.find(container);
-  if (found == models_.end())
-    found = models_.emplace(container, std::make_unique<ContainerModel>(findSpec(catalogue_, container))).first;
+  if (found == models_.end()) {
+    const ContainerSpec& spec = findSpec(catalogue_, container);
+    const auto image = modelImages_.find(container);
+    found = models_.emplace(container, image == modelImages_.end() ? std::make_unique<ContainerModel>(spec)
+                                                                   : std::make_unique<ContainerModel>(spec, image->second))
+                .first;
+  }
   return *found->second;
 }
 

@@ -123,8 +123,9 @@ class AcquireStereoServant : public POA_FRIEND::Vision::AcquireStereo {
 /// containers do not move) and objects by a clicked pixel.
 class DefineROIServant : public POA_FRIEND::Vision::DefineROI {
  public:
-  /// InvalidInput when the catalogue folder cannot be read.
-  explicit DefineROIServant(const std::string& catalogueDir);
+  /// InvalidInput when the catalogue folder cannot be read. `modelImages`
+  /// (by container name) replace the catalogue's model image files.
+  DefineROIServant(const std::string& catalogueDir, std::map<std::string, cv::Mat> modelImages = {});
   char* name() override { return CORBA::string_dup(core_.name().c_str()); }
   ::FRIEND::Vision::SkillState state() override { return core_.state(); }
   char* version() override { return CORBA::string_dup(skillVersion()); }
@@ -138,6 +139,7 @@ class DefineROIServant : public POA_FRIEND::Vision::DefineROI {
   std::mutex mutex_;
   std::map<std::string, std::unique_ptr<ContainerModel>> models_;
   std::map<std::string, cv::Matx33d> lastPose_;
+  std::map<std::string, cv::Mat> modelImages_;
 };
 
 }  // namespace fv::corba

@@ -3,6 +3,7 @@
 #include "camera/dc1394_source.hpp"
 #include "camera/file_source.hpp"
 #include "camera/rectifying_source.hpp"
+#include "camera/scene.hpp"
 #include "camera/synthetic_scene.hpp"
 #include "camera/synthetic_source.hpp"
 #include "skills/errors.hpp"
@@ -55,8 +56,15 @@ RectifiedGeometry geometryOf(const StereoCalibration& c) {
 ConfiguredSource makeStereoSource(const std::string& spec, const std::string& calibrationFile) {
   ConfiguredSource out;
   out.source = rawSource(spec);
-  // The synthetic rig is rectified and its calibration exact.
-  if (spec.rfind("synthetic", 0) == 0) out.geometry = geometryOf(syntheticCalibration());
+  // The synthetic rig is rectified and its calibration exact, and its
+  // container's model image is generated from the scene's seed.
+  if (spec.rfind("synthetic", 0) == 0) {
+    out.geometry = geometryOf(syntheticCalibration());
+    const std::string name = splitOnce(splitOnce(spec, ':').second, ':').first;
+    const Scene scene = loadBuiltinScene(name.empty() ? "fridge" : name);
+    if (scene.modelImage && !scene.container.name.empty())
+      out.modelImages[scene.container.name] = modelTexture(scene.modelImage->seed, scene.modelImage->pixels);
+  }
   if (!calibrationFile.empty()) {
     auto calibration = std::make_shared<const StereoCalibration>(loadCalibration(calibrationFile));
     out.geometry = geometryOf(*calibration);

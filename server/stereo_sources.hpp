@@ -5,6 +5,7 @@
 //   folder:DIR                     the left* / right* files of a folder
 //   camera[:GUID]                  a Bumblebee on the IIDC bus
 // With a calibration file, pairs that are not rectified yet are rectified.
+#include <map>
 #include <memory>
 #include <string>
 
@@ -17,6 +18,9 @@ namespace fv {
 struct ConfiguredSource {
   std::unique_ptr<StereoSource> source;
   RectifiedGeometry geometry;  ///< all zero when the pairs carry none
+  /// Model images the source knows of, by container name: a synthetic
+  /// scene's model image is generated, not a file of the catalogue.
+  std::map<std::string, cv::Mat> modelImages;
 };
 
 /// Throws InvalidInput for an unknown or malformed spec.

@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <memory>
 
-#include "child_process.hpp"
+#include "client/local_processes.hpp"
 #include "cli_runner.hpp"
 #include "server/idl_conversions.hpp"
 #include "server/orb_runtime.hpp"
@@ -33,9 +33,9 @@ class DistributedSkills : public testing::Test {
  protected:
   static void SetUpTestSuite() {
     scratch = new test::ScratchDir("distributed");
-    naming = new test::NamingService(scratch->path() / "names");
+    naming = new NamingService(scratch->path() / "names");
     const std::string d = test::sampleDir();
-    server = new test::ChildProcess(
+    server = new ChildProcess(
         {FV_CLI, "serve", "--naming", naming->address(), "--skills", "ClosedLoopSegment,ExtractFeatures,AcquireStereo",
          "--source", "files:" + d + "/left0[1-3].jpg," + d + "/right0[1-3].jpg", "--rebind-every", "0.5"},
         (scratch->path() / "server.log").string());
@@ -58,15 +58,15 @@ class DistributedSkills : public testing::Test {
   }
 
   static test::ScratchDir* scratch;
-  static test::NamingService* naming;
-  static test::ChildProcess* server;
+  static NamingService* naming;
+  static ChildProcess* server;
   static std::string ready;
   static CORBA::ORB_ptr orb;
 };
 
 test::ScratchDir* DistributedSkills::scratch = nullptr;
-test::NamingService* DistributedSkills::naming = nullptr;
-test::ChildProcess* DistributedSkills::server = nullptr;
+NamingService* DistributedSkills::naming = nullptr;
+ChildProcess* DistributedSkills::server = nullptr;
 std::string DistributedSkills::ready;
 CORBA::ORB_ptr DistributedSkills::orb = CORBA::ORB::_nil();
 

@@ -51,8 +51,9 @@ TEST(Evaluate, HeightsWithinThreePercentExceptTheListedCases) {
     const auto known = kShortOfTarget.find(key);
     const double bound = known == kShortOfTarget.end() ? 3.0 : known->second.maxErrorPercent;
     EXPECT_LE(std::abs(e.errorPercent()), bound);
-    if (known != kShortOfTarget.end())
+    if (known != kShortOfTarget.end()) {
       EXPECT_GT(std::abs(e.errorPercent()), 3.0) << "now achieved: update the lists and the doc";
+    }
     EXPECT_EQ(e.colour, e.truthColour);
   }
 }

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <memory>
 
-#include "child_process.hpp"
+#include "client/local_processes.hpp"
 #include "cli_runner.hpp"
 #include "test_support.hpp"
 #include "worldmodel/world_model.hpp"
@@ -22,8 +22,8 @@ class Sequencer : public testing::Test {
   void SetUp() override {
     scratch = std::make_unique<test::ScratchDir>(std::string("sequencer-") +
                                                  testing::UnitTest::GetInstance()->current_test_info()->name());
-    naming = std::make_unique<test::NamingService>(scratch->path() / "names");
-    server = test::ChildProcess({FV_CLI, "serve", "--naming", naming->address()},
+    naming = std::make_unique<NamingService>(scratch->path() / "names");
+    server = ChildProcess({FV_CLI, "serve", "--naming", naming->address()},
                                 (scratch->path() / "server.log").string());
     ASSERT_FALSE(server.waitForLine("READY", 30s).empty()) << "the skill server did not start";
     db = (scratch->path() / "world.db").string();
@@ -40,8 +40,8 @@ class Sequencer : public testing::Test {
   }
 
   std::unique_ptr<test::ScratchDir> scratch;
-  std::unique_ptr<test::NamingService> naming;
-  test::ChildProcess server;
+  std::unique_ptr<NamingService> naming;
+  ChildProcess server;
   std::string db;
 };
 
@@ -97,7 +97,7 @@ TEST_F(Sequencer, AServerRestartedOnAnotherPortIsFoundByItsName) {
   // Kill the server, start a new one on another port: the name now points
   // at the new process and the Sequencer re-resolves it.
   server.stop(SIGKILL);
-  server = test::ChildProcess({FV_CLI, "serve", "--naming", naming->address()}, (scratch->path() / "server2.log").string());
+  server = ChildProcess({FV_CLI, "serve", "--naming", naming->address()}, (scratch->path() / "server2.log").string());
   ASSERT_FALSE(server.waitForLine("READY", 30s).empty());
   const test::CliRun r = run("scenario-glass.json", " --phase monitor");
   EXPECT_EQ(r.code, 0) << r.out << r.err;
