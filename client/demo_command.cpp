@@ -59,16 +59,10 @@ std::vector<ChildProcess> startSkillServers(const NamingService& naming, const f
 std::vector<Evaluation> compareWithTruth(WorldModel& world, const SceneTruth& truth) {
   std::vector<Evaluation> rows;
   for (const ObjectTruth& o : truth.objects) {
-    if (o.cls == "clutter" || o.cls == "tray") continue;
-    Evaluation e;
+    if (!isEvaluationTarget(o)) continue;
+    Evaluation e = truthOf(o);
     e.scene = truth.scene;
     e.lighting = truth.lighting;
-    e.object = o.name;
-    e.cls = o.cls;
-    e.measure = o.cls == "handle" ? "length" : "height";
-    e.truthCm = 100.0 * (o.cls == "handle" ? o.length : o.height);
-    e.truthColour = o.colour;
-    e.distance = o.centre.z;
     const auto seen = world.objectsOfClass(o.cls, 1);
     if (!seen.empty()) {
       const ObjectRecord& r = seen.front().object;

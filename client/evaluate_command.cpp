@@ -42,13 +42,7 @@ double overlap(const cv::Mat& a, const cv::Mat& b) {
 }
 
 Evaluation evaluateObject(const ObjectTruth& truth, const CycleResult& cycle, const cv::Size& size) {
-  Evaluation e;
-  e.object = truth.name;
-  e.cls = truth.cls;
-  e.measure = truth.cls == "handle" ? "length" : "height";
-  e.truthCm = 100.0 * (truth.cls == "handle" ? truth.length : truth.height);
-  e.truthColour = truth.colour;
-  e.distance = truth.centre.z;
+  Evaluation e = truthOf(truth);
   const Segmentation& seg = cycle.segmentation;
   double best = 0.3;  // below this IoU the object was not found
   for (std::size_t k = 0; k < seg.objects.size(); ++k) {
@@ -92,6 +86,19 @@ cv::Rect evaluationRoi(const RenderedScene& rendered, const std::vector<Containe
 }
 
 }  // namespace
+
+Evaluation truthOf(const ObjectTruth& truth) {
+  Evaluation e;
+  e.object = truth.name;
+  e.cls = truth.cls;
+  e.measure = truth.cls == "handle" ? "length" : "height";
+  e.truthCm = 100.0 * (truth.cls == "handle" ? truth.length : truth.height);
+  e.truthColour = truth.colour;
+  e.distance = truth.centre.z;
+  return e;
+}
+
+bool isEvaluationTarget(const ObjectTruth& object) { return isTarget(object); }
 
 double Evaluation::errorPercent() const {
   return found && sizeCm > 0 ? 100.0 * (sizeCm - truthCm) / truthCm : NAN;

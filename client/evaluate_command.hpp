@@ -31,6 +31,14 @@ struct Evaluation {
   double errorPercent() const;
 };
 
+struct ObjectTruth;
+
+/// A row with only the truth filled in: the object, its class, the measure
+/// (a handle's length, else the height) and its true size and colour.
+Evaluation truthOf(const ObjectTruth& truth);
+/// The objects a scenario looks for (not clutter, not the tray itself).
+bool isEvaluationTarget(const ObjectTruth& object);
+
 std::vector<Evaluation> evaluateScenes(const EvaluateRequest& request);
 nlohmann::json toJson(const std::vector<Evaluation>& results);
 void runEvaluate(const EvaluateRequest& request, std::ostream& out);

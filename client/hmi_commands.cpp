@@ -58,20 +58,9 @@ void printObjects(const V::StoredObjects& found, const std::string& where, bool 
   for (CORBA::ULong k = 0; k < found.length(); ++k) std::cout << sentence(found[k], where) << "\n";
 }
 
-/// Runs `work` with an ORB for this process.
 template <class Work>
 void withOrb(const HmiRequest& r, Work&& work) {
-  corba::OrbConfig config;
-  config.naming = r.naming;
-  CORBA::ORB_var orb = corba::initOrb(config, "friend-vision-hmi");
-  try {
-    SkillDirectory skills(orb, r.root);
-    work(skills);
-  } catch (...) {
-    orb->destroy();
-    throw;
-  }
-  orb->destroy();
+  withSkills(r.naming, r.root, "friend-vision-hmi", std::forward<Work>(work));
 }
 
 void runAsk(const HmiRequest& r) {

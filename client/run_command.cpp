@@ -15,21 +15,13 @@ bool runScenario(const RunRequest& request, std::ostream& out) {
   const Scenario scenario = loadScenario(scenarioPath(request.scenario));
   if (!request.phase.empty()) scenario.phase(request.phase);  // fails early on an unknown phase
   WorldModel world(request.db);
-  corba::OrbConfig config;
-  config.naming = request.naming;
-  CORBA::ORB_var orb = corba::initOrb(config, "friend-vision-run");
   bool succeeded = false;
-  try {
-    SkillDirectory skills(orb, request.root);
+  withSkills(request.naming, request.root, "friend-vision-run", [&](SkillDirectory& skills) {
     Sequencer sequencer(scenario, skills, world, out);
     const RunReport report = sequencer.run(request.phase);
     succeeded = report.succeeded;
     out << "run " << report.run << " " << (succeeded ? "succeeded" : "failed") << "; World Model: " << request.db << "\n";
-  } catch (...) {
-    orb->destroy();
-    throw;
-  }
-  orb->destroy();
+  });
   return succeeded;
 }
 

@@ -15,6 +15,7 @@
 
 #include <omniORB4/CORBA.h>
 
+#include "server/orb_runtime.hpp"
 #include "skills/errors.hpp"
 
 namespace fv {
@@ -85,5 +86,22 @@ class SkillDirectory {
   std::string root_;
   std::map<std::string, CORBA::Object_var> cache_;
 };
+
+/// Runs `work(skills)` with an ORB of this process on the naming service
+/// `naming`, destroying the ORB after, also when `work` throws.
+template <class Work>
+void withSkills(const std::string& naming, const std::string& root, const char* program, Work&& work) {
+  corba::OrbConfig config;
+  config.naming = naming;
+  CORBA::ORB_var orb = corba::initOrb(config, program);
+  try {
+    SkillDirectory skills(orb, root);
+    work(skills);
+  } catch (...) {
+    orb->destroy();
+    throw;
+  }
+  orb->destroy();
+}
 
 }  // namespace fv
