@@ -293,6 +293,15 @@ bool sameCharacteristic(const fv::Characteristic& a, const fv::Characteristic& b
 
 // ---- Benchmarks ---------------------------------------------------------
 
+/// With --benchmark_repetitions=N, the "min" aggregate: the repetition
+/// least disturbed by other work on the machine.
+double minOf(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
+
+/// Every benchmark reports in ms and has the "min" aggregate.
+void inMilliseconds(benchmark::internal::Benchmark* b) {
+  b->Unit(benchmark::kMillisecond)->ComputeStatistics("min", minOf);
+}
+
 void BM_HueCodes(benchmark::State& state, bool robust) {
   const cv::Mat& image = scene();
   fv::AchromaticLimits limits;
@@ -306,8 +315,8 @@ void BM_HueCodes(benchmark::State& state, bool robust) {
   reportHeap(state, scope);
   setPixels(state, image);
 }
-BENCHMARK_CAPTURE(BM_HueCodes, robust, true)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_HueCodes, paper, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_HueCodes, robust, true)->Apply(inMilliseconds);
+BENCHMARK_CAPTURE(BM_HueCodes, paper, false)->Apply(inMilliseconds);
 
 void BM_NeutralGains(benchmark::State& state) {
   const cv::Mat& image = scene();
@@ -318,7 +327,7 @@ void BM_NeutralGains(benchmark::State& state) {
   const fv::ColourGains g = fv::neutralGains(image);
   state.counters["identity"] = g.identity() ? 1 : 0;
 }
-BENCHMARK(BM_NeutralGains)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NeutralGains)->Apply(inMilliseconds);
 
 /// What robust segment() runs: the hue codes after the scene's colour cast
 /// (its white is a little cool, so the gains are not the identity).
@@ -334,7 +343,7 @@ void BM_HueCodes_RobustWithGains(benchmark::State& state) {
   reportHeap(state, scope);
   setPixels(state, image);
 }
-BENCHMARK(BM_HueCodes_RobustWithGains)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HueCodes_RobustWithGains)->Apply(inMilliseconds);
 
 void BM_Characteristic_OnePass(benchmark::State& state, fv::SweepSpec spec, Codes which) {
   const cv::Mat& c = codes(which);
@@ -347,12 +356,12 @@ void BM_Characteristic_OnePass(benchmark::State& state, fv::SweepSpec spec, Code
   setPixels(state, c);
 }
 BENCHMARK_CAPTURE(BM_Characteristic_OnePass, paper, fv::SweepSpec{20, false}, Codes::Robust)
-    ->Unit(benchmark::kMillisecond);
+    ->Apply(inMilliseconds);
 BENCHMARK_CAPTURE(BM_Characteristic_OnePass, circular, fv::SweepSpec{20, true}, Codes::Robust)
-    ->Unit(benchmark::kMillisecond);
+    ->Apply(inMilliseconds);
 BENCHMARK_CAPTURE(BM_Characteristic_OnePass, paper_on_paper_codes, fv::SweepSpec{20, false},
                   Codes::Paper)
-    ->Unit(benchmark::kMillisecond);
+    ->Apply(inMilliseconds);
 
 /// CPU time of this thread, in seconds: unlike the wall clock it does not
 /// count the time other processes had the core (the speed ratio is taken
@@ -409,15 +418,15 @@ void BM_Characteristic_ReferenceSweep(benchmark::State& state, fv::SweepSpec spe
   state.counters["speedup"] = referenceSeconds / onePass;
 }
 BENCHMARK_CAPTURE(BM_Characteristic_ReferenceSweep, paper, fv::SweepSpec{20, false}, Codes::Robust)
-    ->Unit(benchmark::kMillisecond)
+    ->Apply(inMilliseconds)
     ->Iterations(3);
 BENCHMARK_CAPTURE(BM_Characteristic_ReferenceSweep, circular, fv::SweepSpec{20, true},
                   Codes::Robust)
-    ->Unit(benchmark::kMillisecond)
+    ->Apply(inMilliseconds)
     ->Iterations(3);
 BENCHMARK_CAPTURE(BM_Characteristic_ReferenceSweep, paper_on_paper_codes, fv::SweepSpec{20, false},
                   Codes::Paper)
-    ->Unit(benchmark::kMillisecond)
+    ->Apply(inMilliseconds)
     ->Iterations(3);
 
 // The masks of the objects robust mode finds in the scene, ROI-sized: the
@@ -445,7 +454,7 @@ void BM_LabelRegions_RobustObjects(benchmark::State& state) {
   reportHeap(state, scope);
   state.counters["masks"] = static_cast<double>(masks.size());
 }
-BENCHMARK(BM_LabelRegions_RobustObjects)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LabelRegions_RobustObjects)->Apply(inMilliseconds);
 
 void BM_DescribeBlobs_RobustObjects(benchmark::State& state) {
   std::vector<fv::Regions> regions;
@@ -461,7 +470,7 @@ void BM_DescribeBlobs_RobustObjects(benchmark::State& state) {
   reportHeap(state, scope);
   state.counters["masks"] = static_cast<double>(regions.size());
 }
-BENCHMARK(BM_DescribeBlobs_RobustObjects)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DescribeBlobs_RobustObjects)->Apply(inMilliseconds);
 
 // Measured in main() before any benchmark, see measureRssGrowth().
 double gMaxRssGrowthMiB = -1.0;
@@ -510,10 +519,10 @@ void BM_Segment_Robust_FreshPages(benchmark::State& state) {
   faults.report(state);
 }
 
-BENCHMARK(BM_Segment_Robust)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Segment_Robust_FreshPages)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Segment_Paper)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Segment_OpenLoop)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Segment_Robust)->Apply(inMilliseconds);
+BENCHMARK(BM_Segment_Robust_FreshPages)->Apply(inMilliseconds);
+BENCHMARK(BM_Segment_Paper)->Apply(inMilliseconds);
+BENCHMARK(BM_Segment_OpenLoop)->Apply(inMilliseconds);
 
 double maxRssMiB() {
   rusage usage{};
@@ -553,7 +562,7 @@ int main(int argc, char** argv) {
   const std::string objects = measureRssGrowth();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::AddCustomContext("scene", "synthetic 1024x768 BGR, seed 0x5EED2024, ROI = whole image");
+  benchmark::AddCustomContext("scene", "synthetic 1024x768 BGR, seed 0x5EED2024, ROI: whole image");
   benchmark::AddCustomContext("robust_objects", objects);
   benchmark::AddCustomContext("cv_threads", std::to_string(cv::getNumThreads()));
   benchmark::AddCustomContext("segment_robust_maxrss_growth_MiB", std::to_string(gMaxRssGrowthMiB));
