@@ -24,3 +24,13 @@ set_target_properties(fv_bench_roi PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT
 add_executable(fv_bench_camera bench_camera.cpp)
 target_link_libraries(fv_bench_camera PRIVATE fv_camera fv_skills benchmark::benchmark)
 set_target_properties(fv_bench_camera PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# One monitor cycle over CORBA on loopback against the same cycle in process
+# (docs/results-cycle.md, issue 5). Starts its own omniNames and
+# `friend-vision serve`. Run by hand,
+#   build-cycle/fv_bench_cycle --benchmark_min_time=2
+add_executable(fv_bench_cycle bench_cycle.cpp)
+target_link_libraries(fv_bench_cycle PRIVATE fv_client benchmark::benchmark)
+target_compile_definitions(fv_bench_cycle PRIVATE FV_CLI="$<TARGET_FILE:friend-vision>")
+add_dependencies(fv_bench_cycle friend-vision)
+set_target_properties(fv_bench_cycle PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
