@@ -49,7 +49,10 @@ PortableServer::Servant makeServant(const std::string& skill, const ServeRequest
   if (skill == "WorldModel") return servants.make<corba::WorldModelServant>(request.db);
   if (skill == "DefineROI")
     return servants.make<corba::DefineROIServant>(request.catalogue, makeStereoSource(request.source).modelImages);
+  // Opened before READY: a camera that is not there fails the start, and
+  // the first acquire() does not pay for opening (or rendering) it.
   ConfiguredSource source = makeStereoSource(request.source, request.calibration);
+  source.source->open();
   return servants.make<corba::AcquireStereoServant>(std::move(source.source), source.geometry);
 }
 

@@ -384,17 +384,25 @@ void requireSmoothContact(const cv::Mat& codes, const cv::Mat& owner, const cv::
       winner[regionOf[part]] = 255;
 }
 
-void assignRegions(const cv::Mat& codes, const std::vector<Candidate>& candidates, int group,
-                   const SegmentationOptions& options, cv::Mat& owner) {
+void assignRegions(const cv::Mat& fullCodes, const std::vector<Candidate>& candidates, int group,
+                   const SegmentationOptions& options, cv::Mat& fullOwner) {
   std::vector<std::uint8_t> inGroup(256, 0);
   int members = 0;
   for (std::size_t k = 0; k < candidates.size(); ++k)
     if (candidates[k].group == group) { inGroup[k] = 255; ++members; }
   if (members < 2) return;
   cv::Mat groupMask;
-  cv::LUT(owner, cv::Mat(1, 256, CV_8UC1, inGroup.data()), groupMask);
+  cv::LUT(fullOwner, cv::Mat(1, 256, CV_8UC1, inGroup.data()), groupMask);
+  // Work in the box around the group's pixels, one pixel wider so that
+  // every neighbour pair the full ROI would see is still seen: the group is
+  // small next to a large ROI, and these passes were most of a segment.
+  cv::Rect box = cv::boundingRect(groupMask);
+  if (box.empty()) return;
+  box = cv::Rect(box.x - 1, box.y - 1, box.width + 2, box.height + 2) & cv::Rect({0, 0}, fullOwner.size());
+  cv::Mat owner = fullOwner(box);  // a view: the winners are written through it
+  const cv::Mat codes = fullCodes(box);
   cv::Mat labels;
-  const int regions = cv::connectedComponents(groupMask, labels, 8, CV_32S);
+  const int regions = cv::connectedComponents(groupMask(box), labels, 8, CV_32S);
   const int count = static_cast<int>(candidates.size());
   const RegionSeams seams = measureSeams(codes, owner, labels, regions, count);
   std::vector<std::uint8_t> winner = smoothWinners(seams, regions, count, options.maxSeamStep);

@@ -72,7 +72,7 @@ TEST_F(Sequencer, BothPhasesRunEndToEndAndTheSecondReusesTheFirstsInterval) {
 
 TEST_F(Sequencer, AHungServerTimesOutAndThePhaseFailsCleanly) {
   server.pause();  // SIGSTOP: the process is there but never answers
-  const test::CliRun r = run("scenario-glass.json", " --phase monitor");
+  const test::CliRun r = run("scenario-glass-short-timeouts.json");
   server.resume();
   EXPECT_EQ(r.code, 1) << r.out << r.err;
   WorldModel world(db);
