@@ -53,3 +53,7 @@ add_dependencies(test_sequencer friend-vision)
 fv_test(test_demo)
 target_link_libraries(test_demo PRIVATE fv_worldmodel)
 add_dependencies(test_demo friend-vision)
+# Across hosts (issue 5): omniNames, skills and Sequencer in network namespaces of their own; needs root.
+fv_test(test_cross_host)
+target_link_libraries(test_cross_host PRIVATE fv_worldmodel)
+add_dependencies(test_cross_host friend-vision)
