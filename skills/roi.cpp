@@ -1,6 +1,7 @@
 #include "skills/roi.hpp"
 
 #include <algorithm>
+#include <optional>
 #include <cmath>
 #include <optional>
 
@@ -81,6 +82,30 @@ cv::Rect regionBox(const cv::Mat& mask, const cv::Point& seed) {
           stats.at<int>(k, cv::CC_STAT_WIDTH), stats.at<int>(k, cv::CC_STAT_HEIGHT)};
 }
 
+/// `box` grown by the other regions of `mask` that are parts of the same
+/// physical object: above or below it, overlapping its columns by half the
+/// narrower width, at most one box width away. A bottle's label or an
+/// object standing in front of it cuts its colour region into pieces
+/// stacked on each other; the clicked piece alone is not the bottle.
+cv::Rect withParts(const cv::Mat& mask, cv::Rect box, int minArea) {
+  cv::Mat labels, stats, centroids;
+  const int count = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8);
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (int k = 1; k < count; ++k) {
+      const cv::Rect r(stats.at<int>(k, cv::CC_STAT_LEFT), stats.at<int>(k, cv::CC_STAT_TOP),
+                       stats.at<int>(k, cv::CC_STAT_WIDTH), stats.at<int>(k, cv::CC_STAT_HEIGHT));
+      if (stats.at<int>(k, cv::CC_STAT_AREA) < minArea || (r & box) == r) continue;
+      const int overlap = std::min(r.br().x, box.br().x) - std::max(r.x, box.x);
+      const int gap = std::max(r.y - box.br().y, box.y - r.br().y);
+      if (overlap < std::min(r.width, box.width) / 2 || gap > box.width) continue;
+      box |= r;
+      grew = true;
+    }
+  }
+  return box;
+}
+
 /// The mask without necks narrower than `neck` px: two objects of one
 /// colour that touch (a red and a dark-red candy side by side) are two
 /// regions, while an opening by a small disc leaves each compact object's
@@ -106,7 +131,8 @@ std::optional<Region> clickedRegion(const Segmentation& seg, const cv::Point& pi
     if (!hit) continue;
     const double distance = cv::norm(*hit - local);
     if (best && best->distance <= distance) continue;
-    best = Region{regionBox(filled, *hit) + seg.roi.tl(), &object, distance};
+    const cv::Rect part = regionBox(filled, *hit);
+    best = Region{withParts(filled, part, o.segmentation.blobs.minArea) + seg.roi.tl(), &object, distance};
   }
   return best;
 }
@@ -198,10 +224,24 @@ PixelRoi roiFromPixel(const cv::Mat& bgr, const cv::Point& pixel, const PixelRoi
   PixelRoi result;
   int side = options.initialSide;
   cv::Rect window = pixelWindow(pixel, bgr.size(), side);
+  // Once enclosed, one look two box widths above and below for further
+  // parts of the object (withParts); when there are none, the enclosed
+  // window stands.
+  std::optional<PixelRoi> enclosed;
   for (result.iterations = 1; result.iterations <= options.maxIterations; ++result.iterations) {
     result.windows.push_back(window);
     const Segmentation seg = segment(bgr, window, options.segmentation);
     const auto region = clickedRegion(seg, pixel, options);
+    if (enclosed) {
+      // Only a part above or below counts: the wider look may also shift the
+      // object's outline by a few pixels, which is no new part.
+      if (!region || region->box.height <= enclosed->objectBox.height + options.margin) {
+        enclosed->iterations = result.iterations;
+        enclosed->windows = result.windows;
+        return *enclosed;
+      }
+      enclosed.reset();  // a part was found: go on with the larger object
+    }
     if (!region) {
       // An object larger than the window fills it and robust mode rejects
       // it as background: look wider before calling it background.
@@ -223,7 +263,11 @@ PixelRoi roiFromPixel(const cv::Mat& bgr, const cv::Point& pixel, const PixelRoi
     if (!grow.any() && tight(window, next, options.margin)) {
       result.roi = window;
       result.stop = reach.any() ? PixelRoiStop::ImageLimit : PixelRoiStop::Enclosed;
-      return result;
+      if (result.stop != PixelRoiStop::Enclosed || result.iterations == options.maxIterations) return result;
+      enclosed = result;
+      const int look = 2 * region->box.width;
+      window = cv::Rect(window.x, window.y - look, window.width, window.height + 2 * look) & image;
+      continue;
     }
     window = next;
   }

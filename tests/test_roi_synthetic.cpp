@@ -115,17 +115,9 @@ TEST_P(ClickOnSyntheticScene, EachTargetObjectGetsARoiOfItsOwn) {
     const cv::Point click = centroid(object.maskLeft);
     const PixelRoi roi = roiFromPixel(r.left, click);
     const cv::Rect held = object.bboxLeft & roi.roi;
-    if (object.name == "bottle") {
-      // Known gap: the click ROI segments one hue, and the bottle's cream
-      // label and orange band split it; clicked above the label, the ROI
-      // holds the bottle's full width from its neck down to the label
-      // (135 of its 231 px rows), not the part below.
-      EXPECT_EQ(held.width, object.bboxLeft.width) << roi.roi;
-      EXPECT_EQ(held.y, object.bboxLeft.y) << roi.roi;
-      EXPECT_GT(held.height, object.bboxLeft.height / 2) << roi.roi;
-    } else {
-      EXPECT_EQ(held, object.bboxLeft) << roi.roi << " vs truth " << object.bboxLeft;
-    }
+    // The bottle's label splits its green: the part below the label is
+    // found by the look above and below once the clicked part is enclosed.
+    EXPECT_EQ(held, object.bboxLeft) << roi.roi << " vs truth " << object.bboxLeft;
     int others = 0;
     for (const ObjectTruth& other : r.truth.objects)
       if (&other != &object && isTarget(other) && roi.roi.contains(centroid(other.maskLeft))) {
