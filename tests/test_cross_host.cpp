@@ -16,6 +16,7 @@
 #include "client/local_processes.hpp"
 #include "cli_runner.hpp"
 #include "netns_hosts.hpp"
+#include "scenario_expectations.hpp"
 #include "test_support.hpp"
 #include "worldmodel/world_model.hpp"
 
@@ -137,21 +138,7 @@ TEST_F(CrossHost, TheScenarioRunsOnTheSequencersHostAgainstTheOtherTwo) {
   EXPECT_NE(r.output.find("grasp: succeeded: a blue glass is in the fridge"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("searched from the stored interval"), std::string::npos) << r.output;
 
-  WorldModel world(db);
-  const std::vector<RunRecord> runs = world.runs();
-  ASSERT_EQ(runs.size(), 1u);
-  EXPECT_EQ(runs[0].outcome, Outcome::Succeeded);
-  const std::vector<PhaseRecord> phases = world.phasesOf(runs[0].id);
-  ASSERT_EQ(phases.size(), 2u);
-  EXPECT_EQ(phases[0].name, "monitor");
-  EXPECT_EQ(phases[0].outcome, Outcome::Succeeded);
-  EXPECT_EQ(phases[1].name, "grasp");
-  EXPECT_EQ(phases[1].outcome, Outcome::Succeeded);
-  const auto glasses = world.objectsOfClass("glass", 10);
-  ASSERT_EQ(glasses.size(), 2u);  // one sighting per phase
-  ASSERT_TRUE(glasses[0].object.metric.has_value());
-  EXPECT_NEAR(glasses[0].object.metric->z, 0.86, 0.05);  // the 1024x768 pairs crossed the bridge intact
-  EXPECT_EQ(world.stats().segmentations, 2);
+  test::expectGlassScenarioStored(db);  // the 1024x768 pairs crossed the bridge intact
 }
 
 TEST_F(CrossHost, AServerAdvertisingLoopbackIsNamedButCannotBeCalledFromAnotherHost) {

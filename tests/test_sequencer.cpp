@@ -9,6 +9,7 @@
 
 #include "client/local_processes.hpp"
 #include "cli_runner.hpp"
+#include "scenario_expectations.hpp"
 #include "test_support.hpp"
 #include "worldmodel/world_model.hpp"
 
@@ -52,19 +53,8 @@ TEST_F(Sequencer, BothPhasesRunEndToEndAndTheSecondReusesTheFirstsInterval) {
   EXPECT_NE(r.out.find("the search starts there"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("searched from the stored interval"), std::string::npos) << r.out;
 
-  WorldModel world(db);
-  const std::vector<RunRecord> runs = world.runs();
-  ASSERT_EQ(runs.size(), 1u);
-  EXPECT_EQ(runs[0].outcome, Outcome::Succeeded);
-  const std::vector<PhaseRecord> phases = world.phasesOf(runs[0].id);
-  ASSERT_EQ(phases.size(), 2u);
-  EXPECT_EQ(phases[0].name, "monitor");
-  EXPECT_EQ(phases[1].outcome, Outcome::Succeeded);
-  const auto glasses = world.objectsOfClass("glass", 10);
-  ASSERT_EQ(glasses.size(), 2u);  // one sighting per phase
-  ASSERT_TRUE(glasses[0].object.metric.has_value());
-  EXPECT_NEAR(glasses[0].object.metric->z, 0.86, 0.05);  // the scene's glass stands 0.86 m away
-  const std::vector<EventRecord> events = eventsOf(runs[0].id);
+  test::expectGlassScenarioStored(db);
+  const std::vector<EventRecord> events = eventsOf(WorldModel(db).runs().at(0).id);
   EXPECT_EQ(count(events, EventKind::Succeeded, "acquire"), 2);
   EXPECT_EQ(count(events, EventKind::Succeeded, "recall"), 1);
   EXPECT_EQ(count(events, EventKind::Failed, "answer"), 0);
