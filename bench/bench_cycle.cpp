@@ -6,9 +6,10 @@
 // The CORBA side: a private omniNames and one `friend-vision serve` with
 // every skill and the default synthetic fridge source, started once before
 // the benchmarks and stopped by pid after them. This process is the client,
-// with its own ORB, and calls the skills as the Sequencer does
-// (client/sequencer.cpp): the ROI crop goes to segment, the right band to
-// features, and the store is into a World Model file of this process.
+// with its own ORB, and calls the skills with the Sequencer's own calls
+// (client/skill_calls.hpp: the grey left image to DefineROI, the ROI crop
+// to segment, the right band to features); the store is into a World Model
+// file of this process.
 // Per-call wall times are kept in counters (acquire_ms, roi_ms, ...), the
 // CDR payload of each request and reply in *_sent_B / *_recv_B, and the
 // server's CPU time per cycle (from /proc/PID/stat) in server_cpu_ms.
@@ -33,9 +34,11 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "camera/synthetic_source.hpp"
 #include "client/local_processes.hpp"
+#include "client/skill_calls.hpp"
 #include "client/skill_directory.hpp"
 #include "client/vision_cycle.hpp"
 #include "idl/friend_vision.hh"
@@ -143,6 +146,17 @@ struct Fixture {
 
 Fixture* fixture = nullptr;
 
+/// The in-process frame's record, as frameRecordOf makes it for the wire's.
+fv::FrameRecord frameRecordOf(const fv::StereoFrame& frame) {
+  fv::FrameRecord record;
+  record.stamp = fv::toSeconds(frame.stamp);
+  record.source = "synthetic";
+  record.calibrationId = frame.calibrationId;
+  record.width = frame.left.cols;
+  record.height = frame.left.rows;
+  return record;
+}
+
 // ---- one cycle over CORBA, call by call as the Sequencer makes them ----
 
 struct CorbaCycle {
@@ -152,73 +166,56 @@ struct CorbaCycle {
   V::ROI_var found;
   V::Segmentation_var segmentation;
   V::FeatureList_var features;
-  V::Image crop, rightBand;
-  cv::Rect band;
   std::size_t stored = 0;
 };
 
 void corbaAcquire(Fixture& f, CorbaCycle& c) {
-  c.frame = f.skills->call<V::AcquireStereo>("AcquireStereo", kAcquireMs, kAcquireAttempts,
-                                              [](V::AcquireStereo_ptr s) { return s->acquire(); });
-  fv::FrameRecord frame;
-  frame.stamp = fv::toSeconds(fv::corba::toTimePoint(c.frame->stamp));
-  frame.source = "AcquireStereo";
-  frame.calibrationId = c.frame->calibrationId.in();
-  frame.width = static_cast<int>(c.frame->left.width);
-  frame.height = static_cast<int>(c.frame->left.height);
-  c.frameId = f.corbaWorld->storeFrame(frame);
+  c.frame = fv::acquirePair(*f.skills, {kAcquireMs, kAcquireAttempts, {}});
+  c.frameId = f.corbaWorld->storeFrame(fv::frameRecordOf(c.frame.in()));
 }
 
 void corbaRoi(Fixture& f, CorbaCycle& c) {
-  c.found = f.skills->call<V::DefineROI>("DefineROI", kRoiMs, kRoiAttempts, [&](V::DefineROI_ptr s) {
-    return s->fromContainer(c.frame->left, kContainer);
-  });
-  c.roi = fv::corba::toRect(c.found->box);
-  fv::RoiRecord roi;
-  roi.frame = c.frameId;
-  roi.source = fv::RoiSource::Container;
-  roi.container = kContainer;
-  roi.inliers = c.found->inliers;
-  roi.confidence = c.found->confidence;
-  for (CORBA::ULong k = 0; k < c.found->corners.length(); ++k)
-    roi.corners.push_back({c.found->corners[k].x, c.found->corners[k].y});
-  roi.rect = fv::toPixelRect(c.roi);
-  c.roiId = f.corbaWorld->storeRoi(roi);
+  c.found = fv::containerRoi(*f.skills, c.frame.in(), kContainer, {kRoiMs, kRoiAttempts, {}});
+  const fv::ContainerRoi roi = fv::corba::toContainerRoi(c.found.in());
+  c.roi = roi.rect;
+  c.roiId = f.corbaWorld->storeRoi(fv::toRecord(roi, c.frameId));
 }
 
 V::SegmentRequest segmentRequest() { return V::SegmentRequest{V::ROBUST, 20, false, {0, 0}}; }
 
 void corbaSegment(Fixture& f, CorbaCycle& c) {
-  const cv::Mat left = fv::corba::toMat(c.frame->left, "left image");
-  c.crop = fv::corba::toIdl(left(c.roi).clone());
-  const V::SegmentRequest request = segmentRequest();
-  c.segmentation = f.skills->call<V::ClosedLoopSegment>("ClosedLoopSegment", kSegmentMs, kSegmentAttempts,
-      [&](V::ClosedLoopSegment_ptr s) { return s->segment(c.crop, fv::corba::toIdl(c.roi), request); });
+  c.segmentation = fv::segmentRoi(*f.skills, c.frame.in(), c.roi, segmentRequest(), {kSegmentMs, kSegmentAttempts, {}});
 }
 
 void corbaFeatures(Fixture& f, CorbaCycle& c) {
-  c.band = fv::rightBandFor(c.roi);
-  const cv::Mat right = fv::corba::toMat(c.frame->right, "right image");
-  c.rightBand = fv::corba::toIdl(right(c.band).clone());
-  c.features = f.skills->call<V::ExtractFeatures>("ExtractFeatures", kFeaturesMs, kFeaturesAttempts,
-      [&](V::ExtractFeatures_ptr s) {
-        return s->extract(c.segmentation.in(), c.rightBand, fv::corba::toIdl(c.band), c.frame->pairGeometry);
-      });
+  c.features = fv::extractFeatures(*f.skills, c.frame.in(), c.segmentation.in(), {kFeaturesMs, kFeaturesAttempts, {}});
 }
 
 void corbaStore(Fixture& f, CorbaCycle& c) {
-  std::vector<fv::ObjectFeatures> features;
-  for (CORBA::ULong k = 0; k < c.features->length(); ++k) features.push_back(fv::corba::toFeatures(c.features[k]));
+  fv::ObjectFindings findings;
+  for (CORBA::ULong k = 0; k < c.features->length(); ++k) findings.features.push_back(fv::corba::toFeatures(c.features[k]));
+  findings.container = kContainer;
   const fv::Segmentation seg = fv::corba::toSegmentation(c.segmentation.in());
-  std::vector<fv::ObjectRecord> objects;
-  for (std::size_t k = 0; k < seg.objects.size(); ++k) {
-    if (seg.objects[k].blobs.empty()) continue;
-    const std::optional<fv::MetricFeatures> metric = k < features.size() ? features[k].metric : std::nullopt;
-    fv::ObjectRecord record = fv::toRecord(seg.objects[k], "", metric);
-    record.container = kContainer;
-    objects.push_back(record);
-  }
-  c.stored = f.corbaWorld->storeSegmentation(fv::toRecord(seg, c.frameId, c.roiId), objects).objects.size();
+  c.stored = f.corbaWorld->storeSegmentation(fv::toRecord(seg, c.frameId, c.roiId), fv::objectRecords(seg, findings))
+                 .objects.size();
+}
+
+/// What the skill calls of one cycle put on the wire (client/skill_calls.cpp
+/// sends these): CDR bytes of each request's arguments.
+struct Payloads {
+  double roiSent, segmentSent, featuresSent;
+};
+
+Payloads requestPayloads(const CorbaCycle& c) {
+  const cv::Mat left = fv::corba::toMat(c.frame->left, "left image");
+  cv::Mat grey;
+  cv::cvtColor(left, grey, cv::COLOR_BGR2GRAY);
+  const cv::Rect band = fv::rightBandFor(c.roi);
+  const cv::Mat right = fv::corba::toMat(c.frame->right, "right image");
+  return {cdrBytes(fv::corba::toIdl(grey)) + cdrBytes(kContainer),
+          cdrBytes(fv::corba::toIdl(left(c.roi))) + cdrBytes(fv::corba::toIdl(c.roi)) + cdrBytes(segmentRequest()),
+          cdrBytes(c.segmentation.in()) + cdrBytes(fv::corba::toIdl(right(band))) + cdrBytes(fv::corba::toIdl(band)) +
+              cdrBytes(c.frame->pairGeometry)};
 }
 
 void BM_CycleCorba(benchmark::State& state) {
@@ -253,13 +250,13 @@ void BM_CycleCorba(benchmark::State& state) {
   state.counters["server_cpu_ms"] = serverCpu / n;
   state.counters["objects"] = static_cast<double>(c.stored);
   // Payloads of the last cycle (the same every cycle: a still scene).
+  const Payloads sent = requestPayloads(c);
   state.counters["acquire_recv_B"] = cdrBytes(c.frame.in());
-  state.counters["roi_sent_B"] = cdrBytes(c.frame->left) + cdrBytes(kContainer);
+  state.counters["roi_sent_B"] = sent.roiSent;
   state.counters["roi_recv_B"] = cdrBytes(c.found.in());
-  state.counters["segment_sent_B"] = cdrBytes(c.crop) + cdrBytes(fv::corba::toIdl(c.roi)) + cdrBytes(segmentRequest());
+  state.counters["segment_sent_B"] = sent.segmentSent;
   state.counters["segment_recv_B"] = cdrBytes(c.segmentation.in());
-  state.counters["features_sent_B"] = cdrBytes(c.segmentation.in()) + cdrBytes(c.rightBand) +
-                                      cdrBytes(fv::corba::toIdl(c.band)) + cdrBytes(c.frame->pairGeometry);
+  state.counters["features_sent_B"] = sent.featuresSent;
   state.counters["features_recv_B"] = cdrBytes(c.features.in());
   state.SetLabel("roi " + std::to_string(c.roi.width) + "x" + std::to_string(c.roi.height));
 }
@@ -274,13 +271,7 @@ void BM_CycleInProcess(benchmark::State& state) {
   for (auto _ : state) {
     auto t = Clock::now();
     const fv::StereoFrame frame = f.source->grab();
-    fv::FrameRecord record;
-    record.stamp = fv::toSeconds(frame.stamp);
-    record.source = "synthetic";
-    record.calibrationId = frame.calibrationId;
-    record.width = frame.left.cols;
-    record.height = frame.left.rows;
-    const fv::RowId frameId = f.localWorld->storeFrame(record);
+    const fv::RowId frameId = f.localWorld->storeFrame(frameRecordOf(frame));
     acquire += msSince(t);
 
     t = Clock::now();
@@ -289,15 +280,7 @@ void BM_CycleInProcess(benchmark::State& state) {
     const fv::ContainerRoi found = fv::findContainer(*f.model, frame.left, options);
     f.lastPose = found.homography;
     rect = found.rect;
-    fv::RoiRecord roiRecord;
-    roiRecord.frame = frameId;
-    roiRecord.source = fv::RoiSource::Container;
-    roiRecord.container = kContainer;
-    roiRecord.inliers = found.inliers;
-    roiRecord.confidence = found.confidence;
-    for (const auto& p : found.corners) roiRecord.corners.push_back({p.x, p.y});
-    roiRecord.rect = fv::toPixelRect(found.rect);
-    const fv::RowId roiId = f.localWorld->storeRoi(roiRecord);
+    const fv::RowId roiId = f.localWorld->storeRoi(fv::toRecord(found, frameId));
     roi += msSince(t);
 
     t = Clock::now();
@@ -305,15 +288,8 @@ void BM_CycleInProcess(benchmark::State& state) {
     cycle += msSince(t);
 
     t = Clock::now();
-    std::vector<fv::ObjectRecord> objects;
-    for (std::size_t k = 0; k < result.segmentation.objects.size(); ++k) {
-      if (result.segmentation.objects[k].blobs.empty()) continue;
-      const std::optional<fv::MetricFeatures> metric =
-          k < result.features.size() ? result.features[k].metric : std::nullopt;
-      fv::ObjectRecord object = fv::toRecord(result.segmentation.objects[k], "", metric);
-      object.container = kContainer;
-      objects.push_back(object);
-    }
+    const std::vector<fv::ObjectRecord> objects =
+        fv::objectRecords(result.segmentation, {result.features, {}, kContainer});
     stored = f.localWorld->storeSegmentation(fv::toRecord(result.segmentation, frameId, roiId), objects).objects.size();
     store += msSince(t);
   }

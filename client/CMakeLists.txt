@@ -13,6 +13,7 @@ add_library(fv_client
   scene_commands.cpp
   segmentation_report.cpp
   sequencer.cpp
+  skill_calls.cpp
   skill_directory.cpp
   vision_cycle.cpp
 )

@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -86,6 +87,7 @@ class ChildProcess {
     stop();
     pid_ = o.pid_;
     stdout_ = o.stdout_;
+    exitCode_ = o.exitCode_;
     buffer_ = std::move(o.buffer_);
     o.pid_ = -1;
     o.stdout_ = -1;
@@ -94,7 +96,24 @@ class ChildProcess {
   ~ChildProcess() { stop(); }
 
   pid_t pid() const { return pid_; }
-  bool running() const { return pid_ > 0 && ::waitpid(pid_, nullptr, WNOHANG) == 0; }
+  /// Whether it still runs; an exited child is reaped here and its exit
+  /// code kept for waitForExit().
+  bool running() {
+    if (pid_ <= 0) return false;
+    int status = 0;
+    const pid_t r = ::waitpid(pid_, &status, WNOHANG);
+    if (r == pid_) reaped(status);
+    return r == 0;
+  }
+
+  /// The exit code (-1 when killed by a signal), or nothing after `timeout`.
+  std::optional<int> waitForExit(std::chrono::milliseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (running() && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (pid_ > 0) return std::nullopt;
+    return exitCode_;
+  }
 
   /// The next line of stdout, or "" after `timeout` or at end of output.
   std::string readLine(std::chrono::milliseconds timeout) {
@@ -159,8 +178,16 @@ class ChildProcess {
   void resume() { ::kill(pid_, SIGCONT); }
 
  private:
+  void reaped(int status) {
+    auto& pids = started();
+    pids.erase(std::remove(pids.begin(), pids.end(), pid_), pids.end());
+    exitCode_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    pid_ = -1;
+  }
+
   pid_t pid_ = -1;
   int stdout_ = -1;
+  int exitCode_ = -1;
   std::string buffer_;
 };
 

@@ -3,10 +3,12 @@
 #include <chrono>
 #include <cmath>
 #include <iomanip>
+#include <map>
 #include <ostream>
 #include <sstream>
 
 #include "idl/friend_vision.hh"
+#include "client/skill_calls.hpp"
 #include "server/idl_conversions.hpp"
 #include "worldmodel/from_skills.hpp"
 
@@ -14,7 +16,7 @@ namespace fv {
 
 namespace V = ::FRIEND::Vision;
 
-struct Sequencer::Blackboard {
+struct Blackboard {
   V::StereoFrame_var frame;
   RowId frameId = 0;
   cv::Rect roi;
@@ -131,134 +133,160 @@ PhaseReport Sequencer::runPhase(const Phase& phase, RowId run) {
   return report;
 }
 
-void Sequencer::perform(const Operation& op, Blackboard& board, RowId run, RowId phase) {
-  const int attempts = op.retries + 2;
-  auto onRetry = [&](const std::string& why) { log(run, phase, EventKind::Retry, op.id, why); };
-  std::string& said = board.answer;
-  if (op.action == "acquire") {
-    board.frame = skills_.call<V::AcquireStereo>("AcquireStereo", op.timeoutMs, attempts,
-                                                [](V::AcquireStereo_ptr s) { return s->acquire(); }, onRetry);
-    FrameRecord frame;
-    frame.stamp = toSeconds(corba::toTimePoint(board.frame->stamp));
-    frame.source = "AcquireStereo";
-    frame.calibrationId = board.frame->calibrationId.in();
-    frame.width = static_cast<int>(board.frame->left.width);
-    frame.height = static_cast<int>(board.frame->left.height);
-    board.frameId = world_.storeFrame(frame);
-    board.roi = cv::Rect(0, 0, frame.width, frame.height);
-    said = std::to_string(frame.width) + "x" + std::to_string(frame.height) + " pair #" +
-           std::to_string(board.frame->frameNumber);
-  } else if (op.action == "roi.container" || op.action == "roi.full") {
-    if (!board.frame.operator->()) throw InvalidInput(op.id + ": no frame yet (acquire first)");
-    RoiRecord roi;
-    roi.frame = board.frameId;
-    if (op.action == "roi.full") {
-      roi.source = RoiSource::Pixel;
-      roi.container = param(op, "container");
-      said = "the whole view";
-    } else {
-      const std::string container = param(op, "container");
-      V::ROI_var found = skills_.call<V::DefineROI>("DefineROI", op.timeoutMs, attempts, [&](V::DefineROI_ptr s) {
-        return s->fromContainer(board.frame->left, container.c_str());
-      }, onRetry);
-      board.roi = corba::toRect(found->box);
-      roi.source = RoiSource::Container;
-      roi.container = container;
-      roi.inliers = found->inliers;
-      roi.confidence = found->confidence;
-      for (CORBA::ULong k = 0; k < found->corners.length(); ++k) roi.corners.push_back({found->corners[k].x, found->corners[k].y});
-      said = container + " at " + std::to_string(board.roi.x) + "," + std::to_string(board.roi.y) + " " +
-             std::to_string(board.roi.width) + "x" + std::to_string(board.roi.height) + " (" +
-             std::to_string(found->inliers) + " inliers)";
-    }
-    roi.rect = toPixelRect(board.roi);
-    board.roiId = world_.storeRoi(roi);
-  } else if (op.action == "segment") {
-    if (!board.frame.operator->()) throw InvalidInput(op.id + ": no frame yet (acquire first)");
-    const cv::Mat left = corba::toMat(board.frame->left, "left image");
-    V::SegmentRequest request{param(op, "mode", "robust") == "paper" ? V::PAPER : V::ROBUST,
-                              static_cast<CORBA::Short>(op.params.value("width", 20)), false, {0, 0}};
-    std::string seedNote;
-    if (param(op, "seed") == "recalled" && board.recalled) {
-      request.seeded = true;
-      request.seed = corba::toIdl(*board.recalled);
-      seedNote = ", searched from the stored interval " + toString(*board.recalled);
-    }
-    const V::Image crop = corba::toIdl(left(board.roi).clone());
-    board.segmentation = skills_.call<V::ClosedLoopSegment>("ClosedLoopSegment", op.timeoutMs, attempts,
-        [&](V::ClosedLoopSegment_ptr s) { return s->segment(crop, corba::toIdl(board.roi), request); }, onRetry);
-    said = std::to_string(board.segmentation->objects.length()) + " objects";
-    for (CORBA::ULong k = 0; k < board.segmentation->objects.length(); ++k)
-      said += std::string(k ? ", " : ": ") + board.segmentation->objects[k].colour.in() + " " +
-              toString(corba::toInterval(board.segmentation->objects[k].interval));
-    said += seedNote;
-  } else if (op.action == "features") {
-    if (!board.segmentation.operator->()) throw InvalidInput(op.id + ": nothing segmented yet");
-    const cv::Rect band = rightBandFor(board.roi);
-    const cv::Mat right = corba::toMat(board.frame->right, "right image");
-    const V::Image rightBand = corba::toIdl(right(band).clone());
-    V::FeatureList_var list = skills_.call<V::ExtractFeatures>("ExtractFeatures", op.timeoutMs, attempts,
-        [&](V::ExtractFeatures_ptr s) {
-          return s->extract(board.segmentation.in(), rightBand, corba::toIdl(band), board.frame->pairGeometry);
-        }, onRetry);
-    board.features.clear();
-    for (CORBA::ULong k = 0; k < list->length(); ++k) board.features.push_back(corba::toFeatures(list[k]));
-    int measured = 0;
-    for (const auto& f : board.features) measured += f.metric.has_value();
-    said = std::to_string(board.features.size()) + " objects, " + std::to_string(measured) + " measured in 3D";
-  } else if (op.action == "classify") {
-    board.classes.assign(board.features.size(), "");
-    said.clear();
-    for (std::size_t k = 0; k < board.features.size(); ++k) {
-      const ObjectFeatures& f = board.features[k];
-      for (const ObjectClass& c : scenario_.classes) {
-        const double cm = sizeCm(f, c.measure);
-        if (c.colour == f.colour && cm >= c.minCm && cm <= c.maxCm) {
-          board.classes[k] = c.name;
-          break;
-        }
-      }
-      said += (k ? ", " : "") + (board.classes[k].empty() ? describeObject(f) + " unclassified"
-                                                          : f.colour + " " + board.classes[k]);
-    }
-  } else if (op.action == "store") {
-    if (!board.segmentation.operator->()) throw InvalidInput(op.id + ": nothing segmented yet");
-    const Segmentation seg = corba::toSegmentation(board.segmentation.in());
-    std::vector<ObjectRecord> objects;
-    for (std::size_t k = 0; k < seg.objects.size(); ++k) {
-      if (seg.objects[k].blobs.empty()) continue;
-      const std::optional<MetricFeatures> metric = k < board.features.size() ? board.features[k].metric : std::nullopt;
-      ObjectRecord record = toRecord(seg.objects[k], k < board.classes.size() ? board.classes[k] : "", metric);
-      record.container = param(op, "container");
-      objects.push_back(record);
-    }
-    const StoredSegmentation stored = world_.storeSegmentation(toRecord(seg, board.frameId, board.roiId), objects);
-    said = "segmentation " + std::to_string(stored.segmentation) + " with " + std::to_string(stored.objects.size()) + " objects";
-  } else if (op.action == "expect") {
-    const std::string cls = param(op, "class"), colour = param(op, "colour"), where = param(op, "where");
-    for (std::size_t k = 0; k < board.classes.size(); ++k) {
-      const ObjectFeatures& f = board.features[k];
-      if (board.classes[k] != cls || (!colour.empty() && f.colour != colour)) continue;
-      said = "a " + f.colour + " " + cls + " is " + where;
-      if (f.metric) {
-        const auto& m = *f.metric;
-        said += " at (" + fixed(m.position.x(), 3) + ", " + fixed(m.position.y(), 3) + ", " + fixed(m.position.z(), 3) +
-                ") m, " + fixed(100 * m.height, 1) + " cm high and " + fixed(100 * m.width, 1) + " cm wide";
-      }
-      if (op.params.value("metric", false) && !f.metric) throw RuntimeFailure("the " + cls + " was not measured in 3D");
-      return;
-    }
-    throw NotFound("no " + (colour.empty() ? "" : colour + " ") + cls + " " + where);
-  } else if (op.action == "recall") {
-    const std::string cls = param(op, "class");
-    const std::optional<StoredInterval> stored = world_.latestIntervalOfClass(cls);
-    if (!stored) throw NotFound("no " + cls + " in the World Model yet: run the monitor phase first");
-    board.recalled = HueInterval{stored->lo, stored->hi};
-    said = "the " + cls + " was stored " + fixed(stored->ageSeconds, 1) + " s ago with interval " +
-           toString(*board.recalled) + "; the search starts there";
-  } else {
-    throw InvalidInput("unknown action '" + op.action + "'");
+namespace {
+
+/// One operation being performed: what it may use and where it answers.
+struct Step {
+  const Operation& op;
+  Blackboard& board;
+  const Scenario& scenario;
+  SkillDirectory& skills;
+  WorldModel& world;
+  CallBudget budget;
+  std::string& said;  ///< the answer the event log shows
+};
+
+void requireFrame(const Step& s) {
+  if (!s.board.frame.operator->()) throw InvalidInput(s.op.id + ": no frame yet (acquire first)");
+}
+
+void requireSegmentation(const Step& s) {
+  if (!s.board.segmentation.operator->()) throw InvalidInput(s.op.id + ": nothing segmented yet");
+}
+
+void acquire(Step& s) {
+  s.board.frame = acquirePair(s.skills, s.budget);
+  const FrameRecord frame = frameRecordOf(s.board.frame.in());
+  s.board.frameId = s.world.storeFrame(frame);
+  s.board.roi = cv::Rect(0, 0, frame.width, frame.height);
+  s.said = std::to_string(frame.width) + "x" + std::to_string(frame.height) + " pair #" +
+           std::to_string(s.board.frame->frameNumber);
+}
+
+void fullViewRoi(Step& s) {
+  requireFrame(s);
+  RoiRecord roi;
+  roi.frame = s.board.frameId;
+  roi.source = RoiSource::Pixel;
+  roi.container = param(s.op, "container");
+  roi.rect = toPixelRect(s.board.roi);
+  s.board.roiId = s.world.storeRoi(roi);
+  s.said = "the whole view";
+}
+
+void roiOfContainer(Step& s) {
+  requireFrame(s);
+  V::ROI_var found = containerRoi(s.skills, s.board.frame.in(), param(s.op, "container"), s.budget);
+  const ContainerRoi roi = corba::toContainerRoi(found.in());
+  s.board.roi = roi.rect;
+  s.board.roiId = s.world.storeRoi(toRecord(roi, s.board.frameId));
+  s.said = roi.name + " at " + std::to_string(roi.rect.x) + "," + std::to_string(roi.rect.y) + " " +
+           std::to_string(roi.rect.width) + "x" + std::to_string(roi.rect.height) + " (" +
+           std::to_string(roi.inliers) + " inliers)";
+}
+
+void segmentOperation(Step& s) {
+  requireFrame(s);
+  V::SegmentRequest request{param(s.op, "mode", "robust") == "paper" ? V::PAPER : V::ROBUST,
+                            static_cast<CORBA::Short>(s.op.params.value("width", 20)), false, {0, 0}};
+  std::string seedNote;
+  if (param(s.op, "seed") == "recalled" && s.board.recalled) {
+    request.seeded = true;
+    request.seed = corba::toIdl(*s.board.recalled);
+    seedNote = ", searched from the stored interval " + toString(*s.board.recalled);
   }
+  s.board.segmentation = segmentRoi(s.skills, s.board.frame.in(), s.board.roi, request, s.budget);
+  const V::SegmentedObjects& objects = s.board.segmentation->objects;
+  s.said = std::to_string(objects.length()) + " objects";
+  for (CORBA::ULong k = 0; k < objects.length(); ++k)
+    s.said += std::string(k ? ", " : ": ") + objects[k].colour.in() + " " + toString(corba::toInterval(objects[k].interval));
+  s.said += seedNote;
+}
+
+void featuresOperation(Step& s) {
+  requireSegmentation(s);
+  V::FeatureList_var list = extractFeatures(s.skills, s.board.frame.in(), s.board.segmentation.in(), s.budget);
+  s.board.features.clear();
+  for (CORBA::ULong k = 0; k < list->length(); ++k) s.board.features.push_back(corba::toFeatures(list[k]));
+  int measured = 0;
+  for (const auto& f : s.board.features) measured += f.metric.has_value();
+  s.said = std::to_string(s.board.features.size()) + " objects, " + std::to_string(measured) + " measured in 3D";
+}
+
+/// The first class of the scenario whose colour and size range fit.
+std::string classOf(const ObjectFeatures& f, const std::vector<ObjectClass>& classes) {
+  for (const ObjectClass& c : classes) {
+    const double cm = sizeCm(f, c.measure);
+    if (c.colour == f.colour && cm >= c.minCm && cm <= c.maxCm) return c.name;
+  }
+  return "";
+}
+
+void classify(Step& s) {
+  s.board.classes.clear();
+  s.said.clear();
+  for (const ObjectFeatures& f : s.board.features) {
+    s.board.classes.push_back(classOf(f, s.scenario.classes));
+    const std::string& cls = s.board.classes.back();
+    s.said += (s.said.empty() ? "" : ", ") + (cls.empty() ? describeObject(f) + " unclassified" : f.colour + " " + cls);
+  }
+}
+
+void store(Step& s) {
+  requireSegmentation(s);
+  const Segmentation seg = corba::toSegmentation(s.board.segmentation.in());
+  const std::vector<ObjectRecord> objects =
+      objectRecords(seg, {s.board.features, s.board.classes, param(s.op, "container")});
+  const StoredSegmentation stored = s.world.storeSegmentation(toRecord(seg, s.board.frameId, s.board.roiId), objects);
+  s.said = "segmentation " + std::to_string(stored.segmentation) + " with " + std::to_string(stored.objects.size()) + " objects";
+}
+
+std::string whereAndSize(const MetricFeatures& m) {
+  return " at (" + fixed(m.position.x(), 3) + ", " + fixed(m.position.y(), 3) + ", " + fixed(m.position.z(), 3) +
+         ") m, " + fixed(100 * m.height, 1) + " cm high and " + fixed(100 * m.width, 1) + " cm wide";
+}
+
+void expect(Step& s) {
+  const std::string cls = param(s.op, "class"), colour = param(s.op, "colour"), where = param(s.op, "where");
+  for (std::size_t k = 0; k < s.board.classes.size(); ++k) {
+    const ObjectFeatures& f = s.board.features[k];
+    if (s.board.classes[k] != cls || (!colour.empty() && f.colour != colour)) continue;
+    s.said = "a " + f.colour + " " + cls + " is " + where + (f.metric ? whereAndSize(*f.metric) : "");
+    if (s.op.params.value("metric", false) && !f.metric) throw RuntimeFailure("the " + cls + " was not measured in 3D");
+    return;
+  }
+  throw NotFound("no " + (colour.empty() ? "" : colour + " ") + cls + " " + where);
+}
+
+void recall(Step& s) {
+  const std::string cls = param(s.op, "class");
+  const std::optional<StoredInterval> stored = s.world.latestIntervalOfClass(cls);
+  if (!stored) throw NotFound("no " + cls + " in the World Model yet: run the monitor phase first");
+  s.board.recalled = HueInterval{stored->lo, stored->hi};
+  s.said = "the " + cls + " was stored " + fixed(stored->ageSeconds, 1) + " s ago with interval " +
+           toString(*s.board.recalled) + "; the search starts there";
+}
+
+using Action = void (*)(Step&);
+
+const std::map<std::string, Action>& actions() {
+  static const std::map<std::string, Action> table{
+      {"acquire", acquire},   {"roi.container", roiOfContainer}, {"roi.full", fullViewRoi},
+      {"segment", segmentOperation}, {"features", featuresOperation}, {"classify", classify},
+      {"store", store},       {"expect", expect},                {"recall", recall}};
+  return table;
+}
+
+}  // namespace
+
+void Sequencer::perform(const Operation& op, Blackboard& board, RowId run, RowId phase) {
+  const auto action = actions().find(op.action);
+  if (action == actions().end()) throw InvalidInput("unknown action '" + op.action + "'");
+  // Connection faults (a dead or restarted server) are retried inside one
+  // attempt of the operation: its retries plus two re-resolutions.
+  CallBudget budget{op.timeoutMs, op.retries + 2, [&](const std::string& why) { log(run, phase, EventKind::Retry, op.id, why); }};
+  Step step{op, board, scenario_, skills_, world_, std::move(budget), board.answer};
+  action->second(step);
 }
 
 }  // namespace fv

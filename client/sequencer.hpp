@@ -15,6 +15,9 @@
 
 namespace fv {
 
+/// What a phase's operations hand each other (sequencer.cpp).
+struct Blackboard;
+
 struct PhaseReport {
   std::string phase;
   Outcome outcome = Outcome::Failed;
@@ -36,7 +39,6 @@ class Sequencer {
   RunReport run(const std::string& phase = {});
 
  private:
-  struct Blackboard;
   PhaseReport runPhase(const Phase& phase, RowId run);
   void perform(const Operation& op, Blackboard& board, RowId run, RowId phase);
   void log(RowId run, RowId phase, EventKind kind, const std::string& operation, const std::string& detail);

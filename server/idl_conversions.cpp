@@ -1,8 +1,10 @@
 #include "server/idl_conversions.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "skills/errors.hpp"
 
@@ -39,17 +41,71 @@ cv::Mat toMat(const V::Image& image, const char* what) {
                  const_cast<CORBA::Octet*>(image.data.get_buffer()));
 }
 
-V::Image toIdl(const cv::Mat& image) {
+void copyToIdl(const cv::Mat& image, V::Image& out) {
   if (image.type() != CV_8UC3 && image.type() != CV_8UC1)
     throw InvalidInput("only 8-bit BGR or grey images go on the wire, got " + cv::typeToString(image.type()));
-  const cv::Mat packed = image.isContinuous() ? image : image.clone();
+  out.width = image.cols;
+  out.height = image.rows;
+  out.format = image.channels() == 3 ? V::BGR8 : V::GRAY8;
+  const std::size_t rowBytes = image.cols * image.elemSize();
+  out.data.length(static_cast<CORBA::ULong>(rowBytes * image.rows));
+  // Row by row: a ROI of a larger image goes out without a clone first.
+  for (int y = 0; y < image.rows; ++y) std::memcpy(out.data.get_buffer() + y * rowBytes, image.ptr(y), rowBytes);
+}
+
+V::Image toIdl(const cv::Mat& image) {
   V::Image out;
-  out.width = packed.cols;
-  out.height = packed.rows;
-  out.format = packed.channels() == 3 ? V::BGR8 : V::GRAY8;
-  const std::size_t bytes = packed.total() * packed.elemSize();
-  out.data.length(static_cast<CORBA::ULong>(bytes));
-  if (bytes) std::memcpy(out.data.get_buffer(), packed.data, bytes);
+  copyToIdl(image, out);
+  return out;
+}
+
+V::RunLengthMask toIdlMask(const cv::Mat& mask) {
+  if (mask.type() != CV_8UC1) throw InvalidInput("a mask must be 8-bit grey, got " + cv::typeToString(mask.type()));
+  std::vector<CORBA::ULong> runs;
+  bool inObject = false;
+  CORBA::ULong run = 0;
+  const auto isObject = [](uchar v) { return v != 0; };
+  for (int y = 0; y < mask.rows; ++y) {
+    const uchar* p = mask.ptr(y);
+    const uchar* const end = p + mask.cols;
+    while (p != end) {
+      const uchar* next = inObject ? std::find(p, end, uchar(0)) : std::find_if(p, end, isObject);
+      run += static_cast<CORBA::ULong>(next - p);
+      p = next;
+      if (p == end) break;  // the run goes on in the next row
+      runs.push_back(run);
+      run = 0;
+      inObject = !inObject;
+    }
+  }
+  runs.push_back(run);
+  V::RunLengthMask out;
+  out.width = mask.cols;
+  out.height = mask.rows;
+  out.runs.length(static_cast<CORBA::ULong>(runs.size()));
+  std::copy(runs.begin(), runs.end(), out.runs.get_buffer());
+  return out;
+}
+
+cv::Mat toMask(const V::RunLengthMask& mask, cv::Size expected, const char* what) {
+  if (mask.width != static_cast<unsigned long>(expected.width) ||
+      mask.height != static_cast<unsigned long>(expected.height))
+    throw InvalidInput(std::string(what) + " is " + dims(mask.width, mask.height) + " but must be the ROI's size " +
+                       dims(expected.width, expected.height));
+  const unsigned long long total = 1ull * expected.width * expected.height;
+  cv::Mat out(expected, CV_8UC1, cv::Scalar(0));
+  unsigned long long covered = 0;
+  bool inObject = false;
+  for (CORBA::ULong k = 0; k < mask.runs.length(); ++k, inObject = !inObject) {
+    const unsigned long long run = mask.runs[k];
+    if (run > total - covered)
+      throw InvalidInput(std::string(what) + ": its runs cover more than its " + std::to_string(total) + " pixels");
+    if (inObject) std::memset(out.data + covered, 255, run);
+    covered += run;
+  }
+  if (covered != total)
+    throw InvalidInput(std::string(what) + ": its runs cover " + std::to_string(covered) + " of its " +
+                       std::to_string(total) + " pixels");
   return out;
 }
 
@@ -172,7 +228,7 @@ V::Segmentation toIdl(const Segmentation& s) {
     t.colour = o.colour.c_str();
     t.blobs.length(static_cast<CORBA::ULong>(o.blobs.size()));
     for (std::size_t b = 0; b < o.blobs.size(); ++b) t.blobs[b] = toIdl(o.blobs[b]);
-    t.mask = toIdl(o.mask);
+    t.mask = toIdlMask(o.mask);
   }
   out.rejected.length(static_cast<CORBA::ULong>(s.rejected.size()));
   for (std::size_t k = 0; k < s.rejected.size(); ++k)
@@ -201,12 +257,7 @@ Segmentation toSegmentation(const V::Segmentation& s) {
     t.interval = toInterval(o.interval);
     t.uncertainty = o.uncertainty;
     t.colour = o.colour.in();
-    const cv::Mat mask = toMat(o.mask, "object mask");
-    if (mask.type() != CV_8UC1 || mask.size() != out.roi.size())
-      throw InvalidInput("object mask " + std::to_string(mask.cols) + "x" + std::to_string(mask.rows) +
-                         " must be GRAY8 of the ROI's size " + std::to_string(out.roi.width) + "x" +
-                         std::to_string(out.roi.height));
-    t.mask = mask.clone();
+    t.mask = toMask(o.mask, out.roi.size(), "object mask");
     for (CORBA::ULong b = 0; b < o.blobs.length(); ++b) t.blobs.push_back(toBlob(o.blobs[b]));
     out.objects.push_back(std::move(t));
   }
@@ -252,10 +303,27 @@ ObjectFeatures toFeatures(const V::ObjectFeatures& f) {
   return out;
 }
 
+ContainerRoi toContainerRoi(const V::ROI& roi) {
+  if (roi.source != V::FROM_CONTAINER) throw InvalidInput("the ROI is not a container's");
+  if (roi.corners.length() != 4)
+    throw InvalidInput("a container's ROI has 4 corners, this one " + std::to_string(roi.corners.length()));
+  ContainerRoi out;
+  out.name = roi.container.in();
+  out.rect = toRect(roi.box);
+  for (CORBA::ULong k = 0; k < 4; ++k) {
+    requireFinite(roi.corners[k].x, "ROI corner x");
+    requireFinite(roi.corners[k].y, "ROI corner y");
+    out.corners[k] = {roi.corners[k].x, roi.corners[k].y};
+  }
+  out.inliers = roi.inliers;
+  out.confidence = roi.confidence;
+  return out;
+}
+
 V::StereoFrame toIdl(const StereoFrame& frame, const RectifiedGeometry& geometry) {
   V::StereoFrame out;
-  out.left = toIdl(frame.left);
-  out.right = toIdl(frame.right);
+  copyToIdl(frame.left, out.left);  // in place: an IDL struct's assignment copies
+  copyToIdl(frame.right, out.right);
   out.stamp = toIdl(frame.stamp);
   out.frameNumber = frame.sequence;
   out.calibrationId = frame.calibrationId.c_str();

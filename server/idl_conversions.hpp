@@ -6,6 +6,7 @@
 #include <opencv2/core.hpp>
 
 #include "camera/stereo_source.hpp"
+#include "skills/container.hpp"
 #include "idl/friend_vision.hh"
 #include "skills/object_features.hpp"
 #include "skills/segmentation.hpp"
@@ -24,6 +25,15 @@ constexpr unsigned long long kMaxImagePixels = 16ull * 1024 * 1024;
 /// `what` names the argument in messages.
 cv::Mat toMat(const V::Image& image, const char* what);
 V::Image toIdl(const cv::Mat& image);
+/// toIdl into an existing IDL image (an IDL struct's assignment is a deep
+/// copy: fill large members in place). `image` may be a ROI view.
+void copyToIdl(const cv::Mat& image, V::Image& out);
+
+/// The run-length code of a binary mask (0 / non-zero), see the IDL's Mask.
+V::RunLengthMask toIdlMask(const cv::Mat& mask);
+/// The 0/255 mask of `mask`: InvalidInput unless it has the size `expected`
+/// and its runs cover it exactly. `what` names it in messages.
+cv::Mat toMask(const V::RunLengthMask& mask, cv::Size expected, const char* what);
 
 cv::Rect toRect(const V::Rect& r);
 V::Rect toIdl(const cv::Rect& r);
@@ -47,6 +57,10 @@ Segmentation toSegmentation(const V::Segmentation& s);
 
 V::ObjectFeatures toIdl(const ObjectFeatures& f);
 ObjectFeatures toFeatures(const V::ObjectFeatures& f);
+
+/// A container's ROI from the wire: box, corners (4), inliers, confidence
+/// (no pose: the servant keeps it).
+ContainerRoi toContainerRoi(const V::ROI& roi);
 
 /// The geometry of a rectified calibration, or all zero when there is none.
 V::StereoFrame toIdl(const StereoFrame& frame, const RectifiedGeometry& geometry);

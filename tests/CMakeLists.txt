@@ -33,6 +33,7 @@ add_dependencies(test_cli friend-vision)
 include(${CMAKE_CURRENT_SOURCE_DIR}/camera_tests.cmake OPTIONAL)
 
 # Integration: real omniNames and friend-vision servers (tests/child_process.hpp).
+fv_test(test_idl_conversions)
 fv_test(test_distributed_skills)
 add_dependencies(test_distributed_skills friend-vision)
 

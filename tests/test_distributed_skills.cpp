@@ -165,6 +165,26 @@ TEST_F(DistributedSkills, AcquireServesTheConfiguredPairsAndFeaturesComeBack) {
   EXPECT_EQ(features[0].blobCount, 2);
 }
 
+TEST_F(DistributedSkills, AMaskWhoseRunsDoNotCoverItsROIIsRefusedAndTheServerGoesOn) {
+  V::ExtractFeatures_var extract = resolve<V::ExtractFeatures>("ExtractFeatures");
+  V::ClosedLoopSegment_var segment = resolve<V::ClosedLoopSegment>("ClosedLoopSegment");
+  const cv::Mat image = test::sampleImage("smarties.png");
+  const V::Rect whole{0, 0, image.cols, image.rows};
+  V::Segmentation_var seg = segment->segment(corba::toIdl(image), whole, {V::ROBUST, 20, false, {0, 0}});
+  ASSERT_GT(seg->objects.length(), 0u);
+  V::RunLengths& runs = seg->objects[0].mask.runs;
+  runs[runs.length() - 1] += 7;  // seven pixels past the ROI's end
+  try {
+    extract->extract(seg.in(), corba::toIdl(image), whole, {0, 0, 0, 0});
+    FAIL() << "expected InvalidArgument";
+  } catch (const V::InvalidArgument& e) {
+    EXPECT_STREQ(e.reason.in(), "object mask: its runs cover more than its 147028 pixels");
+  }
+  runs[runs.length() - 1] -= 7;
+  V::FeatureList_var features = extract->extract(seg.in(), corba::toIdl(image), whole, {0, 0, 0, 0});
+  EXPECT_EQ(features->length(), 4u);
+}
+
 TEST_F(DistributedSkills, ARestartedNamingServiceIsHealedByReRegistration) {
   naming->restartEmpty(scratch->path() / "names-after-crash");
   EXPECT_EQ(run("nameclt -ORBInitRef NameService=" + naming->address() + " list 2>&1"), "");

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <thread>
 #include <memory>
 
 #include "client/local_processes.hpp"
@@ -91,6 +92,38 @@ TEST_F(Sequencer, AServerRestartedOnAnotherPortIsFoundByItsName) {
   ASSERT_FALSE(server.waitForLine("READY", 30s).empty());
   const test::CliRun r = run("scenario-glass.json", " --phase monitor");
   EXPECT_EQ(r.code, 0) << r.out << r.err;
+}
+
+TEST_F(Sequencer, AServerKilledDuringACallIsReResolvedAndTheCallRetried) {
+  // The acquire request reaches a frozen server and waits for its answer;
+  // a new server takes over the names; then the frozen one is killed with
+  // the request on its connection: COMM_FAILURE (completion MAYBE), which
+  // the Sequencer answers by re-resolving and retrying (acquire is
+  // idempotent).
+  server.pause();
+  ChildProcess sequencer({FV_CLI, "run", test::fixture("scenario-glass.json"), "--phase", "monitor", "--naming",
+                          naming->address(), "--db", db},
+                         (scratch->path() / "run.log").string());
+  ASSERT_FALSE(sequencer.waitForLine("  acquire", 30s).empty()) << "the acquire operation did not start";
+  std::this_thread::sleep_for(500ms);  // its request is on the wire by now
+  ChildProcess successor({FV_CLI, "serve", "--naming", naming->address()}, (scratch->path() / "server2.log").string());
+  ASSERT_FALSE(successor.waitForLine("READY", 30s).empty());
+  ASSERT_TRUE(sequencer.running()) << "the Sequencer did not wait for the frozen server";
+  server.stop(SIGKILL);
+  std::string out;
+  for (std::string line; !(line = sequencer.readLine(60s)).empty();) out += line + "\n";
+  EXPECT_EQ(sequencer.waitForExit(30s), 0) << out;
+  EXPECT_NE(out.find("COMM_FAILURE; re-resolving AcquireStereo and retrying"), std::string::npos) << out;
+  EXPECT_NE(out.find("monitor: succeeded: a blue glass is in the fridge"), std::string::npos) << out;
+
+  WorldModel world(db);
+  const RunRecord runRecord = world.runs().at(0);
+  EXPECT_EQ(runRecord.outcome, Outcome::Succeeded);
+  const std::vector<EventRecord> events = eventsOf(runRecord.id);
+  EXPECT_EQ(count(events, EventKind::Retry, "acquire"), 1);
+  EXPECT_EQ(count(events, EventKind::Succeeded, "acquire"), 1);
+  EXPECT_EQ(world.stats().segmentations, 1);
+  server = std::move(successor);
 }
 
 TEST_F(Sequencer, InvalidArgumentStopsTheScenarioWithTheReason) {

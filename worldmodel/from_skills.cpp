@@ -56,9 +56,29 @@ ObjectRecord toRecord(const SegmentedObject& object, const std::string& objectCl
   return record;
 }
 
-std::vector<ObjectRecord> objectRecords(const Segmentation& segmentation) {
+RoiRecord toRecord(const ContainerRoi& roi, RowId frame) {
+  RoiRecord record;
+  record.frame = frame;
+  record.source = RoiSource::Container;
+  record.container = roi.name;
+  record.rect = toPixelRect(roi.rect);
+  for (const cv::Point2d& p : roi.corners) record.corners.push_back({p.x, p.y});
+  record.inliers = roi.inliers;
+  record.confidence = roi.confidence;
+  return record;
+}
+
+std::vector<ObjectRecord> objectRecords(const Segmentation& segmentation, const ObjectFindings& findings) {
   std::vector<ObjectRecord> records;
-  for (const SegmentedObject& object : segmentation.objects) records.push_back(toRecord(object));
+  for (std::size_t k = 0; k < segmentation.objects.size(); ++k) {
+    if (segmentation.objects[k].blobs.empty()) continue;
+    const std::optional<MetricFeatures> metric =
+        k < findings.features.size() ? findings.features[k].metric : std::nullopt;
+    ObjectRecord record =
+        toRecord(segmentation.objects[k], k < findings.classes.size() ? findings.classes[k] : "", metric);
+    record.container = findings.container;
+    records.push_back(std::move(record));
+  }
   return records;
 }
 

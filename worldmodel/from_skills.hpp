@@ -1,12 +1,15 @@
 #pragma once
 // Converters from the skills' results (OpenCV-based types) to the World
-// Model's plain records, for the Sequencer, which runs the skills in
-// process. The CORBA servant fills the records from IDL types instead.
+// Model's plain records. The Sequencer converts what the skills answer over
+// CORBA to these types first (server/idl_conversions.hpp), so in process
+// and distributed runs store through the same code.
 #include <chrono>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "skills/container.hpp"
+#include "skills/object_features.hpp"
 #include "skills/segmentation.hpp"
 #include "skills/stereo.hpp"
 #include "worldmodel/records.hpp"
@@ -26,12 +29,25 @@ SegmentationRecord toRecord(const Segmentation& segmentation, RowId frame,
 
 MetricRecord toRecord(const MetricFeatures& metric);
 
+/// A container's ROI as found in `frame` (RoiSource::Container).
+RoiRecord toRecord(const ContainerRoi& roi, RowId frame);
+
 /// One object: interval, colour and uncertainty of the object, image
 /// features of its dominant blob. InvalidInput when it has no blob.
 ObjectRecord toRecord(const SegmentedObject& object, const std::string& objectClass = {},
                       const std::optional<MetricFeatures>& metric = std::nullopt);
 
-/// Every object of the segmentation, unclassified and without stereo.
-std::vector<ObjectRecord> objectRecords(const Segmentation& segmentation);
+/// What the objects of a look are, beside the segmentation: per object (same
+/// order), its features (stereo ones when measured) and its class. Shorter
+/// lists leave the rest unmeasured and unclassified.
+struct ObjectFindings {
+  std::vector<ObjectFeatures> features;
+  std::vector<std::string> classes;  ///< "" for unclassified
+  std::string container;             ///< where the look went, "" when unknown
+};
+
+/// A record per object of the segmentation that has a blob (an object
+/// without one has no image features to store), with its findings.
+std::vector<ObjectRecord> objectRecords(const Segmentation& segmentation, const ObjectFindings& findings = {});
 
 }  // namespace fv

@@ -1,0 +1,112 @@
+// What goes on the wire (server/idl_conversions.hpp): masks travel
+// run-length encoded and come back exactly; images leave as views of a ROI
+// without a clone; and whatever a peer sends is checked before it is used,
+// with a message that says what was expected and what came.
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include <opencv2/core.hpp>
+
+#include "server/idl_conversions.hpp"
+#include "skills/errors.hpp"
+#include "skills/segmentation.hpp"
+#include "test_support.hpp"
+
+namespace fv {
+namespace {
+
+namespace V = ::FRIEND::Vision;
+
+cv::Mat randomMask(cv::Size size, double objectShare, unsigned seed) {
+  cv::RNG rng(seed);
+  cv::Mat noise(size, CV_32F);
+  rng.fill(noise, cv::RNG::UNIFORM, 0.0, 1.0);
+  return noise < objectShare;  // 0 / 255
+}
+
+std::string thrownMessage(const V::RunLengthMask& mask, cv::Size expected) {
+  try {
+    corba::toMask(mask, expected, "object mask");
+  } catch (const InvalidInput& e) {
+    return e.what();
+  }
+  return "(nothing thrown)";
+}
+
+TEST(MaskRuns, EveryMaskComesBackExactly) {
+  const cv::Size sizes[] = {{1, 1}, {7, 3}, {64, 48}, {413, 356}};
+  for (const cv::Size size : sizes)
+    for (const double share : {0.0, 0.05, 0.5, 0.97, 1.0}) {
+      const cv::Mat mask = randomMask(size, share, static_cast<unsigned>(size.area() + 100 * share));
+      const cv::Mat back = corba::toMask(corba::toIdlMask(mask), size, "mask");
+      ASSERT_EQ(cv::countNonZero(back != mask), 0) << size << " share " << share;
+    }
+}
+
+TEST(MaskRuns, RunsStartWithBackgroundAndGoOnAcrossRows) {
+  cv::Mat mask(2, 3, CV_8UC1, cv::Scalar(0));
+  mask.at<uchar>(0, 0) = 255;  // the object's first pixel: a first run of 0
+  mask.at<uchar>(0, 2) = 1;    // any non-zero value is the object
+  mask.at<uchar>(1, 0) = 255;  // ... and its run goes on into the next row
+  const V::RunLengthMask runs = corba::toIdlMask(mask);
+  ASSERT_EQ(runs.runs.length(), 5u);
+  const CORBA::ULong want[] = {0, 1, 1, 2, 2};
+  for (CORBA::ULong k = 0; k < 5; ++k) EXPECT_EQ(runs.runs[k], want[k]) << k;
+  EXPECT_EQ(runs.width, 3u);
+  EXPECT_EQ(runs.height, 2u);
+}
+
+TEST(MaskRuns, ARealObjectsMaskIsAFewKilobytes) {
+  const cv::Mat image = test::sampleImage("smarties.png");
+  const Segmentation seg = segment(image, cv::Rect({0, 0}, image.size()));
+  ASSERT_EQ(seg.objects.size(), 4u);
+  for (const SegmentedObject& o : seg.objects) {
+    const V::RunLengthMask runs = corba::toIdlMask(o.mask);
+    const double bytes = 4.0 * runs.runs.length();
+    EXPECT_LT(bytes, 0.05 * o.mask.total()) << o.colour << ": " << runs.runs.length() << " runs";
+    EXPECT_EQ(cv::countNonZero(corba::toMask(runs, o.mask.size(), "mask") != o.mask), 0) << o.colour;
+  }
+}
+
+TEST(MaskRuns, BadRunsAreRefusedWithWhatIsWrong) {
+  V::RunLengthMask mask = corba::toIdlMask(cv::Mat(10, 10, CV_8UC1, cv::Scalar(0)));
+  EXPECT_EQ(thrownMessage(mask, {10, 9}), "object mask is 10x10 but must be the ROI's size 10x9");
+  mask.runs[0] = 99;
+  EXPECT_EQ(thrownMessage(mask, {10, 10}), "object mask: its runs cover 99 of its 100 pixels");
+  mask.runs.length(3);
+  mask.runs[0] = 50;
+  mask.runs[1] = 50;
+  mask.runs[2] = 1;
+  EXPECT_EQ(thrownMessage(mask, {10, 10}), "object mask: its runs cover more than its 100 pixels");
+  mask.runs.length(1);
+  mask.runs[0] = std::numeric_limits<CORBA::ULong>::max();  // no overflow, no write past the end
+  EXPECT_EQ(thrownMessage(mask, {10, 10}), "object mask: its runs cover more than its 100 pixels");
+  EXPECT_THROW(corba::toIdlMask(cv::Mat(3, 3, CV_8UC3)), InvalidInput);
+}
+
+TEST(MaskRuns, ASegmentationWithAMaskOfTheWrongSizeIsRefused) {
+  const cv::Mat image = test::sampleImage("smarties.png");
+  V::Segmentation wire = corba::toIdl(segment(image, cv::Rect({0, 0}, image.size())));
+  wire.roi.width -= 1;
+  try {
+    corba::toSegmentation(wire);
+    FAIL() << "expected InvalidInput";
+  } catch (const InvalidInput& e) {
+    EXPECT_STREQ(e.what(), "object mask is 413x356 but must be the ROI's size 412x356");
+  }
+}
+
+TEST(WireImages, AROIViewLeavesAsItsOwnPixels) {
+  const cv::Mat image = test::sampleImage("smarties.png");
+  const cv::Rect roi(101, 37, 150, 90);
+  const V::Image wire = corba::toIdl(image(roi));  // not continuous: rows of a larger image
+  EXPECT_EQ(wire.width, 150u);
+  EXPECT_EQ(wire.height, 90u);
+  EXPECT_EQ(wire.data.length(), 150u * 90u * 3u);
+  const cv::Mat back = corba::toMat(wire, "crop");
+  EXPECT_EQ(cv::norm(back, image(roi), cv::NORM_INF), 0.0);
+}
+
+}  // namespace
+}  // namespace fv
