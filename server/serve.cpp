@@ -43,15 +43,21 @@ struct Servants {
   }
 };
 
-PortableServer::Servant makeServant(const std::string& skill, const ServeRequest& request, Servants& servants) {
+bool needsSource(const std::vector<std::string>& skills) {
+  return std::any_of(skills.begin(), skills.end(),
+                     [](const std::string& s) { return s == "AcquireStereo" || s == "DefineROI"; });
+}
+
+/// `source` is the one configured source of the process: AcquireStereo
+/// takes its camera, DefineROI the model images it knows of.
+PortableServer::Servant makeServant(const std::string& skill, const ServeRequest& request, ConfiguredSource& source,
+                                    Servants& servants) {
   if (skill == "ClosedLoopSegment") return servants.make<corba::ClosedLoopSegmentServant>();
   if (skill == "ExtractFeatures") return servants.make<corba::ExtractFeaturesServant>();
   if (skill == "WorldModel") return servants.make<corba::WorldModelServant>(request.db);
-  if (skill == "DefineROI")
-    return servants.make<corba::DefineROIServant>(request.catalogue, makeStereoSource(request.source).modelImages);
+  if (skill == "DefineROI") return servants.make<corba::DefineROIServant>(request.catalogue, source.modelImages);
   // Opened before READY: a camera that is not there fails the start, and
   // the first acquire() does not pay for opening (or rendering) it.
-  ConfiguredSource source = makeStereoSource(request.source, request.calibration);
   source.source->open();
   return servants.make<corba::AcquireStereoServant>(std::move(source.source), source.geometry);
 }
@@ -68,6 +74,8 @@ void runServe(const ServeRequest& request, std::ostream& out) {
   const std::vector<std::string> skills = chosenSkills(request.skills, !request.db.empty());
   corba::blockTerminationSignals();
   CORBA::ORB_var orb = corba::initOrb(request.orb, "friend-vision-serve");
+  ConfiguredSource source =
+      needsSource(skills) ? makeStereoSource(request.source, request.calibration) : ConfiguredSource{};
   Servants servants;
   std::string ready = "READY";
   {
@@ -75,7 +83,7 @@ void runServe(const ServeRequest& request, std::ostream& out) {
     for (const std::string& skill : skills) {
       const auto path = skill == "WorldModel" ? corba::worldModelPath(request.orb.root)
                                               : corba::skillPath(request.orb.root, skill);
-      server.serve(makeServant(skill, request, servants), skill, path);
+      server.serve(makeServant(skill, request, source, servants), skill, path);
       ready += " " + corba::joinPath(path);
     }
     server.publish();
