@@ -130,46 +130,55 @@ ColourGains neutralGains(const cv::Mat& bgr, double minShare) {
   return {gain(sum[0]), gain(sum[1]), gain(sum[2])};
 }
 
-cv::Mat hueCodes(const cv::Mat& bgr, const AchromaticLimits& limits, const ColourGains& gains) {
-  requireColourImage(bgr, "image");
-  requireLimits(limits);
-  if (!gains.identity()) {
-    // Rare path (a cast was found): correct a copy, then the plain pass.
-    const GainTables tables(gains);
-    cv::Mat corrected(bgr.size(), CV_8UC3);
-    for (int y = 0; y < bgr.rows; ++y) {
-      const std::uint8_t* p = bgr.ptr<std::uint8_t>(y);
-      std::uint8_t* q = corrected.ptr<std::uint8_t>(y);
-      for (int x = 0; x < 3 * bgr.cols; x += 3) {
-        q[x] = tables.blue[p[x]];
-        q[x + 1] = tables.green[p[x + 1]];
-        q[x + 2] = tables.red[p[x + 2]];
-      }
-    }
-    return hueCodes(corrected, limits);
-  }
+namespace {
+
+/// The identity correction: the pixel as it is, at no cost.
+struct AsIs {
+  std::uint8_t blue(std::uint8_t v) const { return v; }
+  std::uint8_t green(std::uint8_t v) const { return v; }
+  std::uint8_t red(std::uint8_t v) const { return v; }
+};
+
+/// A cast's correction, by table, applied inside the hue pass: a corrected
+/// copy of the image would be one more ROI-sized write and read.
+struct ByTables {
+  const GainTables& t;
+  std::uint8_t blue(std::uint8_t v) const { return t.blue[v]; }
+  std::uint8_t green(std::uint8_t v) const { return t.green[v]; }
+  std::uint8_t red(std::uint8_t v) const { return t.red[v]; }
+};
+
+template <class Correction>
+cv::Mat codesOf(const cv::Mat& bgr, const AchromaticLimits& limits, const Correction& correct) {
   const std::uint8_t* table = hueTable().data();
   cv::Mat codes(bgr.size(), CV_8UC1);
   // saturation < s  <=>  3 min > (1 - s) sum;  intensity < i  <=>  sum < 3 i.
   // Integers scaled by 1024 keep the test exact enough and branch-light.
   const int satScale = static_cast<int>(std::lround((1.0 - limits.minSaturation) * 1024.0));
-  const int minSum = 3 * limits.minIntensity;
+  const int minSum = limits.enabled ? 3 * limits.minIntensity : 0;
+  const int satLimit = limits.enabled ? satScale : 3 * 1024;  // disabled: no pixel is achromatic
   for (int y = 0; y < bgr.rows; ++y) {
     const std::uint8_t* p = bgr.ptr<std::uint8_t>(y);
     std::uint8_t* c = codes.ptr<std::uint8_t>(y);
-    if (!limits.enabled) {
-      for (int x = 0; x < bgr.cols; ++x, p += 3) c[x] = lookupHue(table, p[0], p[1], p[2]);
-      continue;
-    }
     for (int x = 0; x < bgr.cols; ++x, p += 3) {
-      const int b = p[0], g = p[1], r = p[2];
+      const int b = correct.blue(p[0]), g = correct.green(p[1]), r = correct.red(p[2]);
       const int sum = b + g + r;
       const int lowest = std::min(b, std::min(g, r));
-      const bool achromatic = sum < minSum || 3 * 1024 * lowest > satScale * sum;
+      const bool achromatic = sum < minSum || 3 * 1024 * lowest > satLimit * sum;
       c[x] = achromatic ? kAchromatic : lookupHue(table, b, g, r);
     }
   }
   return codes;
+}
+
+}  // namespace
+
+cv::Mat hueCodes(const cv::Mat& bgr, const AchromaticLimits& limits, const ColourGains& gains) {
+  requireColourImage(bgr, "image");
+  requireLimits(limits);
+  if (gains.identity()) return codesOf(bgr, limits, AsIs{});
+  const GainTables tables(gains);
+  return codesOf(bgr, limits, ByTables{tables});
 }
 
 std::string colourName(const HueInterval& interval) {
