@@ -8,6 +8,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "client/english.hpp"
+#include "client/skill_calls.hpp"
 #include "client/skill_directory.hpp"
 #include "idl/friend_vision.hh"
 #include "server/idl_conversions.hpp"
@@ -39,8 +41,8 @@ nlohmann::json toJson(const V::StoredObject& o) {
 
 std::string sentence(const V::StoredObject& o, const std::string& where) {
   std::ostringstream s;
-  s << std::fixed << std::setprecision(2) << "a " << o.features.colour.in() << " " << o.objectClass.in() << " "
-    << where;
+  s << std::fixed << std::setprecision(2)
+    << withArticle(std::string(o.features.colour.in()) + " " + o.objectClass.in()) << " " << where;
   if (o.features.metric.known)
     s << " at (" << o.features.metric.x << ", " << o.features.metric.y << ", " << o.features.metric.z << ") m, "
       << std::setprecision(1) << 100 * o.features.metric.height << " cm high";
@@ -84,15 +86,12 @@ void runAsk(const HmiRequest& r) {
 
 void runClick(const HmiRequest& r) {
   withOrb(r, [&](SkillDirectory& skills) {
-    V::StereoFrame_var frame = skills.call<V::AcquireStereo>("AcquireStereo", r.timeoutMs, 3,
-                                                            [](V::AcquireStereo_ptr s) { return s->acquire(); });
+    const CallBudget budget{r.timeoutMs, 3, {}};
+    V::StereoFrame_var frame = acquirePair(skills, budget);
     V::ROI_var roi = skills.call<V::DefineROI>("DefineROI", r.timeoutMs, 3,
                                               [&](V::DefineROI_ptr s) { return s->fromPixel(frame->left, r.x, r.y); });
     const cv::Rect box = corba::toRect(roi->box);
-    const cv::Mat left = corba::toMat(frame->left, "left image");
-    V::Segmentation_var seg = skills.call<V::ClosedLoopSegment>("ClosedLoopSegment", r.timeoutMs, 3, [&](V::ClosedLoopSegment_ptr s) {
-      return s->segment(corba::toIdl(left(box).clone()), roi->box, {V::ROBUST, 20, false, {0, 0}});
-    });
+    V::Segmentation_var seg = segmentRoi(skills, frame.in(), box, {V::ROBUST, 20, false, {0, 0}}, budget);
     nlohmann::json out = {{"roi", {{"x", box.x}, {"y", box.y}, {"width", box.width}, {"height", box.height}}},
                           {"iterations", roi->iterations}, {"objects", nlohmann::json::array()}};
     for (CORBA::ULong k = 0; k < seg->objects.length(); ++k)

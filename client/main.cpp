@@ -67,6 +67,9 @@ void addServe(CLI::App& app, fv::ServeRequest& request) {
       ->default_val("synthetic");
   cmd->add_option("--calibration", request.calibration, "stereo calibration YAML for the source");
   cmd->add_option("--db", request.db, "World Model file: serve the WorldModel too");
+  cmd->add_option("--db-max-pages", request.dbMaxPages,
+                  "quota on the World Model file, in SQLite pages of 4 KiB (0: none); a store past it fails with StoreFailed")
+      ->check(CLI::NonNegativeNumber);
   request.catalogue = fv::sourceCatalogueDir();
   cmd->add_option("--catalogue", request.catalogue, "container catalogue folder of DefineROI")->capture_default_str();
   auto* every = cmd->add_option_function<double>(

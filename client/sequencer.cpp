@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "idl/friend_vision.hh"
+#include "client/english.hpp"
 #include "client/skill_calls.hpp"
 #include "server/idl_conversions.hpp"
 #include "worldmodel/from_skills.hpp"
@@ -251,7 +252,7 @@ void expect(Step& s) {
   for (std::size_t k = 0; k < s.board.classes.size(); ++k) {
     const ObjectFeatures& f = s.board.features[k];
     if (s.board.classes[k] != cls || (!colour.empty() && f.colour != colour)) continue;
-    s.said = "a " + f.colour + " " + cls + " is " + where + (f.metric ? whereAndSize(*f.metric) : "");
+    s.said = withArticle(f.colour + " " + cls) + " is " + where + (f.metric ? whereAndSize(*f.metric) : "");
     if (s.op.params.value("metric", false) && !f.metric) throw RuntimeFailure("the " + cls + " was not measured in 3D");
     return;
   }

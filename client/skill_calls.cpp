@@ -4,6 +4,7 @@
 
 #include "server/idl_conversions.hpp"
 #include "skills/object_features.hpp"
+#include "skills/rect_text.hpp"
 #include "worldmodel/from_skills.hpp"
 
 namespace fv {
@@ -14,8 +15,7 @@ namespace {
 
 cv::Rect insideImage(const cv::Rect& rect, const cv::Mat& image, const char* what) {
   if ((rect & cv::Rect({0, 0}, image.size())) != rect || rect.empty())
-    throw InvalidInput(std::string(what) + " " + std::to_string(rect.width) + "x" + std::to_string(rect.height) +
-                       "+" + std::to_string(rect.x) + "+" + std::to_string(rect.y) + " is not inside the " +
+    throw InvalidInput(std::string(what) + " " + toString(rect) + " is not inside the " +
                        std::to_string(image.cols) + "x" + std::to_string(image.rows) + " image");
   return rect;
 }

@@ -54,7 +54,11 @@ PortableServer::Servant makeServant(const std::string& skill, const ServeRequest
                                     Servants& servants) {
   if (skill == "ClosedLoopSegment") return servants.make<corba::ClosedLoopSegmentServant>();
   if (skill == "ExtractFeatures") return servants.make<corba::ExtractFeaturesServant>();
-  if (skill == "WorldModel") return servants.make<corba::WorldModelServant>(request.db);
+  if (skill == "WorldModel") {
+    WorldModelOptions options;
+    options.maxPages = request.dbMaxPages;
+    return servants.make<corba::WorldModelServant>(request.db, options);
+  }
   if (skill == "DefineROI") return servants.make<corba::DefineROIServant>(request.catalogue, source.modelImages);
   // Opened before READY: a camera that is not there fails the start, and
   // the first acquire() does not pay for opening (or rendering) it.

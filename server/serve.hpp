@@ -1,6 +1,7 @@
 #pragma once
 // `friend-vision serve`: activates the chosen skill servants, binds them in
 // the naming service, prints one READY line and serves until SIGTERM.
+#include <cstdint>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -16,6 +17,7 @@ struct ServeRequest {
   std::string calibration;           ///< YAML from `calibrate`, optional
   std::string catalogue;             ///< container catalogue folder (DefineROI)
   std::string db;                    ///< World Model file; without it no WorldModel
+  std::int64_t dbMaxPages = 0;       ///< quota on the file, in SQLite pages (0: none)
 };
 
 /// Every skill `serve` knows, in the order they are served.

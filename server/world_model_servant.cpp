@@ -2,7 +2,11 @@
 
 #include <iostream>
 
+#include "server/idl_conversions.hpp"
 #include "skills/errors.hpp"
+#include "skills/rect_text.hpp"
+#include "worldmodel/from_skills.hpp"
+#include "worldmodel/storage_failure.hpp"
 
 namespace fv::corba {
 
@@ -26,6 +30,75 @@ V::StoredObjects* answer(Query&& query) {
     std::cerr << "WorldModel: " << e.what() << "\n";
     throw CORBA::INTERNAL(0, CORBA::COMPLETED_NO);
   }
+}
+
+RoiSource toRoiSource(V::RoiSource source) {
+  switch (source) {
+    case V::FROM_CONTAINER: return RoiSource::Container;
+    case V::FROM_PIXEL: return RoiSource::Pixel;
+    case V::FROM_TRUTH: return RoiSource::Truth;
+  }
+  throw InvalidInput("unknown ROI source " + std::to_string(int(source)));
+}
+
+RoiRecord toRoiRecord(const V::ROI& roi) {
+  if (roi.source == V::FROM_CONTAINER) return toRecord(toContainerRoi(roi), 0);
+  RoiRecord record;
+  record.source = toRoiSource(roi.source);
+  record.container = roi.container.in();
+  record.rect = toPixelRect(toRect(roi.box));
+  return record;
+}
+
+FrameRecord toFrameRecord(const V::Look& look) {
+  if (look.width > kMaxImageSide || look.height > kMaxImageSide)
+    throw InvalidInput("the look's frame is " + std::to_string(look.width) + "x" + std::to_string(look.height) +
+                       ", larger than the limit of " + std::to_string(kMaxImageSide) + " a side");
+  FrameRecord frame;
+  frame.stamp = toSeconds(toTimePoint(look.stamp));
+  frame.source = look.source.in();
+  frame.calibrationId = look.calibrationId.in();
+  frame.width = static_cast<int>(look.width);
+  frame.height = static_cast<int>(look.height);
+  return frame;
+}
+
+/// Per object findings of the look; a list longer than the objects is an
+/// error of the caller's (which object would it belong to?).
+ObjectFindings findingsOf(const V::Look& look, const Segmentation& seg, const std::string& container) {
+  const std::size_t objects = seg.objects.size();
+  if (look.features.length() > objects || look.classes.length() > objects)
+    throw InvalidInput("the look has " + std::to_string(objects) + " objects but " +
+                       std::to_string(look.features.length()) + " features and " +
+                       std::to_string(look.classes.length()) + " classes");
+  ObjectFindings findings;
+  for (CORBA::ULong k = 0; k < look.features.length(); ++k) findings.features.push_back(toFeatures(look.features[k]));
+  for (CORBA::ULong k = 0; k < look.classes.length(); ++k) findings.classes.emplace_back(look.classes[k].in());
+  findings.container = container;
+  return findings;
+}
+
+LookRecord toLookRecord(const V::Look& look) {
+  LookRecord record;
+  record.frame = toFrameRecord(look);
+  record.roi = toRoiRecord(look.region);
+  const Segmentation seg = toSegmentation(look.segmented);
+  if (seg.roi != toCvRect(record.roi.rect))
+    throw InvalidInput("the segmentation's ROI " + toString(seg.roi) + " is not the look's ROI " +
+                       toString(toCvRect(record.roi.rect)));
+  record.segmentation = toRecord(seg, 0, std::nullopt);
+  record.objects = objectRecords(seg, findingsOf(look, seg, record.roi.container));
+  return record;
+}
+
+V::StoredLook* toIdl(const StoredLook& stored) {
+  auto* out = new V::StoredLook;
+  out->frame = stored.frame;
+  out->roi = stored.roi;
+  out->segmentation = stored.segmentation.segmentation;
+  out->objects.length(static_cast<CORBA::ULong>(stored.segmentation.objects.size()));
+  for (std::size_t k = 0; k < stored.segmentation.objects.size(); ++k) out->objects[k] = stored.segmentation.objects[k];
+  return out;
 }
 
 void requireLimit(CORBA::Long limit) {
@@ -63,7 +136,27 @@ V::StoredObject toIdl(const ObjectSighting& s) {
   return out;
 }
 
-WorldModelServant::WorldModelServant(const std::string& path) : world_(path) {}
+WorldModelServant::WorldModelServant(const std::string& path, const WorldModelOptions& options)
+    : world_(path, options) {}
+
+V::StoredLook* WorldModelServant::storeLook(const V::Look& look) {
+  try {
+    const LookRecord record = toLookRecord(look);
+    std::lock_guard<std::mutex> lock(mutex_);
+    return toIdl(world_.storeLook(record));
+  } catch (const InvalidInput& e) {
+    throw V::InvalidArgument(e.what());
+  } catch (const StorageFailure& e) {
+    std::cerr << "WorldModel: " << e.what() << "\n";
+    throw V::StoreFailed(e.what());
+  } catch (const std::bad_alloc&) {
+    std::cerr << "WorldModel: out of memory\n";
+    throw CORBA::NO_MEMORY(0, CORBA::COMPLETED_NO);
+  } catch (const std::exception& e) {
+    std::cerr << "WorldModel: " << e.what() << "\n";
+    throw CORBA::INTERNAL(0, CORBA::COMPLETED_NO);
+  }
+}
 
 V::StoredObjects* WorldModelServant::latestInContainer(const char* container, const char* colour, CORBA::Long limit) {
   return answer([&] {

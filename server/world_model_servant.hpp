@@ -11,7 +11,8 @@ namespace fv::corba {
 class WorldModelServant : public POA_FRIEND::Vision::WorldModel {
  public:
   /// Opens (or creates) the World Model file.
-  explicit WorldModelServant(const std::string& path);
+  explicit WorldModelServant(const std::string& path, const WorldModelOptions& options = {});
+  ::FRIEND::Vision::StoredLook* storeLook(const ::FRIEND::Vision::Look& look) override;
   ::FRIEND::Vision::StoredObjects* latestInContainer(const char* container, const char* colour,
                                                      CORBA::Long limit) override;
   ::FRIEND::Vision::StoredObjects* latestOfClass(const char* objectClass, CORBA::Long limit) override;

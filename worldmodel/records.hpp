@@ -144,6 +144,20 @@ struct StoredSegmentation {
   std::vector<RowId> objects;      ///< in the order given
 };
 
+/// One look into a container, stored as a whole (WorldModel::storeLook).
+struct LookRecord {
+  FrameRecord frame;
+  RoiRecord roi;
+  SegmentationRecord segmentation;
+  std::vector<ObjectRecord> objects;
+};
+
+struct StoredLook {
+  RowId frame = 0;
+  RowId roi = 0;
+  StoredSegmentation segmentation;
+};
+
 /// Rows per table, and the schema version of the file.
 struct WorldModelStats {
   int schemaVersion = 0;

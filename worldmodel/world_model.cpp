@@ -235,50 +235,75 @@ RowId WorldModel::logEvent(RowId run, std::optional<RowId> phase, EventKind kind
   });
 }
 
+// The inserts of what the skills produced, inside a transaction the caller
+// holds: one each for the stores below, one for a whole look.
+RowId WorldModel::insertFrame(const FrameRecord& frame) {
+  Statement(impl_->db,
+            "INSERT INTO frames (stamp, source, calibration, width, height, stored_at) "
+            "VALUES (?1, ?2, ?3, ?4, ?5, ?6)")
+      .bindAll(frame.stamp, frame.source, frame.calibrationId, frame.width, frame.height, impl_->now())
+      .run();
+  return impl_->db.lastInsertId();
+}
+
+RowId WorldModel::insertRoi(const RoiRecord& roi) {
+  requireRectInside(roi.rect, frameSize(impl_->db, roi.frame), roi.frame);
+  Statement(impl_->db,
+            "INSERT INTO rois (frame, source, container, x, y, width, height, corners, "
+            "inliers, confidence) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)")
+      .bindAll(roi.frame, std::string(toString(roi.source)), nullIfEmpty(roi.container), roi.rect.x, roi.rect.y,
+               roi.rect.width, roi.rect.height, cornersJson(roi.corners), roi.inliers, roi.confidence)
+      .run();
+  return impl_->db.lastInsertId();
+}
+
+StoredSegmentation WorldModel::insertSegmentation(const SegmentationRecord& segmentation,
+                                                  const std::vector<ObjectRecord>& objects) {
+  frameSize(impl_->db, segmentation.frame);  // the frame must exist
+  const auto checked = checkedObjects(objects, roiContainer(impl_->db, segmentation));
+  Statement(impl_->db,
+            "INSERT INTO segmentations (frame, roi, mode, width, characteristic, stored_at) "
+            "VALUES (?1, ?2, ?3, ?4, ?5, ?6)")
+      .bindAll(segmentation.frame, segmentation.roi, segmentation.mode, segmentation.width,
+               characteristicJson(segmentation.characteristic), impl_->now())
+      .run();
+  StoredSegmentation stored;
+  stored.segmentation = impl_->db.lastInsertId();
+  for (const ObjectRecord& o : checked) stored.objects.push_back(insertObject(impl_->db, stored.segmentation, o));
+  return stored;
+}
+
 RowId WorldModel::storeFrame(const FrameRecord& frame) {
   validate(frame);
-  return impl_->write("storing a frame", [&] {
-    Statement(impl_->db,
-              "INSERT INTO frames (stamp, source, calibration, width, height, stored_at) "
-              "VALUES (?1, ?2, ?3, ?4, ?5, ?6)")
-        .bindAll(frame.stamp, frame.source, frame.calibrationId, frame.width, frame.height,
-                 impl_->now())
-        .run();
-    return impl_->db.lastInsertId();
-  });
+  return impl_->write("storing a frame", [&] { return insertFrame(frame); });
 }
 
 RowId WorldModel::storeRoi(const RoiRecord& roi) {
   validate(roi);
-  return impl_->write("storing a ROI", [&] {
-    requireRectInside(roi.rect, frameSize(impl_->db, roi.frame), roi.frame);
-    Statement(impl_->db,
-              "INSERT INTO rois (frame, source, container, x, y, width, height, corners, "
-              "inliers, confidence) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)")
-        .bindAll(roi.frame, std::string(toString(roi.source)), nullIfEmpty(roi.container),
-                 roi.rect.x, roi.rect.y, roi.rect.width, roi.rect.height, cornersJson(roi.corners),
-                 roi.inliers, roi.confidence)
-        .run();
-    return impl_->db.lastInsertId();
-  });
+  return impl_->write("storing a ROI", [&] { return insertRoi(roi); });
 }
 
 StoredSegmentation WorldModel::storeSegmentation(const SegmentationRecord& segmentation,
                                                  const std::vector<ObjectRecord>& objects) {
   validate(segmentation);
-  return impl_->write("storing a segmentation", [&] {
-    frameSize(impl_->db, segmentation.frame);  // the frame must exist
-    const auto checked = checkedObjects(objects, roiContainer(impl_->db, segmentation));
-    Statement(impl_->db,
-              "INSERT INTO segmentations (frame, roi, mode, width, characteristic, stored_at) "
-              "VALUES (?1, ?2, ?3, ?4, ?5, ?6)")
-        .bindAll(segmentation.frame, segmentation.roi, segmentation.mode, segmentation.width,
-                 characteristicJson(segmentation.characteristic), impl_->now())
-        .run();
-    StoredSegmentation stored;
-    stored.segmentation = impl_->db.lastInsertId();
-    for (const ObjectRecord& o : checked)
-      stored.objects.push_back(insertObject(impl_->db, stored.segmentation, o));
+  return impl_->write("storing a segmentation", [&] { return insertSegmentation(segmentation, objects); });
+}
+
+StoredLook WorldModel::storeLook(const LookRecord& look) {
+  validate(look.frame);
+  // Validated once linked: an error rolls back what came before it.
+  return impl_->write("storing a look", [&] {
+    StoredLook stored;
+    stored.frame = insertFrame(look.frame);
+    RoiRecord roi = look.roi;
+    roi.frame = stored.frame;
+    validate(roi);
+    stored.roi = insertRoi(roi);
+    SegmentationRecord segmentation = look.segmentation;
+    segmentation.frame = stored.frame;
+    segmentation.roi = stored.roi;
+    validate(segmentation);
+    stored.segmentation = insertSegmentation(segmentation, look.objects);
     return stored;
   });
 }

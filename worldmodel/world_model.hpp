@@ -72,6 +72,11 @@ class WorldModel {
   /// container takes its ROI's container, so that container queries find it.
   StoredSegmentation storeSegmentation(const SegmentationRecord& segmentation,
                                        const std::vector<ObjectRecord>& objects);
+  /// A whole look (frame, its ROI, the ROI's segmentation and objects) in
+  /// one transaction: all of it or, on any error, none. The ids that link
+  /// them (the ROI's and the segmentation's frame, the segmentation's ROI)
+  /// are set here; what the records say of them is ignored.
+  StoredLook storeLook(const LookRecord& look);
 
   // --- reading back by id (InvalidInput for an unknown id) ---
   RunRecord run(RowId id);
@@ -102,6 +107,12 @@ class WorldModel {
   struct Impl;
 
  private:
+  // Inside a write transaction the caller holds (world_model.cpp).
+  RowId insertFrame(const FrameRecord& frame);
+  RowId insertRoi(const RoiRecord& roi);
+  StoredSegmentation insertSegmentation(const SegmentationRecord& segmentation,
+                                        const std::vector<ObjectRecord>& objects);
+
   std::unique_ptr<Impl> impl_;
 };
 
