@@ -94,32 +94,7 @@ PhaseReport Sequencer::runPhase(const Phase& phase, RowId run) {
     for (int step = 0; current != kSucceed && current != kFail; ++step) {
       if (step == kMaxSteps) throw InvalidInput("phase '" + phase.name + "' ran " + std::to_string(kMaxSteps) + " operations without ending: a loop in the scenario");
       const Operation& op = phase.operation(current);
-      OperationEvent event = OperationEvent::Failure;
-      for (int attempt = 0; attempt <= op.retries; ++attempt) {
-        if (attempt > 0) log(run, phaseId, EventKind::Retry, op.id, "attempt " + std::to_string(attempt + 1) + " of " + std::to_string(op.retries + 1));
-        log(run, phaseId, EventKind::Started, op.id, op.action);
-        const auto started = std::chrono::steady_clock::now();
-        try {
-          perform(op, board, run, phaseId);
-          event = OperationEvent::Success;
-        } catch (const OperationTimeout& e) {
-          event = OperationEvent::Timeout;
-          lastFailure = op.id + ": " + e.what();
-          log(run, phaseId, EventKind::Timeout, op.id, e.what());
-        } catch (const InvalidInput& e) {
-          log(run, phaseId, EventKind::Failed, op.id, std::string("invalid argument, the scenario stops: ") + e.what());
-          throw;
-        } catch (const RuntimeFailure& e) {
-          event = OperationEvent::Failure;
-          lastFailure = op.id + ": " + e.what();
-          log(run, phaseId, EventKind::Failed, op.id, e.what());
-        }
-        if (event == OperationEvent::Success) {
-          const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - started).count();
-          log(run, phaseId, EventKind::Succeeded, op.id, board.answer + " (" + std::to_string(ms) + " ms)");
-          break;
-        }
-      }
+      const OperationEvent event = runOperation(op, board, {run, phaseId}, lastFailure);
       const auto next = op.next.find(event);
       current = next != op.next.end() ? next->second : std::string(kFail);
     }
@@ -132,6 +107,40 @@ PhaseReport Sequencer::runPhase(const Phase& phase, RowId run) {
   world_.endPhase(phaseId, report.outcome);
   progress_ << phase.name << ": " << toString(report.outcome) << (report.answer.empty() ? "" : ": " + report.answer) << std::endl;
   return report;
+}
+
+OperationEvent Sequencer::runOperation(const Operation& op, Blackboard& board, PhaseIds ids, std::string& lastFailure) {
+  OperationEvent event = OperationEvent::Failure;
+  for (int attempt = 0; attempt <= op.retries && event != OperationEvent::Success; ++attempt) {
+    if (attempt > 0)
+      log(ids.run, ids.phase, EventKind::Retry, op.id,
+          "attempt " + std::to_string(attempt + 1) + " of " + std::to_string(op.retries + 1));
+    event = attemptOperation(op, board, ids, lastFailure);
+  }
+  return event;
+}
+
+OperationEvent Sequencer::attemptOperation(const Operation& op, Blackboard& board, PhaseIds ids,
+                                           std::string& lastFailure) {
+  log(ids.run, ids.phase, EventKind::Started, op.id, op.action);
+  const auto started = std::chrono::steady_clock::now();
+  try {
+    perform(op, board, ids.run, ids.phase);
+  } catch (const OperationTimeout& e) {
+    lastFailure = op.id + ": " + e.what();
+    log(ids.run, ids.phase, EventKind::Timeout, op.id, e.what());
+    return OperationEvent::Timeout;
+  } catch (const InvalidInput& e) {
+    log(ids.run, ids.phase, EventKind::Failed, op.id, std::string("invalid argument, the scenario stops: ") + e.what());
+    throw;
+  } catch (const RuntimeFailure& e) {
+    lastFailure = op.id + ": " + e.what();
+    log(ids.run, ids.phase, EventKind::Failed, op.id, e.what());
+    return OperationEvent::Failure;
+  }
+  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - started);
+  log(ids.run, ids.phase, EventKind::Succeeded, op.id, board.answer + " (" + std::to_string(ms.count()) + " ms)");
+  return OperationEvent::Success;
 }
 
 namespace {

@@ -39,7 +39,14 @@ class Sequencer {
   RunReport run(const std::string& phase = {});
 
  private:
+  struct PhaseIds {
+    RowId run, phase;
+  };
   PhaseReport runPhase(const Phase& phase, RowId run);
+  /// The operation with its retries: the event it ends with.
+  OperationEvent runOperation(const Operation& op, Blackboard& board, PhaseIds ids, std::string& lastFailure);
+  /// One attempt, logged; InvalidInput goes through (the scenario stops).
+  OperationEvent attemptOperation(const Operation& op, Blackboard& board, PhaseIds ids, std::string& lastFailure);
   void perform(const Operation& op, Blackboard& board, RowId run, RowId phase);
   void log(RowId run, RowId phase, EventKind kind, const std::string& operation, const std::string& detail);
 
