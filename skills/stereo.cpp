@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <Eigen/SVD>
@@ -111,23 +113,148 @@ Eigen::Vector3d pointAt(const RectifiedGeometry& g, double x, double y, double d
   return {(x - g.cx) * z / g.focalPx, (y - g.cy) * z / g.focalPx, z};
 }
 
-/// Height from the top and bottom edges at their own depths. Uncertainty:
-/// Y = (y - cy) B / d, so each edge moves by (y - cy) B dd / d^2 with the
+// ---- Curved ends ----------------------------------------------------------
+// A camera looking down on a glass sees the far half of its top rim as the
+// top of its outline, and the near half of its bottom rim as the bottom:
+// the box's top row is the rim's far apex, whose tangent is horizontal, so
+// its depth cannot be matched locally, and a band of rows at the box edge
+// mixes the apex with the nearer sides (the glass came out 3-5 % too tall).
+// But every row of such a cap ends on the rim itself: its two endpoints are
+// the rim's points at the depth z(y) that puts the rim's plane on row y, the
+// same two 3D points in both rectified images. Each endpoint where the
+// outline is sloped (it moves outward by more than a pixel to the next row
+// in) is matched along its row, and places the rim's plane on its own:
+// Y = (y - cy) B / d. The median over the cap is the end's height. A
+// straight end (a book's top edge, a box) has no cap, and its band of rows
+// at the box edge is what places it, as before.
+
+/// First and last mask column of one row within `columns`; first < 0: empty.
+struct RowSpan {
+  int first = -1, last = -1;
+};
+
+RowSpan spanOf(const cv::Mat& mask, int y, const cv::Range& columns) {
+  RowSpan s;
+  const std::uint8_t* m = mask.ptr<std::uint8_t>(y);
+  for (int x = columns.start; x < columns.end; ++x)
+    if (m[x] != 0) {
+      if (s.first < 0) s.first = x;
+      s.last = x;
+    }
+  return s;
+}
+
+/// The right mask's edge of the same kind (rising = its first pixel, else
+/// its last) nearest to `x` on row `y`, within `reach`; -1 when none.
+int nearestEdge(const cv::Mat& mask, int y, int x, int reach, bool rising) {
+  const std::uint8_t* m = mask.ptr<std::uint8_t>(y);
+  auto isEdge = [&](int c) {
+    if (c < 0 || c >= mask.cols || m[c] == 0) return false;
+    const int outside = rising ? c - 1 : c + 1;
+    return outside < 0 || outside >= mask.cols || m[outside] == 0;
+  };
+  for (int step = 0; step <= reach; ++step) {
+    if (isEdge(x - step)) return x - step;
+    if (isEdge(x + step)) return x + step;
+  }
+  return -1;
+}
+
+/// An endpoint of a cap row matched in the right mask: its row, its
+/// disparity and the height it places the end's plane at.
+struct CapPoint {
+  double y, disparity, height;
+};
+
+/// The cap of the top (top = true) or bottom end of `box`: its sloped
+/// endpoints, matched around the whole blob's shift. An endpoint whose
+/// disparity leaves the object's depth range (it is no deeper than it is
+/// wide: `depthReach` px around the shift) is an occluder's edge: the
+/// fridge's bottle ends, at its bottom, on the glass standing in front.
+std::vector<CapPoint> capPoints(const cv::Mat& leftMask, const cv::Rect& box, const cv::Mat& rightMask,
+                                const RectifiedGeometry& g, const StereoMatchOptions& o, int shift,
+                                double depthReach, bool top) {
+  const cv::Range columns(box.x, box.br().x);
+  const int inward = top ? 1 : -1, maxRows = box.height / 2;
+  std::vector<CapPoint> points;
+  int y = top ? box.y : box.br().y - 1;
+  RowSpan here = spanOf(leftMask, y, columns);
+  for (int k = 0; k < maxRows && here.first >= 0; ++k, y += inward) {
+    const RowSpan next = spanOf(leftMask, y + inward, columns);
+    if (next.first < 0) break;
+    const bool leftSloped = here.first - next.first > o.capSlope;
+    const bool rightSloped = next.last - here.last > o.capSlope;
+    if (!leftSloped && !rightSloped) break;  // the outline turned down the sides
+    for (const auto& [sloped, x, rising] : {std::tuple{leftSloped, here.first, true}, {rightSloped, here.last, false}}) {
+      if (!sloped) continue;
+      const int match = nearestEdge(rightMask, y, x - shift, o.bandSearch, rising);
+      if (match < 0 || std::abs(x - match - shift) > depthReach) continue;
+      const double d = x - match;
+      if (d < 1) continue;
+      points.push_back({double(y), d, (y - g.cy) * g.baseline / d});
+    }
+    here = next;
+  }
+  return points;
+}
+
+/// One end of the object: a point of it (left camera frame), its disparity.
+struct End {
+  Eigen::Vector3d point;
+  double disparity;
+};
+
+/// The end from its cap: the median height of its points, at the median
+/// depth; empty when fewer than `minCapPoints` were matched (a straight end).
+std::optional<End> capEnd(const std::vector<CapPoint>& points, const RectifiedGeometry& g, double x,
+                          const StereoMatchOptions& o) {
+  if (static_cast<int>(points.size()) < o.minCapPoints) return std::nullopt;
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  };
+  std::vector<double> heights, disparities;
+  for (const CapPoint& p : points) {
+    heights.push_back(p.height);
+    disparities.push_back(p.disparity);
+  }
+  const double d = median(disparities), z = g.focalPx * g.baseline / d;
+  return End{{(x - g.cx) * z / g.focalPx, median(heights), z}, d};
+}
+
+/// One end of the object: its cap where it has one, else the band of rows
+/// at the box edge triangulated with the band's own disparity.
+End endOf(const cv::Mat& leftMask, const cv::Rect& box, const cv::Mat& rightMask, const RectifiedGeometry& g,
+          const StereoMatchOptions& o, int shift, double depthReach, bool top) {
+  const double x = box.x + 0.5 * (box.width - 1);
+  if (const auto cap = capEnd(capPoints(leftMask, box, rightMask, g, o, shift, depthReach, top), g, x, o))
+    return *cap;
+  const double d = bandDisparity(leftMask, bandOf(box, top, o), rightMask, shift, o);
+  return {pointAt(g, x, top ? box.y - 0.5 : box.br().y - 0.5, d), d};
+}
+
+/// Height from the top and bottom ends at their own depths. Uncertainty:
+/// Y = (y - cy) B / d, so each end moves by (y - cy) B dd / d^2 with the
 /// disparity resolution dd, and by a pixel (Z / f) for the edge's place.
 void measureHeight(const cv::Mat& leftMask, const cv::Rect& box, const cv::Mat& rightMask,
                    const RectifiedGeometry& g, const StereoMatchOptions& o, int shift, MetricFeatures& m) {
-  m.topDisparity = bandDisparity(leftMask, bandOf(box, true, o), rightMask, shift, o);
-  m.bottomDisparity = bandDisparity(leftMask, bandOf(box, false, o), rightMask, shift, o);
-  const double x = box.x + 0.5 * (box.width - 1);
-  const double yTop = box.y - 0.5, yBottom = box.br().y - 0.5;
-  m.top = pointAt(g, x, yTop, m.topDisparity);
-  m.bottom = pointAt(g, x, yBottom, m.bottomDisparity);
+  // The object is no deeper than it is wide: its width in metres as
+  // disparity around the whole blob's.
+  const double depthReach = std::max(1.0, m.disparity * m.disparity * m.width / (g.focalPx * g.baseline));
+  const End top = endOf(leftMask, box, rightMask, g, o, shift, depthReach, true);
+  const End bottom = endOf(leftMask, box, rightMask, g, o, shift, depthReach, false);
+  m.top = top.point;
+  m.bottom = bottom.point;
+  m.topDisparity = top.disparity;
+  m.bottomDisparity = bottom.disparity;
   m.height = m.bottom.y() - m.top.y();
-  auto edgeError = [&](double y, double d, double z) {
-    return std::hypot((y - g.cy) * g.baseline * o.disparityResolution / (d * d), z / g.focalPx);
+  auto endError = [&](const End& e) {
+    const double y = g.cy + g.focalPx * e.point.y() / e.point.z();
+    return std::hypot((y - g.cy) * g.baseline * o.disparityResolution / (e.disparity * e.disparity),
+                      e.point.z() / g.focalPx);
   };
-  m.heightUncertainty = std::hypot(edgeError(yTop, m.topDisparity, m.top.z()),
-                                   edgeError(yBottom, m.bottomDisparity, m.bottom.z()));
+  m.heightUncertainty = std::hypot(endError(top), endError(bottom));
 }
 
 }  // namespace

@@ -45,20 +45,32 @@ struct StereoMatchOptions {
   /// px: a band's disparity is searched this far around the whole blob's
   /// (an object is not deeper than it is wide or tall).
   int bandSearch = 12;
+  /// A curved end (the rim of a glass seen from above or below): the rows
+  /// at the end whose outline still moves outward by more than this many
+  /// px to the next row in are its cap; each such endpoint lies on the
+  /// rim's plane and places it with its own disparity.
+  double capSlope = 1.0;
+  /// Fewer matched cap endpoints than this: a straight end, placed by its
+  /// band at the box edge.
+  int minCapPoints = 2;
 };
 
 struct MetricFeatures {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< centroid, left camera frame, m
   double disparity = 0.0;         ///< px, sub-pixel
   double depthUncertainty = 0.0;  ///< m: Z^2 * dd / (f * B)
-  /// The top and bottom edges of the box, each triangulated with the
-  /// disparity of its own band of rows (left camera frame, m; y down).
+  /// A point of the top and of the bottom end of the object, each at its
+  /// own depth (left camera frame, m; y down). A curved end (a rim seen
+  /// from above or below, whose rows narrow toward the box edge): the
+  /// median over its cap's endpoints, each on the rim's plane. A straight
+  /// end: the box edge, triangulated with the disparity of its band of rows.
   Eigen::Vector3d top = Eigen::Vector3d::Zero(), bottom = Eigen::Vector3d::Zero();
-  double topDisparity = 0.0, bottomDisparity = 0.0;  ///< px, sub-pixel
+  double topDisparity = 0.0, bottomDisparity = 0.0;  ///< px
   /// m: bottom.y - top.y. A camera looking down on a cylinder sees the far
   /// rim of its top as the top of the box: that point is deeper than the
   /// centroid, and the box height at the centroid's depth overestimates
-  /// (6 % for the fridge's glass, 15 % on the tray).
+  /// (6 % for the fridge's glass, 15 % on the tray); a band of rows at the
+  /// box edge still mixes the rim's apex with its nearer sides (3-5 %).
   double height = 0.0;
   double heightUncertainty = 0.0;  ///< m: both bands' disparity resolution and a pixel at each edge
   double width = 0.0;             ///< m: box width at the centroid's depth
@@ -69,7 +81,8 @@ struct MetricFeatures {
 
 /// Finds the left blob (its pixels in `leftMask`, full image, CV_8UC1) in
 /// `rightMask` along the same rows and measures it: the whole blob's
-/// disparity places its centroid, its top and bottom bands' their edges. Empty when no shift
+/// disparity places its centroid, its ends' caps or bands the top and the
+/// bottom (MetricFeatures::top). Empty when no shift
 /// within the disparity range overlaps it by `minOverlap`.
 /// Throws InvalidInput when the masks' sizes or types disagree.
 std::optional<MetricFeatures> measureBlob(const cv::Mat& leftMask, const Blob& leftBlob,

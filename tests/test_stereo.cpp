@@ -1,5 +1,8 @@
 // Stereo triangulation and the metric features of a blob, against
 // synthetic ground truth made with the same pinhole geometry.
+#include <cmath>
+#include <vector>
+
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
@@ -68,6 +71,51 @@ TEST(Stereo, TheRightBlobIsFoundAmongOthersOnTheSameRows) {
   const auto m = measureBlob(left, dominantBlob(left), right, kBumblebee);
   ASSERT_TRUE(m.has_value());
   EXPECT_NEAR(m->position.z(), 0.9, 0.01);
+}
+
+/// An upright cylinder (a glass: radius r, height h, axis through `centre`)
+/// drawn into both masks: a convex solid, so its silhouette is the convex
+/// hull of its two rims' images.
+void drawCylinder(cv::Mat& left, cv::Mat& right, const Eigen::Vector3d& centre, double r, double h) {
+  constexpr int kShift = 8;  // sub-pixel vertices, as a renderer's edges
+  for (auto [mask, cameraX] : {std::pair<cv::Mat*, double>{&left, 0.0}, {&right, kBumblebee.baseline}}) {
+    std::vector<cv::Point> rims;
+    for (double y : {centre.y() - h / 2, centre.y() + h / 2})
+      for (int k = 0; k < 720; ++k) {
+        const double t = k * M_PI / 360;
+        const cv::Point2d p =
+            project(kBumblebee, {centre.x() + r * std::cos(t), y, centre.z() + r * std::sin(t)}, cameraX);
+        rims.emplace_back(std::lround(p.x * (1 << kShift)), std::lround(p.y * (1 << kShift)));
+      }
+    std::vector<cv::Point> hull;
+    cv::convexHull(rims, hull);
+    cv::fillConvexPoly(*mask, hull, 255, cv::LINE_8, kShift);
+  }
+}
+
+TEST(Stereo, AGlassSeenFromAboveKeepsItsHeight) {
+  // Looking down on a glass, the top of its outline is the far half of its
+  // top rim and the bottom the near half of its bottom rim: the box height
+  // at one depth, or the box edges at their bands' depths, overestimate it
+  // (the tray's glass: 15 % and 5 %). Each row of a rim's cap ends on the
+  // rim, at a depth its disparity measures.
+  for (double z : {0.6, 0.8, 1.0, 1.2})
+    for (double below : {0.05, 0.12, 0.19}) {  // the glass's middle under the camera, m
+      cv::Mat left = cv::Mat::zeros(768, 1024, CV_8UC1), right = left.clone();
+      drawCylinder(left, right, {-0.1, below, z}, 0.036, 0.126);
+      const Blob blob = dominantBlob(left);
+      const auto m = measureBlob(left, blob, right, kBumblebee);
+      ASSERT_TRUE(m.has_value()) << z << " " << below;
+      EXPECT_NEAR(m->height, 0.126, 0.02 * 0.126) << z << " " << below;
+      // The bottom is the near rim: nearer than the axis by most of r.
+      EXPECT_LT(m->bottom.z(), z - 0.5 * 0.036) << z << " " << below;
+      // Its top rim well below the camera: the top is the far rim, deeper
+      // than the axis. (At 0.05 the rim is 1.3 cm above the camera, seen
+      // edge on: its depth hardly matters, Y being near 0.)
+      if (below > 0.1) {
+        EXPECT_GT(m->top.z(), z) << z << " " << below;
+      }
+    }
 }
 
 TEST(Stereo, NoMatchIsNoMeasurement) {
