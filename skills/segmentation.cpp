@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numeric>
 #include <sstream>
 #include <tuple>
 #include <vector>
@@ -97,9 +98,12 @@ std::string percent(double share) {
 //     is a flicker of I in an almost empty tail, not an object;
 //  2. poor quality: a minimum whose I says most segmented pixels are not
 //     surrounded (I > maxUncertainty) is a fringe of colour along the edges
-//     of other objects (highlights, anti-aliasing), not an object;
-//  3. duplicates: minima whose segmented pixel sets overlap strongly are one
-//     object seen through a shifted interval; the lowest I wins;
+//     of other objects (highlights, anti-aliasing), not an object, unless
+//     its own regions are unbroken and hold an object-sized core (the
+//     scatter is another object's hue tail);
+//  3. duplicates: minima whose segmented pixel sets overlap strongly, by
+//     hue and by their unbroken regions in the image, are one object seen
+//     through a shifted interval; the lowest I wins;
 //  4. one pixel, one object: where the intervals of two objects overlap,
 //     the shared hues are split at the valley of the hue histogram, and each
 //     connected region of such hue neighbours goes whole to the object owning
@@ -134,8 +138,73 @@ int floorMiddle(const Characteristic& ch, int minimum, double tolerance, bool ci
   return step(minimum, (right - left) / 2);
 }
 
-std::vector<Candidate> acceptMinima(const std::vector<std::int64_t>& histogram,
+/// Rule 2's measure on the regions that hold the minimum's unbroken
+/// pixels: I over the 8-connected regions of its segmented pixels whose
+/// own surrounded pixels reach the noise size, the others (specks of other
+/// objects' hue tails) left out. Same pixels as the characteristic: those
+/// whose 3x3 neighbourhood lies inside the ROI.
+double regionUncertainty(const cv::Mat& codes, const HueInterval& interval, int minCore) {
+  const cv::Mat mask = thresholdCodes(codes, interval);
+  cv::Mat core, labels;
+  cv::erode(mask, core, cv::Mat(), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, 0);
+  const int count = cv::connectedComponents(mask, labels, 8, CV_32S);
+  std::vector<std::int64_t> n(count, 0), n8(count, 0);
+  for (int y = 1; y < mask.rows - 1; ++y)
+    for (int x = 1; x < mask.cols - 1; ++x)
+      if (const int l = labels.at<int>(y, x)) {
+        ++n[l];
+        n8[l] += core.at<std::uint8_t>(y, x) != 0;
+      }
+  std::int64_t segmented = 0, surrounded = 0;
+  for (int l = 1; l < count; ++l)
+    if (n8[l] >= minCore) {
+      segmented += n[l];
+      surrounded += n8[l];
+    }
+  return uncertaintyOf(segmented, surrounded);
+}
+
+/// The most surrounded pixels of any minimum of good quality: the largest
+/// object core, whose noise share (rule 5's) is an object-sized core.
+std::int64_t largestGoodCore(const Segmentation& result, const SegmentationOptions& options) {
+  std::int64_t largest = 0;
+  for (int m : result.minima)
+    if (result.characteristic[m].uncertainty <= options.maxUncertainty)
+      largest = std::max(largest, result.characteristic[m].surrounded);
+  return largest;
+}
+
+/// Rule 2's exception: a poor minimum whose own regions are unbroken and
+/// hold an object-sized core. Its I is poor because its interval also
+/// catches specks of another object's hue tail elsewhere: in the dim fridge
+/// the red handle's [163,3] gets I = 1.7 from the red-brown shelf edge's
+/// hues below 4, scattered over the shelf edge, while the handle's own
+/// region has I = 0.43. Rule 4 gives those specks to their object. A fringe
+/// along other objects' edges has a small core (smarties.png: 50-300 px,
+/// against 1000-1200 needed); a brown candy, whose hue scatters over its
+/// own region, stays poor in its regions too.
+bool unbrokenElsewhere(const cv::Mat& codes, const CharacteristicSample& s, double coreNeeded,
+                       const SegmentationOptions& options) {
+  return coreNeeded > 0 && static_cast<double>(s.surrounded) >= coreNeeded &&
+         regionUncertainty(codes, s.interval, options.blobs.minArea) <= options.maxUncertainty;
+}
+
+/// The surrounded pixels of `interval` (all 8 neighbours segmented, inside
+/// the ROI's border), the core that I counts as unbroken.
+cv::Mat coreOf(const cv::Mat& codes, const HueInterval& interval) {
+  cv::Mat core;
+  cv::erode(thresholdCodes(codes, interval), core, cv::Mat(), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, 0);
+  return core;
+}
+
+double coreOverlap(const cv::Mat& a, const cv::Mat& b) {
+  const int either = cv::countNonZero(a | b);
+  return either == 0 ? 0.0 : static_cast<double>(cv::countNonZero(a & b)) / either;
+}
+
+std::vector<Candidate> acceptMinima(const cv::Mat& codes, const std::vector<std::int64_t>& histogram,
                                     const SegmentationOptions& options, Segmentation& result) {
+  const double coreNeeded = options.blobs.noiseFraction * static_cast<double>(largestGoodCore(result, options));
   std::vector<int> order;
   for (int m : result.minima) {
     const CharacteristicSample& s = result.characteristic[m];
@@ -145,7 +214,7 @@ std::vector<Candidate> acceptMinima(const std::vector<std::int64_t>& histogram,
       result.rejected.push_back({m, s.interval, "noise: " + std::to_string(s.surrounded) +
                                                     " surrounded pixels, need " +
                                                     std::to_string(options.blobs.minArea)});
-    else if (s.uncertainty > options.maxUncertainty)
+    else if (s.uncertainty > options.maxUncertainty && !unbrokenElsewhere(codes, s, coreNeeded, options))
       result.rejected.push_back({m, s.interval, "poor quality: I=" + std::to_string(s.uncertainty).substr(0, 5) +
                                                     " above " + std::to_string(options.maxUncertainty).substr(0, 4)});
     else
@@ -157,8 +226,14 @@ std::vector<Candidate> acceptMinima(const std::vector<std::int64_t>& histogram,
   std::vector<Candidate> accepted;
   for (int m : order) {
     const CharacteristicSample& s = result.characteristic[m];
+    // Rule 3: the same pixels by hue (the histogram, no image pass), and
+    // the same unbroken regions in the image. In the dim fridge the red
+    // handle's minimum [163,3] shares 43 % of its pixels by hue with the red
+    // shelf edge's [174,14], which also holds the handle; but its core is
+    // the handle alone, 18 % of theirs: two objects, which rule 4 parts.
     const auto same = std::find_if(accepted.begin(), accepted.end(), [&](const Candidate& c) {
-      return overlapOf(histogram, c.sample.interval, s.interval) >= options.mergeOverlap;
+      return overlapOf(histogram, c.sample.interval, s.interval) >= options.mergeOverlap &&
+             coreOverlap(coreOf(codes, c.sample.interval), coreOf(codes, s.interval)) >= options.mergeOverlap;
     });
     if (same == accepted.end()) {
       const CharacteristicSample& chosen =
@@ -256,16 +331,17 @@ cv::Mat ownerOfPixels(const cv::Mat& codes, const std::vector<int>& hueOwner) {
 /// hue neighbours goes whole to the candidate owning most of it, when the
 /// hue changes smoothly where its owners meet (one object shaded across an
 /// interval edge): a mean step of at most `maxSeamStep` hue units between
-/// neighbouring pixels of different owners, over the whole region and also
-/// where each other part meets the majority's body. Two objects of
-/// neighbouring hues that touch meet at a hue step and stay apart, and
-/// objects of unrelated hues are never merged.
+/// neighbouring pixels of different owners over the whole region, and a
+/// median step of at most that where each other part meets the majority's
+/// body. Two objects of neighbouring hues that touch meet at a hue step and
+/// stay apart, and objects of unrelated hues are never merged.
 ///
 /// The second test is what keeps the fridge's red handle apart from the
 /// orange carton standing on it: the handle's own hues flicker across the
 /// 179/0 cut between two red candidates, thousands of seams of step 1 that
 /// made the region's mean smooth (3.3), while the 11 edges where handle and
-/// carton touch step by 10.6. Demanding instead that a part be wrapped by
+/// carton touch step by 10.6 (median 11; requireSmoothContact says why the
+/// median). Demanding instead that a part be wrapped by
 /// the body (a share of its outline) was tried: blue candies of
 /// smarties.png that touch at a corner are one object and failed it.
 struct RegionSeams {
@@ -351,11 +427,31 @@ cv::Mat winnerBodies(const cv::Mat& owner, const cv::Mat& labels, const std::vec
   return out;
 }
 
+/// The median of the steps counted in `histogram` (index = step), 0 when
+/// empty: a part's contact step, which a few blurred edge pixels of another
+/// hue along its seam must not decide.
+double medianStep(const std::vector<int>& histogram) {
+  const int total = std::accumulate(histogram.begin(), histogram.end(), 0);
+  int seen = 0, low = -1;
+  for (std::size_t step = 0; step < histogram.size(); ++step) {
+    seen += histogram[step];
+    if (low < 0 && 2 * seen >= total) low = static_cast<int>(step);  // the lower middle
+    if (2 * seen > total) return 0.5 * (low + static_cast<int>(step));
+  }
+  return 0.0;
+}
+
 /// Clears the winner of each region with a part of other owners' pixels
 /// (8-connected, at least `minArea` px: smaller ones are fringe noise)
-/// that meets the winner's body at a hue step: more than `maxStep` on
-/// average across the edges where the two touch. Parts that touch the body
-/// only diagonally give no evidence and do not decide.
+/// that meets the winner's body at a hue step: more than `maxStep` for the
+/// median of the edges where the two touch. Parts that touch the body only
+/// diagonally give no evidence and do not decide.
+///
+/// The median, not the mean: under the fridge's warm lamp the red handle's
+/// part also holds a thin line of the orange carton's blurred left edge
+/// (hue 13, the red shelf edge's by the hue split), diagonally joined to
+/// it; its 4 contacts with the carton step by 1-5 and pulled the mean of the
+/// 15 to 7.8, while the 11 where handle and carton meet step by 8-14.
 void requireSmoothContact(const cv::Mat& codes, const cv::Mat& owner, const cv::Mat& labels, double maxStep,
                           int minArea, std::vector<std::uint8_t>& winner) {
   const cv::Mat body = winnerBodies(owner, labels, winner);
@@ -367,21 +463,21 @@ void requireSmoothContact(const cv::Mat& codes, const cv::Mat& owner, const cv::
     }
   cv::Mat parts, stats, centroids;
   const int count = cv::connectedComponentsWithStats(restMask, parts, stats, centroids, 8, CV_32S);
-  std::vector<int> contacts(count, 0), regionOf(count, 0);
-  std::vector<double> steps(count, 0.0);
+  std::vector<int> regionOf(count, 0);
+  std::vector<std::vector<int>> steps(count);  // per part of minArea or more, a histogram of its contacts' steps
   forEachNeighbourPair(owner.size(), [&](cv::Point a, cv::Point b, bool inside) {
     if (!inside) return;
     const int pa = parts.at<int>(a), pb = parts.at<int>(b);
     const bool touch = (pa != 0 && body.at<std::uint8_t>(b) != 0) || (pb != 0 && body.at<std::uint8_t>(a) != 0);
     if (!touch) return;
     const int part = pa != 0 ? pa : pb;
-    ++contacts[part];
-    steps[part] += std::abs(circularHueDistance(codes.at<std::uint8_t>(a), codes.at<std::uint8_t>(b)));
+    if (stats.at<int>(part, cv::CC_STAT_AREA) < minArea) return;
+    if (steps[part].empty()) steps[part].assign(kHueLevels / 2 + 1, 0);
+    ++steps[part][std::abs(circularHueDistance(codes.at<std::uint8_t>(a), codes.at<std::uint8_t>(b)))];
     regionOf[part] = labels.at<int>(a);
   });
   for (int part = 1; part < count; ++part)
-    if (stats.at<int>(part, cv::CC_STAT_AREA) >= minArea && contacts[part] > 0 && steps[part] / contacts[part] > maxStep)
-      winner[regionOf[part]] = 255;
+    if (!steps[part].empty() && medianStep(steps[part]) > maxStep) winner[regionOf[part]] = 255;
 }
 
 void assignRegions(const cv::Mat& fullCodes, const std::vector<Candidate>& candidates, int group,
@@ -440,7 +536,7 @@ std::string backgroundVerdict(const Regions& regions, const cv::Rect& roi, doubl
 
 void robustObjects(const cv::Mat& codes, const SegmentationOptions& options, Segmentation& result) {
   const std::vector<std::int64_t> histogram = insideHistogram(codes);
-  std::vector<Candidate> candidates = acceptMinima(histogram, options, result);
+  std::vector<Candidate> candidates = acceptMinima(codes, histogram, options, result);
   if (candidates.size() > 254) candidates.resize(254);  // owner codes are 8-bit
   groupHueNeighbours(candidates, options.width);
   cv::Mat owner = ownerOfPixels(codes, splitSharedHues(histogram, candidates));

@@ -36,17 +36,20 @@ struct SegmentationOptions {
   bool removeColourCast = true;   ///< robust mode: neutralGains() before the hue
   BlobFilter blobs{30, 0.1};      ///< noise filter (robust); paper keeps minArea only
   /// Robust: two minima whose segmented pixel sets overlap by at least this
-  /// (intersection over union) are one object.
+  /// (intersection over union), by hue and by their unbroken cores in the
+  /// image, are one object.
   double mergeOverlap = 0.4;
   /// Robust: the chosen increment is the middle of the floor of its basin,
   /// the increments around the minimum where I stays within this of it.
   double floorTolerance = 0.1;
   /// Robust: hue neighbours' pixels in one connected region are one object
-  /// when the hue steps across their seams by at most this on average, over
-  /// the region and where each part meets the majority's body.
+  /// when the hue steps across their seams by at most this: on average over
+  /// the region, and in the median where each part meets the majority's body.
   double maxSeamStep = 8.0;
   /// Robust: a minimum with I above this (fewer than half its segmented
-  /// pixels surrounded) is a fringe along other objects' edges.
+  /// pixels surrounded) is a fringe along other objects' edges, unless its
+  /// own regions are within it and its core is object-sized (blobs'
+  /// noiseFraction of the largest good minimum's).
   double maxUncertainty = 1.0;
   /// Robust: start the search from a known interval (the World Model's, of
   /// the same object seen earlier): only minima within `seedRadius`

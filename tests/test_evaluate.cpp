@@ -1,9 +1,8 @@
 // `friend-vision evaluate` against the target: heights (the lying
 // handle's length) within 3% of the truth at 0.6-1.2 m under every lighting.
-// Every target but the two fridge handles listed is found, in its own
-// colour, and within 3% (docs/results-metric.md has the table).
+// Every one of the 40 targets is found, in its own colour, and within 3%
+// (docs/results-metric.md has the table).
 #include <cmath>
-#include <map>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -13,14 +12,7 @@
 namespace fv {
 namespace {
 
-/// Not found as its own object: handle and carton merge under the warm
-/// lamp; in the dim fridge the handle is not found.
-const std::map<std::string, const char*> kNotMeasured = {
-    {"fridge/warm/handle", "merged with the orange carton"},
-    {"fridge/dim/handle", "not found"},
-};
-
-TEST(Evaluate, EveryHeightWithinThreePercentButTheListedHandles) {
+TEST(Evaluate, EveryHeightWithinThreePercent) {
   const std::vector<Evaluation> results = evaluateScenes({});
   ASSERT_EQ(results.size(), 40u);
   for (const Evaluation& e : results) {
@@ -28,10 +20,6 @@ TEST(Evaluate, EveryHeightWithinThreePercentButTheListedHandles) {
     SCOPED_TRACE(key + ": " + (e.found ? e.colour + " " + std::to_string(e.sizeCm) + " cm" : "not found"));
     EXPECT_GE(e.distance, 0.6);
     EXPECT_LE(e.distance, 1.25);
-    if (kNotMeasured.count(key)) {
-      EXPECT_FALSE(e.found && std::abs(e.errorPercent()) <= 3.0) << "now achieved: update the list and the doc";
-      continue;
-    }
     ASSERT_TRUE(e.found);
     ASSERT_FALSE(std::isnan(e.errorPercent()));
     EXPECT_LE(std::abs(e.errorPercent()), 3.0);

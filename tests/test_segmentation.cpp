@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "camera/scene.hpp"
+#include "camera/synthetic_scene.hpp"
 #include "skills/errors.hpp"
 #include "skills/segmentation.hpp"
 #include "smarties_truth.hpp"
@@ -169,6 +171,48 @@ TEST(Segmentation, TouchingObjectsOfNeighbouringHuesStayTwo) {
   ASSERT_EQ(seg.objects.size(), 2u);
   EXPECT_EQ(seg.objects[0].blobs.at(0).bbox.height, 80);
   EXPECT_EQ(seg.objects[1].blobs.at(0).bbox.width, 200);
+}
+
+double maskOverlap(const cv::Mat& a, const cv::Mat& b) {
+  const int either = cv::countNonZero(a | b);
+  return either == 0 ? 0.0 : double(cv::countNonZero(a & b)) / either;
+}
+
+TEST(Segmentation, TheFridgesRedHandleIsItsOwnObjectUnderEveryLight) {
+  // The meal tray's red handle, an orange carton standing on it in the
+  // image and the red-brown shelf edge below it. Dim: the handle's minimum
+  // is poor (I = 1.7, the shelf edge's hue tail) and shares 43 % of its
+  // hues with the shelf edge's, but its own region is unbroken and its core
+  // is not theirs. Warm: a blurred line of the carton's edge joined the
+  // handle's part and smoothed the mean seam step; the median is not fooled.
+  const Scene scene = loadBuiltinScene("fridge");
+  for (const std::string& lighting : lightingNames()) {
+    SCOPED_TRACE(lighting);
+    const RenderedScene r = renderScene(scene, lightingByName(lighting));
+    const cv::Rect roi = r.truth.containerBoxLeft & cv::Rect({0, 0}, r.left.size());
+    const Segmentation seg = segment(r.left, roi);
+    const auto truthOf = [&](const std::string& name) {
+      return *std::find_if(r.truth.objects.begin(), r.truth.objects.end(),
+                           [&](const ObjectTruth& o) { return o.name == name; });
+    };
+    const ObjectTruth handle = truthOf("handle"), carton = truthOf("carton");
+    const SegmentedObject* best = nullptr;
+    double bestOverlap = 0;
+    for (const SegmentedObject& o : seg.objects) {
+      cv::Mat full = cv::Mat::zeros(r.left.size(), CV_8UC1);
+      o.mask.copyTo(full(seg.roi));
+      if (const double v = maskOverlap(full, handle.maskLeft); v > bestOverlap) {
+        bestOverlap = v;
+        best = &o;
+      }
+    }
+    ASSERT_NE(best, nullptr);
+    EXPECT_GT(bestOverlap, 0.8);
+    EXPECT_EQ(best->colour, "red");
+    cv::Mat full = cv::Mat::zeros(r.left.size(), CV_8UC1);
+    best->mask.copyTo(full(seg.roi));
+    EXPECT_LT(cv::countNonZero(full & carton.maskLeft), 0.02 * carton.visiblePixelsLeft);
+  }
 }
 
 TEST(Segmentation, AnObjectShadedAcrossAnIntervalEdgeStaysOne) {
