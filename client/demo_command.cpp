@@ -71,7 +71,8 @@ std::vector<Evaluation> compareWithTruth(WorldModel& world, const SceneTruth& tr
       e.lo = r.intervalLo;
       e.hi = r.intervalHi;
       const bool lying = e.measure == "length";
-      e.sizePx = lying ? r.bbox.width : r.bbox.height;
+      const PixelRect box = r.extent.value_or(r.bbox);  // the grouped parts, as evaluate measures
+      e.sizePx = lying ? box.width : box.height;
       if (r.metric) e.sizeCm = 100.0 * (lying ? r.metric->width : r.metric->height);
     }
     rows.push_back(e);

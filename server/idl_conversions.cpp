@@ -272,6 +272,8 @@ V::ObjectFeatures toIdl(const ObjectFeatures& f) {
   out.area = f.area;
   out.blobCount = f.blobCount;
   out.dominant = toIdl(f.dominant);
+  out.extent = toIdl(f.extent);
+  out.groupedBlobs = f.groupedBlobs;
   out.metric = V::MetricFeatures{};
   out.metric.known = f.metric.has_value();
   if (f.metric) {
@@ -290,6 +292,11 @@ ObjectFeatures toFeatures(const V::ObjectFeatures& f) {
   out.area = f.area;
   out.blobCount = f.blobCount;
   out.dominant = toBlob(f.dominant);
+  out.extent = toBlob(f.extent);
+  if (f.groupedBlobs < 1 || f.groupedBlobs > std::max<CORBA::Long>(f.blobCount, 1))
+    throw InvalidInput("an object of " + std::to_string(f.blobCount) + " blobs cannot group " +
+                       std::to_string(f.groupedBlobs));
+  out.groupedBlobs = f.groupedBlobs;
   if (f.metric.known) {
     MetricFeatures m;
     m.position = {f.metric.x, f.metric.y, f.metric.z};

@@ -129,6 +129,10 @@ V::StoredObject toIdl(const ObjectSighting& s) {
     f.dominant.central[k] = 0;
   }
   f.dominant.dominant = true;
+  f.extent = f.dominant;
+  f.groupedBlobs = 1;
+  const PixelRect box = o.extent.value_or(o.bbox);
+  out.extent = {box.x, box.y, box.width, box.height};
   f.metric = V::MetricFeatures{};
   if (o.metric)
     f.metric = {true, o.metric->x, o.metric->y, o.metric->z, o.metric->height, o.metric->width,

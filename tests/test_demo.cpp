@@ -52,7 +52,15 @@ TEST(Demo, FindsTheBottleMeasuresTheObjectsAndLeavesNoProcess) {
   WorldModel world((out / "friend-vision.db").string());
   EXPECT_EQ(world.runs().size(), 1u);
   EXPECT_EQ(world.phasesOf(world.runs()[0].id).size(), 2u);
-  EXPECT_FALSE(world.objectsOfClass("bottle", 5).empty());
+  const std::vector<ObjectSighting> bottles = world.objectsOfClass("bottle", 5);
+  ASSERT_FALSE(bottles.empty());
+  // Its label splits the bottle in two blobs: the World Model keeps both
+  // parts' box (the paper's height), and the demo's px is that box's.
+  const ObjectRecord& bottle = bottles.front().object;
+  ASSERT_TRUE(bottle.extent.has_value());
+  EXPECT_GT(bottle.extent->height, bottle.bbox.height + 50);
+  for (const auto& o : j["objects"])
+    if (o["object"] == "bottle") EXPECT_EQ(o["height_px"].get<int>(), bottle.extent->height) << o.dump();
   const std::string naming = namingAddress(r.err);
   ASSERT_FALSE(naming.empty()) << r.err;
   EXPECT_EQ(processesMentioning(naming), 0) << "a server of the demo is still running";

@@ -51,6 +51,36 @@ TEST(WorldModelFaults, UnknownIdsAreNamed) {
             "unknown frame 2");
 }
 
+TEST(WorldModelFaults, AnExtentThatDoesNotHoldItsDominantBlobIsRefused) {
+  WorldModel wm(":memory:");
+  ObjectRecord object = sampleObject("green", "bottle");  // bbox 40x90 at 120,60
+  object.extent = PixelRect{120, 70, 40, 130};
+  EXPECT_EQ(messageOf<InvalidInput>([&] { test::lookInto(wm, "fridge", {object}); }),
+            "object 0: object extent 40x130 at 120,70 does not hold its dominant blob's box 40x90 at 120,60");
+  EXPECT_EQ(wm.stats().objects, 0);
+}
+
+TEST(WorldModelFaults, ALookIsStoredWholeOrNotAtAll) {
+  WorldModel wm(":memory:");
+  LookRecord look{sampleFrame(), sampleRoi(0), sampleSegmentation(0, std::nullopt), {sampleObject("red", "cup")}};
+  const StoredLook stored = wm.storeLook(look);
+  EXPECT_EQ(wm.roi(stored.roi).frame, stored.frame);
+  EXPECT_EQ(wm.segmentation(stored.segmentation.segmentation).roi, stored.roi);
+  ASSERT_EQ(stored.segmentation.objects.size(), 1u);
+  EXPECT_EQ(wm.objectsOf(stored.segmentation.segmentation).at(0).container, "fridge");  // the ROI's
+
+  look.roi.rect = {500, 50, 300, 200};  // past the 640-pixel frame: found after the frame went in
+  EXPECT_EQ(messageOf<InvalidInput>([&] { wm.storeLook(look); }).rfind("ROI rect", 0), 0u);
+  look.roi.rect = {100, 50, 300, 200};
+  look.objects[0].area = 0;  // the last row of the look is the bad one
+  EXPECT_EQ(messageOf<InvalidInput>([&] { wm.storeLook(look); }), "object 0: object area must be positive, got 0");
+  const WorldModelStats s = wm.stats();
+  EXPECT_EQ(s.frames, 1);
+  EXPECT_EQ(s.rois, 1);
+  EXPECT_EQ(s.segmentations, 1);
+  EXPECT_EQ(s.objects, 1);
+}
+
 TEST(WorldModelFaults, RunsAndPhasesEndOnceAndPhasesStayInTheirRun) {
   WorldModel wm(":memory:");
   const RowId run = wm.beginRun("serve-drink");
@@ -244,7 +274,7 @@ TEST(WorldModelFaults, AReadOnlyWorldModelRefusesWritesAndMigrations) {
     sql::Connection raw(old, sql::Connection::Access::ReadWrite);
     raw.exec("CREATE TABLE t (x); PRAGMA user_version = 1", "making an old file");
   }
-  EXPECT_TRUE(test::contains(messageOf<StorageFailure>([&] { WorldModel wm(old, ro); }), "has schema version 1 and needs migrating to 3, which a read-only open cannot do"));
+  EXPECT_TRUE(test::contains(messageOf<StorageFailure>([&] { WorldModel wm(old, ro); }), "has schema version 1 and needs migrating to 4, which a read-only open cannot do"));
 }
 
 TEST(WorldModelFaults, BadOptionsAreRefused) {

@@ -76,6 +76,7 @@ TEST(WorldModelStore, FramesRoisSegmentationsAndObjectsRoundTrip) {
   SegmentationRecord seg = sampleSegmentation(frame.id, roi.id);
   std::vector<ObjectRecord> objects = {sampleObject("red", "bottle"),
                                        sampleObject("blue", "", false)};
+  objects[0].extent = PixelRect{118, 20, 44, 130};  // two parts; the second object has none stored
   const StoredSegmentation stored = wm.storeSegmentation(seg, objects);
   seg.id = stored.segmentation;
   seg.storedAt = 500.125;
@@ -93,6 +94,7 @@ TEST(WorldModelStore, FramesRoisSegmentationsAndObjectsRoundTrip) {
   EXPECT_EQ(back[1], objects[1]);
   EXPECT_FALSE(back[1].metric.has_value());
   EXPECT_FALSE(back[0].metric->sizeUncertainty.has_value());
+  EXPECT_FALSE(back[1].extent.has_value());
 }
 
 TEST(WorldModelStore, ASegmentationWithoutRoiOrObjects) {

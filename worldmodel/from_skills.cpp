@@ -76,6 +76,7 @@ std::vector<ObjectRecord> objectRecords(const Segmentation& segmentation, const 
         k < findings.features.size() ? findings.features[k].metric : std::nullopt;
     ObjectRecord record =
         toRecord(segmentation.objects[k], k < findings.classes.size() ? findings.classes[k] : "", metric);
+    if (k < findings.features.size()) record.extent = toPixelRect(findings.features[k].extent.bbox);
     record.container = findings.container;
     records.push_back(std::move(record));
   }

@@ -142,6 +142,15 @@ void validate(const ObjectRecord& o) {
   requireNonNegative(o.uncertainty, "object uncertainty");
   if (o.area <= 0) throw InvalidInput("object area must be positive, got " + std::to_string(o.area));
   requirePositiveSize(o.bbox.width, o.bbox.height, "object bbox");
+  if (o.extent) {
+    const PixelRect& e = *o.extent;
+    const PixelRect& b = o.bbox;
+    if (b.x < e.x || b.y < e.y || b.x + b.width > e.x + e.width || b.y + b.height > e.y + e.height)
+      throw InvalidInput("object extent " + std::to_string(e.width) + "x" + std::to_string(e.height) + " at " +
+                         std::to_string(e.x) + "," + std::to_string(e.y) + " does not hold its dominant blob's box " +
+                         std::to_string(b.width) + "x" + std::to_string(b.height) + " at " + std::to_string(b.x) +
+                         "," + std::to_string(b.y));
+  }
   requireFinite(o.centroid.x, "object centroid x");
   requireFinite(o.centroid.y, "object centroid y");
   for (std::size_t i = 0; i < o.hu.size(); ++i)

@@ -124,10 +124,14 @@ struct ObjectRecord {
   int increment = 0;               ///< the chosen threshold increment
   double uncertainty = 0.0;        ///< I at the increment
   int area = 0;                    ///< pixels
-  PixelRect bbox;
+  PixelRect bbox;                   ///< of the dominant blob
   PixelPoint centroid;
   std::array<double, 7> hu{};
   std::optional<MetricRecord> metric;
+  /// The box of the physical object: the dominant blob and the parts grouped
+  /// with it (the paper's height is this box's). Empty: only the dominant
+  /// blob is known (stored before schema version 4, or without features).
+  std::optional<PixelRect> extent;
 };
 
 /// An object found by a query, with where and when it was seen.
@@ -186,7 +190,7 @@ FV_RECORD_EQ(MetricRecord, r.x, r.y, r.z, r.height, r.width, r.depthUncertainty,
              r.sizeUncertainty)
 FV_RECORD_EQ(ObjectRecord, r.id, r.segmentation, r.container, r.objectClass, r.colour,
              r.intervalLo, r.intervalHi, r.increment, r.uncertainty, r.area, r.bbox,
-             r.centroid, r.hu, r.metric)
+             r.centroid, r.hu, r.metric, r.extent)
 #undef FV_RECORD_EQ
 
 // Boundary checks: InvalidInput naming the field and the value. The store

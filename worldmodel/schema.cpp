@@ -112,6 +112,16 @@ CREATE INDEX objects_by_class ON objects(class, id);
 CREATE INDEX objects_by_colour ON objects(colour, id);
 )sql";
 
+// Version 4: an object's extent, the box of its grouped parts (a bottle
+// whose label splits it is one object, as tall as both parts). NULL: only
+// the dominant blob is known, which rows from version 3 all are.
+constexpr const char* kV4 = R"sql(
+ALTER TABLE objects ADD COLUMN extent_x INTEGER;
+ALTER TABLE objects ADD COLUMN extent_y INTEGER;
+ALTER TABLE objects ADD COLUMN extent_width INTEGER;
+ALTER TABLE objects ADD COLUMN extent_height INTEGER;
+)sql";
+
 void setVersion(sql::Connection& connection, int version) {
   // PRAGMA takes no bound parameters; the number is one of our own
   // constants, never a value from outside.
@@ -125,6 +135,7 @@ const std::vector<Migration>& migrations() {
       {1, "runs, phases, events, frames, ROIs, segmentations, objects", kV1},
       {2, "metric 3D position and size of objects (stereo)", kV2},
       {3, "indexes for the scenario queries", kV3},
+      {4, "the extent of an object's grouped parts", kV4},
   };
   return steps;
 }

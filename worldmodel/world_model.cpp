@@ -111,31 +111,40 @@ std::optional<std::string> nullIfEmpty(const std::string& text) {
   return text;
 }
 
+/// A field of an optional record, or NULL when the record is absent.
+template <class Record, class Field>
+std::optional<Field> fieldOrNull(const std::optional<Record>& record, Field Record::*field) {
+  if (!record) return std::nullopt;
+  return (*record).*field;
+}
+
 RowId insertObject(sql::Connection& db, RowId segmentation, const ObjectRecord& o) {
   Statement insert(db,
                    "INSERT INTO objects (segmentation, container, class, colour, interval_lo, "
                    "interval_hi, increment, uncertainty, area, bbox_x, bbox_y, bbox_width, "
                    "bbox_height, centroid_x, centroid_y, hu1, hu2, hu3, hu4, hu5, hu6, hu7, "
-                   "x, y, z, metric_height, metric_width, depth_uncertainty, size_uncertainty) "
+                   "x, y, z, metric_height, metric_width, depth_uncertainty, size_uncertainty, "
+                   "extent_x, extent_y, extent_width, extent_height) "
                    "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, "
-                   "?16, ?17, ?18, ?19, ?20, ?21, ?22, ?23, ?24, ?25, ?26, ?27, ?28, ?29)");
+                   "?16, ?17, ?18, ?19, ?20, ?21, ?22, ?23, ?24, ?25, ?26, ?27, ?28, ?29, "
+                   "?30, ?31, ?32, ?33)");
   insert.bindAll(segmentation, nullIfEmpty(o.container), nullIfEmpty(o.objectClass), o.colour,
                  o.intervalLo, o.intervalHi, o.increment, o.uncertainty, o.area, o.bbox.x,
                  o.bbox.y, o.bbox.width, o.bbox.height, o.centroid.x, o.centroid.y, o.hu[0],
                  o.hu[1], o.hu[2], o.hu[3], o.hu[4], o.hu[5], o.hu[6]);
-  // Stereo features are all there or all NULL (not matched).
-  const MetricRecord* m = o.metric ? &*o.metric : nullptr;
-  const auto orNull = [m](double MetricRecord::*field) -> std::optional<double> {
-    if (!m) return std::nullopt;
-    return m->*field;
-  };
-  insert.bind(23, orNull(&MetricRecord::x))
-      .bind(24, orNull(&MetricRecord::y))
-      .bind(25, orNull(&MetricRecord::z))
-      .bind(26, orNull(&MetricRecord::height))
-      .bind(27, orNull(&MetricRecord::width))
+  // Stereo features are all there or all NULL (not matched); so is the extent.
+  const auto& m = o.metric;
+  insert.bind(23, fieldOrNull(m, &MetricRecord::x))
+      .bind(24, fieldOrNull(m, &MetricRecord::y))
+      .bind(25, fieldOrNull(m, &MetricRecord::z))
+      .bind(26, fieldOrNull(m, &MetricRecord::height))
+      .bind(27, fieldOrNull(m, &MetricRecord::width))
       .bind(28, m ? m->depthUncertainty : std::nullopt)
       .bind(29, m ? m->sizeUncertainty : std::nullopt);
+  insert.bind(30, fieldOrNull(o.extent, &PixelRect::x))
+      .bind(31, fieldOrNull(o.extent, &PixelRect::y))
+      .bind(32, fieldOrNull(o.extent, &PixelRect::width))
+      .bind(33, fieldOrNull(o.extent, &PixelRect::height));
   insert.run();
   return db.lastInsertId();
 }

@@ -17,10 +17,12 @@ using sql::Statement;
   "o.increment, o.uncertainty, o.area, o.bbox_x, o.bbox_y, o.bbox_width, o.bbox_height, " \
   "o.centroid_x, o.centroid_y, o.hu1, o.hu2, o.hu3, o.hu4, o.hu5, o.hu6, o.hu7, "         \
   "o.x, o.y, o.z, o.metric_height, o.metric_width, o.depth_uncertainty, "                \
-  "o.size_uncertainty, s.frame, s.stored_at "                                            \
+  "o.size_uncertainty, o.extent_x, o.extent_y, o.extent_width, o.extent_height, "      \
+  "s.frame, s.stored_at "                                                                 \
   "FROM objects o JOIN segmentations s ON s.id = o.segmentation "
-constexpr int kFrameColumn = 30;
-constexpr int kStoredAtColumn = 31;
+constexpr int kExtentColumn = 30;
+constexpr int kFrameColumn = 34;
+constexpr int kStoredAtColumn = 35;
 
 std::string idText(const char* what, RowId id) { return std::string(what) + " " + std::to_string(id); }
 
@@ -51,6 +53,8 @@ ObjectRecord readObject(const Statement& row) {
     o.metric = MetricRecord{row.real(23), row.real(24), row.real(25), row.real(26),
                             row.real(27), row.optionalReal(28), row.optionalReal(29)};
   }
+  const int e = kExtentColumn;
+  if (!row.isNull(e)) o.extent = PixelRect{row.integer(e), row.integer(e + 1), row.integer(e + 2), row.integer(e + 3)};
   return o;
 }
 
