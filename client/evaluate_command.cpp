@@ -34,7 +34,8 @@ constexpr const char* kMatching =
     "each target is the segmented object whose mask overlaps its visible truth mask most (IoU above 0.3)";
 constexpr const char* kMeasure =
     "height (length for a lying handle) of the box of the object's grouped blobs, in px; in cm from the top "
-    "and bottom edges triangulated with their own bands' disparities (length: box width at the centroid's depth)";
+    "and bottom ends placed in 3D on their own: a curved end (a rim) by its cap's edge points, a straight one "
+    "by the band of rows at the box's edge (length: box width at the centroid's depth)";
 
 double overlap(const cv::Mat& a, const cv::Mat& b) {
   const int either = cv::countNonZero(a | b);
