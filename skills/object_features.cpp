@@ -109,13 +109,16 @@ std::vector<ObjectFeatures> stereoFeatures(const Segmentation& seg, const cv::Ma
   local.cx -= band.x;
   local.cy -= band.y;
   const cv::Point origin = band.tl();
+  // One colour pass over the band for every object: the objects differ by
+  // interval only (the limits and gains are the segmentation's).
+  const cv::Mat rightCodes = hueCodes(rightBand, rightLimits, seg.gains);
   std::vector<ObjectFeatures> out;
   for (const SegmentedObject& o : seg.objects) {
     ObjectFeatures f = planar(o);
     if (!o.blobs.empty()) {
       cv::Mat leftMask = cv::Mat::zeros(band.size(), CV_8UC1);
       o.mask.copyTo(leftMask(seg.roi - origin));
-      const cv::Mat rightMask = thresholdInterval(rightBand, o.interval, rightLimits, seg.gains);
+      const cv::Mat rightMask = thresholdHueCodes(rightCodes, o.interval);
       std::vector<std::optional<double>> disparities;
       for (const Blob& blob : o.blobs) {
         const auto m = measureBlob(leftMask, shifted(blob, -origin), rightMask, local, match);

@@ -350,19 +350,28 @@ struct RegionSeams {
   std::vector<int> seamPairs;   // [region]
 };
 
-/// Calls visit(a, b, bInside) once for every pair of 4-neighbours of an
-/// image of `size`, and for every pixel on its border with the outside.
+/// Calls visit(a, b) once for every pair of 4-neighbours inside an image of
+/// `size` (a to the left of or above b). The border needs no test per pixel:
+/// the right neighbours of the last column and the lower ones of the last
+/// row are simply not visited.
 template <typename Visit>
 void forEachNeighbourPair(const cv::Size& size, Visit visit) {
-  for (int y = 0; y < size.height; ++y)
-    for (int x = 0; x < size.width; ++x) {
-      if (x == 0) visit(cv::Point(x, y), cv::Point(x - 1, y), false);
-      if (y == 0) visit(cv::Point(x, y), cv::Point(x, y - 1), false);
-      visit(cv::Point(x, y), cv::Point(x + 1, y), x + 1 < size.width);
-      visit(cv::Point(x, y), cv::Point(x, y + 1), y + 1 < size.height);
-      if (x + 1 == size.width) visit(cv::Point(x, y), cv::Point(x + 1, y), false);
-      if (y + 1 == size.height) visit(cv::Point(x, y), cv::Point(x, y + 1), false);
-    }
+  for (int y = 0; y < size.height; ++y) {
+    for (int x = 0; x + 1 < size.width; ++x) visit(cv::Point(x, y), cv::Point(x + 1, y));
+    if (y + 1 == size.height) break;
+    for (int x = 0; x < size.width; ++x) visit(cv::Point(x, y), cv::Point(x, y + 1));
+  }
+}
+
+/// Pixels of each label of `labels` (index = label): the one statistic the
+/// rules use, without OpenCV's others (which cost ten times the labelling).
+std::vector<int> areasOf(const cv::Mat& labels, int count) {
+  std::vector<int> area(count, 0);
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    for (int x = 0; x < labels.cols; ++x) ++area[l[x]];
+  }
+  return area;
 }
 
 RegionSeams measureSeams(const cv::Mat& codes, const cv::Mat& owner, const cv::Mat& labels, int regions, int count) {
@@ -377,8 +386,7 @@ RegionSeams measureSeams(const cv::Mat& codes, const cv::Mat& owner, const cv::M
   // further across the edge's blur was tried: it made the shaded candies of
   // smarties.png look like two objects more often than it told touching
   // objects apart).
-  forEachNeighbourPair(owner.size(), [&](cv::Point a, cv::Point b, bool inside) {
-    if (!inside) return;
+  forEachNeighbourPair(owner.size(), [&](cv::Point a, cv::Point b) {
     const int l = labels.at<int>(a);
     if (l == 0 || labels.at<int>(b) != l || owner.at<std::uint8_t>(a) == owner.at<std::uint8_t>(b)) return;
     m.stepSum[l] += std::abs(circularHueDistance(codes.at<std::uint8_t>(a), codes.at<std::uint8_t>(b)));
@@ -409,15 +417,16 @@ cv::Mat winnerBodies(const cv::Mat& owner, const cv::Mat& labels, const std::vec
       const int l = labels.at<int>(y, x);
       if (l != 0 && winner[l] != 255 && owner.at<std::uint8_t>(y, x) == winner[l]) mask.at<std::uint8_t>(y, x) = 255;
     }
-  cv::Mat parts, stats, centroids;
-  const int count = cv::connectedComponentsWithStats(mask, parts, stats, centroids, 8, CV_32S);
+  cv::Mat parts;
+  const int count = cv::connectedComponents(mask, parts, 8, CV_32S);
+  const std::vector<int> area = areasOf(parts, count);
   std::vector<int> body(winner.size(), 0);  // per region, its largest part
   for (int y = 0; y < owner.rows; ++y)
     for (int x = 0; x < owner.cols; ++x) {
       const int part = parts.at<int>(y, x);
       if (part == 0) continue;
       int& b = body[labels.at<int>(y, x)];
-      if (b == 0 || stats.at<int>(part, cv::CC_STAT_AREA) > stats.at<int>(b, cv::CC_STAT_AREA)) b = part;
+      if (b == 0 || area[part] > area[b]) b = part;
     }
   std::vector<std::uint8_t> isBody(count, 0);
   for (int b : body) if (b != 0) isBody[b] = 255;
@@ -454,6 +463,7 @@ double medianStep(const std::vector<int>& histogram) {
 /// 15 to 7.8, while the 11 where handle and carton meet step by 8-14.
 void requireSmoothContact(const cv::Mat& codes, const cv::Mat& owner, const cv::Mat& labels, double maxStep,
                           int minArea, std::vector<std::uint8_t>& winner) {
+  if (std::all_of(winner.begin(), winner.end(), [](std::uint8_t w) { return w == 255; })) return;  // no merge to check
   const cv::Mat body = winnerBodies(owner, labels, winner);
   cv::Mat restMask = cv::Mat::zeros(owner.size(), CV_8UC1);
   for (int y = 0; y < owner.rows; ++y)
@@ -461,17 +471,17 @@ void requireSmoothContact(const cv::Mat& codes, const cv::Mat& owner, const cv::
       const int l = labels.at<int>(y, x);
       if (l != 0 && winner[l] != 255 && body.at<std::uint8_t>(y, x) == 0) restMask.at<std::uint8_t>(y, x) = 255;
     }
-  cv::Mat parts, stats, centroids;
-  const int count = cv::connectedComponentsWithStats(restMask, parts, stats, centroids, 8, CV_32S);
+  cv::Mat parts;
+  const int count = cv::connectedComponents(restMask, parts, 8, CV_32S);
+  const std::vector<int> area = areasOf(parts, count);
   std::vector<int> regionOf(count, 0);
   std::vector<std::vector<int>> steps(count);  // per part of minArea or more, a histogram of its contacts' steps
-  forEachNeighbourPair(owner.size(), [&](cv::Point a, cv::Point b, bool inside) {
-    if (!inside) return;
+  forEachNeighbourPair(owner.size(), [&](cv::Point a, cv::Point b) {
     const int pa = parts.at<int>(a), pb = parts.at<int>(b);
     const bool touch = (pa != 0 && body.at<std::uint8_t>(b) != 0) || (pb != 0 && body.at<std::uint8_t>(a) != 0);
     if (!touch) return;
     const int part = pa != 0 ? pa : pb;
-    if (stats.at<int>(part, cv::CC_STAT_AREA) < minArea) return;
+    if (area[part] < minArea) return;
     if (steps[part].empty()) steps[part].assign(kHueLevels / 2 + 1, 0);
     ++steps[part][std::abs(circularHueDistance(codes.at<std::uint8_t>(a), codes.at<std::uint8_t>(b)))];
     regionOf[part] = labels.at<int>(a);
@@ -657,11 +667,17 @@ void requireRoiInside(const cv::Rect& roi, const cv::Size& size) {
                        std::to_string(size.width) + "x" + std::to_string(size.height) + " image");
 }
 
-cv::Mat thresholdInterval(const cv::Mat& bgr, const HueInterval& interval, const AchromaticLimits& limits,
-                          const ColourGains& gains) {
+cv::Mat thresholdHueCodes(const cv::Mat& codes, const HueInterval& interval) {
   if (interval.lo < 0 || interval.lo >= kHueLevels || interval.hi < 0 || interval.hi >= kHueLevels)
     throw InvalidInput("hue interval " + toString(interval) + " is outside 0..179");
-  return thresholdCodes(hueCodes(bgr, limits, gains), interval);
+  if (codes.type() != CV_8UC1)
+    throw InvalidInput("hue codes must be 8-bit single-channel, got " + cv::typeToString(codes.type()));
+  return thresholdCodes(codes, interval);
+}
+
+cv::Mat thresholdInterval(const cv::Mat& bgr, const HueInterval& interval, const AchromaticLimits& limits,
+                          const ColourGains& gains) {
+  return thresholdHueCodes(hueCodes(bgr, limits, gains), interval);
 }
 
 Segmentation segment(const cv::Mat& bgr, const cv::Rect& roi, const SegmentationOptions& options) {

@@ -119,6 +119,10 @@ AchromaticLimits relativeToWhite(const AchromaticLimits& limits, double whiteLev
 /// image of the pair, a later frame).
 cv::Mat thresholdInterval(const cv::Mat& bgr, const HueInterval& interval,
                           const AchromaticLimits& limits, const ColourGains& gains);
+/// The same mask from hue codes already made (hueCodes with those limits
+/// and gains): several intervals looked for in one image pay for one
+/// colour pass.
+cv::Mat thresholdHueCodes(const cv::Mat& codes, const HueInterval& interval);
 
 /// Segments the ROI of an 8-bit BGR image. Throws InvalidInput for a bad
 /// image, ROI or option; an ROI with no object gives an empty object list.

@@ -36,17 +36,21 @@ std::vector<int> columnProfile(const cv::Mat& mask, const cv::Range& rows) {
 }
 
 /// IoU of the left blob's box content and the right mask shifted by d.
+/// Both masks are 0/255 (the segmentation's and thresholdHueCodes'), so
+/// the bitwise and / or of a row are its intersection and union.
 double overlapAt(const cv::Mat& leftMask, const cv::Rect& box, const cv::Mat& rightMask, int d) {
-  int both = 0, either = 0;
-  for (int y = box.y; y < box.br().y; ++y) {
-    const std::uint8_t* l = leftMask.ptr<std::uint8_t>(y);
-    const std::uint8_t* r = rightMask.ptr<std::uint8_t>(y);
-    for (int x = box.x; x < box.br().x; ++x) {
-      const bool a = l[x] != 0;
-      const bool b = x - d >= 0 && r[x - d] != 0;
-      both += a && b;
-      either += a || b;
-    }
+  // Columns whose partner x - d lies left of the right image meet nothing.
+  const int firstMet = std::clamp(d, box.x, box.br().x);
+  int either = firstMet > box.x ? cv::countNonZero(leftMask(cv::Rect(box.x, box.y, firstMet - box.x, box.height))) : 0;
+  int both = 0;
+  if (firstMet < box.br().x) {
+    const cv::Rect met(firstMet, box.y, box.br().x - firstMet, box.height);
+    const cv::Mat left = leftMask(met), right = rightMask(met - cv::Point(d, 0));
+    cv::Mat scratch;
+    cv::bitwise_and(left, right, scratch);
+    both = cv::countNonZero(scratch);
+    cv::bitwise_or(left, right, scratch);
+    either += cv::countNonZero(scratch);
   }
   return either == 0 ? 0.0 : static_cast<double>(both) / either;
 }
