@@ -218,35 +218,44 @@ Payloads requestPayloads(const CorbaCycle& c) {
               cdrBytes(c.frame->pairGeometry)};
 }
 
+/// Wall ms per step, summed over the cycles run.
+struct CorbaTimes {
+  double acquire = 0, roi = 0, segment = 0, features = 0, store = 0;
+  double total() const { return acquire + roi + segment + features + store; }
+};
+
+/// One CORBA cycle, call by call, each step's wall time added to `times`.
+void runCorbaCycle(Fixture& f, CorbaCycle& c, CorbaTimes& times) {
+  auto t = Clock::now();
+  corbaAcquire(f, c);
+  times.acquire += msSince(t);
+  t = Clock::now();
+  corbaRoi(f, c);
+  times.roi += msSince(t);
+  t = Clock::now();
+  corbaSegment(f, c);
+  times.segment += msSince(t);
+  t = Clock::now();
+  corbaFeatures(f, c);
+  times.features += msSince(t);
+  t = Clock::now();
+  corbaStore(f, c);
+  times.store += msSince(t);
+}
+
 void BM_CycleCorba(benchmark::State& state) {
   Fixture& f = *fixture;
-  double acquire = 0, roi = 0, segment = 0, features = 0, store = 0;
+  CorbaTimes times;
   CorbaCycle c;
   const double serverBefore = processCpuMs(f.server->pid());
-  for (auto _ : state) {
-    auto t = Clock::now();
-    corbaAcquire(f, c);
-    acquire += msSince(t);
-    t = Clock::now();
-    corbaRoi(f, c);
-    roi += msSince(t);
-    t = Clock::now();
-    corbaSegment(f, c);
-    segment += msSince(t);
-    t = Clock::now();
-    corbaFeatures(f, c);
-    features += msSince(t);
-    t = Clock::now();
-    corbaStore(f, c);
-    store += msSince(t);
-  }
+  for (auto _ : state) runCorbaCycle(f, c, times);
   const double serverCpu = processCpuMs(f.server->pid()) - serverBefore;
   const double n = static_cast<double>(state.iterations());
-  state.counters["acquire_ms"] = acquire / n;
-  state.counters["roi_ms"] = roi / n;
-  state.counters["segment_ms"] = segment / n;
-  state.counters["features_ms"] = features / n;
-  state.counters["store_ms"] = store / n;
+  state.counters["acquire_ms"] = times.acquire / n;
+  state.counters["roi_ms"] = times.roi / n;
+  state.counters["segment_ms"] = times.segment / n;
+  state.counters["features_ms"] = times.features / n;
+  state.counters["store_ms"] = times.store / n;
   state.counters["server_cpu_ms"] = serverCpu / n;
   state.counters["objects"] = static_cast<double>(c.stored);
   // Payloads of the last cycle (the same every cycle: a still scene).
@@ -263,43 +272,73 @@ void BM_CycleCorba(benchmark::State& state) {
 
 // ---- the same cycle in process ----
 
+struct InProcessTimes {
+  double acquire = 0, roi = 0, cycle = 0, store = 0;
+  double total() const { return acquire + roi + cycle + store; }
+};
+
+/// One in-process cycle, each step's wall time added to `times`; returns
+/// the objects stored and sets `rect` to the ROI.
+std::size_t runInProcessCycle(Fixture& f, InProcessTimes& times, cv::Rect& rect) {
+  auto t = Clock::now();
+  const fv::StereoFrame frame = f.source->grab();
+  const fv::RowId frameId = f.localWorld->storeFrame(frameRecordOf(frame));
+  times.acquire += msSince(t);
+
+  t = Clock::now();
+  fv::FindOptions options;
+  options.prior = f.lastPose;
+  const fv::ContainerRoi found = fv::findContainer(*f.model, frame.left, options);
+  f.lastPose = found.homography;
+  rect = found.rect;
+  const fv::RowId roiId = f.localWorld->storeRoi(fv::toRecord(found, frameId));
+  times.roi += msSince(t);
+
+  t = Clock::now();
+  const fv::CycleResult result = fv::runCycle(frame, found.rect, f.geometry);
+  times.cycle += msSince(t);
+
+  t = Clock::now();
+  const std::vector<fv::ObjectRecord> objects =
+      fv::objectRecords(result.segmentation, {result.features, {}, kContainer});
+  const std::size_t stored =
+      f.localWorld->storeSegmentation(fv::toRecord(result.segmentation, frameId, roiId), objects).objects.size();
+  times.store += msSince(t);
+  return stored;
+}
+
 void BM_CycleInProcess(benchmark::State& state) {
   Fixture& f = *fixture;
-  double acquire = 0, roi = 0, cycle = 0, store = 0;
+  InProcessTimes times;
   std::size_t stored = 0;
   cv::Rect rect;
-  for (auto _ : state) {
-    auto t = Clock::now();
-    const fv::StereoFrame frame = f.source->grab();
-    const fv::RowId frameId = f.localWorld->storeFrame(frameRecordOf(frame));
-    acquire += msSince(t);
-
-    t = Clock::now();
-    fv::FindOptions options;
-    options.prior = f.lastPose;
-    const fv::ContainerRoi found = fv::findContainer(*f.model, frame.left, options);
-    f.lastPose = found.homography;
-    rect = found.rect;
-    const fv::RowId roiId = f.localWorld->storeRoi(fv::toRecord(found, frameId));
-    roi += msSince(t);
-
-    t = Clock::now();
-    const fv::CycleResult result = fv::runCycle(frame, found.rect, f.geometry);
-    cycle += msSince(t);
-
-    t = Clock::now();
-    const std::vector<fv::ObjectRecord> objects =
-        fv::objectRecords(result.segmentation, {result.features, {}, kContainer});
-    stored = f.localWorld->storeSegmentation(fv::toRecord(result.segmentation, frameId, roiId), objects).objects.size();
-    store += msSince(t);
-  }
+  for (auto _ : state) stored = runInProcessCycle(f, times, rect);
   const double n = static_cast<double>(state.iterations());
-  state.counters["acquire_ms"] = acquire / n;
-  state.counters["roi_ms"] = roi / n;
-  state.counters["segment+features_ms"] = cycle / n;
-  state.counters["store_ms"] = store / n;
+  state.counters["acquire_ms"] = times.acquire / n;
+  state.counters["roi_ms"] = times.roi / n;
+  state.counters["segment+features_ms"] = times.cycle / n;
+  state.counters["store_ms"] = times.store / n;
   state.counters["objects"] = static_cast<double>(stored);
   state.SetLabel("roi " + std::to_string(rect.width) + "x" + std::to_string(rect.height));
+}
+
+// The two cycles taken turn about, one of each an iteration: this
+// machine's speed drifts by a third over minutes (a shared VM), and
+// alternating puts both under the same drift, so the ratio is fair.
+void BM_CycleInterleaved(benchmark::State& state) {
+  Fixture& f = *fixture;
+  InProcessTimes local;
+  CorbaTimes remote;
+  CorbaCycle c;
+  cv::Rect rect;
+  for (auto _ : state) {
+    runInProcessCycle(f, local, rect);
+    runCorbaCycle(f, c, remote);
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["inprocess_ms"] = local.total() / n;
+  state.counters["corba_ms"] = remote.total() / n;
+  state.counters["corba_per_inprocess"] = remote.total() / local.total();
 }
 
 // Segment and features apart, in process, for the split of runCycle.
@@ -328,6 +367,7 @@ void BM_FeaturesInProcess(benchmark::State& state) {
 // time is the server_cpu_ms counter.
 BENCHMARK(BM_CycleInProcess)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK(BM_CycleCorba)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_CycleInterleaved)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK(BM_SegmentInProcess)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK(BM_FeaturesInProcess)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
