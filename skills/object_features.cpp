@@ -5,6 +5,7 @@
 
 #include "skills/colour.hpp"
 #include "skills/errors.hpp"
+#include "skills/rect_text.hpp"
 
 namespace fv {
 namespace {
@@ -20,10 +21,6 @@ ObjectFeatures planar(const SegmentedObject& o) {
   return f;
 }
 
-std::string describe(const cv::Rect& r) {
-  return std::to_string(r.width) + "x" + std::to_string(r.height) + " at " + std::to_string(r.x) + "," +
-         std::to_string(r.y);
-}
 
 /// Whether `blob` continues `group` above or below it (see groupParts).
 bool continues(const cv::Rect& group, const cv::Rect& blob, const GroupingOptions& o) {
@@ -95,10 +92,10 @@ std::vector<ObjectFeatures> stereoFeatures(const Segmentation& seg, const cv::Ma
   requireColourImage(rightBand, "right image band");
   if (rightBand.size() != band.size())
     throw InvalidInput("right image band is " + std::to_string(rightBand.cols) + "x" +
-                       std::to_string(rightBand.rows) + " but its rectangle says " + describe(band));
+                       std::to_string(rightBand.rows) + " but its rectangle says " + toString(band));
   const cv::Rect needed = rightBandFor(seg.roi);
   if ((band & needed) != needed)
-    throw InvalidInput("right image band " + describe(band) + " does not hold " + describe(needed) +
+    throw InvalidInput("right image band " + toString(band) + " does not hold " + toString(needed) +
                        ", the ROI's rows left of its right edge");
   geometry.validate();
   // The right image sees the same light: the same white-level limits (a

@@ -4,22 +4,17 @@
 #include <cmath>
 #include <cstdint>
 #include <numeric>
-#include <sstream>
 #include <tuple>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
 
 #include "skills/errors.hpp"
+#include "skills/rect_text.hpp"
 
 namespace fv {
 namespace {
 
-std::string describe(const cv::Rect& r) {
-  std::ostringstream s;
-  s << "x=" << r.x << ",y=" << r.y << ",width=" << r.width << ",height=" << r.height;
-  return s.str();
-}
 
 void validate(const SegmentationOptions& o) {
   SweepSpec{o.width, false}.validate();
@@ -661,9 +656,9 @@ int SegmentedObject::area() const {
 
 void requireRoiInside(const cv::Rect& roi, const cv::Size& size) {
   if (roi.width < 3 || roi.height < 3)
-    throw InvalidInput("ROI must be at least 3x3 pixels, got " + describe(roi));
+    throw InvalidInput("ROI must be at least 3x3 pixels, got " + toString(roi));
   if (roi.x < 0 || roi.y < 0 || roi.x + roi.width > size.width || roi.y + roi.height > size.height)
-    throw InvalidInput("ROI " + describe(roi) + " is not inside the " +
+    throw InvalidInput("ROI " + toString(roi) + " is not inside the " +
                        std::to_string(size.width) + "x" + std::to_string(size.height) + " image");
 }
 

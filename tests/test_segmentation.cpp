@@ -252,7 +252,7 @@ TEST(Segmentation, RefusesRoisOutsideOrTooSmall) {
     segment(bgr, cv::Rect(100, 10, 30, 30));
     FAIL() << "expected InvalidInput";
   } catch (const InvalidInput& e) {
-    EXPECT_STREQ(e.what(), "ROI x=100,y=10,width=30,height=30 is not inside the 120x100 image");
+    EXPECT_STREQ(e.what(), "ROI 30x30 at 100,10 is not inside the 120x100 image");
   }
   EXPECT_THROW(segment(bgr, cv::Rect(-1, 0, 10, 10)), InvalidInput);
   EXPECT_THROW(segment(bgr, cv::Rect(0, 0, 2, 10)), InvalidInput);
