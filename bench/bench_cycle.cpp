@@ -224,23 +224,21 @@ struct CorbaTimes {
   double total() const { return acquire + roi + segment + features + store; }
 };
 
+/// Runs `step`, adding its wall time to `total`.
+template <class Step>
+void timed(double& total, Step&& step) {
+  const auto t = Clock::now();
+  step();
+  total += msSince(t);
+}
+
 /// One CORBA cycle, call by call, each step's wall time added to `times`.
 void runCorbaCycle(Fixture& f, CorbaCycle& c, CorbaTimes& times) {
-  auto t = Clock::now();
-  corbaAcquire(f, c);
-  times.acquire += msSince(t);
-  t = Clock::now();
-  corbaRoi(f, c);
-  times.roi += msSince(t);
-  t = Clock::now();
-  corbaSegment(f, c);
-  times.segment += msSince(t);
-  t = Clock::now();
-  corbaFeatures(f, c);
-  times.features += msSince(t);
-  t = Clock::now();
-  corbaStore(f, c);
-  times.store += msSince(t);
+  timed(times.acquire, [&] { corbaAcquire(f, c); });
+  timed(times.roi, [&] { corbaRoi(f, c); });
+  timed(times.segment, [&] { corbaSegment(f, c); });
+  timed(times.features, [&] { corbaFeatures(f, c); });
+  timed(times.store, [&] { corbaStore(f, c); });
 }
 
 void BM_CycleCorba(benchmark::State& state) {

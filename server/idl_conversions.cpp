@@ -310,6 +310,15 @@ ObjectFeatures toFeatures(const V::ObjectFeatures& f) {
   return out;
 }
 
+RoiSource toRoiSource(V::RoiSource source) {
+  switch (source) {
+    case V::FROM_CONTAINER: return RoiSource::Container;
+    case V::FROM_PIXEL: return RoiSource::Pixel;
+    case V::FROM_TRUTH: return RoiSource::Truth;
+  }
+  throw InvalidInput("unknown ROI source " + std::to_string(int(source)));
+}
+
 ContainerRoi toContainerRoi(const V::ROI& roi) {
   if (roi.source != V::FROM_CONTAINER) throw InvalidInput("the ROI is not a container's");
   if (roi.corners.length() != 4)

@@ -10,6 +10,7 @@
 #include "idl/friend_vision.hh"
 #include "skills/object_features.hpp"
 #include "skills/segmentation.hpp"
+#include "worldmodel/records.hpp"
 
 namespace fv::corba {
 
@@ -57,6 +58,9 @@ Segmentation toSegmentation(const V::Segmentation& s);
 
 V::ObjectFeatures toIdl(const ObjectFeatures& f);
 ObjectFeatures toFeatures(const V::ObjectFeatures& f);
+
+/// Where a ROI came from, as the World Model names it.
+RoiSource toRoiSource(V::RoiSource source);
 
 /// A container's ROI from the wire: box, corners (4), inliers, confidence
 /// (no pose: the servant keeps it).

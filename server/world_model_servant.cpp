@@ -32,15 +32,6 @@ V::StoredObjects* answer(Query&& query) {
   }
 }
 
-RoiSource toRoiSource(V::RoiSource source) {
-  switch (source) {
-    case V::FROM_CONTAINER: return RoiSource::Container;
-    case V::FROM_PIXEL: return RoiSource::Pixel;
-    case V::FROM_TRUTH: return RoiSource::Truth;
-  }
-  throw InvalidInput("unknown ROI source " + std::to_string(int(source)));
-}
-
 RoiRecord toRoiRecord(const V::ROI& roi) {
   if (roi.source == V::FROM_CONTAINER) return toRecord(toContainerRoi(roi), 0);
   RoiRecord record;
