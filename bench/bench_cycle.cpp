@@ -339,22 +339,25 @@ void BM_CycleInterleaved(benchmark::State& state) {
   state.counters["corba_per_inprocess"] = remote.total() / local.total();
 }
 
+/// The fridge's ROI in `frame`, found from the remembered pose as a cycle does.
+cv::Rect fridgeRoi(const Fixture& f, const fv::StereoFrame& frame) {
+  fv::FindOptions options;
+  options.prior = f.lastPose;
+  return fv::findContainer(*f.model, frame.left, options).rect;
+}
+
 // Segment and features apart, in process, for the split of runCycle.
 void BM_SegmentInProcess(benchmark::State& state) {
   Fixture& f = *fixture;
   const fv::StereoFrame frame = f.source->grab();
-  fv::FindOptions options;
-  options.prior = f.lastPose;
-  const cv::Rect roi = fv::findContainer(*f.model, frame.left, options).rect;
+  const cv::Rect roi = fridgeRoi(f, frame);
   for (auto _ : state) benchmark::DoNotOptimize(fv::segment(frame.left, roi, fv::SegmentationOptions{}));
 }
 
 void BM_FeaturesInProcess(benchmark::State& state) {
   Fixture& f = *fixture;
   const fv::StereoFrame frame = f.source->grab();
-  fv::FindOptions options;
-  options.prior = f.lastPose;
-  const cv::Rect roi = fv::findContainer(*f.model, frame.left, options).rect;
+  const cv::Rect roi = fridgeRoi(f, frame);
   const fv::Segmentation seg = fv::segment(frame.left, roi, fv::SegmentationOptions{});
   const cv::Rect band = fv::rightBandFor(roi);
   for (auto _ : state) benchmark::DoNotOptimize(fv::stereoFeatures(seg, frame.right(band), band, f.geometry));

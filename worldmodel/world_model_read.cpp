@@ -58,13 +58,19 @@ ObjectRecord readObject(const Statement& row) {
   return o;
 }
 
+/// Every row `rows` still has, each read by `read`.
+template <class Read>
+auto readAll(Statement& rows, Read read) -> std::vector<decltype(read(rows))> {
+  std::vector<decltype(read(rows))> out;
+  while (rows.step()) out.push_back(read(rows));
+  return out;
+}
+
 std::vector<ObjectSighting> readSightings(Statement& rows, double now) {
-  std::vector<ObjectSighting> sightings;
-  while (rows.step()) {
-    const double storedAt = rows.real(kStoredAtColumn);
-    sightings.push_back({readObject(rows), rows.int64(kFrameColumn), storedAt, now - storedAt});
-  }
-  return sightings;
+  return readAll(rows, [now](const Statement& r) {
+    const double storedAt = r.real(kStoredAtColumn);
+    return ObjectSighting{readObject(r), r.int64(kFrameColumn), storedAt, now - storedAt};
+  });
 }
 
 std::optional<Outcome> readOutcome(const Statement& row, int column) {
@@ -115,9 +121,7 @@ RunRecord WorldModel::run(RowId id) {
 
 std::vector<RunRecord> WorldModel::runs() {
   Statement rows(impl_->db, (std::string(kRunColumns) + "ORDER BY id").c_str());
-  std::vector<RunRecord> runs;
-  while (rows.step()) runs.push_back(readRun(rows));
-  return runs;
+  return readAll(rows, readRun);
 }
 
 std::vector<PhaseRecord> WorldModel::phasesOf(RowId run) {
@@ -127,11 +131,9 @@ std::vector<PhaseRecord> WorldModel::phasesOf(RowId run) {
                    "SELECT id, run, name, started_at, ended_at, outcome FROM phases "
                    "WHERE run = ?1 ORDER BY id");
     rows.bindAll(run);
-    std::vector<PhaseRecord> phases;
-    while (rows.step())
-      phases.push_back({rows.int64(0), rows.int64(1), rows.text(2), rows.real(3),
-                        rows.optionalReal(4), readOutcome(rows, 5)});
-    return phases;
+    return readAll(rows, [](const Statement& r) {
+      return PhaseRecord{r.int64(0), r.int64(1), r.text(2), r.real(3), r.optionalReal(4), readOutcome(r, 5)};
+    });
   });
 }
 
@@ -142,11 +144,10 @@ std::vector<EventRecord> WorldModel::eventsOf(RowId run) {
                    "SELECT id, run, phase, time, kind, operation, detail FROM events "
                    "WHERE run = ?1 ORDER BY time, id");
     rows.bindAll(run);
-    std::vector<EventRecord> events;
-    while (rows.step())
-      events.push_back({rows.int64(0), rows.int64(1), rows.optionalInt64(2), rows.real(3),
-                        eventKindFromString(rows.text(4)), rows.text(5), rows.text(6)});
-    return events;
+    return readAll(rows, [](const Statement& r) {
+      return EventRecord{r.int64(0),   r.int64(1), r.optionalInt64(2), r.real(3), eventKindFromString(r.text(4)),
+                         r.text(5), r.text(6)};
+    });
   });
 }
 
@@ -195,9 +196,7 @@ std::vector<ObjectRecord> WorldModel::objectsOf(RowId segmentation) {
     requireRow(exists, "segmentation", segmentation);
     Statement rows(impl_->db, "SELECT " FV_OBJECT_COLUMNS "WHERE o.segmentation = ?1 ORDER BY o.id");
     rows.bindAll(segmentation);
-    std::vector<ObjectRecord> objects;
-    while (rows.step()) objects.push_back(readObject(rows));
-    return objects;
+    return readAll(rows, readObject);
   });
 }
 
