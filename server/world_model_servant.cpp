@@ -14,22 +14,34 @@ namespace V = ::FRIEND::Vision;
 
 namespace {
 
-/// Runs a query, every failure mapped to InvalidArgument with its reason
-/// (the only exception these operations may raise) or INTERNAL.
+/// Runs `work`, its failures mapped for the peer: InvalidInput to
+/// InvalidArgument with the reason, anything else logged here and
+/// NO_MEMORY or INTERNAL there. IDL exceptions `work` raises pass through.
+template <class Work>
+auto guarded(Work&& work) -> decltype(work()) {
+  try {
+    return work();
+  } catch (const InvalidInput& e) {
+    throw V::InvalidArgument(e.what());
+  } catch (const std::bad_alloc&) {
+    std::cerr << "WorldModel: out of memory\n";
+    throw CORBA::NO_MEMORY(0, CORBA::COMPLETED_NO);
+  } catch (const std::exception& e) {
+    std::cerr << "WorldModel: " << e.what() << "\n";
+    throw CORBA::INTERNAL(0, CORBA::COMPLETED_NO);
+  }
+}
+
+/// Runs a query and puts what it found on the wire.
 template <class Query>
 V::StoredObjects* answer(Query&& query) {
-  try {
+  return guarded([&] {
     std::vector<ObjectSighting> found = query();
     auto* out = new V::StoredObjects;
     out->length(static_cast<CORBA::ULong>(found.size()));
     for (std::size_t k = 0; k < found.size(); ++k) (*out)[k] = toIdl(found[k]);
     return out;
-  } catch (const InvalidInput& e) {
-    throw V::InvalidArgument(e.what());
-  } catch (const std::exception& e) {
-    std::cerr << "WorldModel: " << e.what() << "\n";
-    throw CORBA::INTERNAL(0, CORBA::COMPLETED_NO);
-  }
+  });
 }
 
 RoiRecord toRoiRecord(const V::ROI& roi) {
@@ -135,22 +147,16 @@ WorldModelServant::WorldModelServant(const std::string& path, const WorldModelOp
     : world_(path, options) {}
 
 V::StoredLook* WorldModelServant::storeLook(const V::Look& look) {
-  try {
+  return guarded([&] {
     const LookRecord record = toLookRecord(look);
     std::lock_guard<std::mutex> lock(mutex_);
-    return toIdl(world_.storeLook(record));
-  } catch (const InvalidInput& e) {
-    throw V::InvalidArgument(e.what());
-  } catch (const StorageFailure& e) {
-    std::cerr << "WorldModel: " << e.what() << "\n";
-    throw V::StoreFailed(e.what());
-  } catch (const std::bad_alloc&) {
-    std::cerr << "WorldModel: out of memory\n";
-    throw CORBA::NO_MEMORY(0, CORBA::COMPLETED_NO);
-  } catch (const std::exception& e) {
-    std::cerr << "WorldModel: " << e.what() << "\n";
-    throw CORBA::INTERNAL(0, CORBA::COMPLETED_NO);
-  }
+    try {
+      return toIdl(world_.storeLook(record));
+    } catch (const StorageFailure& e) {  // the file's fault, not the look's: the peer may retry later
+      std::cerr << "WorldModel: " << e.what() << "\n";
+      throw V::StoreFailed(e.what());
+    }
+  });
 }
 
 V::StoredObjects* WorldModelServant::latestInContainer(const char* container, const char* colour, CORBA::Long limit) {
