@@ -69,7 +69,13 @@ void addServe(CLI::App& app, fv::ServeRequest& request) {
   cmd->add_option("--db", request.db, "World Model file: serve the WorldModel too");
   cmd->add_option("--db-max-pages", request.dbMaxPages,
                   "quota on the World Model file, in SQLite pages of 4 KiB (0: none); a store past it fails with StoreFailed")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            return !text.empty() && text.find_first_not_of("0123456789") == std::string::npos
+                       ? ""
+                       : "a number of pages, 0 or more, is expected; got '" + text + "'";
+          },
+          "PAGES"));
   request.catalogue = fv::sourceCatalogueDir();
   cmd->add_option("--catalogue", request.catalogue, "container catalogue folder of DefineROI")->capture_default_str();
   auto* every = cmd->add_option_function<double>(

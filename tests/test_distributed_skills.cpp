@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "client/local_processes.hpp"
+#include "client/skill_calls.hpp"
 #include "cli_runner.hpp"
 #include "server/idl_conversions.hpp"
 #include "server/orb_runtime.hpp"
@@ -183,6 +184,18 @@ TEST_F(DistributedSkills, AMaskWhoseRunsDoNotCoverItsROIIsRefusedAndTheServerGoe
   runs[runs.length() - 1] -= 7;
   V::FeatureList_var features = extract->extract(seg.in(), corba::toIdl(image), whole, {0, 0, 0, 0});
   EXPECT_EQ(features->length(), 4u);
+}
+
+TEST_F(DistributedSkills, ARoiOutsideTheFrameIsRefusedBeforeAnythingIsSent) {
+  SkillDirectory skills(orb, "FRIEND");
+  V::StereoFrame frame;
+  frame.left = corba::toIdl(cv::Mat(48, 64, CV_8UC3, cv::Scalar(0, 0, 255)));
+  try {
+    V::Segmentation_var never = segmentRoi(skills, frame, {50, 10, 30, 30}, {V::ROBUST, 20, false, {0, 0}}, {});
+    FAIL() << "expected InvalidInput";
+  } catch (const InvalidInput& e) {
+    EXPECT_STREQ(e.what(), "the ROI 30x30 at 50,10 is not inside the 64x48 image");
+  }
 }
 
 TEST_F(DistributedSkills, ARestartedNamingServiceIsHealedByReRegistration) {

@@ -10,6 +10,7 @@
 
 #include "server/idl_conversions.hpp"
 #include "skills/errors.hpp"
+#include "skills/object_features.hpp"
 #include "skills/segmentation.hpp"
 #include "test_support.hpp"
 
@@ -95,6 +96,56 @@ TEST(MaskRuns, ASegmentationWithAMaskOfTheWrongSizeIsRefused) {
   } catch (const InvalidInput& e) {
     EXPECT_STREQ(e.what(), "object mask is 413x356 but must be the ROI's size 412x356");
   }
+}
+
+/// The message of the InvalidInput `work` throws.
+template <class Work>
+std::string refusal(Work&& work) {
+  try {
+    work();
+  } catch (const InvalidInput& e) {
+    return e.what();
+  }
+  return "(nothing thrown)";
+}
+
+TEST(WireFeatures, AnExtentGroupingMoreBlobsThanTheObjectHasIsRefused) {
+  const cv::Mat image = test::sampleImage("smarties.png");
+  const std::vector<ObjectFeatures> features = planarFeatures(segment(image, cv::Rect({0, 0}, image.size())));
+  ASSERT_FALSE(features.empty());
+  V::ObjectFeatures wire = corba::toIdl(features[0]);
+  const ObjectFeatures back = corba::toFeatures(wire);
+  EXPECT_EQ(back.extent.bbox, features[0].extent.bbox);
+  EXPECT_EQ(back.groupedBlobs, features[0].groupedBlobs);
+  wire.groupedBlobs = wire.blobCount + 1;
+  EXPECT_EQ(refusal([&] { corba::toFeatures(wire); }),
+            "an object of " + std::to_string(wire.blobCount) + " blobs cannot group " +
+                std::to_string(wire.blobCount + 1));
+  wire.groupedBlobs = 0;
+  EXPECT_NE(refusal([&] { corba::toFeatures(wire); }), "(nothing thrown)");
+}
+
+TEST(WireRois, OnlyAContainersROIWithFourFiniteCornersIsAContainerRoi) {
+  V::ROI roi;
+  roi.box = {10, 20, 30, 40};
+  roi.source = V::FROM_CONTAINER;
+  roi.container = "fridge";
+  roi.corners.length(4);
+  for (CORBA::ULong k = 0; k < 4; ++k) roi.corners[k] = {1.0 * k, 2.0 * k};
+  roi.inliers = 25;
+  roi.confidence = 0.5;
+  roi.iterations = 0;
+  const ContainerRoi back = corba::toContainerRoi(roi);
+  EXPECT_EQ(back.name, "fridge");
+  EXPECT_EQ(back.rect, cv::Rect(10, 20, 30, 40));
+  EXPECT_EQ(back.corners[3], cv::Point2d(3, 6));
+  roi.corners[2].y = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(refusal([&] { corba::toContainerRoi(roi); }), "ROI corner y is not a finite number");
+  roi.corners.length(3);
+  EXPECT_EQ(refusal([&] { corba::toContainerRoi(roi); }), "a container's ROI has 4 corners, this one 3");
+  roi.source = V::FROM_PIXEL;
+  EXPECT_EQ(refusal([&] { corba::toContainerRoi(roi); }), "the ROI is not a container's");
+  EXPECT_EQ(corba::toRoiSource(V::FROM_PIXEL), RoiSource::Pixel);
 }
 
 TEST(WireImages, AROIViewLeavesAsItsOwnPixels) {

@@ -5,6 +5,7 @@
 // every look stored before stays.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <memory>
 
 #include "client/local_processes.hpp"
@@ -136,6 +137,10 @@ TEST_F(RemoteWorldModel, ABadLookIsRefusedWithTheReasonAndLeavesNothingBehind) {
   smallFrame.width = 400;
   EXPECT_EQ(refusal(smallFrame).rfind("ROI rect", 0), 0u) << refusal(smallFrame);
 
+  V::Look huge = smartiesLook();
+  huge.width = 100000;
+  EXPECT_EQ(refusal(huge), "the look's frame is 100000x356, larger than the limit of 8192 a side");
+
   const WorldModelStats s = stats();
   EXPECT_EQ(s.frames, 1);  // the first look's, and no frame of the refused ones
   EXPECT_EQ(s.rois, 1);
@@ -143,6 +148,16 @@ TEST_F(RemoteWorldModel, ABadLookIsRefusedWithTheReasonAndLeavesNothingBehind) {
   V::StoredObjects_var found = world->latestInContainer("tray", "", 10);
   ASSERT_EQ(found->length(), 4u);
   EXPECT_EQ(found[0].id, first->objects[0]);
+}
+
+TEST_F(RemoteWorldModel, AQuotaThatIsNotANumberOfPagesIsRefusedAtStart) {
+  const test::CliRun r = test::runCli("serve --skills WorldModel --db " + db + " --db-max-pages -1 --naming " +
+                                          naming->address(),
+                                      scratch->path());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--db-max-pages: a number of pages, 0 or more, is expected; got '-1'"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(db));
 }
 
 TEST_F(RemoteWorldModel, AFullFileAnswersStoreFailedAndKeepsEveryLookStoredBefore) {

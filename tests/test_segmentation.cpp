@@ -272,5 +272,27 @@ TEST(Segmentation, RefusesBadOptionsAndImages) {
   EXPECT_THROW(segment(cv::Mat(10, 10, CV_8UC1), {0, 0, 5, 5}), InvalidInput);
 }
 
+TEST(Segmentation, HueCodesThresholdLikeTheImageAndRefuseWhatIsNotCodes) {
+  const cv::Mat image = test::sampleImage("smarties.png");
+  const AchromaticLimits limits;
+  const ColourGains gains = neutralGains(image);
+  const HueInterval red{170, 10};
+  const cv::Mat fromCodes = thresholdHueCodes(hueCodes(image, limits, gains), red);
+  EXPECT_EQ(cv::countNonZero(fromCodes != thresholdInterval(image, red, limits, gains)), 0);
+  EXPECT_GT(cv::countNonZero(fromCodes), 1000);
+  try {
+    thresholdHueCodes(image, red);
+    FAIL() << "expected InvalidInput";
+  } catch (const InvalidInput& e) {
+    EXPECT_STREQ(e.what(), "hue codes must be 8-bit single-channel, got CV_8UC3");
+  }
+  try {
+    thresholdHueCodes(cv::Mat(4, 4, CV_8UC1, cv::Scalar(0)), {0, 180});
+    FAIL() << "expected InvalidInput";
+  } catch (const InvalidInput& e) {
+    EXPECT_STREQ(e.what(), "hue interval [0,180] is outside 0..179");
+  }
+}
+
 }  // namespace
 }  // namespace fv
