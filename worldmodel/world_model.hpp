@@ -107,6 +107,10 @@ class WorldModel {
   struct Impl;
 
  private:
+  /// The newest `limit` sightings by `sql` (one of ours, value bound as ?1,
+  /// limit as ?2); `what` names `value` in the message when it is empty.
+  std::vector<ObjectSighting> latestWhere(const char* sql, const std::string& value, const char* what,
+                                          std::size_t limit);
   // Inside a write transaction the caller holds (world_model.cpp).
   RowId insertFrame(const FrameRecord& frame);
   RowId insertRoi(const RoiRecord& roi);

@@ -215,19 +215,21 @@ std::vector<ObjectSighting> WorldModel::latestObjectsIn(const std::string& conta
 
 std::vector<ObjectSighting> WorldModel::objectsOfClass(const std::string& objectClass,
                                                        std::size_t limit) {
-  requireName(objectClass, "object class");
-  Statement rows(impl_->db,
-                 "SELECT " FV_OBJECT_COLUMNS "WHERE o.class = ?1 ORDER BY o.id DESC LIMIT ?2");
-  rows.bindAll(objectClass, static_cast<std::int64_t>(checkedLimit(limit)));
-  return readSightings(rows, impl_->now());
+  return latestWhere("SELECT " FV_OBJECT_COLUMNS "WHERE o.class = ?1 ORDER BY o.id DESC LIMIT ?2", objectClass,
+                     "object class", limit);
 }
 
 std::vector<ObjectSighting> WorldModel::objectsOfColour(const std::string& colour,
                                                         std::size_t limit) {
-  requireName(colour, "colour");
-  Statement rows(impl_->db,
-                 "SELECT " FV_OBJECT_COLUMNS "WHERE o.colour = ?1 ORDER BY o.id DESC LIMIT ?2");
-  rows.bindAll(colour, static_cast<std::int64_t>(checkedLimit(limit)));
+  return latestWhere("SELECT " FV_OBJECT_COLUMNS "WHERE o.colour = ?1 ORDER BY o.id DESC LIMIT ?2", colour, "colour",
+                     limit);
+}
+
+std::vector<ObjectSighting> WorldModel::latestWhere(const char* sql, const std::string& value, const char* what,
+                                                    std::size_t limit) {
+  requireName(value, what);
+  Statement rows(impl_->db, sql);
+  rows.bindAll(value, static_cast<std::int64_t>(checkedLimit(limit)));
   return readSightings(rows, impl_->now());
 }
 
