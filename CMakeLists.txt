@@ -14,10 +14,24 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
 
-# Where scripts/setup puts the real opencv-doc sample images; the
-# FRIEND_VISION_DATA environment variable overrides it at run time.
+# Where scripts/setup puts the real opencv-doc sample images (a system
+# cache, not part of the tree); the FRIEND_VISION_DATA environment variable
+# overrides it at run time (fv::sampleDir(), skills/data_paths.hpp).
 set(FV_SAMPLE_DIR "/var/cache/friend-vision/opencv-doc" CACHE PATH
     "Folder holding the opencv-doc sample images")
+
+# The data the programs read at run time, found relative to the running
+# program (skills/data_paths.hpp), never through a source path: copied on
+# every build to build/share/friend-vision, beside build/friend-vision and
+# above build/tests, and installed to PREFIX/share/friend-vision.
+set(FV_SHARE_DIR ${PROJECT_BINARY_DIR}/share/friend-vision)
+add_custom_target(fv_data ALL
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/skills/containers ${FV_SHARE_DIR}/containers
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/client/scenarios ${FV_SHARE_DIR}/scenarios
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/camera/scenes ${FV_SHARE_DIR}/scenes
+  COMMENT "Copying the data to ${FV_SHARE_DIR}"
+  VERBATIM)
+install(DIRECTORY ${FV_SHARE_DIR} DESTINATION share)
 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -47,6 +47,7 @@
 #include "server/stereo_sources.hpp"
 #include "skills/container.hpp"
 #include "skills/container_catalogue.hpp"
+#include "skills/data_paths.hpp"
 #include "worldmodel/from_skills.hpp"
 #include "worldmodel/world_model.hpp"
 
@@ -128,7 +129,7 @@ struct Fixture {
     geometry = configured.geometry;
     source = std::make_unique<fv::SyntheticStereoSource>("fridge", "neutral");
     source->open();
-    model = std::make_unique<fv::ContainerModel>(fv::findSpec(fv::loadCatalogue(fv::sourceCatalogueDir()), kContainer),
+    model = std::make_unique<fv::ContainerModel>(fv::findSpec(fv::loadCatalogue(fv::catalogueDir()), kContainer),
                                                  configured.modelImages.at(kContainer));
   }
 

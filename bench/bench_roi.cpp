@@ -3,7 +3,6 @@
 // of each against the hand-measured corners as a counter, and the click
 // ROI on smarties.png. One thread, as on the robot's shared core:
 //   build-roi/fv_bench_roi --benchmark_min_time=1
-#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -14,20 +13,18 @@
 
 #include "skills/container.hpp"
 #include "skills/container_catalogue.hpp"
+#include "skills/data_paths.hpp"
 #include "skills/roi.hpp"
 
 namespace {
 
 constexpr double kUpscale = 2.0;  // 512x384 -> 1024x768
 
-std::string sampleDir() {
-  const char* env = std::getenv("FRIEND_VISION_DATA");
-  return env && *env ? env : FV_SAMPLE_DIR;
-}
+using fv::sampleDir;
 
 struct Setup {
   Setup()
-      : model(fv::findSpec(fv::loadCatalogue(fv::sourceCatalogueDir(),
+      : model(fv::findSpec(fv::loadCatalogue(fv::catalogueDir(),
                                              {{"FRIEND_VISION_DATA", sampleDir()}}),
                            "box")) {
     cv::setNumThreads(1);

@@ -18,7 +18,6 @@ add_library(fv_camera
   synthetic_source.cpp
 )
 target_include_directories(fv_camera PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(fv_camera PUBLIC ${OpenCV_LIBS} Eigen3::Eigen PRIVATE PkgConfig::DC1394 nlohmann_json::nlohmann_json)
-# The built-in synthetic scenes (camera/scenes/*.json) are read from the
-# source tree, so the demo runs without any configuration.
-target_compile_definitions(fv_camera PRIVATE FV_SCENE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenes")
+# fv_skills for the error types and the data folders (skills/data_paths.hpp:
+# the built-in scenes are share/friend-vision/scenes beside the program).
+target_link_libraries(fv_camera PUBLIC fv_skills ${OpenCV_LIBS} Eigen3::Eigen PRIVATE PkgConfig::DC1394 nlohmann_json::nlohmann_json)

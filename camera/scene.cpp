@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "skills/data_paths.hpp"
 #include "skills/errors.hpp"
 
 namespace fv {
@@ -259,11 +260,6 @@ Scene loadScene(const std::string& path) {
 
 std::vector<std::string> builtinSceneNames() { return {"fridge", "tray", "library"}; }
 
-std::string builtinSceneDir() {
-  const char* env = std::getenv("FRIEND_VISION_SCENES");
-  return env && *env ? env : FV_SCENE_DIR;
-}
-
 Scene loadBuiltinScene(const std::string& name) {
   const std::vector<std::string> names = builtinSceneNames();
   if (std::find(names.begin(), names.end(), name) == names.end()) {
@@ -271,7 +267,7 @@ Scene loadBuiltinScene(const std::string& name) {
     for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
     throw InvalidInput("scene: expected one of " + list + ", got '" + name + "'");
   }
-  return loadScene(builtinSceneDir() + "/" + name + ".json");
+  return loadScene(sceneDir() + "/" + name + ".json");
 }
 
 }  // namespace fv

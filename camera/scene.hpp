@@ -96,11 +96,9 @@ Scene loadScene(const std::string& path);
 /// The scenes compiled in: "fridge", "tray", "library".
 std::vector<std::string> builtinSceneNames();
 
-/// Where the built-in scene files are (FV_SCENE_DIR, baked in at build
-/// time; the FRIEND_VISION_SCENES environment variable overrides it).
-std::string builtinSceneDir();
-
-/// A built-in scene by name; InvalidInput listing the names if unknown.
+/// A built-in scene by name, read from fv::sceneDir() (skills/data_paths.hpp:
+/// share/friend-vision/scenes beside the program, or $FRIEND_VISION_SCENES);
+/// InvalidInput listing the names if unknown.
 Scene loadBuiltinScene(const std::string& name);
 
 }  // namespace fv

@@ -19,9 +19,11 @@ add_library(fv_client
 )
 target_include_directories(fv_client PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fv_client PUBLIC fv_skills fv_camera fv_server fv_worldmodel nlohmann_json::nlohmann_json CLI11::CLI11)
-target_compile_definitions(fv_client PRIVATE FV_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
 
 add_executable(friend-vision main.cpp)
 target_link_libraries(friend-vision PRIVATE fv_client CLI11::CLI11)
 # At the top of the build tree, where the README and tests expect it.
 set_target_properties(friend-vision PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# Installed as PREFIX/bin/friend-vision, which finds its data in
+# PREFIX/share/friend-vision (skills/data_paths.hpp).
+install(TARGETS friend-vision RUNTIME DESTINATION bin)

@@ -10,6 +10,7 @@
 #include "client/vision_cycle.hpp"
 #include "skills/container.hpp"
 #include "skills/container_catalogue.hpp"
+#include "skills/data_paths.hpp"
 #include "server/stereo_sources.hpp"
 
 namespace fv {
@@ -109,7 +110,7 @@ std::vector<Evaluation> evaluateScenes(const EvaluateRequest& request) {
   const std::vector<std::string> scenes = request.scenes.empty() ? builtinSceneNames() : request.scenes;
   const std::vector<std::string> lightings = request.lightings.empty() ? lightingNames() : request.lightings;
   const RectifiedGeometry geometry = geometryOf(syntheticCalibration());
-  const std::vector<ContainerSpec> catalogue = loadCatalogue(sourceCatalogueDir());
+  const std::vector<ContainerSpec> catalogue = loadCatalogue(catalogueDir());
   std::vector<Evaluation> out;
   for (const std::string& sceneName : scenes) {
     const Scene scene = loadBuiltinScene(sceneName);

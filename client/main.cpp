@@ -14,7 +14,6 @@
 #include "client/scene_commands.hpp"
 #include "client/segment_command.hpp"
 #include "server/serve.hpp"
-#include "skills/container_catalogue.hpp"
 #include "skills/errors.hpp"
 
 namespace {
@@ -76,8 +75,8 @@ void addServe(CLI::App& app, fv::ServeRequest& request) {
                        : "a number of pages, 0 or more, is expected; got '" + text + "'";
           },
           "PAGES"));
-  request.catalogue = fv::sourceCatalogueDir();
-  cmd->add_option("--catalogue", request.catalogue, "container catalogue folder of DefineROI")->capture_default_str();
+  cmd->add_option("--catalogue", request.catalogue,
+                  "container catalogue folder of DefineROI (default: the shipped one, share/friend-vision/containers beside the program)");
   auto* every = cmd->add_option_function<double>(
       "--rebind-every", [&](double s) {
         if (!(s > 0)) throw fv::InvalidInput("--rebind-every must be above 0 seconds");

@@ -11,6 +11,7 @@
 #include "client/segment_command.hpp"
 #include "skills/container.hpp"
 #include "skills/container_catalogue.hpp"
+#include "skills/data_paths.hpp"
 #include "skills/errors.hpp"
 #include "skills/roi.hpp"
 
@@ -62,7 +63,7 @@ void runContainer(const RoiRequest& r, std::ostream& out) {
   // size and the container's box (its own image path may be a placeholder
   // for a rendered scene's folder, so it is not read).
   ContainerSpec spec = r.container.empty() ? modelOnlySpec(r.model)
-                                           : findSpec(loadCatalogue(r.catalogue), r.container);
+                                           : findSpec(loadCatalogue(r.catalogue.empty() ? catalogueDir() : r.catalogue), r.container);
   spec.modelImage = r.model;
   const ContainerRoi roi = findContainer(ContainerModel(spec, modelImage), scene);
   if (r.json) {
@@ -94,7 +95,6 @@ void runRoi(const RoiRequest& request, std::ostream& out) {
 
 void addRoiCommand(CLI::App& app) {
   auto request = std::make_shared<RoiRequest>();
-  request->catalogue = sourceCatalogueDir();
   CLI::App* cmd = app.add_subcommand(
       "roi", "DefineROI: the ROI of a container found by its model image, or of the object under a pixel");
   cmd->add_option("--scene", request->scene, "image to find the ROI in")->required();
@@ -104,7 +104,8 @@ void addRoiCommand(CLI::App& app) {
   cmd->add_option("--container", request->container,
                   "catalogue entry giving the model's size and the container's box (default: the model alone)")
       ->needs(model);
-  cmd->add_option("--catalogue", request->catalogue, "container catalogue folder")->capture_default_str();
+  cmd->add_option("--catalogue", request->catalogue,
+                  "container catalogue folder (default: the shipped one, share/friend-vision/containers beside the program)");
   cmd->add_flag("--json", request->json, "print the ROI as JSON");
   cmd->callback([request] {
     if (request->model.empty() && !request->pixel)

@@ -14,7 +14,7 @@ struct RoiRequest {
   std::string model;                 ///< the model image; empty with `pixel`
   std::optional<std::string> pixel;  ///< "X,Y": the click ROI instead
   std::string container;             ///< catalogue entry; empty: the model alone
-  std::string catalogue;             ///< catalogue folder
+  std::string catalogue;             ///< catalogue folder; empty: the shipped one, fv::catalogueDir()
   bool json = false;
 };
 

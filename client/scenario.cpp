@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "skills/data_paths.hpp"
 #include "skills/errors.hpp"
 
 namespace fv {
@@ -129,10 +130,11 @@ Scenario loadScenario(const std::string& path) {
 
 std::string scenarioPath(const std::string& nameOrPath) {
   if (fs::exists(nameOrPath)) return nameOrPath;
-  const fs::path shipped = fs::path(FV_SCENARIO_DIR) / (nameOrPath + ".json");
+  const std::string folder = scenarioDir();
+  const fs::path shipped = fs::path(folder) / (nameOrPath + ".json");
   if (fs::exists(shipped)) return shipped.string();
   std::string known;
-  for (const auto& entry : fs::directory_iterator(FV_SCENARIO_DIR))
+  for (const auto& entry : fs::directory_iterator(folder))
     if (entry.path().extension() == ".json") known += (known.empty() ? "" : ", ") + entry.path().stem().string();
   throw InvalidInput("no scenario '" + nameOrPath + "' (shipped: " + known + ")");
 }

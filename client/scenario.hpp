@@ -57,7 +57,8 @@ const std::vector<std::string>& knownActions();
 /// InvalidInput naming the file and what is wrong.
 Scenario loadScenario(const std::string& path);
 
-/// A scenario by name from the shipped folder (client/scenarios), or a path.
+/// A scenario by name from the shipped folder (fv::scenarioDir(), a copy of
+/// client/scenarios beside the program), or a path.
 std::string scenarioPath(const std::string& nameOrPath);
 
 }  // namespace fv

@@ -8,6 +8,7 @@
 #include "server/world_model_servant.hpp"
 #include "server/stereo_sources.hpp"
 #include "skills/container_catalogue.hpp"
+#include "skills/data_paths.hpp"
 #include "skills/errors.hpp"
 
 namespace fv {
@@ -59,7 +60,8 @@ PortableServer::Servant makeServant(const std::string& skill, const ServeRequest
     options.maxPages = request.dbMaxPages;
     return servants.make<corba::WorldModelServant>(request.db, options);
   }
-  if (skill == "DefineROI") return servants.make<corba::DefineROIServant>(request.catalogue, source.modelImages);
+  if (skill == "DefineROI") return servants.make<corba::DefineROIServant>(
+        request.catalogue.empty() ? catalogueDir() : request.catalogue, source.modelImages);
   // Opened before READY: a camera that is not there fails the start, and
   // the first acquire() does not pay for opening (or rendering) it.
   source.source->open();

@@ -15,7 +15,7 @@ struct ServeRequest {
   corba::OrbConfig orb;
   std::string source = "synthetic";  ///< see server/stereo_sources.hpp
   std::string calibration;           ///< YAML from `calibrate`, optional
-  std::string catalogue;             ///< container catalogue folder (DefineROI)
+  std::string catalogue;             ///< container catalogue folder (DefineROI); empty: fv::catalogueDir()
   std::string db;                    ///< World Model file; without it no WorldModel
   std::int64_t dbMaxPages = 0;       ///< quota on the file, in SQLite pages (0: none)
 };

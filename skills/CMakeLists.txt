@@ -4,6 +4,7 @@ add_library(fv_skills
   container.cpp
   container_catalogue.cpp
   container_pose.cpp
+  data_paths.cpp
   characteristic.cpp
   features.cpp
   roi.cpp
@@ -13,3 +14,7 @@ add_library(fv_skills
 )
 target_include_directories(fv_skills PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fv_skills PUBLIC ${OpenCV_LIBS} Eigen3::Eigen)
+target_compile_definitions(fv_skills PRIVATE FV_SAMPLE_DIR="${FV_SAMPLE_DIR}")
+# Every program links fv_skills: the data is in build/share/friend-vision
+# before any of them runs (fv_data, the top CMakeLists.txt).
+add_dependencies(fv_skills fv_data)

@@ -119,8 +119,4 @@ const ContainerSpec& findSpec(const std::vector<ContainerSpec>& catalogue, const
                      (names.empty() ? "none" : names));
 }
 
-std::string sourceCatalogueDir() {
-  return (fs::path(__FILE__).parent_path() / "containers").string();
-}
-
 }  // namespace fv

@@ -2,7 +2,9 @@
 // The container catalogue: one YAML data file per container (model image,
 // its metric size, the container's 3D box in the model's frame), so that a
 // new container is a new file, not new code. The format is in docs/roi.md
-// and skills/containers/box.yml is an example.
+// and skills/containers/box.yml is an example. The shipped catalogue is
+// fv::catalogueDir() (skills/data_paths.hpp), share/friend-vision/containers
+// beside the program.
 #include <map>
 #include <string>
 #include <vector>
@@ -31,10 +33,6 @@ std::vector<ContainerSpec> loadCatalogue(const std::string& folder,
 
 /// The entry called `name`; InvalidInput listing the names there are.
 const ContainerSpec& findSpec(const std::vector<ContainerSpec>& catalogue, const std::string& name);
-
-/// skills/containers of the source tree this library was built from: the
-/// catalogue shipped with friend-vision, for tools run from a build tree.
-std::string sourceCatalogueDir();
 
 /// True while `path` holds a ${NAME} that had no value at load.
 bool hasPlaceholder(const std::string& path);

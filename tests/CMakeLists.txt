@@ -5,12 +5,15 @@ function(fv_test name)
   add_executable(${name} ${name}.cpp ${ARGN})
   target_link_libraries(${name} PRIVATE fv_client GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
-    FV_SAMPLE_DIR="${FV_SAMPLE_DIR}"
     FV_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
     FV_CLI="$<TARGET_FILE:friend-vision>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# Where the data is at run time: the build tree's share folder, overrides, copies of the CLI.
+fv_test(test_data_paths)
+target_compile_definitions(test_data_paths PRIVATE FV_BUILD_SHARE="${FV_SHARE_DIR}" FV_SAMPLE_DIR="${FV_SAMPLE_DIR}")
+add_dependencies(test_data_paths friend-vision)
 fv_test(test_colour)
 fv_test(test_characteristic)
 fv_test(test_features)

@@ -6,8 +6,6 @@ foreach(name IN ITEMS decode calibration dc1394 file_source)
   if(EXISTS ${CMAKE_CURRENT_LIST_DIR}/test_camera_${name}.cpp)
     add_executable(test_camera_${name} ${CMAKE_CURRENT_LIST_DIR}/test_camera_${name}.cpp)
     target_link_libraries(test_camera_${name} PRIVATE fv_camera GTest::gtest_main)
-    # The real opencv-doc images; FRIEND_VISION_DATA overrides at run time.
-    target_compile_definitions(test_camera_${name} PRIVATE FV_SAMPLE_DIR="${FV_SAMPLE_DIR}")
     gtest_discover_tests(test_camera_${name} DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()

@@ -16,11 +16,12 @@ struct CliRun {
   std::string out, err;
 };
 
-/// `args` is appended to the binary's path in a shell command line;
-/// `scratch` is a folder for the captured stderr.
-inline CliRun runCli(const std::string& args, const std::filesystem::path& scratch) {
+/// `args` is appended to `program` in a shell command line; `scratch` is a
+/// folder for the captured stderr.
+inline CliRun runProgram(const std::string& program, const std::string& args,
+                         const std::filesystem::path& scratch) {
   const std::string errFile = (scratch / "stderr.txt").string();
-  const std::string command = std::string(FV_CLI) + " " + args + " 2>" + errFile;
+  const std::string command = program + " " + args + " 2>" + errFile;
   CliRun r;
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return r;
@@ -33,6 +34,11 @@ inline CliRun runCli(const std::string& args, const std::filesystem::path& scrat
   r.err.assign(std::istreambuf_iterator<char>(err), {});
   std::filesystem::remove(errFile);
   return r;
+}
+
+/// The friend-vision binary of this build (FV_CLI) with `args`.
+inline CliRun runCli(const std::string& args, const std::filesystem::path& scratch) {
+  return runProgram(FV_CLI, args, scratch);
 }
 
 /// A fresh folder named after the running test, removed by the destructor.

@@ -13,16 +13,14 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "camera/calibration.hpp"
+#include "skills/data_paths.hpp"
 #include "skills/errors.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string sampleDir() {
-  const char* env = std::getenv("FRIEND_VISION_DATA");
-  return env && *env ? env : FV_SAMPLE_DIR;
-}
+using fv::sampleDir;  // the opencv-doc photos (skills/data_paths.hpp)
 
 // The pairs as OpenCV's own stereo sample lists them (left10/right10 are
 // not shipped): alternating left, right.

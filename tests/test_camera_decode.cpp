@@ -1,6 +1,5 @@
 // The RAW16 decode path on hand-built frames made from real stereo pairs:
 // encode a known pair as a Bumblebee would send it, decode it, compare.
-#include <cstdlib>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -9,14 +8,12 @@
 
 #include "camera/raw16.hpp"
 #include "camera/stereo_order.hpp"
+#include "skills/data_paths.hpp"
 #include "skills/errors.hpp"
 
 namespace {
 
-std::string sampleDir() {
-  const char* env = std::getenv("FRIEND_VISION_DATA");
-  return env && *env ? env : FV_SAMPLE_DIR;
-}
+using fv::sampleDir;  // the opencv-doc photos (skills/data_paths.hpp)
 
 cv::Mat readSample(const std::string& name) {
   cv::Mat img = cv::imread(sampleDir() + "/" + name, cv::IMREAD_COLOR);

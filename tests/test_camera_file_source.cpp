@@ -1,6 +1,5 @@
 // The file backend and rectification of every grabbed pair, on the real
 // opencv-doc chessboard pairs.
-#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <unistd.h>
@@ -11,16 +10,14 @@
 #include "camera/calibration.hpp"
 #include "camera/file_source.hpp"
 #include "camera/rectifying_source.hpp"
+#include "skills/data_paths.hpp"
 #include "skills/errors.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string sampleDir() {
-  const char* env = std::getenv("FRIEND_VISION_DATA");
-  return env && *env ? env : FV_SAMPLE_DIR;
-}
+using fv::sampleDir;  // the opencv-doc photos (skills/data_paths.hpp)
 
 // The numbered pairs only: the folder also holds left.jpg / right.jpg.
 std::string leftGlob() { return sampleDir() + "/left[0-9][0-9].jpg"; }

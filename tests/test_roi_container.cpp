@@ -10,6 +10,7 @@
 
 #include "skills/container.hpp"
 #include "skills/container_catalogue.hpp"
+#include "skills/data_paths.hpp"
 #include "skills/errors.hpp"
 #include "test_support.hpp"
 
@@ -46,7 +47,7 @@ class BoxInScene : public testing::Test {
  protected:
   static void SetUpTestSuite() {
     model = std::make_unique<ContainerModel>(
-        findSpec(loadCatalogue(sourceCatalogueDir(), samples()), "box"));
+        findSpec(loadCatalogue(catalogueDir(), samples()), "box"));
   }
   static void TearDownTestSuite() { model.reset(); }
   void SetUp() override {
@@ -180,7 +181,7 @@ TEST_F(BoxInScene, BadScenesAreRefused) {
 }
 
 TEST(ContainerCatalogue, AMissingModelImageIsInvalidInput) {
-  ContainerSpec spec = findSpec(loadCatalogue(sourceCatalogueDir(), samples()), "box");
+  ContainerSpec spec = findSpec(loadCatalogue(catalogueDir(), samples()), "box");
   spec.modelImage = "/nonexistent/label.png";
   try {
     ContainerModel model(spec);
@@ -191,7 +192,7 @@ TEST(ContainerCatalogue, AMissingModelImageIsInvalidInput) {
 }
 
 TEST(ContainerCatalogue, ReadsTheShippedEntry) {
-  const auto catalogue = loadCatalogue(sourceCatalogueDir(), samples());
+  const auto catalogue = loadCatalogue(catalogueDir(), samples());
   const ContainerSpec& box = findSpec(catalogue, "box");
   EXPECT_EQ(box.modelImage, (std::filesystem::path(test::sampleDir()) / "box.png").lexically_normal().string());
   EXPECT_DOUBLE_EQ(box.modelWidth, 0.10);

@@ -13,6 +13,7 @@
 #include "camera/synthetic_scene.hpp"
 #include "skills/container.hpp"
 #include "skills/container_catalogue.hpp"
+#include "skills/data_paths.hpp"
 #include "skills/roi.hpp"
 
 namespace fv {
@@ -58,7 +59,7 @@ TEST_P(ContainerOnSyntheticScene, EnclosesEveryObjectInsideAndLittleElseUnderEve
   const ContainerCase& c = GetParam();
   // The model image is the scene's own, in memory: the catalogue entry
   // gives its metric size and the container's box (skills/containers/).
-  const ContainerModel model(findSpec(loadCatalogue(sourceCatalogueDir()), c.container),
+  const ContainerModel model(findSpec(loadCatalogue(catalogueDir()), c.container),
                              rendered(c.scene, "neutral").modelImage);
   for (const std::string& lighting : lightingNames()) {
     SCOPED_TRACE(c.scene + " under " + lighting);

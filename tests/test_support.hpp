@@ -1,19 +1,17 @@
 #pragma once
 // Shared by the tests: where the real sample images are, and small scene
 // builders. Real data: Debian's opencv-doc photos, fetched by scripts/setup.
-#include <cstdlib>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "skills/data_paths.hpp"
+
 namespace fv::test {
 
-inline std::string sampleDir() {
-  const char* env = std::getenv("FRIEND_VISION_DATA");
-  return env && *env ? env : FV_SAMPLE_DIR;
-}
+using fv::sampleDir;  // $FRIEND_VISION_DATA, else where scripts/setup put them
 
 /// A real opencv-doc image; fails the test (never skips) when it is missing,
 /// since scripts/setup must have fetched it.
