@@ -11,6 +11,7 @@
 #include "skills/container.hpp"
 #include "skills/container_catalogue.hpp"
 #include "skills/data_paths.hpp"
+#include "skills/mask_overlap.hpp"
 #include "server/stereo_sources.hpp"
 
 namespace fv {
@@ -38,11 +39,6 @@ constexpr const char* kMeasure =
     "and bottom ends placed in 3D on their own: a curved end (a rim) by its cap's edge points, a straight one "
     "by the band of rows at the box's edge (length: box width at the centroid's depth)";
 
-double overlap(const cv::Mat& a, const cv::Mat& b) {
-  const int either = cv::countNonZero(a | b);
-  return either == 0 ? 0.0 : double(cv::countNonZero(a & b)) / either;
-}
-
 Evaluation evaluateObject(const ObjectTruth& truth, const CycleResult& cycle, const cv::Size& size) {
   Evaluation e = truthOf(truth);
   const Segmentation& seg = cycle.segmentation;
@@ -50,7 +46,7 @@ Evaluation evaluateObject(const ObjectTruth& truth, const CycleResult& cycle, co
   for (std::size_t k = 0; k < seg.objects.size(); ++k) {
     cv::Mat full = cv::Mat::zeros(size, CV_8UC1);
     seg.objects[k].mask.copyTo(full(seg.roi));
-    const double o = overlap(full, truth.maskLeft);
+    const double o = intersectionOverUnion(full, truth.maskLeft);
     if (o <= best) continue;
     best = o;
     const ObjectFeatures& f = cycle.features[k];

@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "skills/errors.hpp"
+#include "skills/mask_overlap.hpp"
 #include "skills/rect_text.hpp"
 
 namespace fv {
@@ -192,11 +193,6 @@ cv::Mat coreOf(const cv::Mat& codes, const HueInterval& interval) {
   return core;
 }
 
-double coreOverlap(const cv::Mat& a, const cv::Mat& b) {
-  const int either = cv::countNonZero(a | b);
-  return either == 0 ? 0.0 : static_cast<double>(cv::countNonZero(a & b)) / either;
-}
-
 std::vector<Candidate> acceptMinima(const cv::Mat& codes, const std::vector<std::int64_t>& histogram,
                                     const SegmentationOptions& options, Segmentation& result) {
   const double coreNeeded = options.blobs.noiseFraction * static_cast<double>(largestGoodCore(result, options));
@@ -228,7 +224,7 @@ std::vector<Candidate> acceptMinima(const cv::Mat& codes, const std::vector<std:
     // the handle alone, 18 % of theirs: two objects, which rule 4 parts.
     const auto same = std::find_if(accepted.begin(), accepted.end(), [&](const Candidate& c) {
       return overlapOf(histogram, c.sample.interval, s.interval) >= options.mergeOverlap &&
-             coreOverlap(coreOf(codes, c.sample.interval), coreOf(codes, s.interval)) >= options.mergeOverlap;
+             intersectionOverUnion(coreOf(codes, c.sample.interval), coreOf(codes, s.interval)) >= options.mergeOverlap;
     });
     if (same == accepted.end()) {
       const CharacteristicSample& chosen =

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 
+#include "skills/mask_overlap.hpp"
 #include "skills/segmentation.hpp"
 #include "smarties_truth.hpp"
 
@@ -63,7 +64,7 @@ TEST_P(Illumination, SameObjectsSameIntervalsOverlappingMasks) {
     const SegmentedObject& got = *found;
     const int shift = std::abs(circularHueDistance(want.interval.lo, got.interval.lo));
     EXPECT_LE(shift, 8) << toString(want.interval) << " became " << toString(got.interval);
-    const double iou = test::intersectionOverUnion(want.mask, got.mask);
+    const double iou = intersectionOverUnion(want.mask, got.mask);
     EXPECT_GE(iou, 0.8);
     RecordProperty(want.colour + "_shift", shift);
     RecordProperty(want.colour + "_iou_percent", static_cast<int>(std::lround(iou * 100)));

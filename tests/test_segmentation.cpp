@@ -9,6 +9,7 @@
 #include "camera/scene.hpp"
 #include "camera/synthetic_scene.hpp"
 #include "skills/errors.hpp"
+#include "skills/mask_overlap.hpp"
 #include "skills/segmentation.hpp"
 #include "smarties_truth.hpp"
 
@@ -173,11 +174,6 @@ TEST(Segmentation, TouchingObjectsOfNeighbouringHuesStayTwo) {
   EXPECT_EQ(seg.objects[1].blobs.at(0).bbox.width, 200);
 }
 
-double maskOverlap(const cv::Mat& a, const cv::Mat& b) {
-  const int either = cv::countNonZero(a | b);
-  return either == 0 ? 0.0 : double(cv::countNonZero(a & b)) / either;
-}
-
 TEST(Segmentation, TheFridgesRedHandleIsItsOwnObjectUnderEveryLight) {
   // The meal tray's red handle, an orange carton standing on it in the
   // image and the red-brown shelf edge below it. Dim: the handle's minimum
@@ -201,7 +197,7 @@ TEST(Segmentation, TheFridgesRedHandleIsItsOwnObjectUnderEveryLight) {
     for (const SegmentedObject& o : seg.objects) {
       cv::Mat full = cv::Mat::zeros(r.left.size(), CV_8UC1);
       o.mask.copyTo(full(seg.roi));
-      if (const double v = maskOverlap(full, handle.maskLeft); v > bestOverlap) {
+      if (const double v = intersectionOverUnion(full, handle.maskLeft); v > bestOverlap) {
         bestOverlap = v;
         best = &o;
       }

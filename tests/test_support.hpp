@@ -38,9 +38,4 @@ inline double coverage(const cv::Mat& a, const cv::Mat& b) {
   return total == 0 ? 0.0 : double(cv::countNonZero(a & b)) / total;
 }
 
-inline double intersectionOverUnion(const cv::Mat& a, const cv::Mat& b) {
-  const int either = cv::countNonZero(a | b);
-  return either == 0 ? 1.0 : double(cv::countNonZero(a & b)) / either;
-}
-
 }  // namespace fv::test
