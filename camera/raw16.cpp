@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "skills/errors.hpp"
+#include "skills/image_checks.hpp"
 
 namespace fv {
 namespace {
@@ -128,11 +129,7 @@ BayerMethod parseBayerMethod(const std::string& name) {
 std::string toString(BayerMethod method) { return kMethods[static_cast<std::size_t>(method)]; }
 
 StereoPair decodeRaw16Stereo(const cv::Mat& raw, const Raw16Decoding& decoding) {
-  if (raw.empty() || raw.elemSize() != 2 || raw.channels() > 2) {
-    throw InvalidInput("RAW16 frame: expected a non-empty CV_8UC2 or CV_16UC1 image, got " +
-                       (raw.empty() ? std::string("an empty one")
-                                    : "type " + cv::typeToString(raw.type())));
-  }
+  requireImage(raw, "RAW16 frame", {CV_8UC2, CV_16UC1});
   if (decoding.tile != BayerTile::Mono) requireEvenSize(raw.cols, raw.rows, "RAW16 frame");
   const cv::Mat src = raw.isContinuous() ? raw : raw.clone();
   const int w = src.cols, h = src.rows;
@@ -152,13 +149,8 @@ StereoPair decodeRaw16Stereo(const cv::Mat& raw, const Raw16Decoding& decoding) 
 
 cv::Mat encodeRaw16Stereo(const cv::Mat& left, const cv::Mat& right, BayerTile tile,
                           bool firstIsLeft) {
-  for (const auto* img : {&left, &right}) {
-    if (img->empty() || img->type() != CV_8UC3) {
-      throw InvalidInput(std::string("RAW16 encoder: expected CV_8UC3 images, got ") +
-                         (img->empty() ? "an empty one" : cv::typeToString(img->type())) +
-                         (img == &left ? " (left)" : " (right)"));
-    }
-  }
+  requireImage(left, "RAW16 encoder, left image", {CV_8UC3});
+  requireImage(right, "RAW16 encoder, right image", {CV_8UC3});
   if (left.size() != right.size()) {
     throw InvalidInput("RAW16 encoder: the images differ in size: left " + sizeText(left) +
                        ", right " + sizeText(right));

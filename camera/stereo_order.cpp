@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "skills/errors.hpp"
+#include "skills/image_checks.hpp"
 
 namespace fv {
 namespace {
@@ -23,13 +24,9 @@ cv::Mat toGrey(const cv::Mat& img) {
 }
 
 void requirePair(const cv::Mat& left, const cv::Mat& right) {
-  for (const cv::Mat* m : {&left, &right}) {
-    if (m->empty() || m->depth() != CV_8U) {
-      throw InvalidInput(std::string("stereo order check: expected non-empty 8-bit images, got ") +
-                         (m->empty() ? "an empty " : cv::typeToString(m->type()) + " ") +
-                         (m == &left ? "left" : "right") + " image");
-    }
-  }
+  // toGrey below takes grey, BGR and BGRA.
+  requireImage(left, "stereo order check, left image", {CV_8UC1, CV_8UC3, CV_8UC4});
+  requireImage(right, "stereo order check, right image", {CV_8UC1, CV_8UC3, CV_8UC4});
   if (left.size() != right.size()) {
     throw InvalidInput("stereo order check: expected one size, got left " +
                        std::to_string(left.cols) + "x" + std::to_string(left.rows) + " and right " +

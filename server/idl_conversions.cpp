@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "skills/errors.hpp"
+#include "skills/image_checks.hpp"
 
 namespace fv::corba {
 namespace {
@@ -42,8 +43,7 @@ cv::Mat toMat(const V::Image& image, const char* what) {
 }
 
 void copyToIdl(const cv::Mat& image, V::Image& out) {
-  if (image.type() != CV_8UC3 && image.type() != CV_8UC1)
-    throw InvalidInput("only 8-bit BGR or grey images go on the wire, got " + cv::typeToString(image.type()));
+  requireImage(image, "an image on the wire", {CV_8UC3, CV_8UC1}, EmptyImage::allowed);
   out.width = image.cols;
   out.height = image.rows;
   out.format = image.channels() == 3 ? V::BGR8 : V::GRAY8;
@@ -60,7 +60,7 @@ V::Image toIdl(const cv::Mat& image) {
 }
 
 V::RunLengthMask toIdlMask(const cv::Mat& mask) {
-  if (mask.type() != CV_8UC1) throw InvalidInput("a mask must be 8-bit grey, got " + cv::typeToString(mask.type()));
+  requireImage(mask, "a mask on the wire", {CV_8UC1}, EmptyImage::allowed);
   std::vector<CORBA::ULong> runs;
   bool inObject = false;
   CORBA::ULong run = 0;

@@ -7,6 +7,7 @@ add_library(fv_skills
   data_paths.cpp
   characteristic.cpp
   features.cpp
+  image_checks.cpp
   mask_overlap.cpp
   roi.cpp
   object_features.cpp

@@ -9,14 +9,13 @@
 
 #include "skills/colour.hpp"
 #include "skills/errors.hpp"
+#include "skills/image_checks.hpp"
 
 namespace fv {
 namespace {
 
 void requireCodes(const cv::Mat& codes) {
-  if (codes.type() != CV_8UC1)
-    throw InvalidInput("hue codes must be 8-bit single-channel, got " +
-                       cv::typeToString(codes.type()));
+  requireImage(codes, "hue codes", {CV_8UC1}, EmptyImage::allowed);  // too small: below
   if (codes.rows < 3 || codes.cols < 3)
     throw InvalidInput("the ROI must be at least 3x3 pixels to have an inside, got " +
                        std::to_string(codes.cols) + "x" + std::to_string(codes.rows));

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "skills/errors.hpp"
+#include "skills/image_checks.hpp"
 
 namespace fv {
 namespace {
@@ -48,13 +49,7 @@ inline std::uint8_t lookupHue(const std::uint8_t* table, int b, int g, int r) {
 
 int hsiHue(int r, int g, int b) { return hueFromDifferences(r - g, r - b); }
 
-void requireColourImage(const cv::Mat& image, const std::string& what) {
-  if (image.empty()) throw InvalidInput(what + " is empty: expected an 8-bit colour image");
-  if (image.type() != CV_8UC3)
-    throw InvalidInput(what + " must be 8-bit with 3 colour channels, got " +
-                       std::to_string(image.channels()) + " channel(s) of depth " +
-                       cv::typeToString(image.type()));
-}
+void requireColourImage(const cv::Mat& image, const std::string& what) { requireImage(image, what, {CV_8UC3}); }
 
 HsiImage toHsi(const cv::Mat& bgr) {
   requireColourImage(bgr, "image");

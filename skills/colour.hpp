@@ -65,8 +65,9 @@ constexpr double kMaxGain = 1.6;
 /// tables: no trigonometry per pixel.
 cv::Mat hueCodes(const cv::Mat& bgr, const AchromaticLimits& limits, const ColourGains& gains = {});
 
-/// Throws InvalidInput unless `image` is a non-empty 8-bit 3-channel image;
-/// `what` names it in the message ("image", "left frame", ...).
+/// Throws InvalidInput unless `image` is a non-empty 8-bit BGR image (CV_8UC3);
+/// `what` names it in the message ("image", "left frame", ...). The
+/// colour case of requireImage (skills/image_checks.hpp).
 void requireColourImage(const cv::Mat& image, const std::string& what);
 
 /// A plain colour word for the centre of a hue interval ("red", "green",

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
-#include <sstream>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
@@ -13,6 +12,7 @@
 #include "skills/container_catalogue.hpp"
 #include "skills/container_pose.hpp"
 #include "skills/errors.hpp"
+#include "skills/image_checks.hpp"
 
 namespace fv {
 
@@ -40,13 +40,6 @@ constexpr int kFineSearchRadius = 2;  // later passes start from a warp good to 
 constexpr int kMaxTrackPasses = 3;
 constexpr double kSettledShift = 0.5;  // px of corner motion below which another pass is moot
 
-std::string describeType(const cv::Mat& m) {
-  std::ostringstream s;
-  s << m.cols << "x" << m.rows << ", " << m.channels() << " channel(s) of "
-    << (m.depth() == CV_8U ? "8-bit" : "non-8-bit") << " depth";
-  return s.str();
-}
-
 std::string sizeText(const cv::Size& s) {
   return std::to_string(s.width) + "x" + std::to_string(s.height);
 }
@@ -58,11 +51,7 @@ cv::Mat toGray(const cv::Mat& image) {
   return gray;
 }
 
-void requireGreyOrBgr(const cv::Mat& image, const std::string& what) {
-  if (image.empty()) throw InvalidInput(what + " is empty; expected an 8-bit grey or BGR image");
-  if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3))
-    throw InvalidInput(what + " must be an 8-bit grey or BGR image, got " + describeType(image));
-}
+void requireGreyOrBgr(const cv::Mat& image, const std::string& what) { requireImage(image, what, {CV_8UC1, CV_8UC3}); }
 
 void validate(const ContainerSpec& s) {
   const std::string who = "container '" + s.name + "': ";

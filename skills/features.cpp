@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "skills/errors.hpp"
+#include "skills/image_checks.hpp"
 
 namespace fv {
 namespace {
@@ -40,9 +41,7 @@ int Regions::largestArea() const {
 }
 
 Regions labelRegions(const cv::Mat& mask) {
-  if (mask.type() != CV_8UC1)
-    throw InvalidInput("a segmented mask must be 8-bit single-channel, got " +
-                       cv::typeToString(mask.type()));
+  requireImage(mask, "a segmented mask", {CV_8UC1}, EmptyImage::allowed);
   // Label only the box around the non-zero pixels: an object is small in
   // a large ROI, and labelling is the costliest step of a segmentation.
   Regions regions;

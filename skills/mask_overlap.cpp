@@ -1,24 +1,17 @@
 #include "skills/mask_overlap.hpp"
 
-#include <string>
-
 #include <opencv2/core.hpp>
 
 #include "skills/errors.hpp"
+#include "skills/image_checks.hpp"
 
 namespace fv {
-namespace {
-
-std::string describe(const cv::Mat& m) {
-  return std::to_string(m.cols) + "x" + std::to_string(m.rows) + " " + cv::typeToString(m.type());
-}
-
-}  // namespace
-
 double intersectionOverUnion(const cv::Mat& a, const cv::Mat& b) {
-  if (a.type() != CV_8UC1 || b.type() != CV_8UC1 || a.size() != b.size())
-    throw InvalidInput("intersectionOverUnion: expected two CV_8UC1 masks of the same size, got " + describe(a) +
-                       " and " + describe(b));
+  requireImage(a, "intersectionOverUnion, first mask", {CV_8UC1}, EmptyImage::allowed);
+  requireImage(b, "intersectionOverUnion, second mask", {CV_8UC1}, EmptyImage::allowed);
+  if (a.size() != b.size())
+    throw InvalidInput("intersectionOverUnion: expected two masks of the same size, got " + describeImage(a) +
+                       " and " + describeImage(b));
   cv::Mat scratch;
   cv::max(a, b, scratch);  // non-zero where either is: the union, whatever the non-zero values
   const int either = cv::countNonZero(scratch);

@@ -7,6 +7,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "skills/colour.hpp"
 #include "skills/errors.hpp"
 
 namespace fv {
@@ -28,11 +29,7 @@ void requirePixelInside(const cv::Point& pixel, const cv::Size& size) {
 }
 
 void validate(const cv::Mat& bgr, const cv::Point& pixel, const PixelRoiOptions& o) {
-  if (bgr.empty()) throw InvalidInput("image is empty; expected an 8-bit BGR image");
-  if (bgr.type() != CV_8UC3)
-    throw InvalidInput("image must be 8-bit BGR (3 channels) to segment by colour, got " +
-                       std::to_string(bgr.channels()) + " channel(s)" +
-                       (bgr.depth() == CV_8U ? "" : " of non-8-bit depth"));
+  requireColourImage(bgr, "image to segment by colour");
   requirePixelInside(pixel, bgr.size());
   if (o.initialSide < 3 || o.margin < 1 || o.maxIterations < 1 || o.clickTolerance < 0 ||
       o.neck < 0)

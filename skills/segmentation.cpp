@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "skills/errors.hpp"
+#include "skills/image_checks.hpp"
 #include "skills/mask_overlap.hpp"
 #include "skills/rect_text.hpp"
 
@@ -661,8 +662,7 @@ void requireRoiInside(const cv::Rect& roi, const cv::Size& size) {
 cv::Mat thresholdHueCodes(const cv::Mat& codes, const HueInterval& interval) {
   if (interval.lo < 0 || interval.lo >= kHueLevels || interval.hi < 0 || interval.hi >= kHueLevels)
     throw InvalidInput("hue interval " + toString(interval) + " is outside 0..179");
-  if (codes.type() != CV_8UC1)
-    throw InvalidInput("hue codes must be 8-bit single-channel, got " + cv::typeToString(codes.type()));
+  requireImage(codes, "hue codes", {CV_8UC1}, EmptyImage::allowed);
   return thresholdCodes(codes, interval);
 }
 

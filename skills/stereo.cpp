@@ -11,14 +11,14 @@
 #include <opencv2/imgproc.hpp>
 
 #include "skills/errors.hpp"
+#include "skills/image_checks.hpp"
 
 namespace fv {
 namespace {
 
 void requireMasks(const cv::Mat& left, const cv::Mat& right) {
-  if (left.type() != CV_8UC1 || right.type() != CV_8UC1)
-    throw InvalidInput("stereo masks must be 8-bit single-channel, got " + cv::typeToString(left.type()) +
-                       " and " + cv::typeToString(right.type()));
+  requireImage(left, "left stereo mask", {CV_8UC1}, EmptyImage::allowed);
+  requireImage(right, "right stereo mask", {CV_8UC1}, EmptyImage::allowed);
   if (left.size() != right.size())
     throw InvalidInput("left and right masks differ in size: " + std::to_string(left.cols) + "x" +
                        std::to_string(left.rows) + " and " + std::to_string(right.cols) + "x" +

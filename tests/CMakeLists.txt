@@ -16,6 +16,7 @@ target_compile_definitions(test_data_paths PRIVATE FV_BUILD_SHARE="${FV_SHARE_DI
 add_dependencies(test_data_paths friend-vision)
 fv_test(test_colour)
 fv_test(test_mask_overlap)
+fv_test(test_image_checks)
 fv_test(test_characteristic)
 fv_test(test_features)
 fv_test(test_segmentation)

@@ -101,7 +101,7 @@ TEST(Colour, NonColourImagesAreRefusedWithWhatCame) {
     hueCodes(cv::Mat(4, 4, CV_8UC1, cv::Scalar(0)), AchromaticLimits{});
     FAIL() << "expected InvalidInput";
   } catch (const InvalidInput& e) {
-    EXPECT_STREQ(e.what(), "image must be 8-bit with 3 colour channels, got 1 channel(s) of depth CV_8UC1");
+    EXPECT_STREQ(e.what(), "image: expected an 8-bit BGR image (CV_8UC3), got 4x4 CV_8UC1");
   }
   EXPECT_THROW(toHsi(cv::Mat()), InvalidInput);
   EXPECT_THROW(hueCodes(cv::Mat(2, 2, CV_16UC3), AchromaticLimits{}), InvalidInput);

@@ -280,7 +280,8 @@ TEST(Segmentation, HueCodesThresholdLikeTheImageAndRefuseWhatIsNotCodes) {
     thresholdHueCodes(image, red);
     FAIL() << "expected InvalidInput";
   } catch (const InvalidInput& e) {
-    EXPECT_STREQ(e.what(), "hue codes must be 8-bit single-channel, got CV_8UC3");
+    EXPECT_EQ(std::string(e.what()), "hue codes: expected an 8-bit grey image (CV_8UC1), got " +
+                                         std::to_string(image.cols) + "x" + std::to_string(image.rows) + " CV_8UC3");
   }
   try {
     thresholdHueCodes(cv::Mat(4, 4, CV_8UC1, cv::Scalar(0)), {0, 180});
