@@ -1,5 +1,5 @@
 # Stereo sources (libdc1394 Bumblebee, file pairs), the RAW16 decode path,
-# calibration and rectification. No CORBA here (DESIGN.md).
+# calibration and rectification. No CORBA here (docs/architecture.md, Layers).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(DC1394 REQUIRED IMPORTED_TARGET libdc1394-2)
 

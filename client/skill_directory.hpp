@@ -1,7 +1,7 @@
 #pragma once
 // How the Sequencer reaches the skills: by name through the naming service,
 // with a timeout on every call, and recovery from the faults a distributed
-// robot sees (shared/notes/omniorb.md): a server down (TRANSIENT), killed
+// robot sees (docs/architecture.md, The Sequencer): a server down (TRANSIENT), killed
 // during a call (COMM_FAILURE) or restarted without its objects
 // (OBJECT_NOT_EXIST) -> re-resolve the name, back off, retry within the
 // budget. Every skill operation is idempotent, so a retry is safe.

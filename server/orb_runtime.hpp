@@ -1,6 +1,7 @@
 #pragma once
-// The ORB, the persistent POA and the naming service, set up as DESIGN.md
-// and shared/notes/omniorb.md say: a fixed endpoint on 127.0.0.1 unless
+// The ORB, the persistent POA and the naming service, set up as
+// docs/architecture.md and docs/operations-hosts.md describe them (the
+// endpoint, giopMaxMsgSize, the naming root): a fixed endpoint on 127.0.0.1 unless
 // configured, giopMaxMsgSize raised to fit a 1024x768 stereo pair with room
 // to spare, PERSISTENT + USER_ID object keys (so a client's reference
 // survives a server restart on the same port), names bound with rebind

@@ -1,4 +1,5 @@
-# The algorithms: plain C++ on OpenCV and Eigen, no CORBA (DESIGN.md).
+# The algorithms: plain C++ on OpenCV and Eigen, no CORBA (docs/architecture.md,
+# Layers: tested and benchmarked without an ORB).
 add_library(fv_skills
   colour.cpp
   container.cpp

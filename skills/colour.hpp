@@ -1,7 +1,7 @@
 #pragma once
 // RGB -> HSI colour conversion and the "hue codes" the segmentation runs on.
 //
-// Hue is the arccos form of HSI (DESIGN.md):
+// Hue is the arccos form of HSI (docs/algorithm.md, Hue):
 //   theta = acos(((R-G)+(R-B))/2 / sqrt((R-G)^2 + (R-B)(G-B)))
 //   H = theta if B <= G else 360 - theta
 // reported in units of 2 degrees, rounded to nearest with halves up, mod 180,

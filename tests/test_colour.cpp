@@ -1,4 +1,4 @@
-// RGB -> HSI: the hue of DESIGN.md to the unit, achromatic codes, bad input.
+// RGB -> HSI: the hue of docs/algorithm.md (Hue) to the unit, achromatic codes, bad input.
 #include <cmath>
 
 #include <gtest/gtest.h>

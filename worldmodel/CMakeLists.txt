@@ -1,5 +1,5 @@
 # The SQLite World Model: schema, migrations, store and query. No CORBA here
-# (DESIGN.md); the servant and the Sequencer fill its plain records.
+# (docs/architecture.md, Layers); the servant and the Sequencer fill its plain records.
 find_package(SQLite3 REQUIRED)
 
 add_library(fv_worldmodel
