@@ -27,6 +27,7 @@ struct Candy {
 
 inline std::vector<Candy> smartiesCandies() {
   std::ifstream in(fixture("smarties_candies.csv"));
+  if (!in) ADD_FAILURE() << "cannot read " << fixture("smarties_candies.csv");
   std::vector<Candy> candies;
   std::string line;
   while (std::getline(in, line)) {

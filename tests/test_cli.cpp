@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <set>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -53,10 +54,11 @@ TEST_F(Cli, JsonHasTheContractKeysAndTheMasksExist) {
   EXPECT_TRUE(s["surrounded"].is_number_integer());
   EXPECT_TRUE(s["uncertainty"].is_number());
   ASSERT_EQ(j["objects"].size(), 4u);
+  std::multiset<std::string> colours;
   for (std::size_t k = 0; k < 4; ++k) {
     const auto& o = j["objects"][k];
     EXPECT_EQ(o["interval"].size(), 2u);
-    EXPECT_TRUE(o["color"].is_string());
+    colours.insert(o.value("color", ""));
     EXPECT_EQ(o["mask"], (masks / ("object-" + std::to_string(k) + ".png")).string());
     const cv::Mat mask = cv::imread(o["mask"].get<std::string>(), cv::IMREAD_UNCHANGED);
     ASSERT_EQ(mask.type(), CV_8UC1);
@@ -68,6 +70,7 @@ TEST_F(Cli, JsonHasTheContractKeysAndTheMasksExist) {
     EXPECT_EQ(b["centroid"].size(), 2u);
     EXPECT_GE(b["area"].get<int>(), 30);
   }
+  EXPECT_EQ(colours, (std::multiset<std::string>{"blue", "green", "orange", "red"}));  // smarties' candies
   const cv::Mat report = cv::imread((dir / "report.png").string());
   EXPECT_FALSE(report.empty());
   EXPECT_EQ(filesIn(masks), 4u);  // no temporaries left behind

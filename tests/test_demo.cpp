@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <set>
 
 #include "cli_runner.hpp"
 #include "client/local_processes.hpp"
@@ -43,11 +44,19 @@ TEST(Demo, FindsTheBottleMeasuresTheObjectsAndLeavesNoProcess) {
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_TRUE(j["succeeded"].get<bool>());
-  ASSERT_EQ(j["objects"].size(), 3u);  // bottle, glass, handle of the fridge
+  // One row per target of the scene's truth, found or not: each must have
+  // been found by the run and measured within 3 %.
+  std::set<std::string> targets;
   for (const auto& o : j["objects"]) {
-    for (const char* key : {"color", "interval", "height_px", "height_cm", "truth"}) EXPECT_TRUE(o.contains(key)) << key;
-    EXPECT_LE(std::abs(o["error_percent"].get<double>()), 3.0) << o.dump();
+    targets.insert(o.value("object", ""));
+    ASSERT_TRUE(o.value("found", false)) << o.dump();
+    for (const char* key : {"color", "interval", "height_px", "height_cm", "truth", "error_percent"})
+      EXPECT_TRUE(o.contains(key)) << key << ": " << o.dump();
+    EXPECT_EQ(o["color"], o["truth"]["color"]) << o.dump();
+    EXPECT_LE(std::abs(o.value("error_percent", 100.0)), 3.0) << o.dump();
   }
+  EXPECT_EQ(targets, (std::set<std::string>{"bottle", "glass", "handle"}));
+  EXPECT_EQ(j["summary"]["within_3_percent"], 3) << j["summary"].dump();
   EXPECT_TRUE(fs::exists(out / "demo-report.png"));
   WorldModel world((out / "friend-vision.db").string());
   EXPECT_EQ(world.runs().size(), 1u);
@@ -59,8 +68,13 @@ TEST(Demo, FindsTheBottleMeasuresTheObjectsAndLeavesNoProcess) {
   const ObjectRecord& bottle = bottles.front().object;
   ASSERT_TRUE(bottle.extent.has_value());
   EXPECT_GT(bottle.extent->height, bottle.bbox.height + 50);
+  int bottleRows = 0;
   for (const auto& o : j["objects"])
-    if (o["object"] == "bottle") EXPECT_EQ(o["height_px"].get<int>(), bottle.extent->height) << o.dump();
+    if (o["object"] == "bottle") {
+      ++bottleRows;
+      EXPECT_EQ(o["height_px"].get<int>(), bottle.extent->height) << o.dump();
+    }
+  EXPECT_EQ(bottleRows, 1);
   const std::string naming = namingAddress(r.err);
   ASSERT_FALSE(naming.empty()) << r.err;
   EXPECT_EQ(processesMentioning(naming), 0) << "a server of the demo is still running";

@@ -16,6 +16,7 @@ class ClickOnSmarties : public testing::Test {
     image = test::sampleImage("smarties.png");
     ASSERT_FALSE(image.empty());
     candies = test::smartiesCandies();
+    ASSERT_EQ(candies.size(), 14u);  // else the loops below check nothing
   }
   cv::Mat image;
   std::vector<test::Candy> candies;
@@ -42,7 +43,12 @@ TEST_F(ClickOnSmarties, EachCandyGetsARoiOfItsOwn) {
     }
     EXPECT_NE(result.stop, PixelRoiStop::Iterations) << result.iterations << " iterations";
     EXPECT_EQ(result.iterations, int(result.windows.size()));
-    EXPECT_FALSE(result.colour.empty());
+    // Known limitation: in its own small window the orange candy at
+    // (134, 327) is segmented with [175,15], on the red side of its hues,
+    // and named red (the whole photo's segmentation names it orange). A
+    // change here, for better or worse, shows.
+    const bool knownRed = candy.colour == "orange" && candy.centre == cv::Point(134, 327);
+    EXPECT_EQ(result.colour, knownRed ? "red" : candy.colour) << toString(result.interval);
   }
 }
 

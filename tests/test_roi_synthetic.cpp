@@ -80,6 +80,7 @@ TEST_P(ContainerOnSyntheticScene, EnclosesEveryObjectInsideAndLittleElseUnderEve
       enclosed += held;
       EXPECT_TRUE(held) << object.name << " " << object.bboxLeft << " outside the ROI " << roi.rect;
     }
+    EXPECT_GT(inside, 0) << "no object inside the container: nothing was checked";
     EXPECT_GE(overlap, c.minIou) << roi.rect << " vs truth " << truth.containerBoxLeft;
     EXPECT_LE(corners, c.maxCornerError);
     std::printf("[figures] %s %-8s ROI %4d,%4d %4dx%4d truth %4d,%4d %4dx%4d IoU %.3f corners %.2f px "

@@ -76,6 +76,7 @@ TEST_P(EveryScene, MaskCentroidDisparityIsFocalTimesBaselineOverDepth) {
 TEST_P(EveryScene, ProjectedTruthBoxMatchesUnoccludedMask) {
   const RenderedScene& r = rendered(GetParam());
   const cv::Mat P1 = r.calibration->P1;
+  int checked = 0;
   for (const ObjectTruth& o : r.truth.objects) {
     // A lying bar's round section is shorter on screen than the corners of
     // its bounds seen from above; standing cylinders and boxes fit them.
@@ -93,7 +94,9 @@ TEST_P(EveryScene, ProjectedTruthBoxMatchesUnoccludedMask) {
     // A cylinder's thin neck sits further back than its bounds' front
     // corners: a few pixels of slack.
     EXPECT_NEAR(bottom - top, o.bboxLeft.height, 4.0) << o.name;
+    ++checked;
   }
+  EXPECT_GT(checked, 0) << "no unoccluded object to check";
 }
 
 TEST_P(EveryScene, LightingsChangeThePixelsButNotTheMasks) {
@@ -114,6 +117,7 @@ TEST_P(EveryScene, ObjectsAreFindableByHue) {
   cv::Mat hsv;
   cv::cvtColor(r.left, hsv, cv::COLOR_BGR2HSV);
   const std::map<std::string, std::pair<int, int>> bands = {{"red", {170, 188}}, {"green", {35, 85}}, {"blue", {100, 130}}};
+  int checked = 0;
   for (const ObjectTruth& o : r.truth.objects) {
     if (!bands.count(o.colour) || o.cls == "clutter") continue;
     // Median hue of the object's pixels, red unwrapped past 180.
@@ -128,7 +132,9 @@ TEST_P(EveryScene, ObjectsAreFindableByHue) {
     const int median = hues[hues.size() / 2];
     EXPECT_GE(median, bands.at(o.colour).first) << o.name;
     EXPECT_LE(median, bands.at(o.colour).second) << o.name;
+    ++checked;
   }
+  EXPECT_GT(checked, 0) << "no red, green or blue object to check";
 }
 
 INSTANTIATE_TEST_SUITE_P(Builtin, EveryScene, ::testing::Values("fridge", "tray", "library"));

@@ -54,13 +54,17 @@ TEST_F(Smarties, RobustMasksCoverEveryCandyOfTheirColourAndNoOther) {
     SCOPED_TRACE(candy.colour + " candy at " + std::to_string(candy.centre.x) + "," +
                  std::to_string(candy.centre.y));
     const cv::Mat core = candy.core(image.size());
+    int ofItsColour = 0;  // else no object covers it and the loop checks nothing
     for (const auto& o : seg.objects) {
       const double covered = test::coverage(core, test::fullMask(o, seg.roi, image.size()));
-      if (o.colour == candy.colour)
+      if (o.colour == candy.colour) {
+        ++ofItsColour;
         EXPECT_GE(covered, 0.9) << o.colour << " " << toString(o.interval);
-      else
+      } else {
         EXPECT_LE(covered, 0.05) << o.colour << " " << toString(o.interval);
+      }
     }
+    EXPECT_EQ(ofItsColour, 1);
   }
 }
 
