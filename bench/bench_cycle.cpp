@@ -40,14 +40,13 @@
 #include "client/local_processes.hpp"
 #include "client/skill_calls.hpp"
 #include "client/skill_directory.hpp"
-#include "client/vision_cycle.hpp"
 #include "idl/friend_vision.hh"
 #include "server/idl_conversions.hpp"
 #include "server/orb_runtime.hpp"
 #include "server/stereo_sources.hpp"
-#include "skills/container.hpp"
 #include "skills/container_catalogue.hpp"
 #include "skills/data_paths.hpp"
+#include "skills/vision_cycle.hpp"
 #include "worldmodel/from_skills.hpp"
 #include "worldmodel/world_model.hpp"
 
@@ -104,8 +103,7 @@ struct Fixture {
   // In process.
   std::unique_ptr<fv::SyntheticStereoSource> source;
   fv::RectifiedGeometry geometry;
-  std::unique_ptr<fv::ContainerModel> model;
-  std::optional<cv::Matx33d> lastPose;  ///< as DefineROIServant::lastPose_
+  std::shared_ptr<fv::ContainerLocator> containers;  ///< as DefineROI's: poses remembered
 
   void start() {
     char tmpl[] = "/tmp/fv-bench-cycle-XXXXXX";
@@ -129,8 +127,7 @@ struct Fixture {
     geometry = configured.geometry;
     source = std::make_unique<fv::SyntheticStereoSource>("fridge", "neutral");
     source->open();
-    model = std::make_unique<fv::ContainerModel>(fv::findSpec(fv::loadCatalogue(fv::catalogueDir()), kContainer),
-                                                 configured.modelImages.at(kContainer));
+    containers = fv::loadContainerLocator(fv::catalogueDir());
   }
 
   void stop() {
@@ -147,76 +144,72 @@ struct Fixture {
 
 Fixture* fixture = nullptr;
 
-/// The in-process frame's record, as frameRecordOf makes it for the wire's.
-fv::FrameRecord frameRecordOf(const fv::StereoFrame& frame) {
-  fv::FrameRecord record;
-  record.stamp = fv::toSeconds(frame.stamp);
-  record.source = "synthetic";
-  record.calibrationId = frame.calibrationId;
-  record.width = frame.left.cols;
-  record.height = frame.left.rows;
-  return record;
-}
-
 // ---- one cycle over CORBA, call by call as the Sequencer makes them ----
 
 struct CorbaCycle {
-  V::StereoFrame_var frame;
+  fv::AcquiredPair pair;
   fv::RowId frameId = 0, roiId = 0;
-  cv::Rect roi;
-  V::ROI_var found;
-  V::Segmentation_var segmentation;
-  V::FeatureList_var features;
+  fv::ContainerRoi found;
+  fv::Segmentation segmentation;
+  std::vector<fv::ObjectFeatures> features;
   std::size_t stored = 0;
 };
 
 void corbaAcquire(Fixture& f, CorbaCycle& c) {
-  c.frame = fv::acquirePair(*f.skills, {kAcquireMs, kAcquireAttempts, {}});
-  c.frameId = f.corbaWorld->storeFrame(fv::frameRecordOf(c.frame.in()));
+  c.pair = fv::acquirePair(*f.skills, {kAcquireMs, kAcquireAttempts, {}});
+  c.frameId = f.corbaWorld->storeFrame(fv::frameRecordOf(c.pair.frame, "AcquireStereo"));
 }
 
 void corbaRoi(Fixture& f, CorbaCycle& c) {
-  c.found = fv::containerRoi(*f.skills, c.frame.in(), kContainer, {kRoiMs, kRoiAttempts, {}});
-  const fv::ContainerRoi roi = fv::corba::toContainerRoi(c.found.in());
-  c.roi = roi.rect;
-  c.roiId = f.corbaWorld->storeRoi(fv::toRecord(roi, c.frameId));
+  c.found = fv::containerRoi(*f.skills, c.pair.frame.left, c.pair.geometry, kContainer, {kRoiMs, kRoiAttempts, {}});
+  c.roiId = f.corbaWorld->storeRoi(fv::toRecord(c.found, c.frameId));
 }
 
-V::SegmentRequest segmentRequest() { return V::SegmentRequest{V::ROBUST, 20, false, {0, 0}}; }
-
 void corbaSegment(Fixture& f, CorbaCycle& c) {
-  c.segmentation = fv::segmentRoi(*f.skills, c.frame.in(), c.roi, segmentRequest(), {kSegmentMs, kSegmentAttempts, {}});
+  c.segmentation = fv::segmentRoi(*f.skills, c.pair.frame.left, c.found.rect, fv::SegmentationOptions{},
+                                  {kSegmentMs, kSegmentAttempts, {}});
 }
 
 void corbaFeatures(Fixture& f, CorbaCycle& c) {
-  c.features = fv::extractFeatures(*f.skills, c.frame.in(), c.segmentation.in(), {kFeaturesMs, kFeaturesAttempts, {}});
+  c.features = fv::extractFeatures(*f.skills, c.pair.frame.right, c.pair.geometry, c.segmentation,
+                                   {kFeaturesMs, kFeaturesAttempts, {}});
 }
 
 void corbaStore(Fixture& f, CorbaCycle& c) {
-  fv::ObjectFindings findings;
-  for (CORBA::ULong k = 0; k < c.features->length(); ++k) findings.features.push_back(fv::corba::toFeatures(c.features[k]));
-  findings.container = kContainer;
-  const fv::Segmentation seg = fv::corba::toSegmentation(c.segmentation.in());
-  c.stored = f.corbaWorld->storeSegmentation(fv::toRecord(seg, c.frameId, c.roiId), fv::objectRecords(seg, findings))
+  const fv::ObjectFindings findings{c.features, {}, kContainer};
+  c.stored = f.corbaWorld
+                 ->storeSegmentation(fv::toRecord(c.segmentation, c.frameId, c.roiId),
+                                     fv::objectRecords(c.segmentation, findings))
                  .objects.size();
 }
 
 /// What the skill calls of one cycle put on the wire (client/skill_calls.cpp
 /// sends these): CDR bytes of each request's arguments.
 struct Payloads {
-  double roiSent, segmentSent, featuresSent;
+  double acquireReceived, roiSent, roiReceived, segmentSent, segmentReceived, featuresSent, featuresReceived;
 };
 
-Payloads requestPayloads(const CorbaCycle& c) {
-  const cv::Mat left = fv::corba::toMat(c.frame->left, "left image");
+/// The CDR sizes of what the calls sent and got, from the same conversions.
+Payloads payloadsOf(const CorbaCycle& c) {
+  const cv::Mat& left = c.pair.frame.left;
   cv::Mat grey;
   cv::cvtColor(left, grey, cv::COLOR_BGR2GRAY);
-  const cv::Rect band = fv::rightBandFor(c.roi);
-  const cv::Mat right = fv::corba::toMat(c.frame->right, "right image");
-  return {cdrBytes(fv::corba::toIdl(grey)) + cdrBytes(kContainer),
-          cdrBytes(fv::corba::toIdl(left(c.roi))) + cdrBytes(fv::corba::toIdl(c.roi)) + cdrBytes(segmentRequest()),
-          cdrBytes(c.segmentation.in()) + cdrBytes(fv::corba::toIdl(right(band))) + cdrBytes(fv::corba::toIdl(band)) +
-              cdrBytes(c.frame->pairGeometry)};
+  const cv::Rect roi = c.found.rect;
+  const cv::Rect band = fv::rightBandFor(roi);
+  const V::Geometry geometry = fv::corba::toIdl(c.pair.geometry);
+  const V::Segmentation segmented = fv::corba::toIdl(c.segmentation);
+  V::FeatureList features;
+  features.length(static_cast<CORBA::ULong>(c.features.size()));
+  for (std::size_t k = 0; k < c.features.size(); ++k) features[k] = fv::corba::toIdl(c.features[k]);
+  return {cdrBytes(fv::corba::toIdl(c.pair.frame, c.pair.geometry)),
+          cdrBytes(fv::corba::toIdl(grey)) + cdrBytes(geometry) + cdrBytes(kContainer),
+          cdrBytes(fv::corba::toIdl(c.found)),
+          cdrBytes(fv::corba::toIdl(left(roi))) + cdrBytes(fv::corba::toIdl(roi)) +
+              cdrBytes(V::SegmentRequest{V::ROBUST, 20, false, {0, 0}}),
+          cdrBytes(segmented),
+          cdrBytes(segmented) + cdrBytes(fv::corba::toIdl(c.pair.frame.right(band))) +
+              cdrBytes(fv::corba::toIdl(band)) + cdrBytes(geometry),
+          cdrBytes(features)};
 }
 
 /// Wall ms per step, summed over the cycles run.
@@ -258,15 +251,15 @@ void BM_CycleCorba(benchmark::State& state) {
   state.counters["server_cpu_ms"] = serverCpu / n;
   state.counters["objects"] = static_cast<double>(c.stored);
   // Payloads of the last cycle (the same every cycle: a still scene).
-  const Payloads sent = requestPayloads(c);
-  state.counters["acquire_recv_B"] = cdrBytes(c.frame.in());
-  state.counters["roi_sent_B"] = sent.roiSent;
-  state.counters["roi_recv_B"] = cdrBytes(c.found.in());
-  state.counters["segment_sent_B"] = sent.segmentSent;
-  state.counters["segment_recv_B"] = cdrBytes(c.segmentation.in());
-  state.counters["features_sent_B"] = sent.featuresSent;
-  state.counters["features_recv_B"] = cdrBytes(c.features.in());
-  state.SetLabel("roi " + std::to_string(c.roi.width) + "x" + std::to_string(c.roi.height));
+  const Payloads wire = payloadsOf(c);
+  state.counters["acquire_recv_B"] = wire.acquireReceived;
+  state.counters["roi_sent_B"] = wire.roiSent;
+  state.counters["roi_recv_B"] = wire.roiReceived;
+  state.counters["segment_sent_B"] = wire.segmentSent;
+  state.counters["segment_recv_B"] = wire.segmentReceived;
+  state.counters["features_sent_B"] = wire.featuresSent;
+  state.counters["features_recv_B"] = wire.featuresReceived;
+  state.SetLabel("roi " + std::to_string(c.found.rect.width) + "x" + std::to_string(c.found.rect.height));
 }
 
 // ---- the same cycle in process ----
@@ -281,20 +274,17 @@ struct InProcessTimes {
 std::size_t runInProcessCycle(Fixture& f, InProcessTimes& times, cv::Rect& rect) {
   auto t = Clock::now();
   const fv::StereoFrame frame = f.source->grab();
-  const fv::RowId frameId = f.localWorld->storeFrame(frameRecordOf(frame));
+  const fv::RowId frameId = f.localWorld->storeFrame(fv::frameRecordOf(frame, "synthetic"));
   times.acquire += msSince(t);
 
   t = Clock::now();
-  fv::FindOptions options;
-  options.prior = f.lastPose;
-  const fv::ContainerRoi found = fv::findContainer(*f.model, frame.left, options);
-  f.lastPose = found.homography;
+  const fv::ContainerRoi found = fv::containerRoiStep(*f.containers, kContainer, frame.left, f.geometry);
   rect = found.rect;
   const fv::RowId roiId = f.localWorld->storeRoi(fv::toRecord(found, frameId));
   times.roi += msSince(t);
 
   t = Clock::now();
-  const fv::CycleResult result = fv::runCycle(frame, found.rect, f.geometry);
+  const fv::CycleResult result = fv::runCycle(frame.left, frame.right, found.rect, f.geometry);
   times.cycle += msSince(t);
 
   t = Clock::now();
@@ -342,9 +332,7 @@ void BM_CycleInterleaved(benchmark::State& state) {
 
 /// The fridge's ROI in `frame`, found from the remembered pose as a cycle does.
 cv::Rect fridgeRoi(const Fixture& f, const fv::StereoFrame& frame) {
-  fv::FindOptions options;
-  options.prior = f.lastPose;
-  return fv::findContainer(*f.model, frame.left, options).rect;
+  return fv::containerRoiStep(*f.containers, kContainer, frame.left, f.geometry).rect;
 }
 
 // Segment and features apart, in process, for the split of runCycle.
@@ -390,8 +378,7 @@ int main(int argc, char** argv) {
       CorbaCycle c;
       corbaAcquire(f, c);
       corbaRoi(f, c);
-      const fv::StereoFrame frame = f.source->grab();
-      f.lastPose = fv::findContainer(*f.model, frame.left).homography;
+      fridgeRoi(f, f.source->grab());
     }
     std::cerr << "server pid " << f.server->pid() << ", naming " << f.naming->address() << ", World Models in "
               << f.dir.string() << "\n";

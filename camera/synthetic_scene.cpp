@@ -145,6 +145,12 @@ cv::Point2d SyntheticRig::centre() const {
   return {(imageSize.width - 1) / 2.0, (imageSize.height - 1) / 2.0};
 }
 
+cv::Mat builtinSceneModelImage(const std::string& name) {
+  const Scene scene = loadBuiltinScene(name);
+  if (!scene.modelImage) throw InvalidInput("the built-in scene '" + name + "' has no model image");
+  return modelTexture(scene.modelImage->seed, scene.modelImage->pixels);
+}
+
 StereoCalibration syntheticCalibration(const SyntheticRig& rig) {
   checkRig(rig);
   StereoCalibration c;

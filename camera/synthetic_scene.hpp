@@ -58,6 +58,12 @@ Lighting lightingByName(const std::string& name);
 /// a function of `seed` and `pixels` only. CV_8UC3 BGR.
 cv::Mat modelTexture(std::uint64_t seed, cv::Size pixels);
 
+/// The model image of the built-in scene `scene` (what renderScene puts in
+/// RenderedScene::modelImage): what a catalogue entry's "scene:NAME" model
+/// image stands for. InvalidInput for an unknown scene or one without a
+/// model image.
+cv::Mat builtinSceneModelImage(const std::string& scene);
+
 /// Ground truth of one object in one rendered pair.
 struct ObjectTruth {
   std::string name, cls, colour;

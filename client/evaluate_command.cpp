@@ -7,12 +7,13 @@
 
 #include "camera/scene.hpp"
 #include "camera/synthetic_scene.hpp"
-#include "client/vision_cycle.hpp"
-#include "skills/container.hpp"
-#include "skills/container_catalogue.hpp"
+#include "client/skill_calls.hpp"
+#include "client/skill_directory.hpp"
 #include "skills/data_paths.hpp"
 #include "skills/mask_overlap.hpp"
 #include "server/stereo_sources.hpp"
+#include "skills/container_catalogue.hpp"
+#include "skills/vision_cycle.hpp"
 
 namespace fv {
 namespace {
@@ -67,20 +68,93 @@ std::string fixed(double v, int digits) {
   return text;
 }
 
+/// How a scene's cycle is computed: the container's ROI and the cycle on
+/// it. In process by the steps of skills/vision_cycle.hpp, or by the skills
+/// of a naming service, which call the same steps.
+class CycleRunner {
+ public:
+  virtual ~CycleRunner() = default;
+  /// Each scene starts without a remembered container pose, on both paths,
+  /// so the table does not depend on what a server saw before; within a
+  /// scene, each lighting starts from the last one's pose, as a robot's
+  /// DefineROI does.
+  virtual void forgetPoses() = 0;
+  virtual ContainerRoi containerRoi(const std::string& container, const cv::Mat& left,
+                                    const RectifiedGeometry& geometry) = 0;
+  virtual CycleResult cycle(const cv::Mat& left, const cv::Mat& right, const cv::Rect& roi,
+                            const RectifiedGeometry& geometry) = 0;
+};
+
+class InProcessCycles : public CycleRunner {
+ public:
+  InProcessCycles() : containers_(loadContainerLocator(catalogueDir())) {}
+  void forgetPoses() override { containers_->forgetPose(); }
+  ContainerRoi containerRoi(const std::string& container, const cv::Mat& left,
+                            const RectifiedGeometry& geometry) override {
+    return containerRoiStep(*containers_, container, left, geometry);
+  }
+  CycleResult cycle(const cv::Mat& left, const cv::Mat& right, const cv::Rect& roi,
+                    const RectifiedGeometry& geometry) override {
+    return runCycle(left, right, roi, geometry);
+  }
+
+ private:
+  std::shared_ptr<ContainerLocator> containers_;
+};
+
+class DistributedCycles : public CycleRunner {
+ public:
+  DistributedCycles(SkillDirectory& skills, int timeoutMs) : skills_(skills), budget_{timeoutMs, 3, {}} {}
+  void forgetPoses() override { forgetContainerPose(skills_, "", budget_); }
+  ContainerRoi containerRoi(const std::string& container, const cv::Mat& left,
+                            const RectifiedGeometry& geometry) override {
+    return fv::containerRoi(skills_, left, geometry, container, budget_);
+  }
+  CycleResult cycle(const cv::Mat& left, const cv::Mat& right, const cv::Rect& roi,
+                    const RectifiedGeometry& geometry) override {
+    CycleResult out;
+    out.segmentation = segmentRoi(skills_, left, roi, SegmentationOptions{}, budget_);
+    out.features = extractFeatures(skills_, right, geometry, out.segmentation, budget_);
+    return out;
+  }
+
+ private:
+  SkillDirectory& skills_;
+  CallBudget budget_;
+};
+
 /// The ROI the robot would have: the container found by its model image
-/// (DefineROI, issue 4) where the catalogue knows the scene's container;
-/// the whole view otherwise (the tray scene has no container). NotFound
-/// fails the evaluation: a missed container is a result, not a fallback.
-cv::Rect evaluationRoi(const RenderedScene& rendered, const std::vector<ContainerSpec>& catalogue) {
+/// (DefineROI) where the scene has one on its container; the whole view
+/// otherwise (the tray has none). NotFound fails the evaluation: a missed
+/// container is a result, not a fallback.
+cv::Rect evaluationRoi(const RenderedScene& rendered, const RectifiedGeometry& geometry, CycleRunner& runner) {
   const SceneTruth& truth = rendered.truth;
-  const auto spec = std::find_if(catalogue.begin(), catalogue.end(),
-                                 [&](const ContainerSpec& s) { return s.name == truth.containerName; });
-  if (spec == catalogue.end() || rendered.modelImage.empty()) return cv::Rect({0, 0}, rendered.left.size());
-  const ContainerModel model(*spec, rendered.modelImage);
-  Intrinsics intrinsics;
-  intrinsics.K = cv::Matx33d(rendered.calibration->K1);
-  intrinsics.distortion.assign(rendered.calibration->D1.begin<double>(), rendered.calibration->D1.end<double>());
-  return findContainer(model, rendered.left, intrinsics).rect;
+  if (!truth.hasModelImage || truth.containerName.empty()) return cv::Rect({0, 0}, rendered.left.size());
+  return runner.containerRoi(truth.containerName, rendered.left, geometry).rect;
+}
+
+std::vector<Evaluation> evaluateWith(const EvaluateRequest& request, CycleRunner& runner) {
+  const std::vector<std::string> scenes = request.scenes.empty() ? builtinSceneNames() : request.scenes;
+  const std::vector<std::string> lightings = request.lightings.empty() ? lightingNames() : request.lightings;
+  std::vector<Evaluation> out;
+  for (const std::string& sceneName : scenes) {
+    const Scene scene = loadBuiltinScene(sceneName);
+    runner.forgetPoses();
+    for (const std::string& lighting : lightings) {
+      const RenderedScene rendered = renderScene(scene, lightingByName(lighting));
+      const RectifiedGeometry geometry = geometryOf(*rendered.calibration);
+      const cv::Rect roi = evaluationRoi(rendered, geometry, runner);
+      const CycleResult cycle = runner.cycle(rendered.left, rendered.right, roi, geometry);
+      for (const ObjectTruth& object : rendered.truth.objects) {
+        if (!isTarget(object)) continue;
+        Evaluation e = evaluateObject(object, cycle, rendered.left.size());
+        e.scene = sceneName;
+        e.lighting = lighting;
+        out.push_back(e);
+      }
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -103,30 +177,15 @@ double Evaluation::errorPercent() const {
 }
 
 std::vector<Evaluation> evaluateScenes(const EvaluateRequest& request) {
-  const std::vector<std::string> scenes = request.scenes.empty() ? builtinSceneNames() : request.scenes;
-  const std::vector<std::string> lightings = request.lightings.empty() ? lightingNames() : request.lightings;
-  const RectifiedGeometry geometry = geometryOf(syntheticCalibration());
-  const std::vector<ContainerSpec> catalogue = loadCatalogue(catalogueDir());
-  std::vector<Evaluation> out;
-  for (const std::string& sceneName : scenes) {
-    const Scene scene = loadBuiltinScene(sceneName);
-    for (const std::string& lighting : lightings) {
-      const RenderedScene rendered = renderScene(scene, lightingByName(lighting));
-      const SceneTruth& truth = rendered.truth;
-      const cv::Rect roi = evaluationRoi(rendered, catalogue);
-      StereoFrame frame;
-      frame.left = rendered.left;
-      frame.right = rendered.right;
-      const CycleResult cycle = runCycle(frame, roi, geometry);
-      for (const ObjectTruth& object : truth.objects) {
-        if (!isTarget(object)) continue;
-        Evaluation e = evaluateObject(object, cycle, rendered.left.size());
-        e.scene = sceneName;
-        e.lighting = lighting;
-        out.push_back(e);
-      }
-    }
+  if (request.naming.empty()) {
+    InProcessCycles inProcess;
+    return evaluateWith(request, inProcess);
   }
+  std::vector<Evaluation> out;
+  withSkills(request.naming, request.root, "friend-vision-evaluate", [&](SkillDirectory& skills) {
+    DistributedCycles distributed(skills, request.timeoutMs);
+    out = evaluateWith(request, distributed);
+  });
   return out;
 }
 

@@ -1,7 +1,11 @@
 #pragma once
 // `friend-vision evaluate`: the paper's Table 1 on the synthetic FRIEND
-// scenes. The in-process pipeline (ROI, closed-loop segmentation, metric
-// features) against the scenes' ground truth, under every lighting.
+// scenes. The vision cycle (container ROI, closed-loop segmentation, metric
+// features) against the scenes' ground truth, under every lighting: in
+// process, or with `--naming` through the skills of a naming service by the
+// Sequencer's own calls (client/skill_calls.hpp). Both compute each step
+// with the one definition of skills/vision_cycle.hpp, so they print the
+// same table.
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -14,6 +18,11 @@ struct EvaluateRequest {
   std::vector<std::string> scenes;     ///< empty: every built-in scene
   std::vector<std::string> lightings;  ///< empty: every lighting
   bool json = false;
+  /// corbaname::HOST:PORT: compute every cycle by the skills served there;
+  /// empty: in process.
+  std::string naming;
+  std::string root = "FRIEND";  ///< the naming service's first context
+  int timeoutMs = 20000;        ///< per skill call
 };
 
 /// One target object of one rendered scene.

@@ -87,16 +87,16 @@ void runAsk(const HmiRequest& r) {
 void runClick(const HmiRequest& r) {
   withOrb(r, [&](SkillDirectory& skills) {
     const CallBudget budget{r.timeoutMs, 3, {}};
-    V::StereoFrame_var frame = acquirePair(skills, budget);
+    const AcquiredPair pair = acquirePair(skills, budget);
+    const V::Image left = corba::toIdl(pair.frame.left);
     V::ROI_var roi = skills.call<V::DefineROI>("DefineROI", r.timeoutMs, 3,
-                                              [&](V::DefineROI_ptr s) { return s->fromPixel(frame->left, r.x, r.y); });
+                                              [&](V::DefineROI_ptr s) { return s->fromPixel(left, r.x, r.y); });
     const cv::Rect box = corba::toRect(roi->box);
-    V::Segmentation_var seg = segmentRoi(skills, frame.in(), box, {V::ROBUST, 20, false, {0, 0}}, budget);
+    const Segmentation seg = segmentRoi(skills, pair.frame.left, box, SegmentationOptions{}, budget);
     nlohmann::json out = {{"roi", {{"x", box.x}, {"y", box.y}, {"width", box.width}, {"height", box.height}}},
                           {"iterations", roi->iterations}, {"objects", nlohmann::json::array()}};
-    for (CORBA::ULong k = 0; k < seg->objects.length(); ++k)
-      out["objects"].push_back({{"color", seg->objects[k].colour.in()},
-                                {"interval", {seg->objects[k].interval.lo, seg->objects[k].interval.hi}}});
+    for (const SegmentedObject& o : seg.objects)
+      out["objects"].push_back({{"color", o.colour}, {"interval", {o.interval.lo, o.interval.hi}}});
     if (r.json) {
       std::cout << out.dump() << "\n";
       return;

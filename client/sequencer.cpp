@@ -7,22 +7,21 @@
 #include <ostream>
 #include <sstream>
 
-#include "idl/friend_vision.hh"
 #include "client/english.hpp"
 #include "client/skill_calls.hpp"
-#include "server/idl_conversions.hpp"
+#include "skills/rect_text.hpp"
 #include "worldmodel/from_skills.hpp"
 
 namespace fv {
 
-namespace V = ::FRIEND::Vision;
-
+/// Project types only: what a skill answered is converted once, when it
+/// arrives (client/skill_calls.hpp).
 struct Blackboard {
-  V::StereoFrame_var frame;
+  std::optional<AcquiredPair> pair;
   RowId frameId = 0;
   cv::Rect roi;
   std::optional<RowId> roiId;
-  V::Segmentation_var segmentation;
+  std::optional<Segmentation> segmentation;
   std::vector<ObjectFeatures> features;
   std::vector<std::string> classes;  ///< per feature, "" when unclassified
   std::optional<HueInterval> recalled;
@@ -156,23 +155,27 @@ struct Step {
   std::string& said;  ///< the answer the event log shows
 };
 
-void requireFrame(const Step& s) {
-  if (!s.board.frame.operator->()) throw InvalidInput(s.op.id + ": no frame yet (acquire first)");
+const AcquiredPair& requireFrame(const Step& s) {
+  if (!s.board.pair) throw InvalidInput(s.op.id + ": no frame yet (acquire first)");
+  return *s.board.pair;
 }
 
-void requireSegmentation(const Step& s) {
-  if (!s.board.segmentation.operator->()) throw InvalidInput(s.op.id + ": nothing segmented yet");
+const Segmentation& requireSegmentation(const Step& s) {
+  if (!s.board.segmentation) throw InvalidInput(s.op.id + ": nothing segmented yet");
+  return *s.board.segmentation;
 }
 
 void acquire(Step& s) {
-  s.board.frame = acquirePair(s.skills, s.budget);
-  const FrameRecord frame = frameRecordOf(s.board.frame.in());
+  s.board.pair = acquirePair(s.skills, s.budget);
+  const FrameRecord frame = frameRecordOf(s.board.pair->frame, "AcquireStereo");
   s.board.frameId = s.world.storeFrame(frame);
   s.board.roi = cv::Rect(0, 0, frame.width, frame.height);
   s.said = std::to_string(frame.width) + "x" + std::to_string(frame.height) + " pair #" +
-           std::to_string(s.board.frame->frameNumber);
+           std::to_string(s.board.pair->frame.sequence);
 }
 
+/// The fallback when a container was not found: the event log says so, and
+/// tests of the container path look for it.
 void fullViewRoi(Step& s) {
   requireFrame(s);
   RoiRecord roi;
@@ -181,43 +184,40 @@ void fullViewRoi(Step& s) {
   roi.container = param(s.op, "container");
   roi.rect = toPixelRect(s.board.roi);
   s.board.roiId = s.world.storeRoi(roi);
-  s.said = "the whole view";
+  s.said = "fallback path: the whole view " + toString(s.board.roi);
 }
 
 void roiOfContainer(Step& s) {
-  requireFrame(s);
-  V::ROI_var found = containerRoi(s.skills, s.board.frame.in(), param(s.op, "container"), s.budget);
-  const ContainerRoi roi = corba::toContainerRoi(found.in());
+  const AcquiredPair& pair = requireFrame(s);
+  const ContainerRoi roi = containerRoi(s.skills, pair.frame.left, pair.geometry, param(s.op, "container"), s.budget);
   s.board.roi = roi.rect;
   s.board.roiId = s.world.storeRoi(toRecord(roi, s.board.frameId));
-  s.said = roi.name + " at " + std::to_string(roi.rect.x) + "," + std::to_string(roi.rect.y) + " " +
-           std::to_string(roi.rect.width) + "x" + std::to_string(roi.rect.height) + " (" +
-           std::to_string(roi.inliers) + " inliers)";
+  s.said = "container path: " + roi.name + " at " + toString(roi.rect) + " (" + std::to_string(roi.inliers) +
+           " inliers)";
 }
 
 void segmentOperation(Step& s) {
-  requireFrame(s);
-  V::SegmentRequest request{param(s.op, "mode", "robust") == "paper" ? V::PAPER : V::ROBUST,
-                            static_cast<CORBA::Short>(s.op.params.value("width", 20)), false, {0, 0}};
+  const AcquiredPair& pair = requireFrame(s);
+  SegmentationOptions options;
+  options.mode = param(s.op, "mode", "robust") == "paper" ? SegmentationMode::Paper : SegmentationMode::Robust;
+  options.width = s.op.params.value("width", 20);
   std::string seedNote;
   if (param(s.op, "seed") == "recalled" && s.board.recalled) {
-    request.seeded = true;
-    request.seed = corba::toIdl(*s.board.recalled);
+    options.seed = *s.board.recalled;
     seedNote = ", searched from the stored interval " + toString(*s.board.recalled);
   }
-  s.board.segmentation = segmentRoi(s.skills, s.board.frame.in(), s.board.roi, request, s.budget);
-  const V::SegmentedObjects& objects = s.board.segmentation->objects;
-  s.said = std::to_string(objects.length()) + " objects";
-  for (CORBA::ULong k = 0; k < objects.length(); ++k)
-    s.said += std::string(k ? ", " : ": ") + objects[k].colour.in() + " " + toString(corba::toInterval(objects[k].interval));
+  s.board.segmentation = segmentRoi(s.skills, pair.frame.left, s.board.roi, options, s.budget);
+  const std::vector<SegmentedObject>& objects = s.board.segmentation->objects;
+  s.said = std::to_string(objects.size()) + " objects";
+  for (std::size_t k = 0; k < objects.size(); ++k)
+    s.said += std::string(k ? ", " : ": ") + objects[k].colour + " " + toString(objects[k].interval);
   s.said += seedNote;
 }
 
 void featuresOperation(Step& s) {
-  requireSegmentation(s);
-  V::FeatureList_var list = extractFeatures(s.skills, s.board.frame.in(), s.board.segmentation.in(), s.budget);
-  s.board.features.clear();
-  for (CORBA::ULong k = 0; k < list->length(); ++k) s.board.features.push_back(corba::toFeatures(list[k]));
+  const Segmentation& seg = requireSegmentation(s);
+  const AcquiredPair& pair = requireFrame(s);
+  s.board.features = extractFeatures(s.skills, pair.frame.right, pair.geometry, seg, s.budget);
   int measured = 0;
   for (const auto& f : s.board.features) measured += f.metric.has_value();
   s.said = std::to_string(s.board.features.size()) + " objects, " + std::to_string(measured) + " measured in 3D";
@@ -243,8 +243,7 @@ void classify(Step& s) {
 }
 
 void store(Step& s) {
-  requireSegmentation(s);
-  const Segmentation seg = corba::toSegmentation(s.board.segmentation.in());
+  const Segmentation& seg = requireSegmentation(s);
   const std::vector<ObjectRecord> objects =
       objectRecords(seg, {s.board.features, s.board.classes, param(s.op, "container")});
   const StoredSegmentation stored = s.world.storeSegmentation(toRecord(seg, s.board.frameId, s.board.roiId), objects);

@@ -1,17 +1,24 @@
 #pragma once
-// The skill calls of a vision cycle, as the Sequencer makes them and the
-// cycle benchmark measures them: one home for what travels on each call.
-// Only what a skill needs goes on the wire: the left image in grey to
-// DefineROI (SIFT needs no colour: a third of the bytes), the ROI's crop to
-// ClosedLoopSegment, the right image's band to ExtractFeatures. Every call
-// returns what the operation returns; the caller owns it (keep it in a _var).
+// The skill calls of a vision cycle, as the Sequencer makes them, `evaluate
+// --naming` computes its table with them and the cycle benchmark measures
+// them: one home for what travels on each call, and the one place where
+// the client converts between IDL and project types (once a call, at the
+// boundary). Only what a skill needs goes on the wire: the left image in
+// grey with the pair's geometry to DefineROI (SIFT needs no colour: a
+// third of the bytes), the ROI's crop to ClosedLoopSegment, the right
+// image's band to ExtractFeatures.
 #include <functional>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
+#include "camera/stereo_source.hpp"
 #include "client/skill_directory.hpp"
-#include "idl/friend_vision.hh"
+#include "skills/container.hpp"
+#include "skills/object_features.hpp"
+#include "skills/segmentation.hpp"
 #include "worldmodel/records.hpp"
 
 namespace fv {
@@ -24,25 +31,36 @@ struct CallBudget {
   std::function<void(const std::string&)> onRetry;
 };
 
-FRIEND::Vision::StereoFrame* acquirePair(SkillDirectory& skills, const CallBudget& budget);
+/// A pair from AcquireStereo: its images are views into the reply's bytes,
+/// which `reply` keeps alive (no copy of 4.7 MB).
+struct AcquiredPair {
+  StereoFrame frame;
+  RectifiedGeometry geometry;  ///< all zero when the pair carries no calibration
+  std::shared_ptr<const void> reply;
+};
 
-/// `container`'s ROI in the frame's left image.
-FRIEND::Vision::ROI* containerRoi(SkillDirectory& skills, const FRIEND::Vision::StereoFrame& frame,
-                                  const std::string& container, const CallBudget& budget);
+AcquiredPair acquirePair(SkillDirectory& skills, const CallBudget& budget);
 
-/// The segmentation of `roi` of the frame's left image. InvalidInput when
-/// `roi` is not inside it.
-FRIEND::Vision::Segmentation* segmentRoi(SkillDirectory& skills, const FRIEND::Vision::StereoFrame& frame,
-                                         const cv::Rect& roi, const FRIEND::Vision::SegmentRequest& request,
-                                         const CallBudget& budget);
+/// `container`'s ROI in the left image of a pair with `geometry`.
+ContainerRoi containerRoi(SkillDirectory& skills, const cv::Mat& left, const RectifiedGeometry& geometry,
+                          const std::string& container, const CallBudget& budget);
+
+/// DefineROI forgets `container`'s remembered pose ("": every one's).
+void forgetContainerPose(SkillDirectory& skills, const std::string& container, const CallBudget& budget);
+
+/// The segmentation of `roi` of the left image, asked for with `options`'
+/// mode, width and seed (the rest are the skill's, the same defaults as in
+/// process). InvalidInput when `roi` is not inside the image.
+Segmentation segmentRoi(SkillDirectory& skills, const cv::Mat& left, const cv::Rect& roi,
+                        const SegmentationOptions& options, const CallBudget& budget);
 
 /// The features of every segmented object, measured in 3D with the right
-/// image's band of the segmentation's ROI.
-FRIEND::Vision::FeatureList* extractFeatures(SkillDirectory& skills, const FRIEND::Vision::StereoFrame& frame,
-                                             const FRIEND::Vision::Segmentation& segmentation,
-                                             const CallBudget& budget);
+/// image's band of the segmentation's ROI and the pair's geometry.
+std::vector<ObjectFeatures> extractFeatures(SkillDirectory& skills, const cv::Mat& right,
+                                            const RectifiedGeometry& geometry, const Segmentation& segmentation,
+                                            const CallBudget& budget);
 
-/// The World Model's record of a pair from AcquireStereo.
-FrameRecord frameRecordOf(const FRIEND::Vision::StereoFrame& frame);
+/// The World Model's record of a pair taken by `source` (e.g. "AcquireStereo").
+FrameRecord frameRecordOf(const StereoFrame& frame, const std::string& source);
 
 }  // namespace fv

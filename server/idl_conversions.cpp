@@ -144,7 +144,7 @@ RectifiedGeometry toGeometry(const V::Geometry& g) {
   requireFinite(g.cx, "principal point x");
   requireFinite(g.cy, "principal point y");
   RectifiedGeometry out{g.focalPx, g.cx, g.cy, g.baseline};
-  out.validate();
+  if (out.known()) out.validate();  // all zero: a pair without calibration
   return out;
 }
 
@@ -166,6 +166,17 @@ V::SegmentationMode toIdl(SegmentationMode m) {
     case SegmentationMode::OpenLoop: return V::OPEN_LOOP;
   }
   return V::ROBUST;
+}
+
+V::AchromaticLimits toIdl(const AchromaticLimits& l) { return {l.enabled, l.minSaturation, l.minIntensity}; }
+
+AchromaticLimits toLimits(const V::AchromaticLimits& l) {
+  requireFinite(l.minSaturation, "achromatic saturation limit");
+  if (l.minSaturation < 0 || l.minSaturation > 1)
+    throw InvalidInput("achromatic saturation limit must be 0..1, got " + std::to_string(l.minSaturation));
+  if (l.minIntensity < 0 || l.minIntensity > 255)
+    throw InvalidInput("achromatic intensity limit must be 0..255, got " + std::to_string(l.minIntensity));
+  return {static_cast<bool>(l.enabled), l.minSaturation, static_cast<int>(l.minIntensity)};
 }
 
 V::Blob toIdl(const Blob& b) {
@@ -212,6 +223,8 @@ V::Segmentation toIdl(const Segmentation& s) {
   out.gains[0] = s.gains.blue;
   out.gains[1] = s.gains.green;
   out.gains[2] = s.gains.red;
+  out.limits = toIdl(s.limits);
+  out.whiteLevel = s.whiteLevel;
   out.characteristic.length(static_cast<CORBA::ULong>(s.characteristic.size()));
   for (std::size_t i = 0; i < s.characteristic.size(); ++i) {
     const CharacteristicSample& c = s.characteristic[i];
@@ -243,6 +256,11 @@ Segmentation toSegmentation(const V::Segmentation& s) {
   out.width = s.width;
   for (int c = 0; c < 3; ++c) requireFinite(s.gains[c], "colour gain");
   out.gains = {s.gains[0], s.gains[1], s.gains[2]};
+  out.limits = toLimits(s.limits);
+  requireFinite(s.whiteLevel, "white level");
+  if (s.whiteLevel < 0 || s.whiteLevel > 255)
+    throw InvalidInput("white level must be 0..255, got " + std::to_string(s.whiteLevel));
+  out.whiteLevel = s.whiteLevel;
   for (CORBA::ULong i = 0; i < s.characteristic.length(); ++i) {
     const V::CharacteristicSample& c = s.characteristic[i];
     if (c.segmented < 0 || c.surrounded < 0 || c.surrounded > c.segmented)
@@ -336,6 +354,19 @@ ContainerRoi toContainerRoi(const V::ROI& roi) {
   return out;
 }
 
+V::ROI toIdl(const ContainerRoi& found) {
+  V::ROI out;
+  out.box = toIdl(found.rect);
+  out.source = V::FROM_CONTAINER;
+  out.container = found.name.c_str();
+  out.corners.length(4);
+  for (CORBA::ULong k = 0; k < 4; ++k) out.corners[k] = {found.corners[k].x, found.corners[k].y};
+  out.inliers = found.inliers;
+  out.confidence = found.confidence;
+  out.iterations = 0;
+  return out;
+}
+
 V::StereoFrame toIdl(const StereoFrame& frame, const RectifiedGeometry& geometry) {
   V::StereoFrame out;
   copyToIdl(frame.left, out.left);  // in place: an IDL struct's assignment copies
@@ -345,6 +376,23 @@ V::StereoFrame toIdl(const StereoFrame& frame, const RectifiedGeometry& geometry
   out.calibrationId = frame.calibrationId.c_str();
   out.rectified = frame.rectified;
   out.pairGeometry = toIdl(geometry);
+  return out;
+}
+
+StereoFrame toStereoFrame(const V::StereoFrame& frame) {
+  StereoFrame out;
+  out.left = toMat(frame.left, "left image");
+  out.right = toMat(frame.right, "right image");
+  if (out.left.type() != CV_8UC3 || out.right.type() != CV_8UC3)
+    throw InvalidInput("a stereo pair must be BGR8, got " + cv::typeToString(out.left.type()) + " and " +
+                       cv::typeToString(out.right.type()));
+  if (out.left.size() != out.right.size())
+    throw InvalidInput("the right image is " + dims(out.right.cols, out.right.rows) + " but the left one " +
+                       dims(out.left.cols, out.left.rows));
+  out.stamp = toTimePoint(frame.stamp);
+  out.sequence = frame.frameNumber;
+  out.calibrationId = frame.calibrationId.in();
+  out.rectified = frame.rectified;
   return out;
 }
 

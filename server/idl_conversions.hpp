@@ -43,11 +43,16 @@ V::HueInterval toIdl(const HueInterval& i);
 V::TimeStamp toIdl(std::chrono::system_clock::time_point t);
 std::chrono::system_clock::time_point toTimePoint(const V::TimeStamp& t);
 
+/// All zero is a pair without calibration (RectifiedGeometry::known());
+/// anything else must be a valid geometry.
 RectifiedGeometry toGeometry(const V::Geometry& g);
 V::Geometry toIdl(const RectifiedGeometry& g);
 
 SegmentationMode toMode(V::SegmentationMode m);
 V::SegmentationMode toIdl(SegmentationMode m);
+
+V::AchromaticLimits toIdl(const AchromaticLimits& l);
+AchromaticLimits toLimits(const V::AchromaticLimits& l);
 
 V::Blob toIdl(const Blob& b);
 Blob toBlob(const V::Blob& b);
@@ -65,8 +70,13 @@ RoiSource toRoiSource(V::RoiSource source);
 /// A container's ROI from the wire: box, corners (4), inliers, confidence
 /// (no pose: the servant keeps it).
 ContainerRoi toContainerRoi(const V::ROI& roi);
+/// What fromContainer answers for a found container.
+V::ROI toIdl(const ContainerRoi& roi);
 
 /// The geometry of a rectified calibration, or all zero when there is none.
 V::StereoFrame toIdl(const StereoFrame& frame, const RectifiedGeometry& geometry);
+/// A pair from the wire: its images are views of `frame`'s bytes (valid
+/// while it lives). InvalidInput unless both are BGR8 of one size.
+StereoFrame toStereoFrame(const V::StereoFrame& frame);
 
 }  // namespace fv::corba

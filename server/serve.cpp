@@ -45,12 +45,10 @@ struct Servants {
 };
 
 bool needsSource(const std::vector<std::string>& skills) {
-  return std::any_of(skills.begin(), skills.end(),
-                     [](const std::string& s) { return s == "AcquireStereo" || s == "DefineROI"; });
+  return std::find(skills.begin(), skills.end(), "AcquireStereo") != skills.end();
 }
 
-/// `source` is the one configured source of the process: AcquireStereo
-/// takes its camera, DefineROI the model images it knows of.
+/// `source` is the one configured source of the process, for AcquireStereo.
 PortableServer::Servant makeServant(const std::string& skill, const ServeRequest& request, ConfiguredSource& source,
                                     Servants& servants) {
   if (skill == "ClosedLoopSegment") return servants.make<corba::ClosedLoopSegmentServant>();
@@ -60,8 +58,10 @@ PortableServer::Servant makeServant(const std::string& skill, const ServeRequest
     options.maxPages = request.dbMaxPages;
     return servants.make<corba::WorldModelServant>(request.db, options);
   }
-  if (skill == "DefineROI") return servants.make<corba::DefineROIServant>(
-        request.catalogue.empty() ? catalogueDir() : request.catalogue, source.modelImages);
+  // Every model of the catalogue is built here, before READY: a container
+  // that cannot be served stops the start with its reason, and the first
+  // find costs what a later one does.
+  if (skill == "DefineROI") return servants.make<corba::DefineROIServant>(loadContainerLocator(request.catalogue.empty() ? catalogueDir() : request.catalogue));
   // Opened before READY: a camera that is not there fails the start, and
   // the first acquire() does not pay for opening (or rendering) it.
   source.source->open();

@@ -7,9 +7,8 @@
 #include "camera/errors.hpp"
 #include "server/idl_conversions.hpp"
 #include "skills/errors.hpp"
-#include "skills/container_catalogue.hpp"
-#include "skills/object_features.hpp"
 #include "skills/roi.hpp"
+#include "skills/vision_cycle.hpp"
 
 namespace fv::corba {
 
@@ -87,16 +86,7 @@ V::Segmentation* ClosedLoopSegmentServant::segment(const V::Image& crop, const V
     options.mode = toMode(request.mode);
     options.width = request.width;
     if (request.seeded) options.seed = toInterval(request.seed);
-    // The crop is the whole ROI: segment it in its own coordinates, then
-    // move the result to the full image's.
-    Segmentation result = fv::segment(image, cv::Rect({0, 0}, image.size()), options);
-    result.roi = roi;
-    for (SegmentedObject& o : result.objects)
-      for (Blob& b : o.blobs) {
-        b.bbox += roi.tl();
-        b.centroid += cv::Point2d(roi.tl());
-      }
-    return new V::Segmentation(toIdl(result));
+    return new V::Segmentation(toIdl(segmentStep(image, roi.tl(), options)));
   });
 }
 
@@ -105,10 +95,7 @@ V::FeatureList* ExtractFeaturesServant::extract(const V::Segmentation& segmented
   return core_.run(SkillCore::kInvalidArgument, [&] {
     const Segmentation seg = toSegmentation(segmented);
     const cv::Mat right = toMat(rightBand, "right image band");
-    // A pair without calibration (all-zero geometry) gives 2D features only.
-    const bool uncalibrated = stereo.focalPx == 0 && stereo.baseline == 0;
-    const std::vector<ObjectFeatures> features =
-        uncalibrated ? planarFeatures(seg) : stereoFeatures(seg, right, toRect(band), toGeometry(stereo));
+    const std::vector<ObjectFeatures> features = featuresStep(seg, right, toRect(band), toGeometry(stereo));
     auto* out = new V::FeatureList;
     out->length(static_cast<CORBA::ULong>(features.size()));
     for (std::size_t k = 0; k < features.size(); ++k) (*out)[k] = toIdl(features[k]);
@@ -134,39 +121,20 @@ char* AcquireStereoServant::sourceDescription() {
   return core_.run(0, [&] { return CORBA::string_dup(source_->description().c_str()); });
 }
 
-DefineROIServant::DefineROIServant(const std::string& catalogueDir, std::map<std::string, cv::Mat> modelImages)
-    : core_("DefineROI"), catalogue_(loadCatalogue(catalogueDir)), modelImages_(std::move(modelImages)) {}
+DefineROIServant::DefineROIServant(std::shared_ptr<ContainerLocator> containers)
+    : core_("DefineROI"), containers_(std::move(containers)) {}
 
-const ContainerModel& DefineROIServant::model(const std::string& container) {
-  auto found = models_.find(container);
-  if (found == models_.end()) {
-    const ContainerSpec& spec = findSpec(catalogue_, container);
-    const auto image = modelImages_.find(container);
-    found = models_.emplace(container, image == modelImages_.end() ? std::make_unique<ContainerModel>(spec)
-                                                                   : std::make_unique<ContainerModel>(spec, image->second))
-                .first;
-  }
-  return *found->second;
-}
-
-V::ROI* DefineROIServant::fromContainer(const V::Image& scene, const char* container) {
+V::ROI* DefineROIServant::fromContainer(const V::Image& scene, const V::Geometry& camera, const char* container) {
   return core_.run(SkillCore::kInvalidArgument | SkillCore::kNotFound, [&] {
     const cv::Mat image = toMat(scene, "scene");
-    std::lock_guard<std::mutex> lock(mutex_);
-    FindOptions options;
-    if (auto pose = lastPose_.find(container); pose != lastPose_.end()) options.prior = pose->second;
-    const ContainerRoi found = findContainer(model(container), image, options);
-    lastPose_[container] = found.homography;
-    auto* out = new V::ROI;
-    out->box = toIdl(found.rect);
-    out->source = V::FROM_CONTAINER;
-    out->container = container;
-    out->corners.length(4);
-    for (CORBA::ULong k = 0; k < 4; ++k) out->corners[k] = {found.corners[k].x, found.corners[k].y};
-    out->inliers = found.inliers;
-    out->confidence = found.confidence;
-    out->iterations = 0;
-    return out;
+    return new V::ROI(toIdl(containerRoiStep(*containers_, container, image, toGeometry(camera))));
+  });
+}
+
+void DefineROIServant::forgetPose(const char* container) {
+  core_.run(SkillCore::kInvalidArgument, [&] {
+    containers_->forgetPose(container);
+    return 0;
   });
 }
 

@@ -4,7 +4,6 @@
 // maps errors to the operation's IDL exceptions with the reason. Nothing a
 // remote caller sends can crash the server: every exception is caught.
 #include <atomic>
-#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -12,7 +11,7 @@
 #include <vector>
 
 #include "camera/stereo_source.hpp"
-#include "skills/container.hpp"
+#include "skills/container_locator.hpp"
 #include "idl/friend_vision.hh"
 #include "skills/segmentation.hpp"
 #include "skills/stereo.hpp"
@@ -118,28 +117,23 @@ class AcquireStereoServant : public POA_FRIEND::Vision::AcquireStereo {
   std::mutex grabbing_;
 };
 
-/// Containers by their model image (a catalogue folder, models built once
-/// and cached, the last pose remembered as the prior of the next search:
-/// containers do not move) and objects by a clicked pixel.
+/// Containers by their model image (the catalogue's models, built before
+/// the server says READY; the last pose remembered as the prior of the
+/// next search: containers do not move) and objects by a clicked pixel.
 class DefineROIServant : public POA_FRIEND::Vision::DefineROI {
  public:
-  /// InvalidInput when the catalogue folder cannot be read. `modelImages`
-  /// (by container name) replace the catalogue's model image files.
-  DefineROIServant(const std::string& catalogueDir, std::map<std::string, cv::Mat> modelImages = {});
+  explicit DefineROIServant(std::shared_ptr<ContainerLocator> containers);
   char* name() override { return CORBA::string_dup(core_.name().c_str()); }
   ::FRIEND::Vision::SkillState state() override { return core_.state(); }
   char* version() override { return CORBA::string_dup(skillVersion()); }
-  ::FRIEND::Vision::ROI* fromContainer(const ::FRIEND::Vision::Image& scene, const char* container) override;
+  ::FRIEND::Vision::ROI* fromContainer(const ::FRIEND::Vision::Image& scene, const ::FRIEND::Vision::Geometry& camera,
+                                       const char* container) override;
+  void forgetPose(const char* container) override;
   ::FRIEND::Vision::ROI* fromPixel(const ::FRIEND::Vision::Image& scene, CORBA::Long x, CORBA::Long y) override;
 
  private:
-  const ContainerModel& model(const std::string& container);
   SkillCore core_;
-  std::vector<ContainerSpec> catalogue_;
-  std::mutex mutex_;
-  std::map<std::string, std::unique_ptr<ContainerModel>> models_;
-  std::map<std::string, cv::Matx33d> lastPose_;
-  std::map<std::string, cv::Mat> modelImages_;
+  std::shared_ptr<ContainerLocator> containers_;
 };
 
 }  // namespace fv::corba

@@ -6,6 +6,8 @@
 #include "camera/scene.hpp"
 #include "camera/synthetic_scene.hpp"
 #include "camera/synthetic_source.hpp"
+#include "skills/container_catalogue.hpp"
+#include "skills/data_paths.hpp"
 #include "skills/errors.hpp"
 
 namespace fv {
@@ -56,21 +58,23 @@ RectifiedGeometry geometryOf(const StereoCalibration& c) {
 ConfiguredSource makeStereoSource(const std::string& spec, const std::string& calibrationFile) {
   ConfiguredSource out;
   out.source = rawSource(spec);
-  // The synthetic rig is rectified and its calibration exact, and its
-  // container's model image is generated from the scene's seed.
-  if (spec.rfind("synthetic", 0) == 0) {
-    out.geometry = geometryOf(syntheticCalibration());
-    const std::string name = splitOnce(splitOnce(spec, ':').second, ':').first;
-    const Scene scene = loadBuiltinScene(name.empty() ? "fridge" : name);
-    if (scene.modelImage && !scene.container.name.empty())
-      out.modelImages[scene.container.name] = modelTexture(scene.modelImage->seed, scene.modelImage->pixels);
-  }
+  // The synthetic rig is rectified and its calibration exact.
+  if (spec.rfind("synthetic", 0) == 0) out.geometry = geometryOf(syntheticCalibration());
   if (!calibrationFile.empty()) {
     auto calibration = std::make_shared<const StereoCalibration>(loadCalibration(calibrationFile));
     out.geometry = geometryOf(*calibration);
     out.source = std::make_unique<RectifyingSource>(std::move(out.source), calibration);
   }
   return out;
+}
+
+std::shared_ptr<ContainerLocator> loadContainerLocator(const std::string& folder) {
+  const std::vector<ContainerSpec> catalogue = loadCatalogue(folder, {{"FRIEND_VISION_DATA", sampleDir()}});
+  std::map<std::string, cv::Mat> generated;
+  for (const ContainerSpec& spec : catalogue)
+    if (const std::string scene = sceneModelName(spec.modelImage); !scene.empty())
+      generated[spec.name] = builtinSceneModelImage(scene);
+  return std::make_shared<ContainerLocator>(catalogue, generated);
 }
 
 }  // namespace fv

@@ -11,6 +11,7 @@
 
 #include "camera/calibration.hpp"
 #include "camera/stereo_source.hpp"
+#include "skills/container_locator.hpp"
 #include "skills/stereo.hpp"
 
 namespace fv {
@@ -18,9 +19,6 @@ namespace fv {
 struct ConfiguredSource {
   std::unique_ptr<StereoSource> source;
   RectifiedGeometry geometry;  ///< all zero when the pairs carry none
-  /// Model images the source knows of, by container name: a synthetic
-  /// scene's model image is generated, not a file of the catalogue.
-  std::map<std::string, cv::Mat> modelImages;
 };
 
 /// Throws InvalidInput for an unknown or malformed spec.
@@ -28,5 +26,12 @@ ConfiguredSource makeStereoSource(const std::string& spec, const std::string& ca
 
 /// The rectified pair's geometry of a calibration (from P1 and P2).
 RectifiedGeometry geometryOf(const StereoCalibration& calibration);
+
+/// Every container of the catalogue in `folder`, its models built: a
+/// "scene:NAME" model image is the built-in scene's generated texture, and
+/// ${FRIEND_VISION_DATA} the opencv-doc sample folder. DefineROI (`serve`)
+/// and `evaluate` load the catalogue through this one function. InvalidInput
+/// naming the container when one of them cannot be built.
+std::shared_ptr<ContainerLocator> loadContainerLocator(const std::string& folder);
 
 }  // namespace fv

@@ -4,6 +4,7 @@ add_library(fv_skills
   colour.cpp
   container.cpp
   container_catalogue.cpp
+  container_locator.cpp
   container_pose.cpp
   data_paths.cpp
   characteristic.cpp
@@ -14,6 +15,7 @@ add_library(fv_skills
   object_features.cpp
   segmentation.cpp
   stereo.cpp
+  vision_cycle.cpp
 )
 target_include_directories(fv_skills PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fv_skills PUBLIC ${OpenCV_LIBS} Eigen3::Eigen)

@@ -379,6 +379,10 @@ ContainerModel::ContainerModel(ContainerSpec spec)
           throw InvalidInput("model image '" + spec.modelImage + "' of container '" + spec.name +
                              "' has a placeholder with no value: give it when loading the "
                              "catalogue, set the environment variable, or pass the image");
+        if (const std::string scene = sceneModelName(spec.modelImage); !scene.empty())
+          throw InvalidInput("model image '" + spec.modelImage + "' of container '" + spec.name +
+                             "' is the generated texture of the built-in scene '" + scene +
+                             "', not a file: pass the image (builtinSceneModelImage)");
         const cv::Mat image = cv::imread(spec.modelImage, cv::IMREAD_GRAYSCALE);
         if (image.empty())
           throw InvalidInput("model image '" + spec.modelImage + "' of container '" + spec.name +

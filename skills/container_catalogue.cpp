@@ -64,6 +64,11 @@ std::string substitute(std::string path, const PathVariables& variables, const s
 
 bool hasPlaceholder(const std::string& path) { return path.find("${") != std::string::npos; }
 
+std::string sceneModelName(const std::string& modelImage) {
+  constexpr const char* kPrefix = "scene:";
+  return modelImage.rfind(kPrefix, 0) == 0 ? modelImage.substr(std::strlen(kPrefix)) : "";
+}
+
 ContainerSpec loadContainerSpec(const std::string& file, const PathVariables& variables) {
   cv::FileStorage fsFile;
   try {
@@ -76,9 +81,9 @@ ContainerSpec loadContainerSpec(const std::string& file, const PathVariables& va
   spec.name = readString(fsFile["name"], file, "name");
   const cv::FileNode model = fsFile["model"];
   fs::path image = substitute(readString(model["image"], file, "model.image"), variables, file);
-  if (image.is_relative() && !hasPlaceholder(image.string()))
-    image = fs::path(file).parent_path() / image;
-  spec.modelImage = image.lexically_normal().string();
+  const bool isFile = !hasPlaceholder(image.string()) && sceneModelName(image.string()).empty();
+  if (isFile && image.is_relative()) image = fs::path(file).parent_path() / image;
+  spec.modelImage = isFile ? image.lexically_normal().string() : image.string();
   spec.modelWidth = readNumber(model["width"], file, "model.width");
   if (!model["height"].empty()) spec.modelHeight = readNumber(model["height"], file, "model.height");
   spec.boxMin = readPoint(fsFile["box"]["min"], file, "box.min");

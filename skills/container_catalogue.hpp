@@ -37,4 +37,10 @@ const ContainerSpec& findSpec(const std::vector<ContainerSpec>& catalogue, const
 /// True while `path` holds a ${NAME} that had no value at load.
 bool hasPlaceholder(const std::string& path);
 
+/// A model image written "scene:NAME" is the generated model texture of the
+/// built-in synthetic scene NAME (camera's builtinSceneModelImage), not a
+/// file: the synthetic fridge and book shelf are served by any `serve`,
+/// whatever its camera source. Gives NAME, or "" for a file path.
+std::string sceneModelName(const std::string& modelImage);
+
 }  // namespace fv

@@ -87,8 +87,7 @@ std::vector<ObjectFeatures> planarFeatures(const Segmentation& segmentation) {
 }
 
 std::vector<ObjectFeatures> stereoFeatures(const Segmentation& seg, const cv::Mat& rightBand, const cv::Rect& band,
-                                           const RectifiedGeometry& geometry, const AchromaticLimits& limits,
-                                           const StereoMatchOptions& match, const GroupingOptions& grouping) {
+                                           const RectifiedGeometry& geometry, const StereoMatchOptions& match, const GroupingOptions& grouping) {
   requireColourImage(rightBand, "right image band");
   if (rightBand.size() != band.size())
     throw InvalidInput("right image band is " + std::to_string(rightBand.cols) + "x" +
@@ -100,7 +99,7 @@ std::vector<ObjectFeatures> stereoFeatures(const Segmentation& seg, const cv::Ma
   geometry.validate();
   // The right image sees the same light: the same white-level limits (a
   // fixed limit found the dim fridge's objects in the left image only).
-  const AchromaticLimits rightLimits = relativeToWhite(limits, seg.whiteLevel);
+  const AchromaticLimits rightLimits = relativeToWhite(seg.limits, seg.whiteLevel);
   // Work in the band's coordinates: the principal point moves with it.
   RectifiedGeometry local = geometry;
   local.cx -= band.x;

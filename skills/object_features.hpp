@@ -59,13 +59,12 @@ std::vector<ObjectFeatures> planarFeatures(const Segmentation& segmentation);
 /// The 2D features plus the metric ones. `rightBand` is the part `band` of
 /// the right image (full-image coordinates); it must hold the ROI's rows
 /// and every column left of the ROI's right edge, where the object can be
-/// seen (disparity > 0). `limits` are the achromatic limits the
-/// segmentation was asked for; its white level scales them as it did for
-/// the left image (relativeToWhite), since both images see one light. Throws InvalidInput when the band does not hold them
-/// or is not a colour image.
+/// seen (disparity > 0). The right image is thresholded as the segmentation
+/// thresholded the left one: its achromatic limits scaled by its white
+/// level, and its colour gains, since both images see one light. Throws
+/// InvalidInput when the band does not hold them or is not a colour image.
 std::vector<ObjectFeatures> stereoFeatures(const Segmentation& segmentation, const cv::Mat& rightBand,
                                            const cv::Rect& band, const RectifiedGeometry& geometry,
-                                           const AchromaticLimits& limits = {},
                                            const StereoMatchOptions& match = {},
                                            const GroupingOptions& grouping = {});
 

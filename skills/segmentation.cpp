@@ -680,6 +680,7 @@ Segmentation segment(const cv::Mat& bgr, const cv::Rect& roi, const Segmentation
   AchromaticLimits limits = options.achromatic;
   limits.enabled = robust && limits.enabled;
   Segmentation result;
+  result.limits = limits;
   const cv::Mat crop = bgr(roi);
   if (robust && options.removeColourCast) result.gains = neutralGains(crop);
   // Robust: the intensity limit follows the light. A fixed limit of 30 made

@@ -86,6 +86,10 @@ struct Segmentation {
   SegmentationMode mode = SegmentationMode::Robust;
   int width = 20;
   ColourGains gains;              ///< colour cast removed first (robust)
+  /// The achromatic limits asked for (enabled only in robust mode), before
+  /// the white level scaled them: what a later step looking for the same
+  /// objects in another image of the pair must use (stereoFeatures).
+  AchromaticLimits limits;
   /// Robust: the scene's white level (whiteLevel()), 0 when not measured;
   /// the achromatic intensity limit was scaled by it (relativeToWhite()).
   double whiteLevel = 0.0;

@@ -23,6 +23,8 @@ struct RectifiedGeometry {
 
   /// Throws InvalidInput unless focal length and baseline are positive.
   void validate() const;
+  /// False for the all-zero geometry of a pair that carries no calibration.
+  bool known() const { return focalPx != 0.0 || baseline != 0.0; }
   Eigen::Matrix<double, 3, 4> leftProjection() const;
   Eigen::Matrix<double, 3, 4> rightProjection() const;
 };

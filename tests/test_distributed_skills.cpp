@@ -188,10 +188,9 @@ TEST_F(DistributedSkills, AMaskWhoseRunsDoNotCoverItsROIIsRefusedAndTheServerGoe
 
 TEST_F(DistributedSkills, ARoiOutsideTheFrameIsRefusedBeforeAnythingIsSent) {
   SkillDirectory skills(orb, "FRIEND");
-  V::StereoFrame frame;
-  frame.left = corba::toIdl(cv::Mat(48, 64, CV_8UC3, cv::Scalar(0, 0, 255)));
+  const cv::Mat left(48, 64, CV_8UC3, cv::Scalar(0, 0, 255));
   try {
-    V::Segmentation_var never = segmentRoi(skills, frame, {50, 10, 30, 30}, {V::ROBUST, 20, false, {0, 0}}, {});
+    segmentRoi(skills, left, {50, 10, 30, 30}, SegmentationOptions{}, {});
     FAIL() << "expected InvalidInput";
   } catch (const InvalidInput& e) {
     EXPECT_STREQ(e.what(), "the ROI 30x30 at 50,10 is not inside the 64x48 image");

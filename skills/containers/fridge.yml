@@ -2,16 +2,16 @@
 ---
 # The synthetic FRIEND fridge (camera/scenes/fridge.json): the textured
 # model image on the fridge's back wall, the ROI is the fridge interior.
-# The model image is not checked in: `friend-vision scene render fridge
-# --out DIR` writes it as DIR/model.png (camera's modelTexture(2024,
-# 480x360)); give DIR as ${FRIEND_VISION_SCENE_DIR}, or build the
-# ContainerModel from RenderedScene::modelImage in memory, as evaluate and
-# the tests do.
+# The model image is generated, not a file: "scene:fridge" is the built-in
+# scene's model texture (camera's modelTexture(2024, 480x360)), which every
+# `serve` and `evaluate` makes in memory; `friend-vision scene render fridge
+# --out DIR` writes it as DIR/model.png. A real fridge's entry names the
+# photo of its label here instead.
 # Frame: origin at the model image's top-left corner, x along its width,
 # y down along its height, z into the wall; metres.
 name: fridge
 model:
-  image: "${FRIEND_VISION_SCENE_DIR}/model.png"
+  image: "scene:fridge"
   # model_image.size: 0.20 x 0.15 m (480x360 px, the same aspect).
   width: 0.20
   height: 0.15

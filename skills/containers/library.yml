@@ -2,14 +2,15 @@
 ---
 # The synthetic book shelf (camera/scenes/library.json): the model image on
 # the back panel of the upper compartment, the ROI is the shelf's container
-# box. The model image is DIR/model.png of `friend-vision scene render
-# library --out DIR` (modelTexture(4711, 480x360)), or
-# RenderedScene::modelImage in memory.
+# box. The model image "scene:library" is the built-in scene's generated
+# model texture (modelTexture(4711, 480x360)), made in memory by `serve` and
+# `evaluate`; `friend-vision scene render library --out DIR` writes it as
+# DIR/model.png.
 # Frame: origin at the model image's top-left corner, x along its width,
 # y down along its height, z into the panel; metres.
 name: book-shelf
 model:
-  image: "${FRIEND_VISION_SCENE_DIR}/model.png"
+  image: "scene:library"
   width: 0.20
   height: 0.15
 # Scene "container" min [-0.4, -0.25, 1.0], max [0.4, 0.1, 1.3] minus the

@@ -1,0 +1,265 @@
+// One system: the skills over CORBA compute what the in-process cycle
+// computes. With a real omniNames and real `serve` processes:
+//  - `evaluate --naming` prints the table `evaluate` prints, digit for digit;
+//  - every built-in scenario succeeds under every lighting of its scene, by
+//    the container path, and stores the object it answered with at its
+//    true size;
+//  - DefineROI poses a container with the frame's own geometry (a rig whose
+//    focal length is not the default 820 px);
+//  - every container of the catalogue is served by the default `serve`, and
+//    a catalogue that cannot be served stops `serve` before READY.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "camera/scene.hpp"
+#include "camera/synthetic_scene.hpp"
+#include "cli_runner.hpp"
+#include "client/local_processes.hpp"
+#include "server/idl_conversions.hpp"
+#include "server/orb_runtime.hpp"
+#include "server/skill_servants.hpp"
+#include "server/stereo_sources.hpp"
+#include "skills/data_paths.hpp"
+#include "test_support.hpp"
+#include "worldmodel/world_model.hpp"
+
+namespace fv {
+namespace {
+
+namespace V = ::FRIEND::Vision;
+using namespace std::chrono_literals;
+
+std::string testName() { return testing::UnitTest::GetInstance()->current_test_info()->name(); }
+
+/// A private omniNames and one `serve` with `args` on it, stopped by pid.
+class ServedSkills {
+ public:
+  explicit ServedSkills(const std::vector<std::string>& args) {
+    std::string name = testName();
+    std::replace(name.begin(), name.end(), '/', '-');
+    scratch_ = std::make_unique<test::ScratchDir>("one-system-" + name);
+    naming_ = std::make_unique<NamingService>(scratch_->path() / "names");
+    std::vector<std::string> command{FV_CLI, "serve", "--naming", naming_->address()};
+    command.insert(command.end(), args.begin(), args.end());
+    server_ = ChildProcess(command, (scratch_->path() / "serve.log").string());
+    ready_ = server_.waitForLine("READY", 60s);
+  }
+  bool ready() const { return !ready_.empty(); }
+  std::string address() const { return naming_->address(); }
+  const std::filesystem::path& scratch() const { return scratch_->path(); }
+  test::CliRun cli(const std::string& args) const { return test::runCli(args, scratch_->path()); }
+
+ private:
+  std::unique_ptr<test::ScratchDir> scratch_;
+  std::unique_ptr<NamingService> naming_;
+  ChildProcess server_;
+  std::string ready_;
+};
+
+// ---- the evaluate table, in process and distributed ----
+
+TEST(OneSystem, EvaluateOverCorbaPrintsTheInProcessTableDigitForDigit) {
+  const ServedSkills skills({});
+  ASSERT_TRUE(skills.ready()) << "serve did not start";
+  const test::CliRun local = skills.cli("evaluate");
+  const test::CliRun remote = skills.cli("evaluate --naming " + skills.address());
+  ASSERT_EQ(local.code, 0) << local.err;
+  ASSERT_EQ(remote.code, 0) << remote.err;
+  // 3 scenes x 5 lightings; 40 targets, every one found within 3%.
+  EXPECT_NE(local.out.find("40 of 40 measured objects within 3% of the truth (40 targets)"), std::string::npos)
+      << local.out;
+  EXPECT_EQ(remote.out, local.out);
+  // The JSON carries every figure unrounded: equal too.
+  const test::CliRun localJson = skills.cli("evaluate --json");
+  const test::CliRun remoteJson = skills.cli("evaluate --json --naming " + skills.address());
+  ASSERT_EQ(remoteJson.code, 0) << remoteJson.err;
+  EXPECT_EQ(nlohmann::json::parse(remoteJson.out), nlohmann::json::parse(localJson.out));
+}
+
+TEST(OneSystem, ASecondDistributedEvaluationDoesNotDependOnTheFirst) {
+  // DefineROI remembers poses; evaluate starts every scene without one.
+  const ServedSkills skills({});
+  ASSERT_TRUE(skills.ready());
+  const test::CliRun first = skills.cli("evaluate fridge library --naming " + skills.address());
+  const test::CliRun second = skills.cli("evaluate fridge library --naming " + skills.address());
+  ASSERT_EQ(first.code, 0) << first.err;
+  EXPECT_EQ(second.out, first.out);
+}
+
+// ---- every built-in scenario, over CORBA, under every lighting ----
+
+struct ScenarioCase {
+  const char* scenario;
+  const char* scene;
+  const char* lighting;
+  const char* phaseAnswer;  ///< the last phase's line starts with this
+  const char* container;    ///< what the ROI operation finds
+  const char* objectClass;  ///< what the scenario answered with
+  const char* truthObject;  ///< the scene's object it must be
+};
+
+void PrintTo(const ScenarioCase& c, std::ostream* os) { *os << c.scenario << " on " << c.scene << ":" << c.lighting; }
+
+std::string caseName(const testing::TestParamInfo<ScenarioCase>& info) {
+  std::string name = std::string(info.param.scenario) + "_" + info.param.lighting;
+  std::replace(name.begin(), name.end(), '-', '_');
+  return name;
+}
+
+class ScenarioOverCorba : public testing::TestWithParam<ScenarioCase> {};
+
+TEST_P(ScenarioOverCorba, SucceedsByTheContainerPathAndStoresTheObjectAtItsTrueSize) {
+  const ScenarioCase& c = GetParam();
+  const ServedSkills skills({"--source", std::string("synthetic:") + c.scene + ":" + c.lighting});
+  ASSERT_TRUE(skills.ready());
+  const std::string db = (skills.scratch() / "world.db").string();
+  const test::CliRun r = skills.cli(std::string("run ") + c.scenario + " --naming " + skills.address() + " --db " + db);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find(c.phaseAnswer), std::string::npos) << r.out;
+
+  WorldModel world(db);
+  const RunRecord run = world.runs().at(0);
+  EXPECT_EQ(run.outcome, Outcome::Succeeded);
+  int containerPath = 0, fallback = 0;
+  for (const EventRecord& e : world.eventsOf(run.id)) {
+    if (e.kind != EventKind::Succeeded) continue;
+    containerPath += e.detail.rfind(std::string("container path: ") + c.container + " at ", 0) == 0;
+    fallback += e.detail.rfind("fallback path", 0) == 0;
+  }
+  const int phases = static_cast<int>(world.phasesOf(run.id).size());
+  EXPECT_EQ(containerPath, phases) << "one container ROI per phase";
+  EXPECT_EQ(fallback, 0);
+
+  const RenderedScene truth = renderScene(loadBuiltinScene(c.scene), lightingByName(c.lighting));
+  const ObjectTruth& object = truth.truth.object(c.truthObject);
+  std::vector<ObjectSighting> seen;  // of the answer's colour: the library stores every book
+  for (const ObjectSighting& s : world.objectsOfClass(c.objectClass, 10))
+    if (s.object.colour == object.colour) seen.push_back(s);
+  ASSERT_EQ(static_cast<int>(seen.size()), phases) << "one sighting per phase";
+  for (const ObjectSighting& s : seen) {
+    EXPECT_EQ(s.object.container, c.container);
+    ASSERT_TRUE(s.object.metric.has_value());
+    EXPECT_NEAR(s.object.metric->height, object.height, 0.03 * object.height);
+    // Stereo sees the object's front: its depth lies between the near face
+    // and the centre of its 3D bounds (a book is 17 cm deep).
+    EXPECT_GE(s.object.metric->z, object.centre.z - object.size[2] / 2 - 0.02);
+    EXPECT_LE(s.object.metric->z, object.centre.z + 0.02);
+  }
+}
+
+std::vector<ScenarioCase> scenarioCases() {
+  std::vector<ScenarioCase> out;
+  for (const char* lighting : {"neutral", "dim", "warm", "cool", "bright"}) {
+    out.push_back({"serve-a-drink", "fridge", lighting, "grasp: succeeded: a green bottle is in the fridge at",
+                   "fridge", "bottle", "bottle"});
+    out.push_back({"library", "library", lighting, "survey: succeeded: a red book is on the shelf at", "book-shelf",
+                   "book", "book-red"});
+  }
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryLighting, ScenarioOverCorba, testing::ValuesIn(scenarioCases()), caseName);
+
+// ---- DefineROI with the frame's own geometry ----
+
+double boxOverlap(const cv::Rect& a, const cv::Rect& b) {
+  const double either = (a | b).area();
+  return either == 0 ? 0.0 : (a & b).area() / either;
+}
+
+/// The servant's own fromContainer (called as the ORB would call it) on a
+/// fridge rendered by a rig of `focalPx`, given `geometry` on the wire.
+cv::Rect servedFridgeBox(const RenderedScene& rendered, const V::Geometry& geometry) {
+  corba::DefineROIServant servant(loadContainerLocator(catalogueDir()));
+  cv::Mat grey;
+  cv::cvtColor(rendered.left, grey, cv::COLOR_BGR2GRAY);
+  V::ROI_var roi = servant.fromContainer(corba::toIdl(grey), geometry, "fridge");
+  return corba::toRect(roi->box);
+}
+
+TEST(OneSystem, DefineROIPosesTheContainerWithTheFramesOwnFocalLength) {
+  RenderOptions options;
+  options.rig.focalPx = 1100.0;  // a longer lens than the default 820 px
+  const RenderedScene rendered = renderScene(loadBuiltinScene("fridge"), lightingByName("neutral"), options);
+  const cv::Rect truth = rendered.truth.containerBoxLeft;
+  const cv::Rect posed = servedFridgeBox(rendered, corba::toIdl(geometryOf(*rendered.calibration)));
+  EXPECT_GE(boxOverlap(posed, truth), 0.95) << "posed " << posed << ", truth " << truth;
+  // Without the geometry (a pair with no calibration) DefineROI can only
+  // assume 820 px: the box lands elsewhere, which is why it must travel.
+  const cv::Rect assumed = servedFridgeBox(rendered, V::Geometry{0, 0, 0, 0});
+  EXPECT_LT(boxOverlap(assumed, truth), 0.9) << "assumed " << assumed << ", truth " << truth;
+}
+
+// ---- the catalogue and the default serve ----
+
+TEST(OneSystem, EveryContainerOfTheCatalogueIsServedByTheDefaultServe) {
+  const ServedSkills skills({"--skills", "DefineROI"});
+  ASSERT_TRUE(skills.ready());
+  corba::OrbConfig config;
+  config.naming = skills.address();
+  config.callTimeoutMs = 20000;
+  CORBA::ORB_var orb = corba::initOrb(config, "test-one-system");
+  {
+    CORBA::Object_var object = corba::resolvePath(orb, corba::skillPath("FRIEND", "DefineROI"));
+    V::DefineROI_var roi = V::DefineROI::_narrow(object);
+    struct Case {
+      std::string container;
+      cv::Mat scene;
+      cv::Rect truth;  ///< empty: checked by inliers only
+    };
+    const RenderedScene library = renderScene(loadBuiltinScene("library"), lightingByName("warm"));
+    const RenderedScene fridge = renderScene(loadBuiltinScene("fridge"), lightingByName("dim"));
+    const std::vector<Case> cases{
+        {"box", cv::imread(test::sampleDir() + "/box_in_scene.png", cv::IMREAD_GRAYSCALE), {}},
+        {"book-shelf", library.left, library.truth.containerBoxLeft},
+        {"fridge", fridge.left, fridge.truth.containerBoxLeft}};
+    for (const Case& c : cases) {
+      ASSERT_FALSE(c.scene.empty()) << c.container;
+      cv::Mat grey = c.scene;
+      if (grey.channels() == 3) cv::cvtColor(c.scene, grey, cv::COLOR_BGR2GRAY);
+      const V::Geometry geometry =
+          c.truth.empty() ? V::Geometry{0, 0, 0, 0} : corba::toIdl(geometryOf(syntheticCalibration()));
+      V::ROI_var found = roi->fromContainer(corba::toIdl(grey), geometry, c.container.c_str());
+      EXPECT_EQ(std::string(found->container.in()), c.container);
+      EXPECT_GE(found->inliers, 15) << c.container;
+      if (!c.truth.empty()) {
+        EXPECT_GE(boxOverlap(corba::toRect(found->box), c.truth), 0.9) << c.container;
+      }
+    }
+    try {
+      roi->fromContainer(corba::toIdl(cv::Mat(64, 64, CV_8UC1, cv::Scalar(0))), V::Geometry{0, 0, 0, 0}, "shelf");
+      ADD_FAILURE() << "expected InvalidArgument";
+    } catch (const V::InvalidArgument& e) {
+      EXPECT_STREQ(e.reason.in(), "no container 'shelf' in the catalogue; it has: box, fridge, book-shelf");
+    }
+  }
+  orb->destroy();
+}
+
+TEST(OneSystem, ACatalogueThatCannotBeServedStopsServeBeforeReady) {
+  const test::ScratchDir scratch("one-system-bad-catalogue");
+  const std::filesystem::path folder = scratch.path() / "catalogue";
+  std::filesystem::create_directories(folder);
+  std::ofstream(folder / "cupboard.yml") << "%YAML:1.0\n---\nname: cupboard\nmodel:\n  image: \"no-such-label.png\"\n"
+                                            "  width: 0.2\nbox:\n  min: [0, 0, 0]\n  max: [0.2, 0.2, 0.1]\n";
+  NamingService naming(scratch.path() / "names");
+  const test::CliRun r = test::runCli("serve --skills DefineROI --naming " + naming.address() + " --catalogue " +
+                                          folder.string(),
+                                      scratch.path());
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_EQ(r.out.find("READY"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("the catalogue's container 'cupboard' cannot be served: model image '" +
+                       (folder / "no-such-label.png").string() + "' of container 'cupboard' is missing or not an image"),
+            std::string::npos)
+      << r.err;
+}
+
+}  // namespace
+}  // namespace fv
