@@ -187,13 +187,27 @@ void fullViewRoi(Step& s) {
   s.said = "fallback path: the whole view " + toString(s.board.roi);
 }
 
+/// Where the World Model last saw `container`: its model image's corners.
+std::optional<ContainerLocator::Corners> lastSeen(WorldModel& world, const std::string& container) {
+  const std::optional<RoiRecord> roi = world.latestContainerRoi(container);
+  if (!roi || roi->corners.size() != 4) return std::nullopt;
+  ContainerLocator::Corners corners;
+  for (std::size_t k = 0; k < 4; ++k) corners[k] = {roi->corners[k].x, roi->corners[k].y};
+  return corners;
+}
+
+/// The container by its model image. DefineROI starts from the pose it
+/// remembers, else from where the World Model last saw the container (a
+/// restarted server confirms instead of searching), else it searches.
 void roiOfContainer(Step& s) {
   const AcquiredPair& pair = requireFrame(s);
-  const ContainerRoi roi = containerRoi(s.skills, pair.frame.left, pair.geometry, param(s.op, "container"), s.budget);
+  const std::string container = param(s.op, "container");
+  const ContainerRoi roi =
+      containerRoi(s.skills, pair.frame.left, pair.geometry, container, s.budget, lastSeen(s.world, container));
   s.board.roi = roi.rect;
   s.board.roiId = s.world.storeRoi(toRecord(roi, s.board.frameId));
   s.said = "container path: " + roi.name + " at " + toString(roi.rect) + " (" + std::to_string(roi.inliers) +
-           " inliers)";
+           " inliers, " + toString(roi.path) + ")";
 }
 
 void segmentOperation(Step& s) {

@@ -43,14 +43,16 @@ AcquiredPair acquirePair(SkillDirectory& skills, const CallBudget& budget) {
 }
 
 ContainerRoi containerRoi(SkillDirectory& skills, const cv::Mat& left, const RectifiedGeometry& geometry,
-                          const std::string& container, const CallBudget& budget) {
+                          const std::string& container, const CallBudget& budget,
+                          const std::optional<ContainerLocator::Corners>& lastSeen) {
   cv::Mat grey = left;
   if (left.channels() == 3) cv::cvtColor(left, grey, cv::COLOR_BGR2GRAY);
   const V::Image scene = corba::toIdl(grey);
   const V::Geometry camera = corba::toIdl(geometry);
+  const V::Points seen = corba::toIdl(lastSeen);
   V::ROI_var found = skills.call<V::DefineROI>(
       "DefineROI", budget.timeoutMs, budget.attempts,
-      [&](V::DefineROI_ptr s) { return s->fromContainer(scene, camera, container.c_str()); }, budget.onRetry);
+      [&](V::DefineROI_ptr s) { return s->fromContainer(scene, camera, container.c_str(), seen); }, budget.onRetry);
   return corba::toContainerRoi(found.in());
 }
 

@@ -16,7 +16,7 @@
 
 #include "camera/stereo_source.hpp"
 #include "client/skill_directory.hpp"
-#include "skills/container.hpp"
+#include "skills/container_locator.hpp"
 #include "skills/object_features.hpp"
 #include "skills/segmentation.hpp"
 #include "worldmodel/records.hpp"
@@ -41,9 +41,11 @@ struct AcquiredPair {
 
 AcquiredPair acquirePair(SkillDirectory& skills, const CallBudget& budget);
 
-/// `container`'s ROI in the left image of a pair with `geometry`.
+/// `container`'s ROI in the left image of a pair with `geometry`, tried
+/// first where it was `lastSeen` when DefineROI remembers no pose of its own.
 ContainerRoi containerRoi(SkillDirectory& skills, const cv::Mat& left, const RectifiedGeometry& geometry,
-                          const std::string& container, const CallBudget& budget);
+                          const std::string& container, const CallBudget& budget,
+                          const std::optional<ContainerLocator::Corners>& lastSeen = std::nullopt);
 
 /// DefineROI forgets `container`'s remembered pose ("": every one's).
 void forgetContainerPose(SkillDirectory& skills, const std::string& container, const CallBudget& budget);

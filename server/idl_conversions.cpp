@@ -351,6 +351,7 @@ ContainerRoi toContainerRoi(const V::ROI& roi) {
   }
   out.inliers = roi.inliers;
   out.confidence = roi.confidence;
+  out.path = toFindPath(roi.method.in());
   return out;
 }
 
@@ -364,6 +365,29 @@ V::ROI toIdl(const ContainerRoi& found) {
   out.inliers = found.inliers;
   out.confidence = found.confidence;
   out.iterations = 0;
+  out.method = toString(found.path);
+  return out;
+}
+
+std::optional<ContainerLocator::Corners> toCorners(const V::Points& points) {
+  if (points.length() == 0) return std::nullopt;
+  if (points.length() != 4)
+    throw InvalidInput("a container's last-seen corners are 4 points or none, got " +
+                       std::to_string(points.length()));
+  ContainerLocator::Corners out;
+  for (CORBA::ULong k = 0; k < 4; ++k) {
+    requireFinite(points[k].x, "last-seen corner x");
+    requireFinite(points[k].y, "last-seen corner y");
+    out[k] = {points[k].x, points[k].y};
+  }
+  return out;
+}
+
+V::Points toIdl(const std::optional<ContainerLocator::Corners>& corners) {
+  V::Points out;
+  if (!corners) return out;
+  out.length(4);
+  for (CORBA::ULong k = 0; k < 4; ++k) out[k] = {(*corners)[k].x, (*corners)[k].y};
   return out;
 }
 

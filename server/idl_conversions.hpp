@@ -6,7 +6,7 @@
 #include <opencv2/core.hpp>
 
 #include "camera/stereo_source.hpp"
-#include "skills/container.hpp"
+#include "skills/container_locator.hpp"
 #include "idl/friend_vision.hh"
 #include "skills/object_features.hpp"
 #include "skills/segmentation.hpp"
@@ -72,6 +72,10 @@ RoiSource toRoiSource(V::RoiSource source);
 ContainerRoi toContainerRoi(const V::ROI& roi);
 /// What fromContainer answers for a found container.
 V::ROI toIdl(const ContainerRoi& roi);
+/// A container's last-seen corners from the wire: none (empty) or 4 finite
+/// points; InvalidInput otherwise.
+std::optional<ContainerLocator::Corners> toCorners(const V::Points& points);
+V::Points toIdl(const std::optional<ContainerLocator::Corners>& corners);
 
 /// The geometry of a rectified calibration, or all zero when there is none.
 V::StereoFrame toIdl(const StereoFrame& frame, const RectifiedGeometry& geometry);

@@ -10,6 +10,7 @@
 #include "skills/container_catalogue.hpp"
 #include "skills/data_paths.hpp"
 #include "skills/errors.hpp"
+#include "skills/vision_cycle.hpp"
 
 namespace fv {
 namespace {
@@ -51,6 +52,9 @@ bool needsSource(const std::vector<std::string>& skills) {
 /// `source` is the one configured source of the process, for AcquireStereo.
 PortableServer::Servant makeServant(const std::string& skill, const ServeRequest& request, ConfiguredSource& source,
                                     Servants& servants) {
+  // Each skill's first call is paid for here, before READY: the first cycle
+  // after READY costs what a later one does (docs/results.md).
+  if (skill == "ClosedLoopSegment" || skill == "ExtractFeatures") warmUpCycle();
   if (skill == "ClosedLoopSegment") return servants.make<corba::ClosedLoopSegmentServant>();
   if (skill == "ExtractFeatures") return servants.make<corba::ExtractFeaturesServant>();
   if (skill == "WorldModel") {
@@ -61,7 +65,11 @@ PortableServer::Servant makeServant(const std::string& skill, const ServeRequest
   // Every model of the catalogue is built here, before READY: a container
   // that cannot be served stops the start with its reason, and the first
   // find costs what a later one does.
-  if (skill == "DefineROI") return servants.make<corba::DefineROIServant>(loadContainerLocator(request.catalogue.empty() ? catalogueDir() : request.catalogue));
+  if (skill == "DefineROI") {
+    auto containers = loadContainerLocator(request.catalogue.empty() ? catalogueDir() : request.catalogue);
+    containers->warmUp();
+    return servants.make<corba::DefineROIServant>(std::move(containers));
+  }
   // Opened before READY: a camera that is not there fails the start, and
   // the first acquire() does not pay for opening (or rendering) it.
   source.source->open();

@@ -124,10 +124,12 @@ char* AcquireStereoServant::sourceDescription() {
 DefineROIServant::DefineROIServant(std::shared_ptr<ContainerLocator> containers)
     : core_("DefineROI"), containers_(std::move(containers)) {}
 
-V::ROI* DefineROIServant::fromContainer(const V::Image& scene, const V::Geometry& camera, const char* container) {
+V::ROI* DefineROIServant::fromContainer(const V::Image& scene, const V::Geometry& camera, const char* container,
+                                        const V::Points& lastSeen) {
   return core_.run(SkillCore::kInvalidArgument | SkillCore::kNotFound, [&] {
     const cv::Mat image = toMat(scene, "scene");
-    return new V::ROI(toIdl(containerRoiStep(*containers_, container, image, toGeometry(camera))));
+    return new V::ROI(
+        toIdl(containerRoiStep(*containers_, container, image, toGeometry(camera), toCorners(lastSeen))));
   });
 }
 
@@ -150,6 +152,7 @@ V::ROI* DefineROIServant::fromPixel(const V::Image& scene, CORBA::Long x, CORBA:
     out->inliers = 0;
     out->confidence = 1.0;
     out->iterations = found.iterations;
+    out->method = "click";
     return out;
   });
 }

@@ -127,7 +127,7 @@ class DefineROIServant : public POA_FRIEND::Vision::DefineROI {
   ::FRIEND::Vision::SkillState state() override { return core_.state(); }
   char* version() override { return CORBA::string_dup(skillVersion()); }
   ::FRIEND::Vision::ROI* fromContainer(const ::FRIEND::Vision::Image& scene, const ::FRIEND::Vision::Geometry& camera,
-                                       const char* container) override;
+                                       const char* container, const ::FRIEND::Vision::Points& lastSeen) override;
   void forgetPose(const char* container) override;
   ::FRIEND::Vision::ROI* fromPixel(const ::FRIEND::Vision::Image& scene, CORBA::Long x, CORBA::Long y) override;
 

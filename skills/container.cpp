@@ -398,6 +398,8 @@ ContainerModel::ContainerModel(ContainerSpec spec, const cv::Mat& image) : spec_
 
 cv::Size ContainerModel::imageSize() const { return features_->levels.front().size(); }
 
+const cv::Mat& ContainerModel::greyImage() const { return features_->levels.front(); }
+
 cv::Size2d ContainerModel::metricSize() const {
   const cv::Size s = imageSize();
   const double h = spec_.modelHeight > 0.0 ? spec_.modelHeight : spec_.modelWidth * s.height / s.width;
@@ -423,6 +425,12 @@ const char* toString(FindPath path) {
     case FindPath::FullResolution: return "full-resolution";
   }
   return "?";
+}
+
+FindPath toFindPath(const std::string& name) {
+  for (FindPath p : {FindPath::Confirm, FindPath::Pyramid, FindPath::FullResolution})
+    if (name == toString(p)) return p;
+  throw InvalidInput("unknown container search path '" + name + "' (confirm, pyramid or full-resolution)");
 }
 
 ContainerRoi findContainer(const ContainerModel& model, const cv::Mat& scene,

@@ -60,6 +60,8 @@ class ContainerModel {
 
   const ContainerSpec& spec() const { return spec_; }
   cv::Size imageSize() const;
+  /// The model image in grey, as its features were computed from it.
+  const cv::Mat& greyImage() const;
   /// The model image's width and height in metres.
   cv::Size2d metricSize() const;
 
@@ -79,6 +81,8 @@ ContainerSpec modelOnlySpec(const std::string& modelImage, double modelWidth = 0
 
 enum class FindPath { Confirm, Pyramid, FullResolution };
 const char* toString(FindPath path);
+/// "confirm", "pyramid" or "full-resolution"; InvalidInput for anything else.
+FindPath toFindPath(const std::string& name);
 
 struct FindOptions {
   int minInliers = 15;           ///< fewer: NotFound

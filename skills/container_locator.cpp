@@ -1,9 +1,34 @@
 #include "skills/container_locator.hpp"
 
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
 #include "skills/container_catalogue.hpp"
 #include "skills/errors.hpp"
 
 namespace fv {
+namespace {
+
+/// The model-to-scene homography that puts the model image's corners at
+/// `corners` (a degenerate one is refused by the confirm step, which then
+/// searches).
+cv::Matx33d homographyOf(const ContainerModel& model, const ContainerLocator::Corners& corners) {
+  const cv::Size size = model.imageSize();
+  const std::vector<cv::Point2f> from{{0.f, 0.f}, {float(size.width), 0.f}, {float(size.width), float(size.height)},
+                                      {0.f, float(size.height)}};
+  std::vector<cv::Point2f> to;
+  for (const cv::Point2d& p : corners) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || std::abs(p.x) > 1e6 || std::abs(p.y) > 1e6)
+      throw InvalidInput("a last-seen corner of container '" + model.spec().name + "' is not a pixel position");
+    to.emplace_back(float(p.x), float(p.y));
+  }
+  const cv::Mat h = cv::getPerspectiveTransform(from, to);
+  return cv::Matx33d(h);
+}
+
+}  // namespace
 
 Intrinsics intrinsicsOf(const RectifiedGeometry& geometry, const cv::Size& imageSize) {
   if (!geometry.known()) return Intrinsics::defaultFor(imageSize);
@@ -27,6 +52,20 @@ ContainerLocator::ContainerLocator(std::vector<ContainerSpec> catalogue,
   }
 }
 
+void ContainerLocator::warmUp() const {
+  for (const auto& [name, model] : models_) {
+    const cv::Mat& image = model->greyImage();
+    cv::Mat canvas(std::max(768, image.rows + 2), std::max(1024, image.cols + 2), CV_8UC1, cv::Scalar(128));
+    image.copyTo(canvas(cv::Rect((canvas.cols - image.cols) / 2, (canvas.rows - image.rows) / 2, image.cols,
+                                 image.rows)));
+    try {
+      findContainer(*model, canvas);
+    } catch (const NotFound&) {
+      // A model that is not found even in its own image still warmed the path.
+    }
+  }
+}
+
 std::vector<std::string> ContainerLocator::names() const {
   std::vector<std::string> out;
   for (const auto& [name, model] : models_) out.push_back(name);
@@ -34,7 +73,7 @@ std::vector<std::string> ContainerLocator::names() const {
 }
 
 ContainerRoi ContainerLocator::find(const std::string& container, const cv::Mat& scene,
-                                    const RectifiedGeometry& geometry) {
+                                    const RectifiedGeometry& geometry, const std::optional<Corners>& lastSeen) {
   const ContainerModel& model = *models_.at(findSpec(catalogue_, container).name);
   const Intrinsics intrinsics = intrinsicsOf(geometry, scene.size());
   FindOptions options;
@@ -42,6 +81,7 @@ ContainerRoi ContainerLocator::find(const std::string& container, const cv::Mat&
     std::lock_guard<std::mutex> lock(mutex_);
     if (const auto pose = lastPose_.find(container); pose != lastPose_.end()) options.prior = pose->second;
   }
+  if (!options.prior && lastSeen) options.prior = homographyOf(model, *lastSeen);
   const ContainerRoi found = findContainer(model, scene, intrinsics, options);
   std::lock_guard<std::mutex> lock(mutex_);
   lastPose_[container] = found.homography;

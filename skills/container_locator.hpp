@@ -9,6 +9,8 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -33,14 +35,27 @@ class ContainerLocator {
   /// configuration error found at start, not a caller's bad input later.
   ContainerLocator(std::vector<ContainerSpec> catalogue, const std::map<std::string, cv::Mat>& modelImages = {});
 
+  /// One whole-scene search of every model in a 1024x768 canvas holding its
+  /// own image, nothing remembered: the first search of a process pays for
+  /// OpenCV's lazy set-up (SIFT's pyramid buffers, the matcher, the thread
+  /// pool), which a server does before READY instead of in its first cycle.
+  void warmUp() const;
+
   /// The names of the catalogue's containers, sorted.
   std::vector<std::string> names() const;
 
+  /// Where a container was last seen: the model image's corners in the
+  /// scene (ContainerRoi::corners), as the World Model keeps them.
+  using Corners = std::array<cv::Point2d, 4>;
+
   /// `container` in `scene` (a rectified left image, grey or BGR), posed
-  /// with the pair's `geometry`; the last pose found is the prior. Throws
-  /// InvalidInput for an unknown name (listing the names there are) or a
-  /// bad scene, NotFound when the model is not there. Thread-safe.
-  ContainerRoi find(const std::string& container, const cv::Mat& scene, const RectifiedGeometry& geometry);
+  /// with the pair's `geometry`. The prior is the last pose this locator
+  /// found, else `lastSeen` (after a restart, the World Model's memory),
+  /// else none (a whole-scene search). Throws InvalidInput for an unknown
+  /// name (listing the names there are), a bad scene or non-finite corners,
+  /// NotFound when the model is not there. Thread-safe.
+  ContainerRoi find(const std::string& container, const cv::Mat& scene, const RectifiedGeometry& geometry,
+                    const std::optional<Corners>& lastSeen = std::nullopt);
 
   /// Forgets the remembered pose of `container` ("": of every container):
   /// its next find searches the whole scene. InvalidInput for an unknown name.

@@ -1,13 +1,16 @@
 #include "skills/vision_cycle.hpp"
 
+#include <opencv2/imgproc.hpp>
+
 #include "skills/colour.hpp"
 #include "skills/errors.hpp"
 
 namespace fv {
 
 ContainerRoi containerRoiStep(ContainerLocator& containers, const std::string& container, const cv::Mat& left,
-                              const RectifiedGeometry& geometry) {
-  return containers.find(container, left, geometry);
+                              const RectifiedGeometry& geometry,
+                              const std::optional<ContainerLocator::Corners>& lastSeen) {
+  return containers.find(container, left, geometry, lastSeen);
 }
 
 Segmentation segmentStep(const cv::Mat& crop, const cv::Point& origin, const SegmentationOptions& options) {
@@ -41,6 +44,13 @@ CycleResult runCycle(const cv::Mat& left, const cv::Mat& right, const cv::Rect& 
                        " but the left one " + std::to_string(left.cols) + "x" + std::to_string(left.rows));
   out.features = featuresStep(out.segmentation, right(band), band, geometry);
   return out;
+}
+
+void warmUpCycle() {
+  cv::Mat left(96, 128, CV_8UC3, cv::Scalar(200, 200, 200)), right = left.clone();
+  cv::rectangle(left, cv::Rect(40, 20, 40, 50), cv::Scalar(40, 160, 60), cv::FILLED);
+  cv::rectangle(right, cv::Rect(36, 20, 40, 50), cv::Scalar(40, 160, 60), cv::FILLED);
+  runCycle(left, right, cv::Rect({0, 0}, left.size()), RectifiedGeometry{500.0, 64.0, 48.0, 0.1});
 }
 
 }  // namespace fv

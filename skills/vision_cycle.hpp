@@ -17,9 +17,11 @@
 namespace fv {
 
 /// DefineROI by container: `container` found in the rectified left image
-/// and posed with the pair's geometry (ContainerLocator::find).
+/// and posed with the pair's geometry, from where it was last seen when
+/// known (ContainerLocator::find).
 ContainerRoi containerRoiStep(ContainerLocator& containers, const std::string& container, const cv::Mat& left,
-                              const RectifiedGeometry& geometry);
+                              const RectifiedGeometry& geometry,
+                              const std::optional<ContainerLocator::Corners>& lastSeen = std::nullopt);
 
 /// ClosedLoopSegment: segments the whole of `crop`, the ROI cut out of a
 /// frame at `origin`; the result (ROI, blobs) is in the frame's
@@ -43,5 +45,11 @@ struct CycleResult {
 /// InvalidInput for a ROI outside the frame or a frame without colour.
 CycleResult runCycle(const cv::Mat& left, const cv::Mat& right, const cv::Rect& roi,
                      const RectifiedGeometry& geometry, const SegmentationOptions& options = {});
+
+/// One cycle on a small made-up pair (a coloured square, seen 4 px apart),
+/// whose result is dropped: the first segmentation and stereo measurement
+/// of a process pay for their tables and buffers, which a server does
+/// before READY instead of in its first cycle.
+void warmUpCycle();
 
 }  // namespace fv

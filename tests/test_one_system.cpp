@@ -46,10 +46,12 @@ class ServedSkills {
     std::replace(name.begin(), name.end(), '/', '-');
     scratch_ = std::make_unique<test::ScratchDir>("one-system-" + name);
     naming_ = std::make_unique<NamingService>(scratch_->path() / "names");
-    std::vector<std::string> command{FV_CLI, "serve", "--naming", naming_->address()};
-    command.insert(command.end(), args.begin(), args.end());
-    server_ = ChildProcess(command, (scratch_->path() / "serve.log").string());
-    ready_ = server_.waitForLine("READY", 60s);
+    start(args);
+  }
+  /// Stops the server by its pid and starts another with `args`: a restart.
+  void restartServer(const std::vector<std::string>& args) {
+    server_.stop();
+    start(args);
   }
   bool ready() const { return !ready_.empty(); }
   std::string address() const { return naming_->address(); }
@@ -57,10 +59,18 @@ class ServedSkills {
   test::CliRun cli(const std::string& args) const { return test::runCli(args, scratch_->path()); }
 
  private:
+  void start(const std::vector<std::string>& args) {
+    std::vector<std::string> command{FV_CLI, "serve", "--naming", naming_->address()};
+    command.insert(command.end(), args.begin(), args.end());
+    server_ = ChildProcess(command, (scratch_->path() / ("serve-" + std::to_string(++starts_) + ".log")).string());
+    ready_ = server_.waitForLine("READY", 60s);
+  }
+
   std::unique_ptr<test::ScratchDir> scratch_;
   std::unique_ptr<NamingService> naming_;
   ChildProcess server_;
   std::string ready_;
+  int starts_ = 0;
 };
 
 // ---- the evaluate table, in process and distributed ----
@@ -180,7 +190,7 @@ cv::Rect servedFridgeBox(const RenderedScene& rendered, const V::Geometry& geome
   corba::DefineROIServant servant(loadContainerLocator(catalogueDir()));
   cv::Mat grey;
   cv::cvtColor(rendered.left, grey, cv::COLOR_BGR2GRAY);
-  V::ROI_var roi = servant.fromContainer(corba::toIdl(grey), geometry, "fridge");
+  V::ROI_var roi = servant.fromContainer(corba::toIdl(grey), geometry, "fridge", V::Points());
   return corba::toRect(roi->box);
 }
 
@@ -195,6 +205,62 @@ TEST(OneSystem, DefineROIPosesTheContainerWithTheFramesOwnFocalLength) {
   // assume 820 px: the box lands elsewhere, which is why it must travel.
   const cv::Rect assumed = servedFridgeBox(rendered, V::Geometry{0, 0, 0, 0});
   EXPECT_LT(boxOverlap(assumed, truth), 0.9) << "assumed " << assumed << ", truth " << truth;
+}
+
+TEST(OneSystem, AFreshLocatorStartsFromWhereTheContainerWasLastSeen) {
+  const RenderedScene rendered = renderScene(loadBuiltinScene("fridge"), lightingByName("cool"));
+  const RectifiedGeometry geometry = geometryOf(*rendered.calibration);
+  const ContainerRoi first = loadContainerLocator(catalogueDir())->find("fridge", rendered.left, geometry);
+  EXPECT_EQ(first.path, FindPath::Pyramid);  // nothing known: a search
+  // A restarted server: its locator knows nothing, the World Model the corners.
+  const ContainerRoi again = loadContainerLocator(catalogueDir())->find("fridge", rendered.left, geometry, first.corners);
+  EXPECT_EQ(again.path, FindPath::Confirm);
+  EXPECT_GE(boxOverlap(again.rect, rendered.truth.containerBoxLeft), 0.95);
+  // Corners far from where it is now (the fridge was moved): a search finds it.
+  ContainerLocator::Corners elsewhere = first.corners;
+  for (cv::Point2d& p : elsewhere) p += cv::Point2d(300, 200);
+  const ContainerRoi moved = loadContainerLocator(catalogueDir())->find("fridge", rendered.left, geometry, elsewhere);
+  EXPECT_EQ(moved.path, FindPath::Pyramid);
+  EXPECT_GE(boxOverlap(moved.rect, rendered.truth.containerBoxLeft), 0.95);
+}
+
+TEST(OneSystem, ARestartedDefineROIConfirmsFromTheWorldModelInsteadOfSearching) {
+  ServedSkills skills({});
+  ASSERT_TRUE(skills.ready());
+  const std::string db = (skills.scratch() / "world.db").string();
+  const std::string run = "run serve-a-drink --phase monitor --naming " + skills.address() + " --db " + db;
+  const test::CliRun first = skills.cli(run);
+  ASSERT_EQ(first.code, 0) << first.out << first.err;
+  EXPECT_NE(first.out.find("inliers, pyramid)"), std::string::npos) << first.out;
+  skills.restartServer({});
+  const test::CliRun second = skills.cli(run);
+  ASSERT_EQ(second.code, 0) << second.out << second.err;
+  EXPECT_NE(second.out.find("inliers, confirm)"), std::string::npos) << second.out;
+  EXPECT_EQ(second.out.find("inliers, pyramid)"), std::string::npos) << second.out;
+}
+
+TEST(OneSystem, LastSeenCornersThatAreNotFourFinitePointsAreRefused) {
+  corba::DefineROIServant servant(loadContainerLocator(catalogueDir()));
+  const RenderedScene rendered = renderScene(loadBuiltinScene("fridge"), lightingByName("neutral"));
+  cv::Mat grey;
+  cv::cvtColor(rendered.left, grey, cv::COLOR_BGR2GRAY);
+  V::Points three;
+  three.length(3);
+  V::Points notANumber;
+  notANumber.length(4);
+  notANumber[2].x = std::nan("");
+  const V::Geometry geometry = corba::toIdl(geometryOf(*rendered.calibration));
+  for (const auto& [points, reason] :
+       {std::pair{three, "a container's last-seen corners are 4 points or none, got 3"},
+        std::pair{notANumber, "last-seen corner x is not a finite number"}}) {
+    try {
+      V::ROI_var never = servant.fromContainer(corba::toIdl(grey), geometry, "fridge", points);
+      ADD_FAILURE() << "expected InvalidArgument for " << reason;
+    } catch (const V::InvalidArgument& e) {
+      EXPECT_STREQ(e.reason.in(), reason);
+    }
+  }
+  EXPECT_EQ(servant.state(), V::IDLE);  // bad input leaves the skill as it was
 }
 
 // ---- the catalogue and the default serve ----
@@ -226,7 +292,7 @@ TEST(OneSystem, EveryContainerOfTheCatalogueIsServedByTheDefaultServe) {
       if (grey.channels() == 3) cv::cvtColor(c.scene, grey, cv::COLOR_BGR2GRAY);
       const V::Geometry geometry =
           c.truth.empty() ? V::Geometry{0, 0, 0, 0} : corba::toIdl(geometryOf(syntheticCalibration()));
-      V::ROI_var found = roi->fromContainer(corba::toIdl(grey), geometry, c.container.c_str());
+      V::ROI_var found = roi->fromContainer(corba::toIdl(grey), geometry, c.container.c_str(), V::Points());
       EXPECT_EQ(std::string(found->container.in()), c.container);
       EXPECT_GE(found->inliers, 15) << c.container;
       if (!c.truth.empty()) {
@@ -234,7 +300,7 @@ TEST(OneSystem, EveryContainerOfTheCatalogueIsServedByTheDefaultServe) {
       }
     }
     try {
-      roi->fromContainer(corba::toIdl(cv::Mat(64, 64, CV_8UC1, cv::Scalar(0))), V::Geometry{0, 0, 0, 0}, "shelf");
+      roi->fromContainer(corba::toIdl(cv::Mat(64, 64, CV_8UC1, cv::Scalar(0))), V::Geometry{0, 0, 0, 0}, "shelf", V::Points());
       ADD_FAILURE() << "expected InvalidArgument";
     } catch (const V::InvalidArgument& e) {
       EXPECT_STREQ(e.reason.in(), "no container 'shelf' in the catalogue; it has: box, fridge, book-shelf");

@@ -47,6 +47,27 @@ TEST_F(WorldModelQuery, AnEmptyLatestLookMeansTheContainerIsEmpty) {
   EXPECT_TRUE(wm.latestObjectsIn("fridge").empty());
 }
 
+TEST_F(WorldModelQuery, WhereAContainerWasLastSeenIsItsLatestContainerRoi) {
+  EXPECT_FALSE(wm.latestContainerRoi("fridge").has_value());
+  const RowId frame = wm.storeFrame(test::sampleFrame());
+  wm.storeRoi(test::sampleRoi(frame, "fridge"));
+  RoiRecord later = test::sampleRoi(frame, "fridge");
+  later.rect = {110, 55, 300, 200};
+  const RowId latest = wm.storeRoi(later);
+  wm.storeRoi(test::sampleRoi(frame, "shelf"));
+  RoiRecord clicked = test::sampleRoi(frame, "fridge");  // a click names no container pose
+  clicked.source = RoiSource::Pixel;
+  clicked.corners.clear();
+  wm.storeRoi(clicked);
+  const std::optional<RoiRecord> seen = wm.latestContainerRoi("fridge");
+  ASSERT_TRUE(seen.has_value());
+  EXPECT_EQ(seen->id, latest);
+  EXPECT_EQ(seen->rect.x, 110);
+  ASSERT_EQ(seen->corners.size(), 4u);
+  EXPECT_EQ(seen->corners[1].x, 400.0 / 3.0);
+  EXPECT_FALSE(wm.latestContainerRoi("microwave").has_value());
+}
+
 TEST_F(WorldModelQuery, ByClassAndColourNewestFirstWithLimit) {
   const auto a = lookInto(wm, "fridge", {sampleObject("red", "bottle"), sampleObject("blue", "glass")});
   const auto b = lookInto(wm, "tray", {sampleObject("red", "glass"), sampleObject("red", "bottle")});

@@ -82,6 +82,10 @@ class WorldModel {
   RunRecord run(RowId id);
   FrameRecord frame(RowId id);
   RoiRecord roi(RowId id);
+  /// The latest ROI of `container` found by its model image: where the
+  /// container was last seen (its `corners` are the model image's corners
+  /// in that frame). Empty when it never was.
+  std::optional<RoiRecord> latestContainerRoi(const std::string& container);
   SegmentationRecord segmentation(RowId id);
   std::vector<ObjectRecord> objectsOf(RowId segmentation);
   std::vector<PhaseRecord> phasesOf(RowId run);

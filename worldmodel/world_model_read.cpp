@@ -176,6 +176,13 @@ RoiRecord WorldModel::roi(RowId id) {
   return roi;
 }
 
+std::optional<RoiRecord> WorldModel::latestContainerRoi(const std::string& container) {
+  Statement row(impl_->db, "SELECT id FROM rois WHERE container = ?1 AND source = 'container' ORDER BY id DESC LIMIT 1");
+  row.bindAll(container);
+  if (!row.step()) return std::nullopt;
+  return roi(row.int64(0));
+}
+
 SegmentationRecord WorldModel::segmentation(RowId id) {
   Statement row(impl_->db,
                 "SELECT id, frame, roi, mode, width, characteristic, stored_at FROM segmentations "
