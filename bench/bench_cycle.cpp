@@ -157,21 +157,21 @@ struct CorbaCycle {
 
 void corbaAcquire(Fixture& f, CorbaCycle& c) {
   c.pair = fv::acquirePair(*f.skills, {kAcquireMs, kAcquireAttempts, {}});
-  c.frameId = f.corbaWorld->storeFrame(fv::frameRecordOf(c.pair.frame, "AcquireStereo"));
+  c.frameId = f.corbaWorld->storeFrame(fv::frameRecordOf(c.pair.frame, c.pair.pixels.size(), "AcquireStereo"));
 }
 
 void corbaRoi(Fixture& f, CorbaCycle& c) {
-  c.found = fv::containerRoi(*f.skills, c.pair.frame.left, c.pair.geometry, kContainer, {kRoiMs, kRoiAttempts, {}});
+  c.found = fv::containerRoi(*f.skills, c.pair.pixels, c.pair.geometry, kContainer, {kRoiMs, kRoiAttempts, {}});
   c.roiId = f.corbaWorld->storeRoi(fv::toRecord(c.found, c.frameId));
 }
 
 void corbaSegment(Fixture& f, CorbaCycle& c) {
-  c.segmentation = fv::segmentRoi(*f.skills, c.pair.frame.left, c.found.rect, fv::SegmentationOptions{},
+  c.segmentation = fv::segmentRoi(*f.skills, c.pair.pixels, c.found.rect, fv::SegmentationOptions{},
                                   {kSegmentMs, kSegmentAttempts, {}});
 }
 
 void corbaFeatures(Fixture& f, CorbaCycle& c) {
-  c.features = fv::extractFeatures(*f.skills, c.pair.frame.right, c.pair.geometry, c.segmentation,
+  c.features = fv::extractFeatures(*f.skills, c.pair.pixels, c.pair.geometry, c.segmentation,
                                    {kFeaturesMs, kFeaturesAttempts, {}});
 }
 
@@ -183,17 +183,20 @@ void corbaStore(Fixture& f, CorbaCycle& c) {
                  .objects.size();
 }
 
-/// What the skill calls of one cycle put on the wire (client/skill_calls.cpp
-/// sends these): CDR bytes of each request's arguments.
+/// What the skill calls of one cycle put on the wire between this client
+/// and the skills (client/skill_calls.cpp sends these): CDR bytes of each
+/// request's arguments and reply. The pixels stay in AcquireStereo's ring:
+/// the skills of this benchmark's one `serve` read them in memory.
 struct Payloads {
   double acquireReceived, roiSent, roiReceived, segmentSent, segmentReceived, featuresSent, featuresReceived;
+  double total() const {
+    return acquireReceived + roiSent + roiReceived + segmentSent + segmentReceived + featuresSent + featuresReceived;
+  }
 };
 
 /// The CDR sizes of what the calls sent and got, from the same conversions.
 Payloads payloadsOf(const CorbaCycle& c) {
-  const cv::Mat& left = c.pair.frame.left;
-  cv::Mat grey;
-  cv::cvtColor(left, grey, cv::COLOR_BGR2GRAY);
+  const fv::PairSource& pair = c.pair.pixels;
   const cv::Rect roi = c.found.rect;
   const cv::Rect band = fv::rightBandFor(roi);
   const V::Geometry geometry = fv::corba::toIdl(c.pair.geometry);
@@ -201,14 +204,15 @@ Payloads payloadsOf(const CorbaCycle& c) {
   V::FeatureList features;
   features.length(static_cast<CORBA::ULong>(c.features.size()));
   for (std::size_t k = 0; k < c.features.size(); ++k) features[k] = fv::corba::toIdl(c.features[k]);
-  return {cdrBytes(fv::corba::toIdl(c.pair.frame, c.pair.geometry)),
-          cdrBytes(fv::corba::toIdl(grey)) + cdrBytes(geometry) + cdrBytes(kContainer),
+  return {cdrBytes(*pair.heldInfo()),
+          cdrBytes(pair.input(V::LEFT, cv::Rect({0, 0}, pair.size()), V::GRAY8)) + cdrBytes(geometry) +
+              cdrBytes(kContainer) + cdrBytes(fv::corba::toIdl(std::optional<fv::ContainerLocator::Corners>(c.found.corners))),
           cdrBytes(fv::corba::toIdl(c.found)),
-          cdrBytes(fv::corba::toIdl(left(roi))) + cdrBytes(fv::corba::toIdl(roi)) +
+          cdrBytes(pair.input(V::LEFT, roi, V::BGR8)) + cdrBytes(fv::corba::toIdl(roi)) +
               cdrBytes(V::SegmentRequest{V::ROBUST, 20, false, {0, 0}}),
           cdrBytes(segmented),
-          cdrBytes(segmented) + cdrBytes(fv::corba::toIdl(c.pair.frame.right(band))) +
-              cdrBytes(fv::corba::toIdl(band)) + cdrBytes(geometry),
+          cdrBytes(segmented) + cdrBytes(pair.input(V::RIGHT, band, V::BGR8)) + cdrBytes(fv::corba::toIdl(band)) +
+              cdrBytes(geometry),
           cdrBytes(features)};
 }
 
@@ -259,6 +263,7 @@ void BM_CycleCorba(benchmark::State& state) {
   state.counters["segment_recv_B"] = wire.segmentReceived;
   state.counters["features_sent_B"] = wire.featuresSent;
   state.counters["features_recv_B"] = wire.featuresReceived;
+  state.counters["cycle_wire_B"] = wire.total();
   state.SetLabel("roi " + std::to_string(c.found.rect.width) + "x" + std::to_string(c.found.rect.height));
 }
 
@@ -274,7 +279,7 @@ struct InProcessTimes {
 std::size_t runInProcessCycle(Fixture& f, InProcessTimes& times, cv::Rect& rect) {
   auto t = Clock::now();
   const fv::StereoFrame frame = f.source->grab();
-  const fv::RowId frameId = f.localWorld->storeFrame(fv::frameRecordOf(frame, "synthetic"));
+  const fv::RowId frameId = f.localWorld->storeFrame(fv::frameRecordOf(frame, frame.left.size(), "synthetic"));
   times.acquire += msSince(t);
 
   t = Clock::now();

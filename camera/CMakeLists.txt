@@ -7,6 +7,7 @@ add_library(fv_camera
   calibration.cpp
   dc1394_source.cpp
   file_source.cpp
+  frame_store.cpp
   raw16.cpp
   rectifying_source.cpp
   scene.cpp

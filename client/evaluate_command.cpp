@@ -108,13 +108,14 @@ class DistributedCycles : public CycleRunner {
   void forgetPoses() override { forgetContainerPose(skills_, "", budget_); }
   ContainerRoi containerRoi(const std::string& container, const cv::Mat& left,
                             const RectifiedGeometry& geometry) override {
-    return fv::containerRoi(skills_, left, geometry, container, budget_);
+    return fv::containerRoi(skills_, PairSource::local(left, left), geometry, container, budget_);
   }
   CycleResult cycle(const cv::Mat& left, const cv::Mat& right, const cv::Rect& roi,
                     const RectifiedGeometry& geometry) override {
+    const PairSource pair = PairSource::local(left, right);
     CycleResult out;
-    out.segmentation = segmentRoi(skills_, left, roi, SegmentationOptions{}, budget_);
-    out.features = extractFeatures(skills_, right, geometry, out.segmentation, budget_);
+    out.segmentation = segmentRoi(skills_, pair, roi, SegmentationOptions{}, budget_);
+    out.features = extractFeatures(skills_, pair, geometry, out.segmentation, budget_);
     return out;
   }
 

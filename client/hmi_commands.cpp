@@ -88,13 +88,11 @@ void runClick(const HmiRequest& r) {
   withOrb(r, [&](SkillDirectory& skills) {
     const CallBudget budget{r.timeoutMs, 3, {}};
     const AcquiredPair pair = acquirePair(skills, budget);
-    const V::Image left = corba::toIdl(pair.frame.left);
-    V::ROI_var roi = skills.call<V::DefineROI>("DefineROI", r.timeoutMs, 3,
-                                              [&](V::DefineROI_ptr s) { return s->fromPixel(left, r.x, r.y); });
-    const cv::Rect box = corba::toRect(roi->box);
-    const Segmentation seg = segmentRoi(skills, pair.frame.left, box, SegmentationOptions{}, budget);
+    const ClickRoi roi = clickRoi(skills, pair.pixels, r.x, r.y, budget);
+    const cv::Rect box = roi.box;
+    const Segmentation seg = segmentRoi(skills, pair.pixels, box, SegmentationOptions{}, budget);
     nlohmann::json out = {{"roi", {{"x", box.x}, {"y", box.y}, {"width", box.width}, {"height", box.height}}},
-                          {"iterations", roi->iterations}, {"objects", nlohmann::json::array()}};
+                          {"iterations", roi.iterations}, {"objects", nlohmann::json::array()}};
     for (const SegmentedObject& o : seg.objects)
       out["objects"].push_back({{"color", o.colour}, {"interval", {o.interval.lo, o.interval.hi}}});
     if (r.json) {
@@ -102,7 +100,7 @@ void runClick(const HmiRequest& r) {
       return;
     }
     std::cout << "ROI " << box.x << "," << box.y << " " << box.width << "x" << box.height << " after "
-              << roi->iterations << " segmentations:";
+              << roi.iterations << " segmentations:";
     for (const auto& o : out["objects"]) std::cout << " " << o["color"].get<std::string>();
     std::cout << "\n";
   });

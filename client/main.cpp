@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <opencv2/core/utility.hpp>
 
+#include "camera/frame_store.hpp"
 #include "client/camera_commands.hpp"
 #include "client/roi_command.hpp"
 #include "client/demo_command.hpp"
@@ -66,6 +67,10 @@ void addServe(CLI::App& app, fv::ServeRequest& request) {
       ->default_val("synthetic");
   cmd->add_option("--calibration", request.calibration, "stereo calibration YAML for the source");
   cmd->add_option("--db", request.db, "World Model file: serve the WorldModel too");
+  cmd->add_option("--frames", request.frames,
+                  "AcquireStereo's ring: how many pairs it holds for the other skills (1-64)")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{1}, fv::FrameStore::kMaxCapacity));
   cmd->add_option("--db-max-pages", request.dbMaxPages,
                   "quota on the World Model file, in SQLite pages of 4 KiB (0: none); a store past it fails with StoreFailed")
       ->check(CLI::Validator(

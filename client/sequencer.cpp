@@ -167,7 +167,7 @@ const Segmentation& requireSegmentation(const Step& s) {
 
 void acquire(Step& s) {
   s.board.pair = acquirePair(s.skills, s.budget);
-  const FrameRecord frame = frameRecordOf(s.board.pair->frame, "AcquireStereo");
+  const FrameRecord frame = frameRecordOf(s.board.pair->frame, s.board.pair->pixels.size(), "AcquireStereo");
   s.board.frameId = s.world.storeFrame(frame);
   s.board.roi = cv::Rect(0, 0, frame.width, frame.height);
   s.said = std::to_string(frame.width) + "x" + std::to_string(frame.height) + " pair #" +
@@ -203,7 +203,7 @@ void roiOfContainer(Step& s) {
   const AcquiredPair& pair = requireFrame(s);
   const std::string container = param(s.op, "container");
   const ContainerRoi roi =
-      containerRoi(s.skills, pair.frame.left, pair.geometry, container, s.budget, lastSeen(s.world, container));
+      containerRoi(s.skills, pair.pixels, pair.geometry, container, s.budget, lastSeen(s.world, container));
   s.board.roi = roi.rect;
   s.board.roiId = s.world.storeRoi(toRecord(roi, s.board.frameId));
   s.said = "container path: " + roi.name + " at " + toString(roi.rect) + " (" + std::to_string(roi.inliers) +
@@ -220,7 +220,7 @@ void segmentOperation(Step& s) {
     options.seed = *s.board.recalled;
     seedNote = ", searched from the stored interval " + toString(*s.board.recalled);
   }
-  s.board.segmentation = segmentRoi(s.skills, pair.frame.left, s.board.roi, options, s.budget);
+  s.board.segmentation = segmentRoi(s.skills, pair.pixels, s.board.roi, options, s.budget);
   const std::vector<SegmentedObject>& objects = s.board.segmentation->objects;
   s.said = std::to_string(objects.size()) + " objects";
   for (std::size_t k = 0; k < objects.size(); ++k)
@@ -231,7 +231,7 @@ void segmentOperation(Step& s) {
 void featuresOperation(Step& s) {
   const Segmentation& seg = requireSegmentation(s);
   const AcquiredPair& pair = requireFrame(s);
-  s.board.features = extractFeatures(s.skills, pair.frame.right, pair.geometry, seg, s.budget);
+  s.board.features = extractFeatures(s.skills, pair.pixels, pair.geometry, seg, s.budget);
   int measured = 0;
   for (const auto& f : s.board.features) measured += f.metric.has_value();
   s.said = std::to_string(s.board.features.size()) + " objects, " + std::to_string(measured) + " measured in 3D";

@@ -3,7 +3,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "idl/friend_vision.hh"
+#include "camera/frame_store.hpp"
 #include "server/idl_conversions.hpp"
+#include "skills/colour.hpp"
 #include "skills/rect_text.hpp"
 #include "worldmodel/from_skills.hpp"
 
@@ -13,10 +15,10 @@ namespace V = ::FRIEND::Vision;
 
 namespace {
 
-cv::Rect insideImage(const cv::Rect& rect, const cv::Mat& image, const char* what) {
-  if ((rect & cv::Rect({0, 0}, image.size())) != rect || rect.empty())
+cv::Rect insideImage(const cv::Rect& rect, const cv::Size& image, const char* what) {
+  if ((rect & cv::Rect({0, 0}, image)) != rect || rect.empty())
     throw InvalidInput(std::string(what) + " " + toString(rect) + " is not inside the " +
-                       std::to_string(image.cols) + "x" + std::to_string(image.rows) + " image");
+                       std::to_string(image.width) + "x" + std::to_string(image.height) + " image");
   return rect;
 }
 
@@ -31,29 +33,82 @@ V::SegmentRequest toRequest(const SegmentationOptions& options) {
 
 }  // namespace
 
-AcquiredPair acquirePair(SkillDirectory& skills, const CallBudget& budget) {
-  std::shared_ptr<V::StereoFrame> reply(skills.call<V::AcquireStereo>(
-      "AcquireStereo", budget.timeoutMs, budget.attempts, [](V::AcquireStereo_ptr s) { return s->acquire(); },
-      budget.onRetry));
-  AcquiredPair out;
-  out.frame = corba::toStereoFrame(*reply);
-  out.geometry = corba::toGeometry(reply->pairGeometry);
-  out.reply = std::move(reply);
+PairSource PairSource::held(const V::FrameInfo& info) {
+  PairSource out;
+  out.size_ = cv::Size(static_cast<int>(info.width), static_cast<int>(info.height));
+  out.held_ = std::make_shared<const V::FrameInfo>(info);
   return out;
 }
 
-ContainerRoi containerRoi(SkillDirectory& skills, const cv::Mat& left, const RectifiedGeometry& geometry,
+PairSource PairSource::local(cv::Mat left, cv::Mat right) {
+  requireColourImage(left, "left image");
+  requireColourImage(right, "right image");
+  if (left.size() != right.size())
+    throw InvalidInput("the right image is " + std::to_string(right.cols) + "x" + std::to_string(right.rows) +
+                       " but the left one " + std::to_string(left.cols) + "x" + std::to_string(left.rows));
+  PairSource out;
+  out.size_ = left.size();
+  out.left_ = std::move(left);
+  out.right_ = std::move(right);
+  return out;
+}
+
+V::ImageInput PairSource::input(V::ImageSide side, const cv::Rect& region, V::PixelFormat format) const {
+  insideImage(region, size_, side == V::LEFT ? "the left region" : "the right region");
+  V::ImageInput in;
+  if (held_) {
+    in.held(V::HeldRegion{held_->frame, side, corba::toIdl(region), format});
+    return in;
+  }
+  const cv::Mat view = (side == V::LEFT ? left_ : right_)(region);
+  cv::Mat sent = view;
+  if (format == V::GRAY8) cv::cvtColor(view, sent, cv::COLOR_BGR2GRAY);
+  in.pixels(corba::toIdl(sent));
+  return in;
+}
+
+cv::Mat PairSource::pixels(V::ImageSide side, const cv::Rect& region, V::PixelFormat format) const {
+  const V::ImageInput in = input(side, region, format);
+  if (!held_) return corba::toMat(in.pixels(), "image").clone();
+  std::shared_ptr<V::Image> image;
+  try {
+    image.reset(held_->frame.source->pixels(held_->frame, side, corba::toIdl(region), format));
+  } catch (const V::FrameGone& e) {
+    throw FrameGone(e.reason.in());
+  }
+  return corba::toMat(*image, "image").clone();
+}
+
+AcquiredPair acquirePair(SkillDirectory& skills, const CallBudget& budget) {
+  V::FrameInfo_var info = skills.call<V::AcquireStereo>(
+      "AcquireStereo", budget.timeoutMs, budget.attempts, [](V::AcquireStereo_ptr s) { return s->acquire(); },
+      budget.onRetry);
+  AcquiredPair out;
+  out.frame = corba::toFrameFacts(info.in());
+  out.geometry = corba::toGeometry(info->pairGeometry);
+  out.pixels = PairSource::held(info.in());
+  return out;
+}
+
+ContainerRoi containerRoi(SkillDirectory& skills, const PairSource& pair, const RectifiedGeometry& geometry,
                           const std::string& container, const CallBudget& budget,
                           const std::optional<ContainerLocator::Corners>& lastSeen) {
-  cv::Mat grey = left;
-  if (left.channels() == 3) cv::cvtColor(left, grey, cv::COLOR_BGR2GRAY);
-  const V::Image scene = corba::toIdl(grey);
+  // SIFT needs no colour: the left image goes in grey, a third of the bytes.
+  const V::ImageInput scene = pair.input(V::LEFT, cv::Rect({0, 0}, pair.size()), V::GRAY8);
   const V::Geometry camera = corba::toIdl(geometry);
   const V::Points seen = corba::toIdl(lastSeen);
   V::ROI_var found = skills.call<V::DefineROI>(
       "DefineROI", budget.timeoutMs, budget.attempts,
       [&](V::DefineROI_ptr s) { return s->fromContainer(scene, camera, container.c_str(), seen); }, budget.onRetry);
   return corba::toContainerRoi(found.in());
+}
+
+ClickRoi clickRoi(SkillDirectory& skills, const PairSource& pair, int x, int y, const CallBudget& budget) {
+  const V::ImageInput scene = pair.input(V::LEFT, cv::Rect({0, 0}, pair.size()), V::BGR8);
+  V::ROI_var roi = skills.call<V::DefineROI>(
+      "DefineROI", budget.timeoutMs, budget.attempts, [&](V::DefineROI_ptr s) { return s->fromPixel(scene, x, y); },
+      budget.onRetry);
+  return {corba::toRect(roi->box), static_cast<int>(roi->iterations)};
 }
 
 void forgetContainerPose(SkillDirectory& skills, const std::string& container, const CallBudget& budget) {
@@ -66,9 +121,9 @@ void forgetContainerPose(SkillDirectory& skills, const std::string& container, c
       budget.onRetry);
 }
 
-Segmentation segmentRoi(SkillDirectory& skills, const cv::Mat& left, const cv::Rect& roi,
+Segmentation segmentRoi(SkillDirectory& skills, const PairSource& pair, const cv::Rect& roi,
                         const SegmentationOptions& options, const CallBudget& budget) {
-  const V::Image crop = corba::toIdl(left(insideImage(roi, left, "the ROI")));
+  const V::ImageInput crop = pair.input(V::LEFT, insideImage(roi, pair.size(), "the ROI"), V::BGR8);
   const V::Rect region = corba::toIdl(roi);
   const V::SegmentRequest request = toRequest(options);
   V::Segmentation_var found = skills.call<V::ClosedLoopSegment>(
@@ -77,11 +132,11 @@ Segmentation segmentRoi(SkillDirectory& skills, const cv::Mat& left, const cv::R
   return corba::toSegmentation(found.in());
 }
 
-std::vector<ObjectFeatures> extractFeatures(SkillDirectory& skills, const cv::Mat& right,
+std::vector<ObjectFeatures> extractFeatures(SkillDirectory& skills, const PairSource& pair,
                                             const RectifiedGeometry& geometry, const Segmentation& segmentation,
                                             const CallBudget& budget) {
-  const cv::Rect band = insideImage(rightBandFor(segmentation.roi), right, "the right band");
-  const V::Image rightBand = corba::toIdl(right(band));
+  const cv::Rect band = insideImage(rightBandFor(segmentation.roi), pair.size(), "the right band");
+  const V::ImageInput rightBand = pair.input(V::RIGHT, band, V::BGR8);
   const V::Rect bandRect = corba::toIdl(band);
   const V::Segmentation segmented = corba::toIdl(segmentation);
   const V::Geometry stereo = corba::toIdl(geometry);
@@ -93,13 +148,13 @@ std::vector<ObjectFeatures> extractFeatures(SkillDirectory& skills, const cv::Ma
   return out;
 }
 
-FrameRecord frameRecordOf(const StereoFrame& frame, const std::string& source) {
+FrameRecord frameRecordOf(const StereoFrame& frame, const cv::Size& size, const std::string& source) {
   FrameRecord record;
   record.stamp = toSeconds(frame.stamp);
   record.source = source;
   record.calibrationId = frame.calibrationId;
-  record.width = frame.left.cols;
-  record.height = frame.left.rows;
+  record.width = size.width;
+  record.height = size.height;
   return record;
 }
 

@@ -3,10 +3,12 @@
 // --naming` computes its table with them and the cycle benchmark measures
 // them: one home for what travels on each call, and the one place where
 // the client converts between IDL and project types (once a call, at the
-// boundary). Only what a skill needs goes on the wire: the left image in
-// grey with the pair's geometry to DefineROI (SIFT needs no colour: a
-// third of the bytes), the ROI's crop to ClosedLoopSegment, the right
-// image's band to ExtractFeatures.
+// boundary). Pixels cross the wire once: a pair AcquireStereo took stays
+// in its ring and only its handle travels through the client; each skill
+// reads the region it needs where the pair is held (the left image in grey
+// for DefineROI, the ROI's crop for ClosedLoopSegment, the right image's
+// band for ExtractFeatures). A client with a pair of its own (evaluate, an
+// HMI's photo) sends those regions inline instead.
 #include <functional>
 #include <memory>
 #include <string>
@@ -16,6 +18,7 @@
 
 #include "camera/stereo_source.hpp"
 #include "client/skill_directory.hpp"
+#include "idl/friend_vision.hh"
 #include "skills/container_locator.hpp"
 #include "skills/object_features.hpp"
 #include "skills/segmentation.hpp"
@@ -31,19 +34,44 @@ struct CallBudget {
   std::function<void(const std::string&)> onRetry;
 };
 
-/// A pair from AcquireStereo: its images are views into the reply's bytes,
-/// which `reply` keeps alive (no copy of 4.7 MB).
+/// Where a cycle's skills take their pixels from: a pair held by an
+/// AcquireStereo (a handle), or a pair in this process (sent inline).
+class PairSource {
+ public:
+  /// The pair `info` names, held where it was taken.
+  static PairSource held(const FRIEND::Vision::FrameInfo& info);
+  /// A pair of this process's own (8-bit BGR, one size).
+  static PairSource local(cv::Mat left, cv::Mat right);
+
+  cv::Size size() const { return size_; }
+  /// What a skill is sent for `region` of one image, in `format`.
+  FRIEND::Vision::ImageInput input(FRIEND::Vision::ImageSide side, const cv::Rect& region,
+                                   FRIEND::Vision::PixelFormat format) const;
+  /// The pixels of `region` of one image (fetched from the holder of a held
+  /// pair: for an HMI that shows the image). FrameGone when it left the ring.
+  cv::Mat pixels(FRIEND::Vision::ImageSide side, const cv::Rect& region, FRIEND::Vision::PixelFormat format) const;
+  /// What acquire answered for a held pair (null for a local one).
+  const FRIEND::Vision::FrameInfo* heldInfo() const { return held_.get(); }
+
+ private:
+  cv::Size size_;
+  std::shared_ptr<const FRIEND::Vision::FrameInfo> held_;  ///< empty for a local pair
+  cv::Mat left_, right_;
+};
+
+/// A pair from AcquireStereo: its facts (no pixels: `frame.left` and
+/// `frame.right` are empty), its geometry, and where its pixels are.
 struct AcquiredPair {
   StereoFrame frame;
   RectifiedGeometry geometry;  ///< all zero when the pair carries no calibration
-  std::shared_ptr<const void> reply;
+  PairSource pixels;
 };
 
 AcquiredPair acquirePair(SkillDirectory& skills, const CallBudget& budget);
 
 /// `container`'s ROI in the left image of a pair with `geometry`, tried
 /// first where it was `lastSeen` when DefineROI remembers no pose of its own.
-ContainerRoi containerRoi(SkillDirectory& skills, const cv::Mat& left, const RectifiedGeometry& geometry,
+ContainerRoi containerRoi(SkillDirectory& skills, const PairSource& pair, const RectifiedGeometry& geometry,
                           const std::string& container, const CallBudget& budget,
                           const std::optional<ContainerLocator::Corners>& lastSeen = std::nullopt);
 
@@ -53,16 +81,25 @@ void forgetContainerPose(SkillDirectory& skills, const std::string& container, c
 /// The segmentation of `roi` of the left image, asked for with `options`'
 /// mode, width and seed (the rest are the skill's, the same defaults as in
 /// process). InvalidInput when `roi` is not inside the image.
-Segmentation segmentRoi(SkillDirectory& skills, const cv::Mat& left, const cv::Rect& roi,
+Segmentation segmentRoi(SkillDirectory& skills, const PairSource& pair, const cv::Rect& roi,
                         const SegmentationOptions& options, const CallBudget& budget);
 
 /// The features of every segmented object, measured in 3D with the right
 /// image's band of the segmentation's ROI and the pair's geometry.
-std::vector<ObjectFeatures> extractFeatures(SkillDirectory& skills, const cv::Mat& right,
+std::vector<ObjectFeatures> extractFeatures(SkillDirectory& skills, const PairSource& pair,
                                             const RectifiedGeometry& geometry, const Segmentation& segmentation,
                                             const CallBudget& budget);
 
-/// The World Model's record of a pair taken by `source` (e.g. "AcquireStereo").
-FrameRecord frameRecordOf(const StereoFrame& frame, const std::string& source);
+/// The ROI DefineROI defines around the object under pixel (x, y) of the
+/// pair's left image (the HMI's click): box and closed-loop iterations.
+struct ClickRoi {
+  cv::Rect box;
+  int iterations = 0;
+};
+ClickRoi clickRoi(SkillDirectory& skills, const PairSource& pair, int x, int y, const CallBudget& budget);
+
+/// The World Model's record of a pair of `size` taken by `source` (e.g.
+/// "AcquireStereo").
+FrameRecord frameRecordOf(const StereoFrame& frame, const cv::Size& size, const std::string& source);
 
 }  // namespace fv

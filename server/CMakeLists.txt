@@ -1,6 +1,7 @@
 # Servants (thin: IDL <-> skills types, errors to IDL exceptions), ORB and
 # naming-service bootstrap, and `friend-vision serve`.
 add_library(fv_server
+  frame_access.cpp
   idl_conversions.cpp
   orb_runtime.cpp
   serve.cpp

@@ -59,6 +59,14 @@ V::Image toIdl(const cv::Mat& image) {
   return out;
 }
 
+V::ImageInput inlineImage(const cv::Mat& image) { return inlineImage(toIdl(image)); }
+
+V::ImageInput inlineImage(const V::Image& image) {
+  V::ImageInput in;
+  in.pixels(image);
+  return in;
+}
+
 V::RunLengthMask toIdlMask(const cv::Mat& mask) {
   requireImage(mask, "a mask on the wire", {CV_8UC1}, EmptyImage::allowed);
   std::vector<CORBA::ULong> runs;
@@ -351,7 +359,9 @@ ContainerRoi toContainerRoi(const V::ROI& roi) {
   }
   out.inliers = roi.inliers;
   out.confidence = roi.confidence;
-  out.path = toFindPath(roi.method.in());
+  // A remote client that builds its own ROI (storeLook) may not say how it
+  // was found: the path then stays the default, a search.
+  if (*roi.method.in()) out.path = toFindPath(roi.method.in());
   return out;
 }
 
@@ -391,10 +401,14 @@ V::Points toIdl(const std::optional<ContainerLocator::Corners>& corners) {
   return out;
 }
 
-V::StereoFrame toIdl(const StereoFrame& frame, const RectifiedGeometry& geometry) {
-  V::StereoFrame out;
-  copyToIdl(frame.left, out.left);  // in place: an IDL struct's assignment copies
-  copyToIdl(frame.right, out.right);
+V::FrameInfo toFrameInfo(const StereoFrame& frame, const RectifiedGeometry& geometry, const std::string& store,
+                         std::uint64_t handle, V::AcquireStereo_ptr source) {
+  V::FrameInfo out;
+  out.frame.store = store.c_str();
+  out.frame.id = handle;
+  out.frame.source = V::AcquireStereo::_duplicate(source);
+  out.width = frame.left.cols;
+  out.height = frame.left.rows;
   out.stamp = toIdl(frame.stamp);
   out.frameNumber = frame.sequence;
   out.calibrationId = frame.calibrationId.c_str();
@@ -403,20 +417,15 @@ V::StereoFrame toIdl(const StereoFrame& frame, const RectifiedGeometry& geometry
   return out;
 }
 
-StereoFrame toStereoFrame(const V::StereoFrame& frame) {
+StereoFrame toFrameFacts(const V::FrameInfo& info) {
+  if (info.width == 0 || info.height == 0 || info.width > kMaxImageSide || info.height > kMaxImageSide)
+    throw InvalidInput("a frame of " + dims(info.width, info.height) + " pixels: expected 1.." +
+                       std::to_string(kMaxImageSide) + " a side");
   StereoFrame out;
-  out.left = toMat(frame.left, "left image");
-  out.right = toMat(frame.right, "right image");
-  if (out.left.type() != CV_8UC3 || out.right.type() != CV_8UC3)
-    throw InvalidInput("a stereo pair must be BGR8, got " + cv::typeToString(out.left.type()) + " and " +
-                       cv::typeToString(out.right.type()));
-  if (out.left.size() != out.right.size())
-    throw InvalidInput("the right image is " + dims(out.right.cols, out.right.rows) + " but the left one " +
-                       dims(out.left.cols, out.left.rows));
-  out.stamp = toTimePoint(frame.stamp);
-  out.sequence = frame.frameNumber;
-  out.calibrationId = frame.calibrationId.in();
-  out.rectified = frame.rectified;
+  out.stamp = toTimePoint(info.stamp);
+  out.sequence = info.frameNumber;
+  out.calibrationId = info.calibrationId.in();
+  out.rectified = info.rectified;
   return out;
 }
 

@@ -30,6 +30,11 @@ V::Image toIdl(const cv::Mat& image);
 /// copy: fill large members in place). `image` may be a ROI view.
 void copyToIdl(const cv::Mat& image, V::Image& out);
 
+/// An image sent inline (a caller with pixels of its own: an HMI's photo,
+/// evaluate's renderings, tests).
+V::ImageInput inlineImage(const cv::Mat& image);
+V::ImageInput inlineImage(const V::Image& image);
+
 /// The run-length code of a binary mask (0 / non-zero), see the IDL's Mask.
 V::RunLengthMask toIdlMask(const cv::Mat& mask);
 /// The 0/255 mask of `mask`: InvalidInput unless it has the size `expected`
@@ -77,10 +82,12 @@ V::ROI toIdl(const ContainerRoi& roi);
 std::optional<ContainerLocator::Corners> toCorners(const V::Points& points);
 V::Points toIdl(const std::optional<ContainerLocator::Corners>& corners);
 
-/// The geometry of a rectified calibration, or all zero when there is none.
-V::StereoFrame toIdl(const StereoFrame& frame, const RectifiedGeometry& geometry);
-/// A pair from the wire: its images are views of `frame`'s bytes (valid
-/// while it lives). InvalidInput unless both are BGR8 of one size.
-StereoFrame toStereoFrame(const V::StereoFrame& frame);
+/// What acquire answers for `frame`, held as `handle` in the ring `store`
+/// of the AcquireStereo `source`: facts and handle, no pixels.
+V::FrameInfo toFrameInfo(const StereoFrame& frame, const RectifiedGeometry& geometry, const std::string& store,
+                         std::uint64_t handle, V::AcquireStereo_ptr source);
+/// The frame's facts from the wire (no pixels), as the World Model and the
+/// Sequencer keep them: InvalidInput for an empty size.
+StereoFrame toFrameFacts(const V::FrameInfo& info);
 
 }  // namespace fv::corba

@@ -137,10 +137,12 @@ Server::Server(CORBA::ORB_ptr orb, const OrbConfig& config) : orb_(CORBA::ORB::_
 
 Server::~Server() { stopRebinding(); }
 
-void Server::serve(PortableServer::Servant servant, const std::string& id, const std::vector<std::string>& path) {
+CORBA::Object_ptr Server::serve(PortableServer::Servant servant, const std::string& id,
+                                const std::vector<std::string>& path) {
   PortableServer::ObjectId_var oid = PortableServer::string_to_ObjectId(id.c_str());
   poa_->activate_object_with_id(oid, servant);
   entries_.push_back({path, poa_->id_to_reference(oid)});
+  return CORBA::Object::_duplicate(entries_.back().object.in());
 }
 
 void Server::rebindAll() {

@@ -64,8 +64,8 @@ class Server {
   Server& operator=(const Server&) = delete;
 
   /// Activates `servant` (the Server does not own it) under the object id
-  /// `id` and binds it at `path`.
-  void serve(PortableServer::Servant servant, const std::string& id, const std::vector<std::string>& path);
+  /// `id` and binds it at `path`; its object reference (the caller owns it).
+  CORBA::Object_ptr serve(PortableServer::Servant servant, const std::string& id, const std::vector<std::string>& path);
   /// Binds everything once now (throws if the naming service is down), then
   /// keeps re-binding in the background.
   void publish();

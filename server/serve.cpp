@@ -49,14 +49,22 @@ bool needsSource(const std::vector<std::string>& skills) {
   return std::find(skills.begin(), skills.end(), "AcquireStereo") != skills.end();
 }
 
-/// `source` is the one configured source of the process, for AcquireStereo.
-PortableServer::Servant makeServant(const std::string& skill, const ServeRequest& request, ConfiguredSource& source,
+/// What the skills of one process share: the configured source (for
+/// AcquireStereo) and, when AcquireStereo is one of them, its ring of held
+/// pairs, which the others read in memory (no copy).
+struct ProcessParts {
+  ConfiguredSource source;
+  std::shared_ptr<FrameStore> frames;
+  corba::FrameAccess access() const { return corba::FrameAccess(frames); }
+};
+
+PortableServer::Servant makeServant(const std::string& skill, const ServeRequest& request, ProcessParts& parts,
                                     Servants& servants) {
   // Each skill's first call is paid for here, before READY: the first cycle
   // after READY costs what a later one does (docs/results.md).
   if (skill == "ClosedLoopSegment" || skill == "ExtractFeatures") warmUpCycle();
-  if (skill == "ClosedLoopSegment") return servants.make<corba::ClosedLoopSegmentServant>();
-  if (skill == "ExtractFeatures") return servants.make<corba::ExtractFeaturesServant>();
+  if (skill == "ClosedLoopSegment") return servants.make<corba::ClosedLoopSegmentServant>(parts.access());
+  if (skill == "ExtractFeatures") return servants.make<corba::ExtractFeaturesServant>(parts.access());
   if (skill == "WorldModel") {
     WorldModelOptions options;
     options.maxPages = request.dbMaxPages;
@@ -68,12 +76,13 @@ PortableServer::Servant makeServant(const std::string& skill, const ServeRequest
   if (skill == "DefineROI") {
     auto containers = loadContainerLocator(request.catalogue.empty() ? catalogueDir() : request.catalogue);
     containers->warmUp();
-    return servants.make<corba::DefineROIServant>(std::move(containers));
+    return servants.make<corba::DefineROIServant>(std::move(containers), parts.access());
   }
   // Opened before READY: a camera that is not there fails the start, and
   // the first acquire() does not pay for opening (or rendering) it.
-  source.source->open();
-  return servants.make<corba::AcquireStereoServant>(std::move(source.source), source.geometry);
+  parts.source.source->open();
+  return servants.make<corba::AcquireStereoServant>(std::move(parts.source.source), parts.source.geometry,
+                                                    parts.frames);
 }
 
 }  // namespace
@@ -88,8 +97,11 @@ void runServe(const ServeRequest& request, std::ostream& out) {
   const std::vector<std::string> skills = chosenSkills(request.skills, !request.db.empty());
   corba::blockTerminationSignals();
   CORBA::ORB_var orb = corba::initOrb(request.orb, "friend-vision-serve");
-  ConfiguredSource source =
-      needsSource(skills) ? makeStereoSource(request.source, request.calibration) : ConfiguredSource{};
+  ProcessParts parts;
+  if (needsSource(skills)) {
+    parts.source = makeStereoSource(request.source, request.calibration);
+    parts.frames = std::make_shared<FrameStore>(request.frames);
+  }
   Servants servants;
   std::string ready = "READY";
   {
@@ -97,7 +109,13 @@ void runServe(const ServeRequest& request, std::ostream& out) {
     for (const std::string& skill : skills) {
       const auto path = skill == "WorldModel" ? corba::worldModelPath(request.orb.root)
                                               : corba::skillPath(request.orb.root, skill);
-      server.serve(makeServant(skill, request, source, servants), skill, path);
+      PortableServer::Servant servant = makeServant(skill, request, parts, servants);
+      CORBA::Object_var object = server.serve(servant, skill, path);
+      // Every FrameRef it answers names it, for skills in other processes.
+      if (auto* acquire = dynamic_cast<corba::AcquireStereoServant*>(servant)) {
+        ::FRIEND::Vision::AcquireStereo_var self = ::FRIEND::Vision::AcquireStereo::_narrow(object);
+        acquire->setSelf(self.in());
+      }
       ready += " " + corba::joinPath(path);
     }
     server.publish();

@@ -18,6 +18,7 @@ struct ServeRequest {
   std::string catalogue;             ///< container catalogue folder (DefineROI); empty: fv::catalogueDir()
   std::string db;                    ///< World Model file; without it no WorldModel
   std::int64_t dbMaxPages = 0;       ///< quota on the file, in SQLite pages (0: none)
+  std::size_t frames = 8;            ///< AcquireStereo's ring: pairs held for the other skills
 };
 
 /// Every skill `serve` knows, in the order they are served.

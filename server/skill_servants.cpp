@@ -6,6 +6,7 @@
 
 #include "camera/errors.hpp"
 #include "server/idl_conversions.hpp"
+#include "skills/rect_text.hpp"
 #include "skills/errors.hpp"
 #include "skills/roi.hpp"
 #include "skills/vision_cycle.hpp"
@@ -15,6 +16,19 @@ namespace fv::corba {
 namespace V = ::FRIEND::Vision;
 
 const char* skillVersion() { return "friend-vision 0.1.0"; }
+
+namespace {
+
+/// DefineROI's answers are in the left image's coordinates, and a container
+/// or a click needs all of it: a held scene is the whole left image.
+void requireWholeLeftImage(const V::ImageInput& scene) {
+  if (scene._d() != V::HELD_REGION) return;
+  const V::HeldRegion& held = scene.held();
+  if (held.side != V::LEFT || held.region.x != 0 || held.region.y != 0)
+    throw InvalidInput("a held scene must be the whole left image (a region at 0,0 of the left side)");
+}
+
+}  // namespace
 
 SkillCore::StateGuard::StateGuard(SkillCore& core) : core_(core) {
   ++core_.running_;
@@ -34,6 +48,8 @@ bool SkillCore::currentIsRuntimeFailure() {
     return false;
   } catch (const V::SkillBusy&) {
     return false;
+  } catch (const V::FrameGone&) {
+    return false;
   } catch (...) {
     return true;
   }
@@ -47,6 +63,11 @@ void SkillCore::rethrowAsIdl(unsigned raises) {
     throw;  // already an IDL exception
   } catch (const CORBA::SystemException&) {
     throw;
+  } catch (const fv::FrameGone& e) {
+    if (raises & kFrameGone) throw V::FrameGone(reason(e));
+    if (raises & kInvalidArgument) throw V::InvalidArgument(reason(e));
+    std::cerr << name_ << ": " << e.what() << "\n";
+    throw CORBA::BAD_PARAM(0, CORBA::COMPLETED_NO);
   } catch (const fv::InvalidInput& e) {
     if (raises & kInvalidArgument) throw V::InvalidArgument(reason(e));
     std::cerr << name_ << ": invalid input where none was expected: " << e.what() << "\n";
@@ -74,11 +95,14 @@ void SkillCore::rethrowAsIdl(unsigned raises) {
   }
 }
 
-V::Segmentation* ClosedLoopSegmentServant::segment(const V::Image& crop, const V::Rect& region,
+V::Segmentation* ClosedLoopSegmentServant::segment(const V::ImageInput& crop, const V::Rect& region,
                                                    const V::SegmentRequest& request) {
-  return core_.run(SkillCore::kInvalidArgument, [&] {
-    const cv::Mat image = toMat(crop, "ROI crop");
+  return core_.run(SkillCore::kInvalidArgument | SkillCore::kFrameGone, [&] {
     const cv::Rect roi = toRect(region);
+    if (crop._d() == V::HELD_REGION && (crop.held().side != V::LEFT || toRect(crop.held().region) != roi))
+      throw InvalidInput("a held ROI crop must be the ROI " + toString(roi) + " of the left image");
+    const HeldPixels pixels = frames_.resolve(crop, "ROI crop");
+    const cv::Mat& image = pixels.image;
     if (image.cols != roi.width || image.rows != roi.height)
       throw InvalidInput("ROI crop is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
                          " but the ROI says " + std::to_string(roi.width) + "x" + std::to_string(roi.height));
@@ -90,12 +114,14 @@ V::Segmentation* ClosedLoopSegmentServant::segment(const V::Image& crop, const V
   });
 }
 
-V::FeatureList* ExtractFeaturesServant::extract(const V::Segmentation& segmented, const V::Image& rightBand,
+V::FeatureList* ExtractFeaturesServant::extract(const V::Segmentation& segmented, const V::ImageInput& rightBand,
                                                 const V::Rect& band, const V::Geometry& stereo) {
-  return core_.run(SkillCore::kInvalidArgument, [&] {
+  return core_.run(SkillCore::kInvalidArgument | SkillCore::kFrameGone, [&] {
     const Segmentation seg = toSegmentation(segmented);
-    const cv::Mat right = toMat(rightBand, "right image band");
-    const std::vector<ObjectFeatures> features = featuresStep(seg, right, toRect(band), toGeometry(stereo));
+    if (rightBand._d() == V::HELD_REGION && (rightBand.held().side != V::RIGHT || toRect(rightBand.held().region) != toRect(band)))
+      throw InvalidInput("a held right band must be the band " + toString(toRect(band)) + " of the right image");
+    const HeldPixels right = frames_.resolve(rightBand, "right image band");
+    const std::vector<ObjectFeatures> features = featuresStep(seg, right.image, toRect(band), toGeometry(stereo));
     auto* out = new V::FeatureList;
     out->length(static_cast<CORBA::ULong>(features.size()));
     for (std::size_t k = 0; k < features.size(); ++k) (*out)[k] = toIdl(features[k]);
@@ -103,17 +129,32 @@ V::FeatureList* ExtractFeaturesServant::extract(const V::Segmentation& segmented
   });
 }
 
-AcquireStereoServant::AcquireStereoServant(std::unique_ptr<StereoSource> source, RectifiedGeometry geometry)
-    : core_("AcquireStereo"), source_(std::move(source)), geometry_(geometry) {}
+AcquireStereoServant::AcquireStereoServant(std::unique_ptr<StereoSource> source, RectifiedGeometry geometry,
+                                           std::shared_ptr<FrameStore> frames)
+    : core_("AcquireStereo"), source_(std::move(source)), geometry_(geometry), frames_(std::move(frames)) {}
 
 AcquireStereoServant::~AcquireStereoServant() { source_->close(); }
 
-V::StereoFrame* AcquireStereoServant::acquire() {
+V::FrameInfo* AcquireStereoServant::acquire() {
   return core_.run(SkillCore::kCameraFailure | SkillCore::kBusy, [&] {
     std::unique_lock<std::mutex> lock(grabbing_, std::try_to_lock);
     if (!lock.owns_lock()) throw V::SkillBusy("AcquireStereo is grabbing a pair for another caller");
     if (!source_->isOpen()) source_->open();
-    return new V::StereoFrame(toIdl(source_->grab(), geometry_));
+    StereoFrame frame = source_->grab();
+    auto* info = new V::FrameInfo(toFrameInfo(frame, geometry_, frames_->id(), 0, self_.in()));
+    info->frame.id = frames_->put(std::move(frame));
+    return info;
+  });
+}
+
+V::Image* AcquireStereoServant::pixels(const V::FrameRef& frame, V::ImageSide side, const V::Rect& region,
+                                       V::PixelFormat format) {
+  return core_.run(SkillCore::kInvalidArgument | SkillCore::kFrameGone, [&] {
+    if (frames_->id() != frame.store.in())
+      throw FrameGone("frame " + std::to_string(frame.id) + " belongs to the ring '" + frame.store.in() +
+                      "', this AcquireStereo holds '" + frames_->id() + "' (restarted since?)");
+    const HeldPixels held = heldRegion(*frames_, frame.id, side, toRect(region), format);
+    return new V::Image(toIdl(held.image));
   });
 }
 
@@ -121,15 +162,16 @@ char* AcquireStereoServant::sourceDescription() {
   return core_.run(0, [&] { return CORBA::string_dup(source_->description().c_str()); });
 }
 
-DefineROIServant::DefineROIServant(std::shared_ptr<ContainerLocator> containers)
-    : core_("DefineROI"), containers_(std::move(containers)) {}
+DefineROIServant::DefineROIServant(std::shared_ptr<ContainerLocator> containers, FrameAccess frames)
+    : core_("DefineROI"), containers_(std::move(containers)), frames_(std::move(frames)) {}
 
-V::ROI* DefineROIServant::fromContainer(const V::Image& scene, const V::Geometry& camera, const char* container,
+V::ROI* DefineROIServant::fromContainer(const V::ImageInput& scene, const V::Geometry& camera, const char* container,
                                         const V::Points& lastSeen) {
-  return core_.run(SkillCore::kInvalidArgument | SkillCore::kNotFound, [&] {
-    const cv::Mat image = toMat(scene, "scene");
+  return core_.run(SkillCore::kInvalidArgument | SkillCore::kNotFound | SkillCore::kFrameGone, [&] {
+    requireWholeLeftImage(scene);
+    const HeldPixels image = frames_.resolve(scene, "scene");
     return new V::ROI(
-        toIdl(containerRoiStep(*containers_, container, image, toGeometry(camera), toCorners(lastSeen))));
+        toIdl(containerRoiStep(*containers_, container, image.image, toGeometry(camera), toCorners(lastSeen))));
   });
 }
 
@@ -140,10 +182,11 @@ void DefineROIServant::forgetPose(const char* container) {
   });
 }
 
-V::ROI* DefineROIServant::fromPixel(const V::Image& scene, CORBA::Long x, CORBA::Long y) {
-  return core_.run(SkillCore::kInvalidArgument | SkillCore::kNotFound, [&] {
-    const cv::Mat image = toMat(scene, "scene");
-    const PixelRoi found = roiFromPixel(image, {x, y});
+V::ROI* DefineROIServant::fromPixel(const V::ImageInput& scene, CORBA::Long x, CORBA::Long y) {
+  return core_.run(SkillCore::kInvalidArgument | SkillCore::kNotFound | SkillCore::kFrameGone, [&] {
+    requireWholeLeftImage(scene);
+    const HeldPixels image = frames_.resolve(scene, "scene");
+    const PixelRoi found = roiFromPixel(image.image, {x, y});
     auto* out = new V::ROI;
     out->box = toIdl(found.roi);
     out->source = V::FROM_PIXEL;

@@ -10,7 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "camera/frame_store.hpp"
 #include "camera/stereo_source.hpp"
+#include "server/frame_access.hpp"
 #include "skills/container_locator.hpp"
 #include "idl/friend_vision.hh"
 #include "skills/segmentation.hpp"
@@ -27,7 +29,7 @@ class SkillCore {
   ::FRIEND::Vision::SkillState state() const { return state_.load(); }
 
   /// Which IDL user exceptions an operation may raise.
-  enum Raises : unsigned { kInvalidArgument = 1, kNotFound = 2, kCameraFailure = 4, kBusy = 8 };
+  enum Raises : unsigned { kInvalidArgument = 1, kNotFound = 2, kCameraFailure = 4, kBusy = 8, kFrameGone = 16 };
 
   /// Runs `work`, keeping the state and turning every C++ exception into
   /// one the operation may raise (or a CORBA system exception).
@@ -72,48 +74,60 @@ const char* skillVersion();
 
 class ClosedLoopSegmentServant : public POA_FRIEND::Vision::ClosedLoopSegment {
  public:
-  ClosedLoopSegmentServant() : core_("ClosedLoopSegment") {}
+  explicit ClosedLoopSegmentServant(FrameAccess frames = FrameAccess()) : core_("ClosedLoopSegment"), frames_(std::move(frames)) {}
   char* name() override { return CORBA::string_dup(core_.name().c_str()); }
   ::FRIEND::Vision::SkillState state() override { return core_.state(); }
   char* version() override { return CORBA::string_dup(skillVersion()); }
-  ::FRIEND::Vision::Segmentation* segment(const ::FRIEND::Vision::Image& crop, const ::FRIEND::Vision::Rect& region,
+  ::FRIEND::Vision::Segmentation* segment(const ::FRIEND::Vision::ImageInput& crop, const ::FRIEND::Vision::Rect& region,
                                           const ::FRIEND::Vision::SegmentRequest& request) override;
 
  private:
   SkillCore core_;
+  FrameAccess frames_;
 };
 
 class ExtractFeaturesServant : public POA_FRIEND::Vision::ExtractFeatures {
  public:
-  ExtractFeaturesServant() : core_("ExtractFeatures") {}
+  explicit ExtractFeaturesServant(FrameAccess frames = FrameAccess()) : core_("ExtractFeatures"), frames_(std::move(frames)) {}
   char* name() override { return CORBA::string_dup(core_.name().c_str()); }
   ::FRIEND::Vision::SkillState state() override { return core_.state(); }
   char* version() override { return CORBA::string_dup(skillVersion()); }
   ::FRIEND::Vision::FeatureList* extract(const ::FRIEND::Vision::Segmentation& segmented,
-                                         const ::FRIEND::Vision::Image& rightBand,
+                                         const ::FRIEND::Vision::ImageInput& rightBand,
                                          const ::FRIEND::Vision::Rect& band,
                                          const ::FRIEND::Vision::Geometry& stereo) override;
 
  private:
   SkillCore core_;
+  FrameAccess frames_;
 };
 
-/// Serves one StereoSource; calls are serialised (a camera grabs one pair
-/// at a time), a second concurrent call gets SkillBusy.
+/// Serves one StereoSource into a ring of held pairs (`frames`, which the
+/// process's other skills read in memory); acquire answers a handle. Grabs
+/// are serialised (a camera grabs one pair at a time), a second concurrent
+/// acquire gets SkillBusy; pixels() serves any number of callers.
 class AcquireStereoServant : public POA_FRIEND::Vision::AcquireStereo {
  public:
-  AcquireStereoServant(std::unique_ptr<StereoSource> source, RectifiedGeometry geometry);
+  AcquireStereoServant(std::unique_ptr<StereoSource> source, RectifiedGeometry geometry,
+                       std::shared_ptr<FrameStore> frames);
   ~AcquireStereoServant() override;
+  /// Its own object reference, which every FrameRef it answers carries
+  /// (set once it is activated, before it is published).
+  void setSelf(::FRIEND::Vision::AcquireStereo_ptr self) { self_ = ::FRIEND::Vision::AcquireStereo::_duplicate(self); }
   char* name() override { return CORBA::string_dup(core_.name().c_str()); }
   ::FRIEND::Vision::SkillState state() override { return core_.state(); }
   char* version() override { return CORBA::string_dup(skillVersion()); }
-  ::FRIEND::Vision::StereoFrame* acquire() override;
+  ::FRIEND::Vision::FrameInfo* acquire() override;
+  ::FRIEND::Vision::Image* pixels(const ::FRIEND::Vision::FrameRef& frame, ::FRIEND::Vision::ImageSide side,
+                                  const ::FRIEND::Vision::Rect& region, ::FRIEND::Vision::PixelFormat format) override;
   char* sourceDescription() override;
 
  private:
   SkillCore core_;
   std::unique_ptr<StereoSource> source_;
   RectifiedGeometry geometry_;
+  std::shared_ptr<FrameStore> frames_;
+  ::FRIEND::Vision::AcquireStereo_var self_;
   std::mutex grabbing_;
 };
 
@@ -122,18 +136,19 @@ class AcquireStereoServant : public POA_FRIEND::Vision::AcquireStereo {
 /// next search: containers do not move) and objects by a clicked pixel.
 class DefineROIServant : public POA_FRIEND::Vision::DefineROI {
  public:
-  explicit DefineROIServant(std::shared_ptr<ContainerLocator> containers);
+  explicit DefineROIServant(std::shared_ptr<ContainerLocator> containers, FrameAccess frames = FrameAccess());
   char* name() override { return CORBA::string_dup(core_.name().c_str()); }
   ::FRIEND::Vision::SkillState state() override { return core_.state(); }
   char* version() override { return CORBA::string_dup(skillVersion()); }
-  ::FRIEND::Vision::ROI* fromContainer(const ::FRIEND::Vision::Image& scene, const ::FRIEND::Vision::Geometry& camera,
+  ::FRIEND::Vision::ROI* fromContainer(const ::FRIEND::Vision::ImageInput& scene, const ::FRIEND::Vision::Geometry& camera,
                                        const char* container, const ::FRIEND::Vision::Points& lastSeen) override;
   void forgetPose(const char* container) override;
-  ::FRIEND::Vision::ROI* fromPixel(const ::FRIEND::Vision::Image& scene, CORBA::Long x, CORBA::Long y) override;
+  ::FRIEND::Vision::ROI* fromPixel(const ::FRIEND::Vision::ImageInput& scene, CORBA::Long x, CORBA::Long y) override;
 
  private:
   SkillCore core_;
   std::shared_ptr<ContainerLocator> containers_;
+  FrameAccess frames_;
 };
 
 }  // namespace fv::corba

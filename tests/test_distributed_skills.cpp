@@ -6,6 +6,9 @@
 #include <cstdio>
 #include <memory>
 
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include "client/local_processes.hpp"
 #include "client/skill_calls.hpp"
 #include "cli_runner.hpp"
@@ -38,7 +41,8 @@ class DistributedSkills : public testing::Test {
     const std::string d = test::sampleDir();
     server = new ChildProcess(
         {FV_CLI, "serve", "--naming", naming->address(), "--skills", "ClosedLoopSegment,ExtractFeatures,AcquireStereo",
-         "--source", "files:" + d + "/left0[1-3].jpg," + d + "/right0[1-3].jpg", "--rebind-every", "0.5"},
+         "--source", "files:" + d + "/left0[1-3].jpg," + d + "/right0[1-3].jpg", "--rebind-every", "0.5",
+         "--frames", "2"},
         (scratch->path() / "server.log").string());
     ready = server->waitForLine("READY", 20s);
     corba::OrbConfig config;
@@ -86,7 +90,7 @@ TEST_F(DistributedSkills, SegmentAnswersWithTheObjectsOfSmarties) {
   V::ClosedLoopSegment_var segment = resolve<V::ClosedLoopSegment>("ClosedLoopSegment");
   const cv::Mat image = test::sampleImage("smarties.png");
   const cv::Rect roi(0, 0, image.cols, image.rows);
-  V::Segmentation_var result = segment->segment(corba::toIdl(image), corba::toIdl(roi), {V::ROBUST, 20, false, {0, 0}});
+  V::Segmentation_var result = segment->segment(corba::inlineImage(image), corba::toIdl(roi), {V::ROBUST, 20, false, {0, 0}});
   ASSERT_EQ(result->objects.length(), 4u);
   EXPECT_STREQ(result->objects[0].colour.in(), "orange");
   EXPECT_EQ(result->characteristic.length(), 180u);
@@ -100,7 +104,7 @@ TEST_F(DistributedSkills, ACropOfAROIIsAnsweredInFullImageCoordinates) {
   V::ClosedLoopSegment_var segment = resolve<V::ClosedLoopSegment>("ClosedLoopSegment");
   const cv::Mat image = test::sampleImage("smarties.png");
   const cv::Rect roi(240, 85, 60, 62);
-  V::Segmentation_var result = segment->segment(corba::toIdl(image(roi).clone()), corba::toIdl(roi), {V::ROBUST, 20, false, {0, 0}});
+  V::Segmentation_var result = segment->segment(corba::inlineImage(image(roi).clone()), corba::toIdl(roi), {V::ROBUST, 20, false, {0, 0}});
   ASSERT_EQ(result->objects.length(), 1u);
   EXPECT_NEAR(result->objects[0].blobs[0].centroid.x, 269, 3);
   EXPECT_NEAR(result->objects[0].blobs[0].centroid.y, 117, 3);
@@ -111,20 +115,20 @@ TEST_F(DistributedSkills, BadInputIsRefusedWithTheReasonAndHarmsNothing) {
   V::Image image = corba::toIdl(cv::Mat(10, 10, CV_8UC3, cv::Scalar(0, 0, 255)));
   image.data.length(299);  // one byte short
   try {
-    segment->segment(image, {0, 0, 10, 10}, {V::ROBUST, 20, false, {0, 0}});
+    segment->segment(corba::inlineImage(image), {0, 0, 10, 10}, {V::ROBUST, 20, false, {0, 0}});
     FAIL() << "expected InvalidArgument";
   } catch (const V::InvalidArgument& e) {
     EXPECT_STREQ(e.reason.in(), "ROI crop says 10x10 BGR8, that is 300 bytes, but carries 299");
   }
   image.data.length(300);
   try {
-    segment->segment(image, {0, 0, 12, 10}, {V::ROBUST, 20, false, {0, 0}});
+    segment->segment(corba::inlineImage(image), {0, 0, 12, 10}, {V::ROBUST, 20, false, {0, 0}});
     FAIL() << "expected InvalidArgument";
   } catch (const V::InvalidArgument& e) {
     EXPECT_STREQ(e.reason.in(), "ROI crop is 10x10 but the ROI says 12x10");
   }
   try {
-    segment->segment(image, {0, 0, 10, 10}, {V::ROBUST, 0, false, {0, 0}});
+    segment->segment(corba::inlineImage(image), {0, 0, 10, 10}, {V::ROBUST, 0, false, {0, 0}});
     FAIL() << "expected InvalidArgument";
   } catch (const V::InvalidArgument& e) {
     EXPECT_STREQ(e.reason.in(), "interval width must be in [1,60], got 0");
@@ -133,33 +137,107 @@ TEST_F(DistributedSkills, BadInputIsRefusedWithTheReasonAndHarmsNothing) {
   huge.width = 100000;
   huge.height = 100000;
   huge.format = V::BGR8;
-  EXPECT_THROW(segment->segment(huge, {0, 0, 3, 3}, {V::ROBUST, 20, false, {0, 0}}), V::InvalidArgument);
+  EXPECT_THROW(segment->segment(corba::inlineImage(huge), {0, 0, 3, 3}, {V::ROBUST, 20, false, {0, 0}}), V::InvalidArgument);
   // Still serving, and not marked failed: the input was bad, not the skill.
   EXPECT_EQ(segment->state(), V::IDLE);
-  V::Segmentation_var ok = segment->segment(image, {0, 0, 10, 10}, {V::ROBUST, 20, false, {0, 0}});
+  V::Segmentation_var ok = segment->segment(corba::inlineImage(image), {0, 0, 10, 10}, {V::ROBUST, 20, false, {0, 0}});
   EXPECT_EQ(ok->characteristic.length(), 180u);
 }
 
-TEST_F(DistributedSkills, AcquireServesTheConfiguredPairsAndFeaturesComeBack) {
+TEST_F(DistributedSkills, AcquireAnswersAHandleAndServesRegionsOfTheHeldPair) {
   V::AcquireStereo_var acquire = resolve<V::AcquireStereo>("AcquireStereo");
-  V::StereoFrame_var frame;
+  V::FrameInfo_var frame;
   try {
     frame = acquire->acquire();
   } catch (const CORBA::Exception& e) {
     FAIL() << e._name();
   }
-  EXPECT_EQ(frame->left.width, 640u);
-  EXPECT_EQ(frame->right.height, 480u);
-  EXPECT_EQ(frame->frameNumber, 0u);
+  EXPECT_EQ(frame->width, 640u);
+  EXPECT_EQ(frame->height, 480u);
+  EXPECT_FALSE(CORBA::is_nil(frame->frame.source));
   CORBA::String_var description = acquire->sourceDescription();
   EXPECT_NE(std::string(description.in()).find("left01.jpg"), std::string::npos) << description.in();
+  // The pixels stay with AcquireStereo: a region of them, in grey, on request.
+  V::Image_var region = acquire->pixels(frame->frame, V::LEFT, {100, 50, 64, 32}, V::GRAY8);
+  EXPECT_EQ(region->width, 64u);
+  EXPECT_EQ(region->height, 32u);
+  EXPECT_EQ(region->format, V::GRAY8);
+  EXPECT_EQ(region->data.length(), 64u * 32u);
+  cv::Mat expected;  // the file the source read, converted as the ring converts it
+  cv::cvtColor(cv::imread(test::sampleDir() + "/left0" + std::to_string(frame->frameNumber % 3 + 1) + ".jpg"), expected,
+               cv::COLOR_BGR2GRAY);
+  EXPECT_EQ(cv::norm(corba::toMat(region.in(), "region"), expected(cv::Rect(100, 50, 64, 32)), cv::NORM_INF), 0.0);
+  try {
+    acquire->pixels(frame->frame, V::RIGHT, {600, 0, 64, 32}, V::BGR8);
+    FAIL() << "expected InvalidArgument";
+  } catch (const V::InvalidArgument& e) {
+    EXPECT_STREQ(e.reason.in(), "region 64x32 at 600,0 is not inside the 640x480 right image");
+  }
+  try {
+    acquire->pixels(frame->frame, V::LEFT, {2147483600, 0, 64, 32}, V::BGR8);
+    FAIL() << "expected InvalidArgument";
+  } catch (const V::InvalidArgument& e) {
+    EXPECT_STREQ(e.reason.in(), "region 64x32 at 2147483600,0 is not inside the 640x480 left image");
+  }
+}
 
+TEST_F(DistributedSkills, AHandleThatLeftTheRingIsFrameGoneAndSaysWhatIsHeld) {
+  V::AcquireStereo_var acquire = resolve<V::AcquireStereo>("AcquireStereo");
+  V::FrameInfo_var first = acquire->acquire();
+  for (int k = 0; k < 2; ++k) V::FrameInfo_var later = acquire->acquire();  // the ring holds 2
+  const std::string id = std::to_string(first->frame.id);
+  try {
+    acquire->pixels(first->frame, V::LEFT, {0, 0, 8, 8}, V::BGR8);
+    FAIL() << "expected FrameGone";
+  } catch (const V::FrameGone& e) {
+    EXPECT_EQ(std::string(e.reason.in()), "frame " + id + " is not held: it has left the ring of 2 pairs (held: " +
+                                              std::to_string(first->frame.id + 1) + ".." +
+                                              std::to_string(first->frame.id + 2) + ")");
+  }
+  // A skill given the stale handle answers FrameGone too, and stays IDLE.
+  V::ClosedLoopSegment_var segment = resolve<V::ClosedLoopSegment>("ClosedLoopSegment");
+  V::ImageInput crop;
+  crop.held(V::HeldRegion{first->frame, V::LEFT, {0, 0, 32, 32}, V::BGR8});
+  EXPECT_THROW(segment->segment(crop, {0, 0, 32, 32}, {V::ROBUST, 20, false, {0, 0}}), V::FrameGone);
+  EXPECT_EQ(segment->state(), V::IDLE);
+  // A handle of another ring (a restarted AcquireStereo) is refused by name.
+  V::FrameRef foreign = first->frame;
+  foreign.store = "another-host:1:2";
+  try {
+    acquire->pixels(foreign, V::LEFT, {0, 0, 8, 8}, V::BGR8);
+    FAIL() << "expected FrameGone";
+  } catch (const V::FrameGone& e) {
+    EXPECT_NE(std::string(e.reason.in()).find("belongs to the ring 'another-host:1:2'"), std::string::npos)
+        << e.reason.in();
+  }
+}
+
+TEST_F(DistributedSkills, SkillsInTheCameraProcessReadTheHeldPairAsAnInlineCopyWouldBeRead) {
+  V::AcquireStereo_var acquire = resolve<V::AcquireStereo>("AcquireStereo");
+  V::ClosedLoopSegment_var segment = resolve<V::ClosedLoopSegment>("ClosedLoopSegment");
+  V::FrameInfo_var frame = acquire->acquire();
+  const cv::Rect roi(120, 80, 300, 240);
+  V::ImageInput held;
+  held.held(V::HeldRegion{frame->frame, V::LEFT, corba::toIdl(roi), V::BGR8});
+  V::Segmentation_var byHandle = segment->segment(held, corba::toIdl(roi), {V::ROBUST, 20, false, {0, 0}});
+  V::Image_var pixels = acquire->pixels(frame->frame, V::LEFT, corba::toIdl(roi), V::BGR8);
+  V::Segmentation_var byValue =
+      segment->segment(corba::inlineImage(pixels.in()), corba::toIdl(roi), {V::ROBUST, 20, false, {0, 0}});
+  ASSERT_EQ(byHandle->characteristic.length(), byValue->characteristic.length());
+  for (CORBA::ULong i = 0; i < byHandle->characteristic.length(); ++i) {
+    EXPECT_EQ(byHandle->characteristic[i].segmented, byValue->characteristic[i].segmented) << i;
+    EXPECT_EQ(byHandle->characteristic[i].surrounded, byValue->characteristic[i].surrounded) << i;
+  }
+  EXPECT_EQ(byHandle->objects.length(), byValue->objects.length());
+}
+
+TEST_F(DistributedSkills, FeaturesWithoutGeometryAreTwoDimensional) {
   // Features without stereo geometry: 2D only, metric unknown.
   V::ExtractFeatures_var extract = resolve<V::ExtractFeatures>("ExtractFeatures");
   V::ClosedLoopSegment_var segment = resolve<V::ClosedLoopSegment>("ClosedLoopSegment");
   const cv::Mat image = test::sampleImage("smarties.png");
-  V::Segmentation_var seg = segment->segment(corba::toIdl(image), {0, 0, image.cols, image.rows}, {V::ROBUST, 20, false, {0, 0}});
-  V::FeatureList_var features = extract->extract(seg.in(), corba::toIdl(image), {0, 0, image.cols, image.rows},
+  V::Segmentation_var seg = segment->segment(corba::inlineImage(image), {0, 0, image.cols, image.rows}, {V::ROBUST, 20, false, {0, 0}});
+  V::FeatureList_var features = extract->extract(seg.in(), corba::inlineImage(image), {0, 0, image.cols, image.rows},
                                                   {0, 0, 0, 0});
   ASSERT_EQ(features->length(), 4u);
   EXPECT_FALSE(features[0].metric.known);
@@ -171,18 +249,18 @@ TEST_F(DistributedSkills, AMaskWhoseRunsDoNotCoverItsROIIsRefusedAndTheServerGoe
   V::ClosedLoopSegment_var segment = resolve<V::ClosedLoopSegment>("ClosedLoopSegment");
   const cv::Mat image = test::sampleImage("smarties.png");
   const V::Rect whole{0, 0, image.cols, image.rows};
-  V::Segmentation_var seg = segment->segment(corba::toIdl(image), whole, {V::ROBUST, 20, false, {0, 0}});
+  V::Segmentation_var seg = segment->segment(corba::inlineImage(image), whole, {V::ROBUST, 20, false, {0, 0}});
   ASSERT_GT(seg->objects.length(), 0u);
   V::RunLengths& runs = seg->objects[0].mask.runs;
   runs[runs.length() - 1] += 7;  // seven pixels past the ROI's end
   try {
-    extract->extract(seg.in(), corba::toIdl(image), whole, {0, 0, 0, 0});
+    extract->extract(seg.in(), corba::inlineImage(image), whole, {0, 0, 0, 0});
     FAIL() << "expected InvalidArgument";
   } catch (const V::InvalidArgument& e) {
     EXPECT_STREQ(e.reason.in(), "object mask: its runs cover more than its 147028 pixels");
   }
   runs[runs.length() - 1] -= 7;
-  V::FeatureList_var features = extract->extract(seg.in(), corba::toIdl(image), whole, {0, 0, 0, 0});
+  V::FeatureList_var features = extract->extract(seg.in(), corba::inlineImage(image), whole, {0, 0, 0, 0});
   EXPECT_EQ(features->length(), 4u);
 }
 
@@ -190,7 +268,7 @@ TEST_F(DistributedSkills, ARoiOutsideTheFrameIsRefusedBeforeAnythingIsSent) {
   SkillDirectory skills(orb, "FRIEND");
   const cv::Mat left(48, 64, CV_8UC3, cv::Scalar(0, 0, 255));
   try {
-    segmentRoi(skills, left, {50, 10, 30, 30}, SegmentationOptions{}, {});
+    segmentRoi(skills, PairSource::local(left, left), {50, 10, 30, 30}, SegmentationOptions{}, {});
     FAIL() << "expected InvalidInput";
   } catch (const InvalidInput& e) {
     EXPECT_STREQ(e.what(), "the ROI 30x30 at 50,10 is not inside the 64x48 image");

@@ -190,7 +190,7 @@ cv::Rect servedFridgeBox(const RenderedScene& rendered, const V::Geometry& geome
   corba::DefineROIServant servant(loadContainerLocator(catalogueDir()));
   cv::Mat grey;
   cv::cvtColor(rendered.left, grey, cv::COLOR_BGR2GRAY);
-  V::ROI_var roi = servant.fromContainer(corba::toIdl(grey), geometry, "fridge", V::Points());
+  V::ROI_var roi = servant.fromContainer(corba::inlineImage(grey), geometry, "fridge", V::Points());
   return corba::toRect(roi->box);
 }
 
@@ -254,7 +254,7 @@ TEST(OneSystem, LastSeenCornersThatAreNotFourFinitePointsAreRefused) {
        {std::pair{three, "a container's last-seen corners are 4 points or none, got 3"},
         std::pair{notANumber, "last-seen corner x is not a finite number"}}) {
     try {
-      V::ROI_var never = servant.fromContainer(corba::toIdl(grey), geometry, "fridge", points);
+      V::ROI_var never = servant.fromContainer(corba::inlineImage(grey), geometry, "fridge", points);
       ADD_FAILURE() << "expected InvalidArgument for " << reason;
     } catch (const V::InvalidArgument& e) {
       EXPECT_STREQ(e.reason.in(), reason);
@@ -292,7 +292,7 @@ TEST(OneSystem, EveryContainerOfTheCatalogueIsServedByTheDefaultServe) {
       if (grey.channels() == 3) cv::cvtColor(c.scene, grey, cv::COLOR_BGR2GRAY);
       const V::Geometry geometry =
           c.truth.empty() ? V::Geometry{0, 0, 0, 0} : corba::toIdl(geometryOf(syntheticCalibration()));
-      V::ROI_var found = roi->fromContainer(corba::toIdl(grey), geometry, c.container.c_str(), V::Points());
+      V::ROI_var found = roi->fromContainer(corba::inlineImage(grey), geometry, c.container.c_str(), V::Points());
       EXPECT_EQ(std::string(found->container.in()), c.container);
       EXPECT_GE(found->inliers, 15) << c.container;
       if (!c.truth.empty()) {
@@ -300,7 +300,7 @@ TEST(OneSystem, EveryContainerOfTheCatalogueIsServedByTheDefaultServe) {
       }
     }
     try {
-      roi->fromContainer(corba::toIdl(cv::Mat(64, 64, CV_8UC1, cv::Scalar(0))), V::Geometry{0, 0, 0, 0}, "shelf", V::Points());
+      roi->fromContainer(corba::inlineImage(cv::Mat(64, 64, CV_8UC1, cv::Scalar(0))), V::Geometry{0, 0, 0, 0}, "shelf", V::Points());
       ADD_FAILURE() << "expected InvalidArgument";
     } catch (const V::InvalidArgument& e) {
       EXPECT_STREQ(e.reason.in(), "no container 'shelf' in the catalogue; it has: box, fridge, book-shelf");

@@ -1,0 +1,54 @@
+#pragma once
+// The frames AcquireStereo took, held where they were taken: a bounded ring
+// of the last few pairs, each under a handle. A cycle's other skills read
+// the region they need from here (in memory when they share the camera
+// server's process, over CORBA when they do not), so a pair's pixels cross
+// the wire at most once, as regions, and never through the Sequencer.
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "camera/stereo_source.hpp"
+#include "skills/errors.hpp"
+
+namespace fv {
+
+/// A handle to a pair that has left its ring, or to a ring that is not
+/// this one. The caller's handle is stale: bad input, not a failure of the
+/// skill, hence an InvalidInput.
+class FrameGone : public InvalidInput {
+ public:
+  using InvalidInput::InvalidInput;
+};
+
+class FrameStore {
+ public:
+  /// Holds at most `capacity` pairs (1..kMaxCapacity; InvalidInput
+  /// otherwise). Its id is unique to this process and start.
+  explicit FrameStore(std::size_t capacity);
+  static constexpr std::size_t kMaxCapacity = 64;
+
+  const std::string& id() const { return id_; }
+  std::size_t capacity() const { return capacity_; }
+
+  /// Keeps `frame`, dropping the oldest beyond the capacity; its handle.
+  std::uint64_t put(StereoFrame frame);
+  /// The pair under `handle`, shared (no copy; it stays valid for the
+  /// holder after it leaves the ring). FrameGone naming what is held.
+  std::shared_ptr<const StereoFrame> get(std::uint64_t handle) const;
+
+ private:
+  struct Held {
+    std::uint64_t handle;
+    std::shared_ptr<const StereoFrame> frame;
+  };
+  std::string id_;
+  std::size_t capacity_;
+  mutable std::mutex mutex_;
+  std::deque<Held> ring_;
+  std::uint64_t next_ = 1;
+};
+
+}  // namespace fv
