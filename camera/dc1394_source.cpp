@@ -315,9 +315,13 @@ StereoFrame Dc1394StereoSource::grab() {
                           sizeText(size) + " RAW16");
     }
     const cv::Mat bytes(size.height, size.width, CV_8UC2, raw->image, raw->stride);
-    StereoPair pair = decodeRaw16Stereo(
-        bytes, {device_->tile, options_.method, /*firstIsLeft=*/options_.swapLeftRight});
+    const Raw16Decoding decoding{device_->tile, options_.method, /*firstIsLeft=*/options_.swapLeftRight};
+    StereoPair pair = decodeRaw16Stereo(bytes, decoding);
     StereoFrame frame;
+    // Kept (copied off the DMA ring): a client on another host takes these
+    // 1.5 MB and decodes them itself instead of 4.7 MB of BGR.
+    frame.raw = std::make_shared<const RawStereo>(RawStereo{bytes.clone(), toString(decoding.tile),
+                                                            toString(decoding.method), decoding.firstIsLeft});
     frame.left = std::move(pair.left);
     frame.right = std::move(pair.right);
     // One bus frame carries both sensors: one stamp (unix microseconds).

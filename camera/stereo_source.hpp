@@ -12,6 +12,18 @@ namespace fv {
 
 struct StereoCalibration;
 
+/// A camera's own frame of a pair, before decoding: a Bumblebee's RAW16
+/// (both sensors' Bayer samples interleaved, 2 bytes a pixel: 1.5 MB for
+/// 1024x768 where the decoded BGR pair is 4.7 MB) and how it decodes
+/// (camera/raw16.hpp: tile, method, which sensor is first, as text so that
+/// this header needs no decoder). decodeRaw16Stereo of it gives exactly the
+/// frame's left and right.
+struct RawStereo {
+  cv::Mat bytes;  ///< CV_8UC2, H rows of W pixels
+  std::string tile, method;
+  bool firstIsLeft = false;
+};
+
 /// One synchronised stereo pair and what is needed to measure with it.
 struct StereoFrame {
   cv::Mat left;   ///< CV_8UC3, BGR
@@ -25,6 +37,9 @@ struct StereoFrame {
   std::string calibrationId;
   std::shared_ptr<const StereoCalibration> calibration;
   bool rectified = false;
+  /// The raw frame `left` and `right` were decoded from, when the source
+  /// has one and nothing changed the pixels since (rectification drops it).
+  std::shared_ptr<const RawStereo> raw;
 };
 
 /// A source of stereo pairs. Errors: InvalidInput when used against its

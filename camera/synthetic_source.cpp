@@ -1,5 +1,6 @@
 #include "camera/synthetic_source.hpp"
 
+#include "camera/raw16.hpp"
 #include "skills/errors.hpp"
 
 namespace fv {
@@ -19,7 +20,22 @@ const RenderedScene& SyntheticStereoSource::rendered() {
 
 void SyntheticStereoSource::open() {
   if (open_) return;
-  rendered();
+  const RenderedScene& r = rendered();
+  left_ = r.left;
+  right_ = r.right;
+  raw_.reset();
+  if (bumblebee_) {
+    const Raw16Decoding decoding{BayerTile::BGGR, BayerMethod::HqLinear, /*firstIsLeft=*/false};
+    auto raw = std::make_shared<RawStereo>();
+    raw->bytes = encodeRaw16Stereo(r.left, r.right, decoding.tile, decoding.firstIsLeft);
+    raw->tile = toString(decoding.tile);
+    raw->method = toString(decoding.method);
+    raw->firstIsLeft = decoding.firstIsLeft;
+    const StereoPair decoded = decodeRaw16Stereo(raw->bytes, decoding);
+    left_ = decoded.left;
+    right_ = decoded.right;
+    raw_ = std::move(raw);
+  }
   open_ = true;
   sequence_ = 0;
 }
@@ -29,8 +45,9 @@ StereoFrame SyntheticStereoSource::grab() {
   const RenderedScene& r = *cache_;
   StereoFrame frame;
   // Copies: a caller drawing on its frame must not change the next one.
-  frame.left = r.left.clone();
-  frame.right = r.right.clone();
+  frame.left = left_.clone();
+  frame.right = right_.clone();
+  frame.raw = raw_;  // immutable: shared
   frame.stamp = std::chrono::system_clock::now();
   frame.sequence = sequence_++;
   frame.calibration = r.calibration;

@@ -14,6 +14,12 @@ namespace fv {
 
 class SyntheticStereoSource : public StereoSource {
  public:
+  /// As a Bumblebee: the rendering is mosaicked into a RAW16 frame (BGGR,
+  /// the right sensor first) and the pair served is that frame's decode
+  /// (HQ linear), with the raw frame kept (StereoFrame::raw), as a camera
+  /// gives it. Off: the rendering itself, no raw frame.
+  void actAsBumblebee(bool on) { bumblebee_ = on; }
+
   /// A built-in scene and lighting by name (builtinSceneNames(),
   /// lightingNames()); InvalidInput at construction if either is unknown.
   explicit SyntheticStereoSource(const std::string& sceneName, const std::string& lightingName = "neutral",
@@ -38,6 +44,9 @@ class SyntheticStereoSource : public StereoSource {
   Lighting lighting_;
   RenderOptions options_;
   std::optional<RenderedScene> cache_;
+  std::shared_ptr<const RawStereo> raw_;
+  cv::Mat left_, right_;  ///< what grab serves: the rendering, or the decode of raw_
+  bool bumblebee_ = false;
   bool open_ = false;
   std::uint64_t sequence_ = 0;
 };

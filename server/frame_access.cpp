@@ -1,6 +1,10 @@
 #include "server/frame_access.hpp"
 
+#include <cstring>
+
 #include <opencv2/imgproc.hpp>
+
+#include "camera/raw16.hpp"
 
 #include "server/idl_conversions.hpp"
 #include "skills/rect_text.hpp"
@@ -21,20 +25,76 @@ void requireInside(const cv::Rect& r, const cv::Size& size, const char* image) {
 
 const char* sideName(V::ImageSide side) { return side == V::LEFT ? "left" : "right"; }
 
-}  // namespace
-
-HeldPixels heldRegion(const FrameStore& store, std::uint64_t handle, V::ImageSide side, const cv::Rect& region,
-                      V::PixelFormat format) {
+/// `region` of one image of `frame`, in `format`; a BGR8 answer is a view
+/// that `frame` keeps alive.
+HeldPixels cutRegion(std::shared_ptr<const StereoFrame> frame, V::ImageSide side, const cv::Rect& region,
+                    V::PixelFormat format) {
   if (side != V::LEFT && side != V::RIGHT) throw InvalidInput("unknown image side " + std::to_string(int(side)));
   if (format != V::BGR8 && format != V::GRAY8)
     throw InvalidInput("unknown pixel format " + std::to_string(int(format)));
-  std::shared_ptr<const StereoFrame> frame = store.get(handle);
   const cv::Mat& image = side == V::LEFT ? frame->left : frame->right;
   requireInside(region, image.size(), sideName(side));
   if (format == V::BGR8) return {image(region), std::move(frame)};
   cv::Mat grey;
   cv::cvtColor(image(region), grey, cv::COLOR_BGR2GRAY);
   return {grey, nullptr};
+}
+
+}  // namespace
+
+HeldPixels heldRegion(const FrameStore& store, std::uint64_t handle, V::ImageSide side, const cv::Rect& region,
+                      V::PixelFormat format) {
+  return cutRegion(store.get(handle), side, region, format);
+}
+
+V::RawStereoFrame toIdl(const RawStereo& raw) {
+  V::RawStereoFrame out;
+  out.width = raw.bytes.cols;
+  out.height = raw.bytes.rows;
+  out.tile = raw.tile.c_str();
+  out.method = raw.method.c_str();
+  out.firstIsLeft = raw.firstIsLeft;
+  const std::size_t rowBytes = raw.bytes.cols * raw.bytes.elemSize();
+  out.data.length(static_cast<CORBA::ULong>(rowBytes * raw.bytes.rows));
+  for (int y = 0; y < raw.bytes.rows; ++y)
+    std::memcpy(out.data.get_buffer() + y * rowBytes, raw.bytes.ptr(y), rowBytes);
+  return out;
+}
+
+StereoFrame decodeRawFrame(const V::RawStereoFrame& raw) {
+  const unsigned long w = raw.width, h = raw.height;
+  if (w == 0 || h == 0 || w > kMaxImageSide || h > kMaxImageSide)
+    throw InvalidInput("a raw frame of " + std::to_string(w) + "x" + std::to_string(h) + ": expected 1.." +
+                       std::to_string(kMaxImageSide) + " a side");
+  if (raw.data.length() != 2ull * w * h)
+    throw InvalidInput("a raw frame of " + std::to_string(w) + "x" + std::to_string(h) + " has " +
+                       std::to_string(2ull * w * h) + " bytes, this one " + std::to_string(raw.data.length()));
+  const Raw16Decoding decoding{parseBayerTile(raw.tile.in()), parseBayerMethod(raw.method.in()),
+                               static_cast<bool>(raw.firstIsLeft)};
+  const cv::Mat bytes(static_cast<int>(h), static_cast<int>(w), CV_8UC2,
+                      const_cast<CORBA::Octet*>(raw.data.get_buffer()));
+  StereoPair pair = decodeRaw16Stereo(bytes, decoding);
+  StereoFrame out;
+  out.left = std::move(pair.left);
+  out.right = std::move(pair.right);
+  return out;
+}
+
+std::shared_ptr<const StereoFrame> RemoteFrames::pair(const V::FrameRef& ref) {
+  const std::string key = std::string(ref.store.in()) + "#" + std::to_string(ref.id);
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (const Entry& e : entries_)
+    if (e.key == key) return e.frame;
+  std::shared_ptr<const StereoFrame> frame;
+  try {
+    V::RawStereoFrame_var raw = ref.source->rawPair(ref);
+    frame = std::make_shared<const StereoFrame>(decodeRawFrame(raw.in()));
+  } catch (const V::NotFound&) {
+    // No raw frame at its holder: regions, then (remembered for this pair).
+  }
+  entries_.push_back({key, frame});
+  while (entries_.size() > capacity_) entries_.pop_front();
+  return frame;
 }
 
 cv::Rect FrameAccess::regionOf(const V::ImageInput& input) {
@@ -51,11 +111,20 @@ HeldPixels FrameAccess::resolve(const V::ImageInput& input, const char* what) co
   const cv::Rect region = toRect(held.region);
   if (local_ && local_->id() == held.frame.store.in())
     return heldRegion(*local_, held.frame.id, held.side, region, held.format);
-  // Another process holds the pair: fetch only the region, once.
+  return fetchRegion(held, what);
+}
+
+HeldPixels FrameAccess::fetchRegion(const V::HeldRegion& held, const char* what) const {
+  const cv::Rect region = toRect(held.region);
   const std::string frame = "frame " + std::to_string(held.frame.id) + " of " + held.frame.store.in();
   if (CORBA::is_nil(held.frame.source)) throw FrameGone(std::string(what) + ": " + frame + " names no holder");
   try {
     omniORB::setClientCallTimeout(held.frame.source.in(), 10000);
+    // The whole pair as its raw frame, once for every skill of this process;
+    // else only the region.
+    if (remote_)
+      if (std::shared_ptr<const StereoFrame> pair = remote_->pair(held.frame))
+        return cutRegion(std::move(pair), held.side, region, held.format);
     std::shared_ptr<V::Image> pixels(held.frame.source->pixels(held.frame, held.side, held.region, held.format));
     const cv::Mat image = toMat(*pixels, what);
     if (image.size() != region.size() || (held.format == V::GRAY8) != (image.channels() == 1))

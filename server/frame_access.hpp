@@ -4,7 +4,10 @@
 // (a view, no copy); else only the region needed, from the AcquireStereo
 // that holds the pair, over CORBA. Every remote size and range is checked
 // before a byte is touched (server/idl_conversions.hpp).
+#include <deque>
 #include <memory>
+#include <mutex>
+#include <string>
 
 #include <opencv2/core.hpp>
 
@@ -24,15 +27,46 @@ struct HeldPixels {
 HeldPixels heldRegion(const FrameStore& store, std::uint64_t handle, ::FRIEND::Vision::ImageSide side,
                       const cv::Rect& region, ::FRIEND::Vision::PixelFormat format);
 
+/// The raw frame of `frame` for the wire, and its decode from the wire
+/// (every size checked first; InvalidInput naming what is wrong).
+::FRIEND::Vision::RawStereoFrame toIdl(const RawStereo& raw);
+StereoFrame decodeRawFrame(const ::FRIEND::Vision::RawStereoFrame& raw);
+
+/// Pairs another process holds, fetched whole as their raw frame, once,
+/// and decoded here for every skill of this process: the three skills of a
+/// cycle on a host without the camera move one raw pair (1.5 MB), not three
+/// regions of BGR (3.2 MB). The last `capacity` pairs are kept.
+class RemoteFrames {
+ public:
+  explicit RemoteFrames(std::size_t capacity = 4) : capacity_(capacity) {}
+  /// The decoded pair `ref` names, or null when its holder has no raw
+  /// frame (the caller fetches regions instead). FrameGone as pixels().
+  std::shared_ptr<const StereoFrame> pair(const ::FRIEND::Vision::FrameRef& ref);
+
+ private:
+  struct Entry {
+    std::string key;
+    std::shared_ptr<const StereoFrame> frame;  ///< null: its holder has no raw frame
+  };
+  std::size_t capacity_;
+  std::mutex mutex_;  ///< one fetch at a time: the second skill waits and reuses it
+  std::deque<Entry> entries_;
+};
+
 class FrameAccess {
  public:
-  /// `local`: the FrameStore of this process's AcquireStereo, if it serves one.
-  explicit FrameAccess(std::shared_ptr<const FrameStore> local = nullptr) : local_(std::move(local)) {}
+  /// `local`: the FrameStore of this process's AcquireStereo, if it serves
+  /// one; `remote`: the raw pairs fetched for this process's skills.
+  explicit FrameAccess(std::shared_ptr<const FrameStore> local = nullptr,
+                       std::shared_ptr<RemoteFrames> remote = nullptr)
+      : local_(std::move(local)), remote_(std::move(remote)) {}
 
   /// The pixels of `input`; `what` names it in messages. A held region is
   /// read in memory when its store is `local`, else fetched from its
   /// holder (FrameGone when the holder no longer has it or cannot be
-  /// reached). An inline image is a view of the request's bytes.
+  /// reached). With `remote`, a pair whose holder has its raw frame is
+  /// fetched whole once and decoded here. An inline image is a view of the
+  /// request's bytes.
   HeldPixels resolve(const ::FRIEND::Vision::ImageInput& input, const char* what) const;
 
   /// The region an input stands for: a held one's own, an inline image's
@@ -40,7 +74,10 @@ class FrameAccess {
   static cv::Rect regionOf(const ::FRIEND::Vision::ImageInput& input);
 
  private:
+  HeldPixels fetchRegion(const ::FRIEND::Vision::HeldRegion& held, const char* what) const;
+
   std::shared_ptr<const FrameStore> local_;
+  std::shared_ptr<RemoteFrames> remote_;
 };
 
 }  // namespace fv::corba

@@ -55,7 +55,9 @@ bool needsSource(const std::vector<std::string>& skills) {
 struct ProcessParts {
   ConfiguredSource source;
   std::shared_ptr<FrameStore> frames;
-  corba::FrameAccess access() const { return corba::FrameAccess(frames); }
+  /// Pairs held elsewhere, fetched raw once for all of this process's skills.
+  std::shared_ptr<corba::RemoteFrames> remote = std::make_shared<corba::RemoteFrames>();
+  corba::FrameAccess access() const { return corba::FrameAccess(frames, remote); }
 };
 
 PortableServer::Servant makeServant(const std::string& skill, const ServeRequest& request, ProcessParts& parts,

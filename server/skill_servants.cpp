@@ -150,12 +150,27 @@ V::FrameInfo* AcquireStereoServant::acquire() {
 V::Image* AcquireStereoServant::pixels(const V::FrameRef& frame, V::ImageSide side, const V::Rect& region,
                                        V::PixelFormat format) {
   return core_.run(SkillCore::kInvalidArgument | SkillCore::kFrameGone, [&] {
-    if (frames_->id() != frame.store.in())
-      throw FrameGone("frame " + std::to_string(frame.id) + " belongs to the ring '" + frame.store.in() +
-                      "', this AcquireStereo holds '" + frames_->id() + "' (restarted since?)");
-    const HeldPixels held = heldRegion(*frames_, frame.id, side, toRect(region), format);
-    return new V::Image(toIdl(held.image));
+    held(frame);  // another ring's handle is FrameGone, not "not held"
+    const HeldPixels pixels = heldRegion(*frames_, frame.id, side, toRect(region), format);
+    return new V::Image(toIdl(pixels.image));
   });
+}
+
+V::RawStereoFrame* AcquireStereoServant::rawPair(const V::FrameRef& frame) {
+  return core_.run(SkillCore::kFrameGone | SkillCore::kNotFound, [&] {
+    const std::shared_ptr<const StereoFrame> pair = held(frame);
+    if (!pair->raw)
+      throw NotFound("frame " + std::to_string(frame.id) + " has no raw frame: " + source_->description() +
+                     " gives decoded pairs only");
+    return new V::RawStereoFrame(toIdl(*pair->raw));
+  });
+}
+
+std::shared_ptr<const StereoFrame> AcquireStereoServant::held(const V::FrameRef& frame) const {
+  if (frames_->id() != frame.store.in())
+    throw FrameGone("frame " + std::to_string(frame.id) + " belongs to the ring '" + frame.store.in() +
+                    "', this AcquireStereo holds '" + frames_->id() + "' (restarted since?)");
+  return frames_->get(frame.id);
 }
 
 char* AcquireStereoServant::sourceDescription() {

@@ -120,6 +120,7 @@ class AcquireStereoServant : public POA_FRIEND::Vision::AcquireStereo {
   ::FRIEND::Vision::FrameInfo* acquire() override;
   ::FRIEND::Vision::Image* pixels(const ::FRIEND::Vision::FrameRef& frame, ::FRIEND::Vision::ImageSide side,
                                   const ::FRIEND::Vision::Rect& region, ::FRIEND::Vision::PixelFormat format) override;
+  ::FRIEND::Vision::RawStereoFrame* rawPair(const ::FRIEND::Vision::FrameRef& frame) override;
   char* sourceDescription() override;
 
  private:
@@ -129,6 +130,9 @@ class AcquireStereoServant : public POA_FRIEND::Vision::AcquireStereo {
   std::shared_ptr<FrameStore> frames_;
   ::FRIEND::Vision::AcquireStereo_var self_;
   std::mutex grabbing_;
+
+  /// The held pair `frame` names: FrameGone for another ring's handle.
+  std::shared_ptr<const StereoFrame> held(const ::FRIEND::Vision::FrameRef& frame) const;
 };
 
 /// Containers by their model image (the catalogue's models, built before

@@ -34,16 +34,22 @@ std::unique_ptr<StereoSource> rawSource(const std::string& spec) {
     return FileStereoSource::fromFolder(rest, looping);
   }
   if (kind == "synthetic") {
-    const auto [scene, lighting] = splitOnce(rest, ':');
-    return std::make_unique<SyntheticStereoSource>(scene.empty() ? "fridge" : scene,
-                                                   lighting.empty() ? "neutral" : lighting);
+    const auto [scene, more] = splitOnce(rest, ':');
+    const auto [lighting, mode] = splitOnce(more, ':');
+    if (!mode.empty() && mode != "raw")
+      throw InvalidInput("source '" + spec + "': the synthetic source's third field is 'raw' (a Bumblebee's RAW16 "
+                         "frames), got '" + mode + "'");
+    auto source = std::make_unique<SyntheticStereoSource>(scene.empty() ? "fridge" : scene,
+                                                          lighting.empty() ? "neutral" : lighting);
+    source->actAsBumblebee(mode == "raw");
+    return source;
   }
   if (kind == "camera") {
     Dc1394Options options;
     if (!rest.empty()) options.guid = parseGuid(rest);
     return std::make_unique<Dc1394StereoSource>(options);
   }
-  throw InvalidInput("unknown camera source '" + spec + "': use synthetic[:SCENE[:LIGHTING]], "
+  throw InvalidInput("unknown camera source '" + spec + "': use synthetic[:SCENE[:LIGHTING[:raw]]], "
                      "files:LEFT,RIGHT, folder:DIR or camera[:GUID]");
 }
 

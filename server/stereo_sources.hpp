@@ -1,6 +1,7 @@
 #pragma once
 // The camera sources the AcquireStereo skill can serve, by a spec string:
-//   synthetic[:SCENE[:LIGHTING]]   a rendered FRIEND scene (the default)
+//   synthetic[:SCENE[:LIGHTING[:raw]]]  a rendered FRIEND scene (the default);
+//                                  raw: served as a Bumblebee would, RAW16 kept
 //   files:LEFT_GLOB,RIGHT_GLOB     stereo pairs from files, looping
 //   folder:DIR                     the left* / right* files of a folder
 //   camera[:GUID]                  a Bumblebee on the IIDC bus

@@ -212,6 +212,17 @@ TEST_F(DistributedSkills, AHandleThatLeftTheRingIsFrameGoneAndSaysWhatIsHeld) {
   }
 }
 
+TEST_F(DistributedSkills, ASourceWithoutRawFramesSaysSoWhenAskedForOne) {
+  V::AcquireStereo_var acquire = resolve<V::AcquireStereo>("AcquireStereo");
+  V::FrameInfo_var frame = acquire->acquire();
+  try {
+    V::RawStereoFrame_var never = acquire->rawPair(frame->frame);
+    FAIL() << "expected NotFound";
+  } catch (const V::NotFound& e) {
+    EXPECT_NE(std::string(e.reason.in()).find("has no raw frame"), std::string::npos) << e.reason.in();
+  }
+}
+
 TEST_F(DistributedSkills, SkillsInTheCameraProcessReadTheHeldPairAsAnInlineCopyWouldBeRead) {
   V::AcquireStereo_var acquire = resolve<V::AcquireStereo>("AcquireStereo");
   V::ClosedLoopSegment_var segment = resolve<V::ClosedLoopSegment>("ClosedLoopSegment");

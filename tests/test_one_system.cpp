@@ -24,6 +24,7 @@
 #include "client/local_processes.hpp"
 #include "server/idl_conversions.hpp"
 #include "server/orb_runtime.hpp"
+#include "server/frame_access.hpp"
 #include "server/skill_servants.hpp"
 #include "server/stereo_sources.hpp"
 #include "skills/data_paths.hpp"
@@ -35,6 +36,14 @@ namespace {
 
 namespace V = ::FRIEND::Vision;
 using namespace std::chrono_literals;
+
+#define EXPECT_THROW_WITH(statement, type, message) \
+  try {                                               \
+    statement;                                        \
+    ADD_FAILURE() << "expected " #type;               \
+  } catch (const type& e) {                           \
+    EXPECT_STREQ(e.what(), message);                  \
+  }
 
 std::string testName() { return testing::UnitTest::GetInstance()->current_test_info()->name(); }
 
@@ -261,6 +270,67 @@ TEST(OneSystem, LastSeenCornersThatAreNotFourFinitePointsAreRefused) {
     }
   }
   EXPECT_EQ(servant.state(), V::IDLE);  // bad input leaves the skill as it was
+}
+
+// ---- frames by reference across processes ----
+
+TEST(OneSystem, SkillsInAnotherProcessDecodeTheRawPairIntoTheVeryPixelsHeld) {
+  // The camera server acts as a Bumblebee (RAW16 kept); the skills run in a
+  // process of their own and fetch the raw pair once, decoding it there.
+  ServedSkills camera({"--skills", "AcquireStereo", "--source", "synthetic:fridge:dim:raw"});
+  ASSERT_TRUE(camera.ready());
+  const test::ScratchDir scratch("one-system-raw-skills");
+  ChildProcess skillServer({FV_CLI, "serve", "--naming", camera.address(), "--skills", "ClosedLoopSegment"},
+                           (scratch.path() / "skills.log").string());
+  ASSERT_FALSE(skillServer.waitForLine("READY", 60s).empty());
+  corba::OrbConfig config;
+  config.naming = camera.address();
+  config.callTimeoutMs = 20000;
+  CORBA::ORB_var orb = corba::initOrb(config, "test-raw");
+  {
+    CORBA::Object_var a = corba::resolvePath(orb, corba::skillPath("FRIEND", "AcquireStereo"));
+    CORBA::Object_var c = corba::resolvePath(orb, corba::skillPath("FRIEND", "ClosedLoopSegment"));
+    V::AcquireStereo_var acquire = V::AcquireStereo::_narrow(a);
+    V::ClosedLoopSegment_var segment = V::ClosedLoopSegment::_narrow(c);
+    V::FrameInfo_var frame = acquire->acquire();
+    V::RawStereoFrame_var raw = acquire->rawPair(frame->frame);
+    EXPECT_EQ(raw->data.length(), 2u * 1024u * 768u);  // 1.5 MB against 4.7 MB of BGR
+    EXPECT_STREQ(raw->tile.in(), "BGGR");
+    const cv::Rect roi(224, 0, 573, 587);
+    V::ImageInput held;
+    held.held(V::HeldRegion{frame->frame, V::LEFT, corba::toIdl(roi), V::BGR8});
+    V::Segmentation_var byHandle = segment->segment(held, corba::toIdl(roi), {V::ROBUST, 20, false, {0, 0}});
+    V::Image_var pixels = acquire->pixels(frame->frame, V::LEFT, corba::toIdl(roi), V::BGR8);
+    V::Segmentation_var byValue =
+        segment->segment(corba::inlineImage(pixels.in()), corba::toIdl(roi), {V::ROBUST, 20, false, {0, 0}});
+    ASSERT_EQ(byHandle->characteristic.length(), 180u);  // robust: circular hue
+    for (CORBA::ULong i = 0; i < byHandle->characteristic.length(); ++i) {
+      EXPECT_EQ(byHandle->characteristic[i].segmented, byValue->characteristic[i].segmented) << i;
+      EXPECT_EQ(byHandle->characteristic[i].surrounded, byValue->characteristic[i].surrounded) << i;
+    }
+    ASSERT_EQ(byHandle->objects.length(), byValue->objects.length());
+    EXPECT_GE(byHandle->objects.length(), 3u);
+  }
+  orb->destroy();
+}
+
+TEST(OneSystem, ARawFrameFromTheWireIsCheckedBeforeItIsDecoded) {
+  V::RawStereoFrame raw;
+  raw.width = 1024;
+  raw.height = 768;
+  raw.tile = "BGGR";
+  raw.method = "hqlinear";
+  raw.firstIsLeft = false;
+  raw.data.length(100);
+  EXPECT_THROW_WITH(corba::decodeRawFrame(raw), InvalidInput,
+                    "a raw frame of 1024x768 has 1572864 bytes, this one 100");
+  raw.width = 100000;
+  EXPECT_THROW_WITH(corba::decodeRawFrame(raw), InvalidInput, "a raw frame of 100000x768: expected 1..8192 a side");
+  raw.width = 10;
+  raw.height = 5;
+  raw.data.length(100);
+  raw.tile = "XYZW";
+  EXPECT_THROW(corba::decodeRawFrame(raw), InvalidInput);
 }
 
 // ---- the catalogue and the default serve ----
