@@ -33,3 +33,13 @@ target_link_libraries(fv_bench_cycle PRIVATE fv_client benchmark::benchmark)
 target_compile_definitions(fv_bench_cycle PRIVATE FV_CLI="$<TARGET_FILE:friend-vision>")
 add_dependencies(fv_bench_cycle friend-vision)
 set_target_properties(fv_bench_cycle PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# The monitor cycle across hosts on 1 Gbit/s links (docs/results.md, "Speed
+# across hosts", issue 10): network namespaces and tc of its own, needs
+# root. Run by hand,
+#   build/fv_bench_cross_host [CYCLES]
+add_executable(fv_bench_cross_host bench_cross_host.cpp)
+target_link_libraries(fv_bench_cross_host PRIVATE fv_client)
+target_compile_definitions(fv_bench_cross_host PRIVATE FV_CLI="$<TARGET_FILE:friend-vision>")
+add_dependencies(fv_bench_cross_host friend-vision)
+set_target_properties(fv_bench_cross_host PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -36,6 +36,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "bench/in_process_cycle.hpp"
 #include "camera/synthetic_source.hpp"
 #include "client/local_processes.hpp"
 #include "client/skill_calls.hpp"
@@ -97,13 +98,11 @@ struct Fixture {
   std::optional<fv::ChildProcess> server;
   CORBA::ORB_var orb;
   std::optional<fv::SkillDirectory> skills;
-  std::optional<fv::WorldModel> corbaWorld, localWorld;
-  fv::RowId corbaRun = 0, localRun = 0;
+  std::optional<fv::WorldModel> corbaWorld;
+  fv::RowId corbaRun = 0;
 
-  // In process.
-  std::unique_ptr<fv::SyntheticStereoSource> source;
-  fv::RectifiedGeometry geometry;
-  std::shared_ptr<fv::ContainerLocator> containers;  ///< as DefineROI's: poses remembered
+  // In process: the same cycle, the pose remembered as DefineROI does.
+  std::optional<fv::bench::InProcessCycle> local;
 
   void start() {
     char tmpl[] = "/tmp/fv-bench-cycle-XXXXXX";
@@ -119,15 +118,9 @@ struct Fixture {
     orb = fv::corba::initOrb(config, "fv_bench_cycle");
     skills.emplace(orb, "FRIEND");
     corbaWorld.emplace((dir / "corba.db").string());
-    localWorld.emplace((dir / "inprocess.db").string());
     corbaRun = corbaWorld->beginRun("bench-cycle");
-    localRun = localWorld->beginRun("bench-cycle");
 
-    fv::ConfiguredSource configured = fv::makeStereoSource("synthetic");
-    geometry = configured.geometry;
-    source = std::make_unique<fv::SyntheticStereoSource>("fridge", "neutral");
-    source->open();
-    containers = fv::loadContainerLocator(fv::catalogueDir());
+    local.emplace("synthetic:fridge:neutral", (dir / "inprocess.db").string());
   }
 
   void stop() {
@@ -136,7 +129,7 @@ struct Fixture {
     if (server) server->stop();  // by pid: SIGTERM, SIGKILL after 5 s
     if (naming) naming->stop();
     corbaWorld.reset();
-    localWorld.reset();
+    local.reset();
     std::error_code ignored;
     fs::remove_all(dir, ignored);
   }
@@ -269,35 +262,13 @@ void BM_CycleCorba(benchmark::State& state) {
 
 // ---- the same cycle in process ----
 
-struct InProcessTimes {
-  double acquire = 0, roi = 0, cycle = 0, store = 0;
-  double total() const { return acquire + roi + cycle + store; }
-};
+using fv::bench::InProcessTimes;
 
 /// One in-process cycle, each step's wall time added to `times`; returns
 /// the objects stored and sets `rect` to the ROI.
 std::size_t runInProcessCycle(Fixture& f, InProcessTimes& times, cv::Rect& rect) {
-  auto t = Clock::now();
-  const fv::StereoFrame frame = f.source->grab();
-  const fv::RowId frameId = f.localWorld->storeFrame(fv::frameRecordOf(frame, frame.left.size(), "synthetic"));
-  times.acquire += msSince(t);
-
-  t = Clock::now();
-  const fv::ContainerRoi found = fv::containerRoiStep(*f.containers, kContainer, frame.left, f.geometry);
-  rect = found.rect;
-  const fv::RowId roiId = f.localWorld->storeRoi(fv::toRecord(found, frameId));
-  times.roi += msSince(t);
-
-  t = Clock::now();
-  const fv::CycleResult result = fv::runCycle(frame.left, frame.right, found.rect, f.geometry);
-  times.cycle += msSince(t);
-
-  t = Clock::now();
-  const std::vector<fv::ObjectRecord> objects =
-      fv::objectRecords(result.segmentation, {result.features, {}, kContainer});
-  const std::size_t stored =
-      f.localWorld->storeSegmentation(fv::toRecord(result.segmentation, frameId, roiId), objects).objects.size();
-  times.store += msSince(t);
+  const std::size_t stored = f.local->run(times, kContainer);
+  rect = f.local->lastRoi();
   return stored;
 }
 
@@ -336,25 +307,25 @@ void BM_CycleInterleaved(benchmark::State& state) {
 }
 
 /// The fridge's ROI in `frame`, found from the remembered pose as a cycle does.
-cv::Rect fridgeRoi(const Fixture& f, const fv::StereoFrame& frame) {
-  return fv::containerRoiStep(*f.containers, kContainer, frame.left, f.geometry).rect;
+cv::Rect fridgeRoi(Fixture& f, const fv::StereoFrame& frame) {
+  return fv::containerRoiStep(f.local->containers(), kContainer, frame.left, f.local->geometry()).rect;
 }
 
 // Segment and features apart, in process, for the split of runCycle.
 void BM_SegmentInProcess(benchmark::State& state) {
   Fixture& f = *fixture;
-  const fv::StereoFrame frame = f.source->grab();
+  const fv::StereoFrame frame = f.local->source().grab();
   const cv::Rect roi = fridgeRoi(f, frame);
   for (auto _ : state) benchmark::DoNotOptimize(fv::segment(frame.left, roi, fv::SegmentationOptions{}));
 }
 
 void BM_FeaturesInProcess(benchmark::State& state) {
   Fixture& f = *fixture;
-  const fv::StereoFrame frame = f.source->grab();
+  const fv::StereoFrame frame = f.local->source().grab();
   const cv::Rect roi = fridgeRoi(f, frame);
   const fv::Segmentation seg = fv::segment(frame.left, roi, fv::SegmentationOptions{});
   const cv::Rect band = fv::rightBandFor(roi);
-  for (auto _ : state) benchmark::DoNotOptimize(fv::stereoFeatures(seg, frame.right(band), band, f.geometry));
+  for (auto _ : state) benchmark::DoNotOptimize(fv::stereoFeatures(seg, frame.right(band), band, f.local->geometry()));
 }
 
 // Wall time decides the iteration count and is the figure to read; the CPU
@@ -383,7 +354,7 @@ int main(int argc, char** argv) {
       CorbaCycle c;
       corbaAcquire(f, c);
       corbaRoi(f, c);
-      fridgeRoi(f, f.source->grab());
+      fridgeRoi(f, f.local->source().grab());
     }
     std::cerr << "server pid " << f.server->pid() << ", naming " << f.naming->address() << ", World Models in "
               << f.dir.string() << "\n";

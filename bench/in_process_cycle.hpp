@@ -1,0 +1,82 @@
+#pragma once
+// The monitor cycle in process, as the benchmarks take it for the reference
+// the CORBA cycle is compared with: acquire a pair of the synthetic fridge,
+// find the fridge (the pose remembered, as DefineROI does), segment and
+// measure (skills/vision_cycle.hpp), store into a World Model of this
+// process. One home for bench_cycle and bench_cross_host.
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "camera/synthetic_source.hpp"
+#include "client/skill_calls.hpp"
+#include "server/stereo_sources.hpp"
+#include "skills/data_paths.hpp"
+#include "skills/vision_cycle.hpp"
+#include "worldmodel/from_skills.hpp"
+#include "worldmodel/world_model.hpp"
+
+namespace fv::bench {
+
+/// Wall milliseconds per step, added up over the cycles run.
+struct InProcessTimes {
+  double acquire = 0, roi = 0, cycle = 0, store = 0;
+  double total() const { return acquire + roi + cycle + store; }
+};
+
+class InProcessCycle {
+ public:
+  /// `source` as `serve --source` takes it (synthetic ones only: the pair
+  /// is rendered once); the World Model is a file at `db`.
+  InProcessCycle(const std::string& source, const std::string& db) : world_(db) {
+    ConfiguredSource configured = makeStereoSource(source);
+    geometry_ = configured.geometry;
+    source_ = std::move(configured.source);
+    source_->open();
+    containers_ = loadContainerLocator(catalogueDir());
+  }
+
+  /// One cycle; its steps' wall times added to `times`. The objects stored.
+  std::size_t run(InProcessTimes& times, const std::string& container = "fridge") {
+    auto t = Clock::now();
+    const StereoFrame frame = source_->grab();
+    const RowId frameId = world_.storeFrame(frameRecordOf(frame, frame.left.size(), "synthetic"));
+    times.acquire += msSince(t);
+
+    t = Clock::now();
+    const ContainerRoi found = containerRoiStep(*containers_, container, frame.left, geometry_);
+    lastRoi_ = found.rect;
+    const RowId roiId = world_.storeRoi(toRecord(found, frameId));
+    times.roi += msSince(t);
+
+    t = Clock::now();
+    const CycleResult result = runCycle(frame.left, frame.right, found.rect, geometry_);
+    times.cycle += msSince(t);
+
+    t = Clock::now();
+    const std::vector<ObjectRecord> objects = objectRecords(result.segmentation, {result.features, {}, container});
+    const std::size_t stored =
+        world_.storeSegmentation(toRecord(result.segmentation, frameId, roiId), objects).objects.size();
+    times.store += msSince(t);
+    return stored;
+  }
+
+  const cv::Rect& lastRoi() const { return lastRoi_; }
+  StereoSource& source() { return *source_; }
+  const RectifiedGeometry& geometry() const { return geometry_; }
+  ContainerLocator& containers() { return *containers_; }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  static double msSince(Clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+  }
+
+  WorldModel world_;
+  std::unique_ptr<StereoSource> source_;
+  RectifiedGeometry geometry_;
+  std::shared_ptr<ContainerLocator> containers_;
+  cv::Rect lastRoi_;
+};
+
+}  // namespace fv::bench
