@@ -24,6 +24,11 @@ void setJournalModeWal(sql::Connection& db) {
   const std::string got = mode.step() ? mode.text(0) : "";
   if (got != "wal" && got != "memory")
     throw StorageFailure("world model '" + db.path() + "' refused WAL journal mode (got '" + got + "')");
+  // In WAL mode NORMAL syncs at checkpoints, not at every commit: a killed
+  // process loses nothing it committed and the file is never corrupted; only
+  // a power cut can undo the last commits. FULL fsynced each of the ~16
+  // events the Sequencer logs per cycle, 0.4 ms each (docs/results.md).
+  db.exec("PRAGMA synchronous = NORMAL", "setting the WAL sync level");
 }
 
 void setMaxPages(sql::Connection& db, std::int64_t pages) {
