@@ -12,6 +12,7 @@
 #include "client/local_processes.hpp"
 #include "client/skill_calls.hpp"
 #include "cli_runner.hpp"
+#include "held_frames.hpp"
 #include "server/idl_conversions.hpp"
 #include "server/orb_runtime.hpp"
 #include "skills/errors.hpp"
@@ -227,19 +228,8 @@ TEST_F(DistributedSkills, SkillsInTheCameraProcessReadTheHeldPairAsAnInlineCopyW
   V::AcquireStereo_var acquire = resolve<V::AcquireStereo>("AcquireStereo");
   V::ClosedLoopSegment_var segment = resolve<V::ClosedLoopSegment>("ClosedLoopSegment");
   V::FrameInfo_var frame = acquire->acquire();
-  const cv::Rect roi(120, 80, 300, 240);
-  V::ImageInput held;
-  held.held(V::HeldRegion{frame->frame, V::LEFT, corba::toIdl(roi), V::BGR8});
-  V::Segmentation_var byHandle = segment->segment(held, corba::toIdl(roi), {V::ROBUST, 20, false, {0, 0}});
-  V::Image_var pixels = acquire->pixels(frame->frame, V::LEFT, corba::toIdl(roi), V::BGR8);
-  V::Segmentation_var byValue =
-      segment->segment(corba::inlineImage(pixels.in()), corba::toIdl(roi), {V::ROBUST, 20, false, {0, 0}});
-  ASSERT_EQ(byHandle->characteristic.length(), byValue->characteristic.length());
-  for (CORBA::ULong i = 0; i < byHandle->characteristic.length(); ++i) {
-    EXPECT_EQ(byHandle->characteristic[i].segmented, byValue->characteristic[i].segmented) << i;
-    EXPECT_EQ(byHandle->characteristic[i].surrounded, byValue->characteristic[i].surrounded) << i;
-  }
-  EXPECT_EQ(byHandle->objects.length(), byValue->objects.length());
+  // A grey chessboard: the characteristic is compared sample by sample, no object.
+  EXPECT_EQ(test::segmentsHeldAsInline(acquire.in(), segment.in(), frame->frame, {120, 80, 300, 240}), 0u);
 }
 
 TEST_F(DistributedSkills, FeaturesWithoutGeometryAreTwoDimensional) {

@@ -21,6 +21,7 @@
 #include "camera/scene.hpp"
 #include "camera/synthetic_scene.hpp"
 #include "cli_runner.hpp"
+#include "held_frames.hpp"
 #include "client/local_processes.hpp"
 #include "server/idl_conversions.hpp"
 #include "server/orb_runtime.hpp"
@@ -296,20 +297,7 @@ TEST(OneSystem, SkillsInAnotherProcessDecodeTheRawPairIntoTheVeryPixelsHeld) {
     V::RawStereoFrame_var raw = acquire->rawPair(frame->frame);
     EXPECT_EQ(raw->data.length(), 2u * 1024u * 768u);  // 1.5 MB against 4.7 MB of BGR
     EXPECT_STREQ(raw->tile.in(), "BGGR");
-    const cv::Rect roi(224, 0, 573, 587);
-    V::ImageInput held;
-    held.held(V::HeldRegion{frame->frame, V::LEFT, corba::toIdl(roi), V::BGR8});
-    V::Segmentation_var byHandle = segment->segment(held, corba::toIdl(roi), {V::ROBUST, 20, false, {0, 0}});
-    V::Image_var pixels = acquire->pixels(frame->frame, V::LEFT, corba::toIdl(roi), V::BGR8);
-    V::Segmentation_var byValue =
-        segment->segment(corba::inlineImage(pixels.in()), corba::toIdl(roi), {V::ROBUST, 20, false, {0, 0}});
-    ASSERT_EQ(byHandle->characteristic.length(), 180u);  // robust: circular hue
-    for (CORBA::ULong i = 0; i < byHandle->characteristic.length(); ++i) {
-      EXPECT_EQ(byHandle->characteristic[i].segmented, byValue->characteristic[i].segmented) << i;
-      EXPECT_EQ(byHandle->characteristic[i].surrounded, byValue->characteristic[i].surrounded) << i;
-    }
-    ASSERT_EQ(byHandle->objects.length(), byValue->objects.length());
-    EXPECT_GE(byHandle->objects.length(), 3u);
+    EXPECT_GE(test::segmentsHeldAsInline(acquire.in(), segment.in(), frame->frame, {224, 0, 573, 587}), 3u);
   }
   orb->destroy();
 }
