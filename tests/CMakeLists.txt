@@ -20,6 +20,8 @@ fv_test(test_image_checks)
 fv_test(test_characteristic)
 fv_test(test_features)
 fv_test(test_segmentation)
+# Whole segmentations against digests written by the code before the fast paths (issue 10).
+fv_test(test_segmentation_exact)
 fv_test(test_stereo)
 fv_test(test_object_features)
 fv_test(test_evaluate)
