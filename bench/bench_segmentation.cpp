@@ -11,6 +11,9 @@
 //   BM_HueCodes/robust, /paper              fv::hueCodes, with / without the
 //                                           achromatic limits, identity gains
 //   BM_NeutralGains                         fv::neutralGains (colour cast)
+//   BM_CvtColor_HSV                         cv::cvtColor BGR->HSV of the scene:
+//                                           the yardstick (issue 10: robust
+//                                           segment within 3 of these)
 //   BM_HueCodes_RobustWithGains             fv::hueCodes with the scene's
 //                                           gains, as robust segment() calls it
 //   BM_Characteristic_OnePass/<spec>        fv::characteristicOnePass
@@ -328,6 +331,20 @@ void BM_NeutralGains(benchmark::State& state) {
   state.counters["identity"] = g.identity() ? 1 : 0;
 }
 BENCHMARK(BM_NeutralGains)->Apply(inMilliseconds);
+
+/// The yardstick of issue 10: OpenCV's own colour conversion of the same
+/// frame, one core. Robust segment() should cost at most 3 of these.
+void BM_CvtColor_HSV(benchmark::State& state) {
+  const cv::Mat& image = scene();
+  cv::Mat hsv;
+  cv::cvtColor(image, hsv, cv::COLOR_BGR2HSV);  // its tables and the output are made once
+  for (auto _ : state) {
+    cv::cvtColor(image, hsv, cv::COLOR_BGR2HSV);
+    benchmark::DoNotOptimize(hsv.data);
+  }
+  setPixels(state, image);
+}
+BENCHMARK(BM_CvtColor_HSV)->Apply(inMilliseconds);
 
 /// What robust segment() runs: the hue codes after the scene's colour cast
 /// (its white is a little cool, so the gains are not the identity).
