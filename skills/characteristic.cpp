@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <string>
 
-#include <opencv2/imgproc.hpp>
+#include <opencv2/core/hal/intrin.hpp>
 
+#include "skills/byte_runs.hpp"
 #include "skills/colour.hpp"
 #include "skills/errors.hpp"
 #include "skills/image_checks.hpp"
@@ -52,15 +54,95 @@ std::vector<std::int64_t> integrate(const std::vector<std::int64_t>& diff, int i
   return counts;
 }
 
-cv::Mat rotateHalfTurn(const cv::Mat& codes) {
-  // (h + 90) mod 180, achromatic stays achromatic: a neighbourhood that
-  // straddles the 179 -> 0 seam is contiguous in the rotated codes.
-  cv::Mat table(1, 256, CV_8UC1);
-  for (int v = 0; v < 256; ++v)
-    table.at<std::uint8_t>(v) = v < kHueLevels ? (v + kHueLevels / 2) % kHueLevels : v;
-  cv::Mat rotated;
-  cv::LUT(codes, table, rotated);
-  return rotated;
+/// (h + 90) mod 180, achromatic stays achromatic: a neighbourhood that
+/// straddles the 179 -> 0 seam is contiguous in the rotated codes. Codes
+/// above 179 other than kAchromatic are not hues and stay as they are.
+inline int rotatedHalfTurn(int code) {
+  if (code >= kHueLevels) return code;
+  return code < kHueLevels / 2 ? code + kHueLevels / 2 : code - kHueLevels / 2;  // no division per code
+}
+
+/// Per x, the minimum and maximum of the three codes above, on and below
+/// (rows `up`, `mid`, `down`): the vertical half of a separable 3x3 erosion
+/// and dilation. Written with OpenCV's universal intrinsics so that it is
+/// vectorised whatever the compiler's cost model says; 16 codes a step.
+void columnMinMax(const std::uint8_t* up, const std::uint8_t* mid, const std::uint8_t* down, int cols,
+                  std::uint8_t* lowest, std::uint8_t* highest) {
+  int x = 0;
+#if CV_SIMD128
+  for (; x + 16 <= cols; x += 16) {
+    const cv::v_uint8x16 a = cv::v_load(up + x), b = cv::v_load(mid + x), c = cv::v_load(down + x);
+    cv::v_store(lowest + x, cv::v_min(a, cv::v_min(b, c)));
+    cv::v_store(highest + x, cv::v_max(a, cv::v_max(b, c)));
+  }
+#endif
+  for (; x < cols; ++x) {
+    lowest[x] = std::min(up[x], std::min(mid[x], down[x]));
+    highest[x] = std::max(up[x], std::max(mid[x], down[x]));
+  }
+}
+
+/// Counts kept in a few interleaved lanes, one per x mod kLanes: runs of
+/// the same hue (or the same range of increments) would otherwise chain
+/// every increment on the previous one's store, which made the histogram
+/// of a mostly achromatic ROI cost more than the rest of the pass.
+constexpr int kLanes = 4;
+
+struct Tallies {
+  std::vector<std::int64_t> histogram;  // [lane * 256 + code]
+  std::vector<std::int64_t> diff;       // [lane * diffSize + increment]
+  int diffSize;
+  explicit Tallies(int size) : histogram(kLanes * 256, 0), diff(kLanes * size, 0), diffSize(size) {}
+
+  std::vector<std::int64_t> mergedHistogram() const { return merged(histogram, 256); }
+  std::vector<std::int64_t> mergedDiff() const { return merged(diff, diffSize); }
+
+ private:
+  static std::vector<std::int64_t> merged(const std::vector<std::int64_t>& lanes, int size) {
+    std::vector<std::int64_t> out(lanes.begin(), lanes.begin() + size);
+    for (int lane = 1; lane < kLanes; ++lane)
+      for (int k = 0; k < size; ++k) out[k] += lanes[lane * size + k];
+    return out;
+  }
+};
+
+/// The 3x3 minimum and maximum around x of the half-turned codes: needed
+/// only where the plain range is wider than the interval, so computed
+/// there from the nine codes rather than as two more images.
+void rotatedMinMax(const std::uint8_t* const rows[3], int x, int& lowest, int& highest) {
+  lowest = 255;
+  highest = 0;
+  for (int r = 0; r < 3; ++r)
+    for (int dx = -1; dx <= 1; ++dx) {
+      const int v = rotatedHalfTurn(rows[r][x + dx]);
+      lowest = std::min(lowest, v);
+      highest = std::max(highest, v);
+    }
+}
+
+/// One pixel of the pass: `lo`, `hi` are its 3x3 minimum and maximum.
+/// Adds its increments of being surrounded to the difference array `diff`.
+inline void addSurrounded(std::int64_t* diff, const std::uint8_t* const rows[3], int x, int lo, int hi,
+                          const SweepSpec& spec) {
+  const int w = spec.width;
+  const int turn = kHueLevels;
+  if (hi == kAchromatic) return;  // an achromatic pixel in the 3x3
+  if (hi - lo <= w) {
+    if (spec.circular)
+      addRange(diff, hi - w, lo, turn);
+    else
+      addRange(diff, std::max(hi - w, 0), std::min<int>(lo, spec.increments() - 1), 0);
+    return;
+  }
+  if (!spec.circular) return;
+  int rlo, rhi;
+  rotatedMinMax(rows, x, rlo, rhi);
+  if (rhi - rlo > w) return;
+  // Back from the rotated circle: subtract the half turn.
+  int start = rhi - w - kHueLevels / 2;
+  int end = rlo - kHueLevels / 2;
+  if (end < 0) { start += kHueLevels; end += kHueLevels; }
+  addRange(diff, start, end, turn);
 }
 
 }  // namespace
@@ -104,51 +186,49 @@ Characteristic characteristicReferenceSweep(const cv::Mat& codes, const SweepSpe
 }
 
 Characteristic characteristicOnePass(const cv::Mat& codes, const SweepSpec& spec) {
+  std::vector<std::int64_t> histogram;
+  return characteristicOnePass(codes, spec, histogram);
+}
+
+Characteristic characteristicOnePass(const cv::Mat& codes, const SweepSpec& spec,
+                                     std::vector<std::int64_t>& insideHistogram) {
   requireCodes(codes);
   spec.validate();
   const int w = spec.width;
   const int increments = spec.increments();
-  const cv::Mat kernel = cv::Mat::ones(3, 3, CV_8UC1);
-  cv::Mat lowest, highest, lowestRot, highestRot;
-  cv::erode(codes, lowest, kernel);
-  cv::dilate(codes, highest, kernel);
-  if (spec.circular) {
-    const cv::Mat rotated = rotateHalfTurn(codes);
-    cv::erode(rotated, lowestRot, kernel);
-    cv::dilate(rotated, highestRot, kernel);
-  }
-  // Histogram of hues for n(i); difference array over i for n8(i).
-  std::vector<std::int64_t> histogram(256, 0);
-  std::vector<std::int64_t> diff(2 * kHueLevels + 2, 0);
-  const int turn = kHueLevels;
+  // Row by row: the 3x3 minimum and maximum of the inside come from a
+  // column pass over three code rows and a 3-tap pass along the row, in
+  // two small row buffers instead of an eroded and a dilated image.
+  const int cols = codes.cols;
+  std::vector<std::uint8_t> columnLow(cols), columnHigh(cols);
+  Tallies tallies(2 * kHueLevels + 2);
+  std::int64_t inside = 0;
   for (int y = 1; y < codes.rows - 1; ++y) {
-    const std::uint8_t* c = codes.ptr<std::uint8_t>(y);
-    const std::uint8_t* lo = lowest.ptr<std::uint8_t>(y);
-    const std::uint8_t* hi = highest.ptr<std::uint8_t>(y);
-    for (int x = 1; x < codes.cols - 1; ++x) {
-      ++histogram[c[x]];
-      if (hi[x] == kAchromatic) continue;  // an achromatic pixel in the 3x3
-      if (hi[x] - lo[x] <= w) {
-        if (spec.circular)
-          addRange(diff.data(), hi[x] - w, lo[x], turn);
-        else
-          addRange(diff.data(), std::max(hi[x] - w, 0), std::min<int>(lo[x], increments - 1), 0);
-      } else if (spec.circular) {
-        const int rlo = lowestRot.ptr<std::uint8_t>(y)[x];
-        const int rhi = highestRot.ptr<std::uint8_t>(y)[x];
-        if (rhi - rlo > w) continue;
-        // Back from the rotated circle: subtract the half turn.
-        int start = rhi - w - kHueLevels / 2;
-        int end = rlo - kHueLevels / 2;
-        if (end < 0) { start += kHueLevels; end += kHueLevels; }
-        addRange(diff.data(), start, end, turn);
+    const std::uint8_t* const rows[3] = {codes.ptr<std::uint8_t>(y - 1), codes.ptr<std::uint8_t>(y),
+                                         codes.ptr<std::uint8_t>(y + 1)};
+    const std::uint8_t* c = rows[1];
+    columnMinMax(rows[0], rows[1], rows[2], cols, columnLow.data(), columnHigh.data());
+    inside += cols - 2;
+    for (int x = 1; x < cols - 1; ++x) {
+      if (x + 16 <= cols - 1 && sixteenOf(c + x, kAchromatic)) {  // nothing segmented, nothing surrounded
+        x += 15;
+        continue;
       }
+      if (c[x] == kAchromatic) continue;
+      const int lane = x % kLanes;
+      ++tallies.histogram[lane * 256 + c[x]];
+      const int lo = std::min(columnLow[x - 1], std::min(columnLow[x], columnLow[x + 1]));
+      const int hi = std::max(columnHigh[x - 1], std::max(columnHigh[x], columnHigh[x + 1]));
+      addSurrounded(tallies.diff.data() + lane * tallies.diffSize, rows, x, lo, hi, spec);
     }
   }
+  insideHistogram = tallies.mergedHistogram();
+  // The achromatic pixels were skipped: they are the inside's rest.
+  insideHistogram[kAchromatic] = inside - std::accumulate(insideHistogram.begin(), insideHistogram.end(), std::int64_t{0});
   std::vector<std::int64_t> n(increments, 0);
   for (int i = 0; i < increments; ++i)
-    for (int k = 0; k <= w; ++k) n[i] += histogram[(i + k) % kHueLevels];
-  return assemble(spec, n, integrate(diff, increments, spec.circular));
+    for (int k = 0; k <= w; ++k) n[i] += insideHistogram[(i + k) % kHueLevels];
+  return assemble(spec, n, integrate(tallies.mergedDiff(), increments, spec.circular));
 }
 
 std::vector<int> localMinima(const Characteristic& ch, bool circular) {

@@ -12,7 +12,9 @@
 //  - characteristicOnePass: one pass over the pixels. A pixel of hue h is
 //    segmented for i in [h - width, h], and fully surrounded for
 //    i in [max3x3 - width, min3x3]; difference arrays over i then give n(i)
-//    and n8(i) for every i at once. No per-increment image is ever made.
+//    and n8(i) for every i at once. No per-increment image is ever made,
+//    and no ROI-sized one either: the 3x3 minimum and maximum are taken row
+//    by row, and blocks of achromatic codes are skipped whole.
 #include <cstdint>
 #include <vector>
 
@@ -56,6 +58,11 @@ double uncertaintyOf(std::int64_t segmented, std::int64_t surrounded);
 /// `codes`: CV_8UC1 hue codes of the ROI alone (0..179, or kAchromatic which
 /// is never segmented), at least 3x3. Throws InvalidInput otherwise.
 Characteristic characteristicOnePass(const cv::Mat& codes, const SweepSpec& spec);
+/// The same, and the histogram of the codes it counted (index = code,
+/// 256 entries; the pixels whose 3x3 neighbourhood lies inside the ROI):
+/// what later steps need to compare intervals by their pixels, for free.
+Characteristic characteristicOnePass(const cv::Mat& codes, const SweepSpec& spec,
+                                     std::vector<std::int64_t>& insideHistogram);
 Characteristic characteristicReferenceSweep(const cv::Mat& codes, const SweepSpec& spec);
 
 /// Increments at the local minima of I over the measured samples (samples
