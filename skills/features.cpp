@@ -1,7 +1,9 @@
 #include "skills/features.hpp"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include <opencv2/imgproc.hpp>
@@ -40,17 +42,66 @@ int Regions::largestArea() const {
   return largest;
 }
 
+namespace {
+
+/// cv::connectedComponentsWithStats' stats of `labels` (CV_32S, `count`
+/// labels), the same values in the same layout, from runs of equal labels
+/// along each row. OpenCV 4.6 takes several times as long for its stats as
+/// for the labelling itself; the labels are the same, as both run the same
+/// algorithm.
+cv::Mat statsOf(const cv::Mat& labels, int count) {
+  // OpenCV's start values, kept for a label without pixels (the background
+  // of a mask that is all object) so that even its row comes out the same.
+  std::vector<int> left(count, INT_MAX), top(count, INT_MAX), right(count, INT_MIN), bottom(count, INT_MIN),
+      area(count, 0);
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    for (int x = 0; x < labels.cols;) {
+      const int label = l[x];
+      int end = x + 1;
+      while (end < labels.cols && l[end] == label) ++end;
+      area[label] += end - x;
+      left[label] = std::min(left[label], x);
+      right[label] = std::max(right[label], end - 1);
+      top[label] = std::min(top[label], y);
+      bottom[label] = std::max(bottom[label], y);
+      x = end;
+    }
+  }
+  // Width and height as OpenCV finishes them, last minus first plus one,
+  // with its wrap-around for an empty label (unsigned: no overflow here).
+  auto extent = [](int first, int last) {
+    return static_cast<int>(static_cast<std::uint32_t>(last) - static_cast<std::uint32_t>(first) + 1u);
+  };
+  cv::Mat stats(count, cv::CC_STAT_MAX, CV_32S);
+  for (int k = 0; k < count; ++k) {
+    int* row = stats.ptr<int>(k);
+    row[cv::CC_STAT_LEFT] = left[k];
+    row[cv::CC_STAT_TOP] = top[k];
+    row[cv::CC_STAT_WIDTH] = extent(left[k], right[k]);
+    row[cv::CC_STAT_HEIGHT] = extent(top[k], bottom[k]);
+    row[cv::CC_STAT_AREA] = area[k];
+  }
+  return stats;
+}
+
+}  // namespace
+
 Regions labelRegions(const cv::Mat& mask) {
   requireImage(mask, "a segmented mask", {CV_8UC1}, EmptyImage::allowed);
   // Label only the box around the non-zero pixels: an object is small in
   // a large ROI, and labelling is the costliest step of a segmentation.
-  Regions regions;
-  regions.maskSize = mask.size();
   const cv::Rect box = cv::boundingRect(mask);
+  return labelRegionsInBox(box.empty() ? cv::Mat() : mask(box), box, mask.size());
+}
+
+Regions labelRegionsInBox(const cv::Mat& inBox, const cv::Rect& box, const cv::Size& maskSize) {
+  Regions regions;
+  regions.maskSize = maskSize;
   regions.origin = box.tl();
-  cv::Mat centroids;
-  cv::connectedComponentsWithStats(box.empty() ? cv::Mat::zeros(1, 1, CV_8UC1) : mask(box), regions.labels,
-                                   regions.stats, centroids, 8, CV_32S);
+  const int count = cv::connectedComponents(box.empty() ? cv::Mat::zeros(1, 1, CV_8UC1) : inBox, regions.labels,
+                                            8, CV_32S);
+  regions.stats = statsOf(regions.labels, count);
   return regions;
 }
 

@@ -45,6 +45,12 @@ struct Regions {
 /// Labels the non-zero pixels of `mask` (CV_8UC1); throws InvalidInput otherwise.
 Regions labelRegions(const cv::Mat& mask);
 
+/// labelRegions of a mask of `maskSize` whose non-zero pixels have the
+/// bounding box `box` (cv::boundingRect of the mask), given only as
+/// `inBox`, its part inside that box: the same Regions, without a pass over
+/// (or even a copy of) the rest of the mask. An empty box: no regions.
+Regions labelRegionsInBox(const cv::Mat& inBox, const cv::Rect& box, const cv::Size& maskSize);
+
 /// The regions that pass `filter`, described; see extractBlobs.
 std::vector<Blob> describeBlobs(const Regions& regions, const BlobFilter& filter,
                                 cv::Point offset = {}, cv::Mat* keptMask = nullptr);

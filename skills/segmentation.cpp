@@ -1,6 +1,7 @@
 #include "skills/segmentation.hpp"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
@@ -9,6 +10,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "skills/byte_runs.hpp"
 #include "skills/errors.hpp"
 #include "skills/image_checks.hpp"
 #include "skills/mask_overlap.hpp"
@@ -32,18 +34,6 @@ void validate(const SegmentationOptions& o) {
     throw InvalidInput("maximum uncertainty must be above 0, got " + std::to_string(o.maxUncertainty));
   if (!(o.maxRoiShare > 0.0 && o.maxRoiShare <= 1.0))
     throw InvalidInput("maximum ROI share must be in (0,1], got " + std::to_string(o.maxRoiShare));
-}
-
-/// Histogram of the codes of the ROI's inside (the pixels the
-/// characteristic counts), so that overlaps of two intervals' segmented
-/// sets need no pass over the image.
-std::vector<std::int64_t> insideHistogram(const cv::Mat& codes) {
-  std::vector<std::int64_t> histogram(256, 0);
-  for (int y = 1; y < codes.rows - 1; ++y) {
-    const std::uint8_t* c = codes.ptr<std::uint8_t>(y);
-    for (int x = 1; x < codes.cols - 1; ++x) ++histogram[c[x]];
-  }
-  return histogram;
 }
 
 std::int64_t countInside(const std::vector<std::int64_t>& histogram, const HueInterval& a,
@@ -319,6 +309,38 @@ cv::Mat ownerOfPixels(const cv::Mat& codes, const std::vector<int>& hueOwner) {
   return owner;
 }
 
+/// The bounding box of each candidate's pixels in `owner` (index = owner,
+/// `count` of them; empty when it owns none), in one pass: what
+/// cv::boundingRect(owner == k) gives, without a full-ROI mask and pass per
+/// candidate. Unowned pixels (255) are most of a ROI and skipped by blocks.
+std::vector<cv::Rect> ownerBoxes(const cv::Mat& owner, int count) {
+  std::vector<int> left(256, INT_MAX), right(256, -1), top(256, INT_MAX), bottom(256, -1);
+  for (int y = 0; y < owner.rows; ++y) {
+    const std::uint8_t* o = owner.ptr<std::uint8_t>(y);
+    for (int x = 0; x < owner.cols; ++x) {
+      if (x + 16 <= owner.cols && sixteenOf(o + x, 255)) {
+        x += 15;
+        continue;
+      }
+      const int k = o[x];
+      if (k == 255) continue;
+      // A run of one owner updates its box once: per pixel, each update
+      // would wait for the previous one's store.
+      int last = x;
+      while (last + 1 < owner.cols && o[last + 1] == k) ++last;
+      left[k] = std::min(left[k], x);
+      right[k] = std::max(right[k], last);
+      top[k] = std::min(top[k], y);
+      bottom[k] = y;
+      x = last;
+    }
+  }
+  std::vector<cv::Rect> boxes(count);
+  for (int k = 0; k < count; ++k)
+    if (right[k] >= 0) boxes[k] = cv::Rect(left[k], top[k], right[k] - left[k] + 1, bottom[k] - top[k] + 1);
+  return boxes;
+}
+
 /// Rule 4, regions: each connected region of pixels owned by one group of
 /// hue neighbours goes whole to the candidate owning most of it, when the
 /// hue changes smoothly where its owners meet (one object shaded across an
@@ -371,19 +393,33 @@ RegionSeams measureSeams(const cv::Mat& codes, const cv::Mat& owner, const cv::M
   m.votes.assign(static_cast<std::size_t>(regions) * count, 0);
   m.stepSum.assign(regions, 0.0);
   m.seamPairs.assign(regions, 0);
-  for (int y = 0; y < owner.rows; ++y)
+  for (int y = 0; y < owner.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    const std::uint8_t* o = owner.ptr<std::uint8_t>(y);
     for (int x = 0; x < owner.cols; ++x)
-      if (const int l = labels.at<int>(y, x)) ++m.votes[static_cast<std::size_t>(l) * count + owner.at<std::uint8_t>(y, x)];
+      if (l[x] != 0) ++m.votes[static_cast<std::size_t>(l[x]) * count + o[x]];
+  }
   // The hue step between the two pixels that meet at a seam (a reach
   // further across the edge's blur was tried: it made the shaded candies of
   // smarties.png look like two objects more often than it told touching
-  // objects apart).
-  forEachNeighbourPair(owner.size(), [&](cv::Point a, cv::Point b) {
-    const int l = labels.at<int>(a);
-    if (l == 0 || labels.at<int>(b) != l || owner.at<std::uint8_t>(a) == owner.at<std::uint8_t>(b)) return;
-    m.stepSum[l] += std::abs(circularHueDistance(codes.at<std::uint8_t>(a), codes.at<std::uint8_t>(b)));
+  // objects apart). Each pixel with its right and its lower neighbour, in
+  // the order forEachNeighbourPair visits them (the sums are doubles).
+  auto seam = [&](int l, int lb, std::uint8_t oa, std::uint8_t ob, std::uint8_t ca, std::uint8_t cb) {
+    if (l == 0 || lb != l || oa == ob) return;
+    m.stepSum[l] += std::abs(circularHueDistance(ca, cb));
     ++m.seamPairs[l];
-  });
+  };
+  for (int y = 0; y < owner.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    const std::uint8_t* o = owner.ptr<std::uint8_t>(y);
+    const std::uint8_t* c = codes.ptr<std::uint8_t>(y);
+    for (int x = 0; x + 1 < owner.cols; ++x) seam(l[x], l[x + 1], o[x], o[x + 1], c[x], c[x + 1]);
+    if (y + 1 == owner.rows) break;
+    const int* lDown = labels.ptr<int>(y + 1);
+    const std::uint8_t* oDown = owner.ptr<std::uint8_t>(y + 1);
+    const std::uint8_t* cDown = codes.ptr<std::uint8_t>(y + 1);
+    for (int x = 0; x < owner.cols; ++x) seam(l[x], lDown[x], o[x], oDown[x], c[x], cDown[x]);
+  }
   return m;
 }
 
@@ -482,25 +518,30 @@ void requireSmoothContact(const cv::Mat& codes, const cv::Mat& owner, const cv::
     if (!steps[part].empty() && medianStep(steps[part]) > maxStep) winner[regionOf[part]] = 255;
 }
 
-void assignRegions(const cv::Mat& fullCodes, const std::vector<Candidate>& candidates, int group,
-                   const SegmentationOptions& options, cv::Mat& fullOwner) {
+/// `boxes`: ownerBoxes() of `fullOwner` as it is on entry. False when the
+/// group has one member or no pixels: nothing to assign, `fullOwner` is
+/// unchanged.
+bool assignRegions(const cv::Mat& fullCodes, const std::vector<Candidate>& candidates, int group,
+                   const SegmentationOptions& options, const std::vector<cv::Rect>& boxes, cv::Mat& fullOwner) {
   std::vector<std::uint8_t> inGroup(256, 0);
   int members = 0;
+  cv::Rect box;  // around the group's pixels: the union of its members' boxes
   for (std::size_t k = 0; k < candidates.size(); ++k)
-    if (candidates[k].group == group) { inGroup[k] = 255; ++members; }
-  if (members < 2) return;
-  cv::Mat groupMask;
-  cv::LUT(fullOwner, cv::Mat(1, 256, CV_8UC1, inGroup.data()), groupMask);
+    if (candidates[k].group == group) {
+      inGroup[k] = 255;
+      ++members;
+      if (!boxes[k].empty()) box = box.empty() ? boxes[k] : (box | boxes[k]);
+    }
+  if (members < 2 || box.empty()) return false;
   // Work in the box around the group's pixels, one pixel wider so that
   // every neighbour pair the full ROI would see is still seen: the group is
   // small next to a large ROI, and these passes were most of a segment.
-  cv::Rect box = cv::boundingRect(groupMask);
-  if (box.empty()) return;
   box = cv::Rect(box.x - 1, box.y - 1, box.width + 2, box.height + 2) & cv::Rect({0, 0}, fullOwner.size());
   cv::Mat owner = fullOwner(box);  // a view: the winners are written through it
   const cv::Mat codes = fullCodes(box);
-  cv::Mat labels;
-  const int regions = cv::connectedComponents(groupMask(box), labels, 8, CV_32S);
+  cv::Mat groupMask, labels;
+  cv::LUT(owner, cv::Mat(1, 256, CV_8UC1, inGroup.data()), groupMask);
+  const int regions = cv::connectedComponents(groupMask, labels, 8, CV_32S);
   const int count = static_cast<int>(candidates.size());
   const RegionSeams seams = measureSeams(codes, owner, labels, regions, count);
   std::vector<std::uint8_t> winner = smoothWinners(seams, regions, count, options.maxSeamStep);
@@ -511,6 +552,7 @@ void assignRegions(const cv::Mat& fullCodes, const std::vector<Candidate>& candi
     for (int x = 0; x < owner.cols; ++x)
       if (l[x] != 0 && winner[l[x]] != 255) o[x] = winner[l[x]];
   }
+  return true;
 }
 
 /// Rule 6: why a candidate is background, or "" when it is not. Judged by
@@ -536,15 +578,21 @@ std::string backgroundVerdict(const Regions& regions, const cv::Rect& roi, doubl
   return "";
 }
 
-void robustObjects(const cv::Mat& codes, const SegmentationOptions& options, Segmentation& result) {
-  const std::vector<std::int64_t> histogram = insideHistogram(codes);
+/// `histogram`: of the codes of the ROI's inside (the pixels the
+/// characteristic counts, and from its pass), so that overlaps of two
+/// intervals' segmented sets need no pass over the image.
+void robustObjects(const cv::Mat& codes, const std::vector<std::int64_t>& histogram,
+                   const SegmentationOptions& options, Segmentation& result) {
   std::vector<Candidate> candidates = acceptMinima(codes, histogram, options, result);
   if (candidates.size() > 254) candidates.resize(254);  // owner codes are 8-bit
   groupHueNeighbours(candidates, options.width);
   cv::Mat owner = ownerOfPixels(codes, splitSharedHues(histogram, candidates));
-  for (std::size_t k = 0; k < candidates.size(); ++k)
-    if (candidates[k].group == static_cast<int>(k))
-      assignRegions(codes, candidates, static_cast<int>(k), options, owner);
+  const int count = static_cast<int>(candidates.size());
+  std::vector<cv::Rect> boxes = ownerBoxes(owner, count);
+  bool reassigned = false;  // rule 4 moved pixels between candidates: their boxes changed
+  for (int k = 0; k < count; ++k)
+    if (candidates[k].group == k && assignRegions(codes, candidates, k, options, boxes, owner)) reassigned = true;
+  if (reassigned) boxes = ownerBoxes(owner, count);
   // Background first (rule 6), so that a wall's size does not make every
   // object look like noise next to it (rule 5 compares with the largest).
   const double roiPixels = static_cast<double>(result.roi.area());
@@ -552,7 +600,8 @@ void robustObjects(const cv::Mat& codes, const SegmentationOptions& options, Seg
   std::vector<std::string> verdict(candidates.size());
   BlobFilter filter = options.blobs;
   for (std::size_t k = 0; k < candidates.size(); ++k) {
-    regions[k] = labelRegions(owner == static_cast<int>(k));
+    const cv::Rect& box = boxes[k];
+    regions[k] = labelRegionsInBox(box.empty() ? cv::Mat() : owner(box) == static_cast<int>(k), box, owner.size());
     verdict[k] = backgroundVerdict(regions[k], result.roi, options.maxRoiShare, roiPixels);
     if (verdict[k].empty()) filter.largestArea = std::max(filter.largestArea, regions[k].largestArea());
   }
@@ -695,7 +744,8 @@ Segmentation segment(const cv::Mat& bgr, const cv::Rect& roi, const Segmentation
   result.roi = roi;
   result.mode = options.mode;
   result.width = options.width;
-  result.characteristic = characteristicOnePass(codes, spec);
+  std::vector<std::int64_t> histogram;
+  result.characteristic = characteristicOnePass(codes, spec, histogram);
   result.minima = localMinima(result.characteristic, spec.circular);
 
   const BlobFilter literal{options.blobs.minArea, 0.0};
@@ -709,7 +759,7 @@ Segmentation segment(const cv::Mat& bgr, const cv::Rect& roi, const Segmentation
           codes, result.characteristic[openLoopIncrement(codes, spec)], literal, roi, false));
       break;
     case SegmentationMode::Robust:
-      robustObjects(codes, options, result);
+      robustObjects(codes, histogram, options, result);
       break;
   }
   return result;
