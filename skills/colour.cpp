@@ -159,8 +159,13 @@ cv::Mat codesOf(const cv::Mat& bgr, const AchromaticLimits& limits, const Correc
       const int b = correct.blue(p[0]), g = correct.green(p[1]), r = correct.red(p[2]);
       const int sum = b + g + r;
       const int lowest = std::min(b, std::min(g, r));
-      const bool achromatic = sum < minSum || 3 * 1024 * lowest > satLimit * sum;
-      c[x] = achromatic ? kAchromatic : lookupHue(table, b, g, r);
+      // A branch, not a select: most pixels of a ROI are achromatic, in
+      // runs the branch predicts, and they then skip the table's load.
+      if (sum < minSum || 3 * 1024 * lowest > satLimit * sum) {
+        c[x] = kAchromatic;
+        continue;
+      }
+      c[x] = lookupHue(table, b, g, r);
     }
   }
   return codes;

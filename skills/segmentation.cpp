@@ -313,12 +313,15 @@ cv::Mat ownerOfPixels(const cv::Mat& codes, const std::vector<int>& hueOwner) {
 /// `count` of them; empty when it owns none), in one pass: what
 /// cv::boundingRect(owner == k) gives, without a full-ROI mask and pass per
 /// candidate. Unowned pixels (255) are most of a ROI and skipped by blocks.
-std::vector<cv::Rect> ownerBoxes(const cv::Mat& owner, int count) {
+/// Only the pixels in `area` are looked at; the boxes are in `owner`'s
+/// coordinates.
+std::vector<cv::Rect> ownerBoxes(const cv::Mat& owner, const cv::Rect& area, int count) {
   std::vector<int> left(256, INT_MAX), right(256, -1), top(256, INT_MAX), bottom(256, -1);
-  for (int y = 0; y < owner.rows; ++y) {
+  const int x0 = area.x, x1 = area.x + area.width;
+  for (int y = area.y; y < area.y + area.height; ++y) {
     const std::uint8_t* o = owner.ptr<std::uint8_t>(y);
-    for (int x = 0; x < owner.cols; ++x) {
-      if (x + 16 <= owner.cols && sixteenOf(o + x, 255)) {
+    for (int x = x0; x < x1; ++x) {
+      if (x + 16 <= x1 && sixteenOf(o + x, 255)) {
         x += 15;
         continue;
       }
@@ -327,7 +330,7 @@ std::vector<cv::Rect> ownerBoxes(const cv::Mat& owner, int count) {
       // A run of one owner updates its box once: per pixel, each update
       // would wait for the previous one's store.
       int last = x;
-      while (last + 1 < owner.cols && o[last + 1] == k) ++last;
+      while (last + 1 < x1 && o[last + 1] == k) ++last;
       left[k] = std::min(left[k], x);
       right[k] = std::max(right[k], last);
       top[k] = std::min(top[k], y);
@@ -339,6 +342,10 @@ std::vector<cv::Rect> ownerBoxes(const cv::Mat& owner, int count) {
   for (int k = 0; k < count; ++k)
     if (right[k] >= 0) boxes[k] = cv::Rect(left[k], top[k], right[k] - left[k] + 1, bottom[k] - top[k] + 1);
   return boxes;
+}
+
+std::vector<cv::Rect> ownerBoxes(const cv::Mat& owner, int count) {
+  return ownerBoxes(owner, cv::Rect({0, 0}, owner.size()), count);
 }
 
 /// Rule 4, regions: each connected region of pixels owned by one group of
@@ -396,8 +403,14 @@ RegionSeams measureSeams(const cv::Mat& codes, const cv::Mat& owner, const cv::M
   for (int y = 0; y < owner.rows; ++y) {
     const int* l = labels.ptr<int>(y);
     const std::uint8_t* o = owner.ptr<std::uint8_t>(y);
-    for (int x = 0; x < owner.cols; ++x)
-      if (l[x] != 0) ++m.votes[static_cast<std::size_t>(l[x]) * count + o[x]];
+    for (int x = 0; x < owner.cols;) {
+      // One vote per run of the same region and owner: one per pixel would
+      // chain each increment on the last one's store.
+      int end = x + 1;
+      while (end < owner.cols && l[end] == l[x] && o[end] == o[x]) ++end;
+      if (l[x] != 0) m.votes[static_cast<std::size_t>(l[x]) * count + o[x]] += end - x;
+      x = end;
+    }
   }
   // The hue step between the two pixels that meet at a seam (a reach
   // further across the edge's blur was tried: it made the shaded candies of
@@ -518,11 +531,11 @@ void requireSmoothContact(const cv::Mat& codes, const cv::Mat& owner, const cv::
     if (!steps[part].empty() && medianStep(steps[part]) > maxStep) winner[regionOf[part]] = 255;
 }
 
-/// `boxes`: ownerBoxes() of `fullOwner` as it is on entry. False when the
-/// group has one member or no pixels: nothing to assign, `fullOwner` is
-/// unchanged.
-bool assignRegions(const cv::Mat& fullCodes, const std::vector<Candidate>& candidates, int group,
-                   const SegmentationOptions& options, const std::vector<cv::Rect>& boxes, cv::Mat& fullOwner) {
+/// `boxes`: ownerBoxes() of `fullOwner`, kept up to date: the pixels move
+/// between the group's members only, inside the box around them, so their
+/// boxes are measured again there alone.
+void assignRegions(const cv::Mat& fullCodes, const std::vector<Candidate>& candidates, int group,
+                   const SegmentationOptions& options, std::vector<cv::Rect>& boxes, cv::Mat& fullOwner) {
   std::vector<std::uint8_t> inGroup(256, 0);
   int members = 0;
   cv::Rect box;  // around the group's pixels: the union of its members' boxes
@@ -532,7 +545,8 @@ bool assignRegions(const cv::Mat& fullCodes, const std::vector<Candidate>& candi
       ++members;
       if (!boxes[k].empty()) box = box.empty() ? boxes[k] : (box | boxes[k]);
     }
-  if (members < 2 || box.empty()) return false;
+  if (members < 2 || box.empty()) return;
+  const cv::Rect groupBox = box;
   // Work in the box around the group's pixels, one pixel wider so that
   // every neighbour pair the full ROI would see is still seen: the group is
   // small next to a large ROI, and these passes were most of a segment.
@@ -552,7 +566,9 @@ bool assignRegions(const cv::Mat& fullCodes, const std::vector<Candidate>& candi
     for (int x = 0; x < owner.cols; ++x)
       if (l[x] != 0 && winner[l[x]] != 255) o[x] = winner[l[x]];
   }
-  return true;
+  const std::vector<cv::Rect> moved = ownerBoxes(fullOwner, groupBox, count);
+  for (int k = 0; k < count; ++k)
+    if (inGroup[k]) boxes[k] = moved[k];
 }
 
 /// Rule 6: why a candidate is background, or "" when it is not. Judged by
@@ -589,10 +605,8 @@ void robustObjects(const cv::Mat& codes, const std::vector<std::int64_t>& histog
   cv::Mat owner = ownerOfPixels(codes, splitSharedHues(histogram, candidates));
   const int count = static_cast<int>(candidates.size());
   std::vector<cv::Rect> boxes = ownerBoxes(owner, count);
-  bool reassigned = false;  // rule 4 moved pixels between candidates: their boxes changed
   for (int k = 0; k < count; ++k)
-    if (candidates[k].group == k && assignRegions(codes, candidates, k, options, boxes, owner)) reassigned = true;
-  if (reassigned) boxes = ownerBoxes(owner, count);
+    if (candidates[k].group == k) assignRegions(codes, candidates, k, options, boxes, owner);
   // Background first (rule 6), so that a wall's size does not make every
   // object look like noise next to it (rule 5 compares with the largest).
   const double roiPixels = static_cast<double>(result.roi.area());
