@@ -34,7 +34,8 @@ Characteristic assemble(const SweepSpec& spec, const std::vector<std::int64_t>& 
 // Adds 1 to every increment in [start, end] (start may be negative on a
 // circular sweep). The array has room for two turns of the circle so a
 // wrapping range needs no split; fold() adds the second turn to the first.
-inline void addRange(std::int64_t* diff, int start, int end, int turn) {
+template <typename Count>
+inline void addRange(Count* diff, int start, int end, int turn) {
   const int shift = start < 0 ? turn : 0;
   ++diff[start + shift];
   --diff[end + shift + 1];
@@ -62,35 +63,78 @@ inline int rotatedHalfTurn(int code) {
   return code < kHueLevels / 2 ? code + kHueLevels / 2 : code - kHueLevels / 2;  // no division per code
 }
 
-/// Per x, the minimum and maximum of the three codes above, on and below
-/// (rows `up`, `mid`, `down`): the vertical half of a separable 3x3 erosion
-/// and dilation. Written with OpenCV's universal intrinsics so that it is
-/// vectorised whatever the compiler's cost model says; 16 codes a step.
-void columnMinMax(const std::uint8_t* up, const std::uint8_t* mid, const std::uint8_t* down, int cols,
-                  std::uint8_t* lowest, std::uint8_t* highest) {
-  int x = 0;
+/// The 3x3 minimum and maximum of every inside pixel of one row, as
+/// erosion and dilation would give them: a column pass over the three code
+/// rows, then a 3-tap pass along the row, both on 16 codes a step with
+/// OpenCV's universal intrinsics (vectorised whatever the compiler's cost
+/// model says). `Map` is applied to each code first (the half turn).
+struct RowRanges {
+  std::vector<std::uint8_t> columnLow, columnHigh, low, high;
+  explicit RowRanges(int cols) : columnLow(cols), columnHigh(cols), low(cols), high(cols) {}
+
+  template <class Map>
+  void measure(const std::uint8_t* const rows[3], int cols, const Map& map) {
+    int x = 0;
 #if CV_SIMD128
-  for (; x + 16 <= cols; x += 16) {
-    const cv::v_uint8x16 a = cv::v_load(up + x), b = cv::v_load(mid + x), c = cv::v_load(down + x);
-    cv::v_store(lowest + x, cv::v_min(a, cv::v_min(b, c)));
-    cv::v_store(highest + x, cv::v_max(a, cv::v_max(b, c)));
+    for (; x + 16 <= cols; x += 16) {
+      const cv::v_uint8x16 a = map(cv::v_load(rows[0] + x)), b = map(cv::v_load(rows[1] + x)),
+                           c = map(cv::v_load(rows[2] + x));
+      cv::v_store(&columnLow[x], cv::v_min(a, cv::v_min(b, c)));
+      cv::v_store(&columnHigh[x], cv::v_max(a, cv::v_max(b, c)));
+    }
+#endif
+    for (; x < cols; ++x) {
+      const std::uint8_t a = map(rows[0][x]), b = map(rows[1][x]), c = map(rows[2][x]);
+      columnLow[x] = std::min(a, std::min(b, c));
+      columnHigh[x] = std::max(a, std::max(b, c));
+    }
+    x = 1;
+#if CV_SIMD128
+    for (; x + 17 <= cols; x += 16) {
+      cv::v_store(&low[x], cv::v_min(cv::v_load(&columnLow[x - 1]),
+                                     cv::v_min(cv::v_load(&columnLow[x]), cv::v_load(&columnLow[x + 1]))));
+      cv::v_store(&high[x], cv::v_max(cv::v_load(&columnHigh[x - 1]),
+                                      cv::v_max(cv::v_load(&columnHigh[x]), cv::v_load(&columnHigh[x + 1]))));
+    }
+#endif
+    for (; x + 1 < cols; ++x) {
+      low[x] = std::min(columnLow[x - 1], std::min(columnLow[x], columnLow[x + 1]));
+      high[x] = std::max(columnHigh[x - 1], std::max(columnHigh[x], columnHigh[x + 1]));
+    }
+  }
+};
+
+/// The codes as they are.
+struct Plain {
+  std::uint8_t operator()(std::uint8_t v) const { return v; }
+#if CV_SIMD128
+  cv::v_uint8x16 operator()(const cv::v_uint8x16& v) const { return v; }
+#endif
+};
+
+/// The half turn of rotatedHalfTurn, 16 codes at once.
+struct HalfTurn {
+  std::uint8_t operator()(std::uint8_t v) const { return static_cast<std::uint8_t>(rotatedHalfTurn(v)); }
+#if CV_SIMD128
+  cv::v_uint8x16 operator()(const cv::v_uint8x16& v) const {
+    const cv::v_uint8x16 half = cv::v_setall_u8(kHueLevels / 2), levels = cv::v_setall_u8(kHueLevels);
+    return cv::v_select(v < half, v + half, cv::v_select(v < levels, v - half, v));
   }
 #endif
-  for (; x < cols; ++x) {
-    lowest[x] = std::min(up[x], std::min(mid[x], down[x]));
-    highest[x] = std::max(up[x], std::max(mid[x], down[x]));
-  }
-}
+};
 
-/// Counts kept in a few interleaved lanes, one per x mod kLanes: runs of
-/// the same hue (or the same range of increments) would otherwise chain
-/// every increment on the previous one's store, which made the histogram
-/// of a mostly achromatic ROI cost more than the rest of the pass.
-constexpr int kLanes = 4;
+/// Counts kept in interleaved lanes, one per x mod kLanes: runs of the
+/// same hue (or the same range of increments) would otherwise chain every
+/// increment on the previous one's store, which made the histogram of a
+/// mostly achromatic ROI cost more than the rest of the pass. 32-bit lanes
+/// keep all of them in the first-level cache; a lane holds 1/kLanes of an
+/// image's pixels, far below 2^31.
+constexpr int kLanes = 8;
+using Lane = std::int32_t;
 
 struct Tallies {
-  std::vector<std::int64_t> histogram;  // [lane * 256 + code]
-  std::vector<std::int64_t> diff;       // [lane * diffSize + increment]
+  std::vector<Lane> histogram;  // [lane * 256 + code]
+  std::vector<Lane> diff;       // [lane * diffSize + increment]
   int diffSize;
   explicit Tallies(int size) : histogram(kLanes * 256, 0), diff(kLanes * size, 0), diffSize(size) {}
 
@@ -98,32 +142,18 @@ struct Tallies {
   std::vector<std::int64_t> mergedDiff() const { return merged(diff, diffSize); }
 
  private:
-  static std::vector<std::int64_t> merged(const std::vector<std::int64_t>& lanes, int size) {
-    std::vector<std::int64_t> out(lanes.begin(), lanes.begin() + size);
-    for (int lane = 1; lane < kLanes; ++lane)
+  static std::vector<std::int64_t> merged(const std::vector<Lane>& lanes, int size) {
+    std::vector<std::int64_t> out(size, 0);
+    for (int lane = 0; lane < kLanes; ++lane)
       for (int k = 0; k < size; ++k) out[k] += lanes[lane * size + k];
     return out;
   }
 };
 
-/// The 3x3 minimum and maximum around x of the half-turned codes: needed
-/// only where the plain range is wider than the interval, so computed
-/// there from the nine codes rather than as two more images.
-void rotatedMinMax(const std::uint8_t* const rows[3], int x, int& lowest, int& highest) {
-  lowest = 255;
-  highest = 0;
-  for (int r = 0; r < 3; ++r)
-    for (int dx = -1; dx <= 1; ++dx) {
-      const int v = rotatedHalfTurn(rows[r][x + dx]);
-      lowest = std::min(lowest, v);
-      highest = std::max(highest, v);
-    }
-}
-
-/// One pixel of the pass: `lo`, `hi` are its 3x3 minimum and maximum.
+/// One pixel of the pass: `lo`, `hi` are its 3x3 minimum and maximum,
+/// `rlo`, `rhi` those of the half-turned codes (circular sweeps only).
 /// Adds its increments of being surrounded to the difference array `diff`.
-inline void addSurrounded(std::int64_t* diff, const std::uint8_t* const rows[3], int x, int lo, int hi,
-                          const SweepSpec& spec) {
+inline void addSurrounded(Lane* diff, int lo, int hi, int rlo, int rhi, const SweepSpec& spec) {
   const int w = spec.width;
   const int turn = kHueLevels;
   if (hi == kAchromatic) return;  // an achromatic pixel in the 3x3
@@ -134,10 +164,7 @@ inline void addSurrounded(std::int64_t* diff, const std::uint8_t* const rows[3],
       addRange(diff, std::max(hi - w, 0), std::min<int>(lo, spec.increments() - 1), 0);
     return;
   }
-  if (!spec.circular) return;
-  int rlo, rhi;
-  rotatedMinMax(rows, x, rlo, rhi);
-  if (rhi - rlo > w) return;
+  if (!spec.circular || rhi - rlo > w) return;
   // Back from the rotated circle: subtract the half turn.
   int start = rhi - w - kHueLevels / 2;
   int end = rlo - kHueLevels / 2;
@@ -196,19 +223,24 @@ Characteristic characteristicOnePass(const cv::Mat& codes, const SweepSpec& spec
   spec.validate();
   const int w = spec.width;
   const int increments = spec.increments();
-  // Row by row: the 3x3 minimum and maximum of the inside come from a
-  // column pass over three code rows and a 3-tap pass along the row, in
-  // two small row buffers instead of an eroded and a dilated image.
+  // Row by row: the 3x3 minimum and maximum of the inside (and of the
+  // half-turned codes, on a circular sweep) in row buffers instead of
+  // eroded and dilated images.
   const int cols = codes.cols;
-  std::vector<std::uint8_t> columnLow(cols), columnHigh(cols);
+  RowRanges plain(cols), turned(spec.circular ? cols : 0);
   Tallies tallies(2 * kHueLevels + 2);
   std::int64_t inside = 0;
   for (int y = 1; y < codes.rows - 1; ++y) {
     const std::uint8_t* const rows[3] = {codes.ptr<std::uint8_t>(y - 1), codes.ptr<std::uint8_t>(y),
                                          codes.ptr<std::uint8_t>(y + 1)};
     const std::uint8_t* c = rows[1];
-    columnMinMax(rows[0], rows[1], rows[2], cols, columnLow.data(), columnHigh.data());
     inside += cols - 2;
+    plain.measure(rows, cols, Plain{});
+    if (spec.circular) turned.measure(rows, cols, HalfTurn{});
+    const std::uint8_t* lo = plain.low.data();
+    const std::uint8_t* hi = plain.high.data();
+    const std::uint8_t* rlo = spec.circular ? turned.low.data() : lo;
+    const std::uint8_t* rhi = spec.circular ? turned.high.data() : hi;
     for (int x = 1; x < cols - 1; ++x) {
       if (x + 16 <= cols - 1 && sixteenOf(c + x, kAchromatic)) {  // nothing segmented, nothing surrounded
         x += 15;
@@ -217,9 +249,7 @@ Characteristic characteristicOnePass(const cv::Mat& codes, const SweepSpec& spec
       if (c[x] == kAchromatic) continue;
       const int lane = x % kLanes;
       ++tallies.histogram[lane * 256 + c[x]];
-      const int lo = std::min(columnLow[x - 1], std::min(columnLow[x], columnLow[x + 1]));
-      const int hi = std::max(columnHigh[x - 1], std::max(columnHigh[x], columnHigh[x + 1]));
-      addSurrounded(tallies.diff.data() + lane * tallies.diffSize, rows, x, lo, hi, spec);
+      addSurrounded(tallies.diff.data() + lane * tallies.diffSize, lo[x], hi[x], rlo[x], rhi[x], spec);
     }
   }
   insideHistogram = tallies.mergedHistogram();

@@ -3,8 +3,15 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <memory>
+#include <optional>
 #include <vector>
+
+#if defined(__GNUC__) && defined(__x86_64__)
+#include <immintrin.h>
+#define FV_HUE_AVX2 1
+#endif
 
 #include "skills/errors.hpp"
 #include "skills/image_checks.hpp"
@@ -143,31 +150,150 @@ struct ByTables {
   std::uint8_t red(std::uint8_t v) const { return t.red[v]; }
 };
 
+/// The achromatic test in integers: saturation < s  <=>  3 min > (1 - s) sum
+/// and intensity < i  <=>  sum < 3 i, with (1 - s) scaled by 1024.
+struct Thresholds {
+  int minSum;    ///< sum of the corrected channels below this: too dark
+  int satLimit;  ///< 3 * 1024 * min > satLimit * sum: too weakly saturated
+
+  explicit Thresholds(const AchromaticLimits& limits)
+      : minSum(limits.enabled ? 3 * limits.minIntensity : 0),
+        // disabled: 3 * 1024 * min <= 1024 * sum, no pixel is achromatic
+        satLimit(limits.enabled ? static_cast<int>(std::lround((1.0 - limits.minSaturation) * 1024.0)) : 3 * 1024) {}
+  bool achromatic(int sum, int lowest) const { return sum < minSum || 3 * 1024 * lowest > satLimit * sum; }
+};
+
+/// Codes of `count` corrected pixels from `p` on (BGR), one at a time.
+template <class Correction>
+void codesRow(const std::uint8_t* p, int count, std::uint8_t* c, const Correction& correct, const Thresholds& limits,
+              const std::uint8_t* table) {
+  for (int x = 0; x < count; ++x, p += 3) {
+    const int b = correct.blue(p[0]), g = correct.green(p[1]), r = correct.red(p[2]);
+    const int sum = b + g + r;
+    const int lowest = std::min(b, std::min(g, r));
+    // A branch, not a select: most pixels of a ROI are achromatic, in
+    // runs the branch predicts, and they then skip the table's load.
+    if (limits.achromatic(sum, lowest)) {
+      c[x] = kAchromatic;
+      continue;
+    }
+    c[x] = lookupHue(table, b, g, r);
+  }
+}
+
+/// A gain table as a fixed-point factor G / 2^16 (G < 2^17), when there is
+/// one that gives every entry exactly: min(255, (v G + 2^15) >> 16) ==
+/// table[v] for all v. Most gains have one; the caller falls back to the
+/// table when not. Each v bounds G to an interval; G is the lowest of their
+/// intersection, and all 256 entries are checked again.
+std::optional<std::uint32_t> fixedPointGain(const std::array<std::uint8_t, 256>& table) {
+  constexpr std::int64_t kOne = 1 << 16, kHalf = 1 << 15;
+  std::int64_t lowest = 0, highest = 2 * kOne - 1;
+  for (std::int64_t v = 1; v < 256; ++v) {
+    const std::int64_t t = table[v];
+    lowest = std::max(lowest, (t * kOne - kHalf + v - 1) / v);  // v G + half >= t * one
+    if (t < 255) highest = std::min(highest, ((t + 1) * kOne - kHalf - 1) / v);  // < (t + 1) * one
+  }
+  if (table[0] != 0 || lowest > highest) return std::nullopt;
+  for (std::int64_t v = 0; v < 256; ++v)
+    if (std::min<std::int64_t>(255, (v * lowest + kHalf) >> 16) != table[v]) return std::nullopt;
+  return static_cast<std::uint32_t>(lowest);
+}
+
+#if FV_HUE_AVX2
+/// 16 pixels at a time with AVX2 (chosen at run time): the correction by
+/// fixed-point factors, the achromatic test for all 16 at once, and a block
+/// that is all achromatic (most of a ROI) written in one store. Other
+/// blocks take the hue table per pixel, on the corrected channels.
+struct Avx2Codes {
+  std::uint32_t blue, green, red;  ///< fixedPointGain of each channel's table
+
+  __attribute__((target("avx2"))) static __m256i corrected(__m256i v, std::uint32_t gain) {
+    // G = 2^16 whole + part: (v G + 2^15) >> 16 = whole v + high + bit 15 of
+    // low, where v part = high * 2^16 + low (16-bit multiplies only).
+    const __m256i part = _mm256_set1_epi16(static_cast<short>(gain & 0xffff));
+    const __m256i high = _mm256_mulhi_epu16(v, part), low = _mm256_mullo_epi16(v, part);
+    __m256i out = _mm256_add_epi16(high, _mm256_srli_epi16(low, 15));
+    if (gain >> 16) out = _mm256_add_epi16(out, v);
+    return _mm256_min_epu16(out, _mm256_set1_epi16(255));
+  }
+
+  /// Shuffle masks picking channel c of 16 BGR pixels (bytes c, c + 3, ...
+  /// of 48) out of each of the three 16-byte parts; -1 gives 0.
+  struct Masks {
+    alignas(16) std::int8_t m[3][3][16];  // [channel][part][byte]
+    Masks() {
+      for (int c = 0; c < 3; ++c)
+        for (int i = 0; i < 16; ++i)
+          for (int part = 0; part < 3; ++part)
+            m[c][part][i] = (3 * i + c) / 16 == part ? static_cast<std::int8_t>((3 * i + c) % 16) : -1;
+    }
+  };
+
+  __attribute__((target("avx2"))) static __m256i channel(const __m128i x[3], const std::int8_t (*m)[16]) {
+    auto mask = [](const std::int8_t* bytes) { return *reinterpret_cast<const __m128i*>(bytes); };
+    const __m128i v = _mm_or_si128(_mm_or_si128(_mm_shuffle_epi8(x[0], mask(m[0])), _mm_shuffle_epi8(x[1], mask(m[1]))),
+                                   _mm_shuffle_epi8(x[2], mask(m[2])));
+    return _mm256_cvtepu8_epi16(v);
+  }
+
+  /// The three channels of 16 BGR pixels, widened to 16 bits.
+  __attribute__((target("avx2"))) static void load(const std::uint8_t* p, __m256i& b, __m256i& g, __m256i& r) {
+    static const Masks masks;
+    const __m128i x[3] = {_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)),
+                          _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16)),
+                          _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 32))};
+    b = channel(x, masks.m[0]);
+    g = channel(x, masks.m[1]);
+    r = channel(x, masks.m[2]);
+  }
+
+  __attribute__((target("avx2"))) void row(const std::uint8_t* p, int count, std::uint8_t* c, const GainTables& tables,
+                                           const Thresholds& limits, const std::uint8_t* table) const {
+    // 3 * 1024 * min - satLimit * sum as one multiply-add of (min, sum) pairs.
+    const __m256i weights = _mm256_set1_epi32(static_cast<int>((static_cast<std::uint32_t>(-limits.satLimit) << 16) | (3 * 1024)));
+    const __m256i minSum = _mm256_set1_epi16(static_cast<short>(limits.minSum));
+    int x = 0;
+    for (; x + 16 <= count; x += 16, p += 48) {
+      __m256i b, g, r;
+      load(p, b, g, r);
+      b = corrected(b, blue);
+      g = corrected(g, green);
+      r = corrected(r, red);
+      const __m256i sum = _mm256_add_epi16(b, _mm256_add_epi16(g, r));
+      const __m256i lowest = _mm256_min_epu16(b, _mm256_min_epu16(g, r));
+      const __m256i dark = _mm256_cmpgt_epi16(minSum, sum);
+      const __m256i excess = _mm256_packs_epi32(_mm256_madd_epi16(_mm256_unpacklo_epi16(lowest, sum), weights),
+                                                _mm256_madd_epi16(_mm256_unpackhi_epi16(lowest, sum), weights));
+      const __m256i grey = _mm256_cmpgt_epi16(excess, _mm256_setzero_si256());  // packs keeps the sign
+      const unsigned achromatic = static_cast<unsigned>(_mm256_movemask_epi8(_mm256_or_si256(dark, grey)));
+      if (achromatic == 0xffffffffu) {
+        std::memset(c + x, kAchromatic, 16);
+        continue;
+      }
+      alignas(32) std::uint16_t bs[16], gs[16], rs[16];
+      _mm256_store_si256(reinterpret_cast<__m256i*>(bs), b);
+      _mm256_store_si256(reinterpret_cast<__m256i*>(gs), g);
+      _mm256_store_si256(reinterpret_cast<__m256i*>(rs), r);
+      for (int i = 0; i < 16; ++i)
+        c[x + i] = (achromatic >> (2 * i)) & 1u ? kAchromatic : lookupHue(table, bs[i], gs[i], rs[i]);
+    }
+    codesRow(p, count - x, c + x, ByTables{tables}, limits, table);  // the last few, by table
+  }
+};
+
+bool hasAvx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+#endif
+
 template <class Correction>
 cv::Mat codesOf(const cv::Mat& bgr, const AchromaticLimits& limits, const Correction& correct) {
   const std::uint8_t* table = hueTable().data();
   cv::Mat codes(bgr.size(), CV_8UC1);
-  // saturation < s  <=>  3 min > (1 - s) sum;  intensity < i  <=>  sum < 3 i.
-  // Integers scaled by 1024 keep the test exact enough and branch-light.
-  const int satScale = static_cast<int>(std::lround((1.0 - limits.minSaturation) * 1024.0));
-  const int minSum = limits.enabled ? 3 * limits.minIntensity : 0;
-  const int satLimit = limits.enabled ? satScale : 3 * 1024;  // disabled: no pixel is achromatic
-  for (int y = 0; y < bgr.rows; ++y) {
-    const std::uint8_t* p = bgr.ptr<std::uint8_t>(y);
-    std::uint8_t* c = codes.ptr<std::uint8_t>(y);
-    for (int x = 0; x < bgr.cols; ++x, p += 3) {
-      const int b = correct.blue(p[0]), g = correct.green(p[1]), r = correct.red(p[2]);
-      const int sum = b + g + r;
-      const int lowest = std::min(b, std::min(g, r));
-      // A branch, not a select: most pixels of a ROI are achromatic, in
-      // runs the branch predicts, and they then skip the table's load.
-      if (sum < minSum || 3 * 1024 * lowest > satLimit * sum) {
-        c[x] = kAchromatic;
-        continue;
-      }
-      c[x] = lookupHue(table, b, g, r);
-    }
-  }
+  const Thresholds thresholds(limits);
+  for (int y = 0; y < bgr.rows; ++y) codesRow(bgr.ptr<std::uint8_t>(y), bgr.cols, codes.ptr<std::uint8_t>(y), correct, thresholds, table);
   return codes;
 }
 
@@ -176,8 +302,22 @@ cv::Mat codesOf(const cv::Mat& bgr, const AchromaticLimits& limits, const Correc
 cv::Mat hueCodes(const cv::Mat& bgr, const AchromaticLimits& limits, const ColourGains& gains) {
   requireColourImage(bgr, "image");
   requireLimits(limits);
-  if (gains.identity()) return codesOf(bgr, limits, AsIs{});
   const GainTables tables(gains);
+#if FV_HUE_AVX2
+  // The fast path whenever the CPU has AVX2 and the gains have exact
+  // fixed-point factors; the same codes either way (Colour.FastPath*).
+  const auto blue = fixedPointGain(tables.blue), green = fixedPointGain(tables.green), red = fixedPointGain(tables.red);
+  if (hasAvx2() && blue && green && red) {
+    const Avx2Codes fast{*blue, *green, *red};
+    const std::uint8_t* table = hueTable().data();
+    const Thresholds thresholds(limits);
+    cv::Mat codes(bgr.size(), CV_8UC1);
+    for (int y = 0; y < bgr.rows; ++y)
+      fast.row(bgr.ptr<std::uint8_t>(y), bgr.cols, codes.ptr<std::uint8_t>(y), tables, thresholds, table);
+    return codes;
+  }
+#endif
+  if (gains.identity()) return codesOf(bgr, limits, AsIs{});
   return codesOf(bgr, limits, ByTables{tables});
 }
 

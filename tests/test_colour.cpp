@@ -83,6 +83,75 @@ TEST(Colour, RandomImageCodesEqualTheFormulaWhenNothingIsAchromatic) {
     }
 }
 
+// hueCodes pixel by pixel as colour.hpp defines it: each channel times its
+// gain, saturated; achromatic by the integer form of the limits (3 * 1024 *
+// min > round((1 - s) * 1024) * sum, or sum < 3 i); else the literal hue.
+cv::Mat referenceCodes(const cv::Mat& bgr, const AchromaticLimits& limits, const ColourGains& gains) {
+  const int satLimit = static_cast<int>(std::lround((1.0 - limits.minSaturation) * 1024.0));
+  cv::Mat codes(bgr.size(), CV_8UC1);
+  for (int y = 0; y < bgr.rows; ++y)
+    for (int x = 0; x < bgr.cols; ++x) {
+      const cv::Vec3b p = bgr.at<cv::Vec3b>(y, x);
+      const int b = cv::saturate_cast<uchar>(p[0] * gains.blue), g = cv::saturate_cast<uchar>(p[1] * gains.green),
+                r = cv::saturate_cast<uchar>(p[2] * gains.red);
+      const int sum = b + g + r, lowest = std::min({b, g, r});
+      const bool achromatic = limits.enabled && (sum < 3 * limits.minIntensity || 3 * 1024 * lowest > satLimit * sum);
+      codes.at<uchar>(y, x) = achromatic ? kAchromatic : literalHue(r, g, b);
+    }
+  return codes;
+}
+
+void expectReferenceCodes(const cv::Mat& bgr, const AchromaticLimits& limits, const ColourGains& gains) {
+  const cv::Mat fast = hueCodes(bgr, limits, gains), reference = referenceCodes(bgr, limits, gains);
+  ASSERT_EQ(cv::countNonZero(fast != reference), 0)
+      << "gains " << gains.blue << "," << gains.green << "," << gains.red << " limits " << limits.enabled << ","
+      << limits.minSaturation << "," << limits.minIntensity << " on " << bgr.cols << "x" << bgr.rows;
+}
+
+// The 16-pixel path (AVX2, fixed-point gains) and the table path must give
+// the same codes as the definition: every gain of a random sweep (most have
+// an exact fixed-point factor, some do not and take the table), widths that
+// are not a multiple of 16, ROI views, limits on and off.
+TEST(Colour, FastPathEqualsThePixelDefinitionOnRandomImages) {
+  cv::RNG rng(1010);
+  for (int trial = 0; trial < 40; ++trial) {
+    cv::Mat image(1 + rng.uniform(0, 40), 1 + rng.uniform(0, 70), CV_8UC3);
+    rng.fill(image, cv::RNG::UNIFORM, 0, 256);
+    if (trial % 2) {  // greyish pixels near the limits
+      cv::Mat grey(image.size(), CV_8UC3, cv::Scalar::all(rng.uniform(0, 256))), noise(image.size(), CV_8UC3);
+      rng.fill(noise, cv::RNG::NORMAL, 0, 12);
+      image = grey + noise;
+    }
+    const ColourGains gains = trial < 4 ? ColourGains{}
+                                        : ColourGains{std::exp(rng.uniform(-0.47, 0.47)), std::exp(rng.uniform(-0.47, 0.47)),
+                                                      std::exp(rng.uniform(-0.47, 0.47))};
+    AchromaticLimits limits{trial % 5 != 4, rng.uniform(0.0, 0.4), rng.uniform(0, 80)};
+    expectReferenceCodes(image, limits, gains);
+    if (image.cols > 20 && image.rows > 2)  // a view: rows not contiguous
+      expectReferenceCodes(image(cv::Rect(3, 1, image.cols - 5, image.rows - 2)), limits, gains);
+  }
+}
+
+TEST(Colour, FastPathEqualsThePixelDefinitionOnSyntheticAndRealImages) {
+  cv::Mat scene(120, 161, CV_8UC3, cv::Scalar(230, 228, 226));
+  cv::ellipse(scene, {50, 60}, {20, 40}, 0, 0, 360, test::hsvColour(60), cv::FILLED);
+  cv::circle(scene, {115, 90}, 20, test::hsvColour(178), cv::FILLED);
+  cv::Mat noise(scene.size(), CV_8UC3);
+  cv::RNG(5).fill(noise, cv::RNG::NORMAL, 0, 8);
+  scene += noise;
+  std::vector<cv::Mat> images{scene};
+  for (const char* name : {"smarties.png", "aloeL.jpg", "baboon.jpg"}) images.push_back(test::sampleImage(name));
+  for (const cv::Mat& image : images) {
+    ASSERT_FALSE(image.empty());
+    // 1.3 has no exact fixed-point factor (5 x 1.3 = 6.5 rounds to even):
+    // the table path.
+    for (const ColourGains& gains : {ColourGains{}, neutralGains(image), ColourGains{0.75, 1.0, 1.2},
+                                     ColourGains{1.6, 1.0 / 1.6, 1.013}, ColourGains{1.3, 1.0, 0.8}})
+      expectReferenceCodes(image, AchromaticLimits{}, gains);
+    expectReferenceCodes(image, AchromaticLimits{false, 0, 0}, {});
+  }
+}
+
 TEST(Colour, AchromaticPixelsGetTheirOwnCode) {
   cv::Mat bgr(1, 4, CV_8UC3);
   bgr.at<cv::Vec3b>(0, 0) = {240, 240, 240};  // white
