@@ -150,6 +150,16 @@ struct Tallies {
   }
 };
 
+/// True when the `count` codes from `p` on are all achromatic.
+bool allAchromatic(const std::uint8_t* p, int count) {
+  int x = 0;
+  for (; x + 16 <= count; x += 16)
+    if (!sixteenOf(p + x, kAchromatic)) return false;
+  for (; x < count; ++x)
+    if (p[x] != kAchromatic) return false;
+  return true;
+}
+
 /// One pixel of the pass: `lo`, `hi` are its 3x3 minimum and maximum,
 /// `rlo`, `rhi` those of the half-turned codes (circular sweeps only).
 /// Adds its increments of being surrounded to the difference array `diff`.
@@ -235,6 +245,7 @@ Characteristic characteristicOnePass(const cv::Mat& codes, const SweepSpec& spec
                                          codes.ptr<std::uint8_t>(y + 1)};
     const std::uint8_t* c = rows[1];
     inside += cols - 2;
+    if (allAchromatic(c + 1, cols - 2)) continue;  // a row of background: no ranges to measure
     plain.measure(rows, cols, Plain{});
     if (spec.circular) turned.measure(rows, cols, HalfTurn{});
     const std::uint8_t* lo = plain.low.data();

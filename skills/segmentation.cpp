@@ -4,6 +4,7 @@
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <numeric>
 #include <tuple>
 #include <vector>
@@ -330,6 +331,7 @@ std::vector<cv::Rect> ownerBoxes(const cv::Mat& owner, const cv::Rect& area, int
       // A run of one owner updates its box once: per pixel, each update
       // would wait for the previous one's store.
       int last = x;
+      while (last + 17 <= x1 && sixteenOf(o + last + 1, static_cast<std::uint8_t>(k))) last += 16;
       while (last + 1 < x1 && o[last + 1] == k) ++last;
       left[k] = std::min(left[k], x);
       right[k] = std::max(right[k], last);
@@ -417,21 +419,36 @@ RegionSeams measureSeams(const cv::Mat& codes, const cv::Mat& owner, const cv::M
   // smarties.png look like two objects more often than it told touching
   // objects apart). Each pixel with its right and its lower neighbour, in
   // the order forEachNeighbourPair visits them (the sums are doubles).
+  // A seam needs two owners: where 16 pairs in a row have one, they are
+  // skipped in one test (most pairs lie inside one owner's pixels).
   auto seam = [&](int l, int lb, std::uint8_t oa, std::uint8_t ob, std::uint8_t ca, std::uint8_t cb) {
-    if (l == 0 || lb != l || oa == ob) return;
+    if (oa == ob || l == 0 || lb != l) return;
     m.stepSum[l] += std::abs(circularHueDistance(ca, cb));
     ++m.seamPairs[l];
   };
+  const int cols = owner.cols;
   for (int y = 0; y < owner.rows; ++y) {
     const int* l = labels.ptr<int>(y);
     const std::uint8_t* o = owner.ptr<std::uint8_t>(y);
     const std::uint8_t* c = codes.ptr<std::uint8_t>(y);
-    for (int x = 0; x + 1 < owner.cols; ++x) seam(l[x], l[x + 1], o[x], o[x + 1], c[x], c[x + 1]);
+    for (int x = 0; x + 1 < cols; ++x) {
+      if (x + 17 <= cols && o[x + 16] == o[x] && sixteenOf(o + x, o[x])) {
+        x += 15;
+        continue;
+      }
+      seam(l[x], l[x + 1], o[x], o[x + 1], c[x], c[x + 1]);
+    }
     if (y + 1 == owner.rows) break;
     const int* lDown = labels.ptr<int>(y + 1);
     const std::uint8_t* oDown = owner.ptr<std::uint8_t>(y + 1);
     const std::uint8_t* cDown = codes.ptr<std::uint8_t>(y + 1);
-    for (int x = 0; x < owner.cols; ++x) seam(l[x], lDown[x], o[x], oDown[x], c[x], cDown[x]);
+    for (int x = 0; x < cols; ++x) {
+      if (x + 16 <= cols && std::memcmp(o + x, oDown + x, 16) == 0) {
+        x += 15;
+        continue;
+      }
+      seam(l[x], lDown[x], o[x], oDown[x], c[x], cDown[x]);
+    }
   }
   return m;
 }
