@@ -94,6 +94,21 @@ struct GainTables {
   }
 };
 
+/// The mean intensity of the bright half of `count` weakly saturated
+/// samples (`histogram` of their intensity), 0 when there are none: grey
+/// shadows and black are neutral too, but say nothing about how bright the
+/// light is.
+double brightHalfMean(const std::vector<std::int64_t>& histogram, std::int64_t count) {
+  std::int64_t seen = 0, taken = 0;
+  double sum = 0;
+  for (int level = 255; level >= 0 && seen < (count + 1) / 2; --level) {
+    seen += histogram[level];
+    taken += histogram[level];
+    sum += static_cast<double>(level) * histogram[level];
+  }
+  return taken == 0 ? 0.0 : sum / taken;
+}
+
 void requireLimits(const AchromaticLimits& limits) {
   if (limits.minSaturation < 0.0 || limits.minSaturation > 1.0)
     throw InvalidInput("achromatic saturation limit must be in [0,1], got " +
@@ -105,32 +120,42 @@ void requireLimits(const AchromaticLimits& limits) {
 
 }  // namespace
 
-ColourGains neutralGains(const cv::Mat& bgr, double minShare) {
+NeutralSurvey surveyNeutrals(const cv::Mat& bgr, double minShare) {
   requireColourImage(bgr, "image");
-  // Neutral: saturation below 0.25 (a cast adds some), intensity above 60
-  // (dark pixels' colour is noise). Every 4th pixel of every 4th row is
-  // plenty for three means.
+  // Every 4th pixel of every 4th row is plenty for three means and a
+  // histogram. Weakly saturated: S = 1 - 3 min / sum below 0.25 (a lamp's
+  // cast adds some saturation to white).
   constexpr int kStep = 4;
   double sum[3] = {0, 0, 0};
-  std::int64_t neutral = 0, sampled = 0;
+  std::int64_t neutral = 0, sampled = 0;  // for the gains
+  std::vector<std::int64_t> histogram(256, 0);  // of the intensity, for the white level
+  std::int64_t weak = 0;
   for (int y = 0; y < bgr.rows; y += kStep) {
     const std::uint8_t* p = bgr.ptr<std::uint8_t>(y);
     for (int x = 0; x < bgr.cols; x += kStep, ++sampled) {
       const std::uint8_t* q = p + 3 * x;
       const int total = q[0] + q[1] + q[2];
       const int lowest = std::min(q[0], std::min(q[1], q[2]));
-      if (total < 3 * 60 || 4 * 3 * lowest < 3 * total) continue;  // S = 1 - 3 min / sum < 0.25
+      if (total == 0 || 4 * 3 * lowest < 3 * total) continue;
+      ++histogram[(total + 1) / 3];
+      ++weak;
+      if (total < 3 * 60) continue;  // for the gains, dark pixels' colour is noise
       for (int c = 0; c < 3; ++c) sum[c] += q[c];
       ++neutral;
     }
   }
-  if (neutral == 0 || neutral < minShare * sampled) return {};
+  NeutralSurvey survey;
+  survey.whiteLevel = brightHalfMean(histogram, weak);
+  if (neutral == 0 || neutral < minShare * sampled) return survey;
   const double grey = (sum[0] + sum[1] + sum[2]) / 3.0;
   auto gain = [&](double channel) {
     return std::clamp(channel > 0 ? grey / channel : kMaxGain, 1.0 / kMaxGain, kMaxGain);
   };
-  return {gain(sum[0]), gain(sum[1]), gain(sum[2])};
+  survey.gains = {gain(sum[0]), gain(sum[1]), gain(sum[2])};
+  return survey;
 }
+
+ColourGains neutralGains(const cv::Mat& bgr, double minShare) { return surveyNeutrals(bgr, minShare).gains; }
 
 namespace {
 

@@ -59,6 +59,15 @@ struct ColourGains {
 ColourGains neutralGains(const cv::Mat& bgr, double minShare = 0.02);
 constexpr double kMaxGain = 1.6;
 
+/// neutralGains() and the scene's white level (whiteLevel() of
+/// skills/segmentation.hpp) from one pass over the same samples: robust
+/// segment() needs both, and each alone re-read the image.
+struct NeutralSurvey {
+  ColourGains gains;
+  double whiteLevel = 0.0;
+};
+NeutralSurvey surveyNeutrals(const cv::Mat& bgr, double minShare = 0.02);
+
 /// Hue codes of an 8-bit BGR image: the HSI hue 0..179, or kAchromatic
 /// where the limits say the pixel has no hue. CV_8UC1 of the input's size.
 /// `gains` are applied to the channels first. One pass through lookup

@@ -678,35 +678,7 @@ int openLoopIncrement(const cv::Mat& codes, const SweepSpec& spec) {
 
 }  // namespace
 
-double whiteLevel(const cv::Mat& bgr) {
-  requireColourImage(bgr, "image");
-  // Weakly saturated: S = 1 - 3 min / sum below 0.25, as neutralGains()
-  // takes it (a lamp's cast adds some saturation to white).
-  constexpr int kStep = 4;
-  std::vector<std::int64_t> histogram(256, 0);
-  std::int64_t neutral = 0;
-  for (int y = 0; y < bgr.rows; y += kStep) {
-    const std::uint8_t* p = bgr.ptr<std::uint8_t>(y);
-    for (int x = 0; x < bgr.cols; x += kStep) {
-      const std::uint8_t* q = p + 3 * x;
-      const int total = q[0] + q[1] + q[2];
-      const int lowest = std::min(q[0], std::min(q[1], q[2]));
-      if (total == 0 || 4 * 3 * lowest < 3 * total) continue;
-      ++histogram[(total + 1) / 3];
-      ++neutral;
-    }
-  }
-  // The bright half: grey shadows and black are neutral too, but say
-  // nothing about how bright the light is.
-  std::int64_t seen = 0, count = 0;
-  double sum = 0;
-  for (int level = 255; level >= 0 && seen < (neutral + 1) / 2; --level) {
-    seen += histogram[level];
-    count += histogram[level];
-    sum += static_cast<double>(level) * histogram[level];
-  }
-  return count == 0 ? 0.0 : sum / count;
-}
+double whiteLevel(const cv::Mat& bgr) { return surveyNeutrals(bgr).whiteLevel; }
 
 AchromaticLimits relativeToWhite(const AchromaticLimits& limits, double white) {
   if (!(white > 0.0)) return limits;
@@ -762,12 +734,14 @@ Segmentation segment(const cv::Mat& bgr, const cv::Rect& roi, const Segmentation
   Segmentation result;
   result.limits = limits;
   const cv::Mat crop = bgr(roi);
-  if (robust && options.removeColourCast) result.gains = neutralGains(crop);
+  const bool removeCast = robust && options.removeColourCast;
+  const NeutralSurvey neutrals = removeCast || limits.enabled ? surveyNeutrals(crop) : NeutralSurvey{};
+  if (removeCast) result.gains = neutrals.gains;
   // Robust: the intensity limit follows the light. A fixed limit of 30 made
   // every object of the dim fridge (bottle at I~25 under a white of ~100)
   // achromatic, so nothing was found.
   if (limits.enabled) {
-    result.whiteLevel = whiteLevel(crop);
+    result.whiteLevel = neutrals.whiteLevel;
     limits = relativeToWhite(limits, result.whiteLevel);
   }
   const cv::Mat codes = hueCodes(crop, limits, result.gains);
