@@ -34,8 +34,7 @@ Characteristic assemble(const SweepSpec& spec, const std::vector<std::int64_t>& 
 // Adds 1 to every increment in [start, end] (start may be negative on a
 // circular sweep). The array has room for two turns of the circle so a
 // wrapping range needs no split; fold() adds the second turn to the first.
-template <typename Count>
-inline void addRange(Count* diff, int start, int end, int turn) {
+inline void addRange(std::int64_t* diff, int start, int end, int turn) {
   const int shift = start < 0 ? turn : 0;
   ++diff[start + shift];
   --diff[end + shift + 1];
@@ -123,33 +122,6 @@ struct HalfTurn {
 #endif
 };
 
-/// Counts kept in interleaved lanes, one per x mod kLanes: runs of the
-/// same hue (or the same range of increments) would otherwise chain every
-/// increment on the previous one's store, which made the histogram of a
-/// mostly achromatic ROI cost more than the rest of the pass. 32-bit lanes
-/// keep all of them in the first-level cache; a lane holds 1/kLanes of an
-/// image's pixels, far below 2^31.
-constexpr int kLanes = 8;
-using Lane = std::int32_t;
-
-struct Tallies {
-  std::vector<Lane> histogram;  // [lane * 256 + code]
-  std::vector<Lane> diff;       // [lane * diffSize + increment]
-  int diffSize;
-  explicit Tallies(int size) : histogram(kLanes * 256, 0), diff(kLanes * size, 0), diffSize(size) {}
-
-  std::vector<std::int64_t> mergedHistogram() const { return merged(histogram, 256); }
-  std::vector<std::int64_t> mergedDiff() const { return merged(diff, diffSize); }
-
- private:
-  static std::vector<std::int64_t> merged(const std::vector<Lane>& lanes, int size) {
-    std::vector<std::int64_t> out(size, 0);
-    for (int lane = 0; lane < kLanes; ++lane)
-      for (int k = 0; k < size; ++k) out[k] += lanes[lane * size + k];
-    return out;
-  }
-};
-
 /// True when the `count` codes from `p` on are all achromatic.
 bool allAchromatic(const std::uint8_t* p, int count) {
   int x = 0;
@@ -163,7 +135,7 @@ bool allAchromatic(const std::uint8_t* p, int count) {
 /// One pixel of the pass: `lo`, `hi` are its 3x3 minimum and maximum,
 /// `rlo`, `rhi` those of the half-turned codes (circular sweeps only).
 /// Adds its increments of being surrounded to the difference array `diff`.
-inline void addSurrounded(Lane* diff, int lo, int hi, int rlo, int rhi, const SweepSpec& spec) {
+inline void addSurrounded(std::int64_t* diff, int lo, int hi, int rlo, int rhi, const SweepSpec& spec) {
   const int w = spec.width;
   const int turn = kHueLevels;
   if (hi == kAchromatic) return;  // an achromatic pixel in the 3x3
@@ -238,7 +210,10 @@ Characteristic characteristicOnePass(const cv::Mat& codes, const SweepSpec& spec
   // eroded and dilated images.
   const int cols = codes.cols;
   RowRanges plain(cols), turned(spec.circular ? cols : 0);
-  Tallies tallies(2 * kHueLevels + 2);
+  // One histogram and one difference array: achromatic codes, the long
+  // runs of one value that chained each increment on the last, are never
+  // counted (interleaved lanes of counts were tried and were slower).
+  std::vector<std::int64_t> histogram(256, 0), diff(2 * kHueLevels + 2, 0);
   std::int64_t inside = 0;
   for (int y = 1; y < codes.rows - 1; ++y) {
     const std::uint8_t* const rows[3] = {codes.ptr<std::uint8_t>(y - 1), codes.ptr<std::uint8_t>(y),
@@ -258,18 +233,17 @@ Characteristic characteristicOnePass(const cv::Mat& codes, const SweepSpec& spec
         continue;
       }
       if (c[x] == kAchromatic) continue;
-      const int lane = x % kLanes;
-      ++tallies.histogram[lane * 256 + c[x]];
-      addSurrounded(tallies.diff.data() + lane * tallies.diffSize, lo[x], hi[x], rlo[x], rhi[x], spec);
+      ++histogram[c[x]];
+      addSurrounded(diff.data(), lo[x], hi[x], rlo[x], rhi[x], spec);
     }
   }
-  insideHistogram = tallies.mergedHistogram();
   // The achromatic pixels were skipped: they are the inside's rest.
-  insideHistogram[kAchromatic] = inside - std::accumulate(insideHistogram.begin(), insideHistogram.end(), std::int64_t{0});
+  histogram[kAchromatic] = inside - std::accumulate(histogram.begin(), histogram.end(), std::int64_t{0});
   std::vector<std::int64_t> n(increments, 0);
   for (int i = 0; i < increments; ++i)
-    for (int k = 0; k <= w; ++k) n[i] += insideHistogram[(i + k) % kHueLevels];
-  return assemble(spec, n, integrate(tallies.mergedDiff(), increments, spec.circular));
+    for (int k = 0; k <= w; ++k) n[i] += histogram[(i + k) % kHueLevels];
+  insideHistogram = std::move(histogram);
+  return assemble(spec, n, integrate(diff, increments, spec.circular));
 }
 
 std::vector<int> localMinima(const Characteristic& ch, bool circular) {
