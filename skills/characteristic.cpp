@@ -122,6 +122,23 @@ struct HalfTurn {
 #endif
 };
 
+/// True when some inside pixel of the row has a chromatic 3x3 wider than
+/// the interval: only then does a circular sweep need the half-turned
+/// ranges (a neighbourhood across the 179 -> 0 seam). Most rows have none.
+bool needsHalfTurn(const RowRanges& plain, int cols, int width) {
+  int x = 1;
+#if CV_SIMD128
+  const cv::v_uint8x16 achromatic = cv::v_setall_u8(kAchromatic), w = cv::v_setall_u8(static_cast<std::uint8_t>(width));
+  for (; x + 17 <= cols; x += 16) {
+    const cv::v_uint8x16 hi = cv::v_load(&plain.high[x]), lo = cv::v_load(&plain.low[x]);
+    if (cv::v_check_any((hi != achromatic) & ((hi - lo) > w))) return true;  // hi >= lo: no wrap
+  }
+#endif
+  for (; x + 1 < cols; ++x)
+    if (plain.high[x] != kAchromatic && plain.high[x] - plain.low[x] > width) return true;
+  return false;
+}
+
 /// True when the `count` codes from `p` on are all achromatic.
 bool allAchromatic(const std::uint8_t* p, int count) {
   int x = 0;
@@ -222,7 +239,7 @@ Characteristic characteristicOnePass(const cv::Mat& codes, const SweepSpec& spec
     inside += cols - 2;
     if (allAchromatic(c + 1, cols - 2)) continue;  // a row of background: no ranges to measure
     plain.measure(rows, cols, Plain{});
-    if (spec.circular) turned.measure(rows, cols, HalfTurn{});
+    if (spec.circular && needsHalfTurn(plain, cols, w)) turned.measure(rows, cols, HalfTurn{});
     const std::uint8_t* lo = plain.low.data();
     const std::uint8_t* hi = plain.high.data();
     const std::uint8_t* rlo = spec.circular ? turned.low.data() : lo;

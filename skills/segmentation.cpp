@@ -301,12 +301,27 @@ std::vector<int> splitSharedHues(const std::vector<std::int64_t>& histogram,
   return owner;
 }
 
-/// Per-pixel owner (255 = none) from the hue owners.
+/// Per-pixel owner (255 = none) from the hue owners. Achromatic pixels,
+/// most of a ROI, have none: a block of 16 of them is written in one store
+/// (cv::LUT looked up every pixel, one at a time).
 cv::Mat ownerOfPixels(const cv::Mat& codes, const std::vector<int>& hueOwner) {
-  cv::Mat table(1, 256, CV_8UC1);
-  for (int v = 0; v < 256; ++v) table.at<std::uint8_t>(v) = hueOwner[v] < 0 ? 255 : hueOwner[v];
-  cv::Mat owner;
-  cv::LUT(codes, table, owner);
+  std::uint8_t table[256];
+  for (int v = 0; v < 256; ++v) table[v] = hueOwner[v] < 0 ? 255 : static_cast<std::uint8_t>(hueOwner[v]);
+  table[kAchromatic] = 255;  // never segmented, so never owned
+  cv::Mat owner(codes.size(), CV_8UC1);
+  for (int y = 0; y < codes.rows; ++y) {
+    const std::uint8_t* c = codes.ptr<std::uint8_t>(y);
+    std::uint8_t* o = owner.ptr<std::uint8_t>(y);
+    int x = 0;
+    for (; x + 16 <= codes.cols; x += 16) {
+      if (sixteenOf(c + x, kAchromatic)) {
+        std::memset(o + x, 255, 16);
+        continue;
+      }
+      for (int i = x; i < x + 16; ++i) o[i] = table[c[i]];
+    }
+    for (; x < codes.cols; ++x) o[x] = table[c[x]];
+  }
   return owner;
 }
 
