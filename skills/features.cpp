@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
-#include <cstdint>
 #include <string>
 
 #include <opencv2/imgproc.hpp>
@@ -50,8 +49,6 @@ namespace {
 /// for the labelling itself; the labels are the same, as both run the same
 /// algorithm.
 cv::Mat statsOf(const cv::Mat& labels, int count) {
-  // OpenCV's start values, kept for a label without pixels (the background
-  // of a mask that is all object) so that even its row comes out the same.
   std::vector<int> left(count, INT_MAX), top(count, INT_MAX), right(count, INT_MIN), bottom(count, INT_MIN),
       area(count, 0);
   for (int y = 0; y < labels.rows; ++y) {
@@ -68,19 +65,23 @@ cv::Mat statsOf(const cv::Mat& labels, int count) {
       x = end;
     }
   }
-  // Width and height as OpenCV finishes them, last minus first plus one,
-  // with its wrap-around for an empty label (unsigned: no overflow here).
-  auto extent = [](int first, int last) {
-    return static_cast<int>(static_cast<std::uint32_t>(last) - static_cast<std::uint32_t>(first) + 1u);
-  };
   cv::Mat stats(count, cv::CC_STAT_MAX, CV_32S);
   for (int k = 0; k < count; ++k) {
     int* row = stats.ptr<int>(k);
+    row[cv::CC_STAT_AREA] = area[k];
+    if (area[k] == 0) {
+      // Only the background of a mask that is all object: OpenCV 4.6
+      // reports it as (-1, INT_MAX, 0, 0), and so does this
+      // (Features.LabelsAndStatsEqualOpenCvsOnRandomMasks).
+      row[cv::CC_STAT_LEFT] = -1;
+      row[cv::CC_STAT_TOP] = INT_MAX;
+      row[cv::CC_STAT_WIDTH] = row[cv::CC_STAT_HEIGHT] = 0;
+      continue;
+    }
     row[cv::CC_STAT_LEFT] = left[k];
     row[cv::CC_STAT_TOP] = top[k];
-    row[cv::CC_STAT_WIDTH] = extent(left[k], right[k]);
-    row[cv::CC_STAT_HEIGHT] = extent(top[k], bottom[k]);
-    row[cv::CC_STAT_AREA] = area[k];
+    row[cv::CC_STAT_WIDTH] = right[k] - left[k] + 1;
+    row[cv::CC_STAT_HEIGHT] = bottom[k] - top[k] + 1;
   }
   return stats;
 }

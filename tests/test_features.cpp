@@ -73,5 +73,33 @@ TEST(Features, RefusesWrongMaskTypeAndFilter) {
   EXPECT_THROW(extractBlobs(cv::Mat::zeros(4, 4, CV_8UC1), {1, 1.5}), InvalidInput);
 }
 
+// labelRegions computes OpenCV's stats itself, from runs of labels, and
+// labelRegionsInBox labels a box it is given: both must give exactly what
+// cv::connectedComponentsWithStats gives on the mask's bounding box, down to
+// the background's row of a mask with no background.
+TEST(Features, LabelsAndStatsEqualOpenCvsOnRandomMasks) {
+  cv::RNG rng(77);
+  for (int trial = 0; trial < 30; ++trial) {
+    cv::Mat small(1 + rng.uniform(0, 12), 1 + rng.uniform(0, 12), CV_8UC1), mask;
+    rng.fill(small, cv::RNG::UNIFORM, 0, 2);
+    cv::resize(small * 255, mask, {small.cols * (1 + trial % 4), small.rows * (1 + trial % 3)}, 0, 0, cv::INTER_NEAREST);
+    if (trial == 0) mask.setTo(255);  // no background at all
+    if (trial == 1) mask.setTo(0);    // nothing
+    SCOPED_TRACE(testing::Message() << "trial " << trial << " " << mask.cols << "x" << mask.rows);
+    const cv::Rect box = cv::boundingRect(mask);
+    cv::Mat labels, stats, centroids;
+    cv::connectedComponentsWithStats(box.empty() ? cv::Mat::zeros(1, 1, CV_8UC1) : mask(box), labels, stats, centroids, 8,
+                                     CV_32S);
+    for (const Regions& r : {labelRegions(mask), labelRegionsInBox(box.empty() ? cv::Mat() : mask(box), box, mask.size())}) {
+      EXPECT_EQ(r.origin, box.tl());
+      EXPECT_EQ(r.maskSize, mask.size());
+      ASSERT_EQ(r.labels.size(), labels.size());
+      EXPECT_EQ(cv::countNonZero(r.labels != labels), 0);
+      ASSERT_EQ(r.stats.size(), stats.size());
+      EXPECT_EQ(cv::countNonZero(r.stats != stats), 0) << r.stats << "\n" << stats;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace fv
