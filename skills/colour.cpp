@@ -273,6 +273,20 @@ struct Avx2Codes {
     r = channel(x, masks.m[2]);
   }
 
+  /// lookupHue's index of 16 pixels, (r - g + 255) * 511 + (r - b + 255),
+  /// in pixel order.
+  __attribute__((target("avx2"))) static void tableIndex(__m256i b, __m256i g, __m256i r, std::int32_t* at) {
+    const __m256i offset = _mm256_set1_epi16(255);
+    const __m256i rg = _mm256_add_epi16(_mm256_sub_epi16(r, g), offset), rb = _mm256_add_epi16(_mm256_sub_epi16(r, b), offset);
+    const __m256i span = _mm256_set1_epi32(kDiffSpan);
+    for (int half = 0; half < 2; ++half) {
+      const __m128i rg8 = half ? _mm256_extracti128_si256(rg, 1) : _mm256_castsi256_si128(rg);
+      const __m128i rb8 = half ? _mm256_extracti128_si256(rb, 1) : _mm256_castsi256_si128(rb);
+      const __m256i index = _mm256_add_epi32(_mm256_mullo_epi32(_mm256_cvtepu16_epi32(rg8), span), _mm256_cvtepu16_epi32(rb8));
+      _mm256_store_si256(reinterpret_cast<__m256i*>(at + 8 * half), index);
+    }
+  }
+
   __attribute__((target("avx2"))) void row(const std::uint8_t* p, int count, std::uint8_t* c, const GainTables& tables,
                                            const Thresholds& limits, const std::uint8_t* table) const {
     // 3 * 1024 * min - satLimit * sum as one multiply-add of (min, sum) pairs.
@@ -296,12 +310,9 @@ struct Avx2Codes {
         std::memset(c + x, kAchromatic, 16);
         continue;
       }
-      alignas(32) std::uint16_t bs[16], gs[16], rs[16];
-      _mm256_store_si256(reinterpret_cast<__m256i*>(bs), b);
-      _mm256_store_si256(reinterpret_cast<__m256i*>(gs), g);
-      _mm256_store_si256(reinterpret_cast<__m256i*>(rs), r);
-      for (int i = 0; i < 16; ++i)
-        c[x + i] = (achromatic >> (2 * i)) & 1u ? kAchromatic : lookupHue(table, bs[i], gs[i], rs[i]);
+      alignas(32) std::int32_t at[16];  // each pixel's entry in the hue table
+      tableIndex(b, g, r, at);
+      for (int i = 0; i < 16; ++i) c[x + i] = (achromatic >> (2 * i)) & 1u ? kAchromatic : table[at[i]];
     }
     codesRow(p, count - x, c + x, ByTables{tables}, limits, table);  // the last few, by table
   }
