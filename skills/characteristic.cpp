@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numeric>
 #include <string>
@@ -244,6 +245,17 @@ Characteristic characteristicOnePass(const cv::Mat& codes, const SweepSpec& spec
     const std::uint8_t* hi = plain.high.data();
     const std::uint8_t* rlo = spec.circular ? turned.low.data() : lo;
     const std::uint8_t* rhi = spec.circular ? turned.high.data() : hi;
+    // Two copies of the same two lines, not a lambda: GCC 12 reloads the
+    // counts' pointers through a lambda's captures on every pixel (measured
+    // 1.3-2x slower).
+    if (std::memchr(c + 1, kAchromatic, cols - 2) == nullptr) {
+      // No achromatic code in the row (the paper's codes): nothing to skip.
+      for (int x = 1; x < cols - 1; ++x) {
+        ++histogram[c[x]];
+        addSurrounded(diff.data(), lo[x], hi[x], rlo[x], rhi[x], spec);
+      }
+      continue;
+    }
     for (int x = 1; x < cols - 1; ++x) {
       if (x + 16 <= cols - 1 && sixteenOf(c + x, kAchromatic)) {  // nothing segmented, nothing surrounded
         x += 15;
