@@ -206,6 +206,7 @@ void codesRow(const std::uint8_t* p, int count, std::uint8_t* c, const Correctio
   }
 }
 
+#if FV_HUE_AVX2
 /// A gain table as a fixed-point factor G / 2^16 (G < 2^17), when there is
 /// one that gives every entry exactly: min(255, (v G + 2^15) >> 16) ==
 /// table[v] for all v. Most gains have one; the caller falls back to the
@@ -225,7 +226,6 @@ std::optional<std::uint32_t> fixedPointGain(const std::array<std::uint8_t, 256>&
   return static_cast<std::uint32_t>(lowest);
 }
 
-#if FV_HUE_AVX2
 /// 16 pixels at a time with AVX2 (chosen at run time): the correction by
 /// fixed-point factors, the achromatic test for all 16 at once, and a block
 /// that is all achromatic (most of a ROI) written in one store. Other
