@@ -1,14 +1,17 @@
 #include "skills/segmentation.hpp"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <numeric>
 #include <tuple>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
 
+#include "skills/byte_runs.hpp"
 #include "skills/errors.hpp"
 #include "skills/image_checks.hpp"
 #include "skills/mask_overlap.hpp"
@@ -32,18 +35,6 @@ void validate(const SegmentationOptions& o) {
     throw InvalidInput("maximum uncertainty must be above 0, got " + std::to_string(o.maxUncertainty));
   if (!(o.maxRoiShare > 0.0 && o.maxRoiShare <= 1.0))
     throw InvalidInput("maximum ROI share must be in (0,1], got " + std::to_string(o.maxRoiShare));
-}
-
-/// Histogram of the codes of the ROI's inside (the pixels the
-/// characteristic counts), so that overlaps of two intervals' segmented
-/// sets need no pass over the image.
-std::vector<std::int64_t> insideHistogram(const cv::Mat& codes) {
-  std::vector<std::int64_t> histogram(256, 0);
-  for (int y = 1; y < codes.rows - 1; ++y) {
-    const std::uint8_t* c = codes.ptr<std::uint8_t>(y);
-    for (int x = 1; x < codes.cols - 1; ++x) ++histogram[c[x]];
-  }
-  return histogram;
 }
 
 std::int64_t countInside(const std::vector<std::int64_t>& histogram, const HueInterval& a,
@@ -310,13 +301,68 @@ std::vector<int> splitSharedHues(const std::vector<std::int64_t>& histogram,
   return owner;
 }
 
-/// Per-pixel owner (255 = none) from the hue owners.
+/// Per-pixel owner (255 = none) from the hue owners. Achromatic pixels,
+/// most of a ROI, have none: a block of 16 of them is written in one store
+/// (cv::LUT looked up every pixel, one at a time).
 cv::Mat ownerOfPixels(const cv::Mat& codes, const std::vector<int>& hueOwner) {
-  cv::Mat table(1, 256, CV_8UC1);
-  for (int v = 0; v < 256; ++v) table.at<std::uint8_t>(v) = hueOwner[v] < 0 ? 255 : hueOwner[v];
-  cv::Mat owner;
-  cv::LUT(codes, table, owner);
+  std::uint8_t table[256];
+  for (int v = 0; v < 256; ++v) table[v] = hueOwner[v] < 0 ? 255 : static_cast<std::uint8_t>(hueOwner[v]);
+  table[kAchromatic] = 255;  // never segmented, so never owned
+  cv::Mat owner(codes.size(), CV_8UC1);
+  for (int y = 0; y < codes.rows; ++y) {
+    const std::uint8_t* c = codes.ptr<std::uint8_t>(y);
+    std::uint8_t* o = owner.ptr<std::uint8_t>(y);
+    int x = 0;
+    for (; x + 16 <= codes.cols; x += 16) {
+      if (sixteenOf(c + x, kAchromatic)) {
+        std::memset(o + x, 255, 16);
+        continue;
+      }
+      for (int i = x; i < x + 16; ++i) o[i] = table[c[i]];
+    }
+    for (; x < codes.cols; ++x) o[x] = table[c[x]];
+  }
   return owner;
+}
+
+/// The bounding box of each candidate's pixels in `owner` (index = owner,
+/// `count` of them; empty when it owns none), in one pass: what
+/// cv::boundingRect(owner == k) gives, without a full-ROI mask and pass per
+/// candidate. Unowned pixels (255) are most of a ROI and skipped by blocks.
+/// Only the pixels in `area` are looked at; the boxes are in `owner`'s
+/// coordinates.
+std::vector<cv::Rect> ownerBoxes(const cv::Mat& owner, const cv::Rect& area, int count) {
+  std::vector<int> left(256, INT_MAX), right(256, -1), top(256, INT_MAX), bottom(256, -1);
+  const int x0 = area.x, x1 = area.x + area.width;
+  for (int y = area.y; y < area.y + area.height; ++y) {
+    const std::uint8_t* o = owner.ptr<std::uint8_t>(y);
+    for (int x = x0; x < x1; ++x) {
+      if (x + 16 <= x1 && sixteenOf(o + x, 255)) {
+        x += 15;
+        continue;
+      }
+      const int k = o[x];
+      if (k == 255) continue;
+      // A run of one owner updates its box once: per pixel, each update
+      // would wait for the previous one's store.
+      int last = x;
+      while (last + 17 <= x1 && sixteenOf(o + last + 1, static_cast<std::uint8_t>(k))) last += 16;
+      while (last + 1 < x1 && o[last + 1] == k) ++last;
+      left[k] = std::min(left[k], x);
+      right[k] = std::max(right[k], last);
+      top[k] = std::min(top[k], y);
+      bottom[k] = y;
+      x = last;
+    }
+  }
+  std::vector<cv::Rect> boxes(count);
+  for (int k = 0; k < count; ++k)
+    if (right[k] >= 0) boxes[k] = cv::Rect(left[k], top[k], right[k] - left[k] + 1, bottom[k] - top[k] + 1);
+  return boxes;
+}
+
+std::vector<cv::Rect> ownerBoxes(const cv::Mat& owner, int count) {
+  return ownerBoxes(owner, cv::Rect({0, 0}, owner.size()), count);
 }
 
 /// Rule 4, regions: each connected region of pixels owned by one group of
@@ -371,19 +417,54 @@ RegionSeams measureSeams(const cv::Mat& codes, const cv::Mat& owner, const cv::M
   m.votes.assign(static_cast<std::size_t>(regions) * count, 0);
   m.stepSum.assign(regions, 0.0);
   m.seamPairs.assign(regions, 0);
-  for (int y = 0; y < owner.rows; ++y)
-    for (int x = 0; x < owner.cols; ++x)
-      if (const int l = labels.at<int>(y, x)) ++m.votes[static_cast<std::size_t>(l) * count + owner.at<std::uint8_t>(y, x)];
+  for (int y = 0; y < owner.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    const std::uint8_t* o = owner.ptr<std::uint8_t>(y);
+    for (int x = 0; x < owner.cols;) {
+      // One vote per run of the same region and owner: one per pixel would
+      // chain each increment on the last one's store.
+      int end = x + 1;
+      while (end < owner.cols && l[end] == l[x] && o[end] == o[x]) ++end;
+      if (l[x] != 0) m.votes[static_cast<std::size_t>(l[x]) * count + o[x]] += end - x;
+      x = end;
+    }
+  }
   // The hue step between the two pixels that meet at a seam (a reach
   // further across the edge's blur was tried: it made the shaded candies of
   // smarties.png look like two objects more often than it told touching
-  // objects apart).
-  forEachNeighbourPair(owner.size(), [&](cv::Point a, cv::Point b) {
-    const int l = labels.at<int>(a);
-    if (l == 0 || labels.at<int>(b) != l || owner.at<std::uint8_t>(a) == owner.at<std::uint8_t>(b)) return;
-    m.stepSum[l] += std::abs(circularHueDistance(codes.at<std::uint8_t>(a), codes.at<std::uint8_t>(b)));
+  // objects apart). Each pixel with its right and its lower neighbour, in
+  // the order forEachNeighbourPair visits them (the sums are doubles).
+  // A seam needs two owners: where 16 pairs in a row have one, they are
+  // skipped in one test (most pairs lie inside one owner's pixels).
+  auto seam = [&](int l, int lb, std::uint8_t oa, std::uint8_t ob, std::uint8_t ca, std::uint8_t cb) {
+    if (oa == ob || l == 0 || lb != l) return;
+    m.stepSum[l] += std::abs(circularHueDistance(ca, cb));
     ++m.seamPairs[l];
-  });
+  };
+  const int cols = owner.cols;
+  for (int y = 0; y < owner.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    const std::uint8_t* o = owner.ptr<std::uint8_t>(y);
+    const std::uint8_t* c = codes.ptr<std::uint8_t>(y);
+    for (int x = 0; x + 1 < cols; ++x) {
+      if (x + 17 <= cols && o[x + 16] == o[x] && sixteenOf(o + x, o[x])) {
+        x += 15;
+        continue;
+      }
+      seam(l[x], l[x + 1], o[x], o[x + 1], c[x], c[x + 1]);
+    }
+    if (y + 1 == owner.rows) break;
+    const int* lDown = labels.ptr<int>(y + 1);
+    const std::uint8_t* oDown = owner.ptr<std::uint8_t>(y + 1);
+    const std::uint8_t* cDown = codes.ptr<std::uint8_t>(y + 1);
+    for (int x = 0; x < cols; ++x) {
+      if (x + 16 <= cols && std::memcmp(o + x, oDown + x, 16) == 0) {
+        x += 15;
+        continue;
+      }
+      seam(l[x], lDown[x], o[x], oDown[x], c[x], cDown[x]);
+    }
+  }
   return m;
 }
 
@@ -482,25 +563,31 @@ void requireSmoothContact(const cv::Mat& codes, const cv::Mat& owner, const cv::
     if (!steps[part].empty() && medianStep(steps[part]) > maxStep) winner[regionOf[part]] = 255;
 }
 
+/// `boxes`: ownerBoxes() of `fullOwner`, kept up to date: the pixels move
+/// between the group's members only, inside the box around them, so their
+/// boxes are measured again there alone.
 void assignRegions(const cv::Mat& fullCodes, const std::vector<Candidate>& candidates, int group,
-                   const SegmentationOptions& options, cv::Mat& fullOwner) {
+                   const SegmentationOptions& options, std::vector<cv::Rect>& boxes, cv::Mat& fullOwner) {
   std::vector<std::uint8_t> inGroup(256, 0);
   int members = 0;
+  cv::Rect box;  // around the group's pixels: the union of its members' boxes
   for (std::size_t k = 0; k < candidates.size(); ++k)
-    if (candidates[k].group == group) { inGroup[k] = 255; ++members; }
-  if (members < 2) return;
-  cv::Mat groupMask;
-  cv::LUT(fullOwner, cv::Mat(1, 256, CV_8UC1, inGroup.data()), groupMask);
+    if (candidates[k].group == group) {
+      inGroup[k] = 255;
+      ++members;
+      if (!boxes[k].empty()) box = box.empty() ? boxes[k] : (box | boxes[k]);
+    }
+  if (members < 2 || box.empty()) return;
+  const cv::Rect groupBox = box;
   // Work in the box around the group's pixels, one pixel wider so that
   // every neighbour pair the full ROI would see is still seen: the group is
   // small next to a large ROI, and these passes were most of a segment.
-  cv::Rect box = cv::boundingRect(groupMask);
-  if (box.empty()) return;
   box = cv::Rect(box.x - 1, box.y - 1, box.width + 2, box.height + 2) & cv::Rect({0, 0}, fullOwner.size());
   cv::Mat owner = fullOwner(box);  // a view: the winners are written through it
   const cv::Mat codes = fullCodes(box);
-  cv::Mat labels;
-  const int regions = cv::connectedComponents(groupMask(box), labels, 8, CV_32S);
+  cv::Mat groupMask, labels;
+  cv::LUT(owner, cv::Mat(1, 256, CV_8UC1, inGroup.data()), groupMask);
+  const int regions = cv::connectedComponents(groupMask, labels, 8, CV_32S);
   const int count = static_cast<int>(candidates.size());
   const RegionSeams seams = measureSeams(codes, owner, labels, regions, count);
   std::vector<std::uint8_t> winner = smoothWinners(seams, regions, count, options.maxSeamStep);
@@ -511,6 +598,9 @@ void assignRegions(const cv::Mat& fullCodes, const std::vector<Candidate>& candi
     for (int x = 0; x < owner.cols; ++x)
       if (l[x] != 0 && winner[l[x]] != 255) o[x] = winner[l[x]];
   }
+  const std::vector<cv::Rect> moved = ownerBoxes(fullOwner, groupBox, count);
+  for (int k = 0; k < count; ++k)
+    if (inGroup[k]) boxes[k] = moved[k];
 }
 
 /// Rule 6: why a candidate is background, or "" when it is not. Judged by
@@ -536,15 +626,19 @@ std::string backgroundVerdict(const Regions& regions, const cv::Rect& roi, doubl
   return "";
 }
 
-void robustObjects(const cv::Mat& codes, const SegmentationOptions& options, Segmentation& result) {
-  const std::vector<std::int64_t> histogram = insideHistogram(codes);
+/// `histogram`: of the codes of the ROI's inside (the pixels the
+/// characteristic counts, and from its pass), so that overlaps of two
+/// intervals' segmented sets need no pass over the image.
+void robustObjects(const cv::Mat& codes, const std::vector<std::int64_t>& histogram,
+                   const SegmentationOptions& options, Segmentation& result) {
   std::vector<Candidate> candidates = acceptMinima(codes, histogram, options, result);
   if (candidates.size() > 254) candidates.resize(254);  // owner codes are 8-bit
   groupHueNeighbours(candidates, options.width);
   cv::Mat owner = ownerOfPixels(codes, splitSharedHues(histogram, candidates));
-  for (std::size_t k = 0; k < candidates.size(); ++k)
-    if (candidates[k].group == static_cast<int>(k))
-      assignRegions(codes, candidates, static_cast<int>(k), options, owner);
+  const int count = static_cast<int>(candidates.size());
+  std::vector<cv::Rect> boxes = ownerBoxes(owner, count);
+  for (int k = 0; k < count; ++k)
+    if (candidates[k].group == k) assignRegions(codes, candidates, k, options, boxes, owner);
   // Background first (rule 6), so that a wall's size does not make every
   // object look like noise next to it (rule 5 compares with the largest).
   const double roiPixels = static_cast<double>(result.roi.area());
@@ -552,7 +646,8 @@ void robustObjects(const cv::Mat& codes, const SegmentationOptions& options, Seg
   std::vector<std::string> verdict(candidates.size());
   BlobFilter filter = options.blobs;
   for (std::size_t k = 0; k < candidates.size(); ++k) {
-    regions[k] = labelRegions(owner == static_cast<int>(k));
+    const cv::Rect& box = boxes[k];
+    regions[k] = labelRegionsInBox(box.empty() ? cv::Mat() : owner(box) == static_cast<int>(k), box, owner.size());
     verdict[k] = backgroundVerdict(regions[k], result.roi, options.maxRoiShare, roiPixels);
     if (verdict[k].empty()) filter.largestArea = std::max(filter.largestArea, regions[k].largestArea());
   }
@@ -598,35 +693,7 @@ int openLoopIncrement(const cv::Mat& codes, const SweepSpec& spec) {
 
 }  // namespace
 
-double whiteLevel(const cv::Mat& bgr) {
-  requireColourImage(bgr, "image");
-  // Weakly saturated: S = 1 - 3 min / sum below 0.25, as neutralGains()
-  // takes it (a lamp's cast adds some saturation to white).
-  constexpr int kStep = 4;
-  std::vector<std::int64_t> histogram(256, 0);
-  std::int64_t neutral = 0;
-  for (int y = 0; y < bgr.rows; y += kStep) {
-    const std::uint8_t* p = bgr.ptr<std::uint8_t>(y);
-    for (int x = 0; x < bgr.cols; x += kStep) {
-      const std::uint8_t* q = p + 3 * x;
-      const int total = q[0] + q[1] + q[2];
-      const int lowest = std::min(q[0], std::min(q[1], q[2]));
-      if (total == 0 || 4 * 3 * lowest < 3 * total) continue;
-      ++histogram[(total + 1) / 3];
-      ++neutral;
-    }
-  }
-  // The bright half: grey shadows and black are neutral too, but say
-  // nothing about how bright the light is.
-  std::int64_t seen = 0, count = 0;
-  double sum = 0;
-  for (int level = 255; level >= 0 && seen < (neutral + 1) / 2; --level) {
-    seen += histogram[level];
-    count += histogram[level];
-    sum += static_cast<double>(level) * histogram[level];
-  }
-  return count == 0 ? 0.0 : sum / count;
-}
+double whiteLevel(const cv::Mat& bgr) { return surveyNeutrals(bgr).whiteLevel; }
 
 AchromaticLimits relativeToWhite(const AchromaticLimits& limits, double white) {
   if (!(white > 0.0)) return limits;
@@ -682,12 +749,14 @@ Segmentation segment(const cv::Mat& bgr, const cv::Rect& roi, const Segmentation
   Segmentation result;
   result.limits = limits;
   const cv::Mat crop = bgr(roi);
-  if (robust && options.removeColourCast) result.gains = neutralGains(crop);
+  const bool removeCast = robust && options.removeColourCast;
+  const NeutralSurvey neutrals = removeCast || limits.enabled ? surveyNeutrals(crop) : NeutralSurvey{};
+  if (removeCast) result.gains = neutrals.gains;
   // Robust: the intensity limit follows the light. A fixed limit of 30 made
   // every object of the dim fridge (bottle at I~25 under a white of ~100)
   // achromatic, so nothing was found.
   if (limits.enabled) {
-    result.whiteLevel = whiteLevel(crop);
+    result.whiteLevel = neutrals.whiteLevel;
     limits = relativeToWhite(limits, result.whiteLevel);
   }
   const cv::Mat codes = hueCodes(crop, limits, result.gains);
@@ -695,7 +764,8 @@ Segmentation segment(const cv::Mat& bgr, const cv::Rect& roi, const Segmentation
   result.roi = roi;
   result.mode = options.mode;
   result.width = options.width;
-  result.characteristic = characteristicOnePass(codes, spec);
+  std::vector<std::int64_t> histogram;
+  result.characteristic = characteristicOnePass(codes, spec, histogram);
   result.minima = localMinima(result.characteristic, spec.circular);
 
   const BlobFilter literal{options.blobs.minArea, 0.0};
@@ -709,7 +779,7 @@ Segmentation segment(const cv::Mat& bgr, const cv::Rect& roi, const Segmentation
           codes, result.characteristic[openLoopIncrement(codes, spec)], literal, roi, false));
       break;
     case SegmentationMode::Robust:
-      robustObjects(codes, options, result);
+      robustObjects(codes, histogram, options, result);
       break;
   }
   return result;
