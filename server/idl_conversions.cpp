@@ -1,6 +1,8 @@
 #include "server/idl_conversions.hpp"
 
 #include <algorithm>
+#include <limits>
+#include <sstream>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -18,6 +20,41 @@ std::string dims(unsigned long w, unsigned long h) { return std::to_string(w) + 
 
 void requireFinite(double v, const char* what) {
   if (!std::isfinite(v)) throw InvalidInput(std::string(what) + " is not a finite number");
+}
+
+/// 1e-300 as "1e-300", 0.12 as "0.12": a number as a person reads it.
+std::string number(double v) {
+  std::ostringstream text;
+  text << v;
+  return text.str();
+}
+
+void requireRange(double v, double lo, double hi, const char* what) {
+  requireFinite(v, what);
+  if (v < lo || v > hi)
+    throw InvalidInput(std::string(what) + " must be " + number(lo) + " to " + number(hi) + ", got " + number(v));
+}
+
+/// A ROI a segmentation can have: inside an image of the limits.
+void requireRoiWithinLimits(const cv::Rect& roi) {
+  if (roi.width <= 0 || roi.height <= 0 || roi.x < 0 || roi.y < 0 ||
+      static_cast<unsigned>(roi.width) > kMaxImageSide || static_cast<unsigned>(roi.height) > kMaxImageSide ||
+      1ull * roi.width * roi.height > kMaxImagePixels || 1ll * roi.x + roi.width > kMaxImageSide ||
+      1ll * roi.y + roi.height > kMaxImageSide)
+    throw InvalidInput("a segmentation's ROI " + std::to_string(roi.width) + "x" + std::to_string(roi.height) + " at " +
+                       std::to_string(roi.x) + "," + std::to_string(roi.y) + " is not inside an image of the limits (" +
+                       std::to_string(kMaxImageSide) + " a side, " + std::to_string(kMaxImagePixels) + " pixels)");
+}
+
+/// The sum of a mask's runs, in 64 bits; InvalidInput past `total`.
+unsigned long long runsTotal(const V::RunLengths& runs, unsigned long long total, const char* what) {
+  unsigned long long covered = 0;
+  for (CORBA::ULong k = 0; k < runs.length(); ++k) {
+    if (runs[k] > total - covered)
+      throw InvalidInput(std::string(what) + ": its runs cover more than its " + std::to_string(total) + " pixels");
+    covered += runs[k];
+  }
+  return covered;
 }
 
 }  // namespace
@@ -100,27 +137,42 @@ cv::Mat toMask(const V::RunLengthMask& mask, cv::Size expected, const char* what
       mask.height != static_cast<unsigned long>(expected.height))
     throw InvalidInput(std::string(what) + " is " + dims(mask.width, mask.height) + " but must be the ROI's size " +
                        dims(expected.width, expected.height));
+  if (1ull * expected.width * expected.height > kMaxImagePixels)
+    throw InvalidInput(std::string(what) + " of " + dims(mask.width, mask.height) + " is larger than the limit of " +
+                       std::to_string(kMaxImagePixels) + " pixels");
+  // The runs are checked before the mask is allocated: a small request
+  // must not make the server zero gigabytes first.
   const unsigned long long total = 1ull * expected.width * expected.height;
-  cv::Mat out(expected, CV_8UC1, cv::Scalar(0));
-  unsigned long long covered = 0;
-  bool inObject = false;
-  for (CORBA::ULong k = 0; k < mask.runs.length(); ++k, inObject = !inObject) {
-    const unsigned long long run = mask.runs[k];
-    if (run > total - covered)
-      throw InvalidInput(std::string(what) + ": its runs cover more than its " + std::to_string(total) + " pixels");
-    if (inObject) std::memset(out.data + covered, 255, run);
-    covered += run;
-  }
+  const unsigned long long covered = runsTotal(mask.runs, total, what);
   if (covered != total)
     throw InvalidInput(std::string(what) + ": its runs cover " + std::to_string(covered) + " of its " +
                        std::to_string(total) + " pixels");
+  cv::Mat out(expected, CV_8UC1, cv::Scalar(0));
+  unsigned long long at = 0;
+  bool inObject = false;
+  for (CORBA::ULong k = 0; k < mask.runs.length(); ++k, inObject = !inObject) {
+    if (inObject) std::memset(out.data + at, 255, mask.runs[k]);
+    at += mask.runs[k];
+  }
   return out;
 }
 
 cv::Rect toRect(const V::Rect& r) {
   if (r.width < 0 || r.height < 0)
     throw InvalidInput("rectangle has a negative size: " + std::to_string(r.width) + "x" + std::to_string(r.height));
+  // Its far corner must be a pixel position too: 2147483600 + 400 wraps.
+  if (1ll * r.x + r.width > std::numeric_limits<int>::max() || 1ll * r.y + r.height > std::numeric_limits<int>::max())
+    throw InvalidInput("rectangle " + std::to_string(r.width) + "x" + std::to_string(r.height) + " at " +
+                       std::to_string(r.x) + "," + std::to_string(r.y) + " reaches past the largest pixel position");
   return {r.x, r.y, r.width, r.height};
+}
+
+std::string toName(const char* text, const char* what, unsigned maxBytes) {
+  const std::size_t length = std::strlen(text);
+  if (length > maxBytes)
+    throw InvalidInput(std::string(what) + " of " + std::to_string(length) + " bytes: at most " +
+                       std::to_string(maxBytes));
+  return text;
 }
 
 V::Rect toIdl(const cv::Rect& r) { return {r.x, r.y, r.width, r.height}; }
@@ -142,17 +194,24 @@ V::TimeStamp toIdl(std::chrono::system_clock::time_point t) {
 }
 
 std::chrono::system_clock::time_point toTimePoint(const V::TimeStamp& t) {
+  // 0 to the year 5138: INT64_MAX seconds overflowed the clock's nanoseconds.
+  if (t.seconds < 0 || t.seconds > 100000000000ll || t.nanoseconds >= 1000000000u)
+    throw InvalidInput("a time stamp of " + std::to_string(t.seconds) + " s and " + std::to_string(t.nanoseconds) +
+                       " ns: expected 0 to 1e11 s and under 1e9 ns");
   return std::chrono::system_clock::time_point(std::chrono::duration_cast<std::chrono::system_clock::duration>(
       std::chrono::seconds(t.seconds) + std::chrono::nanoseconds(t.nanoseconds)));
 }
 
 RectifiedGeometry toGeometry(const V::Geometry& g) {
-  requireFinite(g.focalPx, "focal length");
-  requireFinite(g.baseline, "baseline");
-  requireFinite(g.cx, "principal point x");
-  requireFinite(g.cy, "principal point y");
   RectifiedGeometry out{g.focalPx, g.cx, g.cy, g.baseline};
-  if (out.known()) out.validate();  // all zero: a pair without calibration
+  if (g.focalPx == 0 && g.cx == 0 && g.cy == 0 && g.baseline == 0) return out;  // a pair without calibration
+  // Ranges a real camera has: a focal length of 1e-300 px made the size
+  // uncertainties NaN.
+  requireRange(g.focalPx, 1.0, 1e5, "focal length (px)");
+  requireRange(g.baseline, 1e-4, 10.0, "baseline (m)");
+  requireRange(g.cx, -1e5, 1e5, "principal point x");
+  requireRange(g.cy, -1e5, 1e5, "principal point y");
+  out.validate();
   return out;
 }
 
@@ -204,12 +263,26 @@ V::Blob toIdl(const Blob& b) {
 
 Blob toBlob(const V::Blob& b) {
   Blob out;
-  if (b.area < 0) throw InvalidInput("blob area is negative: " + std::to_string(b.area));
+  // A blob is at least one pixel, and no more than its box holds: an area
+  // of 0 would give a NaN centroid, one of 2^31-1 a wrapped object area.
+  if (b.area < 1 || 1ull * b.area > kMaxImagePixels)
+    throw InvalidInput("a blob's area must be 1 to " + std::to_string(kMaxImagePixels) + " pixels, got " +
+                       std::to_string(b.area));
   out.area = b.area;
   out.bbox = toRect(b.bbox);
+  if (out.bbox.empty() || 1ll * out.bbox.width * out.bbox.height < b.area)
+    throw InvalidInput("a blob of " + std::to_string(b.area) + " pixels cannot have a " +
+                       std::to_string(out.bbox.width) + "x" + std::to_string(out.bbox.height) + " box");
   requireFinite(b.centroid.x, "blob centroid x");
   requireFinite(b.centroid.y, "blob centroid y");
+  if (b.centroid.x < out.bbox.x || b.centroid.x > out.bbox.x + out.bbox.width || b.centroid.y < out.bbox.y ||
+      b.centroid.y > out.bbox.y + out.bbox.height)
+    throw InvalidInput("a blob's centroid lies outside its box");
   out.centroid = {b.centroid.x, b.centroid.y};
+  for (int k = 0; k < 7; ++k) {
+    requireFinite(b.central[k], "a blob's central moment");
+    requireFinite(b.hu[k], "a blob's Hu moment");
+  }
   out.moments.m00 = b.area;
   out.moments.mu20 = b.central[0];
   out.moments.mu11 = b.central[1];
@@ -260,6 +333,13 @@ V::Segmentation toIdl(const Segmentation& s) {
 Segmentation toSegmentation(const V::Segmentation& s) {
   Segmentation out;
   out.roi = toRect(s.roi);
+  requireRoiWithinLimits(out.roi);
+  if (s.objects.length() > kMaxObjects)
+    throw InvalidInput("a segmentation of " + std::to_string(s.objects.length()) + " objects: at most " +
+                       std::to_string(kMaxObjects));
+  if (s.characteristic.length() > kMaxCharacteristic)
+    throw InvalidInput("a characteristic of " + std::to_string(s.characteristic.length()) + " samples: at most " +
+                       std::to_string(kMaxCharacteristic));
   out.mode = toMode(s.mode);
   out.width = s.width;
   for (int c = 0; c < 3; ++c) requireFinite(s.gains[c], "colour gain");
@@ -281,10 +361,23 @@ Segmentation toSegmentation(const V::Segmentation& s) {
     SegmentedObject t;
     t.increment = o.increment;
     t.interval = toInterval(o.interval);
+    requireFinite(o.uncertainty, "an object's uncertainty");
     t.uncertainty = o.uncertainty;
-    t.colour = o.colour.in();
+    t.colour = toName(o.colour.in(), "an object's colour name");
+    if (o.blobs.length() > kMaxBlobsPerObject)
+      throw InvalidInput("an object of " + std::to_string(o.blobs.length()) + " blobs: at most " +
+                         std::to_string(kMaxBlobsPerObject));
     t.mask = toMask(o.mask, out.roi.size(), "object mask");
-    for (CORBA::ULong b = 0; b < o.blobs.length(); ++b) t.blobs.push_back(toBlob(o.blobs[b]));
+    unsigned long long area = 0;
+    for (CORBA::ULong b = 0; b < o.blobs.length(); ++b) {
+      t.blobs.push_back(toBlob(o.blobs[b]));
+      if ((t.blobs.back().bbox & out.roi) != t.blobs.back().bbox)
+        throw InvalidInput("object " + std::to_string(k) + "'s blob " + std::to_string(b) + " lies outside the ROI");
+      area += t.blobs.back().area;
+    }
+    if (area > 1ull * out.roi.area())
+      throw InvalidInput("object " + std::to_string(k) + "'s blobs hold " + std::to_string(area) +
+                         " pixels, more than its ROI");
     out.objects.push_back(std::move(t));
   }
   return out;
@@ -312,7 +405,6 @@ V::ObjectFeatures toIdl(const ObjectFeatures& f) {
 
 ObjectFeatures toFeatures(const V::ObjectFeatures& f) {
   ObjectFeatures out;
-  out.colour = f.colour.in();
   out.interval = toInterval(f.interval);
   out.uncertainty = f.uncertainty;
   out.area = f.area;
@@ -323,7 +415,16 @@ ObjectFeatures toFeatures(const V::ObjectFeatures& f) {
     throw InvalidInput("an object of " + std::to_string(f.blobCount) + " blobs cannot group " +
                        std::to_string(f.groupedBlobs));
   out.groupedBlobs = f.groupedBlobs;
+  if (f.area < 0 || 1ull * f.area > kMaxImagePixels || f.blobCount < 0 || 1ul * f.blobCount > kMaxBlobsPerObject)
+    throw InvalidInput("an object of " + std::to_string(f.area) + " pixels in " + std::to_string(f.blobCount) +
+                       " blobs: expected 0 to " + std::to_string(kMaxImagePixels) + " pixels and 0 to " +
+                       std::to_string(kMaxBlobsPerObject) + " blobs");
+  out.colour = toName(f.colour.in(), "an object's colour name");
+  requireFinite(f.uncertainty, "an object's uncertainty");
   if (f.metric.known) {
+    for (double v : {f.metric.x, f.metric.y, f.metric.z, f.metric.height, f.metric.width, f.metric.depthUncertainty,
+                     f.metric.sizeUncertainty, f.metric.disparity})
+      requireFinite(v, "a metric feature");
     MetricFeatures m;
     m.position = {f.metric.x, f.metric.y, f.metric.z};
     m.height = f.metric.height;
@@ -350,7 +451,7 @@ ContainerRoi toContainerRoi(const V::ROI& roi) {
   if (roi.corners.length() != 4)
     throw InvalidInput("a container's ROI has 4 corners, this one " + std::to_string(roi.corners.length()));
   ContainerRoi out;
-  out.name = roi.container.in();
+  out.name = toName(roi.container.in(), "a container name");
   out.rect = toRect(roi.box);
   for (CORBA::ULong k = 0; k < 4; ++k) {
     requireFinite(roi.corners[k].x, "ROI corner x");

@@ -16,11 +16,26 @@ namespace fv::corba {
 
 namespace V = ::FRIEND::Vision;
 
-/// Largest side and pixel count an image on the wire may have: room for a
-/// 1024x768 stereo pair many times over, but no allocation a malicious or
-/// broken peer could blow up.
+/// The limits of what comes over the wire (docs/idl.md, "Limits"), checked
+/// before anything is allocated or computed from it.
+/// Largest side and pixel count of an image or a ROI: room for a 1024x768
+/// stereo pair many times over, and a BGR8 image at the limit (24 MiB)
+/// still fits the 32 MiB giopMaxMsgSize, so a caller gets InvalidArgument
+/// naming the limit, not MARSHAL.
 constexpr unsigned kMaxImageSide = 8192;
-constexpr unsigned long long kMaxImagePixels = 16ull * 1024 * 1024;
+constexpr unsigned long long kMaxImagePixels = 8ull * 1024 * 1024;
+/// A segmentation: one object per local minimum of I (at most 180
+/// increments), a characteristic of at most 180 samples, blobs per object.
+constexpr unsigned kMaxObjects = 180;
+constexpr unsigned kMaxCharacteristic = 180;
+constexpr unsigned kMaxBlobsPerObject = 4096;
+/// Names (containers, classes, colours, sources) and free text (reasons).
+constexpr unsigned kMaxNameBytes = 256;
+constexpr unsigned kMaxTextBytes = 4096;
+
+/// `text` from the wire, at most `maxBytes` long; InvalidInput naming
+/// `what` and the length (never echoing a megabyte back).
+std::string toName(const char* text, const char* what, unsigned maxBytes = kMaxNameBytes);
 
 /// A view of the IDL image's bytes (no copy), valid while `image` lives.
 /// `what` names the argument in messages.

@@ -51,11 +51,22 @@ CORBA::ORB_ptr initOrb(const OrbConfig& config, const char* programName) {
   const std::string initRef = "NameService=" + config.naming;
   const std::string maxMessage = std::to_string(config.maxMessageBytes);
   const std::string timeout = std::to_string(config.callTimeoutMs);
+  // Threads are bounded: a thread per connection up to the limit, then a
+  // pool (omniORB switches when the connections pass the upper limit and
+  // back below the lower one), so 1100 connections no longer make 1100
+  // threads. Idle incoming connections are closed after a minute.
+  const std::string upper = std::to_string(config.maxConnectionThreads);
+  const std::string lower = std::to_string(config.maxConnectionThreads * 3 / 4);
+  const std::string pool = std::to_string(config.maxPoolThreads);
   const char* options[][2] = {{"endPoint", config.endpoint.c_str()},
                               {"giopMaxMsgSize", maxMessage.c_str()},
                               {"clientCallTimeOutPeriod", timeout.c_str()},
                               // A dead host should fail a call, not hang it.
                               {"clientConnectTimeOutPeriod", "3000"},
+                              {"threadPerConnectionUpperLimit", upper.c_str()},
+                              {"threadPerConnectionLowerLimit", lower.c_str()},
+                              {"maxServerThreadPoolSize", pool.c_str()},
+                              {"inConScanPeriod", "60"},
                               {config.naming.empty() ? nullptr : "InitRef", initRef.c_str()},
                               {nullptr, nullptr}};
   int argc = 1;

@@ -28,6 +28,10 @@ struct OrbConfig {
   std::string root = "FRIEND";                   ///< first naming context
   unsigned long maxMessageBytes = kMaxMessageBytes;
   unsigned long callTimeoutMs = 0;  ///< client side; 0 waits forever
+  /// Server threads: one per connection up to this many connections, then
+  /// a pool of at most maxPoolThreads for all of them.
+  unsigned maxConnectionThreads = 64;
+  unsigned maxPoolThreads = 32;
   std::chrono::milliseconds rebindEvery{2000};
 };
 

@@ -186,13 +186,14 @@ V::ROI* DefineROIServant::fromContainer(const V::ImageInput& scene, const V::Geo
     requireWholeLeftImage(scene);
     const HeldPixels image = frames_.resolve(scene, "scene");
     return new V::ROI(
-        toIdl(containerRoiStep(*containers_, container, image.image, toGeometry(camera), toCorners(lastSeen))));
+        toIdl(containerRoiStep(*containers_, toName(container, "a container name"), image.image, toGeometry(camera),
+                               toCorners(lastSeen))));
   });
 }
 
 void DefineROIServant::forgetPose(const char* container) {
   core_.run(SkillCore::kInvalidArgument, [&] {
-    containers_->forgetPose(container);
+    containers_->forgetPose(toName(container, "a container name"));
     return 0;
   });
 }

@@ -48,7 +48,7 @@ RoiRecord toRoiRecord(const V::ROI& roi) {
   if (roi.source == V::FROM_CONTAINER) return toRecord(toContainerRoi(roi), 0);
   RoiRecord record;
   record.source = toRoiSource(roi.source);
-  record.container = roi.container.in();
+  record.container = toName(roi.container.in(), "the look's container");
   record.rect = toPixelRect(toRect(roi.box));
   return record;
 }
@@ -59,8 +59,8 @@ FrameRecord toFrameRecord(const V::Look& look) {
                        ", larger than the limit of " + std::to_string(kMaxImageSide) + " a side");
   FrameRecord frame;
   frame.stamp = toSeconds(toTimePoint(look.stamp));
-  frame.source = look.source.in();
-  frame.calibrationId = look.calibrationId.in();
+  frame.source = toName(look.source.in(), "the look's source");
+  frame.calibrationId = toName(look.calibrationId.in(), "the look's calibration id");
   frame.width = static_cast<int>(look.width);
   frame.height = static_cast<int>(look.height);
   return frame;
@@ -76,7 +76,8 @@ ObjectFindings findingsOf(const V::Look& look, const Segmentation& seg, const st
                        std::to_string(look.classes.length()) + " classes");
   ObjectFindings findings;
   for (CORBA::ULong k = 0; k < look.features.length(); ++k) findings.features.push_back(toFeatures(look.features[k]));
-  for (CORBA::ULong k = 0; k < look.classes.length(); ++k) findings.classes.emplace_back(look.classes[k].in());
+  for (CORBA::ULong k = 0; k < look.classes.length(); ++k)
+    findings.classes.push_back(toName(look.classes[k].in(), "an object class"));
   findings.container = container;
   return findings;
 }
@@ -164,8 +165,9 @@ V::StoredObjects* WorldModelServant::latestInContainer(const char* container, co
     requireLimit(limit);
     std::lock_guard<std::mutex> lock(mutex_);
     std::vector<ObjectSighting> found;
-    for (ObjectSighting& s : world_.latestObjectsIn(container))
-      if ((!*colour || s.object.colour == colour) && static_cast<CORBA::Long>(found.size()) < limit)
+    const std::string wanted = toName(colour, "a colour name");
+    for (ObjectSighting& s : world_.latestObjectsIn(toName(container, "a container name")))
+      if ((wanted.empty() || s.object.colour == wanted) && static_cast<CORBA::Long>(found.size()) < limit)
         found.push_back(std::move(s));
     return found;
   });
@@ -175,7 +177,7 @@ V::StoredObjects* WorldModelServant::latestOfClass(const char* objectClass, CORB
   return answer([&] {
     requireLimit(limit);
     std::lock_guard<std::mutex> lock(mutex_);
-    return world_.objectsOfClass(objectClass, limit);
+    return world_.objectsOfClass(toName(objectClass, "an object class"), limit);
   });
 }
 

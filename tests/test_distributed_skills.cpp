@@ -178,7 +178,7 @@ TEST_F(DistributedSkills, AcquireAnswersAHandleAndServesRegionsOfTheHeldPair) {
     acquire->pixels(frame->frame, V::LEFT, {2147483600, 0, 64, 32}, V::BGR8);
     FAIL() << "expected InvalidArgument";
   } catch (const V::InvalidArgument& e) {
-    EXPECT_STREQ(e.reason.in(), "region 64x32 at 2147483600,0 is not inside the 640x480 left image");
+    EXPECT_STREQ(e.reason.in(), "rectangle 64x32 at 2147483600,0 reaches past the largest pixel position");
   }
 }
 

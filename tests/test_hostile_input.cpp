@@ -1,0 +1,265 @@
+// What a hostile or broken caller sends to a real `serve` (every skill and
+// the WorldModel, one process), each case from issue 11's list: a typed
+// InvalidArgument that says what is wrong, found before anything large is
+// allocated or computed, the skill left IDLE, nothing stored, and the
+// server still serving afterwards with its memory where it was.
+#include <gtest/gtest.h>
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cli_runner.hpp"
+#include "client/local_processes.hpp"
+#include "server/idl_conversions.hpp"
+#include "server/orb_runtime.hpp"
+#include "test_support.hpp"
+#include "worldmodel/world_model.hpp"
+
+namespace fv {
+namespace {
+
+namespace V = ::FRIEND::Vision;
+using namespace std::chrono_literals;
+
+/// Resident memory of `pid`, MiB.
+double residentMiB(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  return 0.0;
+}
+
+/// Threads of `pid`.
+int threadsOf(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("Threads:", 0) == 0) return std::stoi(line.substr(8));
+  return 0;
+}
+
+/// A segmentation of one object in a `width` x `height` ROI, its mask one
+/// run of background: small on the wire whatever size it claims.
+V::Segmentation claimedSegmentation(CORBA::Long width, CORBA::Long height) {
+  V::Segmentation s{};
+  s.roi = {0, 0, width, height};
+  s.mode = V::ROBUST;
+  s.width = 20;
+  s.gains[0] = s.gains[1] = s.gains[2] = 1.0;
+  s.limits = {true, 0.15, 30};
+  s.whiteLevel = 0;
+  s.objects.length(1);
+  V::SegmentedObject& o = s.objects[0];
+  o.increment = 40;
+  o.interval = {40, 60};
+  o.uncertainty = 0.2;
+  o.colour = "green";
+  o.mask.width = static_cast<CORBA::ULong>(width);
+  o.mask.height = static_cast<CORBA::ULong>(height);
+  o.mask.runs.length(1);
+  o.mask.runs[0] = static_cast<CORBA::ULong>(1ull * width * height);
+  o.blobs.length(1);
+  o.blobs[0].area = 1;
+  o.blobs[0].bbox = {0, 0, 1, 1};
+  o.blobs[0].centroid = {0.5, 0.5};
+  for (int k = 0; k < 7; ++k) o.blobs[0].central[k] = o.blobs[0].hu[k] = 0.0;
+  o.blobs[0].dominant = true;
+  return s;
+}
+
+class HostileInput : public testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    scratch = new test::ScratchDir("hostile");
+    naming = new NamingService(scratch->path() / "names");
+    db = (scratch->path() / "world.db").string();
+    port = freeLoopbackPort();
+    server = new ChildProcess({FV_CLI, "serve", "--naming", naming->address(), "--db", db, "--endpoint",
+                               "giop:tcp:127.0.0.1:" + std::to_string(port)},
+                              (scratch->path() / "serve.log").string());
+    ready = !server->waitForLine("READY", 60s).empty();
+    corba::OrbConfig config;
+    config.naming = naming->address();
+    config.callTimeoutMs = 30000;
+    orb = corba::initOrb(config, "test-hostile");
+  }
+  static void TearDownTestSuite() {
+    delete server;
+    delete naming;
+    orb->destroy();
+    delete scratch;
+  }
+  void SetUp() override { ASSERT_TRUE(ready) << "serve did not start"; }
+
+  template <class T>
+  typename T::_ptr_type skill(const std::string& name) {
+    CORBA::Object_var object =
+        corba::resolvePath(orb, name == "WorldModel" ? corba::worldModelPath("FRIEND") : corba::skillPath("FRIEND", name));
+    return T::_narrow(object);
+  }
+  /// `call` must raise InvalidArgument with exactly `reason`.
+  template <class Call>
+  void expectRefused(Call&& call, const std::string& reason) {
+    try {
+      call();
+      ADD_FAILURE() << "expected InvalidArgument: " << reason;
+    } catch (const V::InvalidArgument& e) {
+      EXPECT_EQ(std::string(e.reason.in()), reason);
+    }
+  }
+  V::FeatureList* extract(const V::Segmentation& s) {
+    V::ExtractFeatures_var features = skill<V::ExtractFeatures>("ExtractFeatures");
+    return features->extract(s, corba::inlineImage(cv::Mat(8, 8, CV_8UC3, cv::Scalar(0))), {0, 0, 8, 8},
+                             {0, 0, 0, 0});
+  }
+
+  static test::ScratchDir* scratch;
+  static NamingService* naming;
+  static ChildProcess* server;
+  static std::string db;
+  static int port;
+  static bool ready;
+  static CORBA::ORB_ptr orb;
+};
+
+test::ScratchDir* HostileInput::scratch = nullptr;
+NamingService* HostileInput::naming = nullptr;
+ChildProcess* HostileInput::server = nullptr;
+std::string HostileInput::db;
+int HostileInput::port = 0;
+bool HostileInput::ready = false;
+CORBA::ORB_ptr HostileInput::orb = CORBA::ORB::_nil();
+
+TEST_F(HostileInput, ASmallRequestClaimingAHugeRoiAllocatesNothing) {
+  const double before = residentMiB(server->pid());
+  // 46000 x 46000: 2 GB of mask if allocated before the check.
+  expectRefused([&] { V::FeatureList_var never = extract(claimedSegmentation(46000, 46000)); },
+                "a segmentation's ROI 46000x46000 at 0,0 is not inside an image of the limits (8192 a side, 8388608 "
+                "pixels)");
+  EXPECT_LT(residentMiB(server->pid()) - before, 64.0) << "the server's memory grew";
+}
+
+TEST_F(HostileInput, AnEmptyRoiWithABlobIsInvalidNotInternalAndTheSkillStaysIdle) {
+  V::Segmentation s = claimedSegmentation(8, 8);
+  s.roi = {0, 0, 0, 0};
+  expectRefused([&] { V::FeatureList_var never = extract(s); },
+                "a segmentation's ROI 0x0 at 0,0 is not inside an image of the limits (8192 a side, 8388608 pixels)");
+  V::ExtractFeatures_var features = skill<V::ExtractFeatures>("ExtractFeatures");
+  EXPECT_EQ(features->state(), V::IDLE);
+}
+
+TEST_F(HostileInput, CoordinatesThatWouldWrapAreRefused) {
+  V::Segmentation s = claimedSegmentation(8, 8);
+  s.objects[0].blobs[0].bbox = {2147483600, 2147483600, 400, 400};
+  expectRefused([&] { V::FeatureList_var never = extract(s); },
+                "rectangle 400x400 at 2147483600,2147483600 reaches past the largest pixel position");
+  s = claimedSegmentation(8, 8);
+  s.objects[0].blobs[0].bbox = {6, 6, 4, 4};  // legal, but not inside the 8x8 ROI
+  s.objects[0].blobs[0].centroid = {7, 7};
+  expectRefused([&] { V::FeatureList_var never = extract(s); }, "object 0's blob 0 lies outside the ROI");
+}
+
+TEST_F(HostileInput, BlobAreasThatGiveNaNOrOverflowAreRefused) {
+  for (const CORBA::Long area : {0, std::numeric_limits<CORBA::Long>::max()}) {
+    V::Segmentation s = claimedSegmentation(8, 8);
+    s.objects[0].blobs[0].area = area;
+    expectRefused([&] { V::FeatureList_var never = extract(s); },
+                  "a blob's area must be 1 to 8388608 pixels, got " + std::to_string(area));
+  }
+  V::Segmentation s = claimedSegmentation(8, 8);
+  s.objects[0].blobs[0].centroid = {std::nan(""), 0.5};
+  expectRefused([&] { V::FeatureList_var never = extract(s); }, "blob centroid x is not a finite number");
+}
+
+TEST_F(HostileInput, AGeometryNoCameraHasIsRefused) {
+  V::ExtractFeatures_var features = skill<V::ExtractFeatures>("ExtractFeatures");
+  const V::Segmentation s = claimedSegmentation(8, 8);
+  expectRefused(
+      [&] {
+        V::FeatureList_var never = features->extract(s, corba::inlineImage(cv::Mat(8, 8, CV_8UC3, cv::Scalar(0))),
+                                                     {0, 0, 8, 8}, {1e-300, 4, 4, 0.12});
+      },
+      "focal length (px) must be 1 to 100000, got 1e-300");
+}
+
+TEST_F(HostileInput, AStampPastTheClocksRangeIsRefusedAndNothingIsStored) {
+  V::WorldModel_var world = skill<V::WorldModel>("WorldModel");
+  V::Look look{};
+  look.stamp = {std::numeric_limits<CORBA::LongLong>::max(), 0};
+  look.source = "hostile";
+  look.calibrationId = "";
+  look.width = 8;
+  look.height = 8;
+  look.region.box = {0, 0, 8, 8};
+  look.region.source = V::FROM_PIXEL;
+  look.region.container = "fridge";
+  look.segmented = claimedSegmentation(8, 8);
+  expectRefused([&] { V::StoredLook_var never = world->storeLook(look); },
+                "a time stamp of 9223372036854775807 s and 0 ns: expected 0 to 1e11 s and under 1e9 ns");
+  WorldModelOptions readOnly;
+  readOnly.readOnly = true;
+  EXPECT_EQ(WorldModel(db, readOnly).stats().frames, 0);
+}
+
+TEST_F(HostileInput, AMegabyteNameIsRefusedWithItsLengthNotEchoed) {
+  const std::string huge(1 << 20, 'x');
+  V::DefineROI_var roi = skill<V::DefineROI>("DefineROI");
+  expectRefused([&] { roi->forgetPose(huge.c_str()); }, "a container name of 1048576 bytes: at most 256");
+  V::WorldModel_var world = skill<V::WorldModel>("WorldModel");
+  expectRefused([&] { V::StoredObjects_var never = world->latestInContainer(huge.c_str(), "", 10); },
+                "a container name of 1048576 bytes: at most 256");
+  expectRefused([&] { V::StoredObjects_var never = world->latestOfClass(huge.c_str(), 10); },
+                "an object class of 1048576 bytes: at most 256");
+}
+
+TEST_F(HostileInput, AnImagePastThePixelLimitIsRefusedBeforeAnyWork) {
+  V::DefineROI_var roi = skill<V::DefineROI>("DefineROI");
+  const cv::Mat scene(4096, 4096, CV_8UC1, cv::Scalar(7));
+  expectRefused(
+      [&] {
+        V::ROI_var never = roi->fromContainer(corba::inlineImage(scene), {0, 0, 0, 0}, "fridge", V::Points());
+      },
+      "scene is 4096x4096, larger than the limit of 8192 a side and 8388608 pixels");
+  EXPECT_EQ(roi->state(), V::IDLE);
+}
+
+TEST_F(HostileInput, ConnectionsDoNotEachGetAThreadPastTheLimit) {
+  const int before = threadsOf(server->pid());
+  std::vector<int> sockets;
+  for (int k = 0; k < 200; ++k) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in at{};
+    at.sin_family = AF_INET;
+    at.sin_port = htons(static_cast<std::uint16_t>(port));
+    at.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&at), sizeof at), 0) << "connection " << k;
+    sockets.push_back(fd);
+  }
+  std::this_thread::sleep_for(1s);  // the server accepts them all
+  const int during = threadsOf(server->pid());
+  for (int fd : sockets) ::close(fd);
+  // 64 threads for the first 64 connections, then the pool (32 at most).
+  EXPECT_LE(during - before, 64 + 32) << before << " threads before, " << during << " with 200 connections";
+  RecordProperty("threads_with_200_connections", during - before);
+  EXPECT_GE(during - before, 32) << "the connections were not served at all";
+}
+
+TEST_F(HostileInput, AfterAllOfItTheServerStillAnswersAGoodCall) {
+  V::ClosedLoopSegment_var segment = skill<V::ClosedLoopSegment>("ClosedLoopSegment");
+  const cv::Mat image = test::sampleImage("smarties.png");
+  V::Segmentation_var result = segment->segment(corba::inlineImage(image), corba::toIdl(cv::Rect({0, 0}, image.size())),
+                                                {V::ROBUST, 20, false, {0, 0}});
+  EXPECT_EQ(result->objects.length(), 4u);
+  EXPECT_TRUE(server->running());
+}
+
+}  // namespace
+}  // namespace fv
