@@ -75,6 +75,8 @@ void validate(const FindOptions& o) {
   if (!(o.minCornerAngle >= 0.0 && o.minCornerAngle < 90.0))
     throw InvalidInput("minimum corner angle must be in [0,90) deg, got " +
                        std::to_string(o.minCornerAngle));
+  if (o.maxSiftPixels < 64 * 64)
+    throw InvalidInput("SIFT pixel budget must be at least 64x64, got " + std::to_string(o.maxSiftPixels));
   if (o.detectLongSide < 64)
     throw InvalidInput("detect long side must be at least 64 px, got " +
                        std::to_string(o.detectLongSide));
@@ -284,6 +286,13 @@ int pyramidLevelFor(const cv::Size& size, int longSide) {
   return level;
 }
 
+/// The finest pyramid level of a `size` scene holding at most `maxPixels`.
+int finestLevelWithin(const cv::Size& size, long long maxPixels) {
+  int level = 0;
+  for (long long pixels = 1ll * size.width * size.height; pixels > maxPixels; pixels /= 4) ++level;
+  return level;
+}
+
 /// SIFT on a coarse level of `window`, refined at full resolution. A model
 /// small in the scene (the fridge's label, 128 px wide at 1.3 m) has too
 /// few features on the coarse level: each failed level is retried one
@@ -294,12 +303,14 @@ Fit pyramidSearch(const ContainerModel& model, const cv::Mat& gray, const cv::Re
                   const FindOptions& o) {
   std::optional<Fit> coarse;
   std::string failures;
-  for (int level = pyramidLevelFor(window.size(), o.detectLongSide); !coarse && level >= 0; --level) {
+  const int finest = finestLevelWithin(window.size(), o.maxSiftPixels);
+  for (int level = std::max(pyramidLevelFor(window.size(), o.detectLongSide), finest); !coarse && level >= finest;
+       --level) {
     std::string stage;
     try {
       coarse = accept(siftFit(model, gray, window, level, o, stage), model, o, stage);
     } catch (const NotFound& e) {
-      if (level == 0) throw NotFound(failures + e.what());
+      if (level == finest) throw NotFound(failures + e.what());
       failures += std::string(e.what()) + "; ";
     }
   }

@@ -94,6 +94,11 @@ struct FindOptions {
   bool fullResolution = false;   ///< the reference path instead of the pyramid
   /// Pyramid path: the scene is halved until its long side is at most this.
   int detectLongSide = 320;
+  /// Pyramid path: a level that failed is retried one finer, but never on
+  /// more than this many pixels (SIFT doubles each side first): the work
+  /// for a large or noisy scene is bounded, and every scene up to 1024x768
+  /// is searched as before, down to full resolution.
+  long long maxSiftPixels = 1024ll * 768;
   /// Model-to-scene homography of the last known pose. When given, the
   /// model is first confirmed there (FindPath::Confirm); if that fails, the
   /// search falls back to SIFT around `searchWindow`, then everywhere.

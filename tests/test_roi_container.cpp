@@ -251,5 +251,27 @@ TEST_F(CatalogueFile, RelativeImagesAreBesideTheFileAndPlaceholdersAreResolvedWh
   EXPECT_EQ(loadContainerSpec(write(placeholder), {{"FV_NO_SUCH_VARIABLE", "/x"}}).modelImage, "/x/a.png");
 }
 
+TEST(ContainerSearch, ALargeNoiseSceneIsSearchedWithinThePixelBudgetOnly) {
+  // 2048x2048 of noise: no level finds the box; the finer retries stop at
+  // the level of at most 1024x768 pixels (level 2, 512x512) instead of
+  // running SIFT on the full 4 Mpx (seconds and gigabytes for a caller
+  // that sends noise).
+  cv::Mat noise(2048, 2048, CV_8UC1);
+  cv::randu(noise, 0, 255);
+  const ContainerModel model(modelOnlySpec(test::sampleDir() + "/box.png"));
+  try {
+    findContainer(model, noise);
+    FAIL() << "expected NotFound";
+  } catch (const NotFound& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("SIFT on 512x512, level 2"), std::string::npos) << what;
+    EXPECT_EQ(what.find("level 1"), std::string::npos) << what;
+    EXPECT_EQ(what.find("SIFT on 2048x2048"), std::string::npos) << what;
+  }
+  FindOptions tiny;
+  tiny.maxSiftPixels = 10;
+  EXPECT_THROW(findContainer(model, noise, tiny), InvalidInput);
+}
+
 }  // namespace
 }  // namespace fv
