@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include <opencv2/imgproc.hpp>
@@ -13,6 +14,112 @@
 namespace fv {
 namespace {
 
+// cv::moments(mask, true) of OpenCV 4.6 sums each 32x32 tile of the mask
+// in integers, with every set pixel counted as 255, scales the tile's sums
+// by 1/255 and adds the tiles in raster order in doubles. The functions
+// below do the same arithmetic in the same order, but find the integer
+// sums from runs of one label instead of from a mask, so that no mask is
+// made and no pixel is visited twice. Tests: test_segmentation_exact and
+// Features.RunMomentsEqualOpenCvsOnRandomMasks.
+constexpr int kTile = 32;
+
+/// Sums of x^0..x^3 over x in [0, n), n in [0, kTile].
+struct PowerSums {
+  std::int64_t s[4][kTile + 1];
+  constexpr PowerSums() : s{} {
+    for (int n = 1; n <= kTile; ++n) {
+      const std::int64_t x = n - 1;
+      s[0][n] = s[0][n - 1] + 1;
+      s[1][n] = s[1][n - 1] + x;
+      s[2][n] = s[2][n - 1] + x * x;
+      s[3][n] = s[3][n - 1] + x * x * x;
+    }
+  }
+};
+constexpr PowerSums kPowerSums;
+
+/// One tile's integer moments m00, m10, m01, m20, m11, m02, m30, m21, m12,
+/// m03 (OpenCV's order) in tile coordinates, a set pixel counting 1.
+using TileSums = std::array<std::int64_t, 10>;
+
+/// Adds the pixels [from, to) of row `y` of a tile (tile coordinates).
+void addRun(TileSums& t, int y, int from, int to) {
+  std::int64_t p[4];
+  for (int k = 0; k < 4; ++k) p[k] = kPowerSums.s[k][to] - kPowerSums.s[k][from];
+  const std::int64_t yy = std::int64_t{y} * y;
+  t[0] += p[0];
+  t[1] += p[1];
+  t[2] += p[0] * y;
+  t[3] += p[2];
+  t[4] += p[1] * y;
+  t[5] += p[0] * yy;
+  t[6] += p[3];
+  t[7] += p[2] * y;
+  t[8] += p[1] * yy;
+  t[9] += p[0] * yy * y;
+}
+
+/// cv::moments' accumulation of one tile at (x, y) of the mask into the
+/// raw moments `m` (m00..m03 as in TileSums), with its expressions as they
+/// are: a different grouping would change the last bits.
+void addTile(const TileSums& t, int x, int y, double* m) {
+  double mom[10];
+  const double s = 1. / 255;
+  for (int k = 0; k < 10; ++k) mom[k] = static_cast<double>(static_cast<int>(t[k] * 255)) * s;
+  const double xm = x * mom[0], ym = y * mom[0];
+  m[0] += mom[0];
+  m[1] += mom[1] + xm;
+  m[2] += mom[2] + ym;
+  m[3] += mom[3] + x * (mom[1] * 2 + xm);
+  m[4] += mom[4] + x * (mom[2] + ym) + y * mom[1];
+  m[5] += mom[5] + y * (mom[2] * 2 + ym);
+  m[6] += mom[6] + x * (3. * mom[3] + x * (3. * mom[1] + xm));
+  m[7] += mom[7] + x * (2 * (mom[4] + y * mom[1]) + x * (mom[2] + ym)) + y * mom[3];
+  m[8] += mom[8] + y * (2 * (mom[4] + x * mom[2]) + y * (mom[1] + xm)) + x * mom[5];
+  m[9] += mom[9] + y * (3. * mom[5] + y * (3. * mom[2] + ym));
+}
+
+/// Adds the runs of `label` in row `y` (box coordinates) of `l`, a row of
+/// the box, to the sums of its row of tiles, a run split where tiles meet.
+void addRowRuns(const int* l, int width, int label, int y, std::vector<TileSums>& tiles) {
+  const int ty = y % kTile;
+  for (int x = 0; x < width;) {
+    if (l[x] != label) {
+      ++x;
+      continue;
+    }
+    int end = x + 1;
+    while (end < width && l[end] == label) ++end;
+    for (int from = x; from < end;) {
+      const int tile = from / kTile, to = std::min(end, (tile + 1) * kTile);
+      addRun(tiles[tile], ty, from - tile * kTile, to - tile * kTile);
+      from = to;
+    }
+    x = end;
+  }
+}
+
+}  // namespace
+
+cv::Moments momentsOfLabel(const cv::Mat& labels, int label, const cv::Rect& box) {
+  double m[10] = {};
+  std::vector<TileSums> tiles((box.width + kTile - 1) / kTile);
+  for (int top = 0; top < box.height; top += kTile) {
+    std::fill(tiles.begin(), tiles.end(), TileSums{});
+    const int bottom = std::min(box.height, top + kTile);
+    for (int y = top; y < bottom; ++y)
+      addRowRuns(labels.ptr<int>(box.y + y) + box.x, box.width, label, y, tiles);
+    // A tile without the label adds only zeros in cv::moments.
+    for (std::size_t k = 0; k < tiles.size(); ++k)
+      if (tiles[k][0] != 0) addTile(tiles[k], static_cast<int>(k) * kTile, top, m);
+  }
+  // The constructor finishes the central and normalised moments with
+  // cv::moments' own expressions.
+  return cv::Moments(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8], m[9]);
+}
+
+namespace {
+
 Blob describeRegion(const cv::Mat& labels, int label, const cv::Rect& box, int area,
                     cv::Point offset) {
   Blob blob;
@@ -20,8 +127,7 @@ Blob describeRegion(const cv::Mat& labels, int label, const cv::Rect& box, int a
   blob.bbox = box + offset;
   // Moments of this region alone, on its bounding box: other regions that
   // reach into the box must not count.
-  const cv::Mat region = labels(box) == label;
-  blob.moments = cv::moments(region, true);
+  blob.moments = momentsOfLabel(labels, label, box);
   blob.centroid = {box.x + offset.x + blob.moments.m10 / blob.moments.m00,
                    box.y + offset.y + blob.moments.m01 / blob.moments.m00};
   cv::HuMoments(blob.moments, blob.hu.data());

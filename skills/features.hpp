@@ -51,6 +51,10 @@ Regions labelRegions(const cv::Mat& mask);
 /// (or even a copy of) the rest of the mask. An empty box: no regions.
 Regions labelRegionsInBox(const cv::Mat& inBox, const cv::Rect& box, const cv::Size& maskSize);
 
+/// cv::moments(labels(box) == label, true), to the last bit, without the
+/// mask: from runs of `label` (CV_32S labels; `box` inside them).
+cv::Moments momentsOfLabel(const cv::Mat& labels, int label, const cv::Rect& box);
+
 /// The regions that pass `filter`, described; see extractBlobs.
 std::vector<Blob> describeBlobs(const Regions& regions, const BlobFilter& filter,
                                 cv::Point offset = {}, cv::Mat* keptMask = nullptr);

@@ -1,5 +1,7 @@
 // Blob features: exact area, box, centroid and moments on drawn shapes,
 // the noise filter, the dominant flag, coordinates offset to the image.
+#include <cstring>
+
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
@@ -97,6 +99,29 @@ TEST(Features, LabelsAndStatsEqualOpenCvsOnRandomMasks) {
       EXPECT_EQ(cv::countNonZero(r.labels != labels), 0);
       ASSERT_EQ(r.stats.size(), stats.size());
       EXPECT_EQ(cv::countNonZero(r.stats != stats), 0) << r.stats << "\n" << stats;
+    }
+  }
+}
+
+TEST(Features, RunMomentsEqualOpenCvsOnRandomMasks) {
+  // Every field to the bit: cv::moments' floating-point order is part of
+  // the segmentation's results (test_segmentation_exact).
+  cv::RNG rng(78);
+  for (int trial = 0; trial < 40; ++trial) {
+    cv::Mat small(1 + rng.uniform(0, 20), 1 + rng.uniform(0, 20), CV_8UC1), mask;
+    rng.fill(small, cv::RNG::UNIFORM, 0, 2);
+    const int scale = 1 + trial % 17;
+    cv::resize(small * 255, mask, {small.cols * scale, small.rows * (1 + trial % 13)}, 0, 0, cv::INTER_NEAREST);
+    if (trial == 0) mask.setTo(255);
+    SCOPED_TRACE(testing::Message() << "trial " << trial << " " << mask.cols << "x" << mask.rows);
+    cv::Mat labels, stats, centroids;
+    const int count = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+    for (int k = 1; k < count; ++k) {
+      const cv::Rect box(stats.at<int>(k, cv::CC_STAT_LEFT), stats.at<int>(k, cv::CC_STAT_TOP),
+                         stats.at<int>(k, cv::CC_STAT_WIDTH), stats.at<int>(k, cv::CC_STAT_HEIGHT));
+      const cv::Moments want = cv::moments(labels(box) == k, true);
+      const cv::Moments got = momentsOfLabel(labels, k, box);
+      EXPECT_EQ(std::memcmp(&want, &got, sizeof want), 0) << "label " << k << " box " << box;
     }
   }
 }
