@@ -217,6 +217,47 @@ std::vector<Blob> extractBlobs(const cv::Mat& mask, const BlobFilter& filter, cv
   return describeBlobs(labelRegions(mask), filter, offset, keptMask);
 }
 
+namespace {
+
+/// Sets to 255 the pixels of `inBox` (the labels' box of the mask) whose
+/// region is in `kept` (area, label), and to 0 the others.
+void writeKeptMask(const Regions& regions, const std::vector<std::pair<int, int>>& kept, cv::Mat inBox) {
+  const cv::Mat& labels = regions.labels;
+  std::vector<std::uint8_t> keepOf(regions.count(), 0);
+  for (const auto& entry : kept) keepOf[entry.second] = 255;
+  // Usually few, small regions are dropped: every labelled pixel (one
+  // vectorised comparison), then the dropped ones cleared in their own
+  // boxes. When their boxes cover more than the whole box, a lookup per
+  // pixel is cheaper.
+  std::int64_t droppedArea = 0;
+  for (int k = 1; k < regions.count(); ++k)
+    if (!keepOf[k])
+      droppedArea += std::int64_t{regions.stats.at<int>(k, cv::CC_STAT_WIDTH)} *
+                     regions.stats.at<int>(k, cv::CC_STAT_HEIGHT);
+  if (droppedArea > static_cast<std::int64_t>(labels.total())) {
+    for (int y = 0; y < labels.rows; ++y) {
+      const int* l = labels.ptr<int>(y);
+      std::uint8_t* m = inBox.ptr<std::uint8_t>(y);
+      for (int x = 0; x < labels.cols; ++x) m[x] = keepOf[l[x]];
+    }
+    return;
+  }
+  cv::compare(labels, 0, inBox, cv::CMP_NE);
+  for (int k = 1; k < regions.count(); ++k) {
+    if (keepOf[k]) continue;
+    const cv::Rect box(regions.stats.at<int>(k, cv::CC_STAT_LEFT), regions.stats.at<int>(k, cv::CC_STAT_TOP),
+                       regions.stats.at<int>(k, cv::CC_STAT_WIDTH), regions.stats.at<int>(k, cv::CC_STAT_HEIGHT));
+    for (int y = box.y; y < box.br().y; ++y) {
+      const int* l = labels.ptr<int>(y);
+      std::uint8_t* m = inBox.ptr<std::uint8_t>(y);
+      for (int x = box.x; x < box.br().x; ++x)
+        if (l[x] == k) m[x] = 0;
+    }
+  }
+}
+
+}  // namespace
+
 std::vector<Blob> describeBlobs(const Regions& regions, const BlobFilter& filter, cv::Point offset,
                                 cv::Mat* keptMask) {
   if (filter.minArea < 1 || filter.noiseFraction < 0.0 || filter.noiseFraction > 1.0)
@@ -246,17 +287,8 @@ std::vector<Blob> describeBlobs(const Regions& regions, const BlobFilter& filter
   if (!blobs.empty()) blobs.front().dominant = true;
 
   if (keptMask) {
-    cv::Mat keep = cv::Mat::zeros(1, count, CV_8UC1);
-    for (const auto& entry : kept) keep.at<std::uint8_t>(entry.second) = 255;
     *keptMask = cv::Mat::zeros(regions.maskSize, CV_8UC1);
-    const std::uint8_t* keepOf = keep.ptr<std::uint8_t>();
-    const cv::Rect box(regions.origin, labels.size());
-    if (!blobs.empty())
-      for (int y = 0; y < labels.rows; ++y) {
-        const int* l = labels.ptr<int>(y);
-        std::uint8_t* m = keptMask->ptr<std::uint8_t>(y + box.y) + box.x;
-        for (int x = 0; x < labels.cols; ++x) m[x] = keepOf[l[x]];
-      }
+    if (!blobs.empty()) writeKeptMask(regions, kept, (*keptMask)(cv::Rect(regions.origin, labels.size())));
   }
   return blobs;
 }
