@@ -79,55 +79,66 @@ void addTile(const TileSums& t, int x, int y, double* m) {
   m[9] += mom[9] + y * (3. * mom[5] + y * (3. * mom[2] + ym));
 }
 
-/// Adds the runs of `label` in row `y` (box coordinates) of `l`, a row of
-/// the box, to the sums of its row of tiles, a run split where tiles meet.
-void addRowRuns(const int* l, int width, int label, int y, std::vector<TileSums>& tiles) {
-  const int ty = y % kTile;
-  for (int x = 0; x < width;) {
-    if (l[x] != label) {
-      ++x;
-      continue;
+/// cv::moments' integer tile sums of one region, over the grid of tiles of
+/// its bounding box, filled run by run in any order (integers: exact).
+class TileMoments {
+ public:
+  explicit TileMoments(const cv::Rect& box)
+      : box_(box), columns_((box.width + kTile - 1) / kTile),
+        tiles_(static_cast<std::size_t>(columns_) * ((box.height + kTile - 1) / kTile)) {}
+
+  /// Adds the pixels [from, to) of row `y`, in the labels' coordinates; a
+  /// run is split where tiles meet.
+  void add(int y, int from, int to) {
+    y -= box_.y;
+    TileSums* row = &tiles_[static_cast<std::size_t>(y / kTile) * columns_];
+    for (from -= box_.x, to -= box_.x; from < to;) {
+      const int tile = from / kTile, end = std::min(to, (tile + 1) * kTile);
+      addRun(row[tile], y % kTile, from - tile * kTile, end - tile * kTile);
+      from = end;
     }
-    int end = x + 1;
-    while (end < width && l[end] == label) ++end;
-    for (int from = x; from < end;) {
-      const int tile = from / kTile, to = std::min(end, (tile + 1) * kTile);
-      addRun(tiles[tile], ty, from - tile * kTile, to - tile * kTile);
-      from = to;
-    }
-    x = end;
   }
-}
+
+  /// The tiles added in raster order, as cv::moments adds them; the
+  /// constructor finishes the central and normalised moments with
+  /// cv::moments' own expressions.
+  cv::Moments moments() const {
+    double m[10] = {};
+    for (std::size_t k = 0; k < tiles_.size(); ++k)
+      if (tiles_[k][0] != 0)  // a tile without the region adds only zeros
+        addTile(tiles_[k], static_cast<int>(k % columns_) * kTile, static_cast<int>(k / columns_) * kTile, m);
+    return cv::Moments(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8], m[9]);
+  }
+
+ private:
+  cv::Rect box_;
+  int columns_;
+  std::vector<TileSums> tiles_;
+};
 
 }  // namespace
 
 cv::Moments momentsOfLabel(const cv::Mat& labels, int label, const cv::Rect& box) {
-  double m[10] = {};
-  std::vector<TileSums> tiles((box.width + kTile - 1) / kTile);
-  for (int top = 0; top < box.height; top += kTile) {
-    std::fill(tiles.begin(), tiles.end(), TileSums{});
-    const int bottom = std::min(box.height, top + kTile);
-    for (int y = top; y < bottom; ++y)
-      addRowRuns(labels.ptr<int>(box.y + y) + box.x, box.width, label, y, tiles);
-    // A tile without the label adds only zeros in cv::moments.
-    for (std::size_t k = 0; k < tiles.size(); ++k)
-      if (tiles[k][0] != 0) addTile(tiles[k], static_cast<int>(k) * kTile, top, m);
+  TileMoments tiles(box);
+  for (int y = box.y; y < box.br().y; ++y) {
+    const int* l = labels.ptr<int>(y);
+    for (int x = box.x; x < box.br().x;) {
+      int end = x + 1;
+      while (end < box.br().x && l[end] == l[x]) ++end;
+      if (l[x] == label) tiles.add(y, x, end);
+      x = end;
+    }
   }
-  // The constructor finishes the central and normalised moments with
-  // cv::moments' own expressions.
-  return cv::Moments(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8], m[9]);
+  return tiles.moments();
 }
 
 namespace {
 
-Blob describeRegion(const cv::Mat& labels, int label, const cv::Rect& box, int area,
-                    cv::Point offset) {
+Blob describeRegion(const cv::Moments& moments, const cv::Rect& box, int area, cv::Point offset) {
   Blob blob;
   blob.area = area;
   blob.bbox = box + offset;
-  // Moments of this region alone, on its bounding box: other regions that
-  // reach into the box must not count.
-  blob.moments = momentsOfLabel(labels, label, box);
+  blob.moments = moments;
   blob.centroid = {box.x + offset.x + blob.moments.m10 / blob.moments.m00,
                    box.y + offset.y + blob.moments.m01 / blob.moments.m00};
   cv::HuMoments(blob.moments, blob.hu.data());
@@ -154,7 +165,7 @@ namespace {
 /// along each row. OpenCV 4.6 takes several times as long for its stats as
 /// for the labelling itself; the labels are the same, as both run the same
 /// algorithm.
-cv::Mat statsOf(const cv::Mat& labels, int count) {
+cv::Mat statsOf(const cv::Mat& labels, int count, std::vector<LabelRun>& runs) {
   std::vector<int> left(count, INT_MAX), top(count, INT_MAX), right(count, INT_MIN), bottom(count, INT_MIN),
       area(count, 0);
   for (int y = 0; y < labels.rows; ++y) {
@@ -163,6 +174,7 @@ cv::Mat statsOf(const cv::Mat& labels, int count) {
       const int label = l[x];
       int end = x + 1;
       while (end < labels.cols && l[end] == label) ++end;
+      if (label != 0) runs.push_back({y, x, end, label});
       area[label] += end - x;
       left[label] = std::min(left[label], x);
       right[label] = std::max(right[label], end - 1);
@@ -208,7 +220,7 @@ Regions labelRegionsInBox(const cv::Mat& inBox, const cv::Rect& box, const cv::S
   regions.origin = box.tl();
   const int count = cv::connectedComponents(box.empty() ? cv::Mat::zeros(1, 1, CV_8UC1) : inBox, regions.labels,
                                             8, CV_32S);
-  regions.stats = statsOf(regions.labels, count);
+  regions.stats = statsOf(regions.labels, count, regions.runs);
   return regions;
 }
 
@@ -218,6 +230,11 @@ std::vector<Blob> extractBlobs(const cv::Mat& mask, const BlobFilter& filter, cv
 }
 
 namespace {
+
+cv::Rect boxOf(const cv::Mat& stats, int label) {
+  return {stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
+          stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT)};
+}
 
 /// Sets to 255 the pixels of `inBox` (the labels' box of the mask) whose
 /// region is in `kept` (area, label), and to 0 the others.
@@ -277,12 +294,24 @@ std::vector<Blob> describeBlobs(const Regions& regions, const BlobFilter& filter
   std::sort(kept.begin(), kept.end(),
             [](auto a, auto b) { return a.first != b.first ? a.first > b.first : a.second < b.second; });
 
+  // Moments of each region alone (as cv::moments of its own mask on its
+  // box: other regions that reach into the box do not count), from the
+  // labelling's runs in one pass.
+  std::vector<int> slot(count, -1);
+  std::vector<TileMoments> tiles;
+  tiles.reserve(kept.size());
+  for (const auto& entry : kept) {
+    slot[entry.second] = static_cast<int>(tiles.size());
+    tiles.emplace_back(boxOf(stats, entry.second));
+  }
+  for (const LabelRun& run : regions.runs)
+    if (slot[run.label] >= 0) tiles[slot[run.label]].add(run.y, run.from, run.to);
+
   std::vector<Blob> blobs;
   blobs.reserve(kept.size());
-  for (const auto& [area, label] : kept) {
-    const cv::Rect box(stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
-                       stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT));
-    blobs.push_back(describeRegion(labels, label, box, area, offset + regions.origin));
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    const auto& [area, label] = kept[k];
+    blobs.push_back(describeRegion(tiles[k].moments(), boxOf(stats, label), area, offset + regions.origin));
   }
   if (!blobs.empty()) blobs.front().dominant = true;
 

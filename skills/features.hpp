@@ -31,6 +31,11 @@ struct BlobFilter {
   int keepFrom(int largest) const;
 };
 
+/// Pixels [from, to) of row y with one non-zero label.
+struct LabelRun {
+  int y, from, to, label;
+};
+
 /// The 8-connected regions of a mask, labelled once so that several steps
 /// (finding the largest region of a ROI, then describing) share the work.
 struct Regions {
@@ -38,6 +43,9 @@ struct Regions {
   cv::Point origin;   ///< where `labels` sits in that mask
   cv::Mat labels;     ///< CV_32S over the non-zero pixels' bounding box, 0 = background
   cv::Mat stats;      ///< cv::connectedComponentsWithStats layout, `labels` coordinates
+  /// Every run of a non-zero label in `labels`, row by row (the stats'
+  /// pass finds them; the moments need nothing else).
+  std::vector<LabelRun> runs;
   int count() const { return stats.rows; }  ///< including the background
   int largestArea() const;
 };
