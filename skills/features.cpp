@@ -166,6 +166,9 @@ namespace {
 /// for the labelling itself; the labels are the same, as both run the same
 /// algorithm.
 cv::Mat statsOf(const cv::Mat& labels, int count, std::vector<LabelRun>& runs) {
+  // Most rows of a region's box cross it once or twice: room for that
+  // saves the vector's regrowths (a few allocations per labelling).
+  runs.reserve(static_cast<std::size_t>(labels.rows) * 2);
   std::vector<int> left(count, INT_MAX), top(count, INT_MAX), right(count, INT_MIN), bottom(count, INT_MIN),
       area(count, 0);
   for (int y = 0; y < labels.rows; ++y) {
