@@ -239,41 +239,17 @@ cv::Rect boxOf(const cv::Mat& stats, int label) {
           stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT)};
 }
 
-/// Sets to 255 the pixels of `inBox` (the labels' box of the mask) whose
-/// region is in `kept` (area, label), and to 0 the others.
+/// Sets to 255 the pixels of `inBox` (the labels' box of a zeroed mask)
+/// whose region is in `kept` (area, label): from the labelling's runs, so
+/// neither the labels nor the dropped regions are read again.
 void writeKeptMask(const Regions& regions, const std::vector<std::pair<int, int>>& kept, cv::Mat inBox) {
-  const cv::Mat& labels = regions.labels;
-  std::vector<std::uint8_t> keepOf(regions.count(), 0);
-  for (const auto& entry : kept) keepOf[entry.second] = 255;
-  // Usually few, small regions are dropped: every labelled pixel (one
-  // vectorised comparison), then the dropped ones cleared in their own
-  // boxes. When their boxes cover more than the whole box, a lookup per
-  // pixel is cheaper.
-  std::int64_t droppedArea = 0;
-  for (int k = 1; k < regions.count(); ++k)
-    if (!keepOf[k])
-      droppedArea += std::int64_t{regions.stats.at<int>(k, cv::CC_STAT_WIDTH)} *
-                     regions.stats.at<int>(k, cv::CC_STAT_HEIGHT);
-  if (droppedArea > static_cast<std::int64_t>(labels.total())) {
-    for (int y = 0; y < labels.rows; ++y) {
-      const int* l = labels.ptr<int>(y);
-      std::uint8_t* m = inBox.ptr<std::uint8_t>(y);
-      for (int x = 0; x < labels.cols; ++x) m[x] = keepOf[l[x]];
+  std::vector<bool> keep(regions.count(), false);
+  for (const auto& entry : kept) keep[entry.second] = true;
+  for (const LabelRun& run : regions.runs)
+    if (keep[run.label]) {
+      std::uint8_t* m = inBox.ptr<std::uint8_t>(run.y);
+      std::fill(m + run.from, m + run.to, std::uint8_t{255});
     }
-    return;
-  }
-  cv::compare(labels, 0, inBox, cv::CMP_NE);
-  for (int k = 1; k < regions.count(); ++k) {
-    if (keepOf[k]) continue;
-    const cv::Rect box(regions.stats.at<int>(k, cv::CC_STAT_LEFT), regions.stats.at<int>(k, cv::CC_STAT_TOP),
-                       regions.stats.at<int>(k, cv::CC_STAT_WIDTH), regions.stats.at<int>(k, cv::CC_STAT_HEIGHT));
-    for (int y = box.y; y < box.br().y; ++y) {
-      const int* l = labels.ptr<int>(y);
-      std::uint8_t* m = inBox.ptr<std::uint8_t>(y);
-      for (int x = box.x; x < box.br().x; ++x)
-        if (l[x] == k) m[x] = 0;
-    }
-  }
 }
 
 }  // namespace
