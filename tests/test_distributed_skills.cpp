@@ -13,6 +13,7 @@
 #include "client/skill_calls.hpp"
 #include "cli_runner.hpp"
 #include "held_frames.hpp"
+#include "served_skills.hpp"
 #include "server/idl_conversions.hpp"
 #include "server/orb_runtime.hpp"
 #include "skills/errors.hpp"
@@ -37,53 +38,33 @@ std::string run(const std::string& command) {
 class DistributedSkills : public testing::Test {
  protected:
   static void SetUpTestSuite() {
-    scratch = new test::ScratchDir("distributed");
-    naming = new NamingService(scratch->path() / "names");
     const std::string d = test::sampleDir();
-    server = new ChildProcess(
-        {FV_CLI, "serve", "--naming", naming->address(), "--skills", "ClosedLoopSegment,ExtractFeatures,AcquireStereo",
-         "--source", "files:" + d + "/left0[1-3].jpg," + d + "/right0[1-3].jpg", "--rebind-every", "0.5",
-         "--frames", "2"},
-        (scratch->path() / "server.log").string());
-    ready = server->waitForLine("READY", 20s);
-    corba::OrbConfig config;
-    config.naming = naming->address();
-    config.callTimeoutMs = 20000;
-    orb = corba::initOrb(config, "test");
+    served = new test::ServedSkills(
+        "distributed",
+        {"--skills", "ClosedLoopSegment,ExtractFeatures,AcquireStereo", "--source",
+         "files:" + d + "/left0[1-3].jpg," + d + "/right0[1-3].jpg", "--rebind-every", "0.5", "--frames", "2"},
+        20s);
+    served->orb(20000);
   }
-  static void TearDownTestSuite() {
-    delete server;
-    delete naming;
-    orb->destroy();
-    delete scratch;
-  }
+  static void TearDownTestSuite() { delete served; }
   template <class T>
   typename T::_ptr_type resolve(const std::string& skill) {
-    CORBA::Object_var object = corba::resolvePath(orb, corba::skillPath("FRIEND", skill));
-    return T::_narrow(object);
+    return served->resolve<T>(skill);
   }
 
-  static test::ScratchDir* scratch;
-  static NamingService* naming;
-  static ChildProcess* server;
-  static std::string ready;
-  static CORBA::ORB_ptr orb;
+  static test::ServedSkills* served;
 };
 
-test::ScratchDir* DistributedSkills::scratch = nullptr;
-NamingService* DistributedSkills::naming = nullptr;
-ChildProcess* DistributedSkills::server = nullptr;
-std::string DistributedSkills::ready;
-CORBA::ORB_ptr DistributedSkills::orb = CORBA::ORB::_nil();
+test::ServedSkills* DistributedSkills::served = nullptr;
 
 TEST_F(DistributedSkills, ServerSaysReadyWithItsNames) {
-  EXPECT_EQ(ready,
+  EXPECT_EQ(served->readyLine(),
             "READY FRIEND/Vision/ClosedLoopSegment FRIEND/Vision/ExtractFeatures FRIEND/Vision/AcquireStereo");
 }
 
 TEST_F(DistributedSkills, NamecltListsEverySkillUnderTheDocumentedNames) {
   const std::string listing =
-      run("nameclt -ORBInitRef NameService=" + naming->address() + " list FRIEND/Vision 2>&1 | sort");
+      run("nameclt -ORBInitRef NameService=" + served->address() + " list FRIEND/Vision 2>&1 | sort");
   EXPECT_EQ(listing, "AcquireStereo\nClosedLoopSegment\nExtractFeatures\n");
 }
 
@@ -266,7 +247,7 @@ TEST_F(DistributedSkills, AMaskWhoseRunsDoNotCoverItsROIIsRefusedAndTheServerGoe
 }
 
 TEST_F(DistributedSkills, ARoiOutsideTheFrameIsRefusedBeforeAnythingIsSent) {
-  SkillDirectory skills(orb, "FRIEND");
+  SkillDirectory skills(served->orb(), "FRIEND");
   const cv::Mat left(48, 64, CV_8UC3, cv::Scalar(0, 0, 255));
   try {
     segmentRoi(skills, PairSource::local(left, left), {50, 10, 30, 30}, SegmentationOptions{}, {});
@@ -277,20 +258,20 @@ TEST_F(DistributedSkills, ARoiOutsideTheFrameIsRefusedBeforeAnythingIsSent) {
 }
 
 TEST_F(DistributedSkills, ARestartedNamingServiceIsHealedByReRegistration) {
-  naming->restartEmpty(scratch->path() / "names-after-crash");
-  EXPECT_EQ(run("nameclt -ORBInitRef NameService=" + naming->address() + " list 2>&1"), "");
+  served->naming().restartEmpty(served->scratch() / "names-after-crash");
+  EXPECT_EQ(run("nameclt -ORBInitRef NameService=" + served->address() + " list 2>&1"), "");
   CORBA::Object_var back;
   for (int k = 0; k < 50 && CORBA::is_nil(back); ++k) {
     std::this_thread::sleep_for(100ms);
     try {
-      back = corba::resolvePath(orb, corba::skillPath("FRIEND", "ClosedLoopSegment"));
+      back = corba::resolvePath(served->orb(), corba::skillPath("FRIEND", "ClosedLoopSegment"));
     } catch (const fv::NotFound&) {
     }
   }
   ASSERT_FALSE(CORBA::is_nil(back)) << "not re-bound within 5 s";
   V::ClosedLoopSegment_var segment = V::ClosedLoopSegment::_narrow(back);
   EXPECT_EQ(segment->state(), V::IDLE);
-  EXPECT_EQ(run("nameclt -ORBInitRef NameService=" + naming->address() + " list FRIEND/Vision 2>&1 | sort"),
+  EXPECT_EQ(run("nameclt -ORBInitRef NameService=" + served->address() + " list FRIEND/Vision 2>&1 | sort"),
             "AcquireStereo\nClosedLoopSegment\nExtractFeatures\n");
 }
 

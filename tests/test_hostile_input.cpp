@@ -17,10 +17,8 @@
 #include <thread>
 #include <vector>
 
-#include "cli_runner.hpp"
-#include "client/local_processes.hpp"
+#include "served_skills.hpp"
 #include "server/idl_conversions.hpp"
-#include "server/orb_runtime.hpp"
 #include "test_support.hpp"
 #include "worldmodel/world_model.hpp"
 
@@ -78,33 +76,20 @@ V::Segmentation claimedSegmentation(CORBA::Long width, CORBA::Long height) {
 class HostileInput : public testing::Test {
  protected:
   static void SetUpTestSuite() {
-    scratch = new test::ScratchDir("hostile");
-    naming = new NamingService(scratch->path() / "names");
-    db = (scratch->path() / "world.db").string();
     port = freeLoopbackPort();
-    server = new ChildProcess({FV_CLI, "serve", "--naming", naming->address(), "--db", db, "--endpoint",
-                               "giop:tcp:127.0.0.1:" + std::to_string(port)},
-                              (scratch->path() / "serve.log").string());
-    ready = !server->waitForLine("READY", 60s).empty();
-    corba::OrbConfig config;
-    config.naming = naming->address();
-    config.callTimeoutMs = 30000;
-    orb = corba::initOrb(config, "test-hostile");
+    files = new test::ScratchDir("hostile-files");
+    served = new test::ServedSkills("hostile", {"--db", db(), "--endpoint", "giop:tcp:127.0.0.1:" + std::to_string(port)});
   }
   static void TearDownTestSuite() {
-    delete server;
-    delete naming;
-    orb->destroy();
-    delete scratch;
+    delete served;
+    delete files;
   }
-  void SetUp() override { ASSERT_TRUE(ready) << "serve did not start"; }
+  void SetUp() override { ASSERT_TRUE(served->ready()) << "serve did not start"; }
 
+  static std::string db() { return (files->path() / "world.db").string(); }
   template <class T>
-  typename T::_ptr_type skill(const std::string& name) {
-    CORBA::Object_var object =
-        corba::resolvePath(orb, name == "WorldModel" ? corba::worldModelPath("FRIEND") : corba::skillPath("FRIEND", name));
-    return T::_narrow(object);
-  }
+  typename T::_ptr_type skill(const std::string& name) { return served->resolve<T>(name); }
+  ChildProcess& server() { return served->server(); }
   /// `call` must raise InvalidArgument with exactly `reason`.
   template <class Call>
   void expectRefused(Call&& call, const std::string& reason) {
@@ -121,30 +106,22 @@ class HostileInput : public testing::Test {
                              {0, 0, 0, 0});
   }
 
-  static test::ScratchDir* scratch;
-  static NamingService* naming;
-  static ChildProcess* server;
-  static std::string db;
+  static test::ScratchDir* files;  ///< the World Model file
+  static test::ServedSkills* served;
   static int port;
-  static bool ready;
-  static CORBA::ORB_ptr orb;
 };
 
-test::ScratchDir* HostileInput::scratch = nullptr;
-NamingService* HostileInput::naming = nullptr;
-ChildProcess* HostileInput::server = nullptr;
-std::string HostileInput::db;
+test::ScratchDir* HostileInput::files = nullptr;
+test::ServedSkills* HostileInput::served = nullptr;
 int HostileInput::port = 0;
-bool HostileInput::ready = false;
-CORBA::ORB_ptr HostileInput::orb = CORBA::ORB::_nil();
 
 TEST_F(HostileInput, ASmallRequestClaimingAHugeRoiAllocatesNothing) {
-  const double before = residentMiB(server->pid());
+  const double before = residentMiB(server().pid());
   // 46000 x 46000: 2 GB of mask if allocated before the check.
   expectRefused([&] { V::FeatureList_var never = extract(claimedSegmentation(46000, 46000)); },
                 "a segmentation's ROI 46000x46000 at 0,0 is not inside an image of the limits (8192 a side, 8388608 "
                 "pixels)");
-  EXPECT_LT(residentMiB(server->pid()) - before, 64.0) << "the server's memory grew";
+  EXPECT_LT(residentMiB(server().pid()) - before, 64.0) << "the server's memory grew";
 }
 
 TEST_F(HostileInput, AnEmptyRoiWithABlobIsInvalidNotInternalAndTheSkillStaysIdle) {
@@ -206,7 +183,7 @@ TEST_F(HostileInput, AStampPastTheClocksRangeIsRefusedAndNothingIsStored) {
                 "a time stamp of 9223372036854775807 s and 0 ns: expected 0 to 1e11 s and under 1e9 ns");
   WorldModelOptions readOnly;
   readOnly.readOnly = true;
-  EXPECT_EQ(WorldModel(db, readOnly).stats().frames, 0);
+  EXPECT_EQ(WorldModel(db(), readOnly).stats().frames, 0);
 }
 
 TEST_F(HostileInput, AMegabyteNameIsRefusedWithItsLengthNotEchoed) {
@@ -232,7 +209,7 @@ TEST_F(HostileInput, AnImagePastThePixelLimitIsRefusedBeforeAnyWork) {
 }
 
 TEST_F(HostileInput, ConnectionsDoNotEachGetAThreadPastTheLimit) {
-  const int before = threadsOf(server->pid());
+  const int before = threadsOf(server().pid());
   std::vector<int> sockets;
   for (int k = 0; k < 200; ++k) {
     const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
@@ -244,7 +221,7 @@ TEST_F(HostileInput, ConnectionsDoNotEachGetAThreadPastTheLimit) {
     sockets.push_back(fd);
   }
   std::this_thread::sleep_for(1s);  // the server accepts them all
-  const int during = threadsOf(server->pid());
+  const int during = threadsOf(server().pid());
   for (int fd : sockets) ::close(fd);
   // 64 threads for the first 64 connections, then the pool (32 at most).
   EXPECT_LE(during - before, 64 + 32) << before << " threads before, " << during << " with 200 connections";
@@ -258,7 +235,7 @@ TEST_F(HostileInput, AfterAllOfItTheServerStillAnswersAGoodCall) {
   V::Segmentation_var result = segment->segment(corba::inlineImage(image), corba::toIdl(cv::Rect({0, 0}, image.size())),
                                                 {V::ROBUST, 20, false, {0, 0}});
   EXPECT_EQ(result->objects.length(), 4u);
-  EXPECT_TRUE(server->running());
+  EXPECT_TRUE(server().running());
 }
 
 }  // namespace

@@ -22,6 +22,7 @@
 #include "camera/synthetic_scene.hpp"
 #include "cli_runner.hpp"
 #include "held_frames.hpp"
+#include "served_skills.hpp"
 #include "client/local_processes.hpp"
 #include "server/idl_conversions.hpp"
 #include "server/orb_runtime.hpp"
@@ -48,39 +49,17 @@ using namespace std::chrono_literals;
 
 std::string testName() { return testing::UnitTest::GetInstance()->current_test_info()->name(); }
 
-/// A private omniNames and one `serve` with `args` on it, stopped by pid.
-class ServedSkills {
+/// The fixture of these tests: a serve named after the running test.
+class ServedSkills : public test::ServedSkills {
  public:
-  explicit ServedSkills(const std::vector<std::string>& args) {
-    std::string name = testName();
-    std::replace(name.begin(), name.end(), '/', '-');
-    scratch_ = std::make_unique<test::ScratchDir>("one-system-" + name);
-    naming_ = std::make_unique<NamingService>(scratch_->path() / "names");
-    start(args);
-  }
-  /// Stops the server by its pid and starts another with `args`: a restart.
-  void restartServer(const std::vector<std::string>& args) {
-    server_.stop();
-    start(args);
-  }
-  bool ready() const { return !ready_.empty(); }
-  std::string address() const { return naming_->address(); }
-  const std::filesystem::path& scratch() const { return scratch_->path(); }
-  test::CliRun cli(const std::string& args) const { return test::runCli(args, scratch_->path()); }
+  explicit ServedSkills(const std::vector<std::string>& args) : test::ServedSkills(scratchName(), args) {}
 
  private:
-  void start(const std::vector<std::string>& args) {
-    std::vector<std::string> command{FV_CLI, "serve", "--naming", naming_->address()};
-    command.insert(command.end(), args.begin(), args.end());
-    server_ = ChildProcess(command, (scratch_->path() / ("serve-" + std::to_string(++starts_) + ".log")).string());
-    ready_ = server_.waitForLine("READY", 60s);
+  static std::string scratchName() {
+    std::string name = testName();
+    std::replace(name.begin(), name.end(), '/', '-');
+    return "one-system-" + name;
   }
-
-  std::unique_ptr<test::ScratchDir> scratch_;
-  std::unique_ptr<NamingService> naming_;
-  ChildProcess server_;
-  std::string ready_;
-  int starts_ = 0;
 };
 
 // ---- the evaluate table, in process and distributed ----
@@ -284,22 +263,15 @@ TEST(OneSystem, SkillsInAnotherProcessDecodeTheRawPairIntoTheVeryPixelsHeld) {
   ChildProcess skillServer({FV_CLI, "serve", "--naming", camera.address(), "--skills", "ClosedLoopSegment"},
                            (scratch.path() / "skills.log").string());
   ASSERT_FALSE(skillServer.waitForLine("READY", 60s).empty());
-  corba::OrbConfig config;
-  config.naming = camera.address();
-  config.callTimeoutMs = 20000;
-  CORBA::ORB_var orb = corba::initOrb(config, "test-raw");
   {
-    CORBA::Object_var a = corba::resolvePath(orb, corba::skillPath("FRIEND", "AcquireStereo"));
-    CORBA::Object_var c = corba::resolvePath(orb, corba::skillPath("FRIEND", "ClosedLoopSegment"));
-    V::AcquireStereo_var acquire = V::AcquireStereo::_narrow(a);
-    V::ClosedLoopSegment_var segment = V::ClosedLoopSegment::_narrow(c);
+    V::AcquireStereo_var acquire = camera.resolve<V::AcquireStereo>("AcquireStereo");
+    V::ClosedLoopSegment_var segment = camera.resolve<V::ClosedLoopSegment>("ClosedLoopSegment");
     V::FrameInfo_var frame = acquire->acquire();
     V::RawStereoFrame_var raw = acquire->rawPair(frame->frame);
     EXPECT_EQ(raw->data.length(), 2u * 1024u * 768u);  // 1.5 MB against 4.7 MB of BGR
     EXPECT_STREQ(raw->tile.in(), "BGGR");
     EXPECT_GE(test::segmentsHeldAsInline(acquire.in(), segment.in(), frame->frame, {224, 0, 573, 587}), 3u);
   }
-  orb->destroy();
 }
 
 TEST(OneSystem, ARawFrameFromTheWireIsCheckedBeforeItIsDecoded) {
@@ -324,15 +296,10 @@ TEST(OneSystem, ARawFrameFromTheWireIsCheckedBeforeItIsDecoded) {
 // ---- the catalogue and the default serve ----
 
 TEST(OneSystem, EveryContainerOfTheCatalogueIsServedByTheDefaultServe) {
-  const ServedSkills skills({"--skills", "DefineROI"});
+  ServedSkills skills({"--skills", "DefineROI"});
   ASSERT_TRUE(skills.ready());
-  corba::OrbConfig config;
-  config.naming = skills.address();
-  config.callTimeoutMs = 20000;
-  CORBA::ORB_var orb = corba::initOrb(config, "test-one-system");
   {
-    CORBA::Object_var object = corba::resolvePath(orb, corba::skillPath("FRIEND", "DefineROI"));
-    V::DefineROI_var roi = V::DefineROI::_narrow(object);
+    V::DefineROI_var roi = skills.resolve<V::DefineROI>("DefineROI");
     struct Case {
       std::string container;
       cv::Mat scene;
@@ -364,7 +331,6 @@ TEST(OneSystem, EveryContainerOfTheCatalogueIsServedByTheDefaultServe) {
       EXPECT_STREQ(e.reason.in(), "no container 'shelf' in the catalogue; it has: box, fridge, book-shelf");
     }
   }
-  orb->destroy();
 }
 
 TEST(OneSystem, ACatalogueThatCannotBeServedStopsServeBeforeReady) {
