@@ -3,7 +3,6 @@
 #include <opencv2/imgproc.hpp>
 
 #include "idl/friend_vision.hh"
-#include "camera/frame_store.hpp"
 #include "server/idl_conversions.hpp"
 #include "skills/colour.hpp"
 #include "skills/rect_text.hpp"
@@ -65,18 +64,6 @@ V::ImageInput PairSource::input(V::ImageSide side, const cv::Rect& region, V::Pi
   if (format == V::GRAY8) cv::cvtColor(view, sent, cv::COLOR_BGR2GRAY);
   in.pixels(corba::toIdl(sent));
   return in;
-}
-
-cv::Mat PairSource::pixels(V::ImageSide side, const cv::Rect& region, V::PixelFormat format) const {
-  const V::ImageInput in = input(side, region, format);
-  if (!held_) return corba::toMat(in.pixels(), "image").clone();
-  std::shared_ptr<V::Image> image;
-  try {
-    image.reset(held_->frame.source->pixels(held_->frame, side, corba::toIdl(region), format));
-  } catch (const V::FrameGone& e) {
-    throw FrameGone(e.reason.in());
-  }
-  return corba::toMat(*image, "image").clone();
 }
 
 AcquiredPair acquirePair(SkillDirectory& skills, const CallBudget& budget) {

@@ -47,9 +47,6 @@ class PairSource {
   /// What a skill is sent for `region` of one image, in `format`.
   FRIEND::Vision::ImageInput input(FRIEND::Vision::ImageSide side, const cv::Rect& region,
                                    FRIEND::Vision::PixelFormat format) const;
-  /// The pixels of `region` of one image (fetched from the holder of a held
-  /// pair: for an HMI that shows the image). FrameGone when it left the ring.
-  cv::Mat pixels(FRIEND::Vision::ImageSide side, const cv::Rect& region, FRIEND::Vision::PixelFormat format) const;
   /// What acquire answered for a held pair (null for a local one).
   const FRIEND::Vision::FrameInfo* heldInfo() const { return held_.get(); }
 

@@ -97,13 +97,6 @@ std::shared_ptr<const StereoFrame> RemoteFrames::pair(const V::FrameRef& ref) {
   return frame;
 }
 
-cv::Rect FrameAccess::regionOf(const V::ImageInput& input) {
-  if (input._d() == V::HELD_REGION) return toRect(input.held().region);
-  const V::Image& image = input.pixels();
-  return {0, 0, static_cast<int>(std::min<unsigned long>(image.width, kMaxImageSide)),
-          static_cast<int>(std::min<unsigned long>(image.height, kMaxImageSide))};
-}
-
 HeldPixels FrameAccess::resolve(const V::ImageInput& input, const char* what) const {
   if (input._d() == V::INLINE_IMAGE) return {toMat(input.pixels(), what), nullptr};
   if (input._d() != V::HELD_REGION) throw InvalidInput(std::string(what) + ": unknown image kind " + std::to_string(int(input._d())));

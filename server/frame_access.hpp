@@ -69,10 +69,6 @@ class FrameAccess {
   /// request's bytes.
   HeldPixels resolve(const ::FRIEND::Vision::ImageInput& input, const char* what) const;
 
-  /// The region an input stands for: a held one's own, an inline image's
-  /// size at the origin.
-  static cv::Rect regionOf(const ::FRIEND::Vision::ImageInput& input);
-
  private:
   HeldPixels fetchRegion(const ::FRIEND::Vision::HeldRegion& held, const char* what) const;
 

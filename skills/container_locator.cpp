@@ -66,12 +66,6 @@ void ContainerLocator::warmUp() const {
   }
 }
 
-std::vector<std::string> ContainerLocator::names() const {
-  std::vector<std::string> out;
-  for (const auto& [name, model] : models_) out.push_back(name);
-  return out;
-}
-
 ContainerRoi ContainerLocator::find(const std::string& container, const cv::Mat& scene,
                                     const RectifiedGeometry& geometry, const std::optional<Corners>& lastSeen) {
   const ContainerModel& model = *models_.at(findSpec(catalogue_, container).name);

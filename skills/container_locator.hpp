@@ -41,9 +41,6 @@ class ContainerLocator {
   /// pool), which a server does before READY instead of in its first cycle.
   void warmUp() const;
 
-  /// The names of the catalogue's containers, sorted.
-  std::vector<std::string> names() const;
-
   /// Where a container was last seen: the model image's corners in the
   /// scene (ContainerRoi::corners), as the World Model keeps them.
   using Corners = std::array<cv::Point2d, 4>;
