@@ -340,6 +340,11 @@ Segmentation toSegmentation(const V::Segmentation& s) {
   if (s.characteristic.length() > kMaxCharacteristic)
     throw InvalidInput("a characteristic of " + std::to_string(s.characteristic.length()) + " samples: at most " +
                        std::to_string(kMaxCharacteristic));
+  const unsigned long long maskPixels = 1ull * s.objects.length() * out.roi.area();
+  if (maskPixels > kMaxSegmentationMaskPixels)
+    throw InvalidInput("a segmentation of " + std::to_string(s.objects.length()) + " object masks of " +
+                       dims(out.roi.width, out.roi.height) + " is " + std::to_string(maskPixels) +
+                       " mask pixels: at most " + std::to_string(kMaxSegmentationMaskPixels));
   out.mode = toMode(s.mode);
   out.width = s.width;
   for (int c = 0; c < 3; ++c) requireFinite(s.gains[c], "colour gain");

@@ -29,6 +29,11 @@ constexpr unsigned long long kMaxImagePixels = 8ull * 1024 * 1024;
 constexpr unsigned kMaxObjects = 180;
 constexpr unsigned kMaxCharacteristic = 180;
 constexpr unsigned kMaxBlobsPerObject = 4096;
+/// The pixels of all of a segmentation's object masks together (one mask
+/// per object, each of the ROI's size): 85 objects of a whole 1024x768
+/// frame. Without it 180 masks of 8 Mpx, each two runs long, would make an
+/// 18 kB request decode 1.5 GB.
+constexpr unsigned long long kMaxSegmentationMaskPixels = 64ull * 1024 * 1024;
 /// Names (containers, classes, colours, sources) and free text (reasons).
 constexpr unsigned kMaxNameBytes = 256;
 constexpr unsigned kMaxTextBytes = 4096;

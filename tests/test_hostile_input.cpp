@@ -124,6 +124,18 @@ TEST_F(HostileInput, ASmallRequestClaimingAHugeRoiAllocatesNothing) {
   EXPECT_LT(residentMiB(server().pid()) - before, 64.0) << "the server's memory grew";
 }
 
+TEST_F(HostileInput, ManyObjectsOfALegalRoiCannotDecodeGigabytesOfMasks) {
+  // Found by fuzz_segmentation's reasoning: each object's mask is two runs
+  // on the wire but a whole ROI when decoded; 180 of 2896x2896 is 1.5 GB.
+  V::Segmentation s = claimedSegmentation(2896, 2896);
+  s.objects.length(180);
+  for (CORBA::ULong k = 1; k < 180; ++k) s.objects[k] = s.objects[0];
+  const double before = residentMiB(server().pid());
+  expectRefused([&] { V::FeatureList_var never = extract(s); },
+                "a segmentation of 180 object masks of 2896x2896 is 1509626880 mask pixels: at most 67108864");
+  EXPECT_LT(residentMiB(server().pid()) - before, 64.0) << "the server's memory grew";
+}
+
 TEST_F(HostileInput, AnEmptyRoiWithABlobIsInvalidNotInternalAndTheSkillStaysIdle) {
   V::Segmentation s = claimedSegmentation(8, 8);
   s.roi = {0, 0, 0, 0};

@@ -1,0 +1,63 @@
+#pragma once
+// What every fuzz target (fuzz/fuzz_*.cpp) shares: decoding the fuzzer's
+// bytes as a request argument the way the ORB decodes it from the wire, and
+// a file for the loaders, which read paths.
+//
+// The oracle of every target is the same: the code under test either
+// returns a value that satisfies the target's checks, or throws the one
+// typed error of its contract. Anything else (another exception, a
+// sanitizer report, a failed check) escapes LLVMFuzzerTestOneInput and
+// ends the process, which libFuzzer records as a crash and the replay
+// test (fuzz/replay_main.cpp) as a failure.
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+#include <string>
+
+#include <omniORB4/CORBA.h>
+
+namespace fv::fuzz {
+
+/// The ORB's run-time (code sets for strings) without any endpoint.
+void initOrb();
+
+/// `data` as the CDR encoding of T, as the ORB decodes an argument of a
+/// request; nullopt when the ORB itself refuses it (MARSHAL, BAD_PARAM), as
+/// it would before any servant saw the request.
+template <class T>
+std::optional<T> fromCdr(const std::uint8_t* data, std::size_t size) {
+  cdrMemoryStream stream;
+  stream.put_octet_array(data, static_cast<int>(size));
+  stream.rewindInputPtr();
+  T value;
+  try {
+    value <<= stream;
+  } catch (const CORBA::MARSHAL&) {
+    return std::nullopt;
+  } catch (const CORBA::BAD_PARAM&) {
+    return std::nullopt;
+  }
+  return value;
+}
+
+/// The CDR encoding of `value` (the seeds of fuzz/make_seeds.cpp).
+template <class T>
+std::string toCdr(const T& value) {
+  cdrMemoryStream stream;
+  value >>= stream;
+  return std::string(static_cast<const char*>(stream.bufPtr()), stream.bufSize());
+}
+
+/// Writes `data` to this process's scratch file ending in `suffix` (the
+/// loaders choose their parser by it) and returns its path.
+std::string scratchFile(const std::uint8_t* data, std::size_t size, const std::string& suffix);
+
+/// Ends the process naming the broken property: a finding.
+[[noreturn]] inline void finding(const char* what) {
+  std::fprintf(stderr, "fuzz finding: %s\n", what);
+  std::abort();
+}
+
+}  // namespace fv::fuzz

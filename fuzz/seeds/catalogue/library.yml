@@ -1,0 +1,21 @@
+%YAML:1.0
+---
+# The synthetic book shelf (camera/scenes/library.json): the model image on
+# the back panel of the upper compartment, the ROI is the shelf's container
+# box. The model image "scene:library" is the built-in scene's generated
+# model texture (modelTexture(4711, 480x360)), made in memory by `serve` and
+# `evaluate`; `friend-vision scene render library --out DIR` writes it as
+# DIR/model.png.
+# Frame: origin at the model image's top-left corner, x along its width,
+# y down along its height, z into the panel; metres.
+name: book-shelf
+model:
+  image: "scene:library"
+  width: 0.20
+  height: 0.15
+# Scene "container" min [-0.4, -0.25, 1.0], max [0.4, 0.1, 1.3] minus the
+# model's top-left corner (centre [0.18, -0.42, 1.2975] less half its size:
+# [0.08, -0.495, 1.2975]).
+box:
+  min: [ -0.48, 0.245, -0.2975 ]
+  max: [ 0.32, 0.595, 0.0025 ]
