@@ -227,6 +227,10 @@ cv::Mat needMatrix(const cv::FileStorage& fs, const std::string& key, int rows, 
 
 }  // namespace
 
+namespace {
+StereoCalibration readCalibration(const cv::FileStorage& fs, const std::string& path);
+}  // namespace
+
 StereoCalibration loadCalibration(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) {
     throw InvalidInput("calibration file '" + path + "' does not exist");
@@ -234,10 +238,24 @@ StereoCalibration loadCalibration(const std::string& path) {
   cv::FileStorage fs;
   try {
     fs.open(path, cv::FileStorage::READ);
-  } catch (const cv::Exception& e) {
+  } catch (const std::exception& e) {
+    // cv::Exception, and std::length_error from OpenCV's parser on a
+    // crafted file (found by fuzz_calibration).
     throw InvalidInput("calibration file '" + path + "' is not valid YAML: " + e.what());
   }
   if (!fs.isOpened()) throw InvalidInput("calibration file '" + path + "' cannot be opened");
+  // OpenCV's reader asserts on nodes of the wrong kind (a sequence where a
+  // matrix belongs, a matrix without a type): a malformed file, not a bug.
+  try {
+    return readCalibration(fs, path);
+  } catch (const cv::Exception& e) {
+    throw InvalidInput("calibration file '" + path + "' is malformed: " + e.err);
+  }
+}
+
+namespace {
+
+StereoCalibration readCalibration(const cv::FileStorage& fs, const std::string& path) {
   const int version = static_cast<int>(needNumber(fs, "format_version", path));
   if (version != kFormatVersion) {
     throw InvalidInput("calibration file '" + path + "': expected format_version " +
@@ -273,6 +291,8 @@ StereoCalibration loadCalibration(const std::string& path) {
   c.Q = needMatrix(fs, "Q", 4, 4, path);
   return c;
 }
+
+}  // namespace
 
 RectificationMaps makeRectificationMaps(const StereoCalibration& c) {
   if (c.K1.empty() || c.R1.empty() || c.P1.empty() || c.imageSize.area() <= 0) {

@@ -55,6 +55,33 @@ void requireKnownCommand(CLI::App& app, int argc, char** argv) {
   throw fv::InvalidInput(std::string("unknown command '") + argv[1] + "' (commands: " + known + ")");
 }
 
+/// What one call may send and cost (docs/idl.md, "Limits"); the defaults
+/// are the documented ones. Ranges are checked by setWireLimits at start.
+void addServeLimits(CLI::App* cmd, fv::ServeRequest& request) {
+  const char* group = "Limits";
+  auto& l = request.limits;
+  cmd->add_option("--max-image-side", l.maxImageSide, "largest side of an image or ROI a call may send")
+      ->capture_default_str()->group(group);
+  cmd->add_option("--max-image-pixels", l.maxImagePixels,
+                  "largest image or ROI in pixels; giopMaxMsgSize becomes 3 bytes a pixel + 8 MiB")
+      ->capture_default_str()->group(group);
+  cmd->add_option("--max-objects", l.maxObjects, "most objects of a segmentation a call may send")
+      ->capture_default_str()->group(group);
+  cmd->add_option("--max-blobs", l.maxBlobsPerObject, "most blobs of one object")->capture_default_str()->group(group);
+  cmd->add_option("--max-mask-pixels", l.maxSegmentationMaskPixels,
+                  "most pixels of all of a segmentation's object masks together")
+      ->capture_default_str()->group(group);
+  cmd->add_option("--max-name-bytes", l.maxNameBytes, "longest container, class, colour or source name")
+      ->capture_default_str()->group(group);
+  cmd->add_option("--max-keypoints", request.maxSceneKeypoints, "DefineROI: SIFT keypoints kept of a scene")
+      ->capture_default_str()->group(group);
+  cmd->add_option("--max-connection-threads", request.orb.maxConnectionThreads,
+                  "a thread per connection up to this many connections, then a pool")
+      ->capture_default_str()->check(CLI::Range(1u, 1024u))->group(group);
+  cmd->add_option("--max-pool-threads", request.orb.maxPoolThreads, "threads of that pool")
+      ->capture_default_str()->check(CLI::Range(1u, 1024u))->group(group);
+}
+
 void addServe(CLI::App& app, fv::ServeRequest& request) {
   CLI::App* cmd = app.add_subcommand(
       "serve", "Serve skills over CORBA: bind them in the naming service, print READY, serve until SIGTERM");
@@ -89,6 +116,7 @@ void addServe(CLI::App& app, fv::ServeRequest& request) {
       },
       "seconds between re-registrations in the naming service (default 2)");
   (void)every;
+  addServeLimits(cmd, request);
   cmd->callback([&] { fv::runServe(request, std::cout); });
 }
 

@@ -13,8 +13,10 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <omniORB4/CORBA.h>
 
@@ -23,14 +25,31 @@ namespace fv::fuzz {
 /// The ORB's run-time (code sets for strings) without any endpoint.
 void initOrb();
 
+/// A request body as the ORB's network stream holds it: a sequence length
+/// is checked against the bytes there are before anything is allocated.
+/// cdrMemoryStream's own check multiplies in 32 bits, so 2^30 four-byte
+/// elements pass as 0 bytes and the decoder allocates 4 GiB (what the first
+/// runs of fuzz_segmentation and fuzz_store_look hit); on the wire a
+/// message is bounded by giopMaxMsgSize in any case.
+class RequestBody : public cdrMemoryStream {
+ public:
+  RequestBody(void* bytes, std::size_t size) : cdrMemoryStream(bytes, size) {}
+  CORBA::Boolean checkInputOverrun(CORBA::ULong itemSize, CORBA::ULong nItems, omni::alignment_t align) override {
+    const omni::ptr_arith_t at = omni::align_to(reinterpret_cast<omni::ptr_arith_t>(pd_inb_mkr), align);
+    const omni::ptr_arith_t end = reinterpret_cast<omni::ptr_arith_t>(pd_inb_end);
+    return at <= end && 1ull * itemSize * nItems <= end - at;
+  }
+};
+
 /// `data` as the CDR encoding of T, as the ORB decodes an argument of a
 /// request; nullopt when the ORB itself refuses it (MARSHAL, BAD_PARAM), as
 /// it would before any servant saw the request.
 template <class T>
 std::optional<T> fromCdr(const std::uint8_t* data, std::size_t size) {
-  cdrMemoryStream stream;
-  stream.put_octet_array(data, static_cast<int>(size));
-  stream.rewindInputPtr();
+  // CDR aligns to the buffer's address: copy to an 8-aligned one.
+  std::vector<std::uint64_t> aligned(size / 8 + 1);
+  std::memcpy(aligned.data(), data, size);
+  RequestBody stream(aligned.data(), size);
   T value;
   try {
     value <<= stream;

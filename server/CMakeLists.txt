@@ -3,6 +3,7 @@
 add_library(fv_server
   frame_access.cpp
   idl_conversions.cpp
+  wire_limits.cpp
   orb_runtime.cpp
   serve.cpp
   skill_servants.cpp

@@ -63,9 +63,9 @@ V::RawStereoFrame toIdl(const RawStereo& raw) {
 
 StereoFrame decodeRawFrame(const V::RawStereoFrame& raw) {
   const unsigned long w = raw.width, h = raw.height;
-  if (w == 0 || h == 0 || w > kMaxImageSide || h > kMaxImageSide)
+  if (w == 0 || h == 0 || w > wireLimits().maxImageSide || h > wireLimits().maxImageSide)
     throw InvalidInput("a raw frame of " + std::to_string(w) + "x" + std::to_string(h) + ": expected 1.." +
-                       std::to_string(kMaxImageSide) + " a side");
+                       std::to_string(wireLimits().maxImageSide) + " a side");
   if (raw.data.length() != 2ull * w * h)
     throw InvalidInput("a raw frame of " + std::to_string(w) + "x" + std::to_string(h) + " has " +
                        std::to_string(2ull * w * h) + " bytes, this one " + std::to_string(raw.data.length()));

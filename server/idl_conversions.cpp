@@ -37,13 +37,15 @@ void requireRange(double v, double lo, double hi, const char* what) {
 
 /// A ROI a segmentation can have: inside an image of the limits.
 void requireRoiWithinLimits(const cv::Rect& roi) {
+  const WireLimits& limits = wireLimits();
   if (roi.width <= 0 || roi.height <= 0 || roi.x < 0 || roi.y < 0 ||
-      static_cast<unsigned>(roi.width) > kMaxImageSide || static_cast<unsigned>(roi.height) > kMaxImageSide ||
-      1ull * roi.width * roi.height > kMaxImagePixels || 1ll * roi.x + roi.width > kMaxImageSide ||
-      1ll * roi.y + roi.height > kMaxImageSide)
+      static_cast<unsigned>(roi.width) > limits.maxImageSide || static_cast<unsigned>(roi.height) > limits.maxImageSide ||
+      1ull * roi.width * roi.height > limits.maxImagePixels || 1ll * roi.x + roi.width > limits.maxImageSide ||
+      1ll * roi.y + roi.height > limits.maxImageSide)
     throw InvalidInput("a segmentation's ROI " + std::to_string(roi.width) + "x" + std::to_string(roi.height) + " at " +
                        std::to_string(roi.x) + "," + std::to_string(roi.y) + " is not inside an image of the limits (" +
-                       std::to_string(kMaxImageSide) + " a side, " + std::to_string(kMaxImagePixels) + " pixels)");
+                       std::to_string(limits.maxImageSide) + " a side, " + std::to_string(limits.maxImagePixels) +
+                       " pixels)");
 }
 
 /// The sum of a mask's runs, in 64 bits; InvalidInput past `total`.
@@ -64,10 +66,10 @@ cv::Mat toMat(const V::Image& image, const char* what) {
   if (image.format != V::BGR8 && image.format != V::GRAY8)
     throw InvalidInput(std::string(what) + ": unknown pixel format " + std::to_string(int(image.format)));
   if (w == 0 || h == 0) throw InvalidInput(std::string(what) + " is empty (" + dims(w, h) + ")");
-  if (w > kMaxImageSide || h > kMaxImageSide || 1ull * w * h > kMaxImagePixels)
+  if (exceedsImageLimits(w, h))
     throw InvalidInput(std::string(what) + " is " + dims(w, h) + ", larger than the limit of " +
-                       std::to_string(kMaxImageSide) + " a side and " + std::to_string(kMaxImagePixels) +
-                       " pixels");
+                       std::to_string(wireLimits().maxImageSide) + " a side and " +
+                       std::to_string(wireLimits().maxImagePixels) + " pixels");
   const unsigned long long expected = 1ull * w * h * channelsOf(image.format);
   if (image.data.length() != expected)
     throw InvalidInput(std::string(what) + " says " + dims(w, h) + (image.format == V::BGR8 ? " BGR8" : " GRAY8") +
@@ -137,9 +139,11 @@ cv::Mat toMask(const V::RunLengthMask& mask, cv::Size expected, const char* what
       mask.height != static_cast<unsigned long>(expected.height))
     throw InvalidInput(std::string(what) + " is " + dims(mask.width, mask.height) + " but must be the ROI's size " +
                        dims(expected.width, expected.height));
-  if (1ull * expected.width * expected.height > kMaxImagePixels)
+  if (expected.width <= 0 || expected.height <= 0)
+    throw InvalidInput(std::string(what) + " of " + dims(mask.width, mask.height) + " covers no pixel");
+  if (1ull * expected.width * expected.height > wireLimits().maxImagePixels)
     throw InvalidInput(std::string(what) + " of " + dims(mask.width, mask.height) + " is larger than the limit of " +
-                       std::to_string(kMaxImagePixels) + " pixels");
+                       std::to_string(wireLimits().maxImagePixels) + " pixels");
   // The runs are checked before the mask is allocated: a small request
   // must not make the server zero gigabytes first.
   const unsigned long long total = 1ull * expected.width * expected.height;
@@ -194,10 +198,11 @@ V::TimeStamp toIdl(std::chrono::system_clock::time_point t) {
 }
 
 std::chrono::system_clock::time_point toTimePoint(const V::TimeStamp& t) {
-  // 0 to the year 5138: INT64_MAX seconds overflowed the clock's nanoseconds.
-  if (t.seconds < 0 || t.seconds > 100000000000ll || t.nanoseconds >= 1000000000u)
+  // 0 to the year 2255: the clock counts nanoseconds in 64 bits, which end
+  // at 9.22e9 s (fuzz_store_look found 1e11 s, the limit before, overflowed).
+  if (t.seconds < 0 || t.seconds > 9000000000ll || t.nanoseconds >= 1000000000u)
     throw InvalidInput("a time stamp of " + std::to_string(t.seconds) + " s and " + std::to_string(t.nanoseconds) +
-                       " ns: expected 0 to 1e11 s and under 1e9 ns");
+                       " ns: expected 0 to 9e9 s and under 1e9 ns");
   return std::chrono::system_clock::time_point(std::chrono::duration_cast<std::chrono::system_clock::duration>(
       std::chrono::seconds(t.seconds) + std::chrono::nanoseconds(t.nanoseconds)));
 }
@@ -265,9 +270,9 @@ Blob toBlob(const V::Blob& b) {
   Blob out;
   // A blob is at least one pixel, and no more than its box holds: an area
   // of 0 would give a NaN centroid, one of 2^31-1 a wrapped object area.
-  if (b.area < 1 || 1ull * b.area > kMaxImagePixels)
-    throw InvalidInput("a blob's area must be 1 to " + std::to_string(kMaxImagePixels) + " pixels, got " +
-                       std::to_string(b.area));
+  if (b.area < 1 || 1ull * b.area > wireLimits().maxImagePixels)
+    throw InvalidInput("a blob's area must be 1 to " + std::to_string(wireLimits().maxImagePixels) +
+                       " pixels, got " + std::to_string(b.area));
   out.area = b.area;
   out.bbox = toRect(b.bbox);
   if (out.bbox.empty() || 1ll * out.bbox.width * out.bbox.height < b.area)
@@ -334,17 +339,18 @@ Segmentation toSegmentation(const V::Segmentation& s) {
   Segmentation out;
   out.roi = toRect(s.roi);
   requireRoiWithinLimits(out.roi);
-  if (s.objects.length() > kMaxObjects)
+  if (s.objects.length() > wireLimits().maxObjects)
     throw InvalidInput("a segmentation of " + std::to_string(s.objects.length()) + " objects: at most " +
-                       std::to_string(kMaxObjects));
+                       std::to_string(wireLimits().maxObjects));
   if (s.characteristic.length() > kMaxCharacteristic)
     throw InvalidInput("a characteristic of " + std::to_string(s.characteristic.length()) + " samples: at most " +
                        std::to_string(kMaxCharacteristic));
   const unsigned long long maskPixels = 1ull * s.objects.length() * out.roi.area();
-  if (maskPixels > kMaxSegmentationMaskPixels)
+  if (maskPixels > wireLimits().maxSegmentationMaskPixels)
     throw InvalidInput("a segmentation of " + std::to_string(s.objects.length()) + " object masks of " +
                        dims(out.roi.width, out.roi.height) + " is " + std::to_string(maskPixels) +
-                       " mask pixels: at most " + std::to_string(kMaxSegmentationMaskPixels));
+                       " mask pixels: at most " +
+                       std::to_string(wireLimits().maxSegmentationMaskPixels));
   out.mode = toMode(s.mode);
   out.width = s.width;
   for (int c = 0; c < 3; ++c) requireFinite(s.gains[c], "colour gain");
@@ -369,9 +375,9 @@ Segmentation toSegmentation(const V::Segmentation& s) {
     requireFinite(o.uncertainty, "an object's uncertainty");
     t.uncertainty = o.uncertainty;
     t.colour = toName(o.colour.in(), "an object's colour name");
-    if (o.blobs.length() > kMaxBlobsPerObject)
+    if (o.blobs.length() > wireLimits().maxBlobsPerObject)
       throw InvalidInput("an object of " + std::to_string(o.blobs.length()) + " blobs: at most " +
-                         std::to_string(kMaxBlobsPerObject));
+                         std::to_string(wireLimits().maxBlobsPerObject));
     t.mask = toMask(o.mask, out.roi.size(), "object mask");
     unsigned long long area = 0;
     for (CORBA::ULong b = 0; b < o.blobs.length(); ++b) {
@@ -420,10 +426,12 @@ ObjectFeatures toFeatures(const V::ObjectFeatures& f) {
     throw InvalidInput("an object of " + std::to_string(f.blobCount) + " blobs cannot group " +
                        std::to_string(f.groupedBlobs));
   out.groupedBlobs = f.groupedBlobs;
-  if (f.area < 0 || 1ull * f.area > kMaxImagePixels || f.blobCount < 0 || 1ul * f.blobCount > kMaxBlobsPerObject)
+  const WireLimits& limits = wireLimits();
+  if (f.area < 0 || 1ull * f.area > limits.maxImagePixels || f.blobCount < 0 ||
+      1ul * f.blobCount > limits.maxBlobsPerObject)
     throw InvalidInput("an object of " + std::to_string(f.area) + " pixels in " + std::to_string(f.blobCount) +
-                       " blobs: expected 0 to " + std::to_string(kMaxImagePixels) + " pixels and 0 to " +
-                       std::to_string(kMaxBlobsPerObject) + " blobs");
+                       " blobs: expected 0 to " + std::to_string(limits.maxImagePixels) + " pixels and 0 to " +
+                       std::to_string(limits.maxBlobsPerObject) + " blobs");
   out.colour = toName(f.colour.in(), "an object's colour name");
   requireFinite(f.uncertainty, "an object's uncertainty");
   if (f.metric.known) {
@@ -524,9 +532,10 @@ V::FrameInfo toFrameInfo(const StereoFrame& frame, const RectifiedGeometry& geom
 }
 
 StereoFrame toFrameFacts(const V::FrameInfo& info) {
-  if (info.width == 0 || info.height == 0 || info.width > kMaxImageSide || info.height > kMaxImageSide)
+  if (info.width == 0 || info.height == 0 || info.width > wireLimits().maxImageSide ||
+      info.height > wireLimits().maxImageSide)
     throw InvalidInput("a frame of " + dims(info.width, info.height) + " pixels: expected 1.." +
-                       std::to_string(kMaxImageSide) + " a side");
+                       std::to_string(wireLimits().maxImageSide) + " a side");
   StereoFrame out;
   out.stamp = toTimePoint(info.stamp);
   out.sequence = info.frameNumber;

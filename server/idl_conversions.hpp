@@ -6,6 +6,7 @@
 #include <opencv2/core.hpp>
 
 #include "camera/stereo_source.hpp"
+#include "server/wire_limits.hpp"
 #include "skills/container_locator.hpp"
 #include "idl/friend_vision.hh"
 #include "skills/object_features.hpp"
@@ -16,31 +17,15 @@ namespace fv::corba {
 
 namespace V = ::FRIEND::Vision;
 
-/// The limits of what comes over the wire (docs/idl.md, "Limits"), checked
-/// before anything is allocated or computed from it.
-/// Largest side and pixel count of an image or a ROI: room for a 1024x768
-/// stereo pair many times over, and a BGR8 image at the limit (24 MiB)
-/// still fits the 32 MiB giopMaxMsgSize, so a caller gets InvalidArgument
-/// naming the limit, not MARSHAL.
-constexpr unsigned kMaxImageSide = 8192;
-constexpr unsigned long long kMaxImagePixels = 8ull * 1024 * 1024;
-/// A segmentation: one object per local minimum of I (at most 180
-/// increments), a characteristic of at most 180 samples, blobs per object.
-constexpr unsigned kMaxObjects = 180;
+/// The limits of what comes over the wire are server/wire_limits.hpp
+/// (configurable); these two are not: a characteristic has one sample per
+/// increment of at most 180, and free text (reasons) is never a name.
 constexpr unsigned kMaxCharacteristic = 180;
-constexpr unsigned kMaxBlobsPerObject = 4096;
-/// The pixels of all of a segmentation's object masks together (one mask
-/// per object, each of the ROI's size): 85 objects of a whole 1024x768
-/// frame. Without it 180 masks of 8 Mpx, each two runs long, would make an
-/// 18 kB request decode 1.5 GB.
-constexpr unsigned long long kMaxSegmentationMaskPixels = 64ull * 1024 * 1024;
-/// Names (containers, classes, colours, sources) and free text (reasons).
-constexpr unsigned kMaxNameBytes = 256;
 constexpr unsigned kMaxTextBytes = 4096;
 
 /// `text` from the wire, at most `maxBytes` long; InvalidInput naming
 /// `what` and the length (never echoing a megabyte back).
-std::string toName(const char* text, const char* what, unsigned maxBytes = kMaxNameBytes);
+std::string toName(const char* text, const char* what, unsigned maxBytes = wireLimits().maxNameBytes);
 
 /// A view of the IDL image's bytes (no copy), valid while `image` lives.
 /// `what` names the argument in messages.

@@ -77,6 +77,9 @@ PortableServer::Servant makeServant(const std::string& skill, const ServeRequest
   // find costs what a later one does.
   if (skill == "DefineROI") {
     auto containers = loadContainerLocator(request.catalogue.empty() ? catalogueDir() : request.catalogue);
+    FindOptions searchLimits;
+    searchLimits.maxSceneKeypoints = request.maxSceneKeypoints;
+    containers->setSearchOptions(searchLimits);
     containers->warmUp();
     return servants.make<corba::DefineROIServant>(std::move(containers), parts.access());
   }
@@ -97,8 +100,11 @@ const std::vector<std::string>& servableSkills() {
 
 void runServe(const ServeRequest& request, std::ostream& out) {
   const std::vector<std::string> skills = chosenSkills(request.skills, !request.db.empty());
+  corba::setWireLimits(request.limits);
+  corba::OrbConfig orbConfig = request.orb;
+  orbConfig.maxMessageBytes = corba::messageBytesFor(request.limits);
   corba::blockTerminationSignals();
-  CORBA::ORB_var orb = corba::initOrb(request.orb, "friend-vision-serve");
+  CORBA::ORB_var orb = corba::initOrb(orbConfig, "friend-vision-serve");
   ProcessParts parts;
   if (needsSource(skills)) {
     parts.source = makeStereoSource(request.source, request.calibration);
@@ -107,7 +113,7 @@ void runServe(const ServeRequest& request, std::ostream& out) {
   Servants servants;
   std::string ready = "READY";
   {
-    corba::Server server(orb, request.orb);
+    corba::Server server(orb, orbConfig);
     for (const std::string& skill : skills) {
       const auto path = skill == "WorldModel" ? corba::worldModelPath(request.orb.root)
                                               : corba::skillPath(request.orb.root, skill);

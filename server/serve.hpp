@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "server/orb_runtime.hpp"
+#include "server/wire_limits.hpp"
+#include "skills/container.hpp"
 
 namespace fv {
 
@@ -19,6 +21,10 @@ struct ServeRequest {
   std::string db;                    ///< World Model file; without it no WorldModel
   std::int64_t dbMaxPages = 0;       ///< quota on the file, in SQLite pages (0: none)
   std::size_t frames = 8;            ///< AcquireStereo's ring: pairs held for the other skills
+  /// What a call may send (docs/idl.md, "Limits"); giopMaxMsgSize follows
+  /// the image limit (corba::messageBytesFor).
+  corba::WireLimits limits;
+  int maxSceneKeypoints = FindOptions{}.maxSceneKeypoints;  ///< DefineROI's SIFT, per scene
 };
 
 /// Every skill `serve` knows, in the order they are served.

@@ -54,9 +54,9 @@ RoiRecord toRoiRecord(const V::ROI& roi) {
 }
 
 FrameRecord toFrameRecord(const V::Look& look) {
-  if (look.width > kMaxImageSide || look.height > kMaxImageSide)
+  if (look.width > wireLimits().maxImageSide || look.height > wireLimits().maxImageSide)
     throw InvalidInput("the look's frame is " + std::to_string(look.width) + "x" + std::to_string(look.height) +
-                       ", larger than the limit of " + std::to_string(kMaxImageSide) + " a side");
+                       ", larger than the limit of " + std::to_string(wireLimits().maxImageSide) + " a side");
   FrameRecord frame;
   frame.stamp = toSeconds(toTimePoint(look.stamp));
   frame.source = toName(look.source.in(), "the look's source");

@@ -64,23 +64,6 @@ void validate(const ContainerSpec& s) {
     throw InvalidInput(who + "box min must not exceed box max on any axis");
 }
 
-void validate(const FindOptions& o) {
-  if (o.minInliers < 4)
-    throw InvalidInput("minimum inliers must be 4 or more (a homography), got " +
-                       std::to_string(o.minInliers));
-  if (!(o.ratio > 0.0 && o.ratio <= 1.0))
-    throw InvalidInput("ratio must be in (0,1], got " + std::to_string(o.ratio));
-  if (!(o.ransacThreshold > 0.0 && o.trackThreshold > 0.0))
-    throw InvalidInput("RANSAC and track thresholds must be above 0 px");
-  if (!(o.minCornerAngle >= 0.0 && o.minCornerAngle < 90.0))
-    throw InvalidInput("minimum corner angle must be in [0,90) deg, got " +
-                       std::to_string(o.minCornerAngle));
-  if (o.maxSiftPixels < 64 * 64)
-    throw InvalidInput("SIFT pixel budget must be at least 64x64, got " + std::to_string(o.maxSiftPixels));
-  if (o.detectLongSide < 64)
-    throw InvalidInput("detect long side must be at least 64 px, got " +
-                       std::to_string(o.detectLongSide));
-}
 
 std::shared_ptr<ContainerModel::Features> computeFeatures(const cv::Mat& gray,
                                                           const std::string& name) {
@@ -153,7 +136,7 @@ Fit siftFit(const ContainerModel& model, const cv::Mat& gray, const cv::Rect& wi
   for (int k = 0; k < level; ++k) cv::pyrDown(image, image);
   std::vector<cv::KeyPoint> keypoints;
   cv::Mat descriptors;
-  cv::SIFT::create()->detectAndCompute(image, cv::noArray(), keypoints, descriptors);
+  cv::SIFT::create(o.maxSceneKeypoints)->detectAndCompute(image, cv::noArray(), keypoints, descriptors);
   const auto& f = model.features();
   Correspondences c;
   if (keypoints.size() >= 2) {
@@ -444,10 +427,30 @@ FindPath toFindPath(const std::string& name) {
   throw InvalidInput("unknown container search path '" + name + "' (confirm, pyramid or full-resolution)");
 }
 
+void validateFindOptions(const FindOptions& o) {
+  if (o.minInliers < 4)
+    throw InvalidInput("minimum inliers must be 4 or more (a homography), got " +
+                       std::to_string(o.minInliers));
+  if (!(o.ratio > 0.0 && o.ratio <= 1.0))
+    throw InvalidInput("ratio must be in (0,1], got " + std::to_string(o.ratio));
+  if (!(o.ransacThreshold > 0.0 && o.trackThreshold > 0.0))
+    throw InvalidInput("RANSAC and track thresholds must be above 0 px");
+  if (!(o.minCornerAngle >= 0.0 && o.minCornerAngle < 90.0))
+    throw InvalidInput("minimum corner angle must be in [0,90) deg, got " +
+                       std::to_string(o.minCornerAngle));
+  if (o.maxSceneKeypoints < 100)
+    throw InvalidInput("scene keypoint budget must be at least 100, got " + std::to_string(o.maxSceneKeypoints));
+  if (o.maxSiftPixels < 64 * 64)
+    throw InvalidInput("SIFT pixel budget must be at least 64x64, got " + std::to_string(o.maxSiftPixels));
+  if (o.detectLongSide < 64)
+    throw InvalidInput("detect long side must be at least 64 px, got " +
+                       std::to_string(o.detectLongSide));
+}
+
 ContainerRoi findContainer(const ContainerModel& model, const cv::Mat& scene,
                            const Intrinsics& intrinsics, const FindOptions& options) {
   requireGreyOrBgr(scene, "scene");
-  validate(options);
+  validateFindOptions(options);
   const cv::Mat gray = toGray(scene);
   const Fit fit = locate(model, gray, options);
   ContainerRoi roi;

@@ -99,6 +99,10 @@ struct FindOptions {
   /// for a large or noisy scene is bounded, and every scene up to 1024x768
   /// is searched as before, down to full resolution.
   long long maxSiftPixels = 1024ll * 768;
+  /// Keypoints of the scene SIFT keeps (the strongest), bounding the
+  /// matching work: a 1024x768 noise scene has about 3200, the built-in
+  /// scenes and the opencv-doc photos under 1000.
+  int maxSceneKeypoints = 8000;
   /// Model-to-scene homography of the last known pose. When given, the
   /// model is first confirmed there (FindPath::Confirm); if that fails, the
   /// search falls back to SIFT around `searchWindow`, then everywhere.
@@ -106,6 +110,9 @@ struct FindOptions {
   /// Where SIFT looks first (e.g. the last ROI); empty = the whole scene.
   cv::Rect searchWindow;
 };
+
+/// InvalidInput naming the option that is out of range.
+void validateFindOptions(const FindOptions& options);
 
 struct ContainerRoi {
   std::string name;

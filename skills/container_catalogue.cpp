@@ -69,14 +69,32 @@ std::string sceneModelName(const std::string& modelImage) {
   return modelImage.rfind(kPrefix, 0) == 0 ? modelImage.substr(std::strlen(kPrefix)) : "";
 }
 
+namespace {
+ContainerSpec readSpec(const cv::FileStorage& fsFile, const std::string& file, const PathVariables& variables);
+}  // namespace
+
 ContainerSpec loadContainerSpec(const std::string& file, const PathVariables& variables) {
   cv::FileStorage fsFile;
   try {
     fsFile.open(file, cv::FileStorage::READ);
-  } catch (const cv::Exception& e) {
+  } catch (const std::exception& e) {
+    // cv::Exception, and std::length_error from OpenCV's parser on a
+    // crafted file (found by fuzz_catalogue).
     throw InvalidInput("container catalogue '" + file + "' is not valid YAML: " + e.what());
   }
   if (!fsFile.isOpened()) throw InvalidInput("container catalogue '" + file + "' cannot be read");
+  // OpenCV's reader asserts on nodes of the wrong kind (a list where a map
+  // belongs): a malformed file, not a bug.
+  try {
+    return readSpec(fsFile, file, variables);
+  } catch (const cv::Exception& e) {
+    throw InvalidInput("container catalogue '" + file + "' is malformed: " + e.err);
+  }
+}
+
+namespace {
+
+ContainerSpec readSpec(const cv::FileStorage& fsFile, const std::string& file, const PathVariables& variables) {
   ContainerSpec spec;
   spec.name = readString(fsFile["name"], file, "name");
   const cv::FileNode model = fsFile["model"];
@@ -90,6 +108,8 @@ ContainerSpec loadContainerSpec(const std::string& file, const PathVariables& va
   spec.boxMax = readPoint(fsFile["box"]["max"], file, "box.max");
   return spec;
 }
+
+}  // namespace
 
 std::vector<ContainerSpec> loadCatalogue(const std::string& folder, const PathVariables& variables) {
   if (!fs::is_directory(folder))

@@ -70,7 +70,7 @@ ContainerRoi ContainerLocator::find(const std::string& container, const cv::Mat&
                                     const RectifiedGeometry& geometry, const std::optional<Corners>& lastSeen) {
   const ContainerModel& model = *models_.at(findSpec(catalogue_, container).name);
   const Intrinsics intrinsics = intrinsicsOf(geometry, scene.size());
-  FindOptions options;
+  FindOptions options = searchOptions_;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (const auto pose = lastPose_.find(container); pose != lastPose_.end()) options.prior = pose->second;
@@ -80,6 +80,13 @@ ContainerRoi ContainerLocator::find(const std::string& container, const cv::Mat&
   std::lock_guard<std::mutex> lock(mutex_);
   lastPose_[container] = found.homography;
   return found;
+}
+
+void ContainerLocator::setSearchOptions(const FindOptions& options) {
+  validateFindOptions(options);
+  searchOptions_ = options;
+  searchOptions_.prior.reset();
+  searchOptions_.searchWindow = {};
 }
 
 void ContainerLocator::forgetPose(const std::string& container) {

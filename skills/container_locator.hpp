@@ -54,6 +54,11 @@ class ContainerLocator {
   ContainerRoi find(const std::string& container, const cv::Mat& scene, const RectifiedGeometry& geometry,
                     const std::optional<Corners>& lastSeen = std::nullopt);
 
+  /// The options every find starts from (the work limits: maxSiftPixels,
+  /// maxSceneKeypoints); its prior and searchWindow are ignored, find sets
+  /// them per call. InvalidInput for bad options. Set before serving.
+  void setSearchOptions(const FindOptions& options);
+
   /// Forgets the remembered pose of `container` ("": of every container):
   /// its next find searches the whole scene. InvalidInput for an unknown name.
   void forgetPose(const std::string& container = {});
@@ -61,6 +66,7 @@ class ContainerLocator {
  private:
   std::vector<ContainerSpec> catalogue_;
   std::map<std::string, std::unique_ptr<const ContainerModel>> models_;
+  FindOptions searchOptions_;
   std::mutex mutex_;
   std::map<std::string, cv::Matx33d> lastPose_;
 };

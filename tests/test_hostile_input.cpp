@@ -192,7 +192,7 @@ TEST_F(HostileInput, AStampPastTheClocksRangeIsRefusedAndNothingIsStored) {
   look.region.container = "fridge";
   look.segmented = claimedSegmentation(8, 8);
   expectRefused([&] { V::StoredLook_var never = world->storeLook(look); },
-                "a time stamp of 9223372036854775807 s and 0 ns: expected 0 to 1e11 s and under 1e9 ns");
+                "a time stamp of 9223372036854775807 s and 0 ns: expected 0 to 9e9 s and under 1e9 ns");
   WorldModelOptions readOnly;
   readOnly.readOnly = true;
   EXPECT_EQ(WorldModel(db(), readOnly).stats().frames, 0);
