@@ -15,6 +15,7 @@ add_library(fv_client
   sequencer.cpp
   skill_calls.cpp
   skill_directory.cpp
+  tls_options.cpp
 )
 target_include_directories(fv_client PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fv_client PUBLIC fv_skills fv_camera fv_server fv_worldmodel nlohmann_json::nlohmann_json CLI11::CLI11)

@@ -183,7 +183,7 @@ std::vector<Evaluation> evaluateScenes(const EvaluateRequest& request) {
     return evaluateWith(request, inProcess);
   }
   std::vector<Evaluation> out;
-  withSkills(request.naming, request.root, "friend-vision-evaluate", [&](SkillDirectory& skills) {
+  withSkills(request.naming, request.root, request.tls, "friend-vision-evaluate", [&](SkillDirectory& skills) {
     DistributedCycles distributed(skills, request.timeoutMs);
     out = evaluateWith(request, distributed);
   });

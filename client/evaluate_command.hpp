@@ -12,6 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "server/tls_transport.hpp"
+
 namespace fv {
 
 struct EvaluateRequest {
@@ -23,6 +25,7 @@ struct EvaluateRequest {
   std::string naming;
   std::string root = "FRIEND";  ///< the naming service's first context
   int timeoutMs = 20000;        ///< per skill call
+  corba::TlsConfig tls;         ///< with `naming`: over SSL
 };
 
 /// One target object of one rendered scene.

@@ -11,6 +11,7 @@
 #include "client/english.hpp"
 #include "client/skill_calls.hpp"
 #include "client/skill_directory.hpp"
+#include "client/tls_options.hpp"
 #include "idl/friend_vision.hh"
 #include "server/idl_conversions.hpp"
 #include "server/orb_runtime.hpp"
@@ -26,6 +27,7 @@ struct HmiRequest {
   std::string naming, root = "FRIEND", container, objectClass, colour, db;
   int x = -1, y = -1, limit = 10, timeoutMs = 10000;
   bool json = false;
+  corba::TlsConfig tls;
 };
 
 nlohmann::json toJson(const V::StoredObject& o) {
@@ -62,7 +64,7 @@ void printObjects(const V::StoredObjects& found, const std::string& where, bool 
 
 template <class Work>
 void withOrb(const HmiRequest& r, Work&& work) {
-  withSkills(r.naming, r.root, "friend-vision-hmi", std::forward<Work>(work));
+  withSkills(r.naming, r.root, r.tls, "friend-vision-hmi", std::forward<Work>(work));
 }
 
 void runAsk(const HmiRequest& r) {
@@ -129,6 +131,7 @@ void addHmiCommands(CLI::App& app) {
   ask->add_option("--naming", r->naming, "naming service, corbaname::HOST:PORT")->required();
   ask->add_option("--root", r->root, "first naming context")->capture_default_str();
   ask->add_flag("--json", r->json, "print JSON");
+  addTlsOptions(*ask, r->tls);
   ask->callback([r] { runAsk(*r); });
 
   CLI::App* click = app.add_subcommand("click", "HMI: the object under a pixel of the camera's left image (DefineROI.fromPixel)");
@@ -137,6 +140,7 @@ void addHmiCommands(CLI::App& app) {
   click->add_option("--naming", r->naming, "naming service, corbaname::HOST:PORT")->required();
   click->add_option("--root", r->root, "first naming context")->capture_default_str();
   click->add_flag("--json", r->json, "print JSON");
+  addTlsOptions(*click, r->tls);
   click->callback([r] { runClick(*r); });
 
   CLI::App* query = app.add_subcommand("query", "The World Model file: latest objects in a container, of a class or colour");

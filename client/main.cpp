@@ -12,6 +12,7 @@
 #include "client/demo_command.hpp"
 #include "client/hmi_commands.hpp"
 #include "client/run_command.hpp"
+#include "client/tls_options.hpp"
 #include "client/scene_commands.hpp"
 #include "client/segment_command.hpp"
 #include "server/serve.hpp"
@@ -60,8 +61,10 @@ void addServe(CLI::App& app, fv::ServeRequest& request) {
       "serve", "Serve skills over CORBA: bind them in the naming service, print READY, serve until SIGTERM");
   cmd->add_option("--skills", request.skills, "skills to serve (default: all)")->delimiter(',');
   cmd->add_option("--naming", request.orb.naming, "naming service, corbaname::HOST:PORT")->required();
-  cmd->add_option("--endpoint", request.orb.endpoint, "where this server listens, giop:tcp:HOST:PORT")
-      ->default_val("giop:tcp:127.0.0.1:");
+  cmd->add_option("--endpoint", request.orb.endpoint,
+                  "where this server listens, giop:tcp:HOST:PORT or, with --tls-ca, giop:ssl:HOST:PORT "
+                  "(default: 127.0.0.1, a free port)");
+  fv::addTlsOptions(*cmd, request.orb.tls);
   cmd->add_option("--root", request.orb.root, "first naming context")->default_val("FRIEND");
   cmd->add_option("--source", request.source, "camera source of AcquireStereo (see docs/operations.md)")
       ->default_val("synthetic");

@@ -7,6 +7,7 @@
 
 #include "client/scenario.hpp"
 #include "client/sequencer.hpp"
+#include "client/tls_options.hpp"
 #include "server/orb_runtime.hpp"
 
 namespace fv {
@@ -16,7 +17,7 @@ bool runScenario(const RunRequest& request, std::ostream& out) {
   if (!request.phase.empty()) scenario.phase(request.phase);  // fails early on an unknown phase
   WorldModel world(request.db);
   bool succeeded = false;
-  withSkills(request.naming, request.root, "friend-vision-run", [&](SkillDirectory& skills) {
+  withSkills(request.naming, request.root, request.tls, "friend-vision-run", [&](SkillDirectory& skills) {
     Sequencer sequencer(scenario, skills, world, out);
     const RunReport report = sequencer.run(request.phase);
     succeeded = report.succeeded;
@@ -33,6 +34,7 @@ void addRunCommand(CLI::App& app) {
   cmd->add_option("--naming", request->naming, "naming service, corbaname::HOST:PORT")->required();
   cmd->add_option("--root", request->root, "first naming context")->capture_default_str();
   cmd->add_option("--db", request->db, "World Model file")->capture_default_str();
+  addTlsOptions(*cmd, request->tls);
   cmd->callback([request] {
     if (!runScenario(*request, std::cout)) throw RuntimeFailure("scenario " + request->scenario + " failed");
   });

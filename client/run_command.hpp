@@ -4,6 +4,8 @@
 #include <iosfwd>
 #include <string>
 
+#include "server/tls_transport.hpp"
+
 namespace CLI { class App; }
 
 namespace fv {
@@ -14,6 +16,7 @@ struct RunRequest {
   std::string naming;    ///< corbaname::HOST:PORT
   std::string root = "FRIEND";
   std::string db = "friend-vision.db";
+  corba::TlsConfig tls;  ///< empty: plain TCP
 };
 
 /// Returns true when the run succeeded. InvalidInput for a bad scenario or

@@ -8,6 +8,7 @@
 #include "camera/scene.hpp"
 #include "camera/synthetic_scene.hpp"
 #include "client/evaluate_command.hpp"
+#include "client/tls_options.hpp"
 
 namespace fv {
 namespace {
@@ -51,6 +52,8 @@ void addSceneCommands(CLI::App& app) {
                  "corbaname::HOST:PORT: compute the cycles by the skills of this naming service (default: in process)");
   ev->add_option("--root", evaluate->root, "first naming context")->capture_default_str();
   ev->add_option("--timeout-ms", evaluate->timeoutMs, "per skill call")->capture_default_str()->check(CLI::Range(1, 600000));
+  addTlsOptions(*ev, evaluate->tls);
+  ev->get_option("--tls-ca")->needs(ev->get_option("--naming"));
   ev->callback([evaluate] { runEvaluate(*evaluate, std::cout); });
 }
 

@@ -30,6 +30,8 @@ void SkillDirectory::rethrowUserException(const CORBA::UserException& e) {
   if (const auto* x = V::InvalidArgument::_downcast(&e)) throw InvalidInput(x->reason.in());
   if (const auto* x = V::NotFound::_downcast(&e)) throw NotFound(x->reason.in());
   if (const auto* x = V::CameraFailure::_downcast(&e)) throw RuntimeFailure(std::string("camera: ") + x->reason.in());
+  // A certificate without the role: the configuration's fault, not a fault to retry.
+  if (const auto* x = V::NotAllowed::_downcast(&e)) throw InvalidInput(std::string("not allowed: ") + x->reason.in());
   if (const auto* x = V::SkillBusy::_downcast(&e)) throw RuntimeFailure(std::string("busy: ") + x->reason.in());
   throw RuntimeFailure(std::string("the skill raised ") + e._name());
 }

@@ -88,11 +88,14 @@ class SkillDirectory {
 };
 
 /// Runs `work(skills)` with an ORB of this process on the naming service
-/// `naming`, destroying the ORB after, also when `work` throws.
+/// `naming` (over SSL with `tls`), destroying the ORB after, also when
+/// `work` throws.
 template <class Work>
-void withSkills(const std::string& naming, const std::string& root, const char* program, Work&& work) {
+void withSkills(const std::string& naming, const std::string& root, const corba::TlsConfig& tls, const char* program,
+                Work&& work) {
   corba::OrbConfig config;
   config.naming = naming;
+  config.tls = tls;
   CORBA::ORB_var orb = corba::initOrb(config, program);
   try {
     SkillDirectory skills(orb, root);

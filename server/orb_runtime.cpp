@@ -3,7 +3,9 @@
 #include <pthread.h>
 #include <signal.h>
 
+#include <memory>
 #include <string>
+#include <utility>
 
 #include "skills/errors.hpp"
 
@@ -45,36 +47,67 @@ auto retryOnDeadConnection(Call&& call) -> decltype(call()) {
 
 }  // namespace
 
-CORBA::ORB_ptr initOrb(const OrbConfig& config, const char* programName) {
-  if (!config.naming.empty()) requirePrefix(config.naming, "corbaname::", "naming service address");
-  requirePrefix(config.endpoint, "giop:", "endpoint");
-  const std::string initRef = "NameService=" + config.naming;
-  const std::string maxMessage = std::to_string(config.maxMessageBytes);
-  const std::string timeout = std::to_string(config.callTimeoutMs);
+std::string listenEndpoint(const OrbConfig& config) {
+  if (!config.endpoint.empty()) return config.endpoint;
+  return config.tls.enabled() ? "giop:ssl:127.0.0.1:" : "giop:tcp:127.0.0.1:";
+}
+
+namespace {
+
+/// With TLS the only endpoint is an SSL one: a second, plain one would
+/// take any caller, certificate or not.
+void requireTransportOfTls(const std::string& endpoint, const TlsConfig& tls) {
+  requirePrefix(endpoint, "giop:", "endpoint");
+  const bool ssl = endpoint.rfind("giop:ssl:", 0) == 0;
+  if (tls.enabled() && !ssl)
+    throw InvalidInput("endpoint '" + endpoint + "' is not SSL: with --tls-ca a server listens on giop:ssl:HOST:PORT only");
+  if (!tls.enabled() && ssl)
+    throw InvalidInput("endpoint '" + endpoint + "' is SSL: give --tls-ca and --tls-cert (docs/operations.md, Who may call)");
+}
+
+using Options = std::vector<std::pair<std::string, std::string>>;
+
+Options orbOptions(const OrbConfig& config, const std::string& endpoint) {
   // Threads are bounded: a thread per connection up to the limit, then a
   // pool (omniORB switches when the connections pass the upper limit and
   // back below the lower one), so 1100 connections no longer make 1100
   // threads. Idle incoming connections are closed after a minute.
-  const std::string upper = std::to_string(config.maxConnectionThreads);
-  const std::string lower = std::to_string(config.maxConnectionThreads * 3 / 4);
-  const std::string pool = std::to_string(config.maxPoolThreads);
-  const char* options[][2] = {{"endPoint", config.endpoint.c_str()},
-                              {"giopMaxMsgSize", maxMessage.c_str()},
-                              {"clientCallTimeOutPeriod", timeout.c_str()},
-                              // A dead host should fail a call, not hang it.
-                              {"clientConnectTimeOutPeriod", "3000"},
-                              {"threadPerConnectionUpperLimit", upper.c_str()},
-                              {"threadPerConnectionLowerLimit", lower.c_str()},
-                              {"maxServerThreadPoolSize", pool.c_str()},
-                              {"inConScanPeriod", "60"},
-                              {config.naming.empty() ? nullptr : "InitRef", initRef.c_str()},
-                              {nullptr, nullptr}};
+  Options options{{"endPoint", endpoint},
+                  {"giopMaxMsgSize", std::to_string(config.maxMessageBytes)},
+                  {"clientCallTimeOutPeriod", std::to_string(config.callTimeoutMs)},
+                  // A dead host should fail a call, not hang it.
+                  {"clientConnectTimeOutPeriod", "3000"},
+                  {"threadPerConnectionUpperLimit", std::to_string(config.maxConnectionThreads)},
+                  {"threadPerConnectionLowerLimit", std::to_string(config.maxConnectionThreads * 3 / 4)},
+                  {"maxServerThreadPoolSize", std::to_string(config.maxPoolThreads)},
+                  {"inConScanPeriod", "60"}};
+  if (!config.naming.empty()) options.emplace_back("InitRef", "NameService=" + config.naming);
+  if (config.tls.enabled())
+    for (auto& rule : tlsOrbOptions(config.naming)) options.push_back(std::move(rule));
+  return options;
+}
+
+}  // namespace
+
+CORBA::ORB_ptr initOrb(const OrbConfig& config, const char* programName) {
+  if (!config.naming.empty()) requirePrefix(config.naming, "corbaname::", "naming service address");
+  const std::string endpoint = listenEndpoint(config);
+  requireTransportOfTls(endpoint, config.tls);
+  configureTls(config.tls);
+  const Options options = orbOptions(config, endpoint);
+  // ORB_init's table of {name, value}, ending in {nullptr, nullptr}.
+  std::unique_ptr<const char* [][2]> table(new const char* [options.size() + 1][2]);
+  for (std::size_t k = 0; k < options.size(); ++k) {
+    table[k][0] = options[k].first.c_str();
+    table[k][1] = options[k].second.c_str();
+  }
+  table[options.size()][0] = table[options.size()][1] = nullptr;
   int argc = 1;
   char* argv[] = {const_cast<char*>(programName), nullptr};
   try {
-    return CORBA::ORB_init(argc, argv, "omniORB4", options);
+    return CORBA::ORB_init(argc, argv, "omniORB4", table.get());
   } catch (const CORBA::INITIALIZE& e) {
-    throw InvalidInput("cannot start the ORB with endpoint '" + config.endpoint + "' and naming service '" +
+    throw InvalidInput("cannot start the ORB with endpoint '" + endpoint + "' and naming service '" +
                        config.naming + "': " + e._name());
   }
 }

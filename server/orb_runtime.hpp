@@ -17,6 +17,8 @@
 
 #include <omniORB4/CORBA.h>
 
+#include "server/tls_transport.hpp"
+
 namespace fv::corba {
 
 /// 32 MiB: a 1024x768 BGR pair is 4.7 MB.
@@ -24,7 +26,11 @@ constexpr unsigned long kMaxMessageBytes = 32ul * 1024 * 1024;
 
 struct OrbConfig {
   std::string naming;    ///< corbaname::HOST:PORT of the naming service
-  std::string endpoint = "giop:tcp:127.0.0.1:";  ///< empty port: any free one
+  /// Where it listens and what its references advertise; empty: loopback
+  /// on a free port, giop:tcp:127.0.0.1: or, with TLS, giop:ssl:127.0.0.1:
+  /// (an empty port is any free one).
+  std::string endpoint;
+  TlsConfig tls;  ///< empty: plain TCP, as before SSL was added
   std::string root = "FRIEND";                   ///< first naming context
   unsigned long maxMessageBytes = kMaxMessageBytes;
   unsigned long callTimeoutMs = 0;  ///< client side; 0 waits forever
@@ -35,8 +41,13 @@ struct OrbConfig {
   std::chrono::milliseconds rebindEvery{2000};
 };
 
+/// The endpoint `config` listens on (see OrbConfig::endpoint).
+std::string listenEndpoint(const OrbConfig& config);
+
 /// Initialises an ORB with `config` (one per process). Throws
-/// fv::InvalidInput for a malformed naming or endpoint string.
+/// fv::InvalidInput for a malformed naming or endpoint string, a plain
+/// endpoint with TLS (callers without a certificate would get in there) or
+/// an SSL one without, and TLS files that are not right.
 CORBA::ORB_ptr initOrb(const OrbConfig& config, const char* programName);
 
 /// The naming context path of a skill: {root, "Vision", skill}; the World

@@ -4,6 +4,7 @@
 #include <memory>
 #include <ostream>
 
+#include "server/caller_identity.hpp"
 #include "server/skill_servants.hpp"
 #include "server/world_model_servant.hpp"
 #include "server/stereo_sources.hpp"
@@ -70,7 +71,10 @@ PortableServer::Servant makeServant(const std::string& skill, const ServeRequest
   if (skill == "WorldModel") {
     WorldModelOptions options;
     options.maxPages = request.dbMaxPages;
-    return servants.make<corba::WorldModelServant>(request.db, options);
+    // Over SSL anyone with a certificate of the CA may query; only a
+    // writer's may change what the arm believes.
+    const std::string writerRole = request.orb.tls.enabled() ? corba::kWorldModelWriter : "";
+    return servants.make<corba::WorldModelServant>(request.db, options, writerRole);
   }
   // Every model of the catalogue is built here, before READY: a container
   // that cannot be served stops the start with its reason, and the first

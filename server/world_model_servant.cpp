@@ -2,6 +2,7 @@
 
 #include <iostream>
 
+#include "server/caller_identity.hpp"
 #include "server/idl_conversions.hpp"
 #include "skills/errors.hpp"
 #include "skills/rect_text.hpp"
@@ -144,10 +145,23 @@ V::StoredObject toIdl(const ObjectSighting& s) {
   return out;
 }
 
-WorldModelServant::WorldModelServant(const std::string& path, const WorldModelOptions& options)
-    : world_(path, options) {}
+WorldModelServant::WorldModelServant(const std::string& path, const WorldModelOptions& options,
+                                     std::string writerRole)
+    : writerRole_(std::move(writerRole)), world_(path, options) {}
+
+CORBA::Boolean WorldModelServant::_dispatch(omniCallHandle& handle) {
+  const CallerScope caller(handle);
+  return POA_FRIEND::Vision::WorldModel::_dispatch(handle);
+}
 
 V::StoredLook* WorldModelServant::storeLook(const V::Look& look) {
+  // Refused before the look is even read: a caller that may not store
+  // learns nothing about what a valid look would be.
+  if (!writerRole_.empty())
+    if (const std::string why = refusalOf("storeLook", writerRole_); !why.empty()) {
+      std::cerr << "WorldModel: refused: " << why << "\n";
+      throw V::NotAllowed(why.c_str());
+    }
   return guarded([&] {
     const LookRecord record = toLookRecord(look);
     std::lock_guard<std::mutex> lock(mutex_);

@@ -1,5 +1,7 @@
 #pragma once
-// The World Model for remote readers (the HMI): thin, like the skills.
+// The World Model for remote readers (the HMI) and writers: thin, like the
+// skills. Over SSL a store needs a writer's certificate (docs/operations.md,
+// Who may call): storeLook changes what the arm believes, a query does not.
 #include <mutex>
 #include <string>
 
@@ -10,14 +12,20 @@ namespace fv::corba {
 
 class WorldModelServant : public POA_FRIEND::Vision::WorldModel {
  public:
-  /// Opens (or creates) the World Model file.
-  explicit WorldModelServant(const std::string& path, const WorldModelOptions& options = {});
+  /// Opens (or creates) the World Model file. `writerRole`: the OU a
+  /// caller's certificate must carry for storeLook (NotAllowed otherwise);
+  /// empty: anyone who reaches it may store (plain loopback).
+  explicit WorldModelServant(const std::string& path, const WorldModelOptions& options = {},
+                             std::string writerRole = "");
+  /// Remembers who calls, for the role check, then dispatches as generated.
+  CORBA::Boolean _dispatch(omniCallHandle& handle) override;
   ::FRIEND::Vision::StoredLook* storeLook(const ::FRIEND::Vision::Look& look) override;
   ::FRIEND::Vision::StoredObjects* latestInContainer(const char* container, const char* colour,
                                                      CORBA::Long limit) override;
   ::FRIEND::Vision::StoredObjects* latestOfClass(const char* objectClass, CORBA::Long limit) override;
 
  private:
+  std::string writerRole_;
   std::mutex mutex_;  ///< one SQLite connection, calls from several ORB threads
   fv::WorldModel world_;
 };

@@ -1,0 +1,41 @@
+#pragma once
+// Who calls a servant over SSL: the subject of the certificate the caller
+// presented in the handshake (docs/operations.md, Who may call). A servant
+// that checks roles remembers the caller in its _dispatch, which omniORB
+// runs in the thread of the upcall, and its operations ask for a role.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <omniORB4/CORBA.h>
+
+namespace fv::corba {
+
+/// The OU a client certificate carries to store into the World Model
+/// (scripts/make-certs sequencer=world-model-writer).
+constexpr const char* kWorldModelWriter = "world-model-writer";
+
+struct Caller {
+  std::string subject;             ///< "CN=hmi,OU=world-model-reader,O=friend-vision"; empty: no certificate
+  std::vector<std::string> units;  ///< the subject's OUs: the roles
+};
+
+/// Keeps the caller of the call `handle` dispatches for this thread while
+/// it lives. A call in process, or over a connection without a verified
+/// certificate, has no caller.
+class CallerScope {
+ public:
+  explicit CallerScope(omniCallHandle& handle);
+  ~CallerScope();
+  CallerScope(const CallerScope&) = delete;
+  CallerScope& operator=(const CallerScope&) = delete;
+};
+
+/// The caller of the call this thread is running, if it is certified.
+const std::optional<Caller>& currentCaller();
+
+/// Why the current caller may not do `operation`, which needs `role`; ""
+/// when it may.
+std::string refusalOf(const std::string& operation, const std::string& role);
+
+}  // namespace fv::corba
