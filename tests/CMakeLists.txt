@@ -76,3 +76,8 @@ add_dependencies(test_demo friend-vision)
 fv_test(test_cross_host)
 target_link_libraries(test_cross_host PRIVATE fv_worldmodel)
 add_dependencies(test_cross_host friend-vision)
+# Who may call (issue 11): serve over SSL with certificates of scripts/make-certs; needs openssl.
+fv_test(test_ssl)
+target_link_libraries(test_ssl PRIVATE fv_worldmodel)
+target_compile_definitions(test_ssl PRIVATE FV_MAKE_CERTS="${PROJECT_SOURCE_DIR}/scripts/make-certs")
+add_dependencies(test_ssl friend-vision)

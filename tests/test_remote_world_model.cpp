@@ -10,6 +10,7 @@
 
 #include "client/local_processes.hpp"
 #include "cli_runner.hpp"
+#include "looks.hpp"
 #include "server/idl_conversions.hpp"
 #include "server/orb_runtime.hpp"
 #include "skills/object_features.hpp"
@@ -22,36 +23,7 @@ namespace {
 
 namespace V = ::FRIEND::Vision;
 using namespace std::chrono_literals;
-
-/// smarties.png segmented in process, as one look into the "tray": the
-/// ROI is the whole photo, its first object classified "cup".
-V::Look smartiesLook() {
-  const cv::Mat image = test::sampleImage("smarties.png");
-  const cv::Rect whole({0, 0}, image.size());
-  const Segmentation seg = segment(image, whole);
-  V::Look look;
-  look.stamp = corba::toIdl(std::chrono::system_clock::now());
-  look.source = "test";
-  look.calibrationId = "";
-  look.width = image.cols;
-  look.height = image.rows;
-  look.region.box = corba::toIdl(whole);
-  look.region.source = V::FROM_CONTAINER;
-  look.region.container = "tray";
-  look.region.corners.length(4);
-  const V::Point2 corners[4] = {{0, 0}, {412, 0}, {412, 355}, {0, 355}};
-  for (CORBA::ULong k = 0; k < 4; ++k) look.region.corners[k] = corners[k];
-  look.region.inliers = 40;
-  look.region.confidence = 0.9;
-  look.region.iterations = 0;
-  look.segmented = corba::toIdl(seg);
-  const std::vector<ObjectFeatures> features = planarFeatures(seg);
-  look.features.length(static_cast<CORBA::ULong>(features.size()));
-  for (std::size_t k = 0; k < features.size(); ++k) look.features[k] = corba::toIdl(features[k]);
-  look.classes.length(1);
-  look.classes[0] = "cup";
-  return look;
-}
+using test::smartiesLook;
 
 class RemoteWorldModel : public testing::Test {
  protected:
