@@ -176,6 +176,24 @@ TEST_F(Ssl, AWriterStoresAndTheHmiFindsItOverSsl) {
   EXPECT_EQ(r.out.rfind("an orange cup is in the tray, seen ", 0), 0u) << r.out;
 }
 
+TEST_F(Ssl, TheSequencerRunsAScenarioOverSsl) {
+  const test::CliRun r = served->cli("run serve-a-drink --naming " + served->address() + " --db " +
+                                     (served->scratch() / "run.db").string() + " --tls-ca " + file("project/ca.pem") +
+                                     " --tls-cert " + file("project/sequencer.pem"));
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find(" succeeded; World Model: "), std::string::npos) << r.out;
+}
+
+TEST_F(Ssl, AClientCertificateCannotPoseAsAServer) {
+  // An HMI's certificate has no serverAuth: a server started with it is
+  // not believed by the clients, whatever it serves.
+  test::ServedSkills impostor("ssl-impostor", {"--skills", "WorldModel", "--db", file("impostor.db"), "--tls-ca",
+                                               file("project/ca.pem"), "--tls-cert", file("project/hmi.pem")});
+  ASSERT_TRUE(impostor.ready());
+  EXPECT_EQ(inClient(impostor.address(), tls("project/ca.pem", "project/sequencer.pem"), cupsSeen),
+            "TRANSIENT TRANSIENT_ConnectFailed");
+}
+
 TEST_F(Ssl, AClientWithoutACertificateIsRefused) {
   // No SSL at all: the reference has no plain TCP address to call.
   EXPECT_EQ(client({}, acquireFrame), "TRANSIENT TRANSIENT_ConnectFailed");
