@@ -46,11 +46,9 @@ std::optional<Caller> callerOf(omniCallHandle& handle) {
 
 }  // namespace
 
-CallerScope::CallerScope(omniCallHandle& handle) { current = callerOf(handle); }
+CallerScope::CallerScope(omniCallHandle& handle) : outer_(std::move(current)) { current = callerOf(handle); }
 
-CallerScope::~CallerScope() { current.reset(); }
-
-const std::optional<Caller>& currentCaller() { return current; }
+CallerScope::~CallerScope() { current = std::move(outer_); }
 
 std::string refusalOf(const std::string& operation, const std::string& role) {
   if (!current) return operation + " needs a client certificate with OU=" + role + "; the caller presented none";

@@ -16,23 +16,24 @@ namespace fv::corba {
 constexpr const char* kWorldModelWriter = "world-model-writer";
 
 struct Caller {
-  std::string subject;             ///< "CN=hmi,OU=world-model-reader,O=friend-vision"; empty: no certificate
+  std::string subject;             ///< of its verified certificate: "CN=hmi,OU=world-model-reader,O=friend-vision"
   std::vector<std::string> units;  ///< the subject's OUs: the roles
 };
 
 /// Keeps the caller of the call `handle` dispatches for this thread while
-/// it lives. A call in process, or over a connection without a verified
-/// certificate, has no caller.
+/// it lives, and the one before it after (a call in process dispatches
+/// inside another's upcall). A call in process, or over a connection
+/// without a verified certificate, has no caller.
 class CallerScope {
  public:
   explicit CallerScope(omniCallHandle& handle);
   ~CallerScope();
   CallerScope(const CallerScope&) = delete;
   CallerScope& operator=(const CallerScope&) = delete;
-};
 
-/// The caller of the call this thread is running, if it is certified.
-const std::optional<Caller>& currentCaller();
+ private:
+  std::optional<Caller> outer_;
+};
 
 /// Why the current caller may not do `operation`, which needs `role`; ""
 /// when it may.

@@ -47,12 +47,13 @@ auto retryOnDeadConnection(Call&& call) -> decltype(call()) {
 
 }  // namespace
 
+namespace {
+
+/// The endpoint `config` listens on (see OrbConfig::endpoint).
 std::string listenEndpoint(const OrbConfig& config) {
   if (!config.endpoint.empty()) return config.endpoint;
   return config.tls.enabled() ? "giop:ssl:127.0.0.1:" : "giop:tcp:127.0.0.1:";
 }
-
-namespace {
 
 /// With TLS the only endpoint is an SSL one: a second, plain one would
 /// take any caller, certificate or not.

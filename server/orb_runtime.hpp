@@ -41,9 +41,6 @@ struct OrbConfig {
   std::chrono::milliseconds rebindEvery{2000};
 };
 
-/// The endpoint `config` listens on (see OrbConfig::endpoint).
-std::string listenEndpoint(const OrbConfig& config);
-
 /// Initialises an ORB with `config` (one per process). Throws
 /// fv::InvalidInput for a malformed naming or endpoint string, a plain
 /// endpoint with TLS (callers without a certificate would get in there) or

@@ -155,8 +155,8 @@ CORBA::Boolean WorldModelServant::_dispatch(omniCallHandle& handle) {
 }
 
 V::StoredLook* WorldModelServant::storeLook(const V::Look& look) {
-  // Refused before the look is even read: a caller that may not store
-  // learns nothing about what a valid look would be.
+  // Checked first: a refused look is neither checked nor stored, and the
+  // caller is told which role it lacks, not what is wrong with its look.
   if (!writerRole_.empty())
     if (const std::string why = refusalOf("storeLook", writerRole_); !why.empty()) {
       std::cerr << "WorldModel: refused: " << why << "\n";

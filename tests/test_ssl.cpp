@@ -184,6 +184,24 @@ TEST_F(Ssl, TheSequencerRunsAScenarioOverSsl) {
   EXPECT_NE(r.out.find(" succeeded; World Model: "), std::string::npos) << r.out;
 }
 
+TEST_F(Ssl, SkillsInOtherProcessesCallEachOtherOverSsl) {
+  // DefineROI and the others fetch the held pair from AcquireStereo's
+  // process: a server is a client too, with its own certificate.
+  test::ServedSkills camera("ssl-camera", {"--skills", "AcquireStereo", "--tls-ca", file("project/ca.pem"),
+                                           "--tls-cert", file("project/server.pem")});
+  ASSERT_TRUE(camera.ready());
+  ChildProcess others({FV_CLI, "serve", "--naming", camera.address(), "--skills",
+                       "DefineROI,ClosedLoopSegment,ExtractFeatures", "--tls-ca", file("project/ca.pem"), "--tls-cert",
+                       file("project/server.pem")},
+                      (camera.scratch() / "others.log").string());
+  ASSERT_FALSE(others.waitForLine("READY", 60s).empty());
+  const test::CliRun r = camera.cli("run serve-a-drink --naming " + camera.address() + " --db " +
+                                    (camera.scratch() / "run.db").string() + " --tls-ca " + file("project/ca.pem") +
+                                    " --tls-cert " + file("project/sequencer.pem"));
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("container path: fridge at "), std::string::npos) << r.out;
+}
+
 TEST_F(Ssl, AClientCertificateCannotPoseAsAServer) {
   // An HMI's certificate has no serverAuth: a server started with it is
   // not believed by the clients, whatever it serves.
