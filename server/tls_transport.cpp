@@ -125,21 +125,7 @@ void logButSslDisabledNotice(const char* message) {
   std::fputs(message, stderr);
 }
 
-}  // namespace
-
-void configureTls(const TlsConfig& tls) {
-  if (!tls.enabled()) {
-    if (!tls.certFile.empty()) throw InvalidInput("--tls-cert needs --tls-ca, the CA its peers are checked against");
-    omniORB::setLogFunction(logButSslDisabledNotice);
-    return;
-  }
-  omniORB::setLogFunction(nullptr);
-  Store ca = loadCa(tls.caFile);
-  // Every process presents one: servers refuse callers without, and
-  // omniORB 4.2's SSL transport does not start without a key.
-  if (tls.certFile.empty())
-    throw InvalidInput("--tls-ca needs --tls-cert FILE, this process's certificate of the CA (scripts/make-certs)");
-  checkCertificate(tls, ca.get());
+void handToOmniOrb(const TlsConfig& tls) {
   sslContext::certificate_authority_file = keep(tls.caFile);
   sslContext::key_file = keep(tls.certFile);
   const char* password = std::getenv(kKeyPasswordVariable);
@@ -151,6 +137,25 @@ void configureTls(const TlsConfig& tls) {
   sslContext::verify_mode = SSL_VERIFY_PEER | SSL_VERIFY_FAIL_IF_NO_PEER_CERT;
   // The servants read the caller's certificate (server/caller_identity.hpp).
   sslContext::full_peerdetails = true;
+}
+
+}  // namespace
+
+void configureTls(const TlsConfig& tls) {
+  if (!tls.enabled()) {
+    if (!tls.certFile.empty()) throw InvalidInput("--tls-cert needs --tls-ca, the CA its peers are checked against");
+    // A log function replaces a trace file: leave a configured one alone.
+    if (!std::getenv("ORBtraceFile")) omniORB::setLogFunction(logButSslDisabledNotice);
+    return;
+  }
+  omniORB::setLogFunction(nullptr);
+  Store ca = loadCa(tls.caFile);
+  // Every process presents one: servers refuse callers without, and
+  // omniORB 4.2's SSL transport does not start without a key.
+  if (tls.certFile.empty())
+    throw InvalidInput("--tls-ca needs --tls-cert FILE, this process's certificate of the CA (scripts/make-certs)");
+  checkCertificate(tls, ca.get());
+  handToOmniOrb(tls);
 }
 
 std::vector<std::pair<std::string, std::string>> tlsOrbOptions(const std::string& naming) {

@@ -202,6 +202,18 @@ TEST_F(Ssl, SkillsInOtherProcessesCallEachOtherOverSsl) {
   EXPECT_NE(r.out.find("container path: fridge at "), std::string::npos) << r.out;
 }
 
+TEST_F(Ssl, ATlsClientCallsPlainTcpOnlyToTheNamingServicesAddress) {
+  // A plain server bound in the naming service (127.0.0.1) from another
+  // address (127.0.0.2, loopback too): a plain client calls it, a TLS one
+  // resolves its name over plain TCP but does not call it.
+  test::ServedSkills plain("ssl-plain", {"--skills", "WorldModel", "--db", file("plain.db"), "--endpoint",
+                                         "giop:tcp:127.0.0.2:"});
+  ASSERT_TRUE(plain.ready());
+  EXPECT_EQ(inClient(plain.address(), {}, cupsSeen), "cups 0");
+  EXPECT_EQ(inClient(plain.address(), tls("project/ca.pem", "project/sequencer.pem"), cupsSeen),
+            "TRANSIENT TRANSIENT_NoUsableProfile");
+}
+
 TEST_F(Ssl, AClientCertificateCannotPoseAsAServer) {
   // An HMI's certificate has no serverAuth: a server started with it is
   // not believed by the clients, whatever it serves.
