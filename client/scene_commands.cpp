@@ -53,7 +53,8 @@ void addSceneCommands(CLI::App& app) {
   ev->add_option("--root", evaluate->root, "first naming context")->capture_default_str();
   ev->add_option("--timeout-ms", evaluate->timeoutMs, "per skill call")->capture_default_str()->check(CLI::Range(1, 600000));
   addTlsOptions(*ev, evaluate->tls);
-  ev->get_option("--tls-ca")->needs(ev->get_option("--naming"));
+  // In process there is no ORB for them to configure.
+  for (const char* tls : {"--tls-ca", "--tls-cert"}) ev->get_option(tls)->needs(ev->get_option("--naming"));
   ev->callback([evaluate] { runEvaluate(*evaluate, std::cout); });
 }
 
