@@ -28,7 +28,7 @@ constexpr unsigned long long kMaxImagePixels = 8ull * 1024 * 1024;
 /// increments), a characteristic of at most 180 samples, blobs per object.
 constexpr unsigned kMaxObjects = 180;
 constexpr unsigned kMaxCharacteristic = 180;
-constexpr unsigned kMaxBlobsPerObject = 4096;
+constexpr unsigned kMaxBlobsPerObject = static_cast<unsigned>(kMaxBlobsAnObject);
 /// Names (containers, classes, colours, sources) and free text (reasons).
 constexpr unsigned kMaxNameBytes = 256;
 constexpr unsigned kMaxTextBytes = 4096;

@@ -254,6 +254,13 @@ void writeKeptMask(const Regions& regions, const std::vector<std::pair<int, int>
 
 }  // namespace
 
+int keptRegionCount(const Regions& regions, const BlobFilter& filter) {
+  const int keepFrom = filter.keepFrom(regions.largestArea());
+  int kept = 0;
+  for (int k = 1; k < regions.count(); ++k) kept += regions.stats.at<int>(k, cv::CC_STAT_AREA) >= keepFrom;
+  return kept;
+}
+
 std::vector<Blob> describeBlobs(const Regions& regions, const BlobFilter& filter, cv::Point offset,
                                 cv::Mat* keptMask) {
   if (filter.minArea < 1 || filter.noiseFraction < 0.0 || filter.noiseFraction > 1.0)

@@ -63,6 +63,10 @@ Regions labelRegionsInBox(const cv::Mat& inBox, const cv::Rect& box, const cv::S
 /// mask: from runs of `label` (CV_32S labels; `box` inside them).
 cv::Moments momentsOfLabel(const cv::Mat& labels, int label, const cv::Rect& box);
 
+/// How many of `regions` pass `filter`: the blobs describeBlobs would
+/// describe, counted from the labelling's stats alone.
+int keptRegionCount(const Regions& regions, const BlobFilter& filter);
+
 /// The regions that pass `filter`, described; see extractBlobs.
 std::vector<Blob> describeBlobs(const Regions& regions, const BlobFilter& filter,
                                 cv::Point offset = {}, cv::Mat* keptMask = nullptr);

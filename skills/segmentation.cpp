@@ -35,6 +35,19 @@ void validate(const SegmentationOptions& o) {
     throw InvalidInput("maximum uncertainty must be above 0, got " + std::to_string(o.maxUncertainty));
   if (!(o.maxRoiShare > 0.0 && o.maxRoiShare <= 1.0))
     throw InvalidInput("maximum ROI share must be in (0,1], got " + std::to_string(o.maxRoiShare));
+  if (o.maxBlobsPerObject < 1 || o.maxBlobsPerObject > kMaxBlobsAnObject)
+    throw InvalidInput("maximum blobs an object must be 1 to " + std::to_string(kMaxBlobsAnObject) + ", got " +
+                       std::to_string(o.maxBlobsPerObject));
+}
+
+/// The work bound (SegmentationOptions::maxBlobsPerObject): InvalidInput
+/// when the object of `interval` would have more than `limit` blobs.
+void requireBlobsWithin(const Regions& regions, const BlobFilter& filter, const HueInterval& interval, int limit) {
+  const int blobs = keptRegionCount(regions, filter);
+  if (blobs > limit)
+    throw InvalidInput("the ROI is too complex to segment: the object of " + toString(interval) + " has " +
+                       std::to_string(blobs) + " blobs, more than the limit of " + std::to_string(limit) +
+                       " an object");
 }
 
 std::int64_t countInside(const std::vector<std::int64_t>& histogram, const HueInterval& a,
@@ -63,14 +76,17 @@ cv::Mat thresholdCodes(const cv::Mat& codes, const HueInterval& interval) {
 }
 
 SegmentedObject makeObject(const cv::Mat& codes, const CharacteristicSample& sample,
-                           const BlobFilter& filter, const cv::Rect& roi, bool dropNoise) {
+                           const BlobFilter& filter, const cv::Rect& roi, bool dropNoise, int maxBlobs) {
   SegmentedObject object;
   object.increment = sample.increment;
   object.interval = sample.interval;
   object.uncertainty = sample.uncertainty;
   object.colour = colourName(sample.interval);
   const cv::Mat raw = thresholdCodes(codes, sample.interval);
-  object.blobs = extractBlobs(raw, filter, roi.tl(), dropNoise ? &object.mask : nullptr);
+  // extractBlobs in its two steps, the bound between them.
+  const Regions regions = labelRegions(raw);
+  requireBlobsWithin(regions, filter, sample.interval, maxBlobs);
+  object.blobs = describeBlobs(regions, filter, roi.tl(), dropNoise ? &object.mask : nullptr);
   if (!dropNoise) object.mask = raw;
   return object;
 }
@@ -649,7 +665,11 @@ void robustObjects(const cv::Mat& codes, const std::vector<std::int64_t>& histog
     const cv::Rect& box = boxes[k];
     regions[k] = labelRegionsInBox(box.empty() ? cv::Mat() : owner(box) == static_cast<int>(k), box, owner.size());
     verdict[k] = backgroundVerdict(regions[k], result.roi, options.maxRoiShare, roiPixels);
-    if (verdict[k].empty()) filter.largestArea = std::max(filter.largestArea, regions[k].largestArea());
+    if (!verdict[k].empty()) continue;
+    filter.largestArea = std::max(filter.largestArea, regions[k].largestArea());
+    // The work bound, as soon as a candidate is labelled: the regions of
+    // every candidate are held until rule 5 has seen them all.
+    requireBlobsWithin(regions[k], options.blobs, candidates[k].sample.interval, options.maxBlobsPerObject);
   }
   for (std::size_t k = 0; k < candidates.size(); ++k) {
     const CharacteristicSample& s = candidates[k].sample;
@@ -772,11 +792,12 @@ Segmentation segment(const cv::Mat& bgr, const cv::Rect& roi, const Segmentation
   switch (options.mode) {
     case SegmentationMode::Paper:
       for (int m : result.minima)
-        result.objects.push_back(makeObject(codes, result.characteristic[m], literal, roi, false));
+        result.objects.push_back(
+            makeObject(codes, result.characteristic[m], literal, roi, false, options.maxBlobsPerObject));
       break;
     case SegmentationMode::OpenLoop:
-      result.objects.push_back(makeObject(
-          codes, result.characteristic[openLoopIncrement(codes, spec)], literal, roi, false));
+      result.objects.push_back(makeObject(codes, result.characteristic[openLoopIncrement(codes, spec)], literal, roi,
+                                          false, options.maxBlobsPerObject));
       break;
     case SegmentationMode::Robust:
       robustObjects(codes, histogram, options, result);

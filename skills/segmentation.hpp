@@ -26,6 +26,11 @@ namespace fv {
 
 enum class SegmentationMode { Robust, Paper, OpenLoop };
 
+/// The most blobs a segmented object may have: what a Segmentation carries
+/// over the IDL (server/idl_conversions.hpp), so an answer never holds an
+/// object that its caller would have to refuse.
+constexpr int kMaxBlobsAnObject = 4096;
+
 /// "robust", "paper" or "open-loop".
 const char* toString(SegmentationMode mode);
 
@@ -61,6 +66,16 @@ struct SegmentationOptions {
   /// more than this share of its pixels is background (one reaching all
   /// four sides always is); an object inside the ROI may fill it.
   double maxRoiShare = 0.5;
+  /// The work bound of a legal but expensive crop (every mode): an object
+  /// (in robust mode, a candidate not judged background) whose pixels form
+  /// more blobs than this is refused with InvalidInput ("too complex",
+  /// naming the limit) as soon as its regions are labelled, before any is
+  /// described, and nothing after it is computed. A crop of
+  /// noise gives thousands an object (a 2800x2800 crop of 8x8 tiles of
+  /// random colour: 8400 in paper mode, which took 14 s and 1.4 GB); every
+  /// scene, photo and random image of test_segmentation_exact stays under
+  /// it (their digests are unchanged).
+  int maxBlobsPerObject = kMaxBlobsAnObject;
 };
 
 /// One object: one interval, its mask and its blobs.

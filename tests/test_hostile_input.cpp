@@ -17,6 +17,8 @@
 #include <thread>
 #include <vector>
 
+#include <opencv2/imgproc.hpp>
+
 #include "served_skills.hpp"
 #include "server/idl_conversions.hpp"
 #include "test_support.hpp"
@@ -34,6 +36,24 @@ double residentMiB(pid_t pid) {
   for (std::string line; std::getline(status, line);)
     if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
   return 0.0;
+}
+
+/// Peak resident memory of `pid` so far (VmHWM), MiB.
+double peakResidentMiB(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  return 0.0;
+}
+
+/// A `side` x `side` BGR image of 8x8 tiles of random colour: legal, but
+/// thousands of blobs for every hue interval (the expensive crop of issue 11).
+cv::Mat tiledNoise(int side) {
+  cv::Mat tiles((side + 7) / 8, (side + 7) / 8, CV_8UC3);
+  cv::RNG(11).fill(tiles, cv::RNG::UNIFORM, 0, 256);
+  cv::Mat image;
+  cv::resize(tiles, image, tiles.size() * 8, 0, 0, cv::INTER_NEAREST);
+  return image(cv::Rect(0, 0, side, side)).clone();
 }
 
 /// Threads of `pid`.
@@ -227,6 +247,34 @@ TEST_F(HostileInput, ConnectionsDoNotEachGetAThreadPastTheLimit) {
   EXPECT_LE(during - before, 64 + 32) << before << " threads before, " << during << " with 200 connections";
   RecordProperty("threads_with_200_connections", during - before);
   EXPECT_GE(during - before, 32) << "the connections were not served at all";
+}
+
+TEST_F(HostileInput, ACropOfThousandsOfBlobsAnObjectIsRefusedAsTooComplexWithinBoundedMemory) {
+  V::ClosedLoopSegment_var segment = skill<V::ClosedLoopSegment>("ClosedLoopSegment");
+  const cv::Mat noise = tiledNoise(2800);  // 7.8 Mpx, under the 8 Mpx limit
+  const V::ImageInput crop = corba::inlineImage(noise);
+  const V::Rect region = corba::toIdl(cv::Rect({0, 0}, noise.size()));
+  const double before = residentMiB(server().pid()), peakBefore = peakResidentMiB(server().pid());
+  for (const V::SegmentationMode mode : {V::PAPER, V::ROBUST}) {
+    try {
+      V::Segmentation_var never = segment->segment(crop, region, {mode, 20, false, {0, 0}});
+      ADD_FAILURE() << "expected InvalidArgument: too complex";
+    } catch (const V::InvalidArgument& e) {
+      const std::string reason = e.reason.in();
+      EXPECT_EQ(reason.rfind("the ROI is too complex to segment: the object of [", 0), 0u) << reason;
+      EXPECT_NE(reason.find(" blobs, more than the limit of 4096 an object"), std::string::npos) << reason;
+    }
+    EXPECT_EQ(segment->state(), V::IDLE);
+  }
+  // Without the bound, paper mode described 30 objects of 8400 blobs each
+  // (1.4 GB in process). The crop (23.5 MB), its hue codes, one labelling
+  // (31 MB of labels and its runs) and robust mode's candidates' regions
+  // are what may be held at once.
+  const double peakGrowth = peakResidentMiB(server().pid()) - std::max(peakBefore, before);
+  EXPECT_LT(peakGrowth, 512.0) << "serve's peak memory grew by " << peakGrowth << " MiB";
+  EXPECT_LT(residentMiB(server().pid()) - before, 128.0) << "serve's memory stayed up";
+  RecordProperty("peak_growth_mib", std::to_string(peakGrowth));
+  EXPECT_TRUE(server().running());
 }
 
 TEST_F(HostileInput, AfterAllOfItTheServerStillAnswersAGoodCall) {
