@@ -6,6 +6,7 @@
 
 #include "skills/data_paths.hpp"
 #include "skills/errors.hpp"
+#include "skills/object_features.hpp"
 
 namespace fv {
 namespace {
@@ -137,6 +138,14 @@ std::string scenarioPath(const std::string& nameOrPath) {
   for (const auto& entry : fs::directory_iterator(folder))
     if (entry.path().extension() == ".json") known += (known.empty() ? "" : ", ") + entry.path().stem().string();
   throw InvalidInput("no scenario '" + nameOrPath + "' (shipped: " + known + ")");
+}
+
+std::string classOf(const ObjectFeatures& f, const std::vector<ObjectClass>& classes) {
+  for (const ObjectClass& c : classes) {
+    const double cm = !f.metric ? 0.0 : 100.0 * (c.measure == "length" ? f.metric->width : f.metric->height);
+    if (c.colour == f.colour && cm >= c.minCm && cm <= c.maxCm) return c.name;
+  }
+  return "";
 }
 
 }  // namespace fv

@@ -41,6 +41,11 @@ struct ObjectClass {
   double minCm = 0, maxCm = 0;
 };
 
+struct ObjectFeatures;
+/// The first of `classes` whose colour and size range fit `f`, "" for none
+/// (the Sequencer's classify, and the load benchmark's Sequencer-like clients).
+std::string classOf(const ObjectFeatures& f, const std::vector<ObjectClass>& classes);
+
 struct Scenario {
   std::string name, description, file;
   std::vector<ObjectClass> classes;

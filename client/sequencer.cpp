@@ -36,11 +36,6 @@ std::string param(const Operation& op, const char* key, const std::string& fallb
   return op.params.value(key, fallback);
 }
 
-double sizeCm(const ObjectFeatures& f, const std::string& measure) {
-  if (!f.metric) return 0.0;
-  return 100.0 * (measure == "length" ? f.metric->width : f.metric->height);
-}
-
 std::string fixed(double v, int digits) {
   std::ostringstream s;
   s << std::fixed << std::setprecision(digits) << v;
@@ -235,15 +230,6 @@ void featuresOperation(Step& s) {
   int measured = 0;
   for (const auto& f : s.board.features) measured += f.metric.has_value();
   s.said = std::to_string(s.board.features.size()) + " objects, " + std::to_string(measured) + " measured in 3D";
-}
-
-/// The first class of the scenario whose colour and size range fit.
-std::string classOf(const ObjectFeatures& f, const std::vector<ObjectClass>& classes) {
-  for (const ObjectClass& c : classes) {
-    const double cm = sizeCm(f, c.measure);
-    if (c.colour == f.colour && cm >= c.minCm && cm <= c.maxCm) return c.name;
-  }
-  return "";
 }
 
 void classify(Step& s) {

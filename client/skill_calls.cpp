@@ -135,6 +135,42 @@ std::vector<ObjectFeatures> extractFeatures(SkillDirectory& skills, const PairSo
   return out;
 }
 
+namespace {
+
+V::Look lookOf(const AcquiredPair& pair, const ContainerRoi& roi, const Segmentation& segmentation,
+               const std::vector<ObjectFeatures>& features, const std::vector<std::string>& classes) {
+  V::Look look;
+  look.stamp = corba::toIdl(pair.frame.stamp);
+  look.source = "AcquireStereo";
+  look.calibrationId = pair.frame.calibrationId.c_str();
+  look.width = static_cast<CORBA::ULong>(pair.pixels.size().width);
+  look.height = static_cast<CORBA::ULong>(pair.pixels.size().height);
+  look.region = corba::toIdl(roi);
+  look.segmented = corba::toIdl(segmentation);
+  look.features.length(static_cast<CORBA::ULong>(features.size()));
+  for (std::size_t k = 0; k < features.size(); ++k) look.features[k] = corba::toIdl(features[k]);
+  look.classes.length(static_cast<CORBA::ULong>(classes.size()));
+  for (std::size_t k = 0; k < classes.size(); ++k) look.classes[k] = classes[k].c_str();
+  return look;
+}
+
+}  // namespace
+
+StoredLook storeLook(SkillDirectory& skills, const AcquiredPair& pair, const ContainerRoi& roi,
+                     const Segmentation& segmentation, const std::vector<ObjectFeatures>& features,
+                     const std::vector<std::string>& classes, const CallBudget& budget) {
+  const V::Look look = lookOf(pair, roi, segmentation, features, classes);
+  V::StoredLook_var ids = skills.call<V::WorldModel>(
+      "WorldModel", budget.timeoutMs, budget.attempts, [&](V::WorldModel_ptr w) { return w->storeLook(look); },
+      budget.onRetry);
+  StoredLook out;
+  out.frame = ids->frame;
+  out.roi = ids->roi;
+  out.segmentation.segmentation = ids->segmentation;
+  for (CORBA::ULong k = 0; k < ids->objects.length(); ++k) out.segmentation.objects.push_back(ids->objects[k]);
+  return out;
+}
+
 FrameRecord frameRecordOf(const StereoFrame& frame, const cv::Size& size, const std::string& source) {
   FrameRecord record;
   record.stamp = toSeconds(frame.stamp);

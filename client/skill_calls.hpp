@@ -95,6 +95,15 @@ struct ClickRoi {
 };
 ClickRoi clickRoi(SkillDirectory& skills, const PairSource& pair, int x, int y, const CallBudget& budget);
 
+/// One look into the container of `roi`, stored by the World Model servant
+/// in one transaction (a Sequencer on a host without the World Model's
+/// file): the pair's facts, the ROI, its segmentation, and per object its
+/// features and class ("" unclassified; either list may be shorter). The
+/// row ids the look got.
+StoredLook storeLook(SkillDirectory& skills, const AcquiredPair& pair, const ContainerRoi& roi,
+                     const Segmentation& segmentation, const std::vector<ObjectFeatures>& features,
+                     const std::vector<std::string>& classes, const CallBudget& budget);
+
 /// The World Model's record of a pair of `size` taken by `source` (e.g.
 /// "AcquireStereo").
 FrameRecord frameRecordOf(const StereoFrame& frame, const cv::Size& size, const std::string& source);

@@ -29,8 +29,12 @@ CORBA::Object_ptr SkillDirectory::resolve(const std::string& skill) {
 void SkillDirectory::rethrowUserException(const CORBA::UserException& e) {
   if (const auto* x = V::InvalidArgument::_downcast(&e)) throw InvalidInput(x->reason.in());
   if (const auto* x = V::NotFound::_downcast(&e)) throw NotFound(x->reason.in());
-  if (const auto* x = V::CameraFailure::_downcast(&e)) throw RuntimeFailure(std::string("camera: ") + x->reason.in());
-  if (const auto* x = V::SkillBusy::_downcast(&e)) throw RuntimeFailure(std::string("busy: ") + x->reason.in());
+  if (const auto* x = V::CameraFailure::_downcast(&e))
+    throw SkillFailure("CameraFailure", std::string("camera: ") + x->reason.in());
+  if (const auto* x = V::SkillBusy::_downcast(&e)) throw SkillFailure("SkillBusy", std::string("busy: ") + x->reason.in());
+  if (const auto* x = V::FrameGone::_downcast(&e)) throw SkillFailure("FrameGone", std::string("frame gone: ") + x->reason.in());
+  if (const auto* x = V::StoreFailed::_downcast(&e))
+    throw SkillFailure("StoreFailed", std::string("store failed: ") + x->reason.in());
   throw RuntimeFailure(std::string("the skill raised ") + e._name());
 }
 

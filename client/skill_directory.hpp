@@ -26,6 +26,31 @@ class OperationTimeout : public RuntimeFailure {
   using RuntimeFailure::RuntimeFailure;
 };
 
+/// A skill's typed answer that is a run-time failure, not bad input
+/// (SkillBusy, CameraFailure, FrameGone, StoreFailed): `type()` names the
+/// IDL exception, so that a caller can tell them apart (the load benchmark
+/// counts each kind); the Sequencer treats them all as a failure event.
+class SkillFailure : public RuntimeFailure {
+ public:
+  SkillFailure(std::string type, const std::string& what) : RuntimeFailure(what), type_(std::move(type)) {}
+  const std::string& type() const { return type_; }
+
+ private:
+  std::string type_;
+};
+
+/// A CORBA system exception that is neither a timeout nor a connection
+/// fault (INTERNAL, NO_MEMORY, BAD_PARAM, MARSHAL, ...): no typed answer.
+class SystemFailure : public RuntimeFailure {
+ public:
+  explicit SystemFailure(std::string name)
+      : RuntimeFailure("the skill failed: " + name), name_(std::move(name)) {}
+  const std::string& name() const { return name_; }
+
+ private:
+  std::string name_;
+};
+
 class SkillDirectory {
  public:
   SkillDirectory(CORBA::ORB_ptr orb, std::string root);
@@ -34,7 +59,8 @@ class SkillDirectory {
   /// Connection faults: re-resolve and retry up to `attempts` times with a
   /// growing pause, then RuntimeFailure. TIMEOUT: OperationTimeout. The
   /// skill's own exceptions become InvalidInput (InvalidArgument), NotFound,
-  /// RuntimeFailure (CameraFailure, SkillBusy), with their reasons.
+  /// SkillFailure (CameraFailure, SkillBusy, FrameGone, StoreFailed), with
+  /// their reasons; other system exceptions SystemFailure.
   /// `onRetry` is told of each retry, for the event log.
   template <class T, class Call>
   auto call(const std::string& skill, int timeoutMs, int attempts, Call&& call,
@@ -77,7 +103,7 @@ class SkillDirectory {
     } catch (const CORBA::UserException& e) {
       rethrowUserException(e);
     } catch (const CORBA::SystemException& e) {
-      throw RuntimeFailure(std::string("the skill failed: ") + e._name());
+      throw SystemFailure(e._name());
     }
   }
   [[noreturn]] static void rethrowUserException(const CORBA::UserException& e);
