@@ -43,3 +43,13 @@ target_link_libraries(fv_bench_cross_host PRIVATE fv_client)
 target_compile_definitions(fv_bench_cross_host PRIVATE FV_CLI="$<TARGET_FILE:friend-vision>")
 add_dependencies(fv_bench_cross_host friend-vision)
 set_target_properties(fv_bench_cross_host PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# Load (issue 11): Sequencer-like and HMI-like client processes against one
+# serve on loopback for a bounded time (docs/results.md, "Load"); tests/test_load
+# runs it briefly. By hand,
+#   build/fv_bench_load --sequencers 2 --hmis 2 --seconds 20
+add_executable(fv_bench_load bench_load.cpp load_clients.cpp)
+target_link_libraries(fv_bench_load PRIVATE fv_client)
+target_compile_definitions(fv_bench_load PRIVATE FV_CLI="$<TARGET_FILE:friend-vision>")
+add_dependencies(fv_bench_load friend-vision)
+set_target_properties(fv_bench_load PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

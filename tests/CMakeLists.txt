@@ -76,3 +76,15 @@ add_dependencies(test_demo friend-vision)
 fv_test(test_cross_host)
 target_link_libraries(test_cross_host PRIVATE fv_worldmodel)
 add_dependencies(test_cross_host friend-vision)
+# Load (issue 11): runs the load benchmark briefly and checks its report and World Model.
+# One ctest entry for the whole executable: its tests share one 11 s load
+# (discovered one by one, each would run a load of its own).
+if(FV_BUILD_BENCH)
+  add_executable(test_load test_load.cpp)
+  target_link_libraries(test_load PRIVATE fv_client fv_worldmodel GTest::gtest_main)
+  target_compile_definitions(test_load PRIVATE FV_LOAD="$<TARGET_FILE:fv_bench_load>" FV_CLI="$<TARGET_FILE:friend-vision>"
+    FV_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
+  add_dependencies(test_load fv_bench_load friend-vision)
+  add_test(NAME Load COMMAND test_load)
+  set_tests_properties(Load PROPERTIES TIMEOUT 300)
+endif()

@@ -1,0 +1,143 @@
+#include "bench/load_clients.hpp"
+
+#include <chrono>
+#include <optional>
+#include <stdexcept>
+#include <thread>
+
+#include "client/scenario.hpp"
+#include "client/skill_calls.hpp"
+#include "client/skill_directory.hpp"
+#include "idl/friend_vision.hh"
+#include "server/idl_conversions.hpp"
+
+namespace fv::load {
+namespace {
+
+namespace V = ::FRIEND::Vision;
+using Clock = std::chrono::steady_clock;
+
+const char* const kContainer = "fridge";
+/// An HMI takes a new pair after showing this many images of one.
+constexpr int kImagesPerPair = 5;
+
+/// The client's clock: which tallies a call goes to, and when to stop.
+class Schedule {
+ public:
+  Schedule(const ClientPlan& plan, ClientReport& report)
+      : start_(Clock::now()), plan_(plan), report_(report) {}
+  bool running() const { return elapsed() < plan_.warmupSeconds + plan_.seconds; }
+  OpTally& op(const std::string& name) {
+    return (elapsed() < plan_.warmupSeconds ? report_.warmup : report_.measured)[name];
+  }
+
+ private:
+  double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+  Clock::time_point start_;
+  const ClientPlan& plan_;
+  ClientReport& report_;
+};
+
+/// A short pause after a SkillBusy acquire, as a Sequencer's retry makes:
+/// without it a refused client spins on the camera.
+void backOff() { std::this_thread::sleep_for(std::chrono::milliseconds(2)); }
+
+/// One monitor cycle; stops at the first call that did not answer.
+void sequencerCycle(SkillDirectory& skills, const CallBudget& budget, const Scenario& scenario, Schedule& at,
+                    ClientReport& report) {
+  std::optional<AcquiredPair> pair;
+  if (!at.op("acquire").run([&] { pair = acquirePair(skills, budget); })) return backOff();
+  ContainerRoi roi;
+  if (!at.op("fromContainer").run([&] { roi = containerRoi(skills, pair->pixels, pair->geometry, kContainer, budget); }))
+    return;
+  Segmentation seg;
+  if (!at.op("segment").run([&] { seg = segmentRoi(skills, pair->pixels, roi.rect, SegmentationOptions{}, budget); }))
+    return;
+  std::vector<ObjectFeatures> features;
+  if (!at.op("extract").run([&] { features = extractFeatures(skills, pair->pixels, pair->geometry, seg, budget); }))
+    return;
+  std::vector<std::string> classes;
+  for (const ObjectFeatures& f : features) classes.push_back(classOf(f, scenario.classes));
+  if (at.op("storeLook").run([&] { storeLook(skills, *pair, roi, seg, features, classes, budget); }))
+    ++report.storedLooks;
+}
+
+void runSequencer(SkillDirectory& skills, const CallBudget& budget, Schedule& at, ClientReport& report) {
+  const Scenario scenario = loadScenario(scenarioPath("serve-a-drink"));  // its object classes
+  while (at.running()) sequencerCycle(skills, budget, scenario, at, report);
+}
+
+/// The whole left image of the held pair, as an HMI shows it.
+void showLeftImage(SkillDirectory& skills, const CallBudget& budget, const AcquiredPair& pair) {
+  const V::FrameRef& frame = pair.pixels.heldInfo()->frame;
+  const V::Rect whole = corba::toIdl(cv::Rect({0, 0}, pair.pixels.size()));
+  V::Image_var image = skills.call<V::AcquireStereo>(
+      "AcquireStereo", budget.timeoutMs, budget.attempts,
+      [&](V::AcquireStereo_ptr s) { return s->pixels(frame, V::LEFT, whole, V::BGR8); });
+  if (image->data.length() != 3ull * image->width * image->height)
+    throw std::runtime_error("pixels() answered " + std::to_string(image->data.length()) + " bytes for " +
+                             std::to_string(image->width) + "x" + std::to_string(image->height) + " BGR8");
+}
+
+void askWorldModel(SkillDirectory& skills, const CallBudget& budget, Schedule& at) {
+  at.op("latestInContainer").run([&] {
+    V::StoredObjects_var found = skills.call<V::WorldModel>(
+        "WorldModel", budget.timeoutMs, budget.attempts,
+        [&](V::WorldModel_ptr w) { return w->latestInContainer(kContainer, "", 10); });
+  });
+  at.op("latestOfClass").run([&] {
+    V::StoredObjects_var found = skills.call<V::WorldModel>(
+        "WorldModel", budget.timeoutMs, budget.attempts,
+        [&](V::WorldModel_ptr w) { return w->latestOfClass("bottle", 10); });
+  });
+}
+
+void runHmi(SkillDirectory& skills, const CallBudget& budget, Schedule& at) {
+  std::optional<AcquiredPair> held;
+  int shown = 0;
+  while (at.running()) {
+    if (!held || shown == kImagesPerPair) {
+      shown = 0;
+      if (!at.op("acquire").run([&] { held = acquirePair(skills, budget); })) {
+        held.reset();
+        backOff();
+        continue;
+      }
+    }
+    // A pair that left the ring (FrameGone) is replaced by the next one.
+    if (!at.op("pixels").run([&] { showLeftImage(skills, budget, *held); })) held.reset();
+    ++shown;
+    askWorldModel(skills, budget, at);
+  }
+}
+
+}  // namespace
+
+ClientReport runClient(const ClientPlan& plan) {
+  if (plan.role != "sequencer" && plan.role != "hmi")
+    throw InvalidInput("a load client is a sequencer or an hmi, not '" + plan.role + "'");
+  ClientReport report;
+  report.role = plan.role;
+  withSkills(plan.naming, "FRIEND", "fv_bench_load", [&](SkillDirectory& skills) {
+    const CallBudget budget{plan.timeoutMs, 1, {}};
+    Schedule at(plan, report);
+    if (plan.role == "sequencer") runSequencer(skills, budget, at, report);
+    else runHmi(skills, budget, at);
+  });
+  return report;
+}
+
+nlohmann::json toJson(const ClientReport& r) {
+  return {{"role", r.role}, {"warmup", r.warmup}, {"measured", r.measured}, {"stored_looks", r.storedLooks}};
+}
+
+ClientReport clientReportOf(const nlohmann::json& j) {
+  ClientReport r;
+  r.role = j.at("role").get<std::string>();
+  r.warmup = j.at("warmup").get<Tallies>();
+  r.measured = j.at("measured").get<Tallies>();
+  r.storedLooks = j.at("stored_looks").get<long>();
+  return r;
+}
+
+}  // namespace fv::load
