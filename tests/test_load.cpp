@@ -3,11 +3,13 @@
 // benchmark itself (build/fv_bench_load --json: one home for the load; this
 // test reads its report and the World Model file it leaves). Asserted:
 // every call answered or ended by a typed error, every call accounted,
-// serve alive at the end with its memory flat after the warm-up, and the
+// serve alive at the end with its memory flat after the warm-up (glibc's
+// mmap threshold fixed, so that only a leak moves it), and the
 // World Model holding exactly the looks whose storeLook answered. No
 // timing is asserted: the speed under load is in docs/results.md.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -24,19 +26,24 @@ namespace {
 using namespace std::chrono_literals;
 
 /// RSS growth of serve from the end of the warm-up to the end of the load
-/// that still counts as flat. What varies without a leak: glibc's arenas
-/// keep freed blocks, and which of serve's threads serves which connection
-/// (a thread each) decides which arena a call's transient buffers land in;
-/// up to 4 connections here, each call's transients a few MiB (a 2.4 MB
-/// pixels() reply, a 1 MB ROI crop, its hue codes and masks). A leak of
-/// one look's transients per cycle (about 1 MB; some 100-300 cycles in the
-/// 8 s) or of one held pair per acquire (4.7 MB) is far above it.
-constexpr double kFlatMiB = 48.0;
+/// that still counts as flat. serve runs with glibc's mmap threshold fixed
+/// at 128 kB (MALLOC_MMAP_THRESHOLD_, inherited through the benchmark):
+/// with the default, glibc raises the threshold after the first large
+/// free, so the 2.4 MB pixels() replies and 1 MB crops of up to 13 threads
+/// come from arenas that keep what they grew to, and RSS creeps from 224 to
+/// 257 MiB over a minute's load and levels off (docs/results.md, "Load");
+/// with it fixed, every such buffer is unmapped when freed and RSS stayed
+/// within 126..136 MiB over 40 s. Then only a leak moves it: one of a
+/// look's ~1 MB transients per cycle (150-300 cycles in the 8 s) or of a
+/// held pair per acquire (4.7 MB) is far above the bound, which is three
+/// times the swing seen without one.
+constexpr double kFlatMiB = 32.0;
 
 class Load : public testing::Test {
  protected:
   static void SetUpTestSuite() {
     scratch = new test::ScratchDir("load");
+    ::setenv("MALLOC_MMAP_THRESHOLD_", "131072", 1);  // for serve, see kFlatMiB
     ChildProcess bench({FV_LOAD, "--sequencers", "2", "--hmis", "2", "--seconds", "8", "--warmup", "3", "--json",
                         "--dir", (scratch->path() / "run").string()},
                        (scratch->path() / "bench.log").string());
