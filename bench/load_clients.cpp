@@ -46,7 +46,10 @@ void backOff() { std::this_thread::sleep_for(std::chrono::milliseconds(2)); }
 void sequencerCycle(SkillDirectory& skills, const CallBudget& budget, const Scenario& scenario, Schedule& at,
                     ClientReport& report) {
   std::optional<AcquiredPair> pair;
-  if (!at.op("acquire").run([&] { pair = acquirePair(skills, budget); })) return backOff();
+  if (!at.op("acquire").run([&] { pair = acquirePair(skills, budget); })) {
+    backOff();
+    return;
+  }
   ContainerRoi roi;
   if (!at.op("fromContainer").run([&] { roi = containerRoi(skills, pair->pixels, pair->geometry, kContainer, budget); }))
     return;
