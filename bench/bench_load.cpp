@@ -16,7 +16,7 @@
 // World Model's file holds. --json prints the same as one JSON object
 // (tests/test_load.cpp reads it).
 //
-//   build/fv_bench_load [--sequencers N] [--hmis M] [--seconds S] [--warmup W] [--json] [--dir DIR]
+//   build/fv_bench_load [--sequencers N] [--hmis M] [--seconds S] [--warmup W] [--frames F] [--json] [--dir DIR]
 #include <unistd.h>
 
 #include <atomic>
@@ -52,6 +52,7 @@ struct LoadPlan {
   int sequencers = 2, hmis = 2;
   double seconds = 20, warmup = 5;
   int timeoutMs = 30000;
+  int frames = 0;  ///< serve's ring of held pairs (--frames), 0: serve's default
   bool json = false;
   std::string dir;  ///< kept when given; else a temporary folder, removed
 };
@@ -168,7 +169,7 @@ class LoadRun {
 
   nlohmann::json run() {
     fv::NamingService naming(dir_ / "names");
-    fv::ChildProcess serve({FV_CLI, "serve", "--naming", naming.address(), "--db", db()}, (dir_ / "serve.log").string());
+    fv::ChildProcess serve(serveArgs(naming.address()), (dir_ / "serve.log").string());
     if (serve.waitForLine("READY", 120s).empty())
       throw std::runtime_error("friend-vision serve did not start; see " + (dir_ / "serve.log").string());
     const Sample before = readStatus(serve.pid(), 0);
@@ -196,6 +197,12 @@ class LoadRun {
     return tmpl;
   }
   std::string db() const { return (dir_ / "world.db").string(); }
+
+  std::vector<std::string> serveArgs(const std::string& naming) const {
+    std::vector<std::string> args{FV_CLI, "serve", "--naming", naming, "--db", db()};
+    if (plan_.frames > 0) args.insert(args.end(), {"--frames", std::to_string(plan_.frames)});
+    return args;
+  }
 
   std::vector<std::string> clientArgs(const std::string& role, const std::string& naming) const {
     return {fs::read_symlink("/proc/self/exe").string(), "--role", role, "--naming", naming,
@@ -263,7 +270,7 @@ nlohmann::json LoadRun::report(const Merged& m, const ServeFigures& f, long inFi
                           {"untyped", untypedOf(all.errors)}}}};
     examples.insert(examples.end(), all.untypedExamples.begin(), all.untypedExamples.end());
   }
-  return {{"sequencers", plan_.sequencers}, {"hmis", plan_.hmis}, {"seconds", plan_.seconds},
+  return {{"sequencers", plan_.sequencers}, {"hmis", plan_.hmis}, {"seconds", plan_.seconds}, {"frames", plan_.frames},
           {"warmup_s", plan_.warmup}, {"clients", "processes"}, {"folder", dir_.string()},
           {"ops", ops}, {"untyped_examples", examples},
           {"serve", {{"pid", pid}, {"alive", f.alive}, {"before_load", sampleJson(f.beforeLoad)},
@@ -279,8 +286,11 @@ std::string errorsText(const nlohmann::json& errors) {
 }
 
 void printTable(const nlohmann::json& r) {
-  std::printf("load: %d sequencers, %d HMIs (processes of their own), %.0f s measured after %.0f s of warm-up\n\n",
-              r["sequencers"].get<int>(), r["hmis"].get<int>(), r["seconds"].get<double>(), r["warmup_s"].get<double>());
+  const int frames = r["frames"].get<int>();
+  std::printf("load: %d sequencers, %d HMIs (processes of their own), %.0f s measured after %.0f s of warm-up, "
+              "a ring of %s held pairs\n\n",
+              r["sequencers"].get<int>(), r["hmis"].get<int>(), r["seconds"].get<double>(), r["warmup_s"].get<double>(),
+              frames > 0 ? std::to_string(frames).c_str() : "serve's default");
   std::printf("| operation | calls | calls/s | p50 ms | p99 ms | max ms | errors (measured) | whole run: issued = answered + errors |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---|---|\n");
   for (const auto& [name, op] : r["ops"].items()) {
@@ -326,6 +336,7 @@ int main(int argc, char** argv) {
   app.add_option("--seconds", plan.seconds, "measured time, after the warm-up")->capture_default_str()->check(CLI::Range(1.0, 3600.0));
   app.add_option("--warmup", plan.warmup, "warm-up time")->capture_default_str()->check(CLI::Range(0.0, 600.0));
   app.add_option("--timeout-ms", plan.timeoutMs, "per call")->capture_default_str()->check(CLI::Range(100, 600000));
+  app.add_option("--frames", plan.frames, "serve's ring of held pairs (serve --frames; default: serve's)")->check(CLI::Range(1, 1024));
   app.add_flag("--json", plan.json, "print one JSON object");
   app.add_option("--dir", plan.dir, "folder for the World Model, logs (kept)");
   app.add_option("--role", client.role, "internal: run as one client (sequencer or hmi)");
