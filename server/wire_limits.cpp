@@ -3,8 +3,13 @@
 #include <string>
 
 #include "skills/errors.hpp"
+#include "skills/segmentation.hpp"
 
 namespace fv::corba {
+
+// What a segmentation the server makes may hold is what a caller may send.
+static_assert(WireLimits{}.maxBlobsPerObject == kMaxBlobsAnObject);
+
 namespace {
 WireLimits current;
 
