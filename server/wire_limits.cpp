@@ -8,7 +8,7 @@
 namespace fv::corba {
 
 // What a segmentation the server makes may hold is what a caller may send.
-static_assert(WireLimits{}.maxBlobsPerObject == kMaxBlobsAnObject);
+static_assert(static_cast<int>(WireLimits{}.maxBlobsPerObject) == kMaxBlobsAnObject);
 
 namespace {
 WireLimits current;
