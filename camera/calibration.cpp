@@ -1,5 +1,6 @@
 #include "camera/calibration.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -209,11 +210,26 @@ double needNumber(const cv::FileStorage& fs, const std::string& key, const std::
   return static_cast<double>(node);
 }
 
+/// OpenCV's longest distortion model (k1..k6, p1, p2, s1..s4, tx, ty).
+constexpr int kMaxDistortionCoefficients = 14;
+
 // rows x cols of doubles; cols 0 means "a row or column vector of any length".
 cv::Mat needMatrix(const cv::FileStorage& fs, const std::string& key, int rows, int cols,
                    const std::string& path) {
+  // The declared shape is checked before OpenCV reads the data: a matrix
+  // claiming millions of rows made the read take seconds (fuzz_calibration).
+  const cv::FileNode node = need(fs, key, path);
+  const int declaredRows = static_cast<int>(node["rows"]), declaredCols = static_cast<int>(node["cols"]);
+  const bool shapeOk = cols == 0 ? std::min(declaredRows, declaredCols) == 1 &&
+                                       std::max(declaredRows, declaredCols) <= kMaxDistortionCoefficients
+                                 : declaredRows == rows && declaredCols == cols;
+  if (!shapeOk)
+    throw InvalidInput("calibration file '" + path + "': key '" + key + "' must be a " +
+                       (cols == 0 ? "vector of at most " + std::to_string(kMaxDistortionCoefficients) + " values"
+                                  : std::to_string(rows) + "x" + std::to_string(cols) + " matrix") +
+                       ", it says " + std::to_string(declaredRows) + "x" + std::to_string(declaredCols));
   cv::Mat m;
-  need(fs, key, path) >> m;
+  node >> m;
   const bool vector = cols == 0 && !m.empty() && (m.rows == 1 || m.cols == 1);
   if (m.empty() || (!vector && (m.rows != rows || m.cols != cols))) {
     throw InvalidInput("calibration file '" + path + "': key '" + key + "' must be a " +

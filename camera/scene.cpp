@@ -218,7 +218,9 @@ Scene parseScene(const std::string& jsonText, const std::string& source) {
   json doc;
   try {
     doc = json::parse(jsonText);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // parse_error, and out_of_range for a number past a double (found by
+    // fuzz_scene: 6666666666666e666666).
     throw InvalidInput("scene file '" + source + "': expected JSON: " + e.what());
   }
   const Node root(doc, source, "");

@@ -149,7 +149,7 @@ TEST_F(CameraCalibration, LoadRejectsAMisshapenMatrix) {
   const std::string path = scratchFile("badq.yaml").string();
   fv::saveCalibration(bad, path);
   const std::string msg = messageOf<fv::InvalidInput>([&] { fv::loadCalibration(path); });
-  EXPECT_NE(msg.find("'Q' must be a 4x4 matrix, got 3x3"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("'Q' must be a 4x4 matrix, it says 3x3"), std::string::npos) << msg;
 }
 
 TEST_F(CameraCalibration, LoadOfAMissingFileSaysWhichFile) {
