@@ -6,6 +6,7 @@
 #include "served_skills.hpp"
 #include "server/idl_conversions.hpp"
 #include "server/wire_limits.hpp"
+#include "skills/errors.hpp"
 #include "test_support.hpp"
 
 namespace fv {
