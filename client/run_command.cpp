@@ -1,5 +1,6 @@
 #include "client/run_command.hpp"
 
+#include <chrono>
 #include <iostream>
 #include <memory>
 
@@ -17,6 +18,7 @@ bool runScenario(const RunRequest& request, std::ostream& out) {
   WorldModel world(request.db);
   bool succeeded = false;
   withSkills(request.naming, request.root, "friend-vision-run", [&](SkillDirectory& skills) {
+    skills.healWithin(std::chrono::milliseconds(static_cast<long>(request.healWithinS * 1000)));
     Sequencer sequencer(scenario, skills, world, out);
     const RunReport report = sequencer.run(request.phase);
     succeeded = report.succeeded;
@@ -33,6 +35,10 @@ void addRunCommand(CLI::App& app) {
   cmd->add_option("--naming", request->naming, "naming service, corbaname::HOST:PORT")->required();
   cmd->add_option("--root", request->root, "first naming context")->capture_default_str();
   cmd->add_option("--db", request->db, "World Model file")->capture_default_str();
+  cmd->add_option("--heal-within", request->healWithinS,
+                  "seconds a dead or restarting server or naming service is retried before an operation fails")
+      ->check(CLI::Range(0.0, 3600.0))
+      ->capture_default_str();
   cmd->callback([request] {
     if (!runScenario(*request, std::cout)) throw RuntimeFailure("scenario " + request->scenario + " failed");
   });

@@ -14,6 +14,9 @@ struct RunRequest {
   std::string naming;    ///< corbaname::HOST:PORT
   std::string root = "FRIEND";
   std::string db = "friend-vision.db";
+  /// How long a connection fault (a server or the naming service down or
+  /// restarting) is retried before the operation fails (SkillDirectory::healWithin).
+  double healWithinS = 30;
 };
 
 /// Returns true when the run succeeded. InvalidInput for a bad scenario or

@@ -11,26 +11,36 @@
 #include "client/skill_calls.hpp"
 #include "skills/rect_text.hpp"
 #include "worldmodel/from_skills.hpp"
+#include "worldmodel/storage_failure.hpp"
 
 namespace fv {
 
 /// Project types only: what a skill answered is converted once, when it
 /// arrives (client/skill_calls.hpp).
+/// The look being made (frame, ROI, segmentation, features) is kept here,
+/// not in the World Model, until the store operation writes it whole: a
+/// Sequencer killed in the middle, or a look begun again after its pair
+/// was lost, leaves no half of a look behind.
 struct Blackboard {
   std::optional<AcquiredPair> pair;
-  RowId frameId = 0;
+  std::string acquiredBy;  ///< the operation that took the pair: where a lost pair is taken again
+  FrameRecord frame;
   cv::Rect roi;
-  std::optional<RowId> roiId;
+  std::optional<RoiRecord> roiRecord;
   std::optional<Segmentation> segmentation;
   std::vector<ObjectFeatures> features;
   std::vector<std::string> classes;  ///< per feature, "" when unclassified
   std::optional<HueInterval> recalled;
+  int looksStored = 0;
   std::string answer;
 };
 
 namespace {
 
 constexpr int kMaxSteps = 200;  ///< a scenario that loops forever is a scenario error
+/// A pair lost with its server is taken again this many times a phase; a
+/// server that keeps losing them is a failure, not a fault to heal.
+constexpr int kMaxReacquisitions = 3;
 
 std::string param(const Operation& op, const char* key, const std::string& fallback = {}) {
   return op.params.value(key, fallback);
@@ -61,6 +71,16 @@ void Sequencer::log(RowId run, RowId phase, EventKind kind, const std::string& o
   progress_ << "  " << std::left << std::setw(16) << operation << std::setw(10) << toString(kind) << detail << std::endl;
 }
 
+void Sequencer::logBesideBrokenStore(PhaseIds ids, const std::string& operation, const std::string& why) {
+  try {
+    log(ids.run, ids.phase, EventKind::Failed, operation, why);
+  } catch (const StorageFailure&) {
+    // The file takes no event either (full, read-only): the reason is still printed.
+    progress_ << "  " << std::left << std::setw(16) << operation << std::setw(10) << toString(EventKind::Failed)
+              << why << std::endl;
+  }
+}
+
 RunReport Sequencer::run(const std::string& only) {
   RunReport report;
   report.run = world_.beginRun(scenario_.name);
@@ -89,13 +109,18 @@ PhaseReport Sequencer::runPhase(const Phase& phase, RowId run) {
   Blackboard board;
   std::string current = phase.start;
   std::string lastFailure;
+  int reacquisitions = 0;
   try {
     for (int step = 0; current != kSucceed && current != kFail; ++step) {
       if (step == kMaxSteps) throw InvalidInput("phase '" + phase.name + "' ran " + std::to_string(kMaxSteps) + " operations without ending: a loop in the scenario");
       const Operation& op = phase.operation(current);
-      const OperationEvent event = runOperation(op, board, {run, phaseId}, lastFailure);
-      const auto next = op.next.find(event);
-      current = next != op.next.end() ? next->second : std::string(kFail);
+      try {
+        const OperationEvent event = runOperation(op, board, {run, phaseId}, lastFailure);
+        const auto next = op.next.find(event);
+        current = next != op.next.end() ? next->second : std::string(kFail);
+      } catch (const FrameLost& e) {
+        current = afterLostFrame(op, board, {run, phaseId}, ++reacquisitions, lastFailure);
+      }
     }
   } catch (const InvalidInput& e) {
     world_.endPhase(phaseId, Outcome::Aborted);
@@ -106,6 +131,19 @@ PhaseReport Sequencer::runPhase(const Phase& phase, RowId run) {
   world_.endPhase(phaseId, report.outcome);
   progress_ << phase.name << ": " << toString(report.outcome) << (report.answer.empty() ? "" : ": " + report.answer) << std::endl;
   return report;
+}
+
+std::string Sequencer::afterLostFrame(const Operation& op, const Blackboard& board, PhaseIds ids, int reacquisitions,
+                                      std::string& lastFailure) {
+  if (board.acquiredBy.empty() || reacquisitions > kMaxReacquisitions) {
+    const auto next = op.next.find(OperationEvent::Failure);
+    return next != op.next.end() ? next->second : std::string(kFail);
+  }
+  lastFailure.clear();
+  log(ids.run, ids.phase, EventKind::Retry, op.id,
+      "the pair is gone with the server that held it: the look starts again at '" + board.acquiredBy + "' (" +
+          std::to_string(reacquisitions) + " of " + std::to_string(kMaxReacquisitions) + ")");
+  return board.acquiredBy;
 }
 
 OperationEvent Sequencer::runOperation(const Operation& op, Blackboard& board, PhaseIds ids, std::string& lastFailure) {
@@ -132,6 +170,13 @@ OperationEvent Sequencer::attemptOperation(const Operation& op, Blackboard& boar
   } catch (const InvalidInput& e) {
     log(ids.run, ids.phase, EventKind::Failed, op.id, std::string("invalid argument, the scenario stops: ") + e.what());
     throw;
+  } catch (const FrameLost& e) {
+    lastFailure = op.id + ": " + e.what();
+    log(ids.run, ids.phase, EventKind::Failed, op.id, e.what());
+    throw;  // no retry of this operation helps: the phase takes a new pair
+  } catch (const StorageFailure& e) {
+    logBesideBrokenStore(ids, op.id, e.what());
+    throw;  // the World Model cannot keep what the run finds: the run stops with the file's reason
   } catch (const RuntimeFailure& e) {
     lastFailure = op.id + ": " + e.what();
     log(ids.run, ids.phase, EventKind::Failed, op.id, e.what());
@@ -153,6 +198,7 @@ struct Step {
   WorldModel& world;
   CallBudget budget;
   std::string& said;  ///< the answer the event log shows
+  RowId run, phase;
 };
 
 const AcquiredPair& requireFrame(const Step& s) {
@@ -165,25 +211,35 @@ const Segmentation& requireSegmentation(const Step& s) {
   return *s.board.segmentation;
 }
 
+/// A new pair starts a new look: what was found in the last one goes.
 void acquire(Step& s) {
   s.board.pair = acquirePair(s.skills, s.budget);
-  const FrameRecord frame = frameRecordOf(s.board.pair->frame, s.board.pair->pixels.size(), "AcquireStereo");
-  s.board.frameId = s.world.storeFrame(frame);
-  s.board.roi = cv::Rect(0, 0, frame.width, frame.height);
-  s.said = std::to_string(frame.width) + "x" + std::to_string(frame.height) + " pair #" +
+  s.board.acquiredBy = s.op.id;
+  s.board.frame = frameRecordOf(s.board.pair->frame, s.board.pair->pixels.size(), "AcquireStereo");
+  s.board.roi = cv::Rect(0, 0, s.board.frame.width, s.board.frame.height);
+  s.board.roiRecord.reset();
+  s.board.segmentation.reset();
+  s.board.features.clear();
+  s.board.classes.clear();
+  s.said = std::to_string(s.board.frame.width) + "x" + std::to_string(s.board.frame.height) + " pair #" +
            std::to_string(s.board.pair->frame.sequence);
+}
+
+/// The whole view as a ROI of `container` (the fallback path).
+RoiRecord wholeViewRoi(const cv::Rect& view, const std::string& container) {
+  RoiRecord roi;
+  roi.source = RoiSource::Pixel;
+  roi.container = container;
+  roi.rect = toPixelRect(view);
+  return roi;
 }
 
 /// The fallback when a container was not found: the event log says so, and
 /// tests of the container path look for it.
 void fullViewRoi(Step& s) {
   requireFrame(s);
-  RoiRecord roi;
-  roi.frame = s.board.frameId;
-  roi.source = RoiSource::Pixel;
-  roi.container = param(s.op, "container");
-  roi.rect = toPixelRect(s.board.roi);
-  s.board.roiId = s.world.storeRoi(roi);
+  s.board.roi = cv::Rect(0, 0, s.board.frame.width, s.board.frame.height);
+  s.board.roiRecord = wholeViewRoi(s.board.roi, param(s.op, "container"));
   s.said = "fallback path: the whole view " + toString(s.board.roi);
 }
 
@@ -205,7 +261,7 @@ void roiOfContainer(Step& s) {
   const ContainerRoi roi =
       containerRoi(s.skills, pair.pixels, pair.geometry, container, s.budget, lastSeen(s.world, container));
   s.board.roi = roi.rect;
-  s.board.roiId = s.world.storeRoi(toRecord(roi, s.board.frameId));
+  s.board.roiRecord = toRecord(roi, 0);
   s.said = "container path: " + roi.name + " at " + toString(roi.rect) + " (" + std::to_string(roi.inliers) +
            " inliers, " + toString(roi.path) + ")";
 }
@@ -256,12 +312,23 @@ void classify(Step& s) {
   }
 }
 
+/// The look, whole, in one transaction, under a key of its run, phase and
+/// place in the phase: storing it again (a retried store) stores nothing.
 void store(Step& s) {
   const Segmentation& seg = requireSegmentation(s);
-  const std::vector<ObjectRecord> objects =
-      objectRecords(seg, {s.board.features, s.board.classes, param(s.op, "container")});
-  const StoredSegmentation stored = s.world.storeSegmentation(toRecord(seg, s.board.frameId, s.board.roiId), objects);
-  s.said = "segmentation " + std::to_string(stored.segmentation) + " with " + std::to_string(stored.objects.size()) + " objects";
+  const std::string container = param(s.op, "container");
+  LookRecord look;
+  look.frame = s.board.frame;
+  look.roi = s.board.roiRecord ? *s.board.roiRecord : wholeViewRoi(seg.roi, container);
+  look.segmentation = toRecord(seg, 0, std::nullopt);
+  look.objects = objectRecords(seg, {s.board.features, s.board.classes, container});
+  look.phase = s.phase;
+  look.key = "run " + std::to_string(s.run) + " phase " + std::to_string(s.phase) + " look " +
+             std::to_string(s.board.looksStored + 1);
+  const StoredLook stored = s.world.storeLook(look);
+  ++s.board.looksStored;
+  s.said = "segmentation " + std::to_string(stored.segmentation.segmentation) + " with " +
+           std::to_string(stored.segmentation.objects.size()) + " objects (look '" + look.key + "')";
 }
 
 std::string whereAndSize(const MetricFeatures& m) {
@@ -308,7 +375,7 @@ void Sequencer::perform(const Operation& op, Blackboard& board, RowId run, RowId
   // Connection faults (a dead or restarted server) are retried inside one
   // attempt of the operation: its retries plus two re-resolutions.
   CallBudget budget{op.timeoutMs, op.retries + 2, [&](const std::string& why) { log(run, phase, EventKind::Retry, op.id, why); }};
-  Step step{op, board, scenario_, skills_, world_, std::move(budget), board.answer};
+  Step step{op, board, scenario_, skills_, world_, std::move(budget), board.answer, run, phase};
   action->second(step);
 }
 

@@ -47,8 +47,14 @@ class Sequencer {
   OperationEvent runOperation(const Operation& op, Blackboard& board, PhaseIds ids, std::string& lastFailure);
   /// One attempt, logged; InvalidInput goes through (the scenario stops).
   OperationEvent attemptOperation(const Operation& op, Blackboard& board, PhaseIds ids, std::string& lastFailure);
+  /// Where a phase goes when `op` found its pair gone (FrameLost): back to
+  /// the operation that took it, a few times, then `op`'s failure.
+  std::string afterLostFrame(const Operation& op, const Blackboard& board, PhaseIds ids, int reacquisitions,
+                             std::string& lastFailure);
   void perform(const Operation& op, Blackboard& board, RowId run, RowId phase);
   void log(RowId run, RowId phase, EventKind kind, const std::string& operation, const std::string& detail);
+  /// Logs a World Model failure, printing it only when the file cannot take it either.
+  void logBesideBrokenStore(PhaseIds ids, const std::string& operation, const std::string& why);
 
   const Scenario& scenario_;
   SkillDirectory& skills_;

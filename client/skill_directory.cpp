@@ -1,7 +1,10 @@
 #include "client/skill_directory.hpp"
 
+#include <cstdio>
+
 #include "idl/friend_vision.hh"
 #include "server/orb_runtime.hpp"
+#include "worldmodel/storage_failure.hpp"
 
 namespace fv {
 
@@ -26,8 +29,17 @@ CORBA::Object_ptr SkillDirectory::resolve(const std::string& skill) {
   return CORBA::Object::_duplicate(found->second);
 }
 
+std::string SkillDirectory::secondsSince(std::chrono::steady_clock::time_point start) {
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f", s);
+  return text;
+}
+
 void SkillDirectory::rethrowUserException(const CORBA::UserException& e) {
   if (const auto* x = V::InvalidArgument::_downcast(&e)) throw InvalidInput(x->reason.in());
+  if (const auto* x = V::FrameGone::_downcast(&e)) throw FrameLost(std::string("frame gone: ") + x->reason.in());
+  if (const auto* x = V::StoreFailed::_downcast(&e)) throw StorageFailure(std::string("the World Model: ") + x->reason.in());
   if (const auto* x = V::NotFound::_downcast(&e)) throw NotFound(x->reason.in());
   if (const auto* x = V::CameraFailure::_downcast(&e)) throw RuntimeFailure(std::string("camera: ") + x->reason.in());
   if (const auto* x = V::SkillBusy::_downcast(&e)) throw RuntimeFailure(std::string("busy: ") + x->reason.in());

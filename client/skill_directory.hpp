@@ -3,8 +3,11 @@
 // with a timeout on every call, and recovery from the faults a distributed
 // robot sees (docs/architecture.md, The Sequencer): a server down (TRANSIENT), killed
 // during a call (COMM_FAILURE) or restarted without its objects
-// (OBJECT_NOT_EXIST) -> re-resolve the name, back off, retry within the
-// budget. Every skill operation is idempotent, so a retry is safe.
+// (OBJECT_NOT_EXIST), or the naming service itself down -> re-resolve the
+// name, back off, retry within the budget: a number of attempts and a time
+// to heal in (healWithin), whichever lasts longer. Every skill operation is
+// idempotent, so a retry is safe; a World Model store carries its
+// idempotency key (docs/idl.md).
 #include <chrono>
 #include <functional>
 #include <map>
@@ -26,19 +29,33 @@ class OperationTimeout : public RuntimeFailure {
   using RuntimeFailure::RuntimeFailure;
 };
 
+/// A held pair is gone (FrameGone): the AcquireStereo that held it was
+/// restarted, or the pair left its ring. Only a new acquire helps.
+class FrameLost : public RuntimeFailure {
+ public:
+  using RuntimeFailure::RuntimeFailure;
+};
+
 class SkillDirectory {
  public:
   SkillDirectory(CORBA::ORB_ptr orb, std::string root);
 
+  /// Connection faults are retried for at least `window` after a call's
+  /// first one (besides its attempts): long enough for a killed server or
+  /// naming service to be started again. Zero (the default): attempts only.
+  void healWithin(std::chrono::milliseconds window) { healWithin_ = window; }
+
   /// Runs `call` on the skill's object (narrowed to T) with `timeoutMs`.
-  /// Connection faults: re-resolve and retry up to `attempts` times with a
-  /// growing pause, then RuntimeFailure. TIMEOUT: OperationTimeout. The
+  /// Connection faults: re-resolve and retry, `attempts` times and for
+  /// healWithin, with a growing pause (up to 1 s), then RuntimeFailure.
+  /// FrameGone: FrameLost. TIMEOUT: OperationTimeout. The
   /// skill's own exceptions become InvalidInput (InvalidArgument), NotFound,
   /// RuntimeFailure (CameraFailure, SkillBusy), with their reasons.
   /// `onRetry` is told of each retry, for the event log.
   template <class T, class Call>
   auto call(const std::string& skill, int timeoutMs, int attempts, Call&& call,
             const std::function<void(const std::string&)>& onRetry = {}) -> decltype(call(typename T::_ptr_type())) {
+    std::chrono::steady_clock::time_point firstFault;
     for (int attempt = 1;; ++attempt) {
       try {
         typename T::_var_type object = T::_narrow(resolve(skill));
@@ -47,9 +64,15 @@ class SkillDirectory {
         return translate([&] { return call(object.in()); });
       } catch (const ConnectionFault& fault) {
         forget(skill);
-        if (attempt >= attempts) throw RuntimeFailure(skill + " is unreachable after " + std::to_string(attempt) + " attempts: " + fault.what());
-        if (onRetry) onRetry(std::string(fault.what()) + "; re-resolving " + skill + " and retrying");
-        std::this_thread::sleep_for(std::chrono::milliseconds(100 << std::min(attempt, 5)));
+        if (attempt == 1) firstFault = std::chrono::steady_clock::now();
+        const std::string spent = secondsSince(firstFault);
+        if (attempt >= attempts && std::chrono::steady_clock::now() - firstFault >= healWithin_)
+          throw RuntimeFailure(skill + " is unreachable after " + std::to_string(attempt) + " attempts in " + spent +
+                               " s: " + fault.what());
+        if (onRetry)
+          onRetry(std::string(fault.what()) + "; re-resolving " + skill + " and retrying (attempt " +
+                  std::to_string(attempt + 1) + ", " + spent + " s after the first fault)");
+        std::this_thread::sleep_for(pauseAfter(attempt));
       }
     }
   }
@@ -60,6 +83,12 @@ class SkillDirectory {
     using std::runtime_error::runtime_error;
   };
   CORBA::Object_ptr resolve(const std::string& skill);
+  /// 200 ms, 400 ms, 800 ms, then 1 s: quick for a blip, and a restarted
+  /// server is found within a second of its READY.
+  static std::chrono::milliseconds pauseAfter(int attempt) {
+    return std::chrono::milliseconds(std::min(100 << std::min(attempt, 4), 1000));
+  }
+  static std::string secondsSince(std::chrono::steady_clock::time_point start);
   void forget(const std::string& skill) { cache_.erase(skill); }
   /// Runs a remote call, mapping CORBA exceptions as described above.
   template <class Work>
@@ -85,6 +114,7 @@ class SkillDirectory {
   CORBA::ORB_var orb_;
   std::string root_;
   std::map<std::string, CORBA::Object_var> cache_;
+  std::chrono::milliseconds healWithin_{0};
 };
 
 /// Runs `work(skills)` with an ORB of this process on the naming service

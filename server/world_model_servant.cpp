@@ -92,6 +92,7 @@ LookRecord toLookRecord(const V::Look& look) {
                        toString(toCvRect(record.roi.rect)));
   record.segmentation = toRecord(seg, 0, std::nullopt);
   record.objects = objectRecords(seg, findingsOf(look, seg, record.roi.container));
+  record.key = toName(look.key.in(), "the look's key");
   return record;
 }
 

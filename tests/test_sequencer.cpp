@@ -77,7 +77,8 @@ TEST_F(Sequencer, AHungServerTimesOutAndThePhaseFailsCleanly) {
 
 TEST_F(Sequencer, ADeadServerIsRetriedThenReported) {
   server.stop(SIGKILL);
-  const test::CliRun r = run("scenario-glass.json", " --phase monitor");
+  // --heal-within 0: only the operation's attempts, no time to wait for a restart.
+  const test::CliRun r = run("scenario-glass.json", " --phase monitor --heal-within 0");
   EXPECT_EQ(r.code, 1) << r.out << r.err;
   EXPECT_NE(r.out.find("unreachable after"), std::string::npos) << r.out;
   WorldModel world(db);

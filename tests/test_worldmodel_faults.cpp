@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "test_worldmodel_support.hpp"
+#include "worldmodel/schema.hpp"
 #include "worldmodel/sqlite.hpp"
 #include "worldmodel/storage_failure.hpp"
 
@@ -62,7 +63,7 @@ TEST(WorldModelFaults, AnExtentThatDoesNotHoldItsDominantBlobIsRefused) {
 
 TEST(WorldModelFaults, ALookIsStoredWholeOrNotAtAll) {
   WorldModel wm(":memory:");
-  LookRecord look{sampleFrame(), sampleRoi(0), sampleSegmentation(0, std::nullopt), {sampleObject("red", "cup")}};
+  LookRecord look{sampleFrame(), sampleRoi(0), sampleSegmentation(0, std::nullopt), {sampleObject("red", "cup")}, {}, std::nullopt};
   const StoredLook stored = wm.storeLook(look);
   EXPECT_EQ(wm.roi(stored.roi).frame, stored.frame);
   EXPECT_EQ(wm.segmentation(stored.segmentation.segmentation).roi, stored.roi);
@@ -79,6 +80,33 @@ TEST(WorldModelFaults, ALookIsStoredWholeOrNotAtAll) {
   EXPECT_EQ(s.rois, 1);
   EXPECT_EQ(s.segmentations, 1);
   EXPECT_EQ(s.objects, 1);
+}
+
+TEST(WorldModelFaults, ALookStoredAgainUnderItsKeyIsStoredOnce) {
+  // A writer that lost the reply to a committed store (its server killed)
+  // stores again under the same key: it gets the first ids, nothing doubles.
+  WorldModel wm(":memory:");
+  LookRecord look{sampleFrame(), sampleRoi(0), sampleSegmentation(0, std::nullopt),
+                  {sampleObject("red", "cup"), sampleObject("green", "bottle")}, "host 1 look 1", std::nullopt};
+  const StoredLook first = wm.storeLook(look);
+  const StoredLook again = wm.storeLook(look);
+  EXPECT_EQ(again.frame, first.frame);
+  EXPECT_EQ(again.roi, first.roi);
+  EXPECT_EQ(again.segmentation.segmentation, first.segmentation.segmentation);
+  EXPECT_EQ(again.segmentation.objects, first.segmentation.objects);
+  look.key = "host 1 look 2";
+  EXPECT_NE(wm.storeLook(look).frame, first.frame);
+  look.key.clear();  // no key: every store is a look of its own
+  wm.storeLook(look);
+  wm.storeLook(look);
+  const WorldModelStats s = wm.stats();
+  EXPECT_EQ(s.looks, 4);
+  EXPECT_EQ(s.frames, 4);
+  EXPECT_EQ(s.segmentations, 4);
+  EXPECT_EQ(s.objects, 8);
+  look.phase = 99;
+  EXPECT_EQ(messageOf<InvalidInput>([&] { wm.storeLook(look); }), "unknown phase 99");
+  EXPECT_EQ(wm.stats().frames, 4);
 }
 
 TEST(WorldModelFaults, RunsAndPhasesEndOnceAndPhasesStayInTheirRun) {
@@ -274,7 +302,7 @@ TEST(WorldModelFaults, AReadOnlyWorldModelRefusesWritesAndMigrations) {
     sql::Connection raw(old, sql::Connection::Access::ReadWrite);
     raw.exec("CREATE TABLE t (x); PRAGMA user_version = 1", "making an old file");
   }
-  EXPECT_TRUE(test::contains(messageOf<StorageFailure>([&] { WorldModel wm(old, ro); }), "has schema version 1 and needs migrating to 4, which a read-only open cannot do"));
+  EXPECT_TRUE(test::contains(messageOf<StorageFailure>([&] { WorldModel wm(old, ro); }), "has schema version 1 and needs migrating to " + std::to_string(kSchemaVersion) + ", which a read-only open cannot do"));
 }
 
 TEST(WorldModelFaults, BadOptionsAreRefused) {

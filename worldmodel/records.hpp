@@ -154,6 +154,13 @@ struct LookRecord {
   RoiRecord roi;
   SegmentationRecord segmentation;
   std::vector<ObjectRecord> objects;
+  /// The writer's idempotency key ("": none). A look stored again under a
+  /// key already stored is not stored twice: the first store's ids come
+  /// back, so a writer that lost the reply (a connection cut after the
+  /// commit) can simply store again.
+  std::string key;
+  /// The phase of a run that stored it (none: a remote client's look).
+  std::optional<RowId> phase;
 };
 
 struct StoredLook {
@@ -166,7 +173,7 @@ struct StoredLook {
 struct WorldModelStats {
   int schemaVersion = 0;
   std::int64_t runs = 0, phases = 0, events = 0, frames = 0, rois = 0, segmentations = 0,
-               objects = 0;
+               objects = 0, looks = 0;
 };
 
 // Field-by-field equality (the round-trip tests, and callers that dedupe).

@@ -122,6 +122,26 @@ ALTER TABLE objects ADD COLUMN extent_width INTEGER;
 ALTER TABLE objects ADD COLUMN extent_height INTEGER;
 )sql";
 
+// Version 5: every look stored whole has a row here, with the key its
+// writer chose (NULL: none). A look stored again under a key already here is
+// answered with the first store's ids: a writer that lost the reply to a
+// store that committed (its connection cut, the server killed) stores again
+// and nothing is doubled. `phase` ties a look to the phase of a run that
+// stored it (NULL: a remote client's), so a run can be checked complete.
+// Looks stored before version 5 have no row.
+constexpr const char* kV5 = R"sql(
+CREATE TABLE looks (
+  id INTEGER PRIMARY KEY,
+  key TEXT UNIQUE CHECK (key <> ''),
+  phase INTEGER REFERENCES phases(id),
+  frame INTEGER NOT NULL UNIQUE REFERENCES frames(id),
+  roi INTEGER NOT NULL REFERENCES rois(id),
+  segmentation INTEGER NOT NULL REFERENCES segmentations(id),
+  stored_at REAL NOT NULL
+);
+CREATE INDEX looks_by_phase ON looks(phase);
+)sql";
+
 void setVersion(sql::Connection& connection, int version) {
   // PRAGMA takes no bound parameters; the number is one of our own
   // constants, never a value from outside.
@@ -136,6 +156,7 @@ const std::vector<Migration>& migrations() {
       {2, "metric 3D position and size of objects (stereo)", kV2},
       {3, "indexes for the scenario queries", kV3},
       {4, "the extent of an object's grouped parts", kV4},
+      {5, "looks, with their writers' idempotency keys", kV5},
   };
   return steps;
 }

@@ -19,7 +19,7 @@ struct Migration {
 
 /// The steps, in order; migrations()[k].version == k + 1.
 const std::vector<Migration>& migrations();
-constexpr int kSchemaVersion = 4;
+constexpr int kSchemaVersion = 5;
 
 /// The file's user_version.
 int schemaVersionOf(sql::Connection& connection);

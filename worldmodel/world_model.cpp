@@ -154,6 +154,27 @@ RowId insertObject(sql::Connection& db, RowId segmentation, const ObjectRecord& 
   return db.lastInsertId();
 }
 
+/// The ids of the look stored under `key`, none when no look was (or the
+/// key is empty).
+std::optional<StoredLook> lookStoredAs(sql::Connection& db, const std::string& key) {
+  if (key.empty()) return std::nullopt;
+  Statement row(db, "SELECT frame, roi, segmentation FROM looks WHERE key = ?1");
+  if (!row.bindAll(key).step()) return std::nullopt;
+  StoredLook stored;
+  stored.frame = row.int64(0);
+  stored.roi = row.int64(1);
+  stored.segmentation.segmentation = row.int64(2);
+  Statement objects(db, "SELECT id FROM objects WHERE segmentation = ?1 ORDER BY id");
+  objects.bindAll(stored.segmentation.segmentation);
+  while (objects.step()) stored.segmentation.objects.push_back(objects.int64(0));
+  return stored;
+}
+
+void requirePhase(sql::Connection& db, RowId phase) {
+  Statement row(db, "SELECT 1 FROM phases WHERE id = ?1");
+  if (!row.bindAll(phase).step()) throw InvalidInput("unknown " + idText("phase", phase));
+}
+
 }  // namespace
 
 double systemSeconds() {
@@ -307,6 +328,9 @@ StoredLook WorldModel::storeLook(const LookRecord& look) {
   validate(look.frame);
   // Validated once linked: an error rolls back what came before it.
   return impl_->write("storing a look", [&] {
+    // Under the write lock: two writers retrying the same key store it once.
+    if (std::optional<StoredLook> earlier = lookStoredAs(impl_->db, look.key)) return *earlier;
+    if (look.phase) requirePhase(impl_->db, *look.phase);
     StoredLook stored;
     stored.frame = insertFrame(look.frame);
     RoiRecord roi = look.roi;
@@ -318,6 +342,11 @@ StoredLook WorldModel::storeLook(const LookRecord& look) {
     segmentation.roi = stored.roi;
     validate(segmentation);
     stored.segmentation = insertSegmentation(segmentation, look.objects);
+    Statement(impl_->db,
+              "INSERT INTO looks (key, phase, frame, roi, segmentation, stored_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6)")
+        .bindAll(nullIfEmpty(look.key), look.phase, stored.frame, stored.roi, stored.segmentation.segmentation,
+                 impl_->now())
+        .run();
     return stored;
   });
 }

@@ -75,7 +75,9 @@ class WorldModel {
   /// A whole look (frame, its ROI, the ROI's segmentation and objects) in
   /// one transaction: all of it or, on any error, none. The ids that link
   /// them (the ROI's and the segmentation's frame, the segmentation's ROI)
-  /// are set here; what the records say of them is ignored.
+  /// are set here; what the records say of them is ignored. Once per
+  /// `look.key`: a key already stored answers the first store's ids and
+  /// stores nothing. `look.phase`, when given, must exist.
   StoredLook storeLook(const LookRecord& look);
 
   // --- reading back by id (InvalidInput for an unknown id) ---

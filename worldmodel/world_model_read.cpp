@@ -260,6 +260,7 @@ WorldModelStats WorldModel::stats() {
     s.rois = countOf(db, "SELECT count(*) FROM rois");
     s.segmentations = countOf(db, "SELECT count(*) FROM segmentations");
     s.objects = countOf(db, "SELECT count(*) FROM objects");
+    s.looks = countOf(db, "SELECT count(*) FROM looks");
     return s;
   });
 }
