@@ -214,7 +214,8 @@ class NamingService {
     std::filesystem::create_directories(dir_);
     start(true);
   }
-  void stop() { process_.stop(); }
+  /// Stops it with `signal` (SIGKILL: a crash); its data stays for restart().
+  void stop(int signal = SIGTERM) { process_.stop(signal); }
 
  private:
   void start(bool first) {

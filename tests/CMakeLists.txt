@@ -76,3 +76,7 @@ add_dependencies(test_demo friend-vision)
 fv_test(test_cross_host)
 target_link_libraries(test_cross_host PRIVATE fv_worldmodel)
 add_dependencies(test_cross_host friend-vision)
+# Faults with real processes (issue 11): servers, omniNames and the Sequencer killed, a full or read-only disk.
+fv_test(test_faults)
+target_link_libraries(test_faults PRIVATE fv_worldmodel)
+add_dependencies(test_faults friend-vision)

@@ -17,7 +17,8 @@ namespace fv::test {
 
 class ServedSkills {
  public:
-  /// `name` names the scratch folder; `args` follow `serve --naming NS`.
+  /// `name` names the scratch folder; `args` follow `serve --naming NS`,
+  /// "{scratch}" in them replaced by that folder (e.g. "{scratch}/world.db").
   ServedSkills(const std::string& name, const std::vector<std::string>& args,
                std::chrono::seconds readyWithin = std::chrono::seconds(60))
       : scratch_(std::make_unique<ScratchDir>(name)),
@@ -67,7 +68,10 @@ class ServedSkills {
  private:
   void start(const std::vector<std::string>& args) {
     std::vector<std::string> command{FV_CLI, "serve", "--naming", naming_->address()};
-    command.insert(command.end(), args.begin(), args.end());
+    for (std::string arg : args) {
+      if (const auto at = arg.find("{scratch}"); at != std::string::npos) arg.replace(at, 9, scratch_->path().string());
+      command.push_back(arg);
+    }
     server_ = ChildProcess(command, (scratch_->path() / ("serve-" + std::to_string(++starts_) + ".log")).string());
     readyLine_ = server_.waitForLine("READY", readyWithin_);
   }

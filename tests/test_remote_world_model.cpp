@@ -14,6 +14,7 @@
 #include "server/orb_runtime.hpp"
 #include "skills/object_features.hpp"
 #include "skills/segmentation.hpp"
+#include "smarties_look.hpp"
 #include "test_support.hpp"
 #include "worldmodel/world_model.hpp"
 
@@ -22,36 +23,6 @@ namespace {
 
 namespace V = ::FRIEND::Vision;
 using namespace std::chrono_literals;
-
-/// smarties.png segmented in process, as one look into the "tray": the
-/// ROI is the whole photo, its first object classified "cup".
-V::Look smartiesLook() {
-  const cv::Mat image = test::sampleImage("smarties.png");
-  const cv::Rect whole({0, 0}, image.size());
-  const Segmentation seg = segment(image, whole);
-  V::Look look;
-  look.stamp = corba::toIdl(std::chrono::system_clock::now());
-  look.source = "test";
-  look.calibrationId = "";
-  look.width = image.cols;
-  look.height = image.rows;
-  look.region.box = corba::toIdl(whole);
-  look.region.source = V::FROM_CONTAINER;
-  look.region.container = "tray";
-  look.region.corners.length(4);
-  const V::Point2 corners[4] = {{0, 0}, {412, 0}, {412, 355}, {0, 355}};
-  for (CORBA::ULong k = 0; k < 4; ++k) look.region.corners[k] = corners[k];
-  look.region.inliers = 40;
-  look.region.confidence = 0.9;
-  look.region.iterations = 0;
-  look.segmented = corba::toIdl(seg);
-  const std::vector<ObjectFeatures> features = planarFeatures(seg);
-  look.features.length(static_cast<CORBA::ULong>(features.size()));
-  for (std::size_t k = 0; k < features.size(); ++k) look.features[k] = corba::toIdl(features[k]);
-  look.classes.length(1);
-  look.classes[0] = "cup";
-  return look;
-}
 
 class RemoteWorldModel : public testing::Test {
  protected:
@@ -93,7 +64,7 @@ class RemoteWorldModel : public testing::Test {
 
 TEST_F(RemoteWorldModel, AStoredLookIsWhatTheHmiThenFindsInTheContainer) {
   V::WorldModel_var world = serve();
-  V::StoredLook_var stored = world->storeLook(smartiesLook());
+  V::StoredLook_var stored = world->storeLook(test::smartiesLook());
   ASSERT_EQ(stored->objects.length(), 4u);
   EXPECT_GT(stored->frame, 0);
 
@@ -115,7 +86,7 @@ TEST_F(RemoteWorldModel, AStoredLookIsWhatTheHmiThenFindsInTheContainer) {
 
 TEST_F(RemoteWorldModel, ABadLookIsRefusedWithTheReasonAndLeavesNothingBehind) {
   V::WorldModel_var world = serve();
-  V::StoredLook_var first = world->storeLook(smartiesLook());
+  V::StoredLook_var first = world->storeLook(test::smartiesLook());
 
   auto refusal = [&](const V::Look& look) -> std::string {
     try {
@@ -125,19 +96,19 @@ TEST_F(RemoteWorldModel, ABadLookIsRefusedWithTheReasonAndLeavesNothingBehind) {
     }
     return "(stored)";
   };
-  V::Look shifted = smartiesLook();
+  V::Look shifted = test::smartiesLook();
   shifted.region.box.x = 5;
   EXPECT_EQ(refusal(shifted), "the segmentation's ROI 413x356 at 0,0 is not the look's ROI 413x356 at 5,0");
-  V::Look tooManyClasses = smartiesLook();
+  V::Look tooManyClasses = test::smartiesLook();
   tooManyClasses.classes.length(5);
   EXPECT_EQ(refusal(tooManyClasses), "the look has 4 objects but 4 features and 5 classes");
   // Found only inside the transaction, after the frame row went in: the
   // ROI is outside the frame the look says it belongs to.
-  V::Look smallFrame = smartiesLook();
+  V::Look smallFrame = test::smartiesLook();
   smallFrame.width = 400;
   EXPECT_EQ(refusal(smallFrame).rfind("ROI rect", 0), 0u) << refusal(smallFrame);
 
-  V::Look huge = smartiesLook();
+  V::Look huge = test::smartiesLook();
   huge.width = 100000;
   EXPECT_EQ(refusal(huge), "the look's frame is 100000x356, larger than the limit of 8192 a side");
 
@@ -162,7 +133,7 @@ TEST_F(RemoteWorldModel, AQuotaThatIsNotANumberOfPagesIsRefusedAtStart) {
 
 TEST_F(RemoteWorldModel, AFullFileAnswersStoreFailedAndKeepsEveryLookStoredBefore) {
   V::WorldModel_var world = serve({"--db-max-pages", "40"});
-  const V::Look look = smartiesLook();
+  const V::Look look = test::smartiesLook();
   int stored = 0;
   CORBA::LongLong lastObject = 0;
   std::string reason;
