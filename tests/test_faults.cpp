@@ -8,11 +8,14 @@
 // never asserted: docs/results.md reports them.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <sys/mount.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <chrono>
+#include <cerrno>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -336,6 +339,153 @@ TEST_F(Faults, ASequencerKilledAtRandomMomentsManyTimesLeavesOnlyWholeLooksAndRu
             << cleanMs << " ms; seed " << seed << "); " << runs.size() << " runs, " << succeeded << " succeeded, "
             << s.looks << " looks" << std::endl;
   EXPECT_GE(killed, kKills / 2) << "most kills must land while the Sequencer runs";
+}
+
+// --- 4. a World Model on a disk that is full or read-only ------------------
+
+/// A tmpfs of its own (needs root): a real disk that fills up and can be
+/// remounted read-only. Unmounted by the destructor.
+class SmallDisk {
+ public:
+  explicit SmallDisk(const std::string& name)
+      : folder_(std::make_unique<test::ScratchDir>(name)), at_(folder_->path() / "disk") {
+    std::filesystem::create_directories(at_);
+    if (::geteuid() != 0) {
+      error_ = "needs root to mount a tmpfs";
+    } else if (::mount("tmpfs", at_.c_str(), "tmpfs", 0, "size=8m") != 0) {
+      error_ = std::string("cannot mount a tmpfs: ") + std::strerror(errno);
+    }
+  }
+  ~SmallDisk() {
+    if (error_.empty()) ::umount2(at_.c_str(), MNT_DETACH);
+  }
+  const std::string& error() const { return error_; }
+  std::string file(const std::string& name) const { return (at_ / name).string(); }
+
+  /// Fills the disk with a file of its own but for `room` bytes.
+  void fill(std::size_t room) {
+    writeUntilFull(file("reserve"), room);
+    writeUntilFull(file("filler"), SIZE_MAX);
+    std::filesystem::remove(file("reserve"));
+  }
+  void makeRoom() { std::filesystem::remove(file("filler")); }
+  /// Remounts it read-only (true) or writable (false); false when refused.
+  bool readOnly(bool ro) {
+    return ::mount(nullptr, at_.c_str(), nullptr, MS_REMOUNT | (ro ? MS_RDONLY : 0), "size=8m") == 0;
+  }
+
+ private:
+  static void writeUntilFull(const std::string& path, std::size_t most) {
+    const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    static const char block[4096] = {};
+    std::size_t written = 0;
+    while (written < most) {
+      const ssize_t n = ::write(fd, block, std::min(sizeof block, most - written));
+      if (n <= 0) break;
+      written += static_cast<std::size_t>(n);
+    }
+    ::close(fd);
+  }
+  std::unique_ptr<test::ScratchDir> folder_;
+  std::filesystem::path at_;
+  std::string error_;
+};
+
+TEST_F(Faults, ARunOnAFullDiskStopsNamingTheFileAndLosesNothingItCommitted) {
+  SmallDisk disk("faults-full-run");
+  if (!disk.error().empty()) GTEST_SKIP() << disk.error();
+  serve("faults-full-run-serve");
+  db = disk.file("world.db");
+  const auto run = [&] { return skills->cli("run " + test::fixture("scenario-glass.json") + " --naming " + skills->address() + " --db " + db); };
+  ASSERT_EQ(run().code, 0);
+  disk.fill(128 * 1024);  // room for a part of a run, not for all of it
+  const test::CliRun full = run();
+  disk.makeRoom();
+
+  EXPECT_EQ(full.code, 1) << full.out << full.err;
+  EXPECT_NE(full.err.find("world model '" + db + "'"), std::string::npos) << full.err;
+  EXPECT_NE(full.err.find("database or disk is full; the disk or the file's size limit is full"), std::string::npos)
+      << full.err;
+  expectSoundFile(db, "after the disk was full");
+  {
+    WorldModel world(db);
+    ASSERT_EQ(world.runs().size(), 2u);
+    EXPECT_EQ(world.runs().at(0).outcome, Outcome::Succeeded);  // the run before, whole
+    EXPECT_FALSE(world.runs().at(1).outcome.has_value());       // stopped, as a killed run is
+    EXPECT_EQ(test::countOf(db, "SELECT count(*) FROM looks l JOIN phases p ON p.id = l.phase WHERE p.run = 1"), 2);
+  }
+  ASSERT_EQ(run().code, 0) << "no run once there is room again";
+  expectSoundFile(db, "after the run once there was room");
+  const WorldModelStats s = WorldModel(db).stats();
+  std::cout << "[ measured ] the run on the full disk stored " << s.looks - 4 << " looks and " << s.events
+            << " events in all before it stopped with: " << full.err;
+  EXPECT_EQ(s.runs, 3);
+}
+
+TEST_F(Faults, AWorldModelServerOnAFullDiskAnswersStoreFailedAndStoresAgainOnceThereIsRoom) {
+  SmallDisk disk("faults-full-serve");
+  if (!disk.error().empty()) GTEST_SKIP() << disk.error();
+  const std::string wm = disk.file("served.db");
+  test::ServedSkills served("faults-full-serve-wm", {"--skills", "WorldModel", "--db", wm});
+  ASSERT_TRUE(served.ready());
+  V::WorldModel_var world = served.resolve<V::WorldModel>("WorldModel");
+  disk.fill(64 * 1024);
+  const V::Look look = test::smartiesLook();
+  int stored = 0;
+  std::string reason;
+  while (reason.empty() && stored < 2000) {
+    try {
+      V::StoredLook_var ids = world->storeLook(look);
+      ++stored;
+    } catch (const V::StoreFailed& e) {
+      reason = e.reason.in();
+    }
+  }
+  ASSERT_FALSE(reason.empty()) << stored << " looks fitted in the room left";
+  EXPECT_NE(reason.find("storing a look failed, nothing of it was stored: world model '" + wm + "'"),
+            std::string::npos)
+      << reason;
+  EXPECT_NE(reason.find("database or disk is full"), std::string::npos) << reason;
+  V::StoredObjects_var found = world->latestInContainer("tray", "", 10);
+  EXPECT_EQ(found->length(), 4u);  // still serving what it holds
+  disk.makeRoom();
+  V::StoredLook_var after = world->storeLook(look);  // the same server, no restart
+  const WorldModelStats s = WorldModel(wm).stats();
+  EXPECT_EQ(s.looks, stored + 1);
+  EXPECT_EQ(s.frames, stored + 1);
+  EXPECT_EQ(s.objects, 4 * (stored + 1));
+  EXPECT_EQ(test::integrityOf(wm), "ok");
+}
+
+TEST_F(Faults, AReadOnlyDiskIsNamedByRunAndServeAndNothingStoredIsLost) {
+  SmallDisk disk("faults-read-only");
+  if (!disk.error().empty()) GTEST_SKIP() << disk.error();
+  serve("faults-read-only-serve");
+  db = disk.file("world.db");
+  const auto run = [&] { return skills->cli("run " + test::fixture("scenario-glass.json") + " --naming " + skills->address() + " --db " + db); };
+  ASSERT_EQ(run().code, 0);
+  ASSERT_TRUE(disk.readOnly(true)) << std::strerror(errno);
+  const test::CliRun refused = run();
+  ChildProcess server({FV_CLI, "serve", "--skills", "WorldModel", "--db", db, "--naming", skills->address()},
+                      disk.file("../serve.log"));
+  const std::optional<int> serveCode = server.waitForExit(30s);
+  std::ifstream serveLog(disk.file("../serve.log"));
+  const std::string serveErr(std::istreambuf_iterator<char>(serveLog), {});
+  ASSERT_TRUE(disk.readOnly(false));
+
+  EXPECT_EQ(refused.code, 1) << refused.out << refused.err;
+  EXPECT_NE(refused.err.find("world model '" + db + "'"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("unable to open database file; the file system holding it is mounted read-only"),
+            std::string::npos)
+      << refused.err;
+  EXPECT_EQ(serveCode, std::optional<int>(1)) << serveErr;
+  EXPECT_NE(serveErr.find("world model '" + db + "'"), std::string::npos) << serveErr;
+  EXPECT_NE(serveErr.find("the file system holding it is mounted read-only"), std::string::npos) << serveErr;
+  std::cout << "[ measured ] run on a read-only disk: " << refused.err << "[ measured ] serve on it: " << serveErr;
+  expectSoundFile(db, "after the read-only disk");
+  const WorldModelStats s = WorldModel(db).stats();
+  EXPECT_EQ(s.runs, 1);
+  EXPECT_EQ(s.looks, 2);
 }
 
 }  // namespace

@@ -1,6 +1,12 @@
 #include "worldmodel/sqlite.hpp"
 
 #include <sqlite3.h>
+#include <sys/statvfs.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 
 #include "worldmodel/storage_failure.hpp"
 
@@ -22,6 +28,30 @@ std::string hintFor(int rc) {
   }
 }
 
+/// Why `path` cannot be written, as the operating system sees it ("" when
+/// it can, or when the file and its folder do not exist): SQLite says only
+/// "unable to open database file" when a WAL file cannot make its -shm.
+std::string notWritableBecause(const std::string& path) {
+  std::error_code ignored;
+  std::filesystem::path at(path);
+  if (!std::filesystem::exists(at, ignored)) at = at.parent_path().empty() ? "." : at.parent_path();
+  struct statvfs fs {};
+  if (::statvfs(at.c_str(), &fs) == 0 && (fs.f_flag & ST_RDONLY)) return "; the file system holding it is mounted read-only";
+  if (::access(at.c_str(), W_OK) != 0 && errno != ENOENT)
+    return "; " + at.string() + " is not writable: " + std::strerror(errno);
+  return "";
+}
+
+/// The OS's reason first, when the failure is one of writing or opening.
+std::string causeOf(int rc, const std::string& path) {
+  const int primary = rc & 0xff;
+  if (path != ":memory:" && (primary == SQLITE_CANTOPEN || primary == SQLITE_READONLY || primary == SQLITE_IOERR)) {
+    const std::string os = notWritableBecause(path);
+    if (!os.empty()) return os;
+  }
+  return hintFor(rc);
+}
+
 }  // namespace
 
 Connection::Connection(const std::string& path, Access access) : path_(path) {
@@ -32,7 +62,7 @@ Connection::Connection(const std::string& path, Access access) : path_(path) {
     const std::string message = db_ ? sqlite3_errmsg(db_) : sqlite3_errstr(rc);
     sqlite3_close(db_);
     db_ = nullptr;
-    throw StorageFailure("cannot open world model '" + path + "': " + message + hintFor(rc));
+    throw StorageFailure("cannot open world model '" + path + "': " + message + causeOf(rc, path));
   }
   sqlite3_extended_result_codes(db_, 1);
 }
@@ -49,7 +79,7 @@ void Connection::fail(int rc, const std::string& doing) const {
   const bool own = sqlite3_extended_errcode(db_) == rc;
   const std::string message = own ? sqlite3_errmsg(db_) : sqlite3_errstr(rc);
   throw StorageFailure("world model '" + path_ + "': " + doing + " failed: " + message +
-                       hintFor(rc));
+                       causeOf(rc, path_));
 }
 
 std::int64_t Connection::lastInsertId() const { return sqlite3_last_insert_rowid(db_); }
