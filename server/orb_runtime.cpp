@@ -158,7 +158,13 @@ CORBA::Object_ptr Server::serve(PortableServer::Servant servant, const std::stri
 
 void Server::rebindAll() {
   CosNaming::NamingContext_var root = namingRoot(orb_);
-  for (const Entry& e : entries_) bindPath(root, e.path, e.object);
+  // The first call after the naming service restarted fails at once on
+  // the dead connection; retried here, a restarted (empty) naming service
+  // is filled again at the next period instead of the one after.
+  for (const Entry& e : entries_) retryOnDeadConnection([&] {
+      bindPath(root, e.path, e.object);
+      return true;
+    });
 }
 
 void Server::publish() {

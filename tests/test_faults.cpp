@@ -231,13 +231,18 @@ TEST_F(Faults, LooksStoredWhileTheWorldModelServerIsKilledAtRandomAreEachStoredO
   });
   std::mt19937 random(std::random_device{}());
   int kills = 0;
+  double slowestRestart = 0;
   for (; kills < kKills && stored < kLooks; ++kills) {
     std::this_thread::sleep_for(std::chrono::milliseconds(std::uniform_int_distribution<int>(0, 150)(random)));
     skills->server().stop(SIGKILL);
+    const auto killed = Clock::now();
     skills->restartServer(kWorldModelServer);
-    ASSERT_TRUE(skills->ready());
+    slowestRestart = std::max(slowestRestart, std::chrono::duration<double>(Clock::now() - killed).count());
+    if (!skills->ready()) break;
   }
   writer.join();
+  ASSERT_TRUE(skills->ready()) << "the World Model server did not start again";
+  reportMeasured("World Model server kill -> READY again, slowest of " + std::to_string(kills), slowestRestart);
   EXPECT_EQ(kills, kKills) << "the writer was done before every kill";
 
   const WorldModelStats s = WorldModel(wm).stats();
