@@ -151,7 +151,8 @@ TEST_F(CrossHost, AServerAdvertisingLoopbackIsNamedButCannotBeCalledFromAnotherH
   EXPECT_NE(list.output.find("AcquireStereo"), std::string::npos) << list.output;
   const test::ShellResult r = test::shell(network->onShell(
       "sequencer", std::string(FV_CLI) + " run " + test::fixture("scenario-glass.json") + " --phase monitor --root LOOP" +
-                       " --naming " + namingAddress() + " --db " + db));
+                       " --naming " + namingAddress() + " --db " + db +
+                       " --heal-within 2"));  // no wait heals an address no other host can reach
   EXPECT_EQ(r.code, 1) << r.output;
   EXPECT_NE(r.output.find("AcquireStereo is unreachable"), std::string::npos) << r.output;
   loopback.stop();
