@@ -16,11 +16,10 @@
 namespace fv {
 
 /// Project types only: what a skill answered is converted once, when it
-/// arrives (client/skill_calls.hpp).
-/// The look being made (frame, ROI, segmentation, features) is kept here,
-/// not in the World Model, until the store operation writes it whole: a
-/// Sequencer killed in the middle, or a look begun again after its pair
-/// was lost, leaves no half of a look behind.
+/// arrives (client/skill_calls.hpp). The look being made (frame, ROI,
+/// segmentation, features) stays here, not in the World Model, until the
+/// store operation writes it whole: a Sequencer killed in the middle, or a
+/// look begun again after its pair was lost, leaves no half of a look.
 struct Blackboard {
   std::optional<AcquiredPair> pair;
   std::string acquiredBy;  ///< the operation that took the pair: where a lost pair is taken again

@@ -1,6 +1,8 @@
 #include "client/skill_directory.hpp"
 
+#include <algorithm>
 #include <cstdio>
+#include <thread>
 
 #include "idl/friend_vision.hh"
 #include "server/orb_runtime.hpp"
@@ -29,11 +31,28 @@ CORBA::Object_ptr SkillDirectory::resolve(const std::string& skill) {
   return CORBA::Object::_duplicate(found->second);
 }
 
-std::string SkillDirectory::secondsSince(std::chrono::steady_clock::time_point start) {
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+namespace {
+
+std::string oneDecimal(double value) {
   char text[32];
-  std::snprintf(text, sizeof text, "%.1f", s);
+  std::snprintf(text, sizeof text, "%.1f", value);
   return text;
+}
+
+}  // namespace
+
+void SkillDirectory::giveUpOrPause(const std::string& skill, Attempt attempt, const std::string& fault,
+                                   const std::function<void(const std::string&)>& onRetry) {
+  forget(skill);
+  const auto spent = std::chrono::steady_clock::now() - attempt.firstFault;
+  const std::string seconds = oneDecimal(std::chrono::duration<double>(spent).count());
+  if (attempt.number >= attempt.of && spent >= healWithin_)
+    throw RuntimeFailure(skill + " is unreachable after " + std::to_string(attempt.number) + " attempts in " + seconds +
+                         " s: " + fault);
+  if (onRetry)
+    onRetry(fault + "; re-resolving " + skill + " and retrying (attempt " + std::to_string(attempt.number + 1) + ", " +
+            seconds + " s after the first fault)");
+  std::this_thread::sleep_for(std::chrono::milliseconds(std::min(100 << std::min(attempt.number, 4), 1000)));
 }
 
 void SkillDirectory::rethrowUserException(const CORBA::UserException& e) {

@@ -63,16 +63,8 @@ class SkillDirectory {
         omniORB::setClientCallTimeout(object, static_cast<CORBA::ULong>(timeoutMs));
         return translate([&] { return call(object.in()); });
       } catch (const ConnectionFault& fault) {
-        forget(skill);
         if (attempt == 1) firstFault = std::chrono::steady_clock::now();
-        const std::string spent = secondsSince(firstFault);
-        if (attempt >= attempts && std::chrono::steady_clock::now() - firstFault >= healWithin_)
-          throw RuntimeFailure(skill + " is unreachable after " + std::to_string(attempt) + " attempts in " + spent +
-                               " s: " + fault.what());
-        if (onRetry)
-          onRetry(std::string(fault.what()) + "; re-resolving " + skill + " and retrying (attempt " +
-                  std::to_string(attempt + 1) + ", " + spent + " s after the first fault)");
-        std::this_thread::sleep_for(pauseAfter(attempt));
+        giveUpOrPause(skill, {attempt, attempts, firstFault}, fault.what(), onRetry);
       }
     }
   }
@@ -83,12 +75,16 @@ class SkillDirectory {
     using std::runtime_error::runtime_error;
   };
   CORBA::Object_ptr resolve(const std::string& skill);
-  /// 200 ms, 400 ms, 800 ms, then 1 s: quick for a blip, and a restarted
-  /// server is found within a second of its READY.
-  static std::chrono::milliseconds pauseAfter(int attempt) {
-    return std::chrono::milliseconds(std::min(100 << std::min(attempt, 4), 1000));
-  }
-  static std::string secondsSince(std::chrono::steady_clock::time_point start);
+  struct Attempt {
+    int number, of;
+    std::chrono::steady_clock::time_point firstFault;
+  };
+  /// After a connection fault: forgets the reference, then throws
+  /// RuntimeFailure when the attempts and healWithin are both spent, else
+  /// tells `onRetry` and pauses 200 ms, 400 ms, 800 ms, then 1 s (quick for
+  /// a blip; a restarted server is found within a second of its READY).
+  void giveUpOrPause(const std::string& skill, Attempt attempt, const std::string& fault,
+                     const std::function<void(const std::string&)>& onRetry);
   void forget(const std::string& skill) { cache_.erase(skill); }
   /// Runs a remote call, mapping CORBA exceptions as described above.
   template <class Work>
