@@ -141,7 +141,6 @@ Fixture* fixture = nullptr;
 
 struct CorbaCycle {
   fv::AcquiredPair pair;
-  fv::RowId frameId = 0, roiId = 0;
   fv::ContainerRoi found;
   fv::Segmentation segmentation;
   std::vector<fv::ObjectFeatures> features;
@@ -150,12 +149,10 @@ struct CorbaCycle {
 
 void corbaAcquire(Fixture& f, CorbaCycle& c) {
   c.pair = fv::acquirePair(*f.skills, {kAcquireMs, kAcquireAttempts, {}});
-  c.frameId = f.corbaWorld->storeFrame(fv::frameRecordOf(c.pair.frame, c.pair.pixels.size(), "AcquireStereo"));
 }
 
 void corbaRoi(Fixture& f, CorbaCycle& c) {
   c.found = fv::containerRoi(*f.skills, c.pair.pixels, c.pair.geometry, kContainer, {kRoiMs, kRoiAttempts, {}});
-  c.roiId = f.corbaWorld->storeRoi(fv::toRecord(c.found, c.frameId));
 }
 
 void corbaSegment(Fixture& f, CorbaCycle& c) {
@@ -168,12 +165,16 @@ void corbaFeatures(Fixture& f, CorbaCycle& c) {
                                    {kFeaturesMs, kFeaturesAttempts, {}});
 }
 
+/// The look whole, in one transaction, as the Sequencer's store operation
+/// writes it (frame, ROI, segmentation, objects).
 void corbaStore(Fixture& f, CorbaCycle& c) {
   const fv::ObjectFindings findings{c.features, {}, kContainer};
-  c.stored = f.corbaWorld
-                 ->storeSegmentation(fv::toRecord(c.segmentation, c.frameId, c.roiId),
-                                     fv::objectRecords(c.segmentation, findings))
-                 .objects.size();
+  fv::LookRecord look;
+  look.frame = fv::frameRecordOf(c.pair.frame, c.pair.pixels.size(), "AcquireStereo");
+  look.roi = fv::toRecord(c.found, 0);
+  look.segmentation = fv::toRecord(c.segmentation, 0, std::nullopt);
+  look.objects = fv::objectRecords(c.segmentation, findings);
+  c.stored = f.corbaWorld->storeLook(look).segmentation.objects.size();
 }
 
 /// What the skill calls of one cycle put on the wire between this client

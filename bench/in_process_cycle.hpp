@@ -40,13 +40,11 @@ class InProcessCycle {
   std::size_t run(InProcessTimes& times, const std::string& container = "fridge") {
     auto t = Clock::now();
     const StereoFrame frame = source_->grab();
-    const RowId frameId = world_.storeFrame(frameRecordOf(frame, frame.left.size(), "synthetic"));
     times.acquire += msSince(t);
 
     t = Clock::now();
     const ContainerRoi found = containerRoiStep(*containers_, container, frame.left, geometry_);
     lastRoi_ = found.rect;
-    const RowId roiId = world_.storeRoi(toRecord(found, frameId));
     times.roi += msSince(t);
 
     t = Clock::now();
@@ -54,9 +52,13 @@ class InProcessCycle {
     times.cycle += msSince(t);
 
     t = Clock::now();
-    const std::vector<ObjectRecord> objects = objectRecords(result.segmentation, {result.features, {}, container});
-    const std::size_t stored =
-        world_.storeSegmentation(toRecord(result.segmentation, frameId, roiId), objects).objects.size();
+    // The look whole, in one transaction, as the Sequencer stores it.
+    LookRecord look;
+    look.frame = frameRecordOf(frame, frame.left.size(), "synthetic");
+    look.roi = toRecord(found, 0);
+    look.segmentation = toRecord(result.segmentation, 0, std::nullopt);
+    look.objects = objectRecords(result.segmentation, {result.features, {}, container});
+    const std::size_t stored = world_.storeLook(look).segmentation.objects.size();
     times.store += msSince(t);
     return stored;
   }
