@@ -92,6 +92,16 @@ void expectSoundFile(const std::string& db, const std::string& when) {
   EXPECT_EQ(test::incompleteSucceededRuns(db, 2), 0) << when;
 }
 
+/// The glass scenario's results, each once, after a fault healed.
+void expectEachLookOnce(const std::string& db) {
+  test::expectGlassScenarioStored(db);  // one run, both phases succeeded, 2 segmentations, 2 glasses
+  const WorldModelStats s = WorldModel(db).stats();
+  EXPECT_EQ(s.looks, 2);
+  EXPECT_EQ(s.frames, 2);
+  EXPECT_EQ(s.rois, 2);
+  expectSoundFile(db, "after the fault healed");
+}
+
 class Faults : public testing::Test {
  protected:
   /// One `serve` (every skill) on a private omniNames; `args` follow `serve --naming NS`.
@@ -118,9 +128,9 @@ TEST_F(Faults, ASkillServerKilledMidScenarioAndStartedAgainLeavesEachLookOnce) {
   serve("faults-kill-serve");
   ChildProcess run = sequencer("run.log");
   Transcript out(run);
-  // The ROI is found: segment and features, on the pair held in this
-  // server's ring, come next. The server dies with the pair.
-  ASSERT_TRUE(out.until("  find-fridge     succeeded")) << out.text();
+  // The pair is taken: segment and features, on the pair held in this
+  // server's ring, come next (tens of ms). The server dies with the pair.
+  ASSERT_TRUE(out.until("  acquire         succeeded")) << out.text();
   skills->server().stop(SIGKILL);
   const auto killed = Clock::now();
   skills->restartServer({});
@@ -128,17 +138,49 @@ TEST_F(Faults, ASkillServerKilledMidScenarioAndStartedAgainLeavesEachLookOnce) {
   const auto ready = Clock::now();
   ASSERT_EQ(out.finish(), 0) << out.text();
 
-  EXPECT_TRUE(out.has("re-resolving ClosedLoopSegment and retrying")) << out.text();
+  // Segment's call, or features' if segment was done before the kill.
+  EXPECT_TRUE(out.has("re-resolving ClosedLoopSegment and retrying") ||
+              out.has("re-resolving ExtractFeatures and retrying"))
+      << out.text();
   EXPECT_TRUE(out.has("the pair is gone with the server that held it: the look starts again at 'acquire'"))
       << out.text();
-  test::expectGlassScenarioStored(db);  // one run, both phases succeeded, 2 segmentations, 2 glasses
-  const WorldModelStats s = WorldModel(db).stats();
-  EXPECT_EQ(s.looks, 2);
-  EXPECT_EQ(s.frames, 2);
-  EXPECT_EQ(s.rois, 2);
-  expectSoundFile(db, "after the kill");
+  expectEachLookOnce(db);
   reportMeasured("skill server kill -> READY again", std::chrono::duration<double>(ready - killed).count());
   reportMeasured("skill server READY -> first operation succeeded",
+                 firstEventAfter(db, EventKind::Succeeded, secondsSinceEpoch(ready)) - secondsSinceEpoch(ready));
+}
+
+TEST_F(Faults, ASegmentServerKilledDuringItsCallAndTheCameraServerWithThePairAreBothStartedAgain) {
+  // Two servers, as on two hosts: the camera's, which holds the pairs, and
+  // the one that segments. The second is frozen, so the segment request
+  // waits on its connection; both are then SIGKILLed and started again.
+  serve("faults-kill-two", {"--skills", "AcquireStereo"});
+  const std::vector<std::string> segmenter{FV_CLI, "serve", "--naming", skills->address(), "--skills",
+                                           "DefineROI,ClosedLoopSegment,ExtractFeatures"};
+  ChildProcess other(segmenter, (skills->scratch() / "segmenter-1.log").string());
+  ASSERT_FALSE(other.waitForLine("READY", 60s).empty());
+  other.pause();
+  ChildProcess run = sequencer("run.log");
+  Transcript out(run);
+  ASSERT_TRUE(out.until("  segment         started")) << out.text();
+  std::this_thread::sleep_for(300ms);  // the request is on the frozen server's connection
+  other.stop(SIGKILL);
+  skills->server().stop(SIGKILL);
+  const auto killed = Clock::now();
+  other = ChildProcess(segmenter, (skills->scratch() / "segmenter-2.log").string());
+  ASSERT_FALSE(other.waitForLine("READY", 60s).empty());
+  skills->restartServer({"--skills", "AcquireStereo"});
+  ASSERT_TRUE(skills->ready());
+  const auto ready = Clock::now();
+  ASSERT_EQ(out.finish(), 0) << out.text();
+
+  EXPECT_TRUE(out.has("COMM_FAILURE; re-resolving ClosedLoopSegment and retrying (attempt 2")) << out.text();
+  EXPECT_TRUE(out.has("frame gone: ROI crop: the AcquireStereo holding frame")) << out.text();
+  EXPECT_TRUE(out.has("the pair is gone with the server that held it: the look starts again at 'acquire' (1 of 3)"))
+      << out.text();
+  expectEachLookOnce(db);
+  reportMeasured("two servers kill -> both READY again", std::chrono::duration<double>(ready - killed).count());
+  reportMeasured("two servers READY -> first operation succeeded",
                  firstEventAfter(db, EventKind::Succeeded, secondsSinceEpoch(ready)) - secondsSinceEpoch(ready));
 }
 
