@@ -63,7 +63,7 @@ class Transcript {
   }
   /// Reads to the end; the exit code (-1 for a signal, none after `within`).
   std::optional<int> finish(std::chrono::milliseconds within = 120s) {
-    until("\x01", within);
+    for (std::string line; !(line = process_.readLine(within)).empty();) text_ += line + "\n";
     return process_.waitForExit(30s);
   }
   const std::string& text() const { return text_; }
