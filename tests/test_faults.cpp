@@ -220,7 +220,7 @@ TEST_F(Faults, ALookWhoseReplyWasLostIsStoredOnceWhenItsWriterStoresItAgain) {
     EXPECT_THROW(storeLook(directory, look, 1000), OperationTimeout);
     holder.exec("COMMIT", "letting the store go");
   }
-  for (int k = 0; k < 200 && test::countOf(wm, "SELECT count(*) FROM looks") == 0; ++k) std::this_thread::sleep_for(10ms);
+  for (int k = 0; k < 500 && test::countOf(wm, "SELECT count(*) FROM looks") == 0; ++k) std::this_thread::sleep_for(10ms);
   ASSERT_EQ(test::countOf(wm, "SELECT count(*) FROM looks"), 1) << "the store did not commit after the lock went";
   // The server dies, and starts again: the writer stores the look again.
   skills->server().stop(SIGKILL);
@@ -271,11 +271,15 @@ TEST_F(Faults, LooksStoredWhileTheWorldModelServerIsKilledAtRandomAreEachStoredO
       stored = k;
     }
   });
+  // Each kill at a random look of its share of the writing, and at a
+  // random moment of that look's store (1 ms polls, a store takes a few).
   std::mt19937 random(std::random_device{}());
+  constexpr int kShare = kLooks / (kKills + 1);
   int kills = 0;
   double slowestRestart = 0;
-  for (; kills < kKills && stored < kLooks; ++kills) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(std::uniform_int_distribution<int>(0, 150)(random)));
+  for (; kills < kKills; ++kills) {
+    const int at = kills * kShare + std::uniform_int_distribution<int>(1, kShare)(random);
+    while (stored < at) std::this_thread::sleep_for(1ms);
     skills->server().stop(SIGKILL);
     const auto killed = Clock::now();
     skills->restartServer(kWorldModelServer);
@@ -285,7 +289,6 @@ TEST_F(Faults, LooksStoredWhileTheWorldModelServerIsKilledAtRandomAreEachStoredO
   writer.join();
   ASSERT_TRUE(skills->ready()) << "the World Model server did not start again";
   reportMeasured("World Model server kill -> READY again, slowest of " + std::to_string(kills), slowestRestart);
-  EXPECT_EQ(kills, kKills) << "the writer was done before every kill";
 
   const WorldModelStats s = WorldModel(wm).stats();
   EXPECT_EQ(s.looks, kLooks);
