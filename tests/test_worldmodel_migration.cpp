@@ -118,6 +118,22 @@ TEST(WorldModelMigration, AVersion2FileGetsOnlyTheMissingStep) {
   EXPECT_EQ(wm.stats().schemaVersion, kSchemaVersion);
 }
 
+TEST(WorldModelMigration, AVersion4FileGetsTheLooksTableAndKeepsItsLooksWithoutRows) {
+  test::TempDir dir;
+  const std::string path = dir.file("v4.db");
+  writeFile(path, std::string(kVersion1Ddl) + kVersion1Rows + migrations()[1].sql + migrations()[2].sql +
+                      migrations()[3].sql + "PRAGMA user_version = 4;");
+  WorldModel wm(path);
+  EXPECT_EQ(wm.stats().schemaVersion, 5);
+  EXPECT_EQ(wm.stats().looks, 0);  // the version 4 look is there, with no row of its own
+  EXPECT_EQ(wm.latestObjectsIn("fridge").size(), 1u);
+  LookRecord look{test::sampleFrame(), test::sampleRoi(0), test::sampleSegmentation(0, std::nullopt),
+                  {test::sampleObject("red", "cup")}, "v5 look", std::nullopt};
+  const StoredLook stored = wm.storeLook(look);
+  EXPECT_EQ(wm.storeLook(look).frame, stored.frame);
+  EXPECT_EQ(wm.stats().looks, 1);
+}
+
 TEST(WorldModelMigration, AFileFromANewerBuildIsRefusedAndLeftAlone) {
   test::TempDir dir;
   const std::string path = dir.file("future.db");
