@@ -43,6 +43,7 @@ void copyFolder(const fs::path& from, const fs::path& to, const std::string& ext
 V::Look lookOf(const cv::Mat& image, const Segmentation& seg) {
   V::Look look{};
   look.stamp = corba::toIdl(std::chrono::system_clock::time_point(std::chrono::seconds(1765800000)));
+  look.key = "seed host 1 look 1";
   look.source = "AcquireStereo";
   look.calibrationId = "synthetic";
   look.width = image.cols;

@@ -96,3 +96,7 @@ if(FV_BUILD_BENCH)
   add_test(NAME Load COMMAND test_load)
   set_tests_properties(Load PROPERTIES TIMEOUT 300)
 endif()
+# Faults with real processes (issue 11): servers, omniNames and the Sequencer killed, a full or read-only disk.
+fv_test(test_faults)
+target_link_libraries(test_faults PRIVATE fv_worldmodel)
+add_dependencies(test_faults friend-vision)

@@ -10,11 +10,11 @@
 
 #include "client/local_processes.hpp"
 #include "cli_runner.hpp"
-#include "looks.hpp"
 #include "server/idl_conversions.hpp"
 #include "server/orb_runtime.hpp"
 #include "skills/object_features.hpp"
 #include "skills/segmentation.hpp"
+#include "smarties_look.hpp"
 #include "test_support.hpp"
 #include "worldmodel/world_model.hpp"
 
@@ -23,7 +23,6 @@ namespace {
 
 namespace V = ::FRIEND::Vision;
 using namespace std::chrono_literals;
-using test::smartiesLook;
 
 class RemoteWorldModel : public testing::Test {
  protected:
@@ -65,7 +64,7 @@ class RemoteWorldModel : public testing::Test {
 
 TEST_F(RemoteWorldModel, AStoredLookIsWhatTheHmiThenFindsInTheContainer) {
   V::WorldModel_var world = serve();
-  V::StoredLook_var stored = world->storeLook(smartiesLook());
+  V::StoredLook_var stored = world->storeLook(test::smartiesLook());
   ASSERT_EQ(stored->objects.length(), 4u);
   EXPECT_GT(stored->frame, 0);
 
@@ -87,7 +86,7 @@ TEST_F(RemoteWorldModel, AStoredLookIsWhatTheHmiThenFindsInTheContainer) {
 
 TEST_F(RemoteWorldModel, ABadLookIsRefusedWithTheReasonAndLeavesNothingBehind) {
   V::WorldModel_var world = serve();
-  V::StoredLook_var first = world->storeLook(smartiesLook());
+  V::StoredLook_var first = world->storeLook(test::smartiesLook());
 
   auto refusal = [&](const V::Look& look) -> std::string {
     try {
@@ -97,19 +96,19 @@ TEST_F(RemoteWorldModel, ABadLookIsRefusedWithTheReasonAndLeavesNothingBehind) {
     }
     return "(stored)";
   };
-  V::Look shifted = smartiesLook();
+  V::Look shifted = test::smartiesLook();
   shifted.region.box.x = 5;
   EXPECT_EQ(refusal(shifted), "the segmentation's ROI 413x356 at 0,0 is not the look's ROI 413x356 at 5,0");
-  V::Look tooManyClasses = smartiesLook();
+  V::Look tooManyClasses = test::smartiesLook();
   tooManyClasses.classes.length(5);
   EXPECT_EQ(refusal(tooManyClasses), "the look has 4 objects but 4 features and 5 classes");
   // Found only inside the transaction, after the frame row went in: the
   // ROI is outside the frame the look says it belongs to.
-  V::Look smallFrame = smartiesLook();
+  V::Look smallFrame = test::smartiesLook();
   smallFrame.width = 400;
   EXPECT_EQ(refusal(smallFrame).rfind("ROI rect", 0), 0u) << refusal(smallFrame);
 
-  V::Look huge = smartiesLook();
+  V::Look huge = test::smartiesLook();
   huge.width = 100000;
   EXPECT_EQ(refusal(huge), "the look's frame is 100000x356, larger than the limit of 8192 a side");
 
@@ -134,7 +133,7 @@ TEST_F(RemoteWorldModel, AQuotaThatIsNotANumberOfPagesIsRefusedAtStart) {
 
 TEST_F(RemoteWorldModel, AFullFileAnswersStoreFailedAndKeepsEveryLookStoredBefore) {
   V::WorldModel_var world = serve({"--db-max-pages", "40"});
-  const V::Look look = smartiesLook();
+  const V::Look look = test::smartiesLook();
   int stored = 0;
   CORBA::LongLong lastObject = 0;
   std::string reason;

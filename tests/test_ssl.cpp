@@ -19,7 +19,7 @@
 #include <memory>
 #include <string>
 
-#include "looks.hpp"
+#include "smarties_look.hpp"
 #include "served_skills.hpp"
 #include "worldmodel/world_model.hpp"
 

@@ -1,8 +1,8 @@
 #pragma once
-// A look a remote client stores into the World Model, for the tests that
-// call storeLook on a real serve (test_remote_world_model, test_ssl).
+// One look a remote client stores in the WorldModel servant: smarties.png
+// segmented in process, as a look into the "tray" (the remote World Model
+// and fault tests).
 #include <chrono>
-#include <vector>
 
 #include "idl/friend_vision.hh"
 #include "server/idl_conversions.hpp"
@@ -17,14 +17,14 @@ namespace fv::test {
 inline ::FRIEND::Vision::Look smartiesLook() {
   const cv::Mat image = test::sampleImage("smarties.png");
   const cv::Rect whole({0, 0}, image.size());
-  const Segmentation seg = segment(image, whole);
+  const fv::Segmentation seg = fv::segment(image, whole);
   ::FRIEND::Vision::Look look;
-  look.stamp = corba::toIdl(std::chrono::system_clock::now());
+  look.stamp = fv::corba::toIdl(std::chrono::system_clock::now());
   look.source = "test";
   look.calibrationId = "";
   look.width = image.cols;
   look.height = image.rows;
-  look.region.box = corba::toIdl(whole);
+  look.region.box = fv::corba::toIdl(whole);
   look.region.source = ::FRIEND::Vision::FROM_CONTAINER;
   look.region.container = "tray";
   look.region.corners.length(4);
@@ -33,10 +33,10 @@ inline ::FRIEND::Vision::Look smartiesLook() {
   look.region.inliers = 40;
   look.region.confidence = 0.9;
   look.region.iterations = 0;
-  look.segmented = corba::toIdl(seg);
-  const std::vector<ObjectFeatures> features = planarFeatures(seg);
+  look.segmented = fv::corba::toIdl(seg);
+  const std::vector<fv::ObjectFeatures> features = fv::planarFeatures(seg);
   look.features.length(static_cast<CORBA::ULong>(features.size()));
-  for (std::size_t k = 0; k < features.size(); ++k) look.features[k] = corba::toIdl(features[k]);
+  for (std::size_t k = 0; k < features.size(); ++k) look.features[k] = fv::corba::toIdl(features[k]);
   look.classes.length(1);
   look.classes[0] = "cup";
   return look;
