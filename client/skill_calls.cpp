@@ -159,7 +159,10 @@ V::Look lookOf(const AcquiredPair& pair, const ContainerRoi& roi, const Segmenta
 StoredLook storeLook(SkillDirectory& skills, const AcquiredPair& pair, const ContainerRoi& roi,
                      const Segmentation& segmentation, const std::vector<ObjectFeatures>& features,
                      const std::vector<std::string>& classes, const CallBudget& budget) {
-  const V::Look look = lookOf(pair, roi, segmentation, features, classes);
+  return storeLook(skills, lookOf(pair, roi, segmentation, features, classes), budget);
+}
+
+StoredLook storeLook(SkillDirectory& skills, const V::Look& look, const CallBudget& budget) {
   V::StoredLook_var ids = skills.call<V::WorldModel>(
       "WorldModel", budget.timeoutMs, budget.attempts, [&](V::WorldModel_ptr w) { return w->storeLook(look); },
       budget.onRetry);

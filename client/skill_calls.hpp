@@ -104,6 +104,10 @@ StoredLook storeLook(SkillDirectory& skills, const AcquiredPair& pair, const Con
                      const Segmentation& segmentation, const std::vector<ObjectFeatures>& features,
                      const std::vector<std::string>& classes, const CallBudget& budget);
 
+/// Stores `look` as it is (a client that keeps its own looks, a retry
+/// under the same key); the row ids it got.
+StoredLook storeLook(SkillDirectory& skills, const ::FRIEND::Vision::Look& look, const CallBudget& budget);
+
 /// The World Model's record of a pair of `size` taken by `source` (e.g.
 /// "AcquireStereo").
 FrameRecord frameRecordOf(const StereoFrame& frame, const cv::Size& size, const std::string& source);

@@ -23,6 +23,7 @@
 #include <random>
 #include <thread>
 
+#include "client/skill_calls.hpp"
 #include "client/skill_directory.hpp"
 #include "scenario_expectations.hpp"
 #include "served_skills.hpp"
@@ -189,14 +190,7 @@ TEST_F(Faults, ASegmentServerKilledDuringItsCallAndTheCameraServerWithThePairAre
 /// A keyed look stored through the naming service with the Sequencer's
 /// own recovery: re-resolve and retry on a dead or restarting server.
 StoredLook storeLook(SkillDirectory& directory, const V::Look& look, int timeoutMs) {
-  V::StoredLook_var ids = directory.call<V::WorldModel>(
-      "WorldModel", timeoutMs, 3, [&](V::WorldModel_ptr w) { return w->storeLook(look); });
-  StoredLook out;
-  out.frame = ids->frame;
-  out.roi = ids->roi;
-  out.segmentation.segmentation = ids->segmentation;
-  for (CORBA::ULong k = 0; k < ids->objects.length(); ++k) out.segmentation.objects.push_back(ids->objects[k]);
-  return out;
+  return fv::storeLook(directory, look, CallBudget{timeoutMs, 3, {}});
 }
 
 /// The World Model served alone, on {scratch}/served.db.
