@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "client/skill_directory.hpp"
+#include "worldmodel/storage_failure.hpp"
 #include "skills/errors.hpp"
 
 namespace fv::load {
@@ -34,6 +35,9 @@ inline std::string currentErrorKind(std::string& message) {
   } catch (const SkillFailure& e) {
     message = e.what();
     return e.type();
+  } catch (const StorageFailure& e) {
+    message = e.what();
+    return "StoreFailed";
   } catch (const SystemFailure& e) {
     message = e.what();
     return e.name();

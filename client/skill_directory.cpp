@@ -65,9 +65,6 @@ void SkillDirectory::rethrowUserException(const CORBA::UserException& e) {
   // A certificate without the role: the configuration's fault, not a fault to retry.
   if (const auto* x = V::NotAllowed::_downcast(&e)) throw InvalidInput(std::string("not allowed: ") + x->reason.in());
   if (const auto* x = V::SkillBusy::_downcast(&e)) throw SkillFailure("SkillBusy", std::string("busy: ") + x->reason.in());
-  if (const auto* x = V::FrameGone::_downcast(&e)) throw SkillFailure("FrameGone", std::string("frame gone: ") + x->reason.in());
-  if (const auto* x = V::StoreFailed::_downcast(&e))
-    throw SkillFailure("StoreFailed", std::string("store failed: ") + x->reason.in());
   throw RuntimeFailure(std::string("the skill raised ") + e._name());
 }
 

@@ -52,11 +52,13 @@ class SystemFailure : public RuntimeFailure {
 
  private:
   std::string name_;
+};
+
 /// A held pair is gone (FrameGone): the AcquireStereo that held it was
 /// restarted, or the pair left its ring. Only a new acquire helps.
-class FrameLost : public RuntimeFailure {
+class FrameLost : public SkillFailure {
  public:
-  using RuntimeFailure::RuntimeFailure;
+  explicit FrameLost(const std::string& what) : SkillFailure("FrameGone", what) {}
 };
 
 class SkillDirectory {
