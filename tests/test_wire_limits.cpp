@@ -69,13 +69,13 @@ test::ServedSkills* TightLimits::served = nullptr;
 
 TEST_F(TightLimits, AnImageTheDefaultsTakeIsPastTheConfiguredPixelLimit) {
   V::ClosedLoopSegment_var segment = served->resolve<V::ClosedLoopSegment>("ClosedLoopSegment");
-  const cv::Mat image = test::sampleImage("smarties.png");  // 412x355: 146260 pixels
+  const cv::Mat image = test::sampleImage("smarties.png");  // 413x356: 147028 pixels
   expectRefused(
       [&] {
         V::Segmentation_var never = segment->segment(
             corba::inlineImage(image), corba::toIdl(cv::Rect({0, 0}, image.size())), {V::ROBUST, 20, false, {0, 0}});
       },
-      "ROI crop is 412x355, larger than the limit of 8192 a side and 65536 pixels");
+      "ROI crop is 413x356, larger than the limit of 8192 a side and 65536 pixels");
   const cv::Mat small = image(cv::Rect(0, 0, 200, 200)).clone();
   V::Segmentation_var result = segment->segment(corba::inlineImage(small), corba::toIdl(cv::Rect(0, 0, 200, 200)),
                                                 {V::ROBUST, 20, false, {0, 0}});
