@@ -17,6 +17,7 @@
 #include <fstream>
 #include <functional>
 #include <memory>
+#include <regex>
 #include <string>
 
 #include "smarties_look.hpp"
@@ -229,7 +230,10 @@ TEST_F(Ssl, AClientWithoutACertificateIsRefused) {
   EXPECT_EQ(client({}, acquireFrame), "TRANSIENT TRANSIENT_ConnectFailed");
   const test::CliRun r = served->cli("ask cup --naming " + served->address());
   EXPECT_EQ(r.code, 1);
-  EXPECT_EQ(r.err, "friend-vision: WorldModel is unreachable after 3 attempts: TRANSIENT (TRANSIENT_ConnectFailed)\n");
+  // "... after 3 attempts in 0.6 s: ...": the seconds vary with the machine.
+  EXPECT_TRUE(std::regex_match(r.err, std::regex("friend-vision: WorldModel is unreachable after 3 attempts in "
+                                                  "[0-9.]+ s: TRANSIENT \\(TRANSIENT_ConnectFailed\\)\n")))
+      << r.err;
   // SSL without a certificate: the server ends the handshake.
   EXPECT_EQ(handshakeAlert(""), "tlsv13 alert certificate required");
   const test::CliRun caOnly = served->cli("ask cup --naming " + served->address() + " --tls-ca " + file("project/ca.pem"));
