@@ -56,7 +56,9 @@ bool SkillCore::currentIsRuntimeFailure() {
 }
 
 void SkillCore::rethrowAsIdl(unsigned raises) {
-  auto reason = [](const std::exception& e) { return CORBA::string_dup(e.what()); };
+  // The IDL exceptions copy a const char* (reason = _reason): a string_dup
+  // here leaked every reason (LeakSanitizer, scripts/test --sanitize).
+  auto reason = [](const std::exception& e) { return e.what(); };
   try {
     throw;
   } catch (const CORBA::UserException&) {

@@ -30,6 +30,16 @@ namespace {
 namespace V = ::FRIEND::Vision;
 using namespace std::chrono_literals;
 
+/// Freed memory AddressSanitizer keeps resident (its quarantine, 256 MiB
+/// by default) in a server of the sanitized build (scripts/test
+/// --sanitize): not growth of ours, so the bounds on what stays resident
+/// after a call allow it there.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr double kQuarantineMiB = 256.0;
+#else
+constexpr double kQuarantineMiB = 0.0;
+#endif
+
 /// Resident memory of `pid`, MiB.
 double residentMiB(pid_t pid) {
   std::ifstream status("/proc/" + std::to_string(pid) + "/status");
@@ -284,7 +294,7 @@ TEST_F(HostileInput, ACropOfThousandsOfBlobsAnObjectIsRefusedAsTooComplexWithinB
   // are what may be held at once.
   const double peakGrowth = peakResidentMiB(server().pid()) - std::max(peakBefore, before);
   EXPECT_LT(peakGrowth, 512.0) << "serve's peak memory grew by " << peakGrowth << " MiB";
-  EXPECT_LT(residentMiB(server().pid()) - before, 128.0) << "serve's memory stayed up";
+  EXPECT_LT(residentMiB(server().pid()) - before, 128.0 + kQuarantineMiB) << "serve's memory stayed up";
   RecordProperty("peak_growth_mib", std::to_string(peakGrowth));
   EXPECT_TRUE(server().running());
 }
