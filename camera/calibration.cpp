@@ -210,6 +210,16 @@ double needNumber(const cv::FileStorage& fs, const std::string& key, const std::
   return static_cast<double>(node);
 }
 
+/// A whole number of [lo, hi] (a size, a count): one past an int was
+/// undefined to convert (UBSan, fuzz_calibration: image_width 7.68e9).
+int needCount(const cv::FileStorage& fs, const std::string& key, const std::string& path, int lo, int hi) {
+  const double value = needNumber(fs, key, path);
+  if (!(value >= lo && value <= hi) || value != std::floor(value))
+    throw InvalidInput("calibration file '" + path + "': key '" + key + "' must be a whole number of " +
+                       std::to_string(lo) + " to " + std::to_string(hi) + ", got " + std::to_string(value));
+  return static_cast<int>(value);
+}
+
 /// OpenCV's longest distortion model (k1..k6, p1, p2, s1..s4, tx, ty).
 constexpr int kMaxDistortionCoefficients = 14;
 
@@ -272,26 +282,21 @@ StereoCalibration loadCalibration(const std::string& path) {
 namespace {
 
 StereoCalibration readCalibration(const cv::FileStorage& fs, const std::string& path) {
-  const int version = static_cast<int>(needNumber(fs, "format_version", path));
+  const int version = needCount(fs, "format_version", path, 0, 1000);
   if (version != kFormatVersion) {
     throw InvalidInput("calibration file '" + path + "': expected format_version " +
                        std::to_string(kFormatVersion) + ", got " + std::to_string(version));
   }
   StereoCalibration c;
   c.id = static_cast<std::string>(need(fs, "calibration_id", path));
-  c.imageSize = {static_cast<int>(needNumber(fs, "image_width", path)),
-                 static_cast<int>(needNumber(fs, "image_height", path))};
-  if (c.imageSize.width <= 0 || c.imageSize.height <= 0) {
-    throw InvalidInput("calibration file '" + path + "': expected a positive image size, got " +
-                       sizeText(c.imageSize));
-  }
-  c.board = {static_cast<int>(needNumber(fs, "board_cols", path)),
-             static_cast<int>(needNumber(fs, "board_rows", path))};
+  // A camera's image: 1 to 32767 a side, the largest OpenCV's maps take.
+  c.imageSize = {needCount(fs, "image_width", path, 1, 32767), needCount(fs, "image_height", path, 1, 32767)};
+  c.board = {needCount(fs, "board_cols", path, 0, 1000), needCount(fs, "board_rows", path, 0, 1000)};
   c.squareSize = needNumber(fs, "square_size", path);
   c.rms = needNumber(fs, "rms", path);
   c.baseline = needNumber(fs, "baseline", path);
   c.focalPx = needNumber(fs, "focal_px", path);
-  c.pairsUsed = static_cast<int>(needNumber(fs, "pairs_used", path));
+  c.pairsUsed = needCount(fs, "pairs_used", path, 0, 1000000);
   c.K1 = needMatrix(fs, "K1", 3, 3, path);
   c.D1 = needMatrix(fs, "D1", 1, 0, path);
   c.K2 = needMatrix(fs, "K2", 3, 3, path);
