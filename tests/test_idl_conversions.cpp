@@ -86,6 +86,21 @@ TEST(MaskRuns, BadRunsAreRefusedWithWhatIsWrong) {
   EXPECT_THROW(corba::toIdlMask(cv::Mat(3, 3, CV_8UC3)), InvalidInput);
 }
 
+TEST(MaskRuns, AMaskOfNoPixelIsRefused) {
+  // fuzz_mask: an empty expected size gave an empty matrix back.
+  const V::RunLengthMask mask{0, 0, {}};
+  EXPECT_EQ(thrownMessage(mask, {0, 0}), "object mask of 0x0 covers no pixel");
+}
+
+TEST(WireTimes, AStampTheClockCannotHoldIsRefusedBeforeItIsConverted) {
+  // fuzz_store_look (UBSan): 2.3e10 s was within the old limit of 1e11 s
+  // and overflowed the clock's 64-bit nanoseconds.
+  EXPECT_THROW(corba::toTimePoint({23240636480ll, 0}), InvalidInput);
+  EXPECT_THROW(corba::toTimePoint({9000000001ll, 0}), InvalidInput);
+  const auto last = corba::toTimePoint({9000000000ll, 999999999u});
+  EXPECT_EQ(std::chrono::duration_cast<std::chrono::seconds>(last.time_since_epoch()).count(), 9000000000ll);
+}
+
 TEST(MaskRuns, ASegmentationWithAMaskOfTheWrongSizeIsRefused) {
   const cv::Mat image = test::sampleImage("smarties.png");
   V::Segmentation wire = corba::toIdl(segment(image, cv::Rect({0, 0}, image.size())));
