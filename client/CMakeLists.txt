@@ -4,6 +4,7 @@ add_library(fv_client
   demo_command.cpp
   evaluate_command.cpp
   hmi_commands.cpp
+  measure_command.cpp
   output_files.cpp
   run_command.cpp
   scenario.cpp

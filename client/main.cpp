@@ -11,6 +11,7 @@
 #include "client/roi_command.hpp"
 #include "client/demo_command.hpp"
 #include "client/hmi_commands.hpp"
+#include "client/measure_command.hpp"
 #include "client/run_command.hpp"
 #include "client/tls_options.hpp"
 #include "client/scene_commands.hpp"
@@ -136,6 +137,7 @@ int main(int argc, char** argv) {
   fv::addCameraCommands(app);
   fv::addSceneCommands(app);
   fv::addRoiCommand(app);
+  fv::addMeasureCommand(app);
   fv::addRunCommand(app);
   fv::addHmiCommands(app);
   fv::addDemoCommand(app);

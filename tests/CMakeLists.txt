@@ -36,6 +36,9 @@ fv_test(test_cli)
 fv_test(test_cli_camera)
 add_dependencies(test_cli_camera friend-vision)
 add_dependencies(test_cli friend-vision)
+# A real rectified pair (issue 13): measure on Middlebury's aloe, beside StereoSGBM.
+fv_test(test_measure)
+add_dependencies(test_measure friend-vision)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/camera_tests.cmake OPTIONAL)
 
