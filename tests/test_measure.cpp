@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "camera/calibration.hpp"
@@ -119,6 +120,8 @@ class Measure : public testing::Test {
 };
 
 TEST_F(Measure, AloePotDisparityIsItsOutlinesTruthWithinOnePixelBesideSgbm) {
+  // One thread, as the CLI runs (main.cpp): the times printed are per core.
+  cv::setNumThreads(1);
   const fs::path report = dir / "report.png";
   const auto start = std::chrono::steady_clock::now();
   const CliRun r = run(pairArgs() + " --focal 3740 --baseline 0.16 --json --report " + report.string());
@@ -132,7 +135,9 @@ TEST_F(Measure, AloePotDisparityIsItsOutlinesTruthWithinOnePixelBesideSgbm) {
   // The masks: the same cycle in process (the CLI prints features, not masks).
   const cv::Mat left = test::sampleImage("aloeL.jpg"), right = test::sampleImage("aloeR.jpg");
   const RectifiedGeometry g{kFocalPx, (left.cols - 1) / 2.0, (left.rows - 1) / 2.0, kBaselineM};
+  const auto cycleStart = std::chrono::steady_clock::now();
   const CycleResult cycle = runCycle(left, right, cv::Rect({0, 0}, left.size()), g);
+  const double cycleMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - cycleStart).count();
   ASSERT_EQ(j["objects"].size(), cycle.features.size());
 
   const cv::Mat truth = truthDisparity();
@@ -171,7 +176,8 @@ TEST_F(Measure, AloePotDisparityIsItsOutlinesTruthWithinOnePixelBesideSgbm) {
     EXPECT_GT(o["metric"]["width_m"].get<double>(), 0.0);
   }
   EXPECT_EQ(oranges, 1) << "the robust mode should segment the clay pot as one orange object";
-  std::cout << "measure (CLI, whole run) " << cliMs << " ms; SGBM full frame " << sgbmMs << " ms\n";
+  std::cout << "measure (CLI, whole run) " << cliMs << " ms; runCycle (segment + features, full frame) " << cycleMs
+            << " ms; SGBM full frame " << sgbmMs << " ms\n";
 }
 
 TEST_F(Measure, TextOutputNamesTheGeometryAndEveryObject) {
