@@ -41,6 +41,12 @@ constexpr int kMaxSteps = 200;  ///< a scenario that loops forever is a scenario
 /// server that keeps losing them is a failure, not a fault to heal.
 constexpr int kMaxReacquisitions = 3;
 
+/// Where `event` of `op` leads; an event the scenario does not name fails the phase.
+std::string nextAfter(const Operation& op, OperationEvent event) {
+  const auto next = op.next.find(event);
+  return next != op.next.end() ? next->second : std::string(kFail);
+}
+
 std::string param(const Operation& op, const char* key, const std::string& fallback = {}) {
   return op.params.value(key, fallback);
 }
@@ -109,9 +115,7 @@ PhaseReport Sequencer::runPhase(const Phase& phase, RowId run) {
       if (step == kMaxSteps) throw InvalidInput("phase '" + phase.name + "' ran " + std::to_string(kMaxSteps) + " operations without ending: a loop in the scenario");
       const Operation& op = phase.operation(current);
       try {
-        const OperationEvent event = runOperation(op, board, {run, phaseId}, lastFailure);
-        const auto next = op.next.find(event);
-        current = next != op.next.end() ? next->second : std::string(kFail);
+        current = nextAfter(op, runOperation(op, board, {run, phaseId}, lastFailure));
       } catch (const FrameLost& e) {
         current = afterLostFrame(op, board, {run, phaseId}, ++reacquisitions, lastFailure);
       }
@@ -129,10 +133,7 @@ PhaseReport Sequencer::runPhase(const Phase& phase, RowId run) {
 
 std::string Sequencer::afterLostFrame(const Operation& op, const Blackboard& board, PhaseIds ids, int reacquisitions,
                                       std::string& lastFailure) {
-  if (board.acquiredBy.empty() || reacquisitions > kMaxReacquisitions) {
-    const auto next = op.next.find(OperationEvent::Failure);
-    return next != op.next.end() ? next->second : std::string(kFail);
-  }
+  if (board.acquiredBy.empty() || reacquisitions > kMaxReacquisitions) return nextAfter(op, OperationEvent::Failure);
   lastFailure.clear();
   log(ids.run, ids.phase, EventKind::Retry, op.id,
       "the pair is gone with the server that held it: the look starts again at '" + board.acquiredBy + "' (" +

@@ -6,7 +6,6 @@
 #    seed and every input a fuzzing run ever found (fuzz/regressions), a
 #    ctest test per target.
 set(FV_FUZZ_TARGETS image mask segmentation store_look scenario catalogue calibration scene)
-option(FV_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 
 add_library(fv_fuzz_support STATIC fuzz_support.cpp)
 target_include_directories(fv_fuzz_support PUBLIC ${PROJECT_SOURCE_DIR})

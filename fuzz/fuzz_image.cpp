@@ -8,11 +8,6 @@
 
 namespace V = ::FRIEND::Vision;
 
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  fv::fuzz::initOrb();
-  return 0;
-}
-
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto image = fv::fuzz::fromCdr<V::Image>(data, size);
   if (!image) return 0;

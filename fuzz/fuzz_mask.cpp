@@ -8,11 +8,6 @@
 
 namespace V = ::FRIEND::Vision;
 
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  fv::fuzz::initOrb();
-  return 0;
-}
-
 namespace {
 int side(const std::uint8_t* two) { return (two[0] | (two[1] << 8)) & 0x0fff; }
 }  // namespace

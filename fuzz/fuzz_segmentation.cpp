@@ -10,11 +10,6 @@
 
 namespace V = ::FRIEND::Vision;
 
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  fv::fuzz::initOrb();
-  return 0;
-}
-
 namespace {
 void requireSane(const fv::Segmentation& s) {
   for (const fv::SegmentedObject& o : s.objects) {

@@ -50,11 +50,6 @@ fv::corba::WorldModelServant& worldModel() {
 }
 }  // namespace
 
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  fv::fuzz::initOrb();
-  return 0;
-}
-
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto look = fv::fuzz::fromCdr<V::Look>(data, size);
   if (!look) return 0;

@@ -22,7 +22,8 @@
 
 namespace fv::fuzz {
 
-/// The ORB's run-time (code sets for strings) without any endpoint.
+/// The ORB's run-time (code sets for strings) without any endpoint; once a
+/// process, by fromCdr and toCdr themselves.
 void initOrb();
 
 /// A request body as the ORB's network stream holds it: a sequence length
@@ -46,6 +47,7 @@ class RequestBody : public cdrMemoryStream {
 /// it would before any servant saw the request.
 template <class T>
 std::optional<T> fromCdr(const std::uint8_t* data, std::size_t size) {
+  initOrb();
   // CDR aligns to the buffer's address: copy to an 8-aligned one.
   std::vector<std::uint64_t> aligned(size / 8 + 1);
   std::memcpy(aligned.data(), data, size);
@@ -64,6 +66,7 @@ std::optional<T> fromCdr(const std::uint8_t* data, std::size_t size) {
 /// The CDR encoding of `value` (the seeds of fuzz/make_seeds.cpp).
 template <class T>
 std::string toCdr(const T& value) {
+  initOrb();
   cdrMemoryStream stream;
   value >>= stream;
   return std::string(static_cast<const char*>(stream.bufPtr()), stream.bufSize());

@@ -95,7 +95,6 @@ int main(int argc, char** argv) {
     std::cerr << "usage: fv_fuzz_seeds SOURCE_DIR\n";
     return 2;
   }
-  fuzz::initOrb();
   writeRequestSeeds(argv[1]);
   writeFileSeeds(argv[1]);
   return 0;

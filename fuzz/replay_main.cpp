@@ -11,7 +11,6 @@
 #include <vector>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
-extern "C" __attribute__((weak)) int LLVMFuzzerInitialize(int* argc, char*** argv);
 
 namespace {
 std::vector<std::filesystem::path> inputsOf(const std::vector<std::string>& folders) {
@@ -35,7 +34,6 @@ std::string contentsOf(const std::filesystem::path& file) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (LLVMFuzzerInitialize) LLVMFuzzerInitialize(&argc, &argv);
   const auto files = inputsOf({argv + 1, argv + argc});
   if (files.empty()) {
     std::fprintf(stderr, "replay: no inputs in the folders given\n");

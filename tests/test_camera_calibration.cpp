@@ -152,6 +152,21 @@ TEST_F(CameraCalibration, LoadRejectsAMisshapenMatrix) {
   EXPECT_NE(msg.find("'Q' must be a 4x4 matrix, it says 3x3"), std::string::npos) << msg;
 }
 
+TEST_F(CameraCalibration, LoadRejectsASizePastAnIntWithItsRange) {
+  // fuzz_calibration (UBSan): 7.68e9 was converted to int unchecked.
+  const std::string path = scratchFile("wide.yaml").string();
+  fv::saveCalibration(*result_, path);
+  std::ifstream in(path);
+  std::stringstream edited;
+  for (std::string line; std::getline(in, line);)
+    edited << (line.rfind("image_width:", 0) == 0 ? std::string("image_width: 7.68e9") : line) << "\n";
+  in.close();
+  std::ofstream(path) << edited.str();
+  const std::string msg = messageOf<fv::InvalidInput>([&] { fv::loadCalibration(path); });
+  EXPECT_NE(msg.find("key 'image_width' must be a whole number of 1 to 32767, got 7680000000"), std::string::npos)
+      << msg;
+}
+
 TEST_F(CameraCalibration, LoadOfAMissingFileSaysWhichFile) {
   const std::string msg =
       messageOf<fv::InvalidInput>([] { fv::loadCalibration("/nonexistent/stereo.yaml"); });
