@@ -101,7 +101,33 @@ std::string endpoint(const char* host, int port) { return "giop:tcp:" + std::str
 struct Layout {
   std::string name;
   bool threeHosts;
+  int grabAheadMs;  ///< `serve --grab-ahead`, and the same for the in-process cycle
 };
+
+/// Cycles run back to back in blocks of this many, CORBA and in process
+/// taking turns: a monitor loop's cycles follow each other with no pause,
+/// which the look-ahead depends on, and both sides still share the drift of
+/// this machine. The first cycle of a block finds its look-ahead pair stale
+/// (older than 100 ms) and grabs afresh; it is counted like the others.
+constexpr int kBlock = 20;
+
+/// The frame row of the look last stored.
+fv::RowId latestFrame(fv::WorldModel& world) {
+  const std::vector<fv::ObjectSighting> seen = world.latestObjectsIn("fridge");
+  if (seen.empty()) throw std::runtime_error("the monitor cycle stored no object in the fridge");
+  return seen.front().frame;
+}
+
+/// How old each pair stored after `after` up to `last` was when its look
+/// was stored, in ms (one writer: the rows are consecutive).
+std::vector<double> agesOfPairs(fv::WorldModel& world, fv::RowId after, fv::RowId last) {
+  std::vector<double> ages;
+  for (fv::RowId id = after + 1; id <= last; ++id) {
+    const fv::FrameRecord frame = world.frame(id);
+    ages.push_back((frame.storedAt - frame.stamp) * 1000.0);
+  }
+  return ages;
+}
 
 /// One layout's run: the network, the servers, `cycles` monitor cycles.
 void runLayout(const Layout& layout, int cycles, const fs::path& dir) {
@@ -129,7 +155,9 @@ void runLayout(const Layout& layout, int cycles, const fs::path& dir) {
     if (servers.back().waitForLine("READY", 60s).empty()) throw std::runtime_error(role + " serve did not start");
   };
   if (layout.threeHosts) {
-    serve("camera", kCamera, 2810, {"--skills", "AcquireStereo", "--source", "synthetic:fridge:neutral:raw"});
+    serve("camera", kCamera, 2810,
+          {"--skills", "AcquireStereo", "--source", "synthetic:fridge:neutral:raw", "--grab-ahead",
+           std::to_string(layout.grabAheadMs)});
     serve("skills", kSkills, 2811, {"--skills", "DefineROI,ClosedLoopSegment,ExtractFeatures"});
   } else {
     serve("camera", kCamera, 2810, {"--source", "synthetic:fridge:neutral:raw"});
@@ -137,7 +165,7 @@ void runLayout(const Layout& layout, int cycles, const fs::path& dir) {
 
   // The Sequencer's side, here. A thread of its own enters the namespace,
   // so that this process's main thread keeps the machine's own.
-  std::vector<double> cycleMs, localMs;
+  std::vector<double> cycleMs, localMs, ageMs;
   std::map<std::string, std::pair<double, double>> before, after;
   std::thread sequencerSide([&] {
     enterNamespace(net.host("sequencer").namespace_);
@@ -151,24 +179,32 @@ void runLayout(const Layout& layout, int cycles, const fs::path& dir) {
       const fv::Scenario scenario = fv::loadScenario(fv::scenarioPath("serve-a-drink"));
       std::ostringstream log;
       fv::Sequencer sequencer(scenario, skills, world, log);
-      fv::bench::InProcessCycle local("synthetic:fridge:neutral:raw", (dir / (layout.name + "-local.db")).string());
+      fv::bench::InProcessCycle local("synthetic:fridge:neutral:raw", (dir / (layout.name + "-local.db")).string(),
+                                      std::chrono::milliseconds(layout.grabAheadMs));
       fv::bench::InProcessTimes ignored;
       // Warm: the first sight of the fridge searches; later cycles confirm.
       for (int k = 0; k < 3; ++k) {
         if (!sequencer.run("monitor").succeeded) throw std::runtime_error("monitor failed: " + log.str());
         local.run(ignored);
       }
+      const fv::RowId warmFrame = latestFrame(world);
       for (const std::string& role : roles) before[role] = counters(net.host(role).namespace_);
-      for (int k = 0; k < cycles; ++k) {
-        auto t = Clock::now();
-        if (!sequencer.run("monitor").succeeded) throw std::runtime_error("monitor failed: " + log.str());
-        cycleMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
-        t = Clock::now();
-        local.run(ignored);  // interleaved: both under the same drift of this machine
-        localMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
-        log.str("");
+      for (int k = 0; k < cycles; k += kBlock) {
+        const int n = std::min(kBlock, cycles - k);
+        for (int j = 0; j < n; ++j) {
+          const auto t = Clock::now();
+          if (!sequencer.run("monitor").succeeded) throw std::runtime_error("monitor failed: " + log.str());
+          cycleMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
+          log.str("");
+        }
+        for (int j = 0; j < n; ++j) {
+          const auto t = Clock::now();
+          local.run(ignored);
+          localMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
+        }
       }
       for (const std::string& role : roles) after[role] = counters(net.host(role).namespace_);
+      ageMs = agesOfPairs(world, warmFrame, latestFrame(world));
     }
     orb->destroy();
   });
@@ -177,12 +213,16 @@ void runLayout(const Layout& layout, int cycles, const fs::path& dir) {
   naming.stop();
 
   const Stats remote = statsOf(cycleMs), inProcess = statsOf(localMs);
-  std::printf("%s (%d cycles, 1 Gbit/s links)\n", layout.name.c_str(), cycles);
+  std::printf("%s (%d cycles in blocks of %d, 1 Gbit/s links, --grab-ahead %d)\n", layout.name.c_str(), cycles,
+              kBlock, layout.grabAheadMs);
   std::printf("  monitor cycle over CORBA: p50 %.1f ms, p99 %.1f ms, mean %.1f ms\n", remote.p50, remote.p99, remote.mean);
   std::printf("  in process, same run:     p50 %.1f ms, p99 %.1f ms, mean %.1f ms\n", inProcess.p50, inProcess.p99,
               inProcess.mean);
   std::printf("  ratio CORBA / in process: p50 %.2f, p99 %.2f, mean %.2f\n", remote.p50 / inProcess.p50,
               remote.p99 / inProcess.p99, remote.mean / inProcess.mean);
+  const Stats age = statsOf(ageMs);
+  std::printf("  pair's age when stored:   p50 %.1f ms, p99 %.1f ms, mean %.1f ms (%zu looks)\n", age.p50, age.p99,
+              age.mean, ageMs.size());
   for (const std::string& role : roles) {
     const double rx = (after[role].first - before[role].first) / cycles, tx = (after[role].second - before[role].second) / cycles;
     std::printf("  %-9s link per cycle: received %9.0f B, sent %9.0f B\n", role.c_str(), rx, tx);
@@ -203,7 +243,8 @@ int main(int argc, char** argv) {
   const fs::path dir = tmpl;
   int rc = 0;
   try {
-    for (const Layout& layout : {Layout{"camera-and-skills", false}, Layout{"three-hosts", true}}) runLayout(layout, cycles, dir);
+    for (const Layout& layout : {Layout{"camera-and-skills", false, 0}, Layout{"three-hosts", true, 0},
+                                  Layout{"three-hosts-look-ahead", true, 100}}) runLayout(layout, cycles, dir);
   } catch (const std::exception& e) {
     std::cerr << "fv_bench_cross_host: " << e.what() << " (logs in " << dir.string() << ")\n";
     rc = 1;

@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "camera/grab_ahead.hpp"
 #include "camera/synthetic_source.hpp"
 #include "client/skill_calls.hpp"
 #include "server/stereo_sources.hpp"
@@ -28,18 +29,24 @@ class InProcessCycle {
  public:
   /// `source` as `serve --source` takes it (synthetic ones only: the pair
   /// is rendered once); the World Model is a file at `db`.
-  InProcessCycle(const std::string& source, const std::string& db) : world_(db) {
+  /// `grabAhead` as `serve --grab-ahead`: the same acquisition as the
+  /// AcquireStereo servant's (camera/grab_ahead.hpp), so both sides of a
+  /// comparison get the look-ahead or neither does.
+  InProcessCycle(const std::string& source, const std::string& db, std::chrono::milliseconds grabAhead = {})
+      : world_(db) {
     ConfiguredSource configured = makeStereoSource(source);
     geometry_ = configured.geometry;
     source_ = std::move(configured.source);
     source_->open();
+    grabber_ = std::make_unique<GrabAhead>(*source_, frames_, grabAhead);
     containers_ = loadContainerLocator(catalogueDir());
   }
 
   /// One cycle; its steps' wall times added to `times`. The objects stored.
   std::size_t run(InProcessTimes& times, const std::string& container = "fridge") {
     auto t = Clock::now();
-    const StereoFrame frame = source_->grab();
+    const GrabAhead::Acquired acquired = grabber_->acquire();
+    const StereoFrame& frame = *acquired.frame;
     times.acquire += msSince(t);
 
     t = Clock::now();
@@ -76,6 +83,8 @@ class InProcessCycle {
 
   WorldModel world_;
   std::unique_ptr<StereoSource> source_;
+  FrameStore frames_{4};
+  std::unique_ptr<GrabAhead> grabber_;  ///< declared after what it grabs from and into
   RectifiedGeometry geometry_;
   std::shared_ptr<ContainerLocator> containers_;
   cv::Rect lastRoi_;

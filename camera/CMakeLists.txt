@@ -8,6 +8,7 @@ add_library(fv_camera
   dc1394_source.cpp
   file_source.cpp
   frame_store.cpp
+  grab_ahead.cpp
   raw16.cpp
   rectifying_source.cpp
   scene.cpp

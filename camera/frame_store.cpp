@@ -31,7 +31,15 @@ std::uint64_t FrameStore::put(StereoFrame frame) {
   const std::uint64_t handle = next_++;
   ring_.push_back({handle, std::move(held)});
   while (ring_.size() > capacity_) ring_.pop_front();
+  added_.notify_all();
   return handle;
+}
+
+std::optional<std::uint64_t> FrameStore::newestAfter(std::uint64_t after, std::chrono::milliseconds wait) const {
+  std::unique_lock<std::mutex> lock(mutex_);
+  const bool came = added_.wait_for(lock, wait, [&] { return !ring_.empty() && ring_.back().handle > after; });
+  if (!came) return std::nullopt;
+  return ring_.back().handle;
 }
 
 std::shared_ptr<const StereoFrame> FrameStore::get(std::uint64_t handle) const {

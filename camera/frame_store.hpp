@@ -4,10 +4,13 @@
 // the region they need from here (in memory when they share the camera
 // server's process, over CORBA when they do not), so a pair's pixels cross
 // the wire at most once, as regions, and never through the Sequencer.
+#include <chrono>
+#include <condition_variable>
 #include <cstdint>
 #include <deque>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 
 #include "camera/stereo_source.hpp"
@@ -38,6 +41,10 @@ class FrameStore {
   /// The pair under `handle`, shared (no copy; it stays valid for the
   /// holder after it leaves the ring). FrameGone naming what is held.
   std::shared_ptr<const StereoFrame> get(std::uint64_t handle) const;
+  /// The handle of the newest pair put after `after`, waiting up to `wait`
+  /// for one; nullopt when none came. A follower on another host learns
+  /// of each pair as it enters the ring, without polling.
+  std::optional<std::uint64_t> newestAfter(std::uint64_t after, std::chrono::milliseconds wait) const;
 
  private:
   struct Held {
@@ -47,6 +54,7 @@ class FrameStore {
   std::string id_;
   std::size_t capacity_;
   mutable std::mutex mutex_;
+  mutable std::condition_variable added_;
   std::deque<Held> ring_;
   std::uint64_t next_ = 1;
 };

@@ -7,6 +7,7 @@
 #include <opencv2/core/utility.hpp>
 
 #include "camera/frame_store.hpp"
+#include "camera/grab_ahead.hpp"
 #include "client/camera_commands.hpp"
 #include "client/roi_command.hpp"
 #include "client/demo_command.hpp"
@@ -102,6 +103,12 @@ void addServe(CLI::App& app, fv::ServeRequest& request) {
                   "AcquireStereo's ring: how many pairs it holds for the other skills (1-64)")
       ->capture_default_str()
       ->check(CLI::Range(std::size_t{1}, fv::FrameStore::kMaxCapacity));
+  cmd->add_option_function<long>(
+         "--grab-ahead", [&](long ms) { request.grabAhead = std::chrono::milliseconds(ms); },
+         "AcquireStereo grabs the next pair as it answers one, and answers it if it is at most MS old "
+         "(0: grab each pair when asked; docs/operations.md)")
+      ->default_str("0")
+      ->check(CLI::Range(0l, static_cast<long>(fv::GrabAhead::kMaxAge.count())));
   cmd->add_option("--db-max-pages", request.dbMaxPages,
                   "quota on the World Model file, in SQLite pages of 4 KiB (0: none); a store past it fails with StoreFailed")
       ->check(CLI::Validator(

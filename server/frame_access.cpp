@@ -80,9 +80,30 @@ StereoFrame decodeRawFrame(const V::RawStereoFrame& raw) {
   return out;
 }
 
+namespace {
+std::string keyOf(const V::FrameRef& ref) { return std::string(ref.store.in()) + "#" + std::to_string(ref.id); }
+}  // namespace
+
 std::shared_ptr<const StereoFrame> RemoteFrames::pair(const V::FrameRef& ref) {
-  const std::string key = std::string(ref.store.in()) + "#" + std::to_string(ref.id);
+  lastAsked_ = Clock::now().time_since_epoch().count();
+  std::shared_ptr<const StereoFrame> frame;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    frame = cachedOrFetched(ref, keyOf(ref));
+  }
+  if (frame) follow(ref);
+  return frame;
+}
+
+bool RemoteFrames::holds(const V::FrameRef& ref) {
+  const std::string key = keyOf(ref);
   std::lock_guard<std::mutex> lock(mutex_);
+  for (const Entry& e : entries_)
+    if (e.key == key) return e.frame != nullptr;
+  return false;
+}
+
+std::shared_ptr<const StereoFrame> RemoteFrames::cachedOrFetched(const V::FrameRef& ref, const std::string& key) {
   for (const Entry& e : entries_)
     if (e.key == key) return e.frame;
   std::shared_ptr<const StereoFrame> frame;
@@ -95,6 +116,42 @@ std::shared_ptr<const StereoFrame> RemoteFrames::pair(const V::FrameRef& ref) {
   entries_.push_back({key, frame});
   while (entries_.size() > capacity_) entries_.pop_front();
   return frame;
+}
+
+void RemoteFrames::follow(const V::FrameRef& from) {
+  std::lock_guard<std::mutex> lock(followMutex_);
+  if (following_ || stopping_) return;
+  if (follower_.joinable()) follower_.join();  // one that ended by itself
+  following_ = true;
+  follower_ = std::thread(&RemoteFrames::followLoop, this, V::AcquireStereo::_duplicate(from.source.in()),
+                          std::string(from.store.in()), from.id);
+}
+
+void RemoteFrames::followLoop(V::AcquireStereo_var source, std::string store, unsigned long long after) {
+  constexpr CORBA::ULong kWaitMs = 200;  // how soon stop() and the idle check are seen
+  try {
+    while (!stopping_ && Clock::now().time_since_epoch().count() - lastAsked_.load() <
+                             std::chrono::duration_cast<Clock::duration>(kIdle).count()) {
+      V::FrameRef_var next;
+      if (!source->awaitNewer(after, kWaitMs, next.out())) continue;
+      after = next->id;
+      if (store != next->store.in()) break;  // the holder restarted: its pairs are another ring's
+      std::lock_guard<std::mutex> lock(mutex_);
+      cachedOrFetched(next.in(), keyOf(next.in()));
+    }
+  } catch (const CORBA::Exception&) {
+    // The holder is gone or restarted: the next pair asked for follows anew.
+  } catch (const std::exception&) {
+    // A pair that left the ring or would not decode: the skill that asks for
+    // it gets the error itself.
+  }
+  following_ = false;
+}
+
+void RemoteFrames::stop() {
+  std::lock_guard<std::mutex> lock(followMutex_);
+  stopping_ = true;
+  if (follower_.joinable()) follower_.join();
 }
 
 HeldPixels FrameAccess::resolve(const V::ImageInput& input, const char* what) const {

@@ -4,10 +4,13 @@
 // (a view, no copy); else only the region needed, from the AcquireStereo
 // that holds the pair, over CORBA. Every remote size and range is checked
 // before a byte is touched (server/idl_conversions.hpp).
+#include <atomic>
+#include <chrono>
 #include <deque>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
 
 #include <opencv2/core.hpp>
 
@@ -36,21 +39,51 @@ StereoFrame decodeRawFrame(const ::FRIEND::Vision::RawStereoFrame& raw);
 /// and decoded here for every skill of this process: the three skills of a
 /// cycle on a host without the camera move one raw pair (1.5 MB), not three
 /// regions of BGR (3.2 MB). The last `capacity` pairs are kept.
+///
+/// Once a pair has come from a holder, this follows its ring: each pair
+/// that enters it (AcquireStereo.awaitNewer) is fetched and decoded at
+/// once, so with the camera's look-ahead (camera/grab_ahead.hpp) the next
+/// cycle's pair crosses the wire while this cycle runs. Following ends
+/// when no skill has asked for a pair for kIdle, when the holder cannot be
+/// reached, or at stop(); the next pair asked for starts it again.
 class RemoteFrames {
  public:
   explicit RemoteFrames(std::size_t capacity = 4) : capacity_(capacity) {}
+  ~RemoteFrames() { stop(); }
+  RemoteFrames(const RemoteFrames&) = delete;
+  RemoteFrames& operator=(const RemoteFrames&) = delete;
+
+  static constexpr std::chrono::milliseconds kIdle{5000};
+
   /// The decoded pair `ref` names, or null when its holder has no raw
   /// frame (the caller fetches regions instead). FrameGone as pixels().
   std::shared_ptr<const StereoFrame> pair(const ::FRIEND::Vision::FrameRef& ref);
+  /// Whether the pair `ref` names is decoded here already.
+  bool holds(const ::FRIEND::Vision::FrameRef& ref);
+  /// Ends the following; called before the ORB goes.
+  void stop();
 
  private:
   struct Entry {
     std::string key;
     std::shared_ptr<const StereoFrame> frame;  ///< null: its holder has no raw frame
   };
+  using Clock = std::chrono::steady_clock;
+
+  /// Under mutex_: the cached entry of `key`, or fetched now.
+  std::shared_ptr<const StereoFrame> cachedOrFetched(const ::FRIEND::Vision::FrameRef& ref, const std::string& key);
+  void follow(const ::FRIEND::Vision::FrameRef& from);
+  void followLoop(::FRIEND::Vision::AcquireStereo_var source, std::string store, unsigned long long after);
+
   std::size_t capacity_;
   std::mutex mutex_;  ///< one fetch at a time: the second skill waits and reuses it
   std::deque<Entry> entries_;
+
+  std::mutex followMutex_;  ///< guards the follower thread's start and stop
+  std::thread follower_;
+  std::atomic<bool> following_{false};
+  std::atomic<bool> stopping_{false};
+  std::atomic<Clock::rep> lastAsked_{0};
 };
 
 class FrameAccess {

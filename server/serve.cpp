@@ -91,7 +91,7 @@ PortableServer::Servant makeServant(const std::string& skill, const ServeRequest
   // the first acquire() does not pay for opening (or rendering) it.
   parts.source.source->open();
   return servants.make<corba::AcquireStereoServant>(std::move(parts.source.source), parts.source.geometry,
-                                                    parts.frames);
+                                                    parts.frames, request.grabAhead);
 }
 
 }  // namespace
@@ -135,6 +135,7 @@ void runServe(const ServeRequest& request, std::ostream& out) {
     corba::runUntilSignal(orb);
     server.stopRebinding();
   }
+  parts.remote->stop();  // its follower calls out through the ORB
   orb->destroy();
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // `friend-vision serve`: activates the chosen skill servants, binds them in
 // the naming service, prints one READY line and serves until SIGTERM.
+#include <chrono>
 #include <cstdint>
 #include <iosfwd>
 #include <string>
@@ -21,6 +22,9 @@ struct ServeRequest {
   std::string db;                    ///< World Model file; without it no WorldModel
   std::int64_t dbMaxPages = 0;       ///< quota on the file, in SQLite pages (0: none)
   std::size_t frames = 8;            ///< AcquireStereo's ring: pairs held for the other skills
+  /// How old AcquireStereo's look-ahead pair may be when answered
+  /// (camera/grab_ahead.hpp); zero: each pair grabbed when asked for.
+  std::chrono::milliseconds grabAhead{0};
   /// What a call may send (docs/idl.md, "Limits"); giopMaxMsgSize follows
   /// the image limit (corba::messageBytesFor).
   corba::WireLimits limits;

@@ -132,20 +132,24 @@ V::FeatureList* ExtractFeaturesServant::extract(const V::Segmentation& segmented
 }
 
 AcquireStereoServant::AcquireStereoServant(std::unique_ptr<StereoSource> source, RectifiedGeometry geometry,
-                                           std::shared_ptr<FrameStore> frames)
-    : core_("AcquireStereo"), source_(std::move(source)), geometry_(geometry), frames_(std::move(frames)) {}
+                                           std::shared_ptr<FrameStore> frames, std::chrono::milliseconds grabAhead)
+    : core_("AcquireStereo"),
+      source_(std::move(source)),
+      geometry_(geometry),
+      frames_(std::move(frames)),
+      grabber_(std::make_unique<GrabAhead>(*source_, *frames_, grabAhead)) {}
 
-AcquireStereoServant::~AcquireStereoServant() { source_->close(); }
+AcquireStereoServant::~AcquireStereoServant() {
+  grabber_.reset();  // its look-ahead grab ends before the source closes
+  source_->close();
+}
 
 V::FrameInfo* AcquireStereoServant::acquire() {
   return core_.run(SkillCore::kCameraFailure | SkillCore::kBusy, [&] {
     std::unique_lock<std::mutex> lock(grabbing_, std::try_to_lock);
     if (!lock.owns_lock()) throw V::SkillBusy("AcquireStereo is grabbing a pair for another caller");
-    if (!source_->isOpen()) source_->open();
-    StereoFrame frame = source_->grab();
-    auto* info = new V::FrameInfo(toFrameInfo(frame, geometry_, frames_->id(), 0, self_.in()));
-    info->frame.id = frames_->put(std::move(frame));
-    return info;
+    const GrabAhead::Acquired pair = grabber_->acquire();
+    return new V::FrameInfo(toFrameInfo(*pair.frame, geometry_, frames_->id(), pair.handle, self_.in()));
   });
 }
 
@@ -166,6 +170,25 @@ V::RawStereoFrame* AcquireStereoServant::rawPair(const V::FrameRef& frame) {
                      " gives decoded pairs only");
     return new V::RawStereoFrame(toIdl(*pair->raw));
   });
+}
+
+CORBA::Boolean AcquireStereoServant::awaitNewer(CORBA::ULongLong after, CORBA::ULong waitMs, V::FrameRef_out frame) {
+  // Not through core_.run: a follower waits here most of the time, and the
+  // skill is not BUSY for it.
+  if (waitMs > kMaxAwaitMs)
+    throw V::InvalidArgument(("awaitNewer waits at most " + std::to_string(kMaxAwaitMs) + " ms, asked " +
+                              std::to_string(waitMs) + " ms").c_str());
+  const std::optional<std::uint64_t> newer = frames_->newestAfter(after, std::chrono::milliseconds(waitMs));
+  frame = new V::FrameRef(refTo(newer.value_or(0)));
+  return newer.has_value();
+}
+
+V::FrameRef AcquireStereoServant::refTo(std::uint64_t handle) const {
+  V::FrameRef ref;
+  ref.store = frames_->id().c_str();
+  ref.id = handle;
+  ref.source = V::AcquireStereo::_duplicate(self_.in());
+  return ref;
 }
 
 std::shared_ptr<const StereoFrame> AcquireStereoServant::held(const V::FrameRef& frame) const {

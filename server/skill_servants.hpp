@@ -4,6 +4,7 @@
 // maps errors to the operation's IDL exceptions with the reason. Nothing a
 // remote caller sends can crash the server: every exception is caught.
 #include <atomic>
+#include <chrono>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "camera/frame_store.hpp"
+#include "camera/grab_ahead.hpp"
 #include "camera/stereo_source.hpp"
 #include "server/frame_access.hpp"
 #include "skills/container_locator.hpp"
@@ -108,8 +110,10 @@ class ExtractFeaturesServant : public POA_FRIEND::Vision::ExtractFeatures {
 /// acquire gets SkillBusy; pixels() serves any number of callers.
 class AcquireStereoServant : public POA_FRIEND::Vision::AcquireStereo {
  public:
+  /// `grabAhead`: how old a look-ahead pair may be when it is answered
+  /// (camera/grab_ahead.hpp); zero grabs each pair when it is asked for.
   AcquireStereoServant(std::unique_ptr<StereoSource> source, RectifiedGeometry geometry,
-                       std::shared_ptr<FrameStore> frames);
+                       std::shared_ptr<FrameStore> frames, std::chrono::milliseconds grabAhead = {});
   ~AcquireStereoServant() override;
   /// Its own object reference, which every FrameRef it answers carries
   /// (set once it is activated, before it is published).
@@ -121,6 +125,8 @@ class AcquireStereoServant : public POA_FRIEND::Vision::AcquireStereo {
   ::FRIEND::Vision::Image* pixels(const ::FRIEND::Vision::FrameRef& frame, ::FRIEND::Vision::ImageSide side,
                                   const ::FRIEND::Vision::Rect& region, ::FRIEND::Vision::PixelFormat format) override;
   ::FRIEND::Vision::RawStereoFrame* rawPair(const ::FRIEND::Vision::FrameRef& frame) override;
+  CORBA::Boolean awaitNewer(CORBA::ULongLong after, CORBA::ULong waitMs,
+                            ::FRIEND::Vision::FrameRef_out frame) override;
   char* sourceDescription() override;
 
  private:
@@ -128,8 +134,16 @@ class AcquireStereoServant : public POA_FRIEND::Vision::AcquireStereo {
   std::unique_ptr<StereoSource> source_;
   RectifiedGeometry geometry_;
   std::shared_ptr<FrameStore> frames_;
+  std::unique_ptr<GrabAhead> grabber_;  ///< reset before source_ closes
   ::FRIEND::Vision::AcquireStereo_var self_;
   std::mutex grabbing_;
+
+  ::FRIEND::Vision::FrameRef refTo(std::uint64_t handle) const;
+
+ public:
+  /// The longest wait awaitNewer takes (longer is InvalidArgument): a
+  /// caller's thread in this server is held that long at most.
+  static constexpr CORBA::ULong kMaxAwaitMs = 10000;
 
   /// The held pair `frame` names: FrameGone for another ring's handle.
   std::shared_ptr<const StereoFrame> held(const ::FRIEND::Vision::FrameRef& frame) const;

@@ -46,6 +46,9 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/camera_tests.cmake OPTIONAL)
 fv_test(test_idl_conversions)
 fv_test(test_distributed_skills)
 add_dependencies(test_distributed_skills friend-vision)
+fv_test(test_frame_following)
+add_dependencies(test_frame_following friend-vision)
+fv_test(test_grab_ahead)
 
 # The World Model (worldmodel/): store, query, faults, migration, concurrency.
 fv_test(test_worldmodel_store)
