@@ -2,20 +2,25 @@
 // docs/results.md "Speed across hosts"). Test hosts of its own: Linux
 // network namespaces joined by a bridge (tests/netns_hosts.hpp: addresses of
 // 198.18.0.0/15, no route out), every link limited to 1 Gbit/s by a tbf
-// qdisc on both of its ends (this kernel has tbf, not netem). Two layouts:
+// qdisc on both of its ends (this kernel has tbf, not netem). Three layouts:
 //   camera-and-skills  omniNames and one `serve` of every skill on "camera",
 //                  the Sequencer on "sequencer": skills share the camera's
 //                  process and read the held pair in memory;
 //   three-hosts    omniNames and AcquireStereo (acting as a Bumblebee: its
 //                  RAW16 frame kept) on "camera", the other skills in one
-//                  `serve` on "skills", the Sequencer on "sequencer".
+//                  `serve` on "skills", the Sequencer on "sequencer";
+//   three-hosts-look-ahead  the same with `serve --grab-ahead 100`: the
+//                  skills host fetches the next pair during this cycle
+//                  (camera/grab_ahead.hpp); the in-process cycle gets the
+//                  same look-ahead.
 // The Sequencer's side is this process: its main thread enters the
 // "sequencer" namespace before its ORB starts, and it runs serve-a-drink's
 // monitor phase with the Sequencer itself (acquire, find the fridge, segment,
 // features, classify, store, answer), a World Model file of its own. Per
-// cycle: wall time (p50, p99, mean) and the bytes each host's link carried
-// (its interface's counters). Beside it, in the same run, the same cycle in
-// process (bench/in_process_cycle.hpp).
+// cycle: wall time (p50, p99, mean), the age of its pair when its look was
+// stored, and the bytes each host's link carried (its interface's
+// counters). Beside it, in the same run, the same cycle in process
+// (bench/in_process_cycle.hpp), in alternating blocks of back-to-back cycles.
 //
 // Needs root (ip netns, tc). Not registered with ctest: run it by hand,
 //   build/fv_bench_cross_host [CYCLES]        (default 200)

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <fstream>
 #include <memory>
+#include <regex>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -271,6 +272,45 @@ TEST(OneSystem, SkillsInAnotherProcessDecodeTheRawPairIntoTheVeryPixelsHeld) {
     EXPECT_EQ(raw->data.length(), 2u * 1024u * 768u);  // 1.5 MB against 4.7 MB of BGR
     EXPECT_STREQ(raw->tile.in(), "BGGR");
     EXPECT_GE(test::segmentsHeldAsInline(acquire.in(), segment.in(), frame->frame, {224, 0, 573, 587}), 3u);
+  }
+}
+
+/// serve-a-drink's output against a camera server of its own (`camera`
+/// args) and the other skills in a second process: what the run said, and
+/// the objects it stored.
+std::pair<std::string, std::vector<ObjectSighting>> drinkWithSkillsElsewhere(const std::vector<std::string>& camera) {
+  std::vector<std::string> args{"--skills", "AcquireStereo"};
+  args.insert(args.end(), camera.begin(), camera.end());
+  ServedSkills served(args);
+  EXPECT_TRUE(served.ready());
+  ChildProcess skills({FV_CLI, "serve", "--naming", served.address(), "--skills",
+                       "DefineROI,ClosedLoopSegment,ExtractFeatures"},
+                      (served.scratch() / "skills.log").string());
+  EXPECT_FALSE(skills.waitForLine("READY", 60s).empty());
+  const std::string db = (served.scratch() / "world.db").string();
+  const test::CliRun r = served.cli("run serve-a-drink --naming " + served.address() + " --db " + db);
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  skills.stop();
+  // What it said, without the times it took.
+  const std::regex times(R"( \(\d+ ms\)|stored [0-9.]+ s ago)");
+  return {std::regex_replace(r.out, times, ""), WorldModel(db).latestObjectsIn("fridge")};
+}
+
+TEST(OneSystem, SkillsOnAnotherHostFollowingALookingAheadCameraAnswerAsWithout) {
+  // The pairs the look-ahead grabs are fetched by the skills' process
+  // before they are asked for; the answers and the stored sizes must not
+  // change by a digit.
+  const auto without = drinkWithSkillsElsewhere({"--source", "synthetic:fridge:neutral:raw"});
+  const auto with = drinkWithSkillsElsewhere({"--source", "synthetic:fridge:neutral:raw", "--grab-ahead", "10000"});
+  EXPECT_EQ(with.first, without.first);
+  ASSERT_EQ(with.second.size(), without.second.size());
+  ASSERT_FALSE(with.second.empty());
+  for (std::size_t k = 0; k < with.second.size(); ++k) {
+    const ObjectRecord &a = with.second[k].object, &b = without.second[k].object;
+    EXPECT_EQ(a.objectClass, b.objectClass);
+    EXPECT_EQ(a.area, b.area);
+    ASSERT_EQ(a.metric.has_value(), b.metric.has_value());
+    if (a.metric) EXPECT_EQ(a.metric->height, b.metric->height);
   }
 }
 
