@@ -53,7 +53,7 @@ void BM_StereoFeaturesFridge(benchmark::State& state) {
   const cv::Rect band = fv::rightBandFor(roi);
   const fv::RectifiedGeometry geometry = rigGeometry();
   for (auto _ : state) {
-    const auto features = fv::stereoFeatures(seg, r.right(band), band, geometry);
+    const auto features = fv::stereoFeatures(seg, r.left(roi), r.right(band), band, geometry);
     benchmark::DoNotOptimize(features.data());
   }
   state.counters["objects"] = static_cast<double>(seg.objects.size());

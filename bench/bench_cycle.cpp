@@ -326,7 +326,7 @@ void BM_FeaturesInProcess(benchmark::State& state) {
   const cv::Rect roi = fridgeRoi(f, frame);
   const fv::Segmentation seg = fv::segment(frame.left, roi, fv::SegmentationOptions{});
   const cv::Rect band = fv::rightBandFor(roi);
-  for (auto _ : state) benchmark::DoNotOptimize(fv::stereoFeatures(seg, frame.right(band), band, f.local->geometry()));
+  for (auto _ : state) benchmark::DoNotOptimize(fv::stereoFeatures(seg, frame.left(roi), frame.right(band), band, f.local->geometry()));
 }
 
 // Wall time decides the iteration count and is the figure to read; the CPU

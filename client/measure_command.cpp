@@ -51,6 +51,9 @@ nlohmann::json vectorJson(const Eigen::Vector3d& v) { return nlohmann::json::arr
 
 nlohmann::json metricJson(const MetricFeatures& m) {
   return {{"disparity_px", m.disparity},
+          {"outline_disparity_px", m.outlineDisparity},
+          {"surface_points", m.surfacePoints},
+          {"surface_spread_px", m.surfaceSpread},
           {"position_m", vectorJson(m.position)},
           {"depth_uncertainty_m", m.depthUncertainty},
           {"top_m", vectorJson(m.top)},

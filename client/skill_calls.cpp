@@ -122,6 +122,8 @@ Segmentation segmentRoi(SkillDirectory& skills, const PairSource& pair, const cv
 std::vector<ObjectFeatures> extractFeatures(SkillDirectory& skills, const PairSource& pair,
                                             const RectifiedGeometry& geometry, const Segmentation& segmentation,
                                             const CallBudget& budget) {
+  const V::ImageInput leftCrop =
+      pair.input(V::LEFT, insideImage(segmentation.roi, pair.size(), "the ROI"), V::BGR8);
   const cv::Rect band = insideImage(rightBandFor(segmentation.roi), pair.size(), "the right band");
   const V::ImageInput rightBand = pair.input(V::RIGHT, band, V::BGR8);
   const V::Rect bandRect = corba::toIdl(band);
@@ -129,7 +131,7 @@ std::vector<ObjectFeatures> extractFeatures(SkillDirectory& skills, const PairSo
   const V::Geometry stereo = corba::toIdl(geometry);
   V::FeatureList_var list = skills.call<V::ExtractFeatures>(
       "ExtractFeatures", budget.timeoutMs, budget.attempts,
-      [&](V::ExtractFeatures_ptr s) { return s->extract(segmented, rightBand, bandRect, stereo); }, budget.onRetry);
+      [&](V::ExtractFeatures_ptr s) { return s->extract(segmented, leftCrop, rightBand, bandRect, stereo); }, budget.onRetry);
   std::vector<ObjectFeatures> out;
   for (CORBA::ULong k = 0; k < list->length(); ++k) out.push_back(corba::toFeatures(list[k]));
   return out;

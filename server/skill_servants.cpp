@@ -28,6 +28,19 @@ void requireWholeLeftImage(const V::ImageInput& scene) {
     throw InvalidInput("a held scene must be the whole left image (a region at 0,0 of the left side)");
 }
 
+/// The pixels of `crop`, the ROI `roi` of the left image (ClosedLoopSegment
+/// segments it, ExtractFeatures matches its texture): a held crop must be
+/// that region of the left side, an inline one must have its size.
+HeldPixels leftCropOf(const FrameAccess& frames, const V::ImageInput& crop, const cv::Rect& roi) {
+  if (crop._d() == V::HELD_REGION && (crop.held().side != V::LEFT || toRect(crop.held().region) != roi))
+    throw InvalidInput("a held ROI crop must be the ROI " + toString(roi) + " of the left image");
+  HeldPixels pixels = frames.resolve(crop, "ROI crop");
+  if (pixels.image.cols != roi.width || pixels.image.rows != roi.height)
+    throw InvalidInput("ROI crop is " + std::to_string(pixels.image.cols) + "x" + std::to_string(pixels.image.rows) +
+                       " but the ROI says " + std::to_string(roi.width) + "x" + std::to_string(roi.height));
+  return pixels;
+}
+
 }  // namespace
 
 SkillCore::StateGuard::StateGuard(SkillCore& core) : core_(core) {
@@ -101,13 +114,8 @@ V::Segmentation* ClosedLoopSegmentServant::segment(const V::ImageInput& crop, co
                                                    const V::SegmentRequest& request) {
   return core_.run(SkillCore::kInvalidArgument | SkillCore::kFrameGone, [&] {
     const cv::Rect roi = toRect(region);
-    if (crop._d() == V::HELD_REGION && (crop.held().side != V::LEFT || toRect(crop.held().region) != roi))
-      throw InvalidInput("a held ROI crop must be the ROI " + toString(roi) + " of the left image");
-    const HeldPixels pixels = frames_.resolve(crop, "ROI crop");
+    const HeldPixels pixels = leftCropOf(frames_, crop, roi);
     const cv::Mat& image = pixels.image;
-    if (image.cols != roi.width || image.rows != roi.height)
-      throw InvalidInput("ROI crop is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
-                         " but the ROI says " + std::to_string(roi.width) + "x" + std::to_string(roi.height));
     SegmentationOptions options;
     options.mode = toMode(request.mode);
     options.width = request.width;
@@ -116,14 +124,16 @@ V::Segmentation* ClosedLoopSegmentServant::segment(const V::ImageInput& crop, co
   });
 }
 
-V::FeatureList* ExtractFeaturesServant::extract(const V::Segmentation& segmented, const V::ImageInput& rightBand,
-                                                const V::Rect& band, const V::Geometry& stereo) {
+V::FeatureList* ExtractFeaturesServant::extract(const V::Segmentation& segmented, const V::ImageInput& leftCrop,
+                                                const V::ImageInput& rightBand, const V::Rect& band,
+                                                const V::Geometry& stereo) {
   return core_.run(SkillCore::kInvalidArgument | SkillCore::kFrameGone, [&] {
     const Segmentation seg = toSegmentation(segmented);
+    const HeldPixels left = leftCropOf(frames_, leftCrop, seg.roi);
     if (rightBand._d() == V::HELD_REGION && (rightBand.held().side != V::RIGHT || toRect(rightBand.held().region) != toRect(band)))
       throw InvalidInput("a held right band must be the band " + toString(toRect(band)) + " of the right image");
     const HeldPixels right = frames_.resolve(rightBand, "right image band");
-    const std::vector<ObjectFeatures> features = featuresStep(seg, right.image, toRect(band), toGeometry(stereo));
+    const std::vector<ObjectFeatures> features = featuresStep(seg, left.image, right.image, toRect(band), toGeometry(stereo));
     auto* out = new V::FeatureList;
     out->length(static_cast<CORBA::ULong>(features.size()));
     for (std::size_t k = 0; k < features.size(); ++k) (*out)[k] = toIdl(features[k]);

@@ -93,6 +93,7 @@ class ExtractFeaturesServant : public POA_FRIEND::Vision::ExtractFeatures {
   ::FRIEND::Vision::SkillState state() override { return core_.state(); }
   char* version() override { return CORBA::string_dup(skillVersion()); }
   ::FRIEND::Vision::FeatureList* extract(const ::FRIEND::Vision::Segmentation& segmented,
+                                         const ::FRIEND::Vision::ImageInput& leftCrop,
                                          const ::FRIEND::Vision::ImageInput& rightBand,
                                          const ::FRIEND::Vision::Rect& band,
                                          const ::FRIEND::Vision::Geometry& stereo) override;

@@ -15,6 +15,7 @@ add_library(fv_skills
   object_features.cpp
   segmentation.cpp
   stereo.cpp
+  surface_match.cpp
   vision_cycle.cpp
 )
 target_include_directories(fv_skills PUBLIC ${PROJECT_SOURCE_DIR})

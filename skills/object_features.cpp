@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <opencv2/imgproc.hpp>
+
 #include "skills/colour.hpp"
 #include "skills/errors.hpp"
 #include "skills/rect_text.hpp"
@@ -35,6 +37,17 @@ Blob shifted(Blob blob, const cv::Point& shift) {
   blob.bbox += shift;
   blob.centroid += cv::Point2d(shift);
   return blob;
+}
+
+/// The pair in grey in the band's coordinates: the left crop placed at
+/// `roi` (the rest of the band is black, outside every mask).
+GreyPair greyPairOf(const cv::Mat& leftCrop, const cv::Rect& roi, const cv::Mat& rightBand) {
+  GreyPair grey;
+  grey.left = cv::Mat::zeros(rightBand.size(), CV_8UC1);
+  cv::Mat inRoi = grey.left(roi);
+  cv::cvtColor(leftCrop, inRoi, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(rightBand, grey.right, cv::COLOR_BGR2GRAY);
+  return grey;
 }
 
 }  // namespace
@@ -86,8 +99,13 @@ std::vector<ObjectFeatures> planarFeatures(const Segmentation& segmentation) {
   return out;
 }
 
-std::vector<ObjectFeatures> stereoFeatures(const Segmentation& seg, const cv::Mat& rightBand, const cv::Rect& band,
-                                           const RectifiedGeometry& geometry, const StereoMatchOptions& match, const GroupingOptions& grouping) {
+std::vector<ObjectFeatures> stereoFeatures(const Segmentation& seg, const cv::Mat& leftCrop, const cv::Mat& rightBand,
+                                           const cv::Rect& band, const RectifiedGeometry& geometry,
+                                           const StereoMatchOptions& match, const GroupingOptions& grouping) {
+  requireColourImage(leftCrop, "left ROI crop");
+  if (leftCrop.size() != seg.roi.size())
+    throw InvalidInput("left ROI crop is " + std::to_string(leftCrop.cols) + "x" + std::to_string(leftCrop.rows) +
+                       " but the ROI is " + toString(seg.roi));
   requireColourImage(rightBand, "right image band");
   if (rightBand.size() != band.size())
     throw InvalidInput("right image band is " + std::to_string(rightBand.cols) + "x" +
@@ -108,6 +126,7 @@ std::vector<ObjectFeatures> stereoFeatures(const Segmentation& seg, const cv::Ma
   // One colour pass over the band for every object: the objects differ by
   // interval only (the limits and gains are the segmentation's).
   const cv::Mat rightCodes = hueCodes(rightBand, rightLimits, seg.gains);
+  const GreyPair grey = greyPairOf(leftCrop, seg.roi - origin, rightBand);
   std::vector<ObjectFeatures> out;
   for (const SegmentedObject& o : seg.objects) {
     ObjectFeatures f = planar(o);
@@ -115,15 +134,18 @@ std::vector<ObjectFeatures> stereoFeatures(const Segmentation& seg, const cv::Ma
       cv::Mat leftMask = cv::Mat::zeros(band.size(), CV_8UC1);
       o.mask.copyTo(leftMask(seg.roi - origin));
       const cv::Mat rightMask = thresholdHueCodes(rightCodes, o.interval);
+      std::vector<std::optional<MetricFeatures>> parts;
       std::vector<std::optional<double>> disparities;
       for (const Blob& blob : o.blobs) {
-        const auto m = measureBlob(leftMask, shifted(blob, -origin), rightMask, local, match);
-        disparities.push_back(m ? std::optional<double>(m->disparity) : std::nullopt);
+        parts.push_back(measureBlob(leftMask, shifted(blob, -origin), rightMask, local, match, grey));
+        disparities.push_back(parts.back() ? std::optional<double>(parts.back()->disparity) : std::nullopt);
       }
       const std::vector<std::size_t> members = groupParts(o.blobs, disparities, grouping);
       f.extent = unionOf(o.blobs, members);
       f.groupedBlobs = static_cast<int>(members.size());
-      f.metric = measureBlob(leftMask, shifted(f.extent, -origin), rightMask, local, match);
+      // The dominant blob alone is its own extent, measured already.
+      f.metric = members.size() == 1 ? parts.front()
+                                     : measureBlob(leftMask, shifted(f.extent, -origin), rightMask, local, match, grey);
       if (f.metric) f.metric->rightBox += origin;
     }
     out.push_back(f);

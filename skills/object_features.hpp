@@ -56,14 +56,18 @@ Blob unionOf(const std::vector<Blob>& blobs, const std::vector<std::size_t>& mem
 /// The 2D features of every object of `segmentation` (no stereo).
 std::vector<ObjectFeatures> planarFeatures(const Segmentation& segmentation);
 
-/// The 2D features plus the metric ones. `rightBand` is the part `band` of
+/// The 2D features plus the metric ones. `leftCrop` is the ROI of the left
+/// image, whose texture inside each mask is matched (measureBlob's GreyPair);
+/// `rightBand` is the part `band` of
 /// the right image (full-image coordinates); it must hold the ROI's rows
 /// and every column left of the ROI's right edge, where the object can be
 /// seen (disparity > 0). The right image is thresholded as the segmentation
 /// thresholded the left one: its achromatic limits scaled by its white
 /// level, and its colour gains, since both images see one light. Throws
-/// InvalidInput when the band does not hold them or is not a colour image.
-std::vector<ObjectFeatures> stereoFeatures(const Segmentation& segmentation, const cv::Mat& rightBand,
+/// InvalidInput when the band does not hold them, the crop is not the ROI's
+/// size, or either is not a colour image.
+std::vector<ObjectFeatures> stereoFeatures(const Segmentation& segmentation, const cv::Mat& leftCrop,
+                                           const cv::Mat& rightBand,
                                            const cv::Rect& band, const RectifiedGeometry& geometry,
                                            const StereoMatchOptions& match = {},
                                            const GroupingOptions& grouping = {});

@@ -245,7 +245,8 @@ void measureHeight(const cv::Mat& leftMask, const cv::Rect& box, const cv::Mat& 
                    const RectifiedGeometry& g, const StereoMatchOptions& o, int shift, MetricFeatures& m) {
   // The object is no deeper than it is wide: its width in metres as
   // disparity around the whole blob's.
-  const double depthReach = std::max(1.0, m.disparity * m.disparity * m.width / (g.focalPx * g.baseline));
+  const double d = m.outlineDisparity;
+  const double depthReach = std::max(1.0, d * d * m.width / (g.focalPx * g.baseline));
   const End top = endOf(leftMask, box, rightMask, g, o, shift, depthReach, true);
   const End bottom = endOf(leftMask, box, rightMask, g, o, shift, depthReach, false);
   m.top = top.point;
@@ -294,7 +295,8 @@ Eigen::Vector3d triangulate(const RectifiedGeometry& g, const cv::Point2d& left,
 }
 
 std::optional<MetricFeatures> measureBlob(const cv::Mat& leftMask, const Blob& blob, const cv::Mat& rightMask,
-                                          const RectifiedGeometry& g, const StereoMatchOptions& o) {
+                                          const RectifiedGeometry& g, const StereoMatchOptions& o,
+                                          const GreyPair& grey) {
   requireMasks(leftMask, rightMask);
   g.validate();
   const cv::Rect box = blob.bbox & cv::Rect({0, 0}, leftMask.size());
@@ -305,19 +307,30 @@ std::optional<MetricFeatures> measureBlob(const cv::Mat& leftMask, const Blob& b
   const int maxD = std::min(box.br().x - 1, static_cast<int>(std::floor(o.maxDisparity)));
   if (maxD < minD) return std::nullopt;
   const auto [shift, overlap] = bestShift(leftMask, box, rightMask, minD, maxD);
-  if (overlap < o.minOverlap) return std::nullopt;
+  std::optional<SurfaceDisparity> surface;
+  if (!grey.left.empty() && overlap >= o.minPriorOverlap)
+    surface = matchSurface(grey.left, grey.right, leftMask, box, std::max(minD, shift - o.surfaceBehind),
+                           std::min(maxD, shift + o.surfaceSearch), o.surface);
+  if (overlap < o.minOverlap && !surface) return std::nullopt;
 
   MetricFeatures m;
-  m.disparity = refine(leftMask, box, rightMask, shift);
+  m.outlineDisparity = refine(leftMask, box, rightMask, shift);
+  m.disparity = surface ? surface->disparity : m.outlineDisparity;
+  if (surface) {
+    m.surfacePoints = surface->points;
+    m.surfaceSpread = surface->spread;
+  }
   m.overlap = overlap;
   m.rightBox = rightBoxOf(rightMask, box, shift);
   m.position = triangulate(g, blob.centroid, blob.centroid - cv::Point2d(m.disparity, 0));
-  const double depth = m.position.z();
+  m.depthUncertainty = m.position.z() * m.position.z() * o.disparityResolution / (g.focalPx * g.baseline);
+  // The box's width is the silhouette's, at the outline's depth.
+  const double depth = g.focalPx * g.baseline / m.outlineDisparity;
   const double metresPerPixel = depth / g.focalPx;
   m.width = blob.bbox.width * metresPerPixel;
-  m.depthUncertainty = depth * depth * o.disparityResolution / (g.focalPx * g.baseline);
   // Scale error from depth, plus one pixel of box.
-  m.sizeUncertainty = std::hypot(m.width * m.depthUncertainty / depth, metresPerPixel);
+  const double outlineDepthError = depth * depth * o.disparityResolution / (g.focalPx * g.baseline);
+  m.sizeUncertainty = std::hypot(m.width * outlineDepthError / depth, metresPerPixel);
   measureHeight(leftMask, box, rightMask, g, o, shift, m);
   return m;
 }

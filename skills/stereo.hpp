@@ -3,13 +3,15 @@
 // Framework's goal: where the object is and how big, in metres, for the
 // arm). The object segmented in the left image is looked for along the
 // epipolar line (the same rows) in the right image's segmentation with the
-// same interval, and triangulated.
+// same interval, which places its outline; its texture inside the mask,
+// matched around that shift (surface_match.hpp), places its surface.
 #include <optional>
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
 #include "skills/features.hpp"
+#include "skills/surface_match.hpp"
 
 namespace fv {
 
@@ -55,11 +57,42 @@ struct StereoMatchOptions {
   /// Fewer matched cap endpoints than this: a straight end, placed by its
   /// band at the box edge.
   int minCapPoints = 2;
+  /// The surface is searched from `surfaceBehind` px behind the outline's
+  /// disparity to `surfaceSearch` px in front of it: a round object's front
+  /// is nearer than its silhouette by its radius (the aloe pot: 9 px at
+  /// d = 102), and what is seen inside a convex object's outline is not
+  /// behind it. Where it would be (the edge between a box's front and its
+  /// side, which each camera sees foreshortened differently: a book of the
+  /// library matched 6 px behind its front), no shift of the range is a
+  /// clear best at the range's end.
+  int surfaceSearch = 16;
+  int surfaceBehind = 3;
+  /// The outline's best shift is a good enough start for the surface
+  /// search from this overlap on, even below minOverlap: thin leaves that
+  /// cross differently in each view overlap their match by less than half
+  /// (the aloe plant: 0.45) though the shift is right.
+  double minPriorOverlap = 0.3;
+  SurfaceMatchOptions surface;
+};
+
+/// Both images of the pair in grey (CV_8UC1, the masks' size), for the
+/// texture inside an object's mask; empty: the outline alone places it.
+struct GreyPair {
+  cv::Mat left, right;
 };
 
 struct MetricFeatures {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< centroid, left camera frame, m
-  double disparity = 0.0;         ///< px, sub-pixel
+  /// The centroid's ray at the object's disparity, left camera frame, m:
+  /// on its visible surface when that was matched, else at its outline.
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  /// px, sub-pixel: the surface's (the median over the mask of its matched
+  /// texture) when matched, else the outline's.
+  double disparity = 0.0;
+  double outlineDisparity = 0.0;  ///< px: the mask's shape matched along the rows
+  /// Texture matches inside the mask that placed the surface; 0: none, the
+  /// outline placed the object (a plain painted object has no texture).
+  int surfacePoints = 0;
+  double surfaceSpread = 0.0;     ///< px: their median absolute deviation
   double depthUncertainty = 0.0;  ///< m: Z^2 * dd / (f * B)
   /// A point of the top and of the bottom end of the object, each at its
   /// own depth (left camera frame, m; y down). A curved end (a rim seen
@@ -75,7 +108,7 @@ struct MetricFeatures {
   /// box edge still mixes the rim's apex with its nearer sides (3-5 %).
   double height = 0.0;
   double heightUncertainty = 0.0;  ///< m: both bands' disparity resolution and a pixel at each edge
-  double width = 0.0;             ///< m: box width at the centroid's depth
+  double width = 0.0;             ///< m: box width at the outline's depth (the silhouette's)
   double sizeUncertainty = 0.0;   ///< m, on the width
   cv::Rect rightBox;              ///< the match in the right image
   double overlap = 0.0;           ///< IoU of the left blob and its match
@@ -83,13 +116,16 @@ struct MetricFeatures {
 
 /// Finds the left blob (its pixels in `leftMask`, full image, CV_8UC1) in
 /// `rightMask` along the same rows and measures it: the whole blob's
-/// disparity places its centroid, its ends' caps or bands the top and the
-/// bottom (MetricFeatures::top). Empty when no shift
-/// within the disparity range overlaps it by `minOverlap`.
-/// Throws InvalidInput when the masks' sizes or types disagree.
+/// disparity places its outline and its width, its ends' caps or bands the
+/// top and the bottom (MetricFeatures::top), and, with `grey`, its texture
+/// inside the mask its surface, which then places its centroid. Empty when
+/// no shift within the disparity range overlaps it by `minOverlap` and its
+/// surface was not matched either. Throws InvalidInput when the masks' or
+/// the grey images' sizes or types disagree.
 std::optional<MetricFeatures> measureBlob(const cv::Mat& leftMask, const Blob& leftBlob,
                                           const cv::Mat& rightMask,
                                           const RectifiedGeometry& geometry,
-                                          const StereoMatchOptions& options = {});
+                                          const StereoMatchOptions& options = {},
+                                          const GreyPair& grey = {});
 
 }  // namespace fv

@@ -25,10 +25,11 @@ Segmentation segmentStep(const cv::Mat& crop, const cv::Point& origin, const Seg
   return result;
 }
 
-std::vector<ObjectFeatures> featuresStep(const Segmentation& segmentation, const cv::Mat& rightBand,
-                                         const cv::Rect& band, const RectifiedGeometry& geometry) {
+std::vector<ObjectFeatures> featuresStep(const Segmentation& segmentation, const cv::Mat& leftCrop,
+                                         const cv::Mat& rightBand, const cv::Rect& band,
+                                         const RectifiedGeometry& geometry) {
   if (!geometry.known()) return planarFeatures(segmentation);
-  return stereoFeatures(segmentation, rightBand, band, geometry);
+  return stereoFeatures(segmentation, leftCrop, rightBand, band, geometry);
 }
 
 CycleResult runCycle(const cv::Mat& left, const cv::Mat& right, const cv::Rect& roi, const RectifiedGeometry& geometry,
@@ -42,7 +43,7 @@ CycleResult runCycle(const cv::Mat& left, const cv::Mat& right, const cv::Rect& 
   if (right.size() != left.size())
     throw InvalidInput("the right image is " + std::to_string(right.cols) + "x" + std::to_string(right.rows) +
                        " but the left one " + std::to_string(left.cols) + "x" + std::to_string(left.rows));
-  out.features = featuresStep(out.segmentation, right(band), band, geometry);
+  out.features = featuresStep(out.segmentation, left(roi), right(band), band, geometry);
   return out;
 }
 

@@ -30,11 +30,12 @@ ContainerRoi containerRoiStep(ContainerLocator& containers, const std::string& c
 Segmentation segmentStep(const cv::Mat& crop, const cv::Point& origin, const SegmentationOptions& options = {});
 
 /// ExtractFeatures: the features of every object of `segmentation`, measured
-/// in 3D in `rightBand` (the part `band` of the right image, see
-/// rightBandFor) when the pair has a geometry; the 2D features only when
-/// it carries none (all zero).
-std::vector<ObjectFeatures> featuresStep(const Segmentation& segmentation, const cv::Mat& rightBand,
-                                         const cv::Rect& band, const RectifiedGeometry& geometry);
+/// in 3D from `leftCrop` (the ROI of the left image) and `rightBand` (the
+/// part `band` of the right image, see rightBandFor) when the pair has a
+/// geometry; the 2D features only when it carries none (all zero).
+std::vector<ObjectFeatures> featuresStep(const Segmentation& segmentation, const cv::Mat& leftCrop,
+                                         const cv::Mat& rightBand, const cv::Rect& band,
+                                         const RectifiedGeometry& geometry);
 
 struct CycleResult {
   Segmentation segmentation;

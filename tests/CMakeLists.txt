@@ -23,6 +23,7 @@ fv_test(test_segmentation)
 # Whole segmentations against digests written by the code before the fast paths (issue 10).
 fv_test(test_segmentation_exact)
 fv_test(test_stereo)
+fv_test(test_surface_match)
 fv_test(test_object_features)
 fv_test(test_evaluate)
 fv_test(test_illumination)

@@ -219,8 +219,8 @@ TEST_F(DistributedSkills, FeaturesWithoutGeometryAreTwoDimensional) {
   V::ClosedLoopSegment_var segment = resolve<V::ClosedLoopSegment>("ClosedLoopSegment");
   const cv::Mat image = test::sampleImage("smarties.png");
   V::Segmentation_var seg = segment->segment(corba::inlineImage(image), {0, 0, image.cols, image.rows}, {V::ROBUST, 20, false, {0, 0}});
-  V::FeatureList_var features = extract->extract(seg.in(), corba::inlineImage(image), {0, 0, image.cols, image.rows},
-                                                  {0, 0, 0, 0});
+  V::FeatureList_var features = extract->extract(seg.in(), corba::inlineImage(image), corba::inlineImage(image),
+                                                  {0, 0, image.cols, image.rows}, {0, 0, 0, 0});
   ASSERT_EQ(features->length(), 4u);
   EXPECT_FALSE(features[0].metric.known);
   EXPECT_EQ(features[0].blobCount, 2);
@@ -236,13 +236,13 @@ TEST_F(DistributedSkills, AMaskWhoseRunsDoNotCoverItsROIIsRefusedAndTheServerGoe
   V::RunLengths& runs = seg->objects[0].mask.runs;
   runs[runs.length() - 1] += 7;  // seven pixels past the ROI's end
   try {
-    extract->extract(seg.in(), corba::inlineImage(image), whole, {0, 0, 0, 0});
+    extract->extract(seg.in(), corba::inlineImage(image), corba::inlineImage(image), whole, {0, 0, 0, 0});
     FAIL() << "expected InvalidArgument";
   } catch (const V::InvalidArgument& e) {
     EXPECT_STREQ(e.reason.in(), "object mask: its runs cover more than its 147028 pixels");
   }
   runs[runs.length() - 1] -= 7;
-  V::FeatureList_var features = extract->extract(seg.in(), corba::inlineImage(image), whole, {0, 0, 0, 0});
+  V::FeatureList_var features = extract->extract(seg.in(), corba::inlineImage(image), corba::inlineImage(image), whole, {0, 0, 0, 0});
   EXPECT_EQ(features->length(), 4u);
 }
 

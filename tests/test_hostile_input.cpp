@@ -132,8 +132,8 @@ class HostileInput : public testing::Test {
   }
   V::FeatureList* extract(const V::Segmentation& s) {
     V::ExtractFeatures_var features = skill<V::ExtractFeatures>("ExtractFeatures");
-    return features->extract(s, corba::inlineImage(cv::Mat(8, 8, CV_8UC3, cv::Scalar(0))), {0, 0, 8, 8},
-                             {0, 0, 0, 0});
+    const V::ImageInput black = corba::inlineImage(cv::Mat(8, 8, CV_8UC3, cv::Scalar(0)));
+    return features->extract(s, black, black, {0, 0, 8, 8}, {0, 0, 0, 0});
   }
 
   static test::ScratchDir* files;  ///< the World Model file
@@ -203,8 +203,8 @@ TEST_F(HostileInput, AGeometryNoCameraHasIsRefused) {
   const V::Segmentation s = claimedSegmentation(8, 8);
   expectRefused(
       [&] {
-        V::FeatureList_var never = features->extract(s, corba::inlineImage(cv::Mat(8, 8, CV_8UC3, cv::Scalar(0))),
-                                                     {0, 0, 8, 8}, {1e-300, 4, 4, 0.12});
+        const V::ImageInput black = corba::inlineImage(cv::Mat(8, 8, CV_8UC3, cv::Scalar(0)));
+        V::FeatureList_var never = features->extract(s, black, black, {0, 0, 8, 8}, {1e-300, 4, 4, 0.12});
       },
       "focal length (px) must be 1 to 100000, got 1e-300");
 }

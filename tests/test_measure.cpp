@@ -1,10 +1,11 @@
 // `friend-vision measure` on a real rectified pair (issue 13): Middlebury's
 // aloe from opencv-doc with its true disparity. The disparity the CLI
 // prints is what ExtractFeatures computes (the same runCycle); it is held
-// against the truth over each object's own mask (its median, and the
-// median over the mask's outline, which is what the skill places), and OpenCV's
-// dense StereoSGBM is run on the same masks as a reference (its figures and
-// both times are printed for docs/results.md, not asserted).
+// against the truth's median over each object's own mask (the surface its
+// texture places), its outline disparity against the truth over the mask's
+// outline (the silhouette), and OpenCV's dense StereoSGBM is run on the
+// same masks as a reference (its figures and the times are printed for
+// docs/results.md, not asserted).
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -57,8 +58,8 @@ double medianError(const cv::Mat& a, const cv::Mat& b, const cv::Mat& mask) {
 
 /// The mask's outline as the rows see it: on every row, the pixels within
 /// `depth` px of the row's first and of its last mask pixel. What the
-/// mask-shape matching of measureBlob places is this outline, the object's
-/// silhouette, not its surface.
+/// mask-shape matching of measureBlob places (outlineDisparity) is this
+/// outline, the object's silhouette, not its surface.
 cv::Mat rowEnds(const cv::Mat& mask, int depth) {
   cv::Mat ends = cv::Mat::zeros(mask.size(), CV_8UC1);
   for (int y = 0; y < mask.rows; ++y) {
@@ -119,7 +120,7 @@ class Measure : public testing::Test {
   fs::path dir;
 };
 
-TEST_F(Measure, AloePotDisparityIsItsOutlinesTruthWithinOnePixelBesideSgbm) {
+TEST_F(Measure, AloeDisparitiesAreTheTruthsOverEachMaskWithinOnePixelBesideSgbm) {
   // One thread, as the CLI runs (main.cpp): the times printed are per core.
   cv::setNumThreads(1);
   const fs::path report = dir / "report.png";
@@ -139,11 +140,19 @@ TEST_F(Measure, AloePotDisparityIsItsOutlinesTruthWithinOnePixelBesideSgbm) {
   const CycleResult cycle = runCycle(left, right, cv::Rect({0, 0}, left.size()), g);
   const double cycleMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - cycleStart).count();
   ASSERT_EQ(j["objects"].size(), cycle.features.size());
+  // ExtractFeatures alone, as its servant calls it: the same features.
+  const cv::Rect band = rightBandFor(cycle.segmentation.roi);
+  const auto featuresStart = std::chrono::steady_clock::now();
+  const std::vector<ObjectFeatures> again =
+      featuresStep(cycle.segmentation, left(cycle.segmentation.roi), right(band), band, g);
+  const double featuresMs =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - featuresStart).count();
+  ASSERT_EQ(again.size(), cycle.features.size());
 
   const cv::Mat truth = truthDisparity();
   double sgbmMs = 0;
   const cv::Mat sgbm = sgbmDisparity(left, right, &sgbmMs);
-  int oranges = 0;
+  int oranges = 0, greens = 0;
   for (std::size_t k = 0; k < cycle.features.size(); ++k) {
     const ObjectFeatures& f = cycle.features[k];
     const nlohmann::json& o = j["objects"][k];
@@ -154,21 +163,36 @@ TEST_F(Measure, AloePotDisparityIsItsOutlinesTruthWithinOnePixelBesideSgbm) {
     const double sgbmMedian = medianOver(sgbm, mask);
     const double ours = f.metric ? f.metric->disparity : -1.0;
     const double outlineTruth = medianOver(truth, rowEnds(mask, 5));
-    std::cout << "aloe object " << k << " " << f.colour << ": ours " << ours << " px, SGBM median " << sgbmMedian
+    ASSERT_EQ(again[k].metric.has_value(), f.metric.has_value());
+    if (f.metric) EXPECT_DOUBLE_EQ(again[k].metric->disparity, f.metric->disparity);
+    std::cout << "aloe object " << k << " " << f.colour << " (" << f.groupedBlobs << " of " << f.blobCount
+              << " blobs): ours " << ours << " px (outline "
+              << (f.metric ? f.metric->outlineDisparity : -1.0) << ", " << (f.metric ? f.metric->surfacePoints : 0)
+              << " texture matches, spread " << (f.metric ? f.metric->surfaceSpread : 0.0) << " px), SGBM median "
+              << sgbmMedian
               << " px (median error " << medianError(sgbm, truth, mask) << " px, on the outline "
               << medianError(sgbm, truth, rowEnds(mask, 5)) << " px), truth median " << truthMedian << " px (outline " << outlineTruth << ")"
               << " px over " << known << " of " << cv::countNonZero(mask) << " mask px\n";
+    if (f.colour == "green") {
+      // The plant, one object (its leaves' blobs): its texture places it.
+      ++greens;
+      ASSERT_TRUE(f.metric) << "the plant got no disparity";
+      EXPECT_GT(f.metric->surfacePoints, 0);
+      EXPECT_NEAR(f.metric->disparity, truthMedian, 1.0);
+      continue;
+    }
     if (f.colour != "orange") continue;
     ++oranges;
     // The issue's figure pins the truth's scale: disparity in px, unscaled.
     EXPECT_NEAR(truthMedian, 111.0, 1.0);
     ASSERT_TRUE(f.metric) << "the pot was not found in the right image";
-    // measureBlob matches the mask's shape, so it places the silhouette: on
-    // the pot, a body of revolution, the outline is its widest circle, about
-    // 10 px of disparity behind the front the mask's median sees (101 and
-    // 111 px, docs/results.md). The issue's criterion, 1 px of that median,
-    // is not met; the outline's is, and pins what the skill measures.
-    EXPECT_NEAR(f.metric->disparity, outlineTruth, 1.0);
+    // The issue's criterion: the surface inside the mask, from its texture.
+    EXPECT_GT(f.metric->surfacePoints, 1000);
+    EXPECT_NEAR(f.metric->disparity, truthMedian, 1.0);
+    // The mask's shape places the silhouette: on the pot, a body of
+    // revolution, its widest circle, about 10 px of disparity behind the
+    // front the mask's median sees (101 and 111 px, docs/results.md).
+    EXPECT_NEAR(f.metric->outlineDisparity, outlineTruth, 1.0);
     EXPECT_DOUBLE_EQ(o["metric"]["disparity_px"].get<double>(), f.metric->disparity);
     // Z = f B / d: the depth follows from the disparity and the given numbers.
     EXPECT_NEAR(o["metric"]["position_m"][2].get<double>(), kFocalPx * kBaselineM / f.metric->disparity, 1e-3);
@@ -176,8 +200,9 @@ TEST_F(Measure, AloePotDisparityIsItsOutlinesTruthWithinOnePixelBesideSgbm) {
     EXPECT_GT(o["metric"]["width_m"].get<double>(), 0.0);
   }
   EXPECT_EQ(oranges, 1) << "the robust mode should segment the clay pot as one orange object";
+  EXPECT_EQ(greens, 1) << "the robust mode should segment the plant as one green object";
   std::cout << "measure (CLI, whole run) " << cliMs << " ms; runCycle (segment + features, full frame) " << cycleMs
-            << " ms; SGBM full frame " << sgbmMs << " ms\n";
+            << " ms, of which featuresStep " << featuresMs << " ms; SGBM full frame " << sgbmMs << " ms\n";
 }
 
 TEST_F(Measure, TextOutputNamesTheGeometryAndEveryObject) {
