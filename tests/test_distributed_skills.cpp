@@ -17,6 +17,7 @@
 #include "server/idl_conversions.hpp"
 #include "server/orb_runtime.hpp"
 #include "skills/errors.hpp"
+#include "skills/vision_cycle.hpp"
 #include "test_support.hpp"
 
 namespace fv {
@@ -224,6 +225,42 @@ TEST_F(DistributedSkills, FeaturesWithoutGeometryAreTwoDimensional) {
   ASSERT_EQ(features->length(), 4u);
   EXPECT_FALSE(features[0].metric.known);
   EXPECT_EQ(features[0].blobCount, 2);
+}
+
+TEST_F(DistributedSkills, ExtractFeaturesMatchesTheLeftCropsTextureAsInProcess) {
+  // A real pair (issue 13): the served skill is given the left ROI crop and
+  // places the pot by its surface, as featuresStep does in process; the
+  // outline alone would say 102 px, the truth over its mask is 111.
+  V::ExtractFeatures_var extract = resolve<V::ExtractFeatures>("ExtractFeatures");
+  V::ClosedLoopSegment_var segment = resolve<V::ClosedLoopSegment>("ClosedLoopSegment");
+  const cv::Mat left = test::sampleImage("aloeL.jpg"), right = test::sampleImage("aloeR.jpg");
+  const V::Rect whole{0, 0, left.cols, left.rows};
+  const RectifiedGeometry g{3740.0, (left.cols - 1) / 2.0, (left.rows - 1) / 2.0, 0.16};
+  V::Segmentation_var seg = segment->segment(corba::inlineImage(left), whole, {V::ROBUST, 20, false, {0, 0}});
+  V::FeatureList_var served = extract->extract(seg.in(), corba::inlineImage(left), corba::inlineImage(right), whole,
+                                               corba::toIdl(g));
+  const Segmentation inProcess = corba::toSegmentation(seg.in());
+  const std::vector<ObjectFeatures> local = featuresStep(inProcess, left, right, cv::Rect({0, 0}, left.size()), g);
+  ASSERT_EQ(served->length(), local.size());
+  int pots = 0;
+  for (CORBA::ULong k = 0; k < served->length(); ++k) {
+    ASSERT_EQ(served[k].metric.known, local[k].metric.has_value());
+    if (!local[k].metric) continue;
+    EXPECT_DOUBLE_EQ(served[k].metric.disparity, local[k].metric->disparity);
+    if (local[k].colour != "orange") continue;
+    ++pots;
+    EXPECT_GT(local[k].metric->surfacePoints, 1000);
+    EXPECT_NEAR(served[k].metric.disparity, 111.0, 1.0);
+  }
+  EXPECT_EQ(pots, 1);
+  // The crop must be the segmentation's ROI.
+  try {
+    extract->extract(seg.in(), corba::inlineImage(left(cv::Rect(0, 0, 640, 480))), corba::inlineImage(right), whole,
+                     corba::toIdl(g));
+    FAIL() << "expected InvalidArgument";
+  } catch (const V::InvalidArgument& e) {
+    EXPECT_STREQ(e.reason.in(), "ROI crop is 640x480 but the ROI says 1282x1110");
+  }
 }
 
 TEST_F(DistributedSkills, AMaskWhoseRunsDoNotCoverItsROIIsRefusedAndTheServerGoesOn) {
