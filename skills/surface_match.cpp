@@ -43,10 +43,9 @@ struct Sample {
 
 /// The interior's textured pixels on every rowStep-th row: the block of
 /// each lies inside the mask and varies by minContrast or more.
-std::vector<Sample> samplesOf(const cv::Mat& mask, const Moments& left, int block, const SurfaceMatchOptions& o,
-                              int* interior) {
+std::vector<Sample> samplesOf(const cv::Mat& mask, const Moments& left, const SurfaceMatchOptions& o, int* interior) {
   cv::Mat inside;
-  cv::erode(mask, inside, cv::getStructuringElement(cv::MORPH_RECT, {block, block}), {-1, -1}, 1,
+  cv::erode(mask, inside, cv::getStructuringElement(cv::MORPH_RECT, {o.block, o.block}), {-1, -1}, 1,
             cv::BORDER_CONSTANT, cv::Scalar(0));
   std::vector<Sample> samples;
   *interior = 0;
@@ -134,7 +133,7 @@ std::optional<SurfaceDisparity> matchSurface(const cv::Mat& leftGrey, const cv::
   leftGrey(area).convertTo(left, CV_32F);
   const Moments leftMoments = momentsOf(left, o.block);
   SurfaceDisparity out;
-  std::vector<Sample> samples = samplesOf(leftMask(area), leftMoments, o.block, o, &out.interior);
+  std::vector<Sample> samples = samplesOf(leftMask(area), leftMoments, o, &out.interior);
   // Partners with a column left of the right image's block reach: dropped.
   samples.erase(std::remove_if(samples.begin(), samples.end(),
                                [&](const Sample& s) { return area.x + s.x - maxD - r < 0; }),
@@ -174,7 +173,7 @@ std::optional<SurfaceDisparity> matchSurface(const cv::Mat& leftGrey, const cv::
       keptAt.push_back(samples[k]);
     }
   out.points = static_cast<int>(kept.size());
-  if (out.points < o.minPoints || out.points < o.minShare * out.interior) return std::nullopt;
+  if (out.points == 0 || out.points < o.minPoints || out.points < o.minShare * out.interior) return std::nullopt;
   out.disparity = filledMedian(leftMask(area), keptAt, kept);
   for (double& d : kept) d = std::abs(d - out.disparity);
   out.spread = medianOf(kept);
