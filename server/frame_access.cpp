@@ -86,11 +86,7 @@ std::string keyOf(const V::FrameRef& ref) { return std::string(ref.store.in()) +
 
 std::shared_ptr<const StereoFrame> RemoteFrames::pair(const V::FrameRef& ref) {
   lastAsked_ = Clock::now().time_since_epoch().count();
-  std::shared_ptr<const StereoFrame> frame;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    frame = cachedOrFetched(ref, keyOf(ref));
-  }
+  std::shared_ptr<const StereoFrame> frame = fetched(ref).get();
   if (frame) follow(ref);
   return frame;
 }
@@ -99,23 +95,53 @@ bool RemoteFrames::holds(const V::FrameRef& ref) {
   const std::string key = keyOf(ref);
   std::lock_guard<std::mutex> lock(mutex_);
   for (const Entry& e : entries_)
-    if (e.key == key) return e.frame != nullptr;
+    if (e.key == key) {
+      if (e.frame.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return false;
+      try {
+        return e.frame.get() != nullptr;
+      } catch (...) {
+        return false;  // a failed fetch, about to be forgotten
+      }
+    }
   return false;
 }
 
-std::shared_ptr<const StereoFrame> RemoteFrames::cachedOrFetched(const V::FrameRef& ref, const std::string& key) {
-  for (const Entry& e : entries_)
-    if (e.key == key) return e.frame;
-  std::shared_ptr<const StereoFrame> frame;
-  try {
-    V::RawStereoFrame_var raw = ref.source->rawPair(ref);
-    frame = std::make_shared<const StereoFrame>(decodeRawFrame(raw.in()));
-  } catch (const V::NotFound&) {
-    // No raw frame at its holder: regions, then (remembered for this pair).
+RemoteFrames::Pending RemoteFrames::fetched(const V::FrameRef& ref) {
+  const std::string key = keyOf(ref);
+  std::promise<std::shared_ptr<const StereoFrame>> promise;
+  const Pending pending = promise.get_future().share();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const Entry& e : entries_)
+      if (e.key == key) return e.frame;  // held, or on its way: wait for that one only
+    entries_.push_back({key, pending});
+    while (entries_.size() > capacity_) entries_.pop_front();
   }
-  entries_.push_back({key, frame});
-  while (entries_.size() > capacity_) entries_.pop_front();
-  return frame;
+  // Outside the lock: a skill asking for a pair already here is not held up
+  // by the fetch of the next one.
+  try {
+    std::shared_ptr<const StereoFrame> frame;
+    try {
+      V::RawStereoFrame_var raw = ref.source->rawPair(ref);
+      frame = std::make_shared<const StereoFrame>(decodeRawFrame(raw.in()));
+    } catch (const V::NotFound&) {
+      // No raw frame at its holder: regions, then (remembered for this pair).
+    }
+    promise.set_value(std::move(frame));
+  } catch (...) {
+    promise.set_exception(std::current_exception());
+    forget(key);  // not remembered: the next asker tries again
+  }
+  return pending;
+}
+
+void RemoteFrames::forget(const std::string& key) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (auto e = entries_.begin(); e != entries_.end(); ++e)
+    if (e->key == key) {
+      entries_.erase(e);
+      return;
+    }
 }
 
 void RemoteFrames::follow(const V::FrameRef& from) {
@@ -136,8 +162,7 @@ void RemoteFrames::followLoop(V::AcquireStereo_var source, std::string store, un
       if (!source->awaitNewer(after, kWaitMs, next.out())) continue;
       after = next->id;
       if (store != next->store.in()) break;  // the holder restarted: its pairs are another ring's
-      std::lock_guard<std::mutex> lock(mutex_);
-      cachedOrFetched(next.in(), keyOf(next.in()));
+      fetched(next.in()).get();
     }
   } catch (const CORBA::Exception&) {
     // The holder is gone or restarted: the next pair asked for follows anew.

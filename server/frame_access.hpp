@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <deque>
+#include <future>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -64,19 +65,23 @@ class RemoteFrames {
   void stop();
 
  private:
+  /// A pair held here or on its way: null when its holder has no raw frame.
+  using Pending = std::shared_future<std::shared_ptr<const StereoFrame>>;
   struct Entry {
     std::string key;
-    std::shared_ptr<const StereoFrame> frame;  ///< null: its holder has no raw frame
+    Pending frame;
   };
   using Clock = std::chrono::steady_clock;
 
-  /// Under mutex_: the cached entry of `key`, or fetched now.
-  std::shared_ptr<const StereoFrame> cachedOrFetched(const ::FRIEND::Vision::FrameRef& ref, const std::string& key);
+  /// The entry of `ref`, fetched now if there is none (errors in it, and
+  /// not remembered).
+  Pending fetched(const ::FRIEND::Vision::FrameRef& ref);
+  void forget(const std::string& key);
   void follow(const ::FRIEND::Vision::FrameRef& from);
   void followLoop(::FRIEND::Vision::AcquireStereo_var source, std::string store, unsigned long long after);
 
   std::size_t capacity_;
-  std::mutex mutex_;  ///< one fetch at a time: the second skill waits and reuses it
+  std::mutex mutex_;  ///< guards entries_; a second asker of a pair waits for its fetch, not the lock
   std::deque<Entry> entries_;
 
   std::mutex followMutex_;  ///< guards the follower thread's start and stop
