@@ -29,6 +29,7 @@ add_custom_target(fv_data ALL
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/skills/containers ${FV_SHARE_DIR}/containers
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/client/scenarios ${FV_SHARE_DIR}/scenarios
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/camera/scenes ${FV_SHARE_DIR}/scenes
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/client/hmi ${FV_SHARE_DIR}/hmi
   COMMENT "Copying the data to ${FV_SHARE_DIR}"
   VERBATIM)
 install(DIRECTORY ${FV_SHARE_DIR} DESTINATION share)

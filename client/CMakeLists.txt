@@ -3,7 +3,9 @@ add_library(fv_client
   camera_commands.cpp
   demo_command.cpp
   evaluate_command.cpp
+  hmi_actions.cpp
   hmi_commands.cpp
+  hmi_server.cpp
   measure_command.cpp
   output_files.cpp
   run_command.cpp
@@ -28,3 +30,9 @@ set_target_properties(friend-vision PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJEC
 # Installed as PREFIX/bin/friend-vision, which finds its data in
 # PREFIX/share/friend-vision (skills/data_paths.hpp).
 install(TARGETS friend-vision RUNTIME DESTINATION bin)
+
+# The web HMI's HTTP server: Debian's cpp-httplib (its header and the
+# library built with it, with the same definitions: pkg-config's).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
+target_link_libraries(fv_client PRIVATE PkgConfig::HTTPLIB)

@@ -1,14 +1,13 @@
 #include "client/hmi_commands.hpp"
 
-#include <iomanip>
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "client/english.hpp"
+#include "client/hmi_actions.hpp"
+#include "client/hmi_server.hpp"
 #include "client/skill_calls.hpp"
 #include "client/skill_directory.hpp"
 #include "client/tls_options.hpp"
@@ -24,33 +23,11 @@ namespace {
 namespace V = ::FRIEND::Vision;
 
 struct HmiRequest {
-  std::string naming, root = "FRIEND", container, objectClass, colour, db;
+  std::string naming, root = "FRIEND", container, objectClass, colour, db, classes = "serve-a-drink";
   int x = -1, y = -1, limit = 10, timeoutMs = 10000;
   bool json = false;
   corba::TlsConfig tls;
 };
-
-nlohmann::json toJson(const V::StoredObject& o) {
-  nlohmann::json j = {{"id", o.id}, {"container", o.container.in()}, {"class", o.objectClass.in()},
-                      {"color", o.features.colour.in()}, {"interval", {o.features.interval.lo, o.features.interval.hi}},
-                      {"age_s", o.ageSeconds}, {"bbox", {o.features.dominant.bbox.x, o.features.dominant.bbox.y,
-                                                         o.features.dominant.bbox.width, o.features.dominant.bbox.height}}};
-  if (o.features.metric.known)
-    j["position_m"] = {o.features.metric.x, o.features.metric.y, o.features.metric.z},
-    j["height_cm"] = 100 * o.features.metric.height, j["width_cm"] = 100 * o.features.metric.width;
-  return j;
-}
-
-std::string sentence(const V::StoredObject& o, const std::string& where) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(2)
-    << withArticle(std::string(o.features.colour.in()) + " " + o.objectClass.in()) << " " << where;
-  if (o.features.metric.known)
-    s << " at (" << o.features.metric.x << ", " << o.features.metric.y << ", " << o.features.metric.z << ") m, "
-      << std::setprecision(1) << 100 * o.features.metric.height << " cm high";
-  s << std::setprecision(0) << ", seen " << o.ageSeconds << " s ago";
-  return s.str();
-}
 
 void printObjects(const V::StoredObjects& found, const std::string& where, bool json) {
   if (json) {
@@ -69,16 +46,8 @@ void withOrb(const HmiRequest& r, Work&& work) {
 
 void runAsk(const HmiRequest& r) {
   withOrb(r, [&](SkillDirectory& skills) {
-    V::StoredObjects_var found = skills.call<V::WorldModel>("WorldModel", r.timeoutMs, 3, [&](V::WorldModel_ptr w) {
-      return r.container.empty() ? w->latestOfClass(r.objectClass.c_str(), r.limit)
-                                 : w->latestInContainer(r.container.c_str(), "", 1000);
-    });
-    V::StoredObjects matching;
-    for (CORBA::ULong k = 0; k < found->length(); ++k)
-      if (r.objectClass == found[k].objectClass.in()) {
-        matching.length(matching.length() + 1);
-        matching[matching.length() - 1] = found[k];
-      }
+    const V::StoredObjects matching =
+        storedObjectsOfClass(skills, r.objectClass, r.container, r.limit, CallBudget{r.timeoutMs, 3, {}});
     const std::string where = r.container.empty() ? "was seen" : "is in the " + r.container;
     if (matching.length() == 0)
       throw NotFound("no " + r.objectClass + (r.container.empty() ? " in the World Model" : " in the " + r.container));
@@ -89,22 +58,17 @@ void runAsk(const HmiRequest& r) {
 void runClick(const HmiRequest& r) {
   withOrb(r, [&](SkillDirectory& skills) {
     const CallBudget budget{r.timeoutMs, 3, {}};
-    const AcquiredPair pair = acquirePair(skills, budget);
-    const ClickRoi roi = clickRoi(skills, pair.pixels, r.x, r.y, budget);
-    const cv::Rect box = roi.box;
-    const Segmentation seg = segmentRoi(skills, pair.pixels, box, SegmentationOptions{}, budget);
-    nlohmann::json out = {{"roi", {{"x", box.x}, {"y", box.y}, {"width", box.width}, {"height", box.height}}},
-                          {"iterations", roi.iterations}, {"objects", nlohmann::json::array()}};
-    for (const SegmentedObject& o : seg.objects)
-      out["objects"].push_back({{"color", o.colour}, {"interval", {o.interval.lo, o.interval.hi}}});
+    const ClickResult click = clickObject(skills, acquirePair(skills, budget), {r.x, r.y}, objectClassesOf(r.classes), budget);
+    const nlohmann::json out = toJson(click);
     if (r.json) {
       std::cout << out.dump() << "\n";
       return;
     }
+    const cv::Rect& box = click.roi.box;
     std::cout << "ROI " << box.x << "," << box.y << " " << box.width << "x" << box.height << " after "
-              << roi.iterations << " segmentations:";
+              << click.roi.iterations << " segmentations:";
     for (const auto& o : out["objects"]) std::cout << " " << o["color"].get<std::string>();
-    std::cout << "\n";
+    std::cout << "\n" << out["answer"].get<std::string>() << "\n";
   });
 }
 
@@ -140,8 +104,24 @@ void addHmiCommands(CLI::App& app) {
   click->add_option("--naming", r->naming, "naming service, corbaname::HOST:PORT")->required();
   click->add_option("--root", r->root, "first naming context")->capture_default_str();
   click->add_flag("--json", r->json, "print JSON");
+  click->add_option("--classes", r->classes, "the scenario whose object classes name what is found")->capture_default_str();
   addTlsOptions(*click, r->tls);
   click->callback([r] { runClick(*r); });
+
+  auto h = std::make_shared<HmiOptions>();
+  CLI::App* hmi = app.add_subcommand("hmi", "The HMI as a web page: the camera's image, click an object, run phases, ask the World Model (docs/hmi.md)");
+  hmi->add_option("--naming", h->naming, "naming service, corbaname::HOST:PORT")->required();
+  hmi->add_option("--root", h->root, "first naming context")->capture_default_str();
+  hmi->add_option("--port", h->port, "HTTP port (0: any free port; the READY line names it)")
+      ->check(CLI::Range(0, 65535))->capture_default_str();
+  hmi->add_option("--bind", h->bind, "address to listen on (loopback unless told otherwise)")->capture_default_str();
+  hmi->add_option("--db", h->db, "World Model file of the scenario runs started from the page")->capture_default_str();
+  hmi->add_option("--timeout-ms", h->timeoutMs, "per remote call")->check(CLI::Range(100, 600000))->capture_default_str();
+  hmi->add_option("--classes", h->classes, "the scenario whose object classes name what a click finds")
+      ->capture_default_str();
+  hmi->add_option("--page", h->pageDir, "folder of the page's files (default: share/friend-vision/hmi beside the program)");
+  addTlsOptions(*hmi, h->tls);
+  hmi->callback([h] { runHmi(*h, std::cout); });
 
   CLI::App* query = app.add_subcommand("query", "The World Model file: latest objects in a container, of a class or colour");
   query->add_option("--db", r->db, "World Model file")->required();

@@ -129,15 +129,32 @@ Scenario loadScenario(const std::string& path) {
   return s;
 }
 
+namespace {
+
+std::vector<fs::path> shippedScenarioFiles(const std::string& folder) {
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(folder))
+    if (entry.path().extension() == ".json") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+}  // namespace
+
 std::string scenarioPath(const std::string& nameOrPath) {
   if (fs::exists(nameOrPath)) return nameOrPath;
   const std::string folder = scenarioDir();
   const fs::path shipped = fs::path(folder) / (nameOrPath + ".json");
   if (fs::exists(shipped)) return shipped.string();
   std::string known;
-  for (const auto& entry : fs::directory_iterator(folder))
-    if (entry.path().extension() == ".json") known += (known.empty() ? "" : ", ") + entry.path().stem().string();
+  for (const fs::path& file : shippedScenarioFiles(folder)) known += (known.empty() ? "" : ", ") + file.stem().string();
   throw InvalidInput("no scenario '" + nameOrPath + "' (shipped: " + known + ")");
+}
+
+std::vector<Scenario> shippedScenarios() {
+  std::vector<Scenario> out;
+  for (const fs::path& file : shippedScenarioFiles(scenarioDir())) out.push_back(loadScenario(file.string()));
+  return out;
 }
 
 std::string classOf(const ObjectFeatures& f, const std::vector<ObjectClass>& classes) {

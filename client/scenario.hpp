@@ -66,4 +66,8 @@ Scenario loadScenario(const std::string& path);
 /// client/scenarios beside the program), or a path.
 std::string scenarioPath(const std::string& nameOrPath);
 
+/// Every scenario of the shipped folder, loaded, in name order (what a
+/// client that must not read arbitrary files, the web HMI, may run).
+std::vector<Scenario> shippedScenarios();
+
 }  // namespace fv

@@ -62,9 +62,7 @@ cv::Mat overlayPanel(const cv::Mat& bgr, const Segmentation& seg, const std::str
   for (std::size_t k = 0; k < seg.objects.size(); ++k) {
     const SegmentedObject& o = seg.objects[k];
     const cv::Scalar colour = displayColour(o.interval);
-    std::vector<std::vector<cv::Point>> contours;
-    cv::findContours(o.mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE,
-                     seg.roi.tl());
+    std::vector<std::vector<cv::Point>> contours = objectOutlines(o, seg.roi);
     for (auto& contour : contours)
       for (auto& p : contour) p = cv::Point(std::lround(p.x * scale), std::lround(p.y * scale));
     cv::drawContours(panel, contours, -1, colour, 2, cv::LINE_AA);
@@ -127,6 +125,13 @@ cv::Mat characteristicPlot(const Segmentation& seg, int width) {
 }
 
 }  // namespace
+
+std::vector<std::vector<cv::Point>> objectOutlines(const SegmentedObject& object, const cv::Rect& roi) {
+  std::vector<std::vector<cv::Point>> contours;
+  if (object.mask.empty()) return contours;
+  cv::findContours(object.mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE, roi.tl());
+  return contours;
+}
 
 cv::Mat renderReport(const cv::Mat& bgr, const Segmentation& closedLoop, const Segmentation& openLoop) {
   const cv::Mat left = overlayPanel(bgr, closedLoop,

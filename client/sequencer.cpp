@@ -69,6 +69,7 @@ Sequencer::Sequencer(const Scenario& scenario, SkillDirectory& skills, WorldMode
 void Sequencer::log(RowId run, RowId phase, EventKind kind, const std::string& operation, const std::string& detail) {
   world_.logEvent(run, phase, kind, operation, detail);
   progress_ << "  " << std::left << std::setw(16) << operation << std::setw(10) << toString(kind) << detail << std::endl;
+  if (listener_) listener_(operation, kind, detail);
 }
 
 void Sequencer::logBesideBrokenStore(PhaseIds ids, const std::string& operation, const std::string& why) {

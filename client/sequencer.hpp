@@ -5,6 +5,7 @@
 // ends with (success, failure, timeout) to the next, spends retry budgets,
 // prints every event as it happens, and writes every event and result to
 // the World Model, which later phases and scenarios read back.
+#include <functional>
 #include <iosfwd>
 #include <optional>
 #include <string>
@@ -37,6 +38,10 @@ class Sequencer {
   /// that fails. InvalidInput from a skill (bad arguments: a scenario or
   /// configuration error, not a fault) stops the run with its reason.
   RunReport run(const std::string& phase = {});
+  /// Told of every event as it is logged, besides `progress` (the web HMI
+  /// streams them to the page): operation id, kind, detail.
+  using Listener = std::function<void(const std::string&, EventKind, const std::string&)>;
+  void onEvent(Listener listener) { listener_ = std::move(listener); }
 
  private:
   struct PhaseIds {
@@ -60,6 +65,7 @@ class Sequencer {
   SkillDirectory& skills_;
   WorldModel& world_;
   std::ostream& progress_;
+  Listener listener_;
 };
 
 }  // namespace fv

@@ -77,6 +77,16 @@ AcquiredPair acquirePair(SkillDirectory& skills, const CallBudget& budget) {
   return out;
 }
 
+cv::Mat heldLeftImage(SkillDirectory& skills, const PairSource& pair, const CallBudget& budget) {
+  const V::FrameInfo* info = pair.heldInfo();
+  if (!info) throw InvalidInput("the pair is this process's own, not one held by an AcquireStereo");
+  const V::Rect whole = corba::toIdl(cv::Rect({0, 0}, pair.size()));
+  V::Image_var image = skills.call<V::AcquireStereo>(
+      "AcquireStereo", budget.timeoutMs, budget.attempts,
+      [&](V::AcquireStereo_ptr s) { return s->pixels(info->frame, V::LEFT, whole, V::BGR8); }, budget.onRetry);
+  return corba::toMat(image.in(), "the left image").clone();
+}
+
 ContainerRoi containerRoi(SkillDirectory& skills, const PairSource& pair, const RectifiedGeometry& geometry,
                           const std::string& container, const CallBudget& budget,
                           const std::optional<ContainerLocator::Corners>& lastSeen) {

@@ -66,6 +66,11 @@ struct AcquiredPair {
 
 AcquiredPair acquirePair(SkillDirectory& skills, const CallBudget& budget);
 
+/// The whole left image of a held pair, in colour, from the AcquireStereo
+/// that holds it (AcquireStereo.pixels): what the HMI shows. InvalidInput
+/// for a pair of this process's own (it has its pixels already).
+cv::Mat heldLeftImage(SkillDirectory& skills, const PairSource& pair, const CallBudget& budget);
+
 /// `container`'s ROI in the left image of a pair with `geometry`, tried
 /// first where it was `lastSeen` when DefineROI remembers no pose of its own.
 ContainerRoi containerRoi(SkillDirectory& skills, const PairSource& pair, const RectifiedGeometry& geometry,

@@ -103,3 +103,11 @@ endif()
 fv_test(test_faults)
 target_link_libraries(test_faults PRIVATE fv_worldmodel)
 add_dependencies(test_faults friend-vision)
+# The web HMI (issue 12): its HTTP API against a real hmi server, serve and
+# omniNames (one ctest entry: its tests share one set of servers).
+add_executable(test_hmi_http test_hmi_http.cpp)
+target_link_libraries(test_hmi_http PRIVATE fv_client GTest::gtest_main PkgConfig::HTTPLIB)
+target_compile_definitions(test_hmi_http PRIVATE FV_CLI="$<TARGET_FILE:friend-vision>")
+add_dependencies(test_hmi_http friend-vision fv_data)
+add_test(NAME HmiHttp COMMAND test_hmi_http)
+set_tests_properties(HmiHttp PROPERTIES TIMEOUT 120)
