@@ -111,3 +111,9 @@ target_compile_definitions(test_hmi_http PRIVATE FV_CLI="$<TARGET_FILE:friend-vi
 add_dependencies(test_hmi_http friend-vision fv_data)
 add_test(NAME HmiHttp COMMAND test_hmi_http)
 set_tests_properties(HmiHttp PROPERTIES TIMEOUT 120)
+# The web HMI in a real browser (issue 12): Debian's chromium driven by
+# python3-selenium (Debian's own python, not one on PATH) against real
+# servers; screenshots and the click latency in build/test-artifacts/hmi.
+add_test(NAME HmiBrowser COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/test_hmi_browser.py
+  --cli $<TARGET_FILE:friend-vision> --artifacts ${PROJECT_BINARY_DIR}/test-artifacts/hmi)
+set_tests_properties(HmiBrowser PROPERTIES TIMEOUT 120)

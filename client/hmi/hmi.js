@@ -126,7 +126,7 @@ function setLive(on) {
 // ---- the cursor and the selection ---------------------------------------------------------
 
 function drawCursor() {
-  const layer = clearLayer("cursor");
+  const layer = clearLayer("overlay-cursor");
   if (!state.cursor || !state.frame) return;
   const { x, y } = state.cursor;
   const r = Math.max(8, Math.round(state.frame.width / 60));
@@ -155,7 +155,7 @@ function cancel() {
 }
 
 function clearResult() {
-  clearLayer("result");
+  clearLayer("overlay-result");
   $("details").hidden = true;
   $("plot-figure").hidden = true;
 }
@@ -181,7 +181,7 @@ async function select(x, y) {
     requestAnimationFrame(() => {  // drawn: the next paint shows it
       const ms = performance.now() - started;
       state.latencies.push(ms);
-      $("d-latency").textContent = `${Math.round(ms)} ms (skills ${Math.round(result.server_ms)} ms)`;
+      $("d-latency").textContent = `${Math.round(ms)} ms (the server ${Math.round(result.server_ms)} ms)`;
       document.body.dataset.state = "result";
     });
   } catch (e) {
@@ -197,7 +197,7 @@ async function select(x, y) {
 // ---- the result ------------------------------------------------------------------------------
 
 function drawResult(result) {
-  const layer = clearLayer("result");
+  const layer = clearLayer("overlay-result");
   const roi = result.roi;
   const w = state.frame.width;
   svgElement("rect", { x: roi.x, y: roi.y, width: roi.width, height: roi.height, fill: "none",
@@ -210,9 +210,10 @@ function drawResult(result) {
     for (const outline of o.outline)
       svgElement("polygon", { points: outline.map((p) => p.join(",")).join(" "), fill: "none", stroke: colour,
                               "stroke-width": width, class: "outline" }, layer);
-    if (o.box) {
+    if (o.box) {  // every object's box; the chosen one's label (the others' would cover it)
       svgElement("rect", { x: o.box.x, y: o.box.y, width: o.box.width, height: o.box.height, fill: "none",
                            stroke: colour, "stroke-width": width / 2, class: "box" }, layer);
+      if (!chosen) return;
       const size = Math.max(14, w / 45);
       const text = svgElement("text", { x: o.box.x, y: Math.max(size, o.box.y - 6), "font-size": size,
                                         "font-weight": chosen ? 700 : 400, fill: "#000", stroke: "#fff",

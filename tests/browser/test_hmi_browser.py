@@ -1,0 +1,339 @@
+#!/usr/bin/python3
+"""The web HMI in a real browser (issue 12): Debian's chromium, headless,
+driven by Debian's python3-selenium through chromium-driver, against the
+real `friend-vision hmi`, real `serve` processes (one a skill, so that one
+can be stopped) and a private omniNames, all started here on free loopback
+ports and stopped by their pids.
+
+What it does: loads the page; clicks the bottle of the default scene and
+reads its colour, interval and height in cm (the click-to-drawn latency of
+several clicks measured in the page, performance.now() around each); does
+the same by keyboard only; runs the monitor phase and sees each event and
+the answer; asks the World Model; stops the DefineROI server and sees the
+error in words. A screenshot of each state goes to the artifact folder.
+
+    test_hmi_browser.py --cli build/friend-vision --artifacts build/test-artifacts/hmi
+"""
+import argparse
+import json
+import os
+import select
+import shutil
+import signal
+import socket
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+from selenium import webdriver
+from selenium.webdriver.chrome.options import Options
+from selenium.webdriver.chrome.service import Service
+from selenium.webdriver.common.action_chains import ActionChains
+from selenium.webdriver.common.by import By
+from selenium.webdriver.common.keys import Keys
+from selenium.webdriver.support.ui import Select, WebDriverWait
+
+SKILLS = ["AcquireStereo", "DefineROI", "ClosedLoopSegment", "ExtractFeatures"]
+CLICKS_TIMED = 10
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+class Child:
+    """A process of this test, stopped by its pid (SIGTERM, then SIGKILL)."""
+
+    def __init__(self, argv, log):
+        self.log = open(log, "wb")
+        self.process = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=self.log)
+
+    def wait_for_line(self, prefix, seconds):
+        deadline = time.monotonic() + seconds
+        buffer = b""
+        while time.monotonic() < deadline:
+            ready, _, _ = select.select([self.process.stdout], [], [], max(0.0, deadline - time.monotonic()))
+            if not ready:
+                break
+            chunk = os.read(self.process.stdout.fileno(), 4096)
+            if not chunk:
+                break
+            buffer += chunk
+            for line in buffer.decode(errors="replace").splitlines():
+                if line.startswith(prefix):
+                    return line
+        raise RuntimeError(f"{self.process.args[:3]} printed no {prefix} line within {seconds} s")
+
+    def stop(self):
+        if self.process.poll() is None:
+            os.kill(self.process.pid, signal.SIGTERM)
+            try:
+                self.process.wait(5)
+            except subprocess.TimeoutExpired:
+                os.kill(self.process.pid, signal.SIGKILL)
+                self.process.wait()
+        self.log.close()
+
+
+class System:
+    """omniNames, the skills (one process each), the WorldModel and the hmi server."""
+
+    def __init__(self, cli, scratch):
+        self.children = {}
+        port = free_port()
+        names = os.path.join(scratch, "names")
+        os.makedirs(names)
+        self.naming = f"corbaname::127.0.0.1:{port}"
+        self.children["omniNames"] = Child(
+            ["omniNames", "-start", str(port), "-datadir", names, "-errlog", os.path.join(names, "err.log"),
+             "-ORBendPoint", f"giop:tcp:127.0.0.1:{port}"], os.path.join(scratch, "omniNames.log"))
+        self._wait_for_port(port)
+        db = os.path.join(scratch, "world.db")
+        serve = [(s, ["--skills", s]) for s in SKILLS] + [("WorldModel", ["--skills", "WorldModel", "--db", db])]
+        for name, args in serve:  # started together, waited for together: their warm-ups overlap
+            self.children[name] = Child([cli, "serve", "--naming", self.naming] + args,
+                                        os.path.join(scratch, name + ".log"))
+        for name, _ in serve:
+            self.children[name].wait_for_line("READY", 60)
+        hmi = Child([cli, "hmi", "--naming", self.naming, "--port", "0", "--db", db], os.path.join(scratch, "hmi.log"))
+        self.children["hmi"] = hmi
+        self.url = hmi.wait_for_line("READY", 30).split()[1]
+
+    @staticmethod
+    def _wait_for_port(port):
+        for _ in range(500):
+            with socket.socket() as s:
+                if s.connect_ex(("127.0.0.1", port)) == 0:
+                    return
+            time.sleep(0.01)
+        raise RuntimeError(f"omniNames did not start on port {port}")
+
+    def stop(self, name):
+        self.children[name].stop()
+
+    def stop_all(self):
+        for child in reversed(list(self.children.values())):
+            child.stop()
+
+
+def scene_truth(cli, scratch):
+    """The default scene's ground truth, as the synthetic camera renders it."""
+    out = os.path.join(scratch, "scene")
+    subprocess.run([cli, "scene", "render", "fridge", "--out", out], check=True, stdout=subprocess.DEVNULL)
+    with open(os.path.join(out, "truth.json")) as f:
+        return json.load(f)
+
+
+def browser():
+    options = Options()
+    options.binary_location = "/usr/bin/chromium"
+    for a in ["--headless=new", "--no-sandbox", "--disable-gpu", "--window-size=1400,1100",
+              "--disable-dev-shm-usage"]:
+        options.add_argument(a)
+    return webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=options)
+
+
+class Check:
+    def __init__(self):
+        self.failures = []
+
+    def __call__(self, ok, what):
+        print(("ok    " if ok else "FAIL  ") + what, flush=True)
+        if not ok:
+            self.failures.append(what)
+
+
+def text(driver, element_id):
+    return driver.find_element(By.ID, element_id).text
+
+
+def wait_for(driver, condition, what, seconds=20):
+    try:
+        return WebDriverWait(driver, seconds, poll_frequency=0.02).until(lambda d: condition(d))
+    except Exception:
+        raise AssertionError(f"timed out waiting for {what}; error shown: {text(driver, 'error')!r}")
+
+
+def body_data(driver, key):
+    return driver.execute_script(f"return document.body.dataset['{key}'] || ''")
+
+
+def load_page(driver, url):
+    driver.get(url)
+    wait_for(driver, lambda d: body_data(d, "frame") != "" and
+             d.execute_script("return document.getElementById('frame').naturalWidth") > 0, "the first image")
+
+
+def click_pixel(driver, x, y):
+    """A real mouse click on image pixel (x, y) of the displayed image."""
+    img = driver.find_element(By.ID, "frame")
+    width, height = driver.execute_script("const f = hmi.frame; return [f.width, f.height]")
+    shown = img.rect
+    dx = (x + 0.5) * shown["width"] / width - shown["width"] / 2
+    dy = (y + 0.5) * shown["height"] / height - shown["height"] / 2
+    ActionChains(driver).move_to_element_with_offset(img, round(dx), round(dy)).click().perform()
+
+
+def wait_for_result(driver, latencies_before):
+    wait_for(driver, lambda d: d.execute_script("return hmi.latencies.length") > latencies_before, "a drawn result")
+
+
+def bottle_checks(driver, check, bottle, how):
+    answer = text(driver, "answer")
+    height_cm = float(text(driver, "d-height").split()[0])
+    check(answer.startswith("A green bottle, hue interval ["), f"{how}: the answer names a green bottle: {answer!r}")
+    check(text(driver, "d-colour") == "green", f"{how}: colour green")
+    lo, hi = [int(v) for v in text(driver, "d-interval").split("]")[0].strip("[").split(",")]
+    check(hi - lo == 20 and 40 <= lo <= 70, f"{how}: interval [{lo}, {hi}] is green's, 20 wide")
+    truth_cm = 100 * bottle["height"]
+    check(abs(height_cm - truth_cm) <= 0.05 * truth_cm, f"{how}: height {height_cm} cm against the truth {truth_cm:.1f} cm")
+    outlines = driver.execute_script("return document.querySelectorAll('#overlay-result .outline').length")
+    check(outlines > 0 and driver.find_element(By.ID, "plot-figure").is_displayed(),
+          f"{how}: outline drawn ({outlines}) and the characteristic plotted")
+
+
+def test_mouse(driver, check, bottle, artifacts, url):
+    load_page(driver, url)
+    driver.save_screenshot(os.path.join(artifacts, "hmi-loaded.png"))
+    x, y, w, h = bottle["bbox_left"]
+    at = (x + w // 2, y + h // 2)
+    for k in range(CLICKS_TIMED):
+        before = driver.execute_script("return hmi.latencies.length")
+        click_pixel(driver, at[0] + (k % 3) - 1, at[1] + (k % 5) - 2)
+        wait_for_result(driver, before)
+    bottle_checks(driver, check, bottle, "mouse")
+    driver.save_screenshot(os.path.join(artifacts, "hmi-click.png"))
+    return driver.execute_script("return hmi.latencies")
+
+
+def test_keyboard(driver, check, bottle, artifacts, url):
+    load_page(driver, url)
+    driver.execute_script("document.activeElement.blur()")  # from the top of the page, as a keyboard user starts
+    tabs = 0
+    while driver.execute_script("return document.activeElement.id") != "view" and tabs < 10:
+        ActionChains(driver).send_keys(Keys.TAB).perform()
+        tabs += 1
+    check(driver.execute_script("return document.activeElement.id") == "view", f"keyboard: the image reached by {tabs} Tabs")
+    cx, cy = driver.execute_script("return [hmi.cursor.x, hmi.cursor.y]")
+    x, y, w, h = bottle["bbox_left"]
+    dx, dy = x + w // 2 - cx, y + h // 2 - cy
+    keys = []
+    for delta, minus, plus in [(dx, Keys.ARROW_LEFT, Keys.ARROW_RIGHT), (dy, Keys.ARROW_UP, Keys.ARROW_DOWN)]:
+        key = minus if delta < 0 else plus
+        big, small = divmod(abs(delta), 40)
+        keys += [(key, True)] * big + [(key, False)] * round(small / 8)
+    chain = ActionChains(driver)
+    for key, shifted in keys:
+        chain = chain.key_down(Keys.SHIFT).send_keys(key).key_up(Keys.SHIFT) if shifted else chain.send_keys(key)
+    chain.perform()
+    moved = driver.execute_script("return [hmi.cursor.x, hmi.cursor.y]")
+    check(abs(moved[0] - (x + w // 2)) <= 4 and abs(moved[1] - (y + h // 2)) <= 4,
+          f"keyboard: {len(keys)} arrow keys moved the cursor to {moved}")
+    before = driver.execute_script("return hmi.latencies.length")
+    ActionChains(driver).send_keys(Keys.ENTER).perform()
+    wait_for_result(driver, before)
+    bottle_checks(driver, check, bottle, "keyboard")
+    driver.save_screenshot(os.path.join(artifacts, "hmi-keyboard.png"))
+    ActionChains(driver).send_keys(Keys.ESCAPE).perform()
+    cleared = driver.execute_script("return document.querySelectorAll('#overlay-result .outline').length") == 0
+    check(cleared and text(driver, "answer") == "Cancelled.", "keyboard: Escape cancels the selection")
+
+
+def test_monitor(driver, check, artifacts):
+    # When each event reached the page: they must arrive as they happen, not all at the end.
+    driver.execute_script("""
+      window.eventTimes = [];
+      new MutationObserver(() => eventTimes.push(performance.now()))
+        .observe(document.getElementById('events'), {childList: true});""")
+    driver.find_element(By.CSS_SELECTOR, "button[data-scenario='serve-a-drink'][data-phase='monitor']").click()
+    wait_for(driver, lambda d: body_data(d, "run") == "done", "the monitor phase's end", 60)
+    events = [li.text for li in driver.find_elements(By.CSS_SELECTOR, "#events li")]
+    check(len(events) >= 15, f"monitor: {len(events)} events shown")
+    check(events[0] == "serve-a-drink / monitor: is there a bottle in the fridge?", f"monitor: first {events[0]!r}")
+    check("acquire started: acquire" in events and any(e.startswith("find-fridge succeeded: container path: fridge")
+                                                        for e in events), "monitor: acquire and find-fridge events")
+    times = driver.execute_script("return eventTimes")
+    spread = times[-1] - times[0] if times else 0
+    check(spread > 100, f"monitor: events arrived over {spread:.0f} ms (one by one, as they happened)")
+    answer = text(driver, "run-answer")
+    check(answer.startswith("A green bottle is in the fridge at ("), f"monitor: the answer {answer!r}")
+    driver.save_screenshot(os.path.join(artifacts, "hmi-monitor.png"))
+
+
+def test_world_model(driver, check, artifacts):
+    Select(driver.find_element(By.ID, "ask-class")).select_by_value("bottle")
+    Select(driver.find_element(By.ID, "ask-container")).select_by_value("fridge")
+    driver.find_element(By.ID, "ask").click()
+    wait_for(driver, lambda d: text(d, "ask-answer").startswith(("Yes", "No")), "the World Model's answer")
+    answer = text(driver, "ask-answer")
+    check(answer.startswith("Yes: a green bottle is in the fridge at ("), f"ask: {answer!r}")
+    driver.find_element(By.ID, "world-refresh").click()
+    wait_for(driver, lambda d: "green bottle" in text(d, "world-view"), "the World Model view")
+    check("In the fridge" in text(driver, "world-view"), "world: the fridge's latest objects listed")
+    driver.save_screenshot(os.path.join(artifacts, "hmi-world.png"))
+
+
+def test_skill_down(driver, check, system, bottle, artifacts, url):
+    load_page(driver, url)
+    system.stop("DefineROI")
+    x, y, w, h = bottle["bbox_left"]
+    click_pixel(driver, x + w // 2, y + h // 2)
+    wait_for(driver, lambda d: d.find_element(By.ID, "error").is_displayed(), "the error shown")
+    error = text(driver, "error")
+    check(error.startswith("DefineROI is unreachable after 2 attempts"), f"skill down: the error in words {error!r}")
+    check(driver.find_element(By.ID, "frame").is_displayed() and text(driver, "answer") == "No answer.",
+          "skill down: the image stays, the answer says there is none")
+    driver.save_screenshot(os.path.join(artifacts, "hmi-error.png"))
+
+
+def latency_report(latencies, artifacts):
+    report = {"clicks": len(latencies), "p50_ms": statistics.median(latencies), "max_ms": max(latencies),
+              "min_ms": min(latencies), "all_ms": latencies}
+    with open(os.path.join(artifacts, "latency.json"), "w") as f:
+        json.dump(report, f, indent=1)
+    print(f"click-to-drawn latency over {len(latencies)} clicks: p50 {report['p50_ms']:.0f} ms, "
+          f"min {report['min_ms']:.0f} ms, max {report['max_ms']:.0f} ms", flush=True)
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--cli", required=True)
+    parser.add_argument("--artifacts", required=True)
+    args = parser.parse_args()
+    os.makedirs(args.artifacts, exist_ok=True)
+    scratch = tempfile.mkdtemp(prefix="fv-hmi-browser-")
+    check = Check()
+    system = driver = None
+    try:
+        bottle = next(o for o in scene_truth(args.cli, scratch)["objects"] if o["class"] == "bottle")
+        system = System(args.cli, scratch)
+        driver = browser()
+        latencies = test_mouse(driver, check, bottle, args.artifacts, system.url)
+        latency_report(latencies, args.artifacts)
+        test_keyboard(driver, check, bottle, args.artifacts, system.url)
+        test_monitor(driver, check, args.artifacts)
+        test_world_model(driver, check, args.artifacts)
+        test_skill_down(driver, check, system, bottle, args.artifacts, system.url)
+    except Exception as e:  # a step that could not go on: the test fails with why
+        check(False, f"{type(e).__name__}: {e}")
+        if driver:
+            driver.save_screenshot(os.path.join(args.artifacts, "hmi-failure.png"))
+    finally:
+        if driver:
+            driver.quit()
+        if system:
+            system.stop_all()
+        for log in ("hmi.log", "DefineROI.log"):
+            if os.path.exists(os.path.join(scratch, log)):
+                shutil.copy(os.path.join(scratch, log), args.artifacts)
+        shutil.rmtree(scratch, ignore_errors=True)
+    print(f"{len(check.failures)} failure(s); screenshots in {args.artifacts}")
+    return 1 if check.failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
