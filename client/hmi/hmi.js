@@ -187,7 +187,7 @@ async function select(x, y) {
   } catch (e) {
     if (e.name === "AbortError") return;
     $("answer").textContent = "No answer.";
-    showError(e.message);
+    showError(`The object at ${x}, ${y} could not be looked at: ${e.message}`);
     if (/left the camera's ring/.test(e.message)) loadFrame().catch(() => {});
   } finally {
     if (state.pending === controller) state.pending = null;

@@ -17,6 +17,7 @@ error in words. A screenshot of each state goes to the artifact folder.
 import argparse
 import json
 import os
+import re
 import select
 import shutil
 import signal
@@ -131,7 +132,7 @@ def scene_truth(cli, scratch):
 def browser():
     options = Options()
     options.binary_location = "/usr/bin/chromium"
-    for a in ["--headless=new", "--no-sandbox", "--disable-gpu", "--window-size=1400,1100",
+    for a in ["--headless=new", "--no-sandbox", "--disable-gpu", "--window-size=1400,1500",
               "--disable-dev-shm-usage"]:
         options.add_argument(a)
     return webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=options)
@@ -199,6 +200,11 @@ def bottle_checks(driver, check, bottle, how):
 def test_mouse(driver, check, bottle, artifacts, url):
     load_page(driver, url)
     driver.save_screenshot(os.path.join(artifacts, "hmi-loaded.png"))
+    first = int(body_data(driver, "frame"))
+    driver.find_element(By.ID, "live").click()
+    wait_for(driver, lambda d: int(body_data(d, "frame")) >= first + 5, "five live images")
+    driver.find_element(By.ID, "live").click()
+    check(True, f"live: images {first} to {body_data(driver, 'frame')} shown one after another")
     x, y, w, h = bottle["bbox_left"]
     at = (x + w // 2, y + h // 2)
     for k in range(CLICKS_TIMED):
@@ -247,7 +253,9 @@ def test_monitor(driver, check, artifacts):
     # When each event reached the page: they must arrive as they happen, not all at the end.
     driver.execute_script("""
       window.eventTimes = [];
-      new MutationObserver(() => eventTimes.push(performance.now()))
+      window.answerAtEvent = [];
+      new MutationObserver(() => { eventTimes.push(performance.now());
+                                   answerAtEvent.push(document.getElementById('run-answer').textContent); })
         .observe(document.getElementById('events'), {childList: true});""")
     driver.find_element(By.CSS_SELECTOR, "button[data-scenario='serve-a-drink'][data-phase='monitor']").click()
     wait_for(driver, lambda d: body_data(d, "run") == "done", "the monitor phase's end", 60)
@@ -257,8 +265,9 @@ def test_monitor(driver, check, artifacts):
     check("acquire started: acquire" in events and any(e.startswith("find-fridge succeeded: container path: fridge")
                                                         for e in events), "monitor: acquire and find-fridge events")
     times = driver.execute_script("return eventTimes")
-    spread = times[-1] - times[0] if times else 0
-    check(spread > 100, f"monitor: events arrived over {spread:.0f} ms (one by one, as they happened)")
+    first_seen_with = driver.execute_script("return answerAtEvent[0]")
+    check(first_seen_with.startswith("Running serve-a-drink: monitor"),
+          f"monitor: the first events were shown before the answer came (events over {times[-1] - times[0]:.0f} ms)")
     answer = text(driver, "run-answer")
     check(answer.startswith("A green bottle is in the fridge at ("), f"monitor: the answer {answer!r}")
     driver.save_screenshot(os.path.join(artifacts, "hmi-monitor.png"))
@@ -284,7 +293,8 @@ def test_skill_down(driver, check, system, bottle, artifacts, url):
     click_pixel(driver, x + w // 2, y + h // 2)
     wait_for(driver, lambda d: d.find_element(By.ID, "error").is_displayed(), "the error shown")
     error = text(driver, "error")
-    check(error.startswith("DefineROI is unreachable after 2 attempts"), f"skill down: the error in words {error!r}")
+    check(re.match(r"The object at \d+, \d+ could not be looked at: DefineROI is unreachable after 2 attempts", error),
+          f"skill down: the error in words {error!r}")
     check(driver.find_element(By.ID, "frame").is_displayed() and text(driver, "answer") == "No answer.",
           "skill down: the image stays, the answer says there is none")
     driver.save_screenshot(os.path.join(artifacts, "hmi-error.png"))
