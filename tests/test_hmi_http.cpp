@@ -24,6 +24,7 @@ namespace {
 using namespace std::chrono_literals;
 using nlohmann::json;
 
+constexpr int kTimeoutMs = 3000;  ///< the hmi's per call: a hung skill is told in 3 s
 const char* const kAllSkills = "AcquireStereo,DefineROI,ClosedLoopSegment,ExtractFeatures,WorldModel";
 
 class HmiHttp : public testing::Test {
@@ -31,8 +32,8 @@ class HmiHttp : public testing::Test {
   static void SetUpTestSuite() {
     served = new test::ServedSkills("hmi-http", {"--skills", kAllSkills, "--db", "{scratch}/world.db"});
     ASSERT_TRUE(served->ready()) << "serve did not start";
-    hmi = new ChildProcess({FV_CLI, "hmi", "--naming", served->address(), "--port", "0", "--db",
-                            (served->scratch() / "world.db").string()},
+    hmi = new ChildProcess({FV_CLI, "hmi", "--naming", served->address(), "--port", "0", "--timeout-ms",
+                            std::to_string(kTimeoutMs), "--db", (served->scratch() / "world.db").string()},
                            (served->scratch() / "hmi.log").string());
     const std::string ready = hmi->waitForLine("READY", 30s);
     std::smatch port;
@@ -213,14 +214,32 @@ TEST_F(HmiHttp, MonitorPhaseStreamsEachEventThenTheAnswerWhichTheWorldModelThenK
   EXPECT_TRUE(bottleInFridge) << world.dump();
 }
 
-TEST_F(HmiHttp, ClickWithDefineRoiDownSays503InWords) {
+TEST_F(HmiHttp, AHungSkillIsATimeoutSaid504InWords) {
+  const long frame = newFrame();
+  served->server().pause();  // the skills' process stops answering, its connections stay open
+  auto r = postJson("/api/click", clickBody(frame, centreOf(object("bottle").bboxLeft)));
+  served->server().resume();
+  EXPECT_EQ(r->status, 504) << r->body;
+  EXPECT_EQ(errorOf(r), "a skill did not answer in time: no answer within the timeout");
+  EXPECT_EQ(postJson("/api/click", clickBody(frame, centreOf(object("bottle").bboxLeft)))->status, 200);
+}
+
+TEST_F(HmiHttp, ASkillDownOrNoCameraIsSaid503InWords) {
   served->restartServer({"--skills", "AcquireStereo,ClosedLoopSegment,ExtractFeatures,WorldModel", "--db",
                          "{scratch}/world.db"});
   ASSERT_TRUE(served->ready());
   auto r = postJson("/api/click", clickBody(newFrame(), centreOf(object("bottle").bboxLeft)));
   EXPECT_EQ(r->status, 503) << r->body;
   EXPECT_EQ(errorOf(r).rfind("DefineROI is unreachable after 2 attempts", 0), 0u) << r->body;
+
+  served->restartServer({"--skills", "DefineROI,ClosedLoopSegment,ExtractFeatures,WorldModel", "--db",
+                         "{scratch}/world.db"});
+  ASSERT_TRUE(served->ready());
+  auto frame = client->Get("/api/frame");
+  EXPECT_EQ(frame->status, 503);
+  EXPECT_EQ(errorOf(frame).rfind("AcquireStereo is unreachable after 2 attempts", 0), 0u) << frame->body;
   EXPECT_EQ(client->Get("/api/scenarios")->status, 200);
+  EXPECT_TRUE(hmi->running());
 }
 
 }  // namespace
