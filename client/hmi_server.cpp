@@ -1,7 +1,5 @@
 #include "client/hmi_server.hpp"
 
-#include <signal.h>
-
 #include <atomic>
 #include <cstdio>
 #include <chrono>
@@ -188,9 +186,16 @@ class Hmi {
           if (op.params.contains("container")) containers_.insert(op.params.value("container", ""));
   }
 
+  /// httplib matches a route as a regular expression: a page file's dots are meant literally.
+  static std::string literalRoute(const std::string& path) {
+    std::string out;
+    for (char c : path) out += c == '.' ? std::string("\\.") : std::string(1, c);
+    return out;
+  }
+
   void route(httplib::Server& http) {
     for (const auto& [path, file] : page_)
-      http.Get(path, [&file = file](const httplib::Request&, httplib::Response& res) {
+      http.Get(literalRoute(path), [&file = file](const httplib::Request&, httplib::Response& res) {
         res.set_header("Content-Security-Policy", "default-src 'self'; img-src 'self' blob:");
         res.set_content(file.body, file.type);
       });
@@ -324,6 +329,8 @@ class Hmi {
                                {"run", report.run}}));
     } catch (const std::exception& e) {
       send(sseEvent("error", {{"error", e.what()}}));
+    } catch (...) {
+      send(sseEvent("error", {{"error", "internal error: an unexpected CORBA exception"}}));
     }
   }
 
@@ -373,16 +380,6 @@ void logRequest(const httplib::Request& req, const httplib::Response& res) {
   std::fprintf(stderr, "hmi: %s %s -> %d\n", req.method.c_str(), req.path.c_str(), res.status);
 }
 
-/// Waits for SIGTERM or SIGINT (blocked in every thread since the start).
-void waitForTerminationSignal() {
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGINT);
-  sigaddset(&set, SIGTERM);
-  int signal = 0;
-  sigwait(&set, &signal);
-}
-
 int listenOn(httplib::Server& http, const HmiOptions& options) {
   if (options.port < 0 || options.port > 65535)
     throw InvalidInput("--port must be 0 (any free port) to 65535, got " + std::to_string(options.port));
@@ -408,7 +405,7 @@ void serveHttp(const HmiOptions& options, CORBA::ORB_ptr orb, std::ostream& out)
   const int port = listenOn(http, options);
   std::thread listener([&http] { http.listen_after_bind(); });
   out << "READY http://" << options.bind << ":" << port << "/" << std::endl;
-  waitForTerminationSignal();
+  corba::waitForTerminationSignal();  // blocked in every thread since runHmi began
   http.stop();
   listener.join();
 }

@@ -226,23 +226,33 @@ void Server::stopRebinding() {
   if (rebinder_.joinable()) rebinder_.join();
 }
 
-void blockTerminationSignals() {
+namespace {
+
+sigset_t terminationSignals() {
   sigset_t set;
   sigemptyset(&set);
   sigaddset(&set, SIGINT);
   sigaddset(&set, SIGTERM);
+  return set;
+}
+
+}  // namespace
+
+void blockTerminationSignals() {
+  const sigset_t set = terminationSignals();
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
+}
+
+void waitForTerminationSignal() {
+  const sigset_t set = terminationSignals();
+  int signal = 0;
+  sigwait(&set, &signal);
 }
 
 void runUntilSignal(CORBA::ORB_ptr orb) {
   CORBA::ORB_var keep = CORBA::ORB::_duplicate(orb);
   std::thread waiter([keep] {
-    sigset_t set;
-    sigemptyset(&set);
-    sigaddset(&set, SIGINT);
-    sigaddset(&set, SIGTERM);
-    int signal = 0;
-    sigwait(&set, &signal);
+    waitForTerminationSignal();
     keep->shutdown(false);
   });
   orb->run();

@@ -100,6 +100,8 @@ class Server {
 /// Blocks SIGINT and SIGTERM in this and every later thread; call before
 /// initOrb so no ORB thread takes them.
 void blockTerminationSignals();
+/// Waits for SIGINT or SIGTERM (blocked first with blockTerminationSignals).
+void waitForTerminationSignal();
 /// Runs the ORB until SIGINT or SIGTERM, then shuts it down cleanly.
 void runUntilSignal(CORBA::ORB_ptr orb);
 

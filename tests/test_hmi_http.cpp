@@ -93,7 +93,7 @@ TEST_F(HmiHttp, ServesThePageItsFilesAndNothingElse) {
   EXPECT_NE(page->body.find("<h1>FRIEND II: what the robot sees</h1>"), std::string::npos);
   EXPECT_EQ(client->Get("/hmi.js")->status, 200);
   EXPECT_EQ(client->Get("/hmi.css")->get_header_value("Content-Type"), "text/css; charset=utf-8");
-  for (const char* path : {"/../../etc/passwd", "/index.html/../../CMakeLists.txt", "/share/friend-vision/hmi/hmi.js",
+  for (const char* path : {"/../../etc/passwd", "/index.html/../../CMakeLists.txt", "/share/friend-vision/hmi/hmi.js", "/hmiXjs",
                            "/api/nothing"}) {
     auto r = client->Get(path);
     EXPECT_EQ(r->status, 404) << path;
