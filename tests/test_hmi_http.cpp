@@ -214,6 +214,28 @@ TEST_F(HmiHttp, MonitorPhaseStreamsEachEventThenTheAnswerWhichTheWorldModelThenK
   EXPECT_TRUE(bottleInFridge) << world.dump();
 }
 
+/// The detail of the first event of `operation` of `kind`, "" when there is none.
+std::string detailOf(const std::vector<std::pair<std::string, json>>& events, const std::string& operation,
+                     const std::string& kind) {
+  for (const auto& [name, data] : events)
+    if (name == "event" && data["operation"] == operation && data["kind"] == kind) return data["detail"];
+  return "";
+}
+
+TEST_F(HmiHttp, GraspFollowsTheMonitorAndTheLibraryRunsToo) {
+  const auto grasp = sseEvents(postJson("/api/run", R"({"scenario": "serve-a-drink", "phase": "grasp"})")->body);
+  ASSERT_FALSE(grasp.empty());
+  EXPECT_EQ(grasp.back().first, "answer");
+  EXPECT_TRUE(grasp.back().second["succeeded"].get<bool>()) << grasp.back().second.dump();
+  // recall: the monitor's interval, from the World Model the page's runs share.
+  EXPECT_NE(detailOf(grasp, "recall", "succeeded").find("the search starts there"), std::string::npos);
+  // The default scene is the fridge: no book shelf in it, so the survey looks at the whole view.
+  const auto survey = sseEvents(postJson("/api/run", R"({"scenario": "library", "phase": "survey"})")->body);
+  ASSERT_FALSE(survey.empty());
+  EXPECT_EQ(survey.back().first, "answer");
+  EXPECT_EQ(detailOf(survey, "whole-view", "succeeded").rfind("fallback path: the whole view", 0), 0u);
+}
+
 TEST_F(HmiHttp, AHungSkillIsATimeoutSaid504InWords) {
   const long frame = newFrame();
   served->server().pause();  // the skills' process stops answering, its connections stay open
