@@ -246,6 +246,16 @@ TEST_F(HmiHttp, AHungSkillIsATimeoutSaid504InWords) {
   EXPECT_EQ(postJson("/api/click", clickBody(frame, centreOf(object("bottle").bboxLeft)))->status, 200);
 }
 
+TEST_F(HmiHttp, AnImageTheCameraNoLongerHoldsIsSaid410) {
+  const long shown = newFrame();
+  served->restartServer({"--skills", kAllSkills, "--db", "{scratch}/world.db"});  // its ring starts empty
+  ASSERT_TRUE(served->ready());
+  auto r = postJson("/api/click", clickBody(shown, centreOf(object("bottle").bboxLeft)));
+  EXPECT_EQ(r->status, 410) << r->body;
+  EXPECT_EQ(errorOf(r).rfind("the image on screen has left the camera's ring (frame gone: ", 0), 0u) << r->body;
+  EXPECT_EQ(postJson("/api/click", clickBody(newFrame(), centreOf(object("bottle").bboxLeft)))->status, 200);
+}
+
 TEST_F(HmiHttp, ASkillDownOrNoCameraIsSaid503InWords) {
   served->restartServer({"--skills", "AcquireStereo,ClosedLoopSegment,ExtractFeatures,WorldModel", "--db",
                          "{scratch}/world.db"});
