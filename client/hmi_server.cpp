@@ -397,6 +397,12 @@ void serveHttp(const HmiOptions& options, CORBA::ORB_ptr orb, std::ostream& out)
   Hmi hmi(options, orb);
   httplib::Server http;
   http.set_payload_max_length(64 * 1024);  // a click or a run is a few bytes
+  // httplib's default adds SO_REUSEPORT, which lets a second hmi bind the
+  // same port and share its requests; a port in use must be an error.
+  http.set_socket_options([](socket_t sock) {
+    int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
   hmi.route(http);
   http.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
     if (res.body.empty()) fail(res, res.status, "no such page or operation: " + req.method + " " + req.path);

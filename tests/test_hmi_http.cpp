@@ -38,7 +38,8 @@ class HmiHttp : public testing::Test {
     const std::string ready = hmi->waitForLine("READY", 30s);
     std::smatch port;
     ASSERT_TRUE(std::regex_search(ready, port, std::regex(R"(^READY http://127\.0\.0\.1:(\d+)/$)"))) << ready;
-    client = new httplib::Client("127.0.0.1", std::stoi(port[1]));
+    hmiPort = std::stoi(port[1]);
+    client = new httplib::Client("127.0.0.1", hmiPort);
     client->set_read_timeout(60, 0);
     truth = new SceneTruth(renderScene(loadBuiltinScene("fridge"), lightingByName("neutral")).truth);
   }
@@ -78,12 +79,30 @@ class HmiHttp : public testing::Test {
   static ChildProcess* hmi;
   static httplib::Client* client;
   static SceneTruth* truth;
+  static int hmiPort;
 };
 
 test::ServedSkills* HmiHttp::served = nullptr;
 ChildProcess* HmiHttp::hmi = nullptr;
 httplib::Client* HmiHttp::client = nullptr;
 SceneTruth* HmiHttp::truth = nullptr;
+int HmiHttp::hmiPort = 0;
+
+/// `friend-vision hmi ARGS`, stopped after 20 s should it serve instead of failing.
+test::CliRun hmiThatMustFail(const std::string& args, const std::filesystem::path& scratch) {
+  return test::runProgram(std::string("timeout 20 ") + FV_CLI, "hmi " + args, scratch);
+}
+
+TEST_F(HmiHttp, ABadStartExitsTwoWithTheReason) {
+  const test::CliRun taken =
+      hmiThatMustFail("--naming " + served->address() + " --port " + std::to_string(hmiPort), served->scratch());
+  EXPECT_EQ(taken.code, 2);
+  EXPECT_EQ(taken.err, "friend-vision: cannot listen on 127.0.0.1:" + std::to_string(hmiPort) +
+                           " (the port is in use, or the address is not one of this host)\n");
+  const test::CliRun page = hmiThatMustFail("--naming " + served->address() + " --port 0 --page /nonexistent", served->scratch());
+  EXPECT_EQ(page.code, 2);
+  EXPECT_EQ(page.err, "friend-vision: the HMI page file /nonexistent/index.html cannot be read\n");
+}
 
 TEST_F(HmiHttp, ServesThePageItsFilesAndNothingElse) {
   auto page = client->Get("/");
