@@ -357,6 +357,23 @@ cv::Mat hueCodes(const cv::Mat& bgr, const AchromaticLimits& limits, const Colou
   return codesOf(bgr, limits, ByTables{tables});
 }
 
+cv::Mat brightnessOf(const cv::Mat& bgr, const ColourGains& gains) {
+  requireColourImage(bgr, "image");
+  const GainTables t(gains);
+  cv::Mat brightness(bgr.size(), CV_8UC1);
+  for (int y = 0; y < bgr.rows; ++y) {
+    const std::uint8_t* p = bgr.ptr<std::uint8_t>(y);
+    std::uint8_t* v = brightness.ptr<std::uint8_t>(y);
+    for (int x = 0; x < bgr.cols; ++x, p += 3) v[x] = std::max(t.blue[p[0]], std::max(t.green[p[1]], t.red[p[2]]));
+  }
+  return brightness;
+}
+
+std::string darkColourName(const HueInterval& interval) {
+  const std::string hue = colourName(interval);
+  return hue == "red" || hue == "orange" || hue == "yellow" ? "brown" : "dark " + hue;
+}
+
 std::string colourName(const HueInterval& interval) {
   // Bands on the 0..179 scale (degrees / 2). Red wraps around 0. The paper's
   // own results fix three of them: [0,8] red, [35,55] green, [97,117] blue.

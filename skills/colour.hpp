@@ -74,6 +74,13 @@ NeutralSurvey surveyNeutrals(const cv::Mat& bgr, double minShare = 0.02);
 /// tables: no trigonometry per pixel.
 cv::Mat hueCodes(const cv::Mat& bgr, const AchromaticLimits& limits, const ColourGains& gains = {});
 
+/// The brightness of each pixel of an 8-bit BGR image after `gains`: its
+/// largest channel (HSV's value), CV_8UC1 of the input's size. What tells
+/// a brown candy from a red one of the same hue (segmentation's rule 7):
+/// HSI intensity, the channels' mean, puts a saturated red at a third of its
+/// brightness, among the brown's highlights.
+cv::Mat brightnessOf(const cv::Mat& bgr, const ColourGains& gains = {});
+
 /// Throws InvalidInput unless `image` is a non-empty 8-bit BGR image (CV_8UC3);
 /// `what` names it in the message ("image", "left frame", ...). The
 /// colour case of requireImage (skills/image_checks.hpp).
@@ -82,5 +89,9 @@ void requireColourImage(const cv::Mat& image, const std::string& what);
 /// A plain colour word for the centre of a hue interval ("red", "green",
 /// "blue", ...). The bands are listed in colour.cpp with their reasons.
 std::string colourName(const HueInterval& interval);
+/// The word for the darker of two populations of one hue interval: "brown"
+/// for the red, orange and yellow bands (brown is dark orange-red), else
+/// "dark " and the hue's word ("dark green").
+std::string darkColourName(const HueInterval& interval);
 
 }  // namespace fv

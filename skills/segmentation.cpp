@@ -115,7 +115,11 @@ std::string percent(double share) {
 //     blue candy, an orange candy with red shadows) stays one object;
 //  5. noise blobs below the noise size are dropped from features and mask;
 //  6. background: a segmentation covering most of the ROI, or spanning it
-//     wall to wall, is a coloured wall or shelf, not an object.
+//     wall to wall, is a coloured wall or shelf, not an object;
+//  7. two populations of one hue: an object whose pixels hold a dark
+//     population and a light one (a brown candy in a red object) is split
+//     by a second closed loop over brightness, and the darker part is an
+//     object of its own ("brown").
 
 struct Candidate {
   CharacteristicSample sample;
@@ -642,11 +646,21 @@ std::string backgroundVerdict(const Regions& regions, const cv::Rect& roi, doubl
   return "";
 }
 
+/// Rule 5 in two steps: an object exists when its largest region is above
+/// the ROI's noise size (`roiFilter`); its other regions are kept against
+/// its own largest (`ownFilter`). `mask` receives the kept regions.
+std::vector<Blob> objectBlobs(const Regions& regions, const BlobFilter& roiFilter, const BlobFilter& ownFilter,
+                              const cv::Point& offset, cv::Mat& mask) {
+  if (regions.largestArea() < roiFilter.keepFrom(0)) return {};
+  return describeBlobs(regions, ownFilter, offset, &mask);
+}
+
 /// `histogram`: of the codes of the ROI's inside (the pixels the
 /// characteristic counts, and from its pass), so that overlaps of two
-/// intervals' segmented sets need no pass over the image.
-void robustObjects(const cv::Mat& codes, const std::vector<std::int64_t>& histogram,
-                   const SegmentationOptions& options, Segmentation& result) {
+/// intervals' segmented sets need no pass over the image. Returns rule 5's filter of the ROI (its largest object region), which
+/// rule 7 describes the objects it splits with.
+BlobFilter robustObjects(const cv::Mat& codes, const std::vector<std::int64_t>& histogram,
+                         const SegmentationOptions& options, Segmentation& result) {
   std::vector<Candidate> candidates = acceptMinima(codes, histogram, options, result);
   if (candidates.size() > 254) candidates.resize(254);  // owner codes are 8-bit
   groupHueNeighbours(candidates, options.width);
@@ -687,8 +701,7 @@ void robustObjects(const cv::Mat& codes, const std::vector<std::int64_t>& histog
     // largest. A bottle cut in two by its label and a glass in front keeps
     // its lower part (1900 px), which 10 % of the fridge's shelf edge
     // (19600 px) dropped; skills/object_features groups such parts.
-    if (regions[k].largestArea() >= filter.keepFrom(0))
-      object.blobs = describeBlobs(regions[k], options.blobs, result.roi.tl(), &object.mask);
+    object.blobs = objectBlobs(regions[k], filter, options.blobs, result.roi.tl(), object.mask);
     if (!object.blobs.empty())
       result.objects.push_back(std::move(object));
     else if (regions[k].count() <= 1)
@@ -698,6 +711,215 @@ void robustObjects(const cv::Mat& codes, const std::vector<std::int64_t>& histog
       result.rejected.push_back({s.increment, s.interval,
                                  "noise: no region above the noise size of " +
                                      std::to_string(filter.keepFrom(0)) + " px"});
+  }
+  return filter;
+}
+
+// ---- Rule 7: two populations of one hue ----------------------------------
+// Brown is dark orange-red: by hue alone (the first loop) a brown candy is
+// part of the red object, and most of it is too dark for the achromatic
+// intensity limit. Where an object holds a dark population, a second loop
+// sweeps brightness over the object's interval, the dark pixels the limit
+// set aside included, with the same uncertainty I. Two basins of good I,
+// each with an object-sized core, are two objects: cut at Otsu's threshold
+// between them, the darker one takes in the dark, saturated pixels within
+// one interval width of its hues that touch it (a dark surface's hue is
+// broad: smarties.png's brown candies spread over hues 140-10, against 20
+// for the red ones).
+
+/// How the ROI was coded, and rule 5's filter: what the split needs besides
+/// the codes.
+struct SplitContext {
+  const cv::Mat& crop;             // the ROI, BGR
+  const cv::Mat& codes;            // its hue codes
+  AchromaticLimits limits;         // the codes' limits (scaled by the white level)
+  ColourGains gains;
+  BlobFilter roiFilter;            // rule 5's, of the ROI
+};
+
+/// The brightness loop's band: 20 of its 180 levels (28 grey levels), the
+/// paper's hue width, whatever the hue width (a band of 7 cut the lit red
+/// candies in two: I poor between [154,161] and [164,171]).
+constexpr int kBrightnessBand = 20;
+
+/// Brightness 0..255 on the codes' 0..179 scale, so that the characteristic
+/// sweeps it as it sweeps hue (linearly: brightness does not wrap).
+cv::Mat brightnessScale() {
+  cv::Mat table(1, 256, CV_8UC1);
+  for (int v = 0; v < 256; ++v) table.at<std::uint8_t>(v) = static_cast<std::uint8_t>((v * (kHueLevels - 1) + 127) / 255);
+  return table;
+}
+
+/// Rule 7's trigger, on the object's own pixels alone (its box): at least
+/// `minPixels` of them darker than half its median brightness. The red
+/// object of smarties.png holds 749 such pixels (parts of the brown
+/// candies); a shaded object has its shadow in the same basin, which the
+/// loop then finds.
+bool mayHoldTwoPopulations(const cv::Mat& brightness, const cv::Mat& mask, int minPixels) {
+  std::vector<int> histogram(256, 0);
+  int total = 0;
+  for (int y = 0; y < mask.rows; ++y) {
+    const std::uint8_t* m = mask.ptr<std::uint8_t>(y);
+    const std::uint8_t* v = brightness.ptr<std::uint8_t>(y);
+    for (int x = 0; x < mask.cols; ++x)
+      if (m[x]) { ++histogram[v[x]]; ++total; }
+  }
+  int seen = 0, median = 0;
+  while (median < 255 && 2 * (seen + histogram[median]) < total) seen += histogram[median++];
+  return std::accumulate(histogram.begin(), histogram.begin() + median / 2, 0) >= minPixels;
+}
+
+struct Population {
+  HueInterval band;  // brightness codes, [lo, lo + width]
+  double uncertainty = 0;
+  std::int64_t core = 0;
+};
+
+/// The populations of a brightness characteristic: its basins of good I,
+/// the runs of increments where I is measured and at most `maxUncertainty`,
+/// each with a core of at least `noiseFraction` of the largest (and at
+/// least `minCore`), named by its lowest I. Between two populations I is
+/// poor or unmeasured: no part of the object has those brightnesses but
+/// the rims where the two meet (smarties.png's red object: I 3-5 between the
+/// brown's [3..54] and the red's [159]). A shaded object's shadow and
+/// lit side are joined by samples of good I, the stripes of its gradient,
+/// and stay one population.
+std::vector<Population> brightnessPopulations(const Characteristic& ch, double maxUncertainty, double noiseFraction,
+                                              int minCore) {
+  auto good = [&](const CharacteristicSample& s) { return s.measured() && s.uncertainty <= maxUncertainty; };
+  std::int64_t largest = 0;
+  for (const CharacteristicSample& s : ch)
+    if (good(s)) largest = std::max(largest, s.surrounded);
+  std::vector<Population> found;
+  for (std::size_t i = 0; i < ch.size();) {
+    if (!good(ch[i])) { ++i; continue; }
+    Population basin{ch[i].interval, ch[i].uncertainty, 0};
+    for (; i < ch.size() && good(ch[i]); ++i) {
+      basin.core = std::max(basin.core, ch[i].surrounded);
+      if (ch[i].uncertainty < basin.uncertainty) basin = {ch[i].interval, ch[i].uncertainty, basin.core};
+    }
+    if (basin.core >= minCore && static_cast<double>(basin.core) >= noiseFraction * static_cast<double>(largest))
+      found.push_back(basin);
+  }
+  return found;
+}
+
+/// `mask` with the holes its regions enclose filled, but for `others`' pixels.
+cv::Mat withHolesFilled(const cv::Mat& mask, const cv::Mat& others) {
+  // The outside: what a flood from a border of zeros around the mask reaches.
+  cv::Mat framed;
+  cv::copyMakeBorder(mask, framed, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
+  cv::floodFill(framed, cv::Point(0, 0), 128);
+  const cv::Mat holes = framed(cv::Rect(1, 1, mask.cols, mask.rows)) == 0;
+  return mask | (holes & ~others);
+}
+
+/// `interval` and `by` hues on either side of it, never more than the circle.
+HueInterval widened(const HueInterval& interval, int by) {
+  by = std::min(by, (kHueLevels - interval.size()) / 2);
+  return {(interval.lo + kHueLevels - by) % kHueLevels, (interval.hi + by) % kHueLevels};
+}
+
+/// The 8-connected regions of `candidates` that hold a pixel of `seeds`.
+cv::Mat regionsHolding(const cv::Mat& candidates, const cv::Mat& seeds) {
+  cv::Mat labels;
+  const int count = cv::connectedComponents(candidates, labels, 8, CV_32S);
+  std::vector<std::uint8_t> held(count, 0);
+  for (int y = 0; y < labels.rows; ++y)
+    for (int x = 0; x < labels.cols; ++x)
+      if (seeds.at<std::uint8_t>(y, x)) held[labels.at<int>(y, x)] = 255;
+  held[0] = 0;
+  cv::Mat out(labels.size(), CV_8UC1);
+  for (int y = 0; y < labels.rows; ++y)
+    for (int x = 0; x < labels.cols; ++x) out.at<std::uint8_t>(y, x) = held[labels.at<int>(y, x)];
+  return out;
+}
+
+/// `object` with `mask` as its pixels, described by rule 5; false (and
+/// `object` unchanged) when no region of it is above the noise size.
+bool describeAs(SegmentedObject& object, const cv::Mat& mask, const SplitContext& c, const SegmentationOptions& options,
+                const cv::Point& origin) {
+  const Regions regions = labelRegions(mask);
+  requireBlobsWithin(regions, options.blobs, object.interval, options.maxBlobsPerObject);
+  cv::Mat kept;
+  std::vector<Blob> blobs = objectBlobs(regions, c.roiFilter, options.blobs, origin, kept);
+  if (blobs.empty()) return false;
+  object.blobs = std::move(blobs);
+  object.mask = kept;
+  return true;
+}
+
+/// Rule 7 on one object: the dark population split off as an object of its
+/// own, or nothing when the object is one population. `others`: the pixels
+/// of every other object, which the dark one never takes.
+std::optional<SegmentedObject> splitOffDark(SegmentedObject& object, const cv::Mat& brightness,
+                                            const cv::Mat& darkCodes, const cv::Mat& others,
+                                            const SplitContext& c, const SegmentationOptions& options,
+                                            const cv::Point& origin) {
+  // The interval's pixels: the object's, and those the intensity limit set
+  // aside whose hue is in the interval.
+  cv::Mat pixels = object.mask.clone();
+  for (int y = 0; y < pixels.rows; ++y)
+    for (int x = 0; x < pixels.cols; ++x)
+      if (c.codes.at<std::uint8_t>(y, x) == kAchromatic && darkCodes.at<std::uint8_t>(y, x) != kAchromatic &&
+          object.interval.contains(darkCodes.at<std::uint8_t>(y, x)))
+        pixels.at<std::uint8_t>(y, x) = 255;
+  cv::Mat scaled;
+  cv::LUT(brightness, brightnessScale(), scaled);
+  cv::Mat levels(scaled.size(), CV_8UC1, cv::Scalar(kAchromatic));
+  scaled.copyTo(levels, pixels);
+  std::vector<std::int64_t> histogram;
+  const Characteristic ch = characteristicOnePass(levels, SweepSpec{kBrightnessBand, false}, histogram);
+  const std::vector<Population> populations =
+      brightnessPopulations(ch, options.maxUncertainty, options.blobs.noiseFraction, options.blobs.minArea);
+  if (populations.size() < 2) return std::nullopt;
+  // The darkest and the brightest: a third between them is the shading of
+  // one of them. Dark means at most half as bright, as the trigger asked.
+  const Population& dark = populations.front();
+  const Population& light = populations.back();
+  if (2 * dark.band.centre() > light.band.centre()) return std::nullopt;
+  const int cut = otsuCut(histogram, {dark.band.lo, light.band.centre() - 1}, {dark.band.centre() + 1, light.band.hi});
+  const cv::Mat seeds = pixels & (levels < cut);
+  const cv::Mat darkAndSaturated =
+      thresholdCodes(darkCodes, widened(object.interval, options.width)) & (scaled < cut) & ~others;
+  // A dark candy's highlight is white, or too bright for the dark
+  // population: a hole in its region (a lit candy's keeps its hue).
+  const cv::Mat darkMask = withHolesFilled(regionsHolding(darkAndSaturated, seeds), others);
+  SegmentedObject darker = object;
+  darker.uncertainty = dark.uncertainty;
+  darker.colour = darkColourName(object.interval);
+  SegmentedObject lighter = object;
+  if (!describeAs(darker, darkMask, c, options, origin) ||
+      !describeAs(lighter, object.mask & ~darkMask, c, options, origin))
+    return std::nullopt;
+  object = std::move(lighter);
+  return darker;
+}
+
+/// Rule 7 over the robust objects: each that may hold two populations is
+/// split; the dark part follows it in the list.
+void splitTwoPopulations(const SplitContext& c, const SegmentationOptions& options, Segmentation& result) {
+  cv::Mat brightness, darkCodes;  // of the whole ROI, made for the first object that needs them
+  for (std::size_t k = 0; k < result.objects.size(); ++k) {
+    SegmentedObject& object = result.objects[k];
+    cv::Rect box;
+    for (const Blob& b : object.blobs) box |= b.bbox - result.roi.tl();
+    if (box.empty() || !mayHoldTwoPopulations(brightnessOf(c.crop(box), c.gains), object.mask(box), options.blobs.minArea))
+      continue;
+    if (brightness.empty()) {
+      AchromaticLimits dark = c.limits;
+      dark.minIntensity = 0;  // the saturation limit alone: dark pixels keep their hue
+      brightness = brightnessOf(c.crop, c.gains);
+      darkCodes = hueCodes(c.crop, dark, c.gains);
+    }
+    cv::Mat others = cv::Mat::zeros(object.mask.size(), CV_8UC1);
+    for (std::size_t j = 0; j < result.objects.size(); ++j)
+      if (j != k) others |= result.objects[j].mask;
+    std::optional<SegmentedObject> darker =
+        splitOffDark(object, brightness, darkCodes, others, c, options, result.roi.tl());
+    if (!darker) continue;
+    result.objects.insert(result.objects.begin() + static_cast<std::ptrdiff_t>(k) + 1, std::move(*darker));
+    ++k;
   }
 }
 
@@ -800,7 +1022,8 @@ Segmentation segment(const cv::Mat& bgr, const cv::Rect& roi, const Segmentation
                                           false, options.maxBlobsPerObject));
       break;
     case SegmentationMode::Robust:
-      robustObjects(codes, histogram, options, result);
+      splitTwoPopulations({crop, codes, limits, result.gains, robustObjects(codes, histogram, options, result)}, options,
+                          result);
       break;
   }
   return result;

@@ -53,9 +53,9 @@ TEST_F(Cli, JsonHasTheContractKeysAndTheMasksExist) {
   EXPECT_TRUE(s["segmented"].is_number_integer());
   EXPECT_TRUE(s["surrounded"].is_number_integer());
   EXPECT_TRUE(s["uncertainty"].is_number());
-  ASSERT_EQ(j["objects"].size(), 4u);
+  ASSERT_EQ(j["objects"].size(), 5u);
   std::multiset<std::string> colours;
-  for (std::size_t k = 0; k < 4; ++k) {
+  for (std::size_t k = 0; k < 5; ++k) {
     const auto& o = j["objects"][k];
     EXPECT_EQ(o["interval"].size(), 2u);
     colours.insert(o.value("color", ""));
@@ -70,10 +70,10 @@ TEST_F(Cli, JsonHasTheContractKeysAndTheMasksExist) {
     EXPECT_EQ(b["centroid"].size(), 2u);
     EXPECT_GE(b["area"].get<int>(), 30);
   }
-  EXPECT_EQ(colours, (std::multiset<std::string>{"blue", "green", "orange", "red"}));  // smarties' candies
+  EXPECT_EQ(colours, (std::multiset<std::string>{"blue", "brown", "green", "orange", "red"}));  // smarties' candies
   const cv::Mat report = cv::imread((dir / "report.png").string());
   EXPECT_FALSE(report.empty());
-  EXPECT_EQ(filesIn(masks), 4u);  // no temporaries left behind
+  EXPECT_EQ(filesIn(masks), 5u);  // no temporaries left behind
 }
 
 TEST_F(Cli, HumanSummaryNamesTheObjects) {

@@ -73,7 +73,7 @@ TEST_F(DistributedSkills, SegmentAnswersWithTheObjectsOfSmarties) {
   const cv::Mat image = test::sampleImage("smarties.png");
   const cv::Rect roi(0, 0, image.cols, image.rows);
   V::Segmentation_var result = segment->segment(corba::inlineImage(image), corba::toIdl(roi), {V::ROBUST, 20, false, {0, 0}});
-  ASSERT_EQ(result->objects.length(), 4u);
+  ASSERT_EQ(result->objects.length(), 5u);
   EXPECT_STREQ(result->objects[0].colour.in(), "orange");
   EXPECT_EQ(result->characteristic.length(), 180u);
   EXPECT_EQ(result->objects[0].mask.width, 413u);
@@ -221,7 +221,7 @@ TEST_F(DistributedSkills, FeaturesWithoutGeometryAreTwoDimensional) {
   V::Segmentation_var seg = segment->segment(corba::inlineImage(image), {0, 0, image.cols, image.rows}, {V::ROBUST, 20, false, {0, 0}});
   V::FeatureList_var features = extract->extract(seg.in(), corba::inlineImage(image), {0, 0, image.cols, image.rows},
                                                   {0, 0, 0, 0});
-  ASSERT_EQ(features->length(), 4u);
+  ASSERT_EQ(features->length(), 5u);
   EXPECT_FALSE(features[0].metric.known);
   EXPECT_EQ(features[0].blobCount, 2);
 }
@@ -243,7 +243,7 @@ TEST_F(DistributedSkills, AMaskWhoseRunsDoNotCoverItsROIIsRefusedAndTheServerGoe
   }
   runs[runs.length() - 1] -= 7;
   V::FeatureList_var features = extract->extract(seg.in(), corba::inlineImage(image), whole, {0, 0, 0, 0});
-  EXPECT_EQ(features->length(), 4u);
+  EXPECT_EQ(features->length(), 5u);
 }
 
 TEST_F(DistributedSkills, ARoiOutsideTheFrameIsRefusedBeforeAnythingIsSent) {

@@ -235,13 +235,13 @@ TEST_F(Faults, ALookWhoseReplyWasLostIsStoredOnceWhenItsWriterStoresItAgain) {
   ASSERT_EQ(failure, "");
 
   const std::vector<ObjectRecord> objects = WorldModel(wm).objectsOf(again.segmentation.segmentation);
-  ASSERT_EQ(objects.size(), 4u);
-  EXPECT_EQ(again.segmentation.objects, (std::vector<RowId>{objects[0].id, objects[1].id, objects[2].id, objects[3].id}));
+  ASSERT_EQ(objects.size(), 5u);
+  EXPECT_EQ(again.segmentation.objects, (std::vector<RowId>{objects[0].id, objects[1].id, objects[2].id, objects[3].id, objects[4].id}));
   const WorldModelStats s = WorldModel(wm).stats();
   EXPECT_EQ(s.looks, 1);
   EXPECT_EQ(s.frames, 1);
   EXPECT_EQ(s.segmentations, 1);
-  EXPECT_EQ(s.objects, 4);
+  EXPECT_EQ(s.objects, 5);
   EXPECT_EQ(test::countOf(wm, "SELECT count(*) FROM looks WHERE key = 'test-host 4242 look 1'"), 1);
   EXPECT_EQ(test::integrityOf(wm), "ok");
 }
@@ -287,7 +287,7 @@ TEST_F(Faults, LooksStoredWhileTheWorldModelServerIsKilledAtRandomAreEachStoredO
   const WorldModelStats s = WorldModel(wm).stats();
   EXPECT_EQ(s.looks, kLooks);
   EXPECT_EQ(s.frames, kLooks);
-  EXPECT_EQ(s.objects, 4 * kLooks);
+  EXPECT_EQ(s.objects, 5 * kLooks);
   EXPECT_EQ(test::countOf(wm, "SELECT count(DISTINCT key) FROM looks"), kLooks);
   EXPECT_EQ(test::halfLookRows(wm), 0);
   EXPECT_EQ(test::integrityOf(wm), "ok");
@@ -491,13 +491,13 @@ TEST_F(Faults, AWorldModelServerOnAFullDiskAnswersStoreFailedAndStoresAgainOnceT
       << reason;
   EXPECT_NE(reason.find("database or disk is full"), std::string::npos) << reason;
   V::StoredObjects_var found = world->latestInContainer("tray", "", 10);
-  EXPECT_EQ(found->length(), 4u);  // still serving what it holds
+  EXPECT_EQ(found->length(), 5u);  // still serving what it holds
   disk.makeRoom();
   V::StoredLook_var after = world->storeLook(look);  // the same server, no restart
   const WorldModelStats s = WorldModel(wm).stats();
   EXPECT_EQ(s.looks, stored + 1);
   EXPECT_EQ(s.frames, stored + 1);
-  EXPECT_EQ(s.objects, 4 * (stored + 1));
+  EXPECT_EQ(s.objects, 5 * (stored + 1));
   EXPECT_EQ(test::integrityOf(wm), "ok");
 }
 

@@ -304,7 +304,7 @@ TEST_F(HostileInput, AfterAllOfItTheServerStillAnswersAGoodCall) {
   const cv::Mat image = test::sampleImage("smarties.png");
   V::Segmentation_var result = segment->segment(corba::inlineImage(image), corba::toIdl(cv::Rect({0, 0}, image.size())),
                                                 {V::ROBUST, 20, false, {0, 0}});
-  EXPECT_EQ(result->objects.length(), 4u);
+  EXPECT_EQ(result->objects.length(), 5u);
   EXPECT_TRUE(server().running());
 }
 

@@ -61,7 +61,7 @@ TEST(MaskRuns, RunsStartWithBackgroundAndGoOnAcrossRows) {
 TEST(MaskRuns, ARealObjectsMaskIsAFewKilobytes) {
   const cv::Mat image = test::sampleImage("smarties.png");
   const Segmentation seg = segment(image, cv::Rect({0, 0}, image.size()));
-  ASSERT_EQ(seg.objects.size(), 4u);
+  ASSERT_EQ(seg.objects.size(), 5u);
   for (const SegmentedObject& o : seg.objects) {
     const V::RunLengthMask runs = corba::toIdlMask(o.mask);
     const double bytes = 4.0 * runs.runs.length();

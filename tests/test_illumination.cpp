@@ -55,7 +55,7 @@ TEST_P(Illumination, SameObjectsSameIntervalsOverlappingMasks) {
   const Segmentation reference = segment(image, roi);
   const Segmentation relit = segment(relight(image, GetParam()), roi);
 
-  ASSERT_EQ(reference.objects.size(), 4u);
+  ASSERT_EQ(reference.objects.size(), 5u);  // red, orange, green, blue and brown (rule 7)
   EXPECT_EQ(relit.objects.size(), reference.objects.size());
   for (const SegmentedObject& want : reference.objects) {
     SCOPED_TRACE(want.colour);

@@ -65,12 +65,12 @@ class RemoteWorldModel : public testing::Test {
 TEST_F(RemoteWorldModel, AStoredLookIsWhatTheHmiThenFindsInTheContainer) {
   V::WorldModel_var world = serve();
   V::StoredLook_var stored = world->storeLook(test::smartiesLook());
-  ASSERT_EQ(stored->objects.length(), 4u);
+  ASSERT_EQ(stored->objects.length(), 5u);
   EXPECT_GT(stored->frame, 0);
 
   V::StoredObjects_var found = world->latestInContainer("tray", "", 10);
-  ASSERT_EQ(found->length(), 4u);
-  for (CORBA::ULong k = 0; k < 4; ++k) EXPECT_EQ(found[k].id, stored->objects[k]) << k;
+  ASSERT_EQ(found->length(), 5u);
+  for (CORBA::ULong k = 0; k < 5; ++k) EXPECT_EQ(found[k].id, stored->objects[k]) << k;
   EXPECT_STREQ(found[0].objectClass.in(), "cup");
   EXPECT_STREQ(found[0].container.in(), "tray");
 
@@ -81,7 +81,7 @@ TEST_F(RemoteWorldModel, AStoredLookIsWhatTheHmiThenFindsInTheContainer) {
   EXPECT_EQ(s.frames, 1);
   EXPECT_EQ(s.rois, 1);
   EXPECT_EQ(s.segmentations, 1);
-  EXPECT_EQ(s.objects, 4);
+  EXPECT_EQ(s.objects, 5);
 }
 
 TEST_F(RemoteWorldModel, ABadLookIsRefusedWithTheReasonAndLeavesNothingBehind) {
@@ -100,8 +100,8 @@ TEST_F(RemoteWorldModel, ABadLookIsRefusedWithTheReasonAndLeavesNothingBehind) {
   shifted.region.box.x = 5;
   EXPECT_EQ(refusal(shifted), "the segmentation's ROI 413x356 at 0,0 is not the look's ROI 413x356 at 5,0");
   V::Look tooManyClasses = test::smartiesLook();
-  tooManyClasses.classes.length(5);
-  EXPECT_EQ(refusal(tooManyClasses), "the look has 4 objects but 4 features and 5 classes");
+  tooManyClasses.classes.length(6);
+  EXPECT_EQ(refusal(tooManyClasses), "the look has 5 objects but 5 features and 6 classes");
   // Found only inside the transaction, after the frame row went in: the
   // ROI is outside the frame the look says it belongs to.
   V::Look smallFrame = test::smartiesLook();
@@ -115,9 +115,9 @@ TEST_F(RemoteWorldModel, ABadLookIsRefusedWithTheReasonAndLeavesNothingBehind) {
   const WorldModelStats s = stats();
   EXPECT_EQ(s.frames, 1);  // the first look's, and no frame of the refused ones
   EXPECT_EQ(s.rois, 1);
-  EXPECT_EQ(s.objects, 4);
+  EXPECT_EQ(s.objects, 5);
   V::StoredObjects_var found = world->latestInContainer("tray", "", 10);
-  ASSERT_EQ(found->length(), 4u);
+  ASSERT_EQ(found->length(), 5u);
   EXPECT_EQ(found[0].id, first->objects[0]);
 }
 
@@ -153,13 +153,13 @@ TEST_F(RemoteWorldModel, AFullFileAnswersStoreFailedAndKeepsEveryLookStoredBefor
 
   // Still serving, and every earlier look is there, whole.
   V::StoredObjects_var found = world->latestInContainer("tray", "", 10);
-  ASSERT_EQ(found->length(), 4u);
+  ASSERT_EQ(found->length(), 5u);
   EXPECT_EQ(found[0].id, lastObject);
   const WorldModelStats s = stats();
   EXPECT_EQ(s.frames, stored);
   EXPECT_EQ(s.rois, stored);
   EXPECT_EQ(s.segmentations, stored);
-  EXPECT_EQ(s.objects, 4 * stored);
+  EXPECT_EQ(s.objects, 5 * stored);
 }
 
 }  // namespace

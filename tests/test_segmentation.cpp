@@ -44,13 +44,13 @@ TEST_F(Smarties, RobustModeFindsOneObjectPerCandyColour) {
   const Segmentation seg = run(SegmentationMode::Robust);
   std::multiset<std::string> colours;
   for (const auto& o : seg.objects) colours.insert(o.colour);
-  EXPECT_EQ(colours, (std::multiset<std::string>{"blue", "green", "orange", "red"}));
+  // Brown from rule 7 (issue 13): the darker population of the red interval.
+  EXPECT_EQ(colours, (std::multiset<std::string>{"blue", "brown", "green", "orange", "red"}));
 }
 
 TEST_F(Smarties, RobustMasksCoverEveryCandyOfTheirColourAndNoOther) {
   const Segmentation seg = run(SegmentationMode::Robust);
   for (const Candy& candy : candies) {
-    if (candy.colour == "brown") continue;  // see the fixture: no hue of its own
     SCOPED_TRACE(candy.colour + " candy at " + std::to_string(candy.centre.x) + "," +
                  std::to_string(candy.centre.y));
     const cv::Mat core = candy.core(image.size());
@@ -72,7 +72,6 @@ TEST_F(Smarties, EachCandyIsOneBlobOfItsObjectCentredOnIt) {
   const Segmentation seg = run(SegmentationMode::Robust);
   std::map<std::string, int> expected;
   for (const Candy& candy : candies) {
-    if (candy.colour == "brown") continue;
     const SegmentedObject* o = objectOfColour(seg, candy.colour);
     ASSERT_NE(o, nullptr) << candy.colour;
     const auto near = std::find_if(o->blobs.begin(), o->blobs.end(), [&](const Blob& b) {

@@ -170,7 +170,7 @@ TEST_F(Ssl, AClientWithACertificateOfTheCaIsServed) {
 }
 
 TEST_F(Ssl, AWriterStoresAndTheHmiFindsItOverSsl) {
-  EXPECT_EQ(client(tls("project/ca.pem", "project/sequencer.pem"), storeSmarties), "stored 4 objects");
+  EXPECT_EQ(client(tls("project/ca.pem", "project/sequencer.pem"), storeSmarties), "stored 5 objects");
   const test::CliRun r = served->cli("ask cup --container tray --naming " + served->address() + " --tls-ca " +
                                      file("project/ca.pem") + " --tls-cert " + file("project/hmi.pem"));
   EXPECT_EQ(r.code, 0) << r.err;
