@@ -83,7 +83,8 @@ struct SegmentedObject {
   int increment = 0;           ///< u_opt, the chosen threshold increment
   HueInterval interval;        ///< [u_opt, u_opt + width]
   double uncertainty = 0.0;    ///< I at u_opt
-  std::string colour;          ///< colourName(interval)
+  std::string colour;          ///< colourName(interval); darkColourName(interval) for
+                               ///< the darker of two populations of one interval (rule 7)
   cv::Mat mask;                ///< ROI-sized CV_8UC1, 255 = object pixel
   std::vector<Blob> blobs;     ///< full-image coordinates, dominant first
   int area() const;            ///< pixels of all blobs

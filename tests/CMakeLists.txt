@@ -26,6 +26,12 @@ fv_test(test_stereo)
 fv_test(test_object_features)
 fv_test(test_evaluate)
 fv_test(test_illumination)
+# Every candy of smarties.png its own object's blob (issue 13), against the
+# instance truth tools/label_smarties.cpp drew (fixtures/smarties_instances.md).
+fv_test(test_smarties_instances)
+add_executable(fv_label_smarties tools/label_smarties.cpp)
+target_link_libraries(fv_label_smarties PRIVATE ${OpenCV_LIBS})
+set_target_properties(fv_label_smarties PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 fv_test(test_roi_container)
 fv_test(test_roi_pixel)
 fv_test(test_roi_synthetic)

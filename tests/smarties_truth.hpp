@@ -1,10 +1,13 @@
 #pragma once
-// The hand-labelled candies of smarties.png (fixtures/smarties_candies.csv).
+// The hand-labelled candies of smarties.png (fixtures/smarties_candies.csv),
+// and the photo under another lamp.
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
 #include "skills/segmentation.hpp"
@@ -39,6 +42,34 @@ inline std::vector<Candy> smartiesCandies() {
     candies.push_back(c);
   }
   return candies;
+}
+
+/// smarties.png and its 14 candies, for a test fixture.
+class SmartiesPhoto : public testing::Test {
+ protected:
+  void SetUp() override {
+    image = sampleImage("smarties.png");
+    ASSERT_FALSE(image.empty());
+    candies = smartiesCandies();
+    ASSERT_EQ(candies.size(), 14u);
+  }
+  cv::Mat image;
+  std::vector<Candy> candies;
+};
+
+/// `bgr` under another lamp: out = (in / 255)^gamma * 255 * gain, then the
+/// red and blue channels scaled by `red` and `blue` (a colour temperature).
+/// Gains past 1 clip highlights, as a real sensor does.
+inline cv::Mat relit(const cv::Mat& bgr, double gain, double gamma, double red, double blue) {
+  cv::Mat table(1, 256, CV_8UC3);
+  for (int v = 0; v < 256; ++v) {
+    const double base = std::pow(v / 255.0, gamma) * 255.0 * gain;
+    table.at<cv::Vec3b>(v) = {cv::saturate_cast<uchar>(base * blue), cv::saturate_cast<uchar>(base),
+                              cv::saturate_cast<uchar>(base * red)};
+  }
+  cv::Mat out;
+  cv::LUT(bgr, table, out);
+  return out;
 }
 
 /// An object's mask at full image size.

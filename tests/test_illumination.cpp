@@ -21,18 +21,7 @@ struct Lighting {
   double red, blue;  // colour temperature: channel gains
 };
 
-// Gains past 1 clip highlights, as a real sensor does.
-cv::Mat relight(const cv::Mat& bgr, const Lighting& l) {
-  cv::Mat table(1, 256, CV_8UC3);
-  for (int v = 0; v < 256; ++v) {
-    const double base = std::pow(v / 255.0, l.gamma) * 255.0 * l.gain;
-    table.at<cv::Vec3b>(v) = {cv::saturate_cast<uchar>(base * l.blue), cv::saturate_cast<uchar>(base),
-                              cv::saturate_cast<uchar>(base * l.red)};
-  }
-  cv::Mat out;
-  cv::LUT(bgr, table, out);
-  return out;
-}
+cv::Mat relight(const cv::Mat& bgr, const Lighting& l) { return test::relit(bgr, l.gain, l.gamma, l.red, l.blue); }
 
 void PrintTo(const Lighting& l, std::ostream* os) { *os << l.name; }
 

@@ -18,14 +18,8 @@ namespace {
 
 using test::Candy;
 
-class Smarties : public testing::Test {
+class Smarties : public test::SmartiesPhoto {
  protected:
-  void SetUp() override {
-    image = test::sampleImage("smarties.png");
-    ASSERT_FALSE(image.empty());
-    candies = test::smartiesCandies();
-    ASSERT_EQ(candies.size(), 14u);
-  }
   Segmentation run(SegmentationMode mode) {
     SegmentationOptions options;
     options.mode = mode;
@@ -36,8 +30,6 @@ class Smarties : public testing::Test {
       if (o.colour == colour) return &o;
     return nullptr;
   }
-  cv::Mat image;
-  std::vector<Candy> candies;
 };
 
 TEST_F(Smarties, RobustModeFindsOneObjectPerCandyColour) {

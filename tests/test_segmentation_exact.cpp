@@ -24,6 +24,7 @@
 #include "camera/scene.hpp"
 #include "camera/synthetic_scene.hpp"
 #include "skills/segmentation.hpp"
+#include "smarties_truth.hpp"
 #include "test_support.hpp"
 
 namespace fv {
@@ -95,17 +96,7 @@ struct Case {
 cv::Rect whole(const cv::Mat& image) { return {0, 0, image.cols, image.rows}; }
 
 /// smarties.png under a lamp: brightness, gamma, channel gains (clipped).
-cv::Mat relit(const cv::Mat& bgr, double gain, double gamma, double red, double blue) {
-  cv::Mat table(1, 256, CV_8UC3);
-  for (int v = 0; v < 256; ++v) {
-    const double base = std::pow(v / 255.0, gamma) * 255.0 * gain;
-    table.at<cv::Vec3b>(v) = {cv::saturate_cast<uchar>(base * blue), cv::saturate_cast<uchar>(base),
-                              cv::saturate_cast<uchar>(base * red)};
-  }
-  cv::Mat out;
-  cv::LUT(bgr, table, out);
-  return out;
-}
+using test::relit;
 
 SegmentationOptions mode(SegmentationMode m) {
   SegmentationOptions o;
