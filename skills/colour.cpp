@@ -369,6 +369,22 @@ cv::Mat brightnessOf(const cv::Mat& bgr, const ColourGains& gains) {
   return brightness;
 }
 
+std::array<int, 256> sampledBrightness(const cv::Mat& bgr, const cv::Mat& mask, const ColourGains& gains, int step) {
+  requireColourImage(bgr, "image");
+  requireImage(mask, "mask", {CV_8UC1});
+  if (mask.size() != bgr.size() || step < 1)
+    throw InvalidInput("the mask must be the image's size and the step 1 or more");
+  const GainTables t(gains);
+  std::array<int, 256> histogram{};
+  for (int y = 0; y < bgr.rows; y += step) {
+    const std::uint8_t* p = bgr.ptr<std::uint8_t>(y);
+    const std::uint8_t* m = mask.ptr<std::uint8_t>(y);
+    for (int x = 0; x < bgr.cols; x += step)
+      if (m[x]) ++histogram[std::max(t.blue[p[3 * x]], std::max(t.green[p[3 * x + 1]], t.red[p[3 * x + 2]]))];
+  }
+  return histogram;
+}
+
 std::string darkColourName(const HueInterval& interval) {
   const std::string hue = colourName(interval);
   return hue == "red" || hue == "orange" || hue == "yellow" ? "brown" : "dark " + hue;

@@ -6,8 +6,10 @@
 //   H = theta if B <= G else 360 - theta
 // reported in units of 2 degrees, rounded to nearest with halves up, mod 180,
 // so it shares OpenCV's 0..179 scale; grey pixels (R = G = B) get hue 0.
+#include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -80,6 +82,11 @@ cv::Mat hueCodes(const cv::Mat& bgr, const AchromaticLimits& limits, const Colou
 /// HSI intensity, the channels' mean, puts a saturated red at a third of its
 /// brightness, among the brown's highlights.
 cv::Mat brightnessOf(const cv::Mat& bgr, const ColourGains& gains = {});
+/// The histogram (256 bins) of brightnessOf over the pixels where `mask`
+/// (CV_8UC1, the image's size) is set, every `step`th pixel of every
+/// `step`th row: a look at an object's brightness that costs a fraction of
+/// a pass over its box.
+std::array<int, 256> sampledBrightness(const cv::Mat& bgr, const cv::Mat& mask, const ColourGains& gains, int step);
 
 /// Throws InvalidInput unless `image` is a non-empty 8-bit BGR image (CV_8UC3);
 /// `what` names it in the message ("image", "left frame", ...). The
