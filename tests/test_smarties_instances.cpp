@@ -134,8 +134,9 @@ class SmartiesInstances : public test::SmartiesPhoto {
       EXPECT_EQ(colourOfObject.emplace(object, group).first->second, group) << "one object of two colours";
     }
     const Score s = scoreOf(matches, threshold);
-    std::printf("  %-9s blobs %2d  matched at IoU >= %.1f: %2d of 14, mean IoU %.3f, worst %.3f  (", lighting.name,
-                reported, threshold, s.matched, s.meanIou, s.worstIou);
+    std::printf("  %-9s blobs %2d  matched at IoU >= 0.9: %2d, >= 0.8: %2d of 14; mean IoU %.3f (of all 14 %.3f), worst %.3f  (",
+                lighting.name, reported, scoreOf(matches, 0.9).matched, scoreOf(matches, 0.8).matched, s.meanIou,
+                scoreOf(matches, 0.0).meanIou, s.worstIou);
     for (const Match& m : matches) std::printf(" %.2f", m.iou);
     std::printf(" )\n");
     RecordProperty(std::string(lighting.name) + "_matched", s.matched);
