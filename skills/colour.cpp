@@ -372,8 +372,10 @@ cv::Mat brightnessOf(const cv::Mat& bgr, const ColourGains& gains) {
 std::array<int, 256> sampledBrightness(const cv::Mat& bgr, const cv::Mat& mask, const ColourGains& gains, int step) {
   requireColourImage(bgr, "image");
   requireImage(mask, "mask", {CV_8UC1});
-  if (mask.size() != bgr.size() || step < 1)
-    throw InvalidInput("the mask must be the image's size and the step 1 or more");
+  if (mask.size() != bgr.size())
+    throw InvalidInput("mask: expected the image's " + std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) +
+                       ", got " + std::to_string(mask.cols) + "x" + std::to_string(mask.rows));
+  if (step < 1) throw InvalidInput("sampling step must be 1 or more, got " + std::to_string(step));
   const GainTables t(gains);
   std::array<int, 256> histogram{};
   for (int y = 0; y < bgr.rows; y += step) {

@@ -186,6 +186,37 @@ TEST(Colour, NamesFollowThePapersIntervals) {
   EXPECT_EQ(colourName({20, 40}), "yellow");
 }
 
+TEST(Colour, TheDarkerOfTwoPopulationsIsBrownOrDark) {
+  EXPECT_EQ(darkColourName({170, 10}), "brown");  // smarties' brown candies, in the red interval
+  EXPECT_EQ(darkColourName({3, 23}), "brown");
+  EXPECT_EQ(darkColourName({20, 40}), "brown");
+  EXPECT_EQ(darkColourName({35, 55}), "dark green");
+  EXPECT_EQ(darkColourName({97, 117}), "dark blue");
+}
+
+TEST(Colour, BrightnessIsTheLargestChannelAfterTheGains) {
+  cv::Mat bgr(2, 3, CV_8UC3, cv::Scalar(10, 20, 30));
+  bgr.at<cv::Vec3b>(1, 2) = {200, 100, 250};
+  const cv::Mat v = brightnessOf(bgr, {2.0, 1.0, 0.5});  // blue x2, red x0.5
+  EXPECT_EQ(v.at<uchar>(0, 0), 20);                       // max(20, 20, 15)
+  EXPECT_EQ(v.at<uchar>(1, 2), 255);                      // blue 200 x2, clipped
+  cv::Mat mask = cv::Mat::zeros(bgr.size(), CV_8UC1);
+  mask.at<uchar>(0, 0) = mask.at<uchar>(0, 2) = mask.at<uchar>(1, 2) = 255;
+  const std::array<int, 256> every = sampledBrightness(bgr, mask, {2.0, 1.0, 0.5}, 1);
+  EXPECT_EQ(every[20], 2);
+  EXPECT_EQ(every[255], 1);
+  const std::array<int, 256> sampled = sampledBrightness(bgr, mask, {2.0, 1.0, 0.5}, 2);  // (0,0) and (0,2)
+  EXPECT_EQ(sampled[20], 2);
+  EXPECT_EQ(sampled[255], 0);
+  try {
+    sampledBrightness(bgr, cv::Mat::zeros(3, 2, CV_8UC1), {}, 1);
+    FAIL() << "expected InvalidInput";
+  } catch (const InvalidInput& e) {
+    EXPECT_STREQ(e.what(), "mask: expected the image's 3x2, got 2x3");
+  }
+  EXPECT_THROW(sampledBrightness(bgr, mask, {}, 0), InvalidInput);
+}
+
 TEST(Colour, CircularDistanceTakesTheShortWay) {
   EXPECT_EQ(circularHueDistance(170, 5), 15);
   EXPECT_EQ(circularHueDistance(5, 170), -15);

@@ -220,6 +220,37 @@ TEST(Segmentation, AnObjectShadedAcrossAnIntervalEdgeStaysOne) {
   EXPECT_GT(seg.objects[0].area(), 0.95 * M_PI * 60 * 60);
 }
 
+TEST(Segmentation, ADarkAndALightObjectOfOneHueAreTwo) {
+  // Rule 7: a dark and a light green bottle standing side by side, touching.
+  cv::Mat bgr(200, 260, CV_8UC3, cv::Scalar(210, 210, 210));
+  const cv::Rect light(40, 40, 80, 120), dark(120, 50, 80, 110);
+  cv::rectangle(bgr, light, test::hsvColour(60, 220, 220), cv::FILLED);
+  cv::rectangle(bgr, dark, test::hsvColour(60, 220, 70), cv::FILLED);
+  const Segmentation seg = segmentScene(withNoise(bgr, 5));
+  ASSERT_EQ(seg.objects.size(), 2u);
+  EXPECT_EQ(seg.objects[0].colour, "green");
+  EXPECT_EQ(seg.objects[1].colour, "dark green");
+  EXPECT_EQ(seg.objects[0].interval, seg.objects[1].interval);  // one hue interval, two populations
+  const auto box = [&](const cv::Rect& r) {
+    cv::Mat m = cv::Mat::zeros(bgr.size(), CV_8UC1);
+    m(r).setTo(255);
+    return m;
+  };
+  EXPECT_GT(intersectionOverUnion(seg.objects[0].mask, box(light)), 0.95);
+  EXPECT_GT(intersectionOverUnion(seg.objects[1].mask, box(dark)), 0.95);
+}
+
+TEST(Segmentation, AnObjectShadedFromDarkToLightStaysOne) {
+  // The same green, its brightness falling smoothly from 220 to 70 down
+  // the object: one population, joined by bands of good I.
+  cv::Mat bgr(200, 200, CV_8UC3, cv::Scalar(210, 210, 210));
+  for (int y = 30; y < 170; ++y)
+    cv::line(bgr, {50, y}, {150, y}, test::hsvColour(60, 220, 220 - (y - 30) * 150 / 140));
+  const Segmentation seg = segmentScene(withNoise(bgr, 6));
+  ASSERT_EQ(seg.objects.size(), 1u);
+  EXPECT_EQ(seg.objects[0].colour, "green");
+}
+
 TEST(Segmentation, ColouredWallIsBackgroundNotAnObject) {
   cv::Mat bgr(200, 200, CV_8UC3, test::hsvColour(100, 200, 180));  // a blue wall
   cv::circle(bgr, {100, 100}, 30, test::hsvColour(30), cv::FILLED);
