@@ -6,6 +6,8 @@
 // with tests/fixtures/segmentation_digests.txt, written by the code before
 // the fast paths (commit 5c46e81) with
 //   FV_WRITE_DIGESTS=tests/fixtures/segmentation_digests.txt test_segmentation_exact
+// and rewritten so by robust rule 7 (issue 13), which changed only the
+// robust cases that split a population off (docs/results.md, issue 13).
 // Cases: real photos (whole, ROIs, re-lit), the synthetic fridge under
 // every light, random images; robust, paper and open-loop modes, and other
 // widths and options.
