@@ -658,8 +658,9 @@ std::vector<Blob> objectBlobs(const Regions& regions, const BlobFilter& roiFilte
 
 /// `histogram`: of the codes of the ROI's inside (the pixels the
 /// characteristic counts, and from its pass), so that overlaps of two
-/// intervals' segmented sets need no pass over the image. Returns rule 5's filter of the ROI (its largest object region), which
-/// rule 7 describes the objects it splits with.
+/// intervals' segmented sets need no pass over the image. Returns rule 5's
+/// filter of the ROI (its largest object region), which rule 7 describes
+/// the objects it splits with.
 BlobFilter robustObjects(const cv::Mat& codes, const std::vector<std::int64_t>& histogram,
                          const SegmentationOptions& options, Segmentation& result) {
   std::vector<Candidate> candidates = acceptMinima(codes, histogram, options, result);
@@ -757,7 +758,8 @@ cv::Mat brightnessScale() {
 /// The red object of smarties.png holds 749 such pixels (parts of the brown
 /// candies); a shaded object has its shadow in the same basin, which the
 /// loop then finds. A full pass over each object's box cost the benchmark's
-/// scene 0.75 ms, a quarter of its segment; every 2nd pixel of every 2nd row 0.14 ms.
+/// scene 0.75 ms, a quarter of its segment; every 2nd pixel of every 2nd
+/// row 0.14 ms; this sample 0.03-0.07 ms (docs/results.md, issue 13).
 constexpr int kTriggerStep = 4;
 
 bool mayHoldTwoPopulations(const std::array<int, 256>& histogram, int minPixels) {
@@ -769,7 +771,7 @@ bool mayHoldTwoPopulations(const std::array<int, 256>& histogram, int minPixels)
 }
 
 struct Population {
-  HueInterval band;  // brightness codes, [lo, lo + width]
+  HueInterval band;  // of brightness levels, [lo, lo + kBrightnessBand]
   double uncertainty = 0;
   std::int64_t core = 0;
 };
@@ -848,15 +850,45 @@ bool describeAs(SegmentedObject& object, const cv::Mat& mask, const SplitContext
   return true;
 }
 
+/// The box of an object's pixels, in ROI coordinates.
+cv::Rect ownBox(const SegmentedObject& object, const cv::Rect& roi) {
+  cv::Rect box;
+  for (const Blob& b : object.blobs) box |= b.bbox - roi.tl();
+  return box;
+}
+
 /// Where rule 7 looks for an object's dark population: the box of its
 /// pixels grown by half its size on every side, inside the ROI (the brown
 /// candies lie among the red ones whose object held parts of them). All of
 /// the split's passes are over this box alone.
 cv::Rect searchBox(const SegmentedObject& object, const cv::Rect& roi) {
-  cv::Rect box;
-  for (const Blob& b : object.blobs) box |= b.bbox - roi.tl();
-  box = cv::Rect(box.x - box.width / 2, box.y - box.height / 2, 2 * box.width, 2 * box.height);
+  const cv::Rect own = ownBox(object, roi);
+  const cv::Rect box(own.x - own.width / 2, own.y - own.height / 2, 2 * own.width, 2 * own.height);
   return box & cv::Rect({0, 0}, roi.size());
+}
+
+/// The second loop over the object's interval in `box`: its pixels (the
+/// object's, and those the intensity limit set aside whose hue is in the
+/// interval: `darkCodes` has the saturation limit alone), their brightness
+/// levels, and the populations the characteristic over them shows.
+struct BrightnessLoop {
+  cv::Mat pixels;   // the interval's pixels
+  cv::Mat scaled;   // every pixel's brightness level
+  cv::Mat levels;   // the interval's pixels' levels, kAchromatic elsewhere
+  std::vector<std::int64_t> histogram;  // of `levels`
+  std::vector<Population> populations;  // darkest first
+};
+
+BrightnessLoop brightnessLoop(const SegmentedObject& object, const cv::Rect& box, const cv::Mat& darkCodes,
+                              const SplitContext& c, const SegmentationOptions& options) {
+  BrightnessLoop loop;
+  loop.pixels = object.mask(box) | ((c.codes(box) == kAchromatic) & thresholdCodes(darkCodes, object.interval));
+  cv::LUT(brightnessOf(c.crop(box), c.gains), brightnessScale(), loop.scaled);
+  loop.levels = cv::Mat(loop.scaled.size(), CV_8UC1, cv::Scalar(kAchromatic));
+  loop.scaled.copyTo(loop.levels, loop.pixels);
+  const Characteristic ch = characteristicOnePass(loop.levels, SweepSpec{kBrightnessBand, false}, loop.histogram);
+  loop.populations = brightnessPopulations(ch, options.maxUncertainty, options.blobs.noiseFraction, options.blobs.minArea);
+  return loop;
 }
 
 /// Rule 7 on one object: the dark population split off as an object of its
@@ -869,28 +901,18 @@ std::optional<SegmentedObject> splitOffDark(SegmentedObject& object, const cv::R
   AchromaticLimits darkLimits = c.limits;
   darkLimits.minIntensity = 0;  // the saturation limit alone: dark pixels keep their hue
   const cv::Mat darkCodes = hueCodes(c.crop(box), darkLimits, c.gains);
-  const cv::Mat codes = c.codes(box), mask = object.mask(box);
-  // The interval's pixels: the object's, and those the intensity limit set
-  // aside whose hue is in the interval.
-  const cv::Mat pixels = mask | ((codes == kAchromatic) & thresholdCodes(darkCodes, object.interval));
-  cv::Mat scaled;
-  cv::LUT(brightnessOf(c.crop(box), c.gains), brightnessScale(), scaled);
-  cv::Mat levels(scaled.size(), CV_8UC1, cv::Scalar(kAchromatic));
-  scaled.copyTo(levels, pixels);
-  std::vector<std::int64_t> histogram;
-  const Characteristic ch = characteristicOnePass(levels, SweepSpec{kBrightnessBand, false}, histogram);
-  const std::vector<Population> populations =
-      brightnessPopulations(ch, options.maxUncertainty, options.blobs.noiseFraction, options.blobs.minArea);
-  if (populations.size() < 2) return std::nullopt;
+  const BrightnessLoop loop = brightnessLoop(object, box, darkCodes, c, options);
+  if (loop.populations.size() < 2) return std::nullopt;
   // The darkest and the brightest: a third between them is the shading of
   // one of them. Dark means at most half as bright, as the trigger asked.
-  const Population& dark = populations.front();
-  const Population& light = populations.back();
+  const Population& dark = loop.populations.front();
+  const Population& light = loop.populations.back();
   if (2 * dark.band.centre() > light.band.centre()) return std::nullopt;
-  const int cut = otsuCut(histogram, {dark.band.lo, light.band.centre() - 1}, {dark.band.centre() + 1, light.band.hi});
-  const cv::Mat seeds = pixels & (levels < cut);
+  const int cut =
+      otsuCut(loop.histogram, {dark.band.lo, light.band.centre() - 1}, {dark.band.centre() + 1, light.band.hi});
+  const cv::Mat seeds = loop.pixels & (loop.levels < cut);
   const cv::Mat darkAndSaturated =
-      thresholdCodes(darkCodes, widened(object.interval, options.width)) & (scaled < cut) & ~others;
+      thresholdCodes(darkCodes, widened(object.interval, options.width)) & (loop.scaled < cut) & ~others;
   // A dark candy's highlight is white, or too bright for the dark
   // population: a hole in its region (a lit candy's keeps its hue).
   cv::Mat darkMask = cv::Mat::zeros(object.mask.size(), CV_8UC1);
@@ -911,8 +933,7 @@ std::optional<SegmentedObject> splitOffDark(SegmentedObject& object, const cv::R
 void splitTwoPopulations(const SplitContext& c, const SegmentationOptions& options, Segmentation& result) {
   for (std::size_t k = 0; k < result.objects.size(); ++k) {
     SegmentedObject& object = result.objects[k];
-    cv::Rect own;
-    for (const Blob& b : object.blobs) own |= b.bbox - result.roi.tl();
+    const cv::Rect own = ownBox(object, result.roi);
     if (own.empty() ||
         !mayHoldTwoPopulations(sampledBrightness(c.crop(own), object.mask(own), c.gains, kTriggerStep),
                                options.blobs.minArea))
