@@ -357,6 +357,41 @@ cv::Mat hueCodes(const cv::Mat& bgr, const AchromaticLimits& limits, const Colou
   return codesOf(bgr, limits, ByTables{tables});
 }
 
+cv::Mat brightnessOf(const cv::Mat& bgr, const ColourGains& gains) {
+  requireColourImage(bgr, "image");
+  const GainTables t(gains);
+  cv::Mat brightness(bgr.size(), CV_8UC1);
+  for (int y = 0; y < bgr.rows; ++y) {
+    const std::uint8_t* p = bgr.ptr<std::uint8_t>(y);
+    std::uint8_t* v = brightness.ptr<std::uint8_t>(y);
+    for (int x = 0; x < bgr.cols; ++x, p += 3) v[x] = std::max(t.blue[p[0]], std::max(t.green[p[1]], t.red[p[2]]));
+  }
+  return brightness;
+}
+
+std::array<int, 256> sampledBrightness(const cv::Mat& bgr, const cv::Mat& mask, const ColourGains& gains, int step) {
+  requireColourImage(bgr, "image");
+  requireImage(mask, "mask", {CV_8UC1});
+  if (mask.size() != bgr.size())
+    throw InvalidInput("mask: expected the image's " + std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) +
+                       ", got " + std::to_string(mask.cols) + "x" + std::to_string(mask.rows));
+  if (step < 1) throw InvalidInput("sampling step must be 1 or more, got " + std::to_string(step));
+  const GainTables t(gains);
+  std::array<int, 256> histogram{};
+  for (int y = 0; y < bgr.rows; y += step) {
+    const std::uint8_t* p = bgr.ptr<std::uint8_t>(y);
+    const std::uint8_t* m = mask.ptr<std::uint8_t>(y);
+    for (int x = 0; x < bgr.cols; x += step)
+      if (m[x]) ++histogram[std::max(t.blue[p[3 * x]], std::max(t.green[p[3 * x + 1]], t.red[p[3 * x + 2]]))];
+  }
+  return histogram;
+}
+
+std::string darkColourName(const HueInterval& interval) {
+  const std::string hue = colourName(interval);
+  return hue == "red" || hue == "orange" || hue == "yellow" ? "brown" : "dark " + hue;
+}
+
 std::string colourName(const HueInterval& interval) {
   // Bands on the 0..179 scale (degrees / 2). Red wraps around 0. The paper's
   // own results fix three of them: [0,8] red, [35,55] green, [97,117] blue.

@@ -6,8 +6,10 @@
 //   H = theta if B <= G else 360 - theta
 // reported in units of 2 degrees, rounded to nearest with halves up, mod 180,
 // so it shares OpenCV's 0..179 scale; grey pixels (R = G = B) get hue 0.
+#include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -74,6 +76,18 @@ NeutralSurvey surveyNeutrals(const cv::Mat& bgr, double minShare = 0.02);
 /// tables: no trigonometry per pixel.
 cv::Mat hueCodes(const cv::Mat& bgr, const AchromaticLimits& limits, const ColourGains& gains = {});
 
+/// The brightness of each pixel of an 8-bit BGR image after `gains`: its
+/// largest channel (HSV's value), CV_8UC1 of the input's size. What tells
+/// a brown candy from a red one of the same hue (segmentation's rule 7):
+/// HSI intensity, the channels' mean, puts a saturated red at a third of its
+/// brightness, among the brown's highlights.
+cv::Mat brightnessOf(const cv::Mat& bgr, const ColourGains& gains = {});
+/// The histogram (256 bins) of brightnessOf over the pixels where `mask`
+/// (CV_8UC1, the image's size) is set, every `step`th pixel of every
+/// `step`th row: a look at an object's brightness that costs a fraction of
+/// a pass over its box.
+std::array<int, 256> sampledBrightness(const cv::Mat& bgr, const cv::Mat& mask, const ColourGains& gains, int step);
+
 /// Throws InvalidInput unless `image` is a non-empty 8-bit BGR image (CV_8UC3);
 /// `what` names it in the message ("image", "left frame", ...). The
 /// colour case of requireImage (skills/image_checks.hpp).
@@ -82,5 +96,9 @@ void requireColourImage(const cv::Mat& image, const std::string& what);
 /// A plain colour word for the centre of a hue interval ("red", "green",
 /// "blue", ...). The bands are listed in colour.cpp with their reasons.
 std::string colourName(const HueInterval& interval);
+/// The word for the darker of two populations of one hue interval: "brown"
+/// for the red, orange and yellow bands (brown is dark orange-red), else
+/// "dark " and the hue's word ("dark green").
+std::string darkColourName(const HueInterval& interval);
 
 }  // namespace fv

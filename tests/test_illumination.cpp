@@ -21,18 +21,7 @@ struct Lighting {
   double red, blue;  // colour temperature: channel gains
 };
 
-// Gains past 1 clip highlights, as a real sensor does.
-cv::Mat relight(const cv::Mat& bgr, const Lighting& l) {
-  cv::Mat table(1, 256, CV_8UC3);
-  for (int v = 0; v < 256; ++v) {
-    const double base = std::pow(v / 255.0, l.gamma) * 255.0 * l.gain;
-    table.at<cv::Vec3b>(v) = {cv::saturate_cast<uchar>(base * l.blue), cv::saturate_cast<uchar>(base),
-                              cv::saturate_cast<uchar>(base * l.red)};
-  }
-  cv::Mat out;
-  cv::LUT(bgr, table, out);
-  return out;
-}
+cv::Mat relight(const cv::Mat& bgr, const Lighting& l) { return test::relit(bgr, l.gain, l.gamma, l.red, l.blue); }
 
 void PrintTo(const Lighting& l, std::ostream* os) { *os << l.name; }
 
@@ -55,7 +44,7 @@ TEST_P(Illumination, SameObjectsSameIntervalsOverlappingMasks) {
   const Segmentation reference = segment(image, roi);
   const Segmentation relit = segment(relight(image, GetParam()), roi);
 
-  ASSERT_EQ(reference.objects.size(), 4u);
+  ASSERT_EQ(reference.objects.size(), 5u);  // red, orange, green, blue and brown (rule 7)
   EXPECT_EQ(relit.objects.size(), reference.objects.size());
   for (const SegmentedObject& want : reference.objects) {
     SCOPED_TRACE(want.colour);

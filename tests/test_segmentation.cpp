@@ -18,14 +18,8 @@ namespace {
 
 using test::Candy;
 
-class Smarties : public testing::Test {
+class Smarties : public test::SmartiesPhoto {
  protected:
-  void SetUp() override {
-    image = test::sampleImage("smarties.png");
-    ASSERT_FALSE(image.empty());
-    candies = test::smartiesCandies();
-    ASSERT_EQ(candies.size(), 14u);
-  }
   Segmentation run(SegmentationMode mode) {
     SegmentationOptions options;
     options.mode = mode;
@@ -36,21 +30,19 @@ class Smarties : public testing::Test {
       if (o.colour == colour) return &o;
     return nullptr;
   }
-  cv::Mat image;
-  std::vector<Candy> candies;
 };
 
 TEST_F(Smarties, RobustModeFindsOneObjectPerCandyColour) {
   const Segmentation seg = run(SegmentationMode::Robust);
   std::multiset<std::string> colours;
   for (const auto& o : seg.objects) colours.insert(o.colour);
-  EXPECT_EQ(colours, (std::multiset<std::string>{"blue", "green", "orange", "red"}));
+  // Brown from rule 7 (issue 13): the darker population of the red interval.
+  EXPECT_EQ(colours, (std::multiset<std::string>{"blue", "brown", "green", "orange", "red"}));
 }
 
 TEST_F(Smarties, RobustMasksCoverEveryCandyOfTheirColourAndNoOther) {
   const Segmentation seg = run(SegmentationMode::Robust);
   for (const Candy& candy : candies) {
-    if (candy.colour == "brown") continue;  // see the fixture: no hue of its own
     SCOPED_TRACE(candy.colour + " candy at " + std::to_string(candy.centre.x) + "," +
                  std::to_string(candy.centre.y));
     const cv::Mat core = candy.core(image.size());
@@ -72,7 +64,6 @@ TEST_F(Smarties, EachCandyIsOneBlobOfItsObjectCentredOnIt) {
   const Segmentation seg = run(SegmentationMode::Robust);
   std::map<std::string, int> expected;
   for (const Candy& candy : candies) {
-    if (candy.colour == "brown") continue;
     const SegmentedObject* o = objectOfColour(seg, candy.colour);
     ASSERT_NE(o, nullptr) << candy.colour;
     const auto near = std::find_if(o->blobs.begin(), o->blobs.end(), [&](const Blob& b) {
@@ -227,6 +218,37 @@ TEST(Segmentation, AnObjectShadedAcrossAnIntervalEdgeStaysOne) {
   const Segmentation seg = segmentScene(withNoise(bgr, 4));
   ASSERT_EQ(seg.objects.size(), 1u);
   EXPECT_GT(seg.objects[0].area(), 0.95 * M_PI * 60 * 60);
+}
+
+TEST(Segmentation, ADarkAndALightObjectOfOneHueAreTwo) {
+  // Rule 7: a dark and a light green bottle standing side by side, touching.
+  cv::Mat bgr(200, 260, CV_8UC3, cv::Scalar(210, 210, 210));
+  const cv::Rect light(40, 40, 80, 120), dark(120, 50, 80, 110);
+  cv::rectangle(bgr, light, test::hsvColour(60, 220, 220), cv::FILLED);
+  cv::rectangle(bgr, dark, test::hsvColour(60, 220, 70), cv::FILLED);
+  const Segmentation seg = segmentScene(withNoise(bgr, 5));
+  ASSERT_EQ(seg.objects.size(), 2u);
+  EXPECT_EQ(seg.objects[0].colour, "green");
+  EXPECT_EQ(seg.objects[1].colour, "dark green");
+  EXPECT_EQ(seg.objects[0].interval, seg.objects[1].interval);  // one hue interval, two populations
+  const auto box = [&](const cv::Rect& r) {
+    cv::Mat m = cv::Mat::zeros(bgr.size(), CV_8UC1);
+    m(r).setTo(255);
+    return m;
+  };
+  EXPECT_GT(intersectionOverUnion(seg.objects[0].mask, box(light)), 0.95);
+  EXPECT_GT(intersectionOverUnion(seg.objects[1].mask, box(dark)), 0.95);
+}
+
+TEST(Segmentation, AnObjectShadedFromDarkToLightStaysOne) {
+  // The same green, its brightness falling smoothly from 220 to 70 down
+  // the object: one population, joined by bands of good I.
+  cv::Mat bgr(200, 200, CV_8UC3, cv::Scalar(210, 210, 210));
+  for (int y = 30; y < 170; ++y)
+    cv::line(bgr, {50, y}, {150, y}, test::hsvColour(60, 220, 220 - (y - 30) * 150 / 140));
+  const Segmentation seg = segmentScene(withNoise(bgr, 6));
+  ASSERT_EQ(seg.objects.size(), 1u);
+  EXPECT_EQ(seg.objects[0].colour, "green");
 }
 
 TEST(Segmentation, ColouredWallIsBackgroundNotAnObject) {
