@@ -31,6 +31,13 @@ add_custom_target(fv_data ALL
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/camera/scenes ${FV_SHARE_DIR}/scenes
   COMMENT "Copying the data to ${FV_SHARE_DIR}"
   VERBATIM)
+# The catalogue's model images from the opencv-doc photos (skills/containers),
+# for an installed robot, which has no setup cache (fv::sampleDir()).
+if(EXISTS ${FV_SAMPLE_DIR}/box.png)
+  add_custom_command(TARGET fv_data POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${FV_SHARE_DIR}/models
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${FV_SAMPLE_DIR}/box.png ${FV_SHARE_DIR}/models/box.png VERBATIM)
+endif()
 install(DIRECTORY ${FV_SHARE_DIR} DESTINATION share)
 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d)
@@ -44,6 +51,7 @@ add_subdirectory(camera)
 add_subdirectory(worldmodel)
 add_subdirectory(server)
 add_subdirectory(client)
+add_subdirectory(packaging)  # install layout, systemd units, the Debian package
 
 option(FV_BUILD_TESTS "Build the tests" ON)
 option(FV_BUILD_BENCH "Build the benchmarks" ON)

@@ -1,7 +1,9 @@
 # The CLI (and, later, the Sequencer and HMI client).
 add_library(fv_client
   camera_commands.cpp
+  config_file.cpp
   demo_command.cpp
+  doctor_command.cpp
   evaluate_command.cpp
   hmi_commands.cpp
   measure_command.cpp

@@ -8,6 +8,8 @@
 
 #include "camera/frame_store.hpp"
 #include "client/camera_commands.hpp"
+#include "client/config_file.hpp"
+#include "client/doctor_command.hpp"
 #include "client/roi_command.hpp"
 #include "client/demo_command.hpp"
 #include "client/hmi_commands.hpp"
@@ -18,6 +20,7 @@
 #include "client/segment_command.hpp"
 #include "server/serve.hpp"
 #include "skills/errors.hpp"
+#include "skills/version.hpp"
 
 namespace {
 
@@ -84,7 +87,14 @@ void addServeLimits(CLI::App* cmd, fv::ServeRequest& request) {
       ->capture_default_str()->check(CLI::Range(1u, 1024u))->group(group);
 }
 
-void addServe(CLI::App& app, fv::ServeRequest& request) {
+/// `endpoint.<Skill>` of the config file, for a server of that one skill
+/// started without --endpoint (friend-vision-serve@<Skill>.service).
+void endpointFromConfig(fv::ServeRequest& request, const fv::ConfigFile& config) {
+  if (request.orb.endpoint.empty() && request.skills.size() == 1)
+    request.orb.endpoint = config.get("endpoint." + request.skills.front());
+}
+
+void addServe(CLI::App& app, fv::ServeRequest& request, const fv::ConfigFile& config) {
   CLI::App* cmd = app.add_subcommand(
       "serve", "Serve skills over CORBA: bind them in the naming service, print READY, serve until SIGTERM");
   cmd->add_option("--skills", request.skills, "skills to serve (default: all)")->delimiter(',');
@@ -121,7 +131,11 @@ void addServe(CLI::App& app, fv::ServeRequest& request) {
       "seconds between re-registrations in the naming service (default 2)");
   (void)every;
   addServeLimits(cmd, request);
-  cmd->callback([&] { fv::runServe(request, std::cout); });
+  fv::addRetentionOptions(*cmd, request.retention);
+  cmd->callback([&] {
+    endpointFromConfig(request, config);
+    fv::runServe(request, std::cout);
+  });
 }
 
 }  // namespace
@@ -132,6 +146,12 @@ int main(int argc, char** argv) {
   cv::setNumThreads(1);
   CLI::App app{"friend-vision: machine vision of the FRIEND II assistive robot"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("friend-vision ") + fv::version());
+  // Read before parsing (configFromArguments): its values are the options' defaults.
+  std::string configFile;  // read by configFromArguments, before parsing
+  app.add_option("--config", configFile, "configuration file (default: $FRIEND_VISION_CONFIG, else "
+                             "/etc/friend-vision/friend-vision.conf when it exists)");
+  app.fallthrough();
   fv::SegmentRequest segment;
   addSegment(app, segment);
   fv::addCameraCommands(app);
@@ -141,14 +161,20 @@ int main(int argc, char** argv) {
   fv::addRunCommand(app);
   fv::addHmiCommands(app);
   fv::addDemoCommand(app);
+  fv::addDoctorCommand(app);
   fv::ServeRequest serve;
-  addServe(app, serve);
+  fv::ConfigFile config;
+  addServe(app, serve, config);
   try {
+    config = fv::configFromArguments(argc, argv);
+    fv::applyConfig(app, config);
     requireKnownCommand(app, argc, argv);
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::cerr << "friend-vision: " << e.what() << " (see --help)\n";

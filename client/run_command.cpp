@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "client/config_file.hpp"
 #include "client/scenario.hpp"
 #include "client/sequencer.hpp"
 #include "client/tls_options.hpp"
@@ -16,7 +17,9 @@ namespace fv {
 bool runScenario(const RunRequest& request, std::ostream& out) {
   const Scenario scenario = loadScenario(scenarioPath(request.scenario));
   if (!request.phase.empty()) scenario.phase(request.phase);  // fails early on an unknown phase
-  WorldModel world(request.db);
+  WorldModelOptions worldOptions;
+  worldOptions.retention = request.retention;
+  WorldModel world(request.db, worldOptions);
   bool succeeded = false;
   withSkills(request.naming, request.root, request.tls, "friend-vision-run", [&](SkillDirectory& skills) {
     skills.healWithin(std::chrono::milliseconds(static_cast<long>(request.healWithinS * 1000)));
@@ -37,6 +40,7 @@ void addRunCommand(CLI::App& app) {
   cmd->add_option("--root", request->root, "first naming context")->capture_default_str();
   cmd->add_option("--db", request->db, "World Model file")->capture_default_str();
   addTlsOptions(*cmd, request->tls);
+  addRetentionOptions(*cmd, request->retention);
   cmd->add_option("--heal-within", request->healWithinS,
                   "seconds a dead or restarting server or naming service is retried before an operation fails")
       ->check(CLI::Range(0.0, 3600.0))

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "server/tls_transport.hpp"
+#include "worldmodel/world_model.hpp"
 
 namespace CLI { class App; }
 
@@ -20,6 +21,7 @@ struct RunRequest {
   /// How long a connection fault (a server or the naming service down or
   /// restarting) is retried before the operation fails (SkillDirectory::healWithin).
   double healWithinS = 30;
+  RetentionPolicy retention;  ///< what the World Model keeps of its looks
 };
 
 /// Returns true when the run succeeded. InvalidInput for a bad scenario or

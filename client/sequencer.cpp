@@ -31,6 +31,8 @@ struct Blackboard {
   std::vector<std::string> classes;  ///< per feature, "" when unclassified
   std::optional<HueInterval> recalled;
   int looksStored = 0;
+  /// The World Model's id of each feature's object, once the look is stored.
+  std::map<std::size_t, RowId> storedObjectOf;
   std::string answer;
 };
 
@@ -283,6 +285,7 @@ void featuresOperation(Step& s) {
   const Segmentation& seg = requireSegmentation(s);
   const AcquiredPair& pair = requireFrame(s);
   s.board.features = extractFeatures(s.skills, pair.pixels, pair.geometry, seg, s.budget);
+  s.board.storedObjectOf.clear();  // new features: not stored yet
   int measured = 0;
   for (const auto& f : s.board.features) measured += f.metric.has_value();
   s.said = std::to_string(s.board.features.size()) + " objects, " + std::to_string(measured) + " measured in 3D";
@@ -313,6 +316,10 @@ void store(Step& s) {
              std::to_string(s.board.looksStored + 1);
   const StoredLook stored = s.world.storeLook(look);
   ++s.board.looksStored;
+  const std::vector<std::size_t> indexes = storedObjects(seg);
+  s.board.storedObjectOf.clear();
+  for (std::size_t k = 0; k < indexes.size() && k < stored.segmentation.objects.size(); ++k)
+    s.board.storedObjectOf[indexes[k]] = stored.segmentation.objects[k];
   s.said = "segmentation " + std::to_string(stored.segmentation.segmentation) + " with " +
            std::to_string(stored.segmentation.objects.size()) + " objects (look '" + look.key + "')";
 }
@@ -329,6 +336,9 @@ void expect(Step& s) {
     if (s.board.classes[k] != cls || (!colour.empty() && f.colour != colour)) continue;
     s.said = withArticle(f.colour + " " + cls) + " is " + where + (f.metric ? whereAndSize(*f.metric) : "");
     if (s.op.params.value("metric", false) && !f.metric) throw RuntimeFailure("the " + cls + " was not measured in 3D");
+    // The object that answered is kept by the World Model's retention.
+    if (const auto stored = s.board.storedObjectOf.find(k); stored != s.board.storedObjectOf.end())
+      s.world.recordAnswer(s.run, stored->second);
     return;
   }
   throw NotFound("no " + (colour.empty() ? "" : colour + " ") + cls + " " + where);

@@ -71,6 +71,7 @@ PortableServer::Servant makeServant(const std::string& skill, const ServeRequest
   if (skill == "WorldModel") {
     WorldModelOptions options;
     options.maxPages = request.dbMaxPages;
+    options.retention = request.retention;
     // Over SSL anyone with a certificate of the CA may query; only a
     // writer's may change what the arm believes.
     const std::string writerRole = request.orb.tls.enabled() ? corba::kWorldModelWriter : "";

@@ -9,6 +9,7 @@
 #include "server/orb_runtime.hpp"
 #include "server/wire_limits.hpp"
 #include "skills/container.hpp"
+#include "worldmodel/world_model.hpp"
 
 namespace fv {
 
@@ -20,6 +21,7 @@ struct ServeRequest {
   std::string catalogue;             ///< container catalogue folder (DefineROI); empty: fv::catalogueDir()
   std::string db;                    ///< World Model file; without it no WorldModel
   std::int64_t dbMaxPages = 0;       ///< quota on the file, in SQLite pages (0: none)
+  RetentionPolicy retention;         ///< what the World Model keeps of its looks
   std::size_t frames = 8;            ///< AcquireStereo's ring: pairs held for the other skills
   /// What a call may send (docs/idl.md, "Limits"); giopMaxMsgSize follows
   /// the image limit (corba::messageBytesFor).

@@ -9,13 +9,17 @@
 #include "skills/rect_text.hpp"
 #include "skills/errors.hpp"
 #include "skills/roi.hpp"
+#include "skills/version.hpp"
 #include "skills/vision_cycle.hpp"
 
 namespace fv::corba {
 
 namespace V = ::FRIEND::Vision;
 
-const char* skillVersion() { return "friend-vision 0.1.0"; }
+const char* skillVersion() {
+  static const std::string text = std::string("friend-vision ") + version();
+  return text.c_str();
+}
 
 namespace {
 

@@ -54,7 +54,11 @@ std::string sceneDir() {
 
 std::string sampleDir() {
   if (const char* dir = nonEmptyEnv("FRIEND_VISION_DATA")) return dir;
-  return FV_SAMPLE_DIR;
+  std::error_code ec;
+  if (fs::is_directory(FV_SAMPLE_DIR, ec)) return FV_SAMPLE_DIR;
+  // An installed robot has no setup cache: the catalogue's model images
+  // were copied beside the other data when the package was built.
+  return (fs::path(shareDir()) / "models").string();
 }
 
 }  // namespace fv

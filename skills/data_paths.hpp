@@ -31,7 +31,9 @@ std::string sceneDir();
 
 /// $FRIEND_VISION_DATA when set and not empty, else the folder where
 /// scripts/setup puts Debian's opencv-doc sample photos (the FV_SAMPLE_DIR
-/// CMake cache variable, /var/cache/friend-vision/opencv-doc by default).
+/// CMake cache variable, /var/cache/friend-vision/opencv-doc by default)
+/// when it exists, else shareDir()/models: the model images of the
+/// catalogue (box.png), copied there by the build for an installed copy.
 std::string sampleDir();
 
 }  // namespace fv

@@ -13,25 +13,11 @@ namespace fv {
 namespace {
 
 using test::lookInto;
+using test::messageOf;
 using test::sampleFrame;
 using test::sampleObject;
 using test::sampleRoi;
 using test::sampleSegmentation;
-
-/// Runs `action`, expects exception E, and returns its message.
-template <class E, class Action>
-std::string messageOf(Action&& action) {
-  try {
-    action();
-  } catch (const E& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "wrong exception type: " << e.what();
-    return {};
-  }
-  ADD_FAILURE() << "no exception";
-  return {};
-}
 
 TEST(WorldModelFaults, UnknownIdsAreNamed) {
   WorldModel wm(":memory:");

@@ -124,7 +124,7 @@ TEST(WorldModelMigration, AVersion4FileGetsTheLooksTableAndKeepsItsLooksWithoutR
   writeFile(path, std::string(kVersion1Ddl) + kVersion1Rows + migrations()[1].sql + migrations()[2].sql +
                       migrations()[3].sql + "PRAGMA user_version = 4;");
   WorldModel wm(path);
-  EXPECT_EQ(wm.stats().schemaVersion, 5);
+  EXPECT_EQ(wm.stats().schemaVersion, kSchemaVersion);
   EXPECT_EQ(wm.stats().looks, 0);  // the version 4 look is there, with no row of its own
   EXPECT_EQ(wm.latestObjectsIn("fridge").size(), 1u);
   LookRecord look{test::sampleFrame(), test::sampleRoi(0), test::sampleSegmentation(0, std::nullopt),

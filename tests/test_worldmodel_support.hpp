@@ -21,6 +21,21 @@ inline ::testing::AssertionResult contains(const std::string& text, const std::s
   return ::testing::AssertionFailure() << "\"" << text << "\" does not contain \"" << part << "\"";
 }
 
+/// Runs `action`, expects exception E, and returns its message.
+template <class E, class Action>
+std::string messageOf(Action&& action) {
+  try {
+    action();
+  } catch (const E& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "wrong exception type: " << e.what();
+    return {};
+  }
+  ADD_FAILURE() << "no exception";
+  return {};
+}
+
 /// A folder from mkdtemp, removed with everything in it.
 class TempDir {
  public:

@@ -3,8 +3,10 @@
 find_package(SQLite3 REQUIRED)
 
 add_library(fv_worldmodel
+  characteristic_blob.cpp
   from_skills.cpp
   records.cpp
+  retention.cpp
   schema.cpp
   sqlite.cpp
   world_model.cpp

@@ -68,10 +68,16 @@ RoiRecord toRecord(const ContainerRoi& roi, RowId frame) {
   return record;
 }
 
+std::vector<std::size_t> storedObjects(const Segmentation& segmentation) {
+  std::vector<std::size_t> indexes;
+  for (std::size_t k = 0; k < segmentation.objects.size(); ++k)
+    if (!segmentation.objects[k].blobs.empty()) indexes.push_back(k);
+  return indexes;
+}
+
 std::vector<ObjectRecord> objectRecords(const Segmentation& segmentation, const ObjectFindings& findings) {
   std::vector<ObjectRecord> records;
-  for (std::size_t k = 0; k < segmentation.objects.size(); ++k) {
-    if (segmentation.objects[k].blobs.empty()) continue;
+  for (const std::size_t k : storedObjects(segmentation)) {
     const std::optional<MetricFeatures> metric =
         k < findings.features.size() ? findings.features[k].metric : std::nullopt;
     ObjectRecord record =

@@ -46,6 +46,10 @@ struct ObjectFindings {
   std::string container;             ///< where the look went, "" when unknown
 };
 
+/// The indexes of the segmentation's objects that objectRecords stores, in
+/// its order: the k-th stored object is objects[storedObjects(s)[k]].
+std::vector<std::size_t> storedObjects(const Segmentation& segmentation);
+
 /// A record per object of the segmentation that has a blob (an object
 /// without one has no image features to store), with its findings.
 std::vector<ObjectRecord> objectRecords(const Segmentation& segmentation, const ObjectFindings& findings = {});

@@ -142,6 +142,45 @@ CREATE TABLE looks (
 CREATE INDEX looks_by_phase ON looks(phase);
 )sql";
 
+// Version 6: months of service (issue 14; worldmodel/README.md,
+// "Retention"). A look names its container ('' for none) and says whether
+// it is kept whatever its age (`kept`: an object of it answered a run);
+// `answers` are those objects; `container_looks` counts each container's
+// looks (kept by triggers), so that a store knows in one step whether the
+// container holds more than it may. Indexes for the retention's questions:
+// the newest look of a container, its oldest droppable ones, the oldest
+// droppable looks and events of all. From this version on a segmentation's
+// characteristic is a BLOB (characteristic_blob.hpp); older rows keep their
+// JSON text, which is still read.
+constexpr const char* kV6 = R"sql(
+ALTER TABLE looks ADD COLUMN container TEXT NOT NULL DEFAULT '';
+ALTER TABLE looks ADD COLUMN kept INTEGER NOT NULL DEFAULT 0 CHECK (kept IN (0, 1));
+UPDATE looks SET container = COALESCE((SELECT container FROM rois WHERE rois.id = looks.roi), '');
+CREATE INDEX looks_by_container ON looks(container, id);
+CREATE INDEX looks_by_segmentation ON looks(segmentation);
+CREATE INDEX looks_droppable_by_container ON looks(container, id) WHERE kept = 0;
+CREATE INDEX looks_droppable_by_time ON looks(stored_at) WHERE kept = 0;
+CREATE INDEX events_by_time ON events(time);
+CREATE TABLE answers (
+  run INTEGER NOT NULL REFERENCES runs(id),
+  object INTEGER NOT NULL REFERENCES objects(id),
+  PRIMARY KEY (run, object)
+) WITHOUT ROWID;
+CREATE INDEX answers_by_object ON answers(object);
+CREATE TABLE container_looks (
+  container TEXT PRIMARY KEY,
+  looks INTEGER NOT NULL
+) WITHOUT ROWID;
+INSERT INTO container_looks SELECT container, COUNT(*) FROM looks GROUP BY container;
+CREATE TRIGGER looks_counted AFTER INSERT ON looks BEGIN
+  INSERT INTO container_looks VALUES (NEW.container, 1)
+    ON CONFLICT (container) DO UPDATE SET looks = looks + 1;
+END;
+CREATE TRIGGER looks_uncounted AFTER DELETE ON looks BEGIN
+  UPDATE container_looks SET looks = looks - 1 WHERE container = OLD.container;
+END;
+)sql";
+
 void setVersion(sql::Connection& connection, int version) {
   // PRAGMA takes no bound parameters; the number is one of our own
   // constants, never a value from outside.
@@ -157,6 +196,7 @@ const std::vector<Migration>& migrations() {
       {3, "indexes for the scenario queries", kV3},
       {4, "the extent of an object's grouped parts", kV4},
       {5, "looks, with their writers' idempotency keys", kV5},
+      {6, "retention: looks by container and age, answers kept, compact characteristics", kV6},
   };
   return steps;
 }

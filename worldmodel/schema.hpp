@@ -14,12 +14,12 @@ class Connection;
 struct Migration {
   int version;      ///< user_version once applied: 1, 2, 3, ...
   const char* why;  ///< what the step adds, for the README and errors
-  const char* sql;  ///< DDL only, no values
+  const char* sql;  ///< DDL, and DML that moves existing rows; no values from outside
 };
 
 /// The steps, in order; migrations()[k].version == k + 1.
 const std::vector<Migration>& migrations();
-constexpr int kSchemaVersion = 5;
+constexpr int kSchemaVersion = 6;
 
 /// The file's user_version.
 int schemaVersionOf(sql::Connection& connection);

@@ -110,6 +110,11 @@ Statement& Statement::bind(int index, const std::string& value) {
         "binding a text");
   return *this;
 }
+Statement& Statement::bind(int index, const std::vector<unsigned char>& blob) {
+  check(sqlite3_bind_blob(stmt_, index, blob.data(), static_cast<int>(blob.size()), SQLITE_TRANSIENT),
+        "binding a blob");
+  return *this;
+}
 Statement& Statement::bind(int index, std::nullopt_t) {
   check(sqlite3_bind_null(stmt_, index), "binding NULL");
   return *this;
@@ -136,6 +141,12 @@ std::string Statement::text(int column) const {
   const auto* bytes = sqlite3_column_text(stmt_, column);
   const int size = sqlite3_column_bytes(stmt_, column);
   return bytes ? std::string(reinterpret_cast<const char*>(bytes), size) : std::string();
+}
+bool Statement::isBlob(int column) const { return sqlite3_column_type(stmt_, column) == SQLITE_BLOB; }
+std::vector<unsigned char> Statement::blob(int column) const {
+  const auto* bytes = static_cast<const unsigned char*>(sqlite3_column_blob(stmt_, column));
+  const int size = sqlite3_column_bytes(stmt_, column);
+  return bytes ? std::vector<unsigned char>(bytes, bytes + size) : std::vector<unsigned char>();
 }
 std::optional<std::int64_t> Statement::optionalInt64(int column) const {
   if (isNull(column)) return std::nullopt;

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 struct sqlite3;
 struct sqlite3_stmt;
@@ -60,6 +61,7 @@ class Statement {
   Statement& bind(int index, double value);
   Statement& bind(int index, const std::string& value);
   Statement& bind(int index, std::nullopt_t);
+  Statement& bind(int index, const std::vector<unsigned char>& blob);
   template <class T>
   Statement& bind(int index, const std::optional<T>& value) {
     return value ? bind(index, *value) : bind(index, std::nullopt);
@@ -75,6 +77,8 @@ class Statement {
   int integer(int column) const { return static_cast<int>(int64(column)); }
   double real(int column) const;
   std::string text(int column) const;  ///< empty for NULL
+  bool isBlob(int column) const;
+  std::vector<unsigned char> blob(int column) const;  ///< empty for NULL
   std::optional<std::int64_t> optionalInt64(int column) const;
   std::optional<double> optionalReal(int column) const;
 

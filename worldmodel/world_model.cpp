@@ -6,6 +6,7 @@
 #include <sqlite3.h>
 
 #include "skills/errors.hpp"
+#include "worldmodel/characteristic_blob.hpp"
 #include "worldmodel/schema.hpp"
 #include "worldmodel/world_model_impl.hpp"
 
@@ -15,6 +16,16 @@ namespace {
 using sql::Statement;
 
 std::string idText(const char* what, RowId id) { return std::string(what) + " " + std::to_string(id); }
+
+int autoVacuumMode(sql::Connection& db) {
+  Statement mode(db, "PRAGMA auto_vacuum");
+  return mode.step() ? mode.integer(0) : 0;
+}
+
+std::int64_t countTables(sql::Connection& db) {
+  Statement count(db, "SELECT COUNT(*) FROM sqlite_master");
+  return count.step() ? count.int64(0) : 0;
+}
 
 void setJournalModeWal(sql::Connection& db) {
   // WAL lets the servant read while the Sequencer writes, and the other way
@@ -29,6 +40,18 @@ void setJournalModeWal(sql::Connection& db) {
   // a power cut can undo the last commits. FULL fsynced each of the ~16
   // events the Sequencer logs per cycle, 0.4 ms each (docs/results.md).
   db.exec("PRAGMA synchronous = NORMAL", "setting the WAL sync level");
+}
+
+/// Freed pages go back to the file system, a few at a time as looks are
+/// dropped (PRAGMA incremental_vacuum), instead of staying in the file.
+/// Only a file without tables can switch by a PRAGMA; an older file
+/// switches by a VACUUM, once, when retention is first asked of it.
+void useIncrementalVacuum(sql::Connection& db, bool retention) {
+  if (autoVacuumMode(db) == 2) return;  // INCREMENTAL already
+  const bool empty = countTables(db) == 0;
+  if (!empty && !retention) return;
+  db.exec("PRAGMA auto_vacuum = INCREMENTAL", "asking for incremental vacuum");
+  if (!empty) db.exec("VACUUM", "rewriting the file for incremental vacuum");
 }
 
 void setMaxPages(sql::Connection& db, std::int64_t pages) {
@@ -51,12 +74,6 @@ void end(sql::Connection& db, const char* sql, RowId id, double time, Outcome ou
 std::string cornersJson(const std::vector<PixelPoint>& corners) {
   nlohmann::json array = nlohmann::json::array();
   for (const PixelPoint& p : corners) array.push_back({p.x, p.y});
-  return array.dump();
-}
-
-std::string characteristicJson(const std::vector<CharacteristicCount>& samples) {
-  nlohmann::json array = nlohmann::json::array();
-  for (const CharacteristicCount& c : samples) array.push_back({c.segmented, c.surrounded});
   return array.dump();
 }
 
@@ -186,7 +203,8 @@ WorldModel::Impl::Impl(const std::string& path, const WorldModelOptions& options
     : db(path, options.readOnly ? sql::Connection::Access::ReadOnly
                                 : sql::Connection::Access::ReadWrite),
       clock(options.clock ? options.clock : WorldClock(systemSeconds)),
-      readOnly(options.readOnly) {
+      readOnly(options.readOnly),
+      retention(options.retention) {
   if (options.busyTimeoutMs < 0)
     throw InvalidInput("busy timeout must not be negative, got " +
                        std::to_string(options.busyTimeoutMs) + " ms");
@@ -195,7 +213,13 @@ WorldModel::Impl::Impl(const std::string& path, const WorldModelOptions& options
   // Set first: even switching to WAL and migrating may meet the other
   // process's lock.
   sqlite3_busy_timeout(db.handle(), options.busyTimeoutMs);
-  if (!readOnly) setJournalModeWal(db);
+  if (options.retention.keepDays < 0 || options.retention.keepLooks < 0)
+    throw InvalidInput("retention must not be negative, got " + std::to_string(options.retention.keepDays) +
+                       " days and " + std::to_string(options.retention.keepLooks) + " looks");
+  if (!readOnly) {
+    useIncrementalVacuum(db, options.retention.enabled());
+    setJournalModeWal(db);
+  }
   db.exec("PRAGMA foreign_keys = ON", "enabling foreign keys");
   migrate(db, readOnly);
   if (options.maxPages > 0) setMaxPages(db, options.maxPages);
@@ -300,7 +324,7 @@ StoredSegmentation WorldModel::insertSegmentation(const SegmentationRecord& segm
             "INSERT INTO segmentations (frame, roi, mode, width, characteristic, stored_at) "
             "VALUES (?1, ?2, ?3, ?4, ?5, ?6)")
       .bindAll(segmentation.frame, segmentation.roi, segmentation.mode, segmentation.width,
-               characteristicJson(segmentation.characteristic), impl_->now())
+               encodeCharacteristic(segmentation.characteristic), impl_->now())
       .run();
   StoredSegmentation stored;
   stored.segmentation = impl_->db.lastInsertId();
@@ -326,8 +350,9 @@ StoredSegmentation WorldModel::storeSegmentation(const SegmentationRecord& segme
 
 StoredLook WorldModel::storeLook(const LookRecord& look) {
   validate(look.frame);
+  bool dropped = false;
   // Validated once linked: an error rolls back what came before it.
-  return impl_->write("storing a look", [&] {
+  const StoredLook result = impl_->write("storing a look", [&] {
     // Under the write lock: two writers retrying the same key store it once.
     if (std::optional<StoredLook> earlier = lookStoredAs(impl_->db, look.key)) return *earlier;
     if (look.phase) requirePhase(impl_->db, *look.phase);
@@ -343,11 +368,30 @@ StoredLook WorldModel::storeLook(const LookRecord& look) {
     validate(segmentation);
     stored.segmentation = insertSegmentation(segmentation, look.objects);
     Statement(impl_->db,
-              "INSERT INTO looks (key, phase, frame, roi, segmentation, stored_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6)")
+              "INSERT INTO looks (key, phase, frame, roi, segmentation, stored_at, container) "
+              "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)")
         .bindAll(nullIfEmpty(look.key), look.phase, stored.frame, stored.roi, stored.segmentation.segmentation,
-                 impl_->now())
+                 impl_->now(), roi.container)
         .run();
+    // In the same transaction: a look is never stored without the policy
+    // applied, and a failed drop stores nothing.
+    dropped = applyRetention(impl_->db, impl_->retention, roi.container, impl_->now()) > 0;
     return stored;
+  });
+  if (dropped) impl_->db.exec("PRAGMA incremental_vacuum", "giving the dropped looks' space back");
+  return result;
+}
+
+void WorldModel::recordAnswer(RowId run, RowId object) {
+  impl_->write("recording an answer", [&] {
+    Statement runRow(impl_->db, "SELECT 1 FROM runs WHERE id = ?1");
+    if (!runRow.bindAll(run).step()) throw InvalidInput("unknown " + idText("run", run));
+    Statement objectRow(impl_->db, "SELECT segmentation FROM objects WHERE id = ?1");
+    if (!objectRow.bindAll(object).step()) throw InvalidInput("unknown " + idText("object", object));
+    const RowId segmentation = objectRow.int64(0);
+    Statement(impl_->db, "INSERT OR IGNORE INTO answers (run, object) VALUES (?1, ?2)").bindAll(run, object).run();
+    Statement(impl_->db, "UPDATE looks SET kept = 1 WHERE segmentation = ?1").bindAll(segmentation).run();
+    return true;
   });
 }
 

@@ -29,6 +29,17 @@ using WorldClock = std::function<double()>;
 /// The system clock, as a WorldClock.
 double systemSeconds();
 
+/// What a World Model keeps of its looks, for months of service at 20
+/// looks a second (worldmodel/README.md, "Retention"). Applied as each look
+/// is stored; the latest look of each container, its latest look found by
+/// its model image and every look holding an object a run answered with
+/// are always kept. All zero: everything is kept.
+struct RetentionPolicy {
+  double keepDays = 0;         ///< looks stored longer ago than this go (0: no age limit)
+  std::int64_t keepLooks = 0;  ///< of each container only the newest this many stay (0: no count limit)
+  bool enabled() const { return keepDays > 0 || keepLooks > 0; }
+};
+
 struct WorldModelOptions {
   bool readOnly = false;     ///< for viewers (`friend-vision query`); never migrates
   int busyTimeoutMs = 5000;  ///< how long to wait for the other process's lock
@@ -36,6 +47,7 @@ struct WorldModelOptions {
   /// Cap on the file's size in pages (0: none), e.g. a quota on the robot's
   /// flash. SQLite reports the cap as "disk full", which the tests use.
   std::int64_t maxPages = 0;
+  RetentionPolicy retention;  ///< none by default
 };
 
 /// The latest hue interval stored for a colour or class (the grasp phase
@@ -79,6 +91,9 @@ class WorldModel {
   /// `look.key`: a key already stored answers the first store's ids and
   /// stores nothing. `look.phase`, when given, must exist.
   StoredLook storeLook(const LookRecord& look);
+  /// `object` answered `run` (the Sequencer's expect): the look holding it
+  /// is kept whatever the retention. Twice is once.
+  void recordAnswer(RowId run, RowId object);
 
   // --- reading back by id (InvalidInput for an unknown id) ---
   RunRecord run(RowId id);

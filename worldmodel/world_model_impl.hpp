@@ -10,12 +10,20 @@
 
 namespace fv {
 
+/// Drops what `policy` no longer keeps after a look of `container` was
+/// stored at `now`, inside the caller's write transaction; at most a batch
+/// per call (retention.cpp), so that a store never stalls on a backlog. The
+/// number of looks dropped.
+std::int64_t applyRetention(sql::Connection& db, const RetentionPolicy& policy, const std::string& container,
+                            double now);
+
 struct WorldModel::Impl {
   Impl(const std::string& path, const WorldModelOptions& options);
 
   sql::Connection db;
   WorldClock clock;
   bool readOnly;
+  RetentionPolicy retention;
 
   double now() const { return clock(); }
 

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "skills/errors.hpp"
+#include "worldmodel/characteristic_blob.hpp"
 #include "worldmodel/schema.hpp"
 #include "worldmodel/world_model_impl.hpp"
 
@@ -191,8 +192,13 @@ SegmentationRecord WorldModel::segmentation(RowId id) {
   requireRow(row, "segmentation", id);
   SegmentationRecord s{row.int64(0), row.int64(1), row.optionalInt64(2), row.text(3),
                        row.integer(4), {}, row.real(6)};
-  for (const auto& c : parseJson(row.text(5), "characteristic of " + idText("segmentation", id)))
-    s.characteristic.push_back({c.at(0).get<std::int64_t>(), c.at(1).get<std::int64_t>()});
+  const std::string what = "characteristic of " + idText("segmentation", id);
+  if (row.isBlob(5)) {
+    s.characteristic = decodeCharacteristic(row.blob(5), what);
+  } else {  // JSON text, as schema versions 1 to 5 wrote it
+    for (const auto& c : parseJson(row.text(5), what))
+      s.characteristic.push_back({c.at(0).get<std::int64_t>(), c.at(1).get<std::int64_t>()});
+  }
   return s;
 }
 
