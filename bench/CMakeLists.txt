@@ -53,3 +53,10 @@ target_link_libraries(fv_bench_load PRIVATE fv_client)
 target_compile_definitions(fv_bench_load PRIVATE FV_CLI="$<TARGET_FILE:friend-vision>")
 add_dependencies(fv_bench_load friend-vision)
 set_target_properties(fv_bench_load PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# A million looks in a World Model (issue 14): file size, store and query
+# times at 1k, 10k, 100k, 1M looks (docs/results.md). Run by hand,
+#   build/fv_bench_world_model [LOOKS] [--keep-looks N] [--file PATH]
+add_executable(fv_bench_world_model bench_world_model.cpp)
+target_link_libraries(fv_bench_world_model PRIVATE fv_worldmodel)
+set_target_properties(fv_bench_world_model PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

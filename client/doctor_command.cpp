@@ -153,6 +153,9 @@ DoctorCheck worldModelCheck(const std::string& file) {
     return {what, false, "is not an SQLite file"};
   const auto byte = [&](int k) { return static_cast<unsigned>(static_cast<unsigned char>(header[k])); };
   const int version = static_cast<int>(byte(60) << 24 | byte(61) << 16 | byte(62) << 8 | byte(63));
+  // A server has it open: its latest pages, the header's among them, may
+  // still be in the journal, so the header's version may be an old one.
+  if (fs::file_size(file + "-wal", ec) > 0 && !ec) return {what, true, "writable, open in a server (its journal is there)"};
   if (version > kSchemaVersion)
     return {what, false, "has schema version " + std::to_string(version) + ", newer than this build's " +
                              std::to_string(kSchemaVersion) + ": install the newer friend-vision"};

@@ -35,7 +35,7 @@ set(CPACK_PACKAGE_NAME friend-vision)
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
 set(CPACK_PACKAGE_CONTACT "friend-vision maintainers <maintainers@users.noreply.friendvision.example>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "machine vision of the FRIEND II assistive robot")
-set(CPACK_PACKAGE_DESCRIPTION
+string(CONCAT CPACK_PACKAGE_DESCRIPTION
     "friend-vision finds the objects the FRIEND II robot arm grasps (a bottle\n"
     "in the fridge, a glass, a meal-tray handle) by closed-loop segmentation of\n"
     "a region of interest, measures them with a stereo camera and keeps them in\n"

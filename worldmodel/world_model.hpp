@@ -112,8 +112,9 @@ class WorldModel {
   std::vector<RunRecord> runs();
 
   // --- the scenario queries (newest first, empty when nothing matches) ---
-  /// The objects of the latest segmentation of a ROI of `container`: what
-  /// the store believes is in the fridge now. Empty if that look found none.
+  /// The objects of the latest segmentation of the newest segmented ROI of
+  /// `container` (of its latest look): what the store believes is in the
+  /// fridge now. Empty if that look found none.
   std::vector<ObjectSighting> latestObjectsIn(const std::string& container);
   std::vector<ObjectSighting> objectsOfClass(const std::string& objectClass,
                                              std::size_t limit = 100);

@@ -216,12 +216,17 @@ std::vector<ObjectRecord> WorldModel::objectsOf(RowId segmentation) {
 std::vector<ObjectSighting> WorldModel::latestObjectsIn(const std::string& container) {
   requireName(container, "container name");
   // The latest look at the container decides, even when it found nothing:
-  // an emptied fridge must not report the bottle seen an hour ago.
+  // an emptied fridge must not report the bottle seen an hour ago. The
+  // latest look is the newest segmented ROI's latest segmentation: ordered
+  // by the ROI first, both orders walk an index (rois_by_container,
+  // segmentations_by_roi) and stop at the first row, so the time stays the
+  // same at a million looks; ordered by the segmentation alone, SQLite
+  // sorted every segmentation of the container (docs/results.md, issue 14).
   Statement rows(impl_->db,
                  "SELECT " FV_OBJECT_COLUMNS
-                 "WHERE o.segmentation = (SELECT s2.id FROM segmentations s2 "
-                 "JOIN rois r ON r.id = s2.roi WHERE r.container = ?1 "
-                 "ORDER BY s2.id DESC LIMIT 1) ORDER BY o.id");
+                 "WHERE o.segmentation = (SELECT s2.id FROM rois r "
+                 "JOIN segmentations s2 ON s2.roi = r.id WHERE r.container = ?1 "
+                 "ORDER BY r.id DESC, s2.id DESC LIMIT 1) ORDER BY o.id");
   rows.bindAll(container);
   return readSightings(rows, impl_->now());
 }
