@@ -55,8 +55,8 @@ TEST_F(Doctor, SaysWhichNameIsNotBoundAndWhichUnitToStart) {
   EXPECT_TRUE(has(r, "ok    camera (synthetic source): synthetic scene 'fridge', lighting 'neutral' delivered a "
                      "1024x768 pair, calibration 'synthetic-bumblebee2-1024x768'"))
       << r.out;
-  EXPECT_NE(r.out.find("ok    World Model " + (served_->scratch() / "world.db").string() + ": writable, schema version"),
-            std::string::npos)
+  EXPECT_TRUE(has(r, "ok    World Model " + (served_->scratch() / "world.db").string() +
+                         ": writable, open in a server (its journal is there)"))
       << r.out;
   EXPECT_NE(r.out.find("ok    free disk: "), std::string::npos) << r.out;
   EXPECT_EQ(r.err, "friend-vision: 1 of 9 checks failed\n");

@@ -473,7 +473,9 @@ TEST_F(Faults, AWorldModelServerOnAFullDiskAnswersStoreFailedAndStoresAgainOnceT
   test::ServedSkills served("faults-full-serve-wm", {"--skills", "WorldModel", "--db", wm});
   ASSERT_TRUE(served.ready());
   V::WorldModel_var world = served.resolve<V::WorldModel>("WorldModel");
-  disk.fill(64 * 1024);
+  // Room for a few looks: each writes ~25 pages to the WAL (its rows and
+  // every index they are in; schema 6 added the retention's).
+  disk.fill(256 * 1024);
   const V::Look look = test::smartiesLook();
   int stored = 0;
   std::string reason;
@@ -491,6 +493,7 @@ TEST_F(Faults, AWorldModelServerOnAFullDiskAnswersStoreFailedAndStoresAgainOnceT
       << reason;
   EXPECT_NE(reason.find("database or disk is full"), std::string::npos) << reason;
   V::StoredObjects_var found = world->latestInContainer("tray", "", 10);
+  ASSERT_GT(stored, 0) << "not one look fitted in the room left";
   EXPECT_EQ(found->length(), 4u);  // still serving what it holds
   disk.makeRoom();
   V::StoredLook_var after = world->storeLook(look);  // the same server, no restart
