@@ -52,6 +52,9 @@ add_subdirectory(worldmodel)
 add_subdirectory(server)
 add_subdirectory(client)
 add_subdirectory(packaging)  # install layout, systemd units, the Debian package
+# cpack and `cmake --install` install what is built, never build all (the
+# tests) first: scripts/package builds the program only.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
 
 option(FV_BUILD_TESTS "Build the tests" ON)
 option(FV_BUILD_BENCH "Build the benchmarks" ON)
