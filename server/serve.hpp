@@ -10,6 +10,7 @@
 #include "server/orb_runtime.hpp"
 #include "server/wire_limits.hpp"
 #include "skills/container.hpp"
+#include "worldmodel/world_model.hpp"
 
 namespace fv {
 
@@ -21,6 +22,7 @@ struct ServeRequest {
   std::string catalogue;             ///< container catalogue folder (DefineROI); empty: fv::catalogueDir()
   std::string db;                    ///< World Model file; without it no WorldModel
   std::int64_t dbMaxPages = 0;       ///< quota on the file, in SQLite pages (0: none)
+  RetentionPolicy retention;         ///< what the World Model keeps of its looks
   std::size_t frames = 8;            ///< AcquireStereo's ring: pairs held for the other skills
   /// How old AcquireStereo's look-ahead pair may be when answered
   /// (camera/grab_ahead.hpp); zero: each pair grabbed when asked for.

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "skills/errors.hpp"
+#include "worldmodel/characteristic_blob.hpp"
 #include "worldmodel/schema.hpp"
 #include "worldmodel/world_model_impl.hpp"
 
@@ -191,8 +192,13 @@ SegmentationRecord WorldModel::segmentation(RowId id) {
   requireRow(row, "segmentation", id);
   SegmentationRecord s{row.int64(0), row.int64(1), row.optionalInt64(2), row.text(3),
                        row.integer(4), {}, row.real(6)};
-  for (const auto& c : parseJson(row.text(5), "characteristic of " + idText("segmentation", id)))
-    s.characteristic.push_back({c.at(0).get<std::int64_t>(), c.at(1).get<std::int64_t>()});
+  const std::string what = "characteristic of " + idText("segmentation", id);
+  if (row.isBlob(5)) {
+    s.characteristic = decodeCharacteristic(row.blob(5), what);
+  } else {  // JSON text, as schema versions 1 to 5 wrote it
+    for (const auto& c : parseJson(row.text(5), what))
+      s.characteristic.push_back({c.at(0).get<std::int64_t>(), c.at(1).get<std::int64_t>()});
+  }
   return s;
 }
 
@@ -210,12 +216,17 @@ std::vector<ObjectRecord> WorldModel::objectsOf(RowId segmentation) {
 std::vector<ObjectSighting> WorldModel::latestObjectsIn(const std::string& container) {
   requireName(container, "container name");
   // The latest look at the container decides, even when it found nothing:
-  // an emptied fridge must not report the bottle seen an hour ago.
+  // an emptied fridge must not report the bottle seen an hour ago. The
+  // latest look is the newest segmented ROI's latest segmentation: ordered
+  // by the ROI first, both orders walk an index (rois_by_container,
+  // segmentations_by_roi) and stop at the first row, so the time stays the
+  // same at a million looks; ordered by the segmentation alone, SQLite
+  // sorted every segmentation of the container (docs/results.md, issue 14).
   Statement rows(impl_->db,
                  "SELECT " FV_OBJECT_COLUMNS
-                 "WHERE o.segmentation = (SELECT s2.id FROM segmentations s2 "
-                 "JOIN rois r ON r.id = s2.roi WHERE r.container = ?1 "
-                 "ORDER BY s2.id DESC LIMIT 1) ORDER BY o.id");
+                 "WHERE o.segmentation = (SELECT s2.id FROM rois r "
+                 "JOIN segmentations s2 ON s2.roi = r.id WHERE r.container = ?1 "
+                 "ORDER BY r.id DESC, s2.id DESC LIMIT 1) ORDER BY o.id");
   rows.bindAll(container);
   return readSightings(rows, impl_->now());
 }
