@@ -299,11 +299,16 @@ class Hmi {
     const Phase& phase = scenario.phase(nameField(body, "phase"));
     std::shared_ptr<void> slot = runs_.take();
     res.set_header("Cache-Control", "no-store");
-    res.set_chunked_content_provider("text/event-stream", [this, &scenario, &phase, slot](std::size_t, httplib::DataSink& sink) {
-      streamPhase(scenario, phase, sink);
-      sink.done();
-      return true;
-    });
+    res.set_chunked_content_provider("text/event-stream",
+                                     [this, &scenario, &phase, slot](std::size_t, httplib::DataSink& sink) mutable {
+                                       streamPhase(scenario, phase, sink);
+                                       // Free before the stream's end is sent: a client that has the
+                                       // answer may start the next phase at once (httplib drops this
+                                       // provider, and its copy of the slot, only later).
+                                       slot.reset();
+                                       sink.done();
+                                       return true;
+                                     });
   }
 
   /// Runs `phase` with the Sequencer, writing each event to `sink` as it

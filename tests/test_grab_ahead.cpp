@@ -26,6 +26,12 @@ std::unique_ptr<StereoSource> twoPairs() {
   return FileStereoSource::fromGlobs(d + "/left0[1-2].jpg", d + "/right0[1-2].jpg");
 }
 
+/// The pair answered is the ring's `handle` and the source's `sequence`.
+void expectPair(const GrabAhead::Acquired& answered, std::uint64_t handle, std::uint64_t sequence) {
+  EXPECT_EQ(answered.handle, handle);
+  EXPECT_EQ(answered.frame->sequence, sequence);
+}
+
 TEST(FrameStoreFollowing, NewestAfterAnswersTheNewestAndTimesOutWhenNoneCame) {
   FrameStore store(4);
   EXPECT_EQ(store.newestAfter(0, 1ms), std::nullopt);
@@ -46,12 +52,10 @@ TEST(GrabAhead, WithoutLookAheadEachPairIsGrabbedWhenAskedFor) {
   FrameStore store(4);
   GrabAhead grabber(*source, store, 0ms);
   const GrabAhead::Acquired first = grabber.acquire();
-  EXPECT_EQ(first.handle, 1u);
-  EXPECT_EQ(first.frame->sequence, 0u);
+  expectPair(first, 1, 0);
   EXPECT_EQ(store.newestAfter(1, 50ms), std::nullopt);  // nothing grabbed ahead
   const GrabAhead::Acquired second = grabber.acquire();
-  EXPECT_EQ(second.handle, 2u);
-  EXPECT_EQ(second.frame->sequence, 1u);
+  expectPair(second, 2, 1);
 }
 
 TEST(GrabAhead, TheNextPairIsInTheRingBeforeItIsAskedForAndIsTheOneAnswered) {
@@ -63,8 +67,7 @@ TEST(GrabAhead, TheNextPairIsInTheRingBeforeItIsAskedForAndIsTheOneAnswered) {
   // The look-ahead pair enters the ring while the caller works on the first.
   EXPECT_EQ(store.newestAfter(first.handle, 10s), std::optional<std::uint64_t>(2));
   const GrabAhead::Acquired second = grabber.acquire();
-  EXPECT_EQ(second.handle, 2u);
-  EXPECT_EQ(second.frame->sequence, 1u);
+  expectPair(second, 2, 1);
   EXPECT_EQ(second.frame.get(), store.get(2).get());  // the held pair, no copy
   EXPECT_EQ(store.newestAfter(second.handle, 10s), std::optional<std::uint64_t>(3));
 }
@@ -77,8 +80,7 @@ TEST(GrabAhead, ALookAheadPairOlderThanItsMaxAgeIsNeverAnswered) {
   ASSERT_EQ(store.newestAfter(1, 10s), std::optional<std::uint64_t>(2));
   std::this_thread::sleep_for(30ms);  // pair 2 is now 30 times older than allowed
   const GrabAhead::Acquired fresh = grabber.acquire();
-  EXPECT_EQ(fresh.handle, 3u);
-  EXPECT_EQ(fresh.frame->sequence, 2u);
+  expectPair(fresh, 3, 2);
 }
 
 TEST(GrabAhead, ASourceThatEndsSaysSoFromTheGrabMadeWhenAsked) {

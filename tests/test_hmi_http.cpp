@@ -249,8 +249,10 @@ TEST_F(HmiHttp, GraspFollowsTheMonitorAndTheLibraryRunsToo) {
   // recall: the monitor's interval, from the World Model the page's runs share.
   EXPECT_NE(detailOf(grasp, "recall", "succeeded").find("the search starts there"), std::string::npos);
   // The default scene is the fridge: no book shelf in it, so the survey looks at the whole view.
-  const auto survey = sseEvents(postJson("/api/run", R"({"scenario": "library", "phase": "survey"})")->body);
-  ASSERT_FALSE(survey.empty());
+  const auto surveyed = postJson("/api/run", R"({"scenario": "library", "phase": "survey"})");
+  ASSERT_TRUE(surveyed);
+  const auto survey = sseEvents(surveyed->body);
+  ASSERT_FALSE(survey.empty()) << surveyed->status << " " << surveyed->body;
   EXPECT_EQ(survey.back().first, "answer");
   EXPECT_EQ(detailOf(survey, "whole-view", "succeeded").rfind("fallback path: the whole view", 0), 0u);
 }
