@@ -26,6 +26,15 @@ std::unique_ptr<StereoSource> twoPairs() {
   return FileStereoSource::fromGlobs(d + "/left0[1-2].jpg", d + "/right0[1-2].jpg");
 }
 
+/// A source, its ring and the acquisition between them.
+struct Grabbing {
+  Grabbing(std::unique_ptr<StereoSource> from, std::chrono::milliseconds maxAge)
+      : source(std::move(from)), grabber(*source, store, maxAge) {}
+  std::unique_ptr<StereoSource> source;
+  FrameStore store{4};
+  GrabAhead grabber;
+};
+
 /// The pair answered is the ring's `handle` and the source's `sequence`.
 void expectPair(const GrabAhead::Acquired& answered, std::uint64_t handle, std::uint64_t sequence) {
   EXPECT_EQ(answered.handle, handle);
@@ -48,51 +57,43 @@ TEST(FrameStoreFollowing, NewestAfterAnswersTheNewestAndTimesOutWhenNoneCame) {
 }
 
 TEST(GrabAhead, WithoutLookAheadEachPairIsGrabbedWhenAskedFor) {
-  auto source = fridge();
-  FrameStore store(4);
-  GrabAhead grabber(*source, store, 0ms);
-  const GrabAhead::Acquired first = grabber.acquire();
+  Grabbing g(fridge(), 0ms);
+  const GrabAhead::Acquired first = g.grabber.acquire();
   expectPair(first, 1, 0);
-  EXPECT_EQ(store.newestAfter(1, 50ms), std::nullopt);  // nothing grabbed ahead
-  const GrabAhead::Acquired second = grabber.acquire();
+  EXPECT_EQ(g.store.newestAfter(1, 50ms), std::nullopt);  // nothing grabbed ahead
+  const GrabAhead::Acquired second = g.grabber.acquire();
   expectPair(second, 2, 1);
 }
 
 TEST(GrabAhead, TheNextPairIsInTheRingBeforeItIsAskedForAndIsTheOneAnswered) {
-  auto source = fridge();
-  FrameStore store(4);
-  GrabAhead grabber(*source, store, 10s);
-  const GrabAhead::Acquired first = grabber.acquire();
+  Grabbing g(fridge(), 10s);
+  const GrabAhead::Acquired first = g.grabber.acquire();
   EXPECT_EQ(first.handle, 1u);
   // The look-ahead pair enters the ring while the caller works on the first.
-  EXPECT_EQ(store.newestAfter(first.handle, 10s), std::optional<std::uint64_t>(2));
-  const GrabAhead::Acquired second = grabber.acquire();
+  EXPECT_EQ(g.store.newestAfter(first.handle, 10s), std::optional<std::uint64_t>(2));
+  const GrabAhead::Acquired second = g.grabber.acquire();
   expectPair(second, 2, 1);
-  EXPECT_EQ(second.frame.get(), store.get(2).get());  // the held pair, no copy
-  EXPECT_EQ(store.newestAfter(second.handle, 10s), std::optional<std::uint64_t>(3));
+  EXPECT_EQ(second.frame.get(), g.store.get(2).get());  // the held pair, no copy
+  EXPECT_EQ(g.store.newestAfter(second.handle, 10s), std::optional<std::uint64_t>(3));
 }
 
 TEST(GrabAhead, ALookAheadPairOlderThanItsMaxAgeIsNeverAnswered) {
-  auto source = fridge();
-  FrameStore store(4);
-  GrabAhead grabber(*source, store, 1ms);
-  grabber.acquire();
-  ASSERT_EQ(store.newestAfter(1, 10s), std::optional<std::uint64_t>(2));
+  Grabbing g(fridge(), 1ms);
+  g.grabber.acquire();
+  ASSERT_EQ(g.store.newestAfter(1, 10s), std::optional<std::uint64_t>(2));
   std::this_thread::sleep_for(30ms);  // pair 2 is now 30 times older than allowed
-  const GrabAhead::Acquired fresh = grabber.acquire();
+  const GrabAhead::Acquired fresh = g.grabber.acquire();
   expectPair(fresh, 3, 2);
 }
 
 TEST(GrabAhead, ASourceThatEndsSaysSoFromTheGrabMadeWhenAsked) {
-  auto source = twoPairs();
-  FrameStore store(4);
-  GrabAhead grabber(*source, store, 10s);
-  EXPECT_EQ(grabber.acquire().frame->sequence, 0u);
-  EXPECT_EQ(grabber.acquire().frame->sequence, 1u);
+  Grabbing g(twoPairs(), 10s);
+  EXPECT_EQ(g.grabber.acquire().frame->sequence, 0u);
+  EXPECT_EQ(g.grabber.acquire().frame->sequence, 1u);
   // The look-ahead found no third pair; that error was not kept: the grab
   // made now gives it, as a source without look-ahead would.
   try {
-    grabber.acquire();
+    g.grabber.acquire();
     FAIL() << "expected NotFound";
   } catch (const NotFound& e) {
     EXPECT_STREQ(e.what(), "file source: all 2 pairs have been grabbed");
