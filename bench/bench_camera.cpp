@@ -42,6 +42,21 @@ void BM_DecodeAndRectifyPair(benchmark::State& state) {
 }
 BENCHMARK(BM_DecodeAndRectifyPair)->Unit(benchmark::kMillisecond);
 
+/// What a host without the camera does to each pair it is sent
+/// (server/frame_access.hpp): the RAW16 frame decoded, no remap (the
+/// synthetic rig is rectified by construction).
+void BM_DecodePair(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const fv::Raw16Decoding decoding;
+  const cv::Mat raw = fv::encodeRaw16Stereo(fridge().left, fridge().right, decoding.tile, decoding.firstIsLeft);
+  for (auto _ : state) {
+    const fv::StereoPair decoded = fv::decodeRaw16Stereo(raw, decoding);
+    benchmark::DoNotOptimize(decoded.left.data);
+  }
+  state.SetLabel("1024x768 RAW16 pair, HQ-linear Bayer");
+}
+BENCHMARK(BM_DecodePair)->Unit(benchmark::kMillisecond);
+
 /// The stereo part of ExtractFeatures for the fridge's ROI: every object's
 /// right mask, its blobs' disparities, the grouping and the band depths
 /// (segmentation done once outside the loop).

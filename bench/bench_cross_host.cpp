@@ -23,7 +23,7 @@
 // (bench/in_process_cycle.hpp), in alternating blocks of back-to-back cycles.
 //
 // Needs root (ip netns, tc). Not registered with ctest: run it by hand,
-//   build/fv_bench_cross_host [CYCLES]        (default 200)
+//   build/fv_bench_cross_host [CYCLES [LAYOUT]]   (default 200, every layout)
 // Traffic goes only between the namespaces it made, which it removes.
 #include <fcntl.h>
 #include <sched.h>
@@ -40,6 +40,7 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 
 #include "bench/in_process_cycle.hpp"
 #include "client/local_processes.hpp"
@@ -102,6 +103,39 @@ void enterNamespace(const std::string& ns) {
 }
 
 std::string endpoint(const char* host, int port) { return "giop:tcp:" + std::string(host) + ":" + std::to_string(port); }
+
+/// Each operation's wall time, Started to its end, by the Sequencer's events.
+class OperationTimes {
+ public:
+  void note(const std::string& op, fv::EventKind kind) {
+    const auto now = Clock::now();
+    if (kind == fv::EventKind::Started) {
+      started_[op] = now;
+    } else if (kind == fv::EventKind::Succeeded || kind == fv::EventKind::Failed) {
+      const auto s = started_.find(op);
+      if (s == started_.end()) return;
+      const double ms = std::chrono::duration<double, std::milli>(now - s->second).count();
+      ms_[op].push_back(ms);
+      inCycle_ += ms;
+    }
+  }
+  /// The part of a cycle of `cycleMs` spent outside its operations (the
+  /// Sequencer's own work: events, the blackboard, the run's rows).
+  void endCycle(double cycleMs) {
+    ms_["(between operations)"].push_back(cycleMs - inCycle_);
+    inCycle_ = 0;
+  }
+  void clear() {
+    ms_.clear();
+    inCycle_ = 0;
+  }
+  const std::map<std::string, std::vector<double>>& durations() const { return ms_; }
+
+ private:
+  std::map<std::string, Clock::time_point> started_;
+  std::map<std::string, std::vector<double>> ms_;
+  double inCycle_ = 0;
+};
 
 struct Layout {
   std::string name;
@@ -171,6 +205,8 @@ void runLayout(const Layout& layout, int cycles, const fs::path& dir) {
   // The Sequencer's side, here. A thread of its own enters the namespace,
   // so that this process's main thread keeps the machine's own.
   std::vector<double> cycleMs, localMs, ageMs;
+  std::map<std::string, std::vector<double>> operationMs;
+  fv::bench::InProcessTimes localSteps;
   std::map<std::string, std::pair<double, double>> before, after;
   std::thread sequencerSide([&] {
     enterNamespace(net.host("sequencer").namespace_);
@@ -184,6 +220,8 @@ void runLayout(const Layout& layout, int cycles, const fs::path& dir) {
       const fv::Scenario scenario = fv::loadScenario(fv::scenarioPath("serve-a-drink"));
       std::ostringstream log;
       fv::Sequencer sequencer(scenario, skills, world, log);
+      OperationTimes operations;
+      sequencer.onEvent([&](const std::string& op, fv::EventKind kind, const std::string&) { operations.note(op, kind); });
       fv::bench::InProcessCycle local("synthetic:fridge:neutral:raw", (dir / (layout.name + "-local.db")).string(),
                                       std::chrono::milliseconds(layout.grabAheadMs));
       fv::bench::InProcessTimes ignored;
@@ -192,6 +230,7 @@ void runLayout(const Layout& layout, int cycles, const fs::path& dir) {
         if (!sequencer.run("monitor").succeeded) throw std::runtime_error("monitor failed: " + log.str());
         local.run(ignored);
       }
+      operations.clear();
       const fv::RowId warmFrame = latestFrame(world);
       for (const std::string& role : roles) before[role] = counters(net.host(role).namespace_);
       for (int k = 0; k < cycles; k += kBlock) {
@@ -200,16 +239,18 @@ void runLayout(const Layout& layout, int cycles, const fs::path& dir) {
           const auto t = Clock::now();
           if (!sequencer.run("monitor").succeeded) throw std::runtime_error("monitor failed: " + log.str());
           cycleMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
+          operations.endCycle(cycleMs.back());
           log.str("");
         }
         for (int j = 0; j < n; ++j) {
           const auto t = Clock::now();
-          local.run(ignored);
+          local.run(localSteps);
           localMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t).count());
         }
       }
       for (const std::string& role : roles) after[role] = counters(net.host(role).namespace_);
       ageMs = agesOfPairs(world, warmFrame, latestFrame(world));
+      operationMs = operations.durations();
     }
     orb->destroy();
   });
@@ -225,6 +266,12 @@ void runLayout(const Layout& layout, int cycles, const fs::path& dir) {
               inProcess.mean);
   std::printf("  ratio CORBA / in process: p50 %.2f, p99 %.2f, mean %.2f\n", remote.p50 / inProcess.p50,
               remote.p99 / inProcess.p99, remote.mean / inProcess.mean);
+  for (const auto& [op, ms] : operationMs) {
+    const Stats s = statsOf(ms);
+    std::printf("    %-16s p50 %5.1f ms, p99 %5.1f ms (%zu)\n", op.c_str(), s.p50, s.p99, ms.size());
+  }
+  std::printf("    in process, mean: acquire %.1f ms, find-fridge %.1f ms, segment and features %.1f ms, store %.1f ms\n",
+              localSteps.acquire / cycles, localSteps.roi / cycles, localSteps.cycle / cycles, localSteps.store / cycles);
   const Stats age = statsOf(ageMs);
   std::printf("  pair's age when stored:   p50 %.1f ms, p99 %.1f ms, mean %.1f ms (%zu looks)\n", age.p50, age.p99,
               age.mean, ageMs.size());
@@ -238,6 +285,12 @@ void runLayout(const Layout& layout, int cycles, const fs::path& dir) {
 
 int main(int argc, char** argv) {
   const int cycles = argc > 1 ? std::max(10, std::atoi(argv[1])) : 200;
+  const std::string only = argc > 2 ? argv[2] : "";
+  // The skills compute on one OpenCV thread in `serve` (client/main.cpp);
+  // the in-process cycle of the comparison must too, or it would be a
+  // different computation (and OpenCV's idle workers would spin beside
+  // the servers).
+  cv::setNumThreads(1);
   const std::string reason = fv::test::TestNetwork::unavailableReason();
   if (!reason.empty()) {
     std::cerr << "fv_bench_cross_host: " << reason << "\n";
@@ -249,7 +302,9 @@ int main(int argc, char** argv) {
   int rc = 0;
   try {
     for (const Layout& layout : {Layout{"camera-and-skills", false, 0}, Layout{"three-hosts", true, 0},
-                                  Layout{"three-hosts-look-ahead", true, 100}}) runLayout(layout, cycles, dir);
+                                  Layout{"three-hosts-look-ahead", true, 100}}) {
+      if (only.empty() || only == layout.name) runLayout(layout, cycles, dir);
+    }
   } catch (const std::exception& e) {
     std::cerr << "fv_bench_cross_host: " << e.what() << " (logs in " << dir.string() << ")\n";
     rc = 1;

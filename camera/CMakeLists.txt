@@ -16,6 +16,7 @@ add_library(fv_camera
   scene_texture.cpp
   scene_truth.cpp
   stereo_order.cpp
+  thread_priority.cpp
   synthetic_scene.cpp
   synthetic_source.cpp
 )

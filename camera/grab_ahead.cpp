@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "camera/thread_priority.hpp"
+
 namespace fv {
 
 GrabAhead::GrabAhead(StereoSource& source, FrameStore& store, std::chrono::milliseconds maxAge)
@@ -9,7 +11,10 @@ GrabAhead::GrabAhead(StereoSource& source, FrameStore& store, std::chrono::milli
   if (maxAge.count() < 0 || maxAge > kMaxAge)
     throw InvalidInput("a look-ahead pair may be 1 to " + std::to_string(kMaxAge.count()) +
                        " ms old (0: no look-ahead), got " + std::to_string(maxAge.count()) + " ms");
-  if (maxAge_.count() > 0) loop_ = std::thread([this] { lookAheadLoop(); });
+  if (maxAge_.count() > 0) loop_ = std::thread([this] {
+      runThisThreadAheadOfNeed();  // the caller's cycle comes first
+      lookAheadLoop();
+    });
 }
 
 GrabAhead::~GrabAhead() {

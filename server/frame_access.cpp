@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "camera/raw16.hpp"
+#include "camera/thread_priority.hpp"
 
 #include "server/idl_conversions.hpp"
 #include "skills/rect_text.hpp"
@@ -155,6 +156,7 @@ void RemoteFrames::follow(const V::FrameRef& from) {
 
 void RemoteFrames::followLoop(V::AcquireStereo_var source, std::string store, unsigned long long after) {
   constexpr CORBA::ULong kWaitMs = 200;  // how soon stop() and the idle check are seen
+  runThisThreadAheadOfNeed();  // a skill answering now comes before the next pair
   try {
     while (!stopping_ && Clock::now().time_since_epoch().count() - lastAsked_.load() <
                              std::chrono::duration_cast<Clock::duration>(kIdle).count()) {

@@ -56,6 +56,7 @@ add_dependencies(test_distributed_skills friend-vision)
 fv_test(test_frame_following)
 add_dependencies(test_frame_following friend-vision)
 fv_test(test_grab_ahead)
+fv_test(test_thread_priority)
 
 # The World Model (worldmodel/): store, query, faults, migration, concurrency.
 fv_test(test_worldmodel_store)

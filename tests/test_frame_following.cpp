@@ -8,9 +8,11 @@
 #include <cstring>
 #include <thread>
 
+#include "camera/thread_priority.hpp"
 #include "served_skills.hpp"
 #include "server/frame_access.hpp"
 #include "server/orb_runtime.hpp"
+#include "thread_nice.hpp"
 
 namespace fv {
 namespace {
@@ -91,7 +93,10 @@ TEST_F(FrameFollowing, TheNextPairIsDecodedHereBeforeItIsAskedFor) {
   // Following goes on: the pair after it arrives too.
   next.id = second->frame.id + 1;
   EXPECT_TRUE(arrives(frames, next));
+  // On a thread below the skills that answer now (camera/thread_priority.hpp).
+  EXPECT_EQ(test::threadsAtNice(kAheadOfNeedNice), 1);
   frames.stop();
+  EXPECT_EQ(test::threadsAtNice(kAheadOfNeedNice), 0);
 }
 
 TEST_F(FrameFollowing, FollowingEndsWhenNoSkillAsksAndStartsAgainWhenOneDoes) {

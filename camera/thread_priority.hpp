@@ -1,0 +1,21 @@
+#pragma once
+// Work done ahead of need (the camera's look-ahead grab, a skills host's
+// fetch and decode of the next pair) shares the CPU with the cycle that
+// needs its answer now. On a host with few cores the two contend, and the
+// one that can wait should lose: its thread runs at a lower priority
+// (a higher nice value, Linux keeps one per thread). A thread that waits
+// for such work gives up its core, so the work still runs at once when it
+// is the thing waited for.
+namespace fv {
+
+/// The nice value work done ahead of need runs at (0 is the default, 19
+/// the lowest priority): CFS gives such a thread about a tenth of a core
+/// that a default thread also wants, and all of an idle one.
+constexpr int kAheadOfNeedNice = 10;
+
+/// Lowers the calling thread's priority to kAheadOfNeedNice. Lowering needs
+/// no privilege; should the system refuse, the thread runs on as it was:
+/// only speed, never a result, depends on it. Returns whether it took.
+bool runThisThreadAheadOfNeed();
+
+}  // namespace fv

@@ -1,0 +1,30 @@
+#pragma once
+// The nice value of each thread of this process, as the kernel reports it
+// (/proc/self/task/<tid>/stat, field 19): what the tests of work done
+// ahead of need (camera/thread_priority.hpp) check.
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace fv::test {
+
+/// How many threads of this process run at `nice` now.
+inline int threadsAtNice(int nice) {
+  int count = 0;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
+    std::ifstream in(task.path() / "stat");
+    std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::size_t afterName = stat.rfind(')');  // the name may hold spaces
+    if (afterName == std::string::npos) continue;   // the thread ended while read
+    std::istringstream fields(stat.substr(afterName + 2));
+    std::string field;
+    for (int k = 3; k < 19 && fields >> field; ++k) {
+    }
+    int value = 0;
+    if (fields >> value && value == nice) ++count;
+  }
+  return count;
+}
+
+}  // namespace fv::test
