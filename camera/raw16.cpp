@@ -129,26 +129,34 @@ BayerMethod parseBayerMethod(const std::string& name) {
 
 std::string toString(BayerMethod method) { return kMethods[static_cast<std::size_t>(method)]; }
 
-StereoPair decodeRaw16Stereo(const cv::Mat& raw, const Raw16Decoding& decoding) {
+Raw16Mosaics::Raw16Mosaics(const cv::Mat& raw, const Raw16Decoding& decoding) : decoding_(decoding) {
   requireImage(raw, "RAW16 frame", {CV_8UC2, CV_16UC1});
   if (decoding.tile != BayerTile::Mono) requireEvenSize(raw.cols, raw.rows, "RAW16 frame");
   const cv::Mat src = raw.isContinuous() ? raw : raw.clone();
   const int w = src.cols, h = src.rows;
   // W x 2H bytes: the first sensor's image on top of the second's. Note 2*H:
   // libdc1394 counts the deinterlaced height, not the frame's.
-  cv::Mat both(2 * h, w, CV_8UC1);
+  both_.create(2 * h, w, CV_8UC1);
   // dc1394_deinterlace_stereo only reads its source; the API just lacks const.
-  dc1394_deinterlace_stereo(const_cast<std::uint8_t*>(src.ptr<std::uint8_t>()), both.data,
+  dc1394_deinterlace_stereo(const_cast<std::uint8_t*>(src.ptr<std::uint8_t>()), both_.data,
                             static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(2 * h));
+}
+
+cv::Mat Raw16Mosaics::demosaic(int sensor) const {
   // Each sensor is demosaiced on its own so the seam between the two halves
-  // does not bleed colour from one camera into the other; the second on a
-  // thread of its own (the halves share nothing: the same bytes either way),
-  // since the cycle waits for both (9.6 ms -> 5.1 ms on two cores).
-  auto secondHalf = std::async(std::launch::async, [&] { return demosaic(both.ptr<std::uint8_t>(h), w, h, decoding); });
-  cv::Mat first = demosaic(both.ptr<std::uint8_t>(0), w, h, decoding);
-  cv::Mat second = secondHalf.get();
-  if (decoding.firstIsLeft) return {first, second};
-  return {second, first};
+  // does not bleed colour from one camera into the other.
+  const int h = both_.rows / 2;
+  return fv::demosaic(both_.ptr<std::uint8_t>(sensor * h), both_.cols, h, decoding_);
+}
+
+StereoPair decodeRaw16Stereo(const cv::Mat& raw, const Raw16Decoding& decoding) {
+  const Raw16Mosaics mosaics(raw, decoding);
+  // The right on a thread of its own (the halves share nothing: the same
+  // bytes either way), since the cycle waits for both (9.6 ms -> 5.1 ms on
+  // two cores).
+  auto right = std::async(std::launch::async, [&] { return mosaics.right(); });
+  cv::Mat left = mosaics.left();
+  return {left, right.get()};
 }
 
 cv::Mat encodeRaw16Stereo(const cv::Mat& left, const cv::Mat& right, BayerTile tile,

@@ -59,6 +59,23 @@ struct StereoPair {
 /// Throws InvalidInput for a wrong type or an odd size.
 StereoPair decodeRaw16Stereo(const cv::Mat& raw, const Raw16Decoding& decoding);
 
+/// The same decode one image at a time: the frame is split into its two
+/// sensors' mosaics at construction (the checks of decodeRaw16Stereo), and
+/// each image is demosaiced when asked for. A host that needs the left
+/// image first (the ROI, the segmentation) need not wait for the right one
+/// (server/frame_access.hpp). The pixels are those of decodeRaw16Stereo.
+class Raw16Mosaics {
+ public:
+  Raw16Mosaics(const cv::Mat& raw, const Raw16Decoding& decoding);
+  cv::Mat left() const { return demosaic(decoding_.firstIsLeft ? 0 : 1); }
+  cv::Mat right() const { return demosaic(decoding_.firstIsLeft ? 1 : 0); }
+
+ private:
+  cv::Mat demosaic(int sensor) const;  ///< 0: the first (even-byte) one
+  cv::Mat both_;  ///< W x 2H: the first sensor's mosaic on top of the second's
+  Raw16Decoding decoding_;
+};
+
 /// The inverse, for tests and simulators: mosaics each BGR image with `tile`
 /// (or takes its grey level for Mono) and interleaves the two into one
 /// CV_8UC2 RAW16 frame laid out as `decoding` reads it. Both images must be

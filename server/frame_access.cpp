@@ -1,6 +1,7 @@
 #include "server/frame_access.hpp"
 
 #include <cstring>
+#include <optional>
 
 #include <opencv2/imgproc.hpp>
 
@@ -62,7 +63,7 @@ V::RawStereoFrame toIdl(const RawStereo& raw) {
   return out;
 }
 
-StereoFrame decodeRawFrame(const V::RawStereoFrame& raw) {
+Raw16Mosaics mosaicsOfRawFrame(const V::RawStereoFrame& raw) {
   const unsigned long w = raw.width, h = raw.height;
   if (w == 0 || h == 0 || w > wireLimits().maxImageSide || h > wireLimits().maxImageSide)
     throw InvalidInput("a raw frame of " + std::to_string(w) + "x" + std::to_string(h) + ": expected 1.." +
@@ -74,20 +75,24 @@ StereoFrame decodeRawFrame(const V::RawStereoFrame& raw) {
                                static_cast<bool>(raw.firstIsLeft)};
   const cv::Mat bytes(static_cast<int>(h), static_cast<int>(w), CV_8UC2,
                       const_cast<CORBA::Octet*>(raw.data.get_buffer()));
-  StereoPair pair = decodeRaw16Stereo(bytes, decoding);
-  StereoFrame out;
-  out.left = std::move(pair.left);
-  out.right = std::move(pair.right);
-  return out;
+  return Raw16Mosaics(bytes, decoding);  // holds a copy: the wire's buffer may go
 }
 
 namespace {
 std::string keyOf(const V::FrameRef& ref) { return std::string(ref.store.in()) + "#" + std::to_string(ref.id); }
+
+/// The pair with only `left` decoded yet.
+std::shared_ptr<const StereoFrame> leftOnly(const cv::Mat& left) {
+  auto frame = std::make_shared<StereoFrame>();
+  frame->left = left;
+  return frame;
+}
 }  // namespace
 
-std::shared_ptr<const StereoFrame> RemoteFrames::pair(const V::FrameRef& ref) {
+std::shared_ptr<const StereoFrame> RemoteFrames::pair(const V::FrameRef& ref, V::ImageSide side) {
   lastAsked_ = Clock::now().time_since_epoch().count();
-  std::shared_ptr<const StereoFrame> frame = fetched(ref).get();
+  const Entry entry = fetched(ref);
+  std::shared_ptr<const StereoFrame> frame = (side == V::LEFT ? entry.left : entry.whole).get();
   if (frame) follow(ref);
   return frame;
 }
@@ -97,9 +102,9 @@ bool RemoteFrames::holds(const V::FrameRef& ref) {
   std::lock_guard<std::mutex> lock(mutex_);
   for (const Entry& e : entries_)
     if (e.key == key) {
-      if (e.frame.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return false;
+      if (e.whole.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return false;
       try {
-        return e.frame.get() != nullptr;
+        return e.whole.get() != nullptr;
       } catch (...) {
         return false;  // a failed fetch, about to be forgotten
       }
@@ -107,33 +112,49 @@ bool RemoteFrames::holds(const V::FrameRef& ref) {
   return false;
 }
 
-RemoteFrames::Pending RemoteFrames::fetched(const V::FrameRef& ref) {
+RemoteFrames::Entry RemoteFrames::fetched(const V::FrameRef& ref) {
   const std::string key = keyOf(ref);
-  std::promise<std::shared_ptr<const StereoFrame>> promise;
-  const Pending pending = promise.get_future().share();
+  using Promise = std::promise<std::shared_ptr<const StereoFrame>>;
+  Promise left, whole;
+  const Entry entry{key, left.get_future().share(), whole.get_future().share()};
   {
     std::lock_guard<std::mutex> lock(mutex_);
     for (const Entry& e : entries_)
-      if (e.key == key) return e.frame;  // held, or on its way: wait for that one only
-    entries_.push_back({key, pending});
+      if (e.key == key) return e;  // held, or on its way: wait for that one only
+    entries_.push_back(entry);
     while (entries_.size() > capacity_) entries_.pop_front();
   }
   // Outside the lock: a skill asking for a pair already here is not held up
-  // by the fetch of the next one.
+  // by the fetch of the next one. The left image is published as soon as it
+  // is decoded: the ROI and the segmentation need it alone, and the right
+  // one is decoded while they run (only the features need it).
+  bool leftSet = false;
   try {
-    std::shared_ptr<const StereoFrame> frame;
+    std::optional<Raw16Mosaics> mosaics;
     try {
       V::RawStereoFrame_var raw = ref.source->rawPair(ref);
-      frame = std::make_shared<const StereoFrame>(decodeRawFrame(raw.in()));
+      mosaics.emplace(mosaicsOfRawFrame(raw.in()));
     } catch (const V::NotFound&) {
       // No raw frame at its holder: regions, then (remembered for this pair).
     }
-    promise.set_value(std::move(frame));
+    if (!mosaics) {
+      left.set_value(nullptr);
+      leftSet = true;
+      whole.set_value(nullptr);
+      return entry;
+    }
+    auto frame = std::make_shared<StereoFrame>();
+    frame->left = mosaics->left();
+    left.set_value(leftOnly(frame->left));
+    leftSet = true;
+    frame->right = mosaics->right();
+    whole.set_value(std::move(frame));
   } catch (...) {
-    promise.set_exception(std::current_exception());
+    if (!leftSet) left.set_exception(std::current_exception());
+    whole.set_exception(std::current_exception());
     forget(key);  // not remembered: the next asker tries again
   }
-  return pending;
+  return entry;
 }
 
 void RemoteFrames::forget(const std::string& key) {
@@ -164,7 +185,7 @@ void RemoteFrames::followLoop(V::AcquireStereo_var source, std::string store, un
       if (!source->awaitNewer(after, kWaitMs, next.out())) continue;
       after = next->id;
       if (store != next->store.in()) break;  // the holder restarted: its pairs are another ring's
-      fetched(next.in()).get();
+      fetched(next.in()).whole.get();
     }
   } catch (const CORBA::Exception&) {
     // The holder is gone or restarted: the next pair asked for follows anew.
@@ -200,7 +221,7 @@ HeldPixels FrameAccess::fetchRegion(const V::HeldRegion& held, const char* what)
     // The whole pair as its raw frame, once for every skill of this process;
     // else only the region.
     if (remote_)
-      if (std::shared_ptr<const StereoFrame> pair = remote_->pair(held.frame))
+      if (std::shared_ptr<const StereoFrame> pair = remote_->pair(held.frame, held.side))
         return cutRegion(std::move(pair), held.side, region, held.format);
     std::shared_ptr<V::Image> pixels(held.frame.source->pixels(held.frame, held.side, held.region, held.format));
     const cv::Mat image = toMat(*pixels, what);

@@ -16,6 +16,7 @@
 #include <opencv2/core.hpp>
 
 #include "camera/frame_store.hpp"
+#include "camera/raw16.hpp"
 #include "idl/friend_vision.hh"
 
 namespace fv::corba {
@@ -31,10 +32,11 @@ struct HeldPixels {
 HeldPixels heldRegion(const FrameStore& store, std::uint64_t handle, ::FRIEND::Vision::ImageSide side,
                       const cv::Rect& region, ::FRIEND::Vision::PixelFormat format);
 
-/// The raw frame of `frame` for the wire, and its decode from the wire
-/// (every size checked first; InvalidInput naming what is wrong).
+/// The raw frame of `frame` for the wire, and its two sensors' mosaics from
+/// the wire, each decoded when asked for (every size checked first;
+/// InvalidInput naming what is wrong).
 ::FRIEND::Vision::RawStereoFrame toIdl(const RawStereo& raw);
-StereoFrame decodeRawFrame(const ::FRIEND::Vision::RawStereoFrame& raw);
+Raw16Mosaics mosaicsOfRawFrame(const ::FRIEND::Vision::RawStereoFrame& raw);
 
 /// Pairs another process holds, fetched whole as their raw frame, once,
 /// and decoded here for every skill of this process: the three skills of a
@@ -56,26 +58,30 @@ class RemoteFrames {
 
   static constexpr std::chrono::milliseconds kIdle{5000};
 
-  /// The decoded pair `ref` names, or null when its holder has no raw
-  /// frame (the caller fetches regions instead). FrameGone as pixels().
-  std::shared_ptr<const StereoFrame> pair(const ::FRIEND::Vision::FrameRef& ref);
-  /// Whether the pair `ref` names is decoded here already.
+  /// The pair `ref` names, with at least its `side` decoded (the left
+  /// image comes first: the right one may still be on its way), or null
+  /// when its holder has no raw frame (the caller fetches regions
+  /// instead). FrameGone as pixels().
+  std::shared_ptr<const StereoFrame> pair(const ::FRIEND::Vision::FrameRef& ref, ::FRIEND::Vision::ImageSide side);
+  /// Whether the pair `ref` names is decoded here already, both images.
   bool holds(const ::FRIEND::Vision::FrameRef& ref);
   /// Ends the following; called before the ORB goes.
   void stop();
 
  private:
-  /// A pair held here or on its way: null when its holder has no raw frame.
+  /// A pair held here or on its way: null when its holder has no raw
+  /// frame. `left` is ready once the left image is decoded (the frame then
+  /// has no right one), `whole` once both are.
   using Pending = std::shared_future<std::shared_ptr<const StereoFrame>>;
   struct Entry {
     std::string key;
-    Pending frame;
+    Pending left, whole;
   };
   using Clock = std::chrono::steady_clock;
 
   /// The entry of `ref`, fetched now if there is none (errors in it, and
   /// not remembered).
-  Pending fetched(const ::FRIEND::Vision::FrameRef& ref);
+  Entry fetched(const ::FRIEND::Vision::FrameRef& ref);
   void forget(const std::string& key);
   void follow(const ::FRIEND::Vision::FrameRef& from);
   void followLoop(::FRIEND::Vision::AcquireStereo_var source, std::string store, unsigned long long after);

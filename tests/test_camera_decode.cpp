@@ -138,6 +138,24 @@ TEST(CameraDecode, EvenBytesAreTheFirstImage) {
   EXPECT_EQ(asRight.right.at<cv::Vec3b>(0, 1), cv::Vec3b(11, 11, 11));
 }
 
+TEST(CameraDecode, OneImageAtATimeGivesThePairsPixels) {
+  // A host that decodes the left image first (server/frame_access.hpp)
+  // must see the pixels of the pair decoded whole, on each side.
+  const fv::StereoPair pair = aloePair();
+  for (const bool firstIsLeft : {false, true}) {
+    SCOPED_TRACE(firstIsLeft ? "first is left" : "first is right");
+    const fv::Raw16Decoding d{fv::BayerTile::BGGR, fv::BayerMethod::HqLinear, firstIsLeft};
+    const cv::Mat raw = fv::encodeRaw16Stereo(pair.left, pair.right, d.tile, d.firstIsLeft);
+    const fv::Raw16Mosaics mosaics(raw, d);
+    const fv::StereoPair whole = fv::decodeRaw16Stereo(raw, d);
+    const cv::Mat left = mosaics.left(), right = mosaics.right();
+    EXPECT_EQ(cv::norm(left, whole.left, cv::NORM_INF), 0.0);
+    EXPECT_EQ(cv::norm(right, whole.right, cv::NORM_INF), 0.0);
+    EXPECT_GT(psnrInside(left, pair.left), psnrInside(left, pair.right) + 3);  // the left camera's
+  }
+  EXPECT_THROW(fv::Raw16Mosaics(cv::Mat(3, 4, CV_8UC2), {}), fv::InvalidInput);  // odd: no whole tiles
+}
+
 TEST(CameraDecode, MonoRoundTripIsExact) {
   const fv::StereoPair pair{readSample("left01.jpg"), readSample("right01.jpg")};
   const cv::Mat raw = fv::encodeRaw16Stereo(pair.left, pair.right, fv::BayerTile::Mono, false);

@@ -77,7 +77,7 @@ TEST_F(FrameFollowing, TheNextPairIsDecodedHereBeforeItIsAskedFor) {
   V::AcquireStereo_var acquire = acquireStereo();
   corba::RemoteFrames frames;
   V::FrameInfo_var first = acquire->acquire();
-  ASSERT_NE(frames.pair(first->frame), nullptr);  // a raw pair: fetched, and now followed
+  ASSERT_NE(frames.pair(first->frame, V::LEFT), nullptr);  // a raw pair: fetched, and now followed
   V::FrameRef next = first->frame;
   next.id = first->frame.id + 1;  // the look-ahead pair nobody here asked for
   EXPECT_TRUE(arrives(frames, next));
@@ -85,11 +85,17 @@ TEST_F(FrameFollowing, TheNextPairIsDecodedHereBeforeItIsAskedFor) {
   // gives for it.
   V::FrameInfo_var second = acquire->acquire();
   ASSERT_EQ(second->frame.id, next.id);
-  const std::shared_ptr<const StereoFrame> here = frames.pair(second->frame);
+  const std::shared_ptr<const StereoFrame> here = frames.pair(second->frame, V::LEFT);
   V::Image_var there = acquire->pixels(second->frame, V::LEFT, {0, 0, 64, 48}, V::BGR8);
   ASSERT_EQ(there->data.length(), 64u * 48 * 3);
   const cv::Mat region = here->left(cv::Rect(0, 0, 64, 48)).clone();
   EXPECT_EQ(std::memcmp(region.data, there->data.get_buffer(), there->data.length()), 0);
+  // The right image too (decoded after the left one, which is published first).
+  const std::shared_ptr<const StereoFrame> both = frames.pair(second->frame, V::RIGHT);
+  V::Image_var thereRight = acquire->pixels(second->frame, V::RIGHT, {100, 200, 64, 48}, V::BGR8);
+  const cv::Mat rightRegion = both->right(cv::Rect(100, 200, 64, 48)).clone();
+  ASSERT_EQ(thereRight->data.length(), rightRegion.total() * 3);
+  EXPECT_EQ(std::memcmp(rightRegion.data, thereRight->data.get_buffer(), thereRight->data.length()), 0);
   // Following goes on: the pair after it arrives too.
   next.id = second->frame.id + 1;
   EXPECT_TRUE(arrives(frames, next));
@@ -103,7 +109,7 @@ TEST_F(FrameFollowing, FollowingEndsWhenNoSkillAsksAndStartsAgainWhenOneDoes) {
   V::AcquireStereo_var acquire = acquireStereo();
   corba::RemoteFrames frames;
   V::FrameInfo_var first = acquire->acquire();
-  ASSERT_NE(frames.pair(first->frame), nullptr);
+  ASSERT_NE(frames.pair(first->frame, V::LEFT), nullptr);
   V::FrameRef next = first->frame;
   next.id = first->frame.id + 1;
   ASSERT_TRUE(arrives(frames, next));
@@ -113,7 +119,7 @@ TEST_F(FrameFollowing, FollowingEndsWhenNoSkillAsksAndStartsAgainWhenOneDoes) {
   after.id = second->frame.id + 1;
   std::this_thread::sleep_for(500ms);
   EXPECT_FALSE(frames.holds(after));
-  ASSERT_NE(frames.pair(second->frame), nullptr);  // asked again: followed again
+  ASSERT_NE(frames.pair(second->frame, V::LEFT), nullptr);  // asked again: followed again
   EXPECT_TRUE(arrives(frames, after));
   frames.stop();
 }

@@ -310,7 +310,9 @@ TEST(OneSystem, SkillsOnAnotherHostFollowingALookingAheadCameraAnswerAsWithout) 
     EXPECT_EQ(a.objectClass, b.objectClass);
     EXPECT_EQ(a.area, b.area);
     ASSERT_EQ(a.metric.has_value(), b.metric.has_value());
-    if (a.metric) EXPECT_EQ(a.metric->height, b.metric->height);
+    if (a.metric) {
+      EXPECT_EQ(a.metric->height, b.metric->height);
+    }
   }
 }
 
@@ -322,15 +324,15 @@ TEST(OneSystem, ARawFrameFromTheWireIsCheckedBeforeItIsDecoded) {
   raw.method = "hqlinear";
   raw.firstIsLeft = false;
   raw.data.length(100);
-  EXPECT_THROW_WITH(corba::decodeRawFrame(raw), InvalidInput,
+  EXPECT_THROW_WITH(corba::mosaicsOfRawFrame(raw), InvalidInput,
                     "a raw frame of 1024x768 has 1572864 bytes, this one 100");
   raw.width = 100000;
-  EXPECT_THROW_WITH(corba::decodeRawFrame(raw), InvalidInput, "a raw frame of 100000x768: expected 1..8192 a side");
+  EXPECT_THROW_WITH(corba::mosaicsOfRawFrame(raw), InvalidInput, "a raw frame of 100000x768: expected 1..8192 a side");
   raw.width = 10;
   raw.height = 5;
   raw.data.length(100);
   raw.tile = "XYZW";
-  EXPECT_THROW(corba::decodeRawFrame(raw), InvalidInput);
+  EXPECT_THROW(corba::mosaicsOfRawFrame(raw), InvalidInput);
 }
 
 // ---- the catalogue and the default serve ----
