@@ -4,6 +4,7 @@
 #include <array>
 #include <cctype>
 #include <cstdio>
+#include <cstring>
 #include <future>
 
 #include <dc1394/conversions.h>
@@ -77,7 +78,10 @@ cv::Mat demosaic(const std::uint8_t* samples, int width, int height, const Raw16
     return bgr;
   }
   const bool half = d.method == BayerMethod::Downsample;
-  cv::Mat rgb(half ? height / 2 : height, half ? width / 2 : width, CV_8UC3);
+  // Zeroed: libdc1394's EdgeSense reads pixels of its output it has not
+  // written (row H-4 for RGGB and BGGR), and a fresh buffer's old contents
+  // would leak into the image.
+  cv::Mat rgb = cv::Mat::zeros(half ? height / 2 : height, half ? width / 2 : width, CV_8UC3);
   const dc1394error_t err = dc1394_bayer_decoding_8bit(
       samples, rgb.data, static_cast<std::uint32_t>(width), static_cast<std::uint32_t>(height),
       toDc1394(d.tile), toDc1394(d.method));
@@ -129,34 +133,58 @@ BayerMethod parseBayerMethod(const std::string& name) {
 
 std::string toString(BayerMethod method) { return kMethods[static_cast<std::size_t>(method)]; }
 
-Raw16Mosaics::Raw16Mosaics(const cv::Mat& raw, const Raw16Decoding& decoding) : decoding_(decoding) {
-  requireImage(raw, "RAW16 frame", {CV_8UC2, CV_16UC1});
-  if (decoding.tile != BayerTile::Mono) requireEvenSize(raw.cols, raw.rows, "RAW16 frame");
-  const cv::Mat src = raw.isContinuous() ? raw : raw.clone();
-  const int w = src.cols, h = src.rows;
-  // W x 2H bytes: the first sensor's image on top of the second's. Note 2*H:
-  // libdc1394 counts the deinterlaced height, not the frame's.
-  both_.create(2 * h, w, CV_8UC1);
-  // dc1394_deinterlace_stereo only reads its source; the API just lacks const.
-  dc1394_deinterlace_stereo(const_cast<std::uint8_t*>(src.ptr<std::uint8_t>()), both_.data,
-                            static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(2 * h));
+Raw16Bands::Raw16Bands(int width, int height, const Raw16Decoding& decoding) : decoding_(decoding) {
+  if (width <= 0 || height <= 0)
+    throw InvalidInput("RAW16 frame: expected a non-empty size, got " + std::to_string(width) + "x" + std::to_string(height));
+  if (decoding.tile != BayerTile::Mono) requireEvenSize(width, height, "RAW16 frame");
+  raw_.create(height, width, CV_8UC2);
+  const bool half = decoding.method == BayerMethod::Downsample && decoding.tile != BayerTile::Mono;
+  for (cv::Mat& image : image_) image.create(half ? height / 2 : height, half ? width / 2 : width, CV_8UC3);
 }
 
-cv::Mat Raw16Mosaics::demosaic(int sensor) const {
-  // Each sensor is demosaiced on its own so the seam between the two halves
-  // does not bleed colour from one camera into the other.
-  const int h = both_.rows / 2;
-  return fv::demosaic(both_.ptr<std::uint8_t>(sensor * h), both_.cols, h, decoding_);
+void Raw16Bands::add(const cv::Mat& rows) {
+  requireImage(rows, "RAW16 rows", {CV_8UC2, CV_16UC1});
+  if (rows.cols != raw_.cols)
+    throw InvalidInput("RAW16 rows: expected " + std::to_string(raw_.cols) + " pixels a row, got " +
+                       std::to_string(rows.cols));
+  if (rows.rows > raw_.rows - arrived_)
+    throw InvalidInput("RAW16 rows: " + std::to_string(rows.rows) + " more rows after " + std::to_string(arrived_) +
+                       " of a " + std::to_string(raw_.rows) + "-row frame");
+  // A 16-bit pixel is its two bytes in the camera's order: the same memory.
+  for (int y = 0; y < rows.rows; ++y) std::memcpy(raw_.ptr(arrived_ + y), rows.ptr(y), raw_.cols * 2);
+  arrived_ += rows.rows;
+}
+
+void Raw16Bands::decodeArrived(Side side) {
+  const int sensor = index(side);
+  const int height = raw_.rows, from = decoded_[sensor];
+  // Rows up to `to` have all their context here; even, so that each band
+  // starts on the tile's first row.
+  const int to = complete() ? height : std::max(from, (arrived_ - kContextRows) & ~1);
+  if (to <= from) return;
+  const int first = std::max(0, from - kContextRows), last = std::min(height, to + kContextRows);
+  // Deinterlace the band: this sensor's byte of each pixel (what
+  // dc1394_deinterlace_stereo does for the whole frame).
+  cv::Mat samples(last - first, raw_.cols, CV_8UC1);
+  cv::extractChannel(raw_.rowRange(first, last), samples, sensor);
+  const cv::Mat band = demosaic(samples.ptr<std::uint8_t>(), raw_.cols, last - first, decoding_);
+  const int scale = image_[sensor].rows == height ? 1 : 2;  // Downsample halves the rows
+  band.rowRange((from - first) / scale, (to - first) / scale).copyTo(image_[sensor].rowRange(from / scale, to / scale));
+  decoded_[sensor] = to;
 }
 
 StereoPair decodeRaw16Stereo(const cv::Mat& raw, const Raw16Decoding& decoding) {
-  const Raw16Mosaics mosaics(raw, decoding);
-  // The right on a thread of its own (the halves share nothing: the same
-  // bytes either way), since the cycle waits for both (9.6 ms -> 5.1 ms on
-  // two cores).
-  auto right = std::async(std::launch::async, [&] { return mosaics.right(); });
-  cv::Mat left = mosaics.left();
-  return {left, right.get()};
+  requireImage(raw, "RAW16 frame", {CV_8UC2, CV_16UC1});
+  Raw16Bands bands(raw.cols, raw.rows, decoding);
+  bands.add(raw);  // the whole frame: one band, no seams
+  // Each sensor is demosaiced on its own so the seam between the two does
+  // not bleed colour from one camera into the other; the right on a thread
+  // of its own (they share nothing), since the cycle waits for both
+  // (9.6 ms -> 5.1 ms on two cores).
+  auto right = std::async(std::launch::async, [&] { bands.decodeArrived(Raw16Bands::Side::Right); });
+  bands.decodeArrived(Raw16Bands::Side::Left);
+  right.get();
+  return {bands.image(Raw16Bands::Side::Left), bands.image(Raw16Bands::Side::Right)};
 }
 
 cv::Mat encodeRaw16Stereo(const cv::Mat& left, const cv::Mat& right, BayerTile tile,

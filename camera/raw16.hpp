@@ -59,21 +59,48 @@ struct StereoPair {
 /// Throws InvalidInput for a wrong type or an odd size.
 StereoPair decodeRaw16Stereo(const cv::Mat& raw, const Raw16Decoding& decoding);
 
-/// The same decode one image at a time: the frame is split into its two
-/// sensors' mosaics at construction (the checks of decodeRaw16Stereo), and
-/// each image is demosaiced when asked for. A host that needs the left
-/// image first (the ROI, the segmentation) need not wait for the right one
-/// (server/frame_access.hpp). The pixels are those of decodeRaw16Stereo.
-class Raw16Mosaics {
+/// The same decode for a frame that arrives in bands of rows (over a slow
+/// link: server/frame_access.hpp fetches it so), each sensor's image
+/// demosaiced as far as the rows have come, while the rest is on its way.
+/// The pixels are those of decodeRaw16Stereo: the demosaicing of a row
+/// needs the rows around it, so the last kContextRows rows that have come
+/// wait for the next band, and each band is demosaiced with kContextRows
+/// rows of context on either side (`CameraDecode.BandsGiveTheWholeFramesPixels`
+/// checks every method and tile).
+///
+/// One thread adds; each side may be decoded on a thread of its own, but
+/// not while rows are being added.
+class Raw16Bands {
  public:
-  Raw16Mosaics(const cv::Mat& raw, const Raw16Decoding& decoding);
-  cv::Mat left() const { return demosaic(decoding_.firstIsLeft ? 0 : 1); }
-  cv::Mat right() const { return demosaic(decoding_.firstIsLeft ? 1 : 0); }
+  enum class Side { Left, Right };
+  static constexpr int kContextRows = 8;
+
+  /// A `width` x `height` frame (even sizes for a colour tile; InvalidInput else).
+  Raw16Bands(int width, int height, const Raw16Decoding& decoding);
+  /// The frame's next rows (CV_8UC2 or CV_16UC1, `width` wide, bytes in
+  /// the camera's order), after those added before. InvalidInput for
+  /// another width or type, or rows past the frame's end.
+  void add(const cv::Mat& rows);
+  int rowsArrived() const { return arrived_; }
+  int width() const { return raw_.cols; }
+  int height() const { return raw_.rows; }
+  const Raw16Decoding& decoding() const { return decoding_; }
+  bool complete() const { return arrived_ == raw_.rows; }
+  /// Demosaics the rows of `side` whose context has come; every row once
+  /// the frame is complete.
+  void decodeArrived(Side side);
+  /// The BGR image of `side` (W/2 x H/2 for BayerMethod::Downsample), in
+  /// full once complete() and decodeArrived(side) have been.
+  const cv::Mat& image(Side side) const { return image_[index(side)]; }
 
  private:
-  cv::Mat demosaic(int sensor) const;  ///< 0: the first (even-byte) one
-  cv::Mat both_;  ///< W x 2H: the first sensor's mosaic on top of the second's
+  int index(Side side) const { return (side == Side::Left) == decoding_.firstIsLeft ? 0 : 1; }
+
   Raw16Decoding decoding_;
+  cv::Mat raw_;  ///< the frame so far, CV_8UC2
+  int arrived_ = 0;
+  cv::Mat image_[2];  ///< by sensor: 0 the first (even-byte) one
+  int decoded_[2] = {0, 0};  ///< frame rows decoded, by sensor
 };
 
 /// The inverse, for tests and simulators: mosaics each BGR image with `tile`

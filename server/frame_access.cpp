@@ -1,7 +1,7 @@
 #include "server/frame_access.hpp"
 
 #include <cstring>
-#include <optional>
+#include <functional>
 
 #include <opencv2/imgproc.hpp>
 
@@ -49,33 +49,53 @@ HeldPixels heldRegion(const FrameStore& store, std::uint64_t handle, V::ImageSid
   return cutRegion(store.get(handle), side, region, format);
 }
 
-V::RawStereoFrame toIdl(const RawStereo& raw) {
+V::RawStereoFrame toIdl(const RawStereo& raw, int firstRow, int rows) {
   V::RawStereoFrame out;
   out.width = raw.bytes.cols;
-  out.height = raw.bytes.rows;
+  out.height = rows;
+  out.firstRow = firstRow;
+  out.frameHeight = raw.bytes.rows;
   out.tile = raw.tile.c_str();
   out.method = raw.method.c_str();
   out.firstIsLeft = raw.firstIsLeft;
   const std::size_t rowBytes = raw.bytes.cols * raw.bytes.elemSize();
-  out.data.length(static_cast<CORBA::ULong>(rowBytes * raw.bytes.rows));
-  for (int y = 0; y < raw.bytes.rows; ++y)
-    std::memcpy(out.data.get_buffer() + y * rowBytes, raw.bytes.ptr(y), rowBytes);
+  out.data.length(static_cast<CORBA::ULong>(rowBytes * rows));
+  for (int y = 0; y < rows; ++y)
+    std::memcpy(out.data.get_buffer() + y * rowBytes, raw.bytes.ptr(firstRow + y), rowBytes);
   return out;
 }
 
-Raw16Mosaics mosaicsOfRawFrame(const V::RawStereoFrame& raw) {
-  const unsigned long w = raw.width, h = raw.height;
+namespace {
+std::string sizeText(unsigned long w, unsigned long h) { return std::to_string(w) + "x" + std::to_string(h); }
+}  // namespace
+
+Raw16Bands rawBandsFor(const V::RawStereoFrame& first) {
+  const unsigned long w = first.width, h = first.frameHeight;
   if (w == 0 || h == 0 || w > wireLimits().maxImageSide || h > wireLimits().maxImageSide)
-    throw InvalidInput("a raw frame of " + std::to_string(w) + "x" + std::to_string(h) + ": expected 1.." +
-                       std::to_string(wireLimits().maxImageSide) + " a side");
-  if (raw.data.length() != 2ull * w * h)
-    throw InvalidInput("a raw frame of " + std::to_string(w) + "x" + std::to_string(h) + " has " +
-                       std::to_string(2ull * w * h) + " bytes, this one " + std::to_string(raw.data.length()));
-  const Raw16Decoding decoding{parseBayerTile(raw.tile.in()), parseBayerMethod(raw.method.in()),
-                               static_cast<bool>(raw.firstIsLeft)};
-  const cv::Mat bytes(static_cast<int>(h), static_cast<int>(w), CV_8UC2,
-                      const_cast<CORBA::Octet*>(raw.data.get_buffer()));
-  return Raw16Mosaics(bytes, decoding);  // holds a copy: the wire's buffer may go
+    throw InvalidInput("a raw frame of " + sizeText(w, h) + ": expected 1.." + std::to_string(wireLimits().maxImageSide) +
+                       " a side");
+  const Raw16Decoding decoding{parseBayerTile(first.tile.in()), parseBayerMethod(first.method.in()),
+                               static_cast<bool>(first.firstIsLeft)};
+  return Raw16Bands(static_cast<int>(w), static_cast<int>(h), decoding);
+}
+
+void addRawBand(Raw16Bands& bands, const V::RawStereoFrame& band) {
+  const unsigned long w = band.width, h = band.height, frameH = band.frameHeight;
+  const std::string what = "a raw band of " + sizeText(w, h) + " from row " + std::to_string(band.firstRow);
+  if (w != static_cast<unsigned long>(bands.width()) || frameH != static_cast<unsigned long>(bands.height()))
+    throw InvalidInput(what + " of a " + sizeText(w, frameH) + " frame: expected one of the " +
+                       sizeText(bands.width(), bands.height()) + " frame begun");
+  if (band.firstRow != static_cast<unsigned long>(bands.rowsArrived()) || h == 0 || h > frameH - band.firstRow)
+    throw InvalidInput(what + ": expected rows from " + std::to_string(bands.rowsArrived()) + " within the frame's " +
+                       std::to_string(frameH));
+  if (band.data.length() != 2ull * w * h)
+    throw InvalidInput(what + " has " + std::to_string(band.data.length()) + " bytes, expected " +
+                       std::to_string(2ull * w * h));
+  if (parseBayerTile(band.tile.in()) != bands.decoding().tile ||
+      parseBayerMethod(band.method.in()) != bands.decoding().method ||
+      static_cast<bool>(band.firstIsLeft) != bands.decoding().firstIsLeft)
+    throw InvalidInput(what + ": its tile, method or sensor order differs from the frame's first band");
+  bands.add(cv::Mat(static_cast<int>(h), static_cast<int>(w), CV_8UC2, const_cast<CORBA::Octet*>(band.data.get_buffer())));
 }
 
 namespace {
@@ -125,29 +145,15 @@ RemoteFrames::Entry RemoteFrames::fetched(const V::FrameRef& ref) {
     while (entries_.size() > capacity_) entries_.pop_front();
   }
   // Outside the lock: a skill asking for a pair already here is not held up
-  // by the fetch of the next one. The left image is published as soon as it
-  // is decoded: the ROI and the segmentation need it alone, and the right
-  // one is decoded while they run (only the features need it).
+  // by the fetch of the next one.
   bool leftSet = false;
   try {
-    std::optional<Raw16Mosaics> mosaics;
-    try {
-      V::RawStereoFrame_var raw = ref.source->rawPair(ref);
-      mosaics.emplace(mosaicsOfRawFrame(raw.in()));
-    } catch (const V::NotFound&) {
-      // No raw frame at its holder: regions, then (remembered for this pair).
-    }
-    if (!mosaics) {
-      left.set_value(nullptr);
+    std::shared_ptr<const StereoFrame> frame = fetchDecoded(ref, [&](const cv::Mat& leftImage) {
+      left.set_value(leftOnly(leftImage));
       leftSet = true;
-      whole.set_value(nullptr);
-      return entry;
-    }
-    auto frame = std::make_shared<StereoFrame>();
-    frame->left = mosaics->left();
-    left.set_value(leftOnly(frame->left));
+    });
+    if (!leftSet) left.set_value(nullptr);  // no raw frame: regions, then (remembered for this pair)
     leftSet = true;
-    frame->right = mosaics->right();
     whole.set_value(std::move(frame));
   } catch (...) {
     if (!leftSet) left.set_exception(std::current_exception());
@@ -155,6 +161,42 @@ RemoteFrames::Entry RemoteFrames::fetched(const V::FrameRef& ref) {
     forget(key);  // not remembered: the next asker tries again
   }
   return entry;
+}
+
+std::shared_ptr<const StereoFrame> RemoteFrames::fetchDecoded(const V::FrameRef& ref,
+                                                              const std::function<void(const cv::Mat&)>& leftDone) {
+  using Band = std::unique_ptr<V::RawStereoFrame>;
+  const auto fetchRows = [&ref](CORBA::ULong first) { return Band(ref.source->rawRows(ref, first, kBandRows)); };
+  Band band;
+  try {
+    band = fetchRows(0);
+  } catch (const V::NotFound&) {
+    return nullptr;  // no raw frame at its holder
+  }
+  using Side = Raw16Bands::Side;
+  Raw16Bands bands = rawBandsFor(*band);
+  for (;;) {
+    addRawBand(bands, *band);
+    // The next band crosses the wire while this one is demosaiced; once
+    // the frame is whole its left image is handed out before the right one
+    // is done (DefineROI and segment need the left one alone).
+    std::future<Band> next;
+    if (!bands.complete()) next = std::async(std::launch::async, fetchRows, static_cast<CORBA::ULong>(bands.rowsArrived()));
+    bands.decodeArrived(Side::Left);
+    if (bands.complete()) leftDone(bands.image(Side::Left));
+    bands.decodeArrived(Side::Right);
+    if (bands.complete()) break;
+    try {
+      band = next.get();
+    } catch (const V::NotFound&) {
+      throw FrameGone("frame " + std::to_string(ref.id) + " of " + ref.store.in() + ": its holder gave raw rows up to " +
+                      std::to_string(bands.rowsArrived()) + ", then none");
+    }
+  }
+  auto frame = std::make_shared<StereoFrame>();
+  frame->left = bands.image(Side::Left);
+  frame->right = bands.image(Side::Right);
+  return frame;
 }
 
 void RemoteFrames::forget(const std::string& key) {

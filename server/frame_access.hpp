@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <deque>
+#include <functional>
 #include <future>
 #include <memory>
 #include <mutex>
@@ -32,16 +33,20 @@ struct HeldPixels {
 HeldPixels heldRegion(const FrameStore& store, std::uint64_t handle, ::FRIEND::Vision::ImageSide side,
                       const cv::Rect& region, ::FRIEND::Vision::PixelFormat format);
 
-/// The raw frame of `frame` for the wire, and its two sensors' mosaics from
-/// the wire, each decoded when asked for (every size checked first;
-/// InvalidInput naming what is wrong).
-::FRIEND::Vision::RawStereoFrame toIdl(const RawStereo& raw);
-Raw16Mosaics mosaicsOfRawFrame(const ::FRIEND::Vision::RawStereoFrame& raw);
+/// Rows [firstRow, firstRow + rows) of a raw frame for the wire.
+::FRIEND::Vision::RawStereoFrame toIdl(const RawStereo& raw, int firstRow, int rows);
+/// A raw frame from the wire, band by band, every size checked before a
+/// byte is read (InvalidInput naming what is wrong): the frame's size and
+/// decoding from its first band, then each band's rows where they belong.
+Raw16Bands rawBandsFor(const ::FRIEND::Vision::RawStereoFrame& first);
+void addRawBand(Raw16Bands& bands, const ::FRIEND::Vision::RawStereoFrame& band);
 
 /// Pairs another process holds, fetched whole as their raw frame, once,
 /// and decoded here for every skill of this process: the three skills of a
 /// cycle on a host without the camera move one raw pair (1.5 MB), not three
-/// regions of BGR (3.2 MB). The last `capacity` pairs are kept.
+/// regions of BGR (3.2 MB). The last `capacity` pairs are kept. A frame is
+/// fetched in bands of kBandRows rows (AcquireStereo.rawRows), each
+/// demosaiced while the next crosses the wire.
 ///
 /// Once a pair has come from a holder, this follows its ring: each pair
 /// that enters it (AcquireStereo.awaitNewer) is fetched and decoded at
@@ -57,6 +62,7 @@ class RemoteFrames {
   RemoteFrames& operator=(const RemoteFrames&) = delete;
 
   static constexpr std::chrono::milliseconds kIdle{5000};
+  static constexpr unsigned long kBandRows = 192;  ///< a quarter of a Bumblebee2 frame
 
   /// The pair `ref` names, with at least its `side` decoded (the left
   /// image comes first: the right one may still be on its way), or null
@@ -82,6 +88,10 @@ class RemoteFrames {
   /// The entry of `ref`, fetched now if there is none (errors in it, and
   /// not remembered).
   Entry fetched(const ::FRIEND::Vision::FrameRef& ref);
+  /// The pair fetched band by band and decoded, `leftDone` told of the
+  /// left image first; null when its holder has no raw frame.
+  static std::shared_ptr<const StereoFrame> fetchDecoded(const ::FRIEND::Vision::FrameRef& ref,
+                                                         const std::function<void(const cv::Mat&)>& leftDone);
   void forget(const std::string& key);
   void follow(const ::FRIEND::Vision::FrameRef& from);
   void followLoop(::FRIEND::Vision::AcquireStereo_var source, std::string store, unsigned long long after);

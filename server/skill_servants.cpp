@@ -178,12 +178,30 @@ V::Image* AcquireStereoServant::pixels(const V::FrameRef& frame, V::ImageSide si
 
 V::RawStereoFrame* AcquireStereoServant::rawPair(const V::FrameRef& frame) {
   return core_.run(SkillCore::kFrameGone | SkillCore::kNotFound, [&] {
-    const std::shared_ptr<const StereoFrame> pair = held(frame);
-    if (!pair->raw)
-      throw NotFound("frame " + std::to_string(frame.id) + " has no raw frame: " + source_->description() +
-                     " gives decoded pairs only");
-    return new V::RawStereoFrame(toIdl(*pair->raw));
+    const std::shared_ptr<const RawStereo> raw = heldRaw(frame);
+    return new V::RawStereoFrame(toIdl(*raw, 0, raw->bytes.rows));
   });
+}
+
+V::RawStereoFrame* AcquireStereoServant::rawRows(const V::FrameRef& frame, CORBA::ULong firstRow,
+                                                 CORBA::ULong rowCount) {
+  return core_.run(SkillCore::kFrameGone | SkillCore::kNotFound | SkillCore::kInvalidArgument, [&] {
+    const std::shared_ptr<const RawStereo> raw = heldRaw(frame);
+    const CORBA::ULong rows = static_cast<CORBA::ULong>(raw->bytes.rows);
+    if (rowCount == 0 || firstRow >= rows)
+      throw InvalidInput("raw rows from " + std::to_string(firstRow) + ", " + std::to_string(rowCount) +
+                         " of them: expected at least one row of the frame's 0.." + std::to_string(rows - 1));
+    return new V::RawStereoFrame(
+        toIdl(*raw, static_cast<int>(firstRow), static_cast<int>(std::min(rowCount, rows - firstRow))));
+  });
+}
+
+std::shared_ptr<const RawStereo> AcquireStereoServant::heldRaw(const V::FrameRef& frame) const {
+  const std::shared_ptr<const StereoFrame> pair = held(frame);
+  if (!pair->raw)
+    throw NotFound("frame " + std::to_string(frame.id) + " has no raw frame: " + source_->description() +
+                   " gives decoded pairs only");
+  return pair->raw;  // kept while it is copied, should the pair leave the ring meanwhile
 }
 
 CORBA::Boolean AcquireStereoServant::awaitNewer(CORBA::ULongLong after, CORBA::ULong waitMs, V::FrameRef_out frame) {

@@ -126,6 +126,8 @@ class AcquireStereoServant : public POA_FRIEND::Vision::AcquireStereo {
   ::FRIEND::Vision::Image* pixels(const ::FRIEND::Vision::FrameRef& frame, ::FRIEND::Vision::ImageSide side,
                                   const ::FRIEND::Vision::Rect& region, ::FRIEND::Vision::PixelFormat format) override;
   ::FRIEND::Vision::RawStereoFrame* rawPair(const ::FRIEND::Vision::FrameRef& frame) override;
+  ::FRIEND::Vision::RawStereoFrame* rawRows(const ::FRIEND::Vision::FrameRef& frame, CORBA::ULong firstRow,
+                                            CORBA::ULong rowCount) override;
   CORBA::Boolean awaitNewer(CORBA::ULongLong after, CORBA::ULong waitMs,
                             ::FRIEND::Vision::FrameRef_out frame) override;
   char* sourceDescription() override;
@@ -148,6 +150,8 @@ class AcquireStereoServant : public POA_FRIEND::Vision::AcquireStereo {
 
   /// The held pair `frame` names: FrameGone for another ring's handle.
   std::shared_ptr<const StereoFrame> held(const ::FRIEND::Vision::FrameRef& frame) const;
+  /// The raw frame of a held pair; NotFound when its source keeps none.
+  std::shared_ptr<const RawStereo> heldRaw(const ::FRIEND::Vision::FrameRef& frame) const;
 };
 
 /// Containers by their model image (the catalogue's models, built before

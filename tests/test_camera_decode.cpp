@@ -10,6 +10,7 @@
 #include "camera/stereo_order.hpp"
 #include "skills/data_paths.hpp"
 #include "skills/errors.hpp"
+#include "expect_throw_with.hpp"
 
 namespace {
 
@@ -138,22 +139,61 @@ TEST(CameraDecode, EvenBytesAreTheFirstImage) {
   EXPECT_EQ(asRight.right.at<cv::Vec3b>(0, 1), cv::Vec3b(11, 11, 11));
 }
 
-TEST(CameraDecode, OneImageAtATimeGivesThePairsPixels) {
-  // A host that decodes the left image first (server/frame_access.hpp)
-  // must see the pixels of the pair decoded whole, on each side.
-  const fv::StereoPair pair = aloePair();
-  for (const bool firstIsLeft : {false, true}) {
-    SCOPED_TRACE(firstIsLeft ? "first is left" : "first is right");
-    const fv::Raw16Decoding d{fv::BayerTile::BGGR, fv::BayerMethod::HqLinear, firstIsLeft};
-    const cv::Mat raw = fv::encodeRaw16Stereo(pair.left, pair.right, d.tile, d.firstIsLeft);
-    const fv::Raw16Mosaics mosaics(raw, d);
-    const fv::StereoPair whole = fv::decodeRaw16Stereo(raw, d);
-    const cv::Mat left = mosaics.left(), right = mosaics.right();
-    EXPECT_EQ(cv::norm(left, whole.left, cv::NORM_INF), 0.0);
-    EXPECT_EQ(cv::norm(right, whole.right, cv::NORM_INF), 0.0);
-    EXPECT_GT(psnrInside(left, pair.left), psnrInside(left, pair.right) + 3);  // the left camera's
+TEST(CameraDecode, BandsGiveTheWholeFramesPixels) {
+  // A host that decodes a frame as its rows arrive (server/frame_access.hpp)
+  // must see the pixels of the frame decoded whole: every method, every
+  // tile, bands of every kind of height, each side decoded after each band.
+  const cv::Rect crop(0, 0, 256, 192);
+  const fv::StereoPair pair{aloePair().left(crop).clone(), aloePair().right(crop).clone()};
+  using Side = fv::Raw16Bands::Side;
+  for (const char* tile : {"RGGB", "GBRG", "GRBG", "BGGR", "mono"}) {
+    for (const char* method : {"nearest", "simple", "bilinear", "hqlinear", "downsample", "edgesense", "vng", "ahd"}) {
+      const fv::Raw16Decoding d{fv::parseBayerTile(tile), fv::parseBayerMethod(method), true};
+      const cv::Mat raw = fv::encodeRaw16Stereo(pair.left, pair.right, d.tile, d.firstIsLeft);
+      const fv::StereoPair whole = fv::decodeRaw16Stereo(raw, d);
+      for (const int bandRows : {2, 7, 48, 100}) {
+        SCOPED_TRACE(std::string(tile) + " " + method + ", bands of " + std::to_string(bandRows) + " rows");
+        fv::Raw16Bands bands(raw.cols, raw.rows, d);
+        for (int y = 0; y < raw.rows; y += bandRows) {
+          bands.add(raw.rowRange(y, std::min(raw.rows, y + bandRows)));
+          bands.decodeArrived(Side::Left);
+          bands.decodeArrived(Side::Right);
+        }
+        ASSERT_TRUE(bands.complete());
+        EXPECT_EQ(cv::norm(bands.image(Side::Left), whole.left, cv::NORM_INF), 0.0);
+        EXPECT_EQ(cv::norm(bands.image(Side::Right), whole.right, cv::NORM_INF), 0.0);
+      }
+    }
   }
-  EXPECT_THROW(fv::Raw16Mosaics(cv::Mat(3, 4, CV_8UC2), {}), fv::InvalidInput);  // odd: no whole tiles
+}
+
+TEST(CameraDecode, EveryMethodGivesTheSamePixelsEachTime) {
+  // libdc1394's EdgeSense reads output pixels it has not written: decoded
+  // into memory that held something else, its row H-4 took that along.
+  const cv::Rect crop(0, 0, 256, 192);
+  const cv::Mat left = aloePair().left(crop).clone();
+  for (const char* method : {"nearest", "simple", "bilinear", "hqlinear", "downsample", "edgesense", "vng", "ahd"}) {
+    SCOPED_TRACE(method);
+    const fv::Raw16Decoding d{fv::BayerTile::BGGR, fv::parseBayerMethod(method), true};
+    const cv::Mat raw = fv::encodeRaw16Stereo(left, left, d.tile, d.firstIsLeft);
+    const fv::StereoPair first = fv::decodeRaw16Stereo(raw, d);
+    for (int k = 0; k < 8; ++k) cv::Mat(left.size(), CV_8UC3, cv::Scalar(31 * k, 255 - 17 * k, 99));  // freed: the heap holds them
+    const fv::StereoPair again = fv::decodeRaw16Stereo(raw, d);
+    EXPECT_EQ(cv::norm(first.left, again.left, cv::NORM_INF), 0.0);
+  }
+}
+
+TEST(CameraDecode, BandsThatDoNotFitTheFrameAreRefused) {
+  const fv::Raw16Decoding d{fv::BayerTile::BGGR, fv::BayerMethod::HqLinear, false};
+  EXPECT_THROW_WITH(fv::Raw16Bands(5, 4, d), fv::InvalidInput,
+                    "RAW16 frame: expected a non-empty even size (whole Bayer tiles), got 5x4");
+  fv::Raw16Bands bands(8, 4, d);
+  EXPECT_THROW_WITH(bands.add(cv::Mat(2, 6, CV_8UC2)), fv::InvalidInput, "RAW16 rows: expected 8 pixels a row, got 6");
+  bands.add(cv::Mat(3, 8, CV_8UC2, cv::Scalar(10, 20)));
+  EXPECT_THROW_WITH(bands.add(cv::Mat(2, 8, CV_8UC2)), fv::InvalidInput,
+                    "RAW16 rows: 2 more rows after 3 of a 4-row frame");
+  EXPECT_FALSE(bands.complete());
+  EXPECT_THROW(bands.add(cv::Mat(1, 8, CV_8UC3)), fv::InvalidInput);
 }
 
 TEST(CameraDecode, MonoRoundTripIsExact) {

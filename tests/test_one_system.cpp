@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <fstream>
 #include <memory>
 #include <regex>
@@ -23,6 +24,7 @@
 #include "camera/synthetic_scene.hpp"
 #include "cli_runner.hpp"
 #include "held_frames.hpp"
+#include "expect_throw_with.hpp"
 #include "served_skills.hpp"
 #include "client/local_processes.hpp"
 #include "server/idl_conversions.hpp"
@@ -39,14 +41,6 @@ namespace {
 
 namespace V = ::FRIEND::Vision;
 using namespace std::chrono_literals;
-
-#define EXPECT_THROW_WITH(statement, type, message) \
-  try {                                               \
-    statement;                                        \
-    ADD_FAILURE() << "expected " #type;               \
-  } catch (const type& e) {                           \
-    EXPECT_STREQ(e.what(), message);                  \
-  }
 
 std::string testName() { return testing::UnitTest::GetInstance()->current_test_info()->name(); }
 
@@ -319,20 +313,67 @@ TEST(OneSystem, SkillsOnAnotherHostFollowingALookingAheadCameraAnswerAsWithout) 
 TEST(OneSystem, ARawFrameFromTheWireIsCheckedBeforeItIsDecoded) {
   V::RawStereoFrame raw;
   raw.width = 1024;
-  raw.height = 768;
+  raw.height = 192;
+  raw.firstRow = 0;
+  raw.frameHeight = 768;
   raw.tile = "BGGR";
   raw.method = "hqlinear";
   raw.firstIsLeft = false;
   raw.data.length(100);
-  EXPECT_THROW_WITH(corba::mosaicsOfRawFrame(raw), InvalidInput,
-                    "a raw frame of 1024x768 has 1572864 bytes, this one 100");
+  Raw16Bands bands = corba::rawBandsFor(raw);
+  EXPECT_EQ(bands.height(), 768);
+  EXPECT_THROW_WITH(corba::addRawBand(bands, raw), InvalidInput,
+                    "a raw band of 1024x192 from row 0 has 100 bytes, expected 393216");
+  raw.data.length(2 * 1024 * 192);
+  raw.firstRow = 192;  // not the rows that come next
+  EXPECT_THROW_WITH(corba::addRawBand(bands, raw), InvalidInput,
+                    "a raw band of 1024x192 from row 192: expected rows from 0 within the frame's 768");
+  raw.firstRow = 0;
+  raw.width = 512;
+  raw.data.length(2 * 512 * 192);
+  EXPECT_THROW_WITH(corba::addRawBand(bands, raw), InvalidInput,
+                    "a raw band of 512x192 from row 0 of a 512x768 frame: expected one of the 1024x768 frame begun");
+  raw.width = 1024;
+  raw.data.length(2 * 1024 * 192);
+  raw.method = "vng";
+  EXPECT_THROW_WITH(corba::addRawBand(bands, raw), InvalidInput,
+                    "a raw band of 1024x192 from row 0: its tile, method or sensor order differs from the frame's first band");
+  EXPECT_EQ(bands.rowsArrived(), 0);  // nothing taken from a band refused
+  raw.method = "hqlinear";
+  corba::addRawBand(bands, raw);
+  EXPECT_EQ(bands.rowsArrived(), 192);
   raw.width = 100000;
-  EXPECT_THROW_WITH(corba::mosaicsOfRawFrame(raw), InvalidInput, "a raw frame of 100000x768: expected 1..8192 a side");
+  EXPECT_THROW_WITH(corba::rawBandsFor(raw), InvalidInput, "a raw frame of 100000x768: expected 1..8192 a side");
   raw.width = 10;
-  raw.height = 5;
-  raw.data.length(100);
+  raw.frameHeight = 5;
   raw.tile = "XYZW";
-  EXPECT_THROW(corba::mosaicsOfRawFrame(raw), InvalidInput);
+  EXPECT_THROW(corba::rawBandsFor(raw), InvalidInput);
+}
+
+TEST(OneSystem, RawRowsAreTheRawPairsRowsAndRowsPastItsEndAreRefused) {
+  ServedSkills camera({"--skills", "AcquireStereo", "--source", "synthetic:fridge:neutral:raw"});
+  ASSERT_TRUE(camera.ready());
+  V::AcquireStereo_var acquire = camera.resolve<V::AcquireStereo>("AcquireStereo");
+  V::FrameInfo_var frame = acquire->acquire();
+  V::RawStereoFrame_var whole = acquire->rawPair(frame->frame);
+  EXPECT_EQ(whole->firstRow, 0u);
+  EXPECT_EQ(whole->height, 768u);
+  EXPECT_EQ(whole->frameHeight, 768u);
+  V::RawStereoFrame_var last = acquire->rawRows(frame->frame, 700, 192);  // fewer at the frame's end
+  EXPECT_EQ(last->firstRow, 700u);
+  EXPECT_EQ(last->height, 68u);
+  EXPECT_EQ(last->frameHeight, 768u);
+  ASSERT_EQ(last->data.length(), 2u * 1024 * 68);
+  EXPECT_EQ(std::memcmp(last->data.get_buffer(), whole->data.get_buffer() + 2 * 1024 * 700, last->data.length()), 0);
+  for (const auto& [first, count] : {std::pair<CORBA::ULong, CORBA::ULong>{768, 1}, {0, 0}}) {
+    try {
+      acquire->rawRows(frame->frame, first, count);
+      ADD_FAILURE() << "expected InvalidArgument";
+    } catch (const V::InvalidArgument& e) {
+      EXPECT_EQ(std::string(e.reason.in()), "raw rows from " + std::to_string(first) + ", " + std::to_string(count) +
+                                                " of them: expected at least one row of the frame's 0..767");
+    }
+  }
 }
 
 // ---- the catalogue and the default serve ----
