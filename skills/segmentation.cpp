@@ -206,11 +206,50 @@ cv::Mat coreOf(const cv::Mat& codes, const HueInterval& interval) {
   return core;
 }
 
+/// Rule 1b: a cliff drops at least this share of the interval's pixels
+/// from one increment to the next (a population of one hue leaving it).
+constexpr double kCliffDrop = 0.5;
+
+/// Rule 1b, the foot of a cliff: increments that are a minimum of I on one
+/// side only, because the other side falls off a cliff of n into another
+/// population's basin. Where a small population's hues come within one
+/// interval width of a large one's, every interval holding the small one's
+/// floor also holds the large one's edge, so I falls on toward the large
+/// one and the small one's basin has no wall there: under gamma 1.6 the
+/// orange candies of smarties.png (hues 1-6, red's at 0) lose their own
+/// minimum [3,23] of gamma 1.0, and [1,21], holding them alone, is the
+/// lowest I on its side (0.338, then 0.370 at [2,22]) while [0,20] holds
+/// the red candies too (n 12154 against 3812). A foot is a candidate only
+/// when it would pass rules 1 and 2 as it stands (good I, a core of the
+/// noise size): a cliff into a tail of scattered hues is the slope of
+/// nothing. Circular sweeps only (robust mode).
+std::vector<int> cliffFeet(const Characteristic& ch, const std::vector<int>& minima,
+                           const SegmentationOptions& options) {
+  const int n = static_cast<int>(ch.size());
+  auto fellFrom = [&](int from, int to) {
+    return static_cast<double>(ch[to].segmented) <= kCliffDrop * static_cast<double>(ch[from].segmented);
+  };
+  auto above = [&](int i, int than) { return ch[i].measured() && ch[i].uncertainty > ch[than].uncertainty; };
+  std::vector<int> feet;
+  for (int i = 0; i < n; ++i) {
+    const CharacteristicSample& s = ch[i];
+    if (!s.measured() || s.uncertainty > options.maxUncertainty || s.surrounded < options.blobs.minArea ||
+        std::binary_search(minima.begin(), minima.end(), i))
+      continue;
+    const int before = (i + n - 1) % n, after = (i + 1) % n;
+    if ((fellFrom(before, i) && above(after, i)) || (fellFrom(after, i) && above(before, i))) feet.push_back(i);
+  }
+  return feet;
+}
+
 std::vector<Candidate> acceptMinima(const cv::Mat& codes, const std::vector<std::int64_t>& histogram,
                                     const SegmentationOptions& options, Segmentation& result) {
   const double coreNeeded = options.blobs.noiseFraction * static_cast<double>(largestGoodCore(result, options));
+  std::vector<int> looked = result.minima;
+  const std::vector<int> feet = cliffFeet(result.characteristic, result.minima, options);
+  looked.insert(looked.end(), feet.begin(), feet.end());
   std::vector<int> order;
-  for (int m : result.minima) {
+  for (int m : looked) {
     const CharacteristicSample& s = result.characteristic[m];
     if (options.seed && std::abs(circularHueDistance(options.seed->lo, m)) > options.seedRadius)
       result.rejected.push_back({m, s.interval, "outside the search around the seed " + toString(*options.seed)});
@@ -301,17 +340,61 @@ int otsuCut(const std::vector<std::int64_t>& histogram, const HueInterval& a, co
   return (a.lo + std::max(cut, 1)) % kHueLevels;  // a keeps its first hue
 }
 
+/// Rule 4's cut beside a population of one hue between two neighbours: the
+/// steepest cliff of n (rule 1b's, one step of the sweep at least halving
+/// or doubling it) on the way from a's increment to b's is that hue leaving
+/// (a drop at step j -> j + 1: hue j) or entering (a rise: hue j + width +
+/// 1). When the hue next to it, toward the other side, holds at most
+/// `tailShare` of its pixels (it has no spread of its own there), the other
+/// side's hues begin right next to it, as far as the shared hues allow.
+/// Returns the hue where b's owned hues begin, or -1 (no such population:
+/// otsuCut decides).
+///
+/// Otsu's criterion weighs both sides alike, and beside one hue it cuts
+/// halfway between the means: smarties.png's red candies are (R, 0, 0), hue
+/// 0 under any gamma, and its cut at 3 under gamma 1.3 gave red the orange
+/// candies' hues 1 and 2, most of one of them. A population with a spread
+/// is left to Otsu: the white wall of smarties.png under a warm lamp, with
+/// the colour cast left in, is hue 30 with 15 % of that at 29, and a cut at
+/// 29 there made the candies' fringes one region with the wall.
+int singleHueCut(const Characteristic& ch, const std::vector<std::int64_t>& histogram, const Candidate& a,
+                 const Candidate& b, int width, double tailShare) {
+  const int n = static_cast<int>(ch.size());
+  double steepest = 0;
+  int spike = -1, beside = -1;  // the population's hue, and its neighbour toward the other side
+  bool leaving = false;         // a drop: the population is a's
+  for (int j = a.sample.increment; j != b.sample.increment; j = (j + 1) % n) {
+    const std::int64_t here = ch[j].segmented, next = ch[(j + 1) % n].segmented;
+    const double ratio = static_cast<double>(std::max(here, next)) /
+                         static_cast<double>(std::max<std::int64_t>(std::min(here, next), 1));
+    if (ratio * kCliffDrop < 1.0 || ratio <= steepest) continue;
+    steepest = ratio;
+    leaving = here > next;
+    spike = leaving ? j : (j + width + 1) % kHueLevels;
+    beside = leaving ? (j + 1) % kHueLevels : (j + width) % kHueLevels;
+  }
+  if (spike < 0 || static_cast<double>(histogram[beside]) > tailShare * static_cast<double>(histogram[spike]))
+    return -1;
+  // Along the circle from a's first owned hue: b's may begin from its own
+  // first hue (never at a's first) up to the one after a's last.
+  const auto along = [&](int hue) { return (hue - a.owned.lo + kHueLevels) % kHueLevels; };
+  const int first = std::max(1, along(b.owned.lo)), last = along(a.owned.hi) + 1;
+  const int wanted = along(leaving ? beside : spike);
+  return (a.owned.lo + std::clamp(wanted, first, last)) % kHueLevels;
+}
+
 /// Rule 4, hues: neighbours on the circle whose intervals overlap split the
-/// shared hues at otsuCut. Returns, per hue, the index of the owning
-/// candidate or -1.
-std::vector<int> splitSharedHues(const std::vector<std::int64_t>& histogram,
-                                 std::vector<Candidate>& candidates) {
+/// shared hues beside a population of one hue (singleHueCut), else at
+/// otsuCut. Returns, per hue, the index of the owning candidate or -1.
+std::vector<int> splitSharedHues(const std::vector<std::int64_t>& histogram, const Characteristic& ch, int width,
+                                 double tailShare, std::vector<Candidate>& candidates) {
   const int count = static_cast<int>(candidates.size());
   for (int k = 0; count > 1 && k < count; ++k) {
     Candidate& a = candidates[k];
     Candidate& b = candidates[(k + 1) % count];
     if (!a.owned.contains(b.owned.lo) || a.owned == b.owned) continue;  // no shared hues
-    const int cut = otsuCut(histogram, a.owned, b.owned);
+    int cut = singleHueCut(ch, histogram, a, b, width, tailShare);
+    if (cut < 0) cut = otsuCut(histogram, a.owned, b.owned);
     a.owned.hi = (cut + kHueLevels - 1) % kHueLevels;
     b.owned.lo = cut;
   }
@@ -666,7 +749,7 @@ BlobFilter robustObjects(const cv::Mat& codes, const std::vector<std::int64_t>& 
   std::vector<Candidate> candidates = acceptMinima(codes, histogram, options, result);
   if (candidates.size() > 254) candidates.resize(254);  // owner codes are 8-bit
   groupHueNeighbours(candidates, options.width);
-  cv::Mat owner = ownerOfPixels(codes, splitSharedHues(histogram, candidates));
+  cv::Mat owner = ownerOfPixels(codes, splitSharedHues(histogram, result.characteristic, options.width, options.blobs.noiseFraction, candidates));
   const int count = static_cast<int>(candidates.size());
   std::vector<cv::Rect> boxes = ownerBoxes(owner, count);
   for (int k = 0; k < count; ++k)

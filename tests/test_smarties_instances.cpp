@@ -106,11 +106,9 @@ class SmartiesInstances : public test::SmartiesPhoto {
   }
 
   /// Segments the re-lit photo; checks the blob count and the colour groups
-  /// (every candy matched by a blob of the one object of its colour, no
-  /// object holding candies of two colours), except `merged` colours, which
-  /// are expected inside the object of `into`'s candies.
-  Score check(const Lighting& lighting, double threshold, const std::string& merged = "",
-              const std::string& into = "") {
+  /// (every candy matched by a blob of the one object of its colour, named
+  /// so, no object holding candies of two colours).
+  Score check(const Lighting& lighting, double threshold) {
     SCOPED_TRACE(lighting.name);
     const Segmentation seg = segment(test::relit(image, lighting.gain, lighting.gamma, lighting.red, lighting.blue), cv::Rect({0, 0}, image.size()));
     const std::vector<Instance> blobs = blobsOf(seg, image.size());
@@ -126,12 +124,10 @@ class SmartiesInstances : public test::SmartiesPhoto {
       EXPECT_GE(matches[c].iou, 0.5);
       if (matches[c].iou < 0.5) continue;  // no blob is this candy's
       const int object = blobs[matches[c].instance].object;
-      const std::string group = candies[c].colour == merged ? into : candies[c].colour;
-      if (candies[c].colour != merged) {
-        EXPECT_EQ(seg.objects[object].colour, candies[c].colour);
-      }
-      EXPECT_EQ(objectOfColour.emplace(group, object).first->second, object) << "two objects of one colour";
-      EXPECT_EQ(colourOfObject.emplace(object, group).first->second, group) << "one object of two colours";
+      const std::string& colour = candies[c].colour;
+      EXPECT_EQ(seg.objects[object].colour, colour);
+      EXPECT_EQ(objectOfColour.emplace(colour, object).first->second, object) << "two objects of one colour";
+      EXPECT_EQ(colourOfObject.emplace(object, colour).first->second, colour) << "one object of two colours";
     }
     const Score s = scoreOf(matches, threshold);
     std::printf("  %-9s blobs %2d  matched at IoU >= 0.9: %2d, >= 0.8: %2d of 14; mean IoU %.3f (of all 14 %.3f), worst %.3f  (",
@@ -156,11 +152,11 @@ TEST_F(SmartiesInstances, EveryCandyIsABlobOfTheObjectOfItsColour) {
 }
 
 TEST_F(SmartiesInstances, TheSameUnderTheIssuesLightings) {
+  // Under gamma 1.6 the orange candies (hues 1-6) lie next to the red ones
+  // (hue 0): robust rules 1b and 4's cut beside a population of one hue
+  // keep them their own object (docs/algorithm.md).
   for (const Lighting& l : kLightings) {
-    // Past gamma 1.3 the orange candies' hue falls onto red (docs/algorithm.md,
-    // known limits): they are blobs of the red object, each still its own.
-    const bool orangeIsRed = std::string(l.name) == "gamma1.6";
-    const Score s = check(l, 0.8, orangeIsRed ? "orange" : "", orangeIsRed ? "red" : "");
+    const Score s = check(l, 0.8);
     EXPECT_GE(s.matched, 13) << l.name;
   }
 }
