@@ -126,12 +126,25 @@ struct Candidate {
   CharacteristicSample sample;
   HueInterval owned;  // the hues this object alone claims (rule 4)
   int group = 0;      // candidates whose intervals overlap share a group
+  int cliffHue = -1;  // a foot's (rule 1b): the hue of the population its cliff is
 };
+
+/// Rule 1b: a cliff of the characteristic, one step of the sweep (from
+/// `from` to `to`) that at least halves or doubles the segmented pixels: a
+/// population of one hue leaves the interval or enters it.
+constexpr double kCliffDrop = 0.5;
+
+bool isCliff(const Characteristic& ch, int from, int to) {
+  const std::int64_t a = ch[from].segmented, b = ch[to].segmented;
+  return static_cast<double>(std::min(a, b)) <= kCliffDrop * static_cast<double>(std::max(a, b)) && std::max(a, b) > 0;
+}
 
 /// Rule 3b: the increment at the middle of the minimum's basin floor. A
 /// uniformly coloured object narrower than the interval gives a flat floor
 /// of I whose exact lowest sample is decided by noise; its middle is not.
-int floorMiddle(const Characteristic& ch, int minimum, double tolerance, bool circular) {
+/// A foot's floor (rule 1b) ends at its cliff: beyond it is another
+/// population, whose I may be as low.
+int floorMiddle(const Characteristic& ch, int minimum, double tolerance, bool circular, bool foot = false) {
   const int n = static_cast<int>(ch.size());
   // The floor ends where I rises past the tolerance, or falls below the
   // minimum: that is the slope into another object's basin.
@@ -141,9 +154,13 @@ int floorMiddle(const Characteristic& ch, int minimum, double tolerance, bool ci
   };
   auto step = [&](int i, int d) { return circular ? (i + d + n) % n : i + d; };
   auto inside = [&](int i) { return circular || (i >= 0 && i < n); };
+  auto extends = [&](int from, int d) {
+    const int to = step(from, d);
+    return inside(to) && onFloor(to) && !(foot && isCliff(ch, from, to));
+  };
   int left = 0, right = 0;
-  while (left < n / 2 && inside(step(minimum, -left - 1)) && onFloor(step(minimum, -left - 1))) ++left;
-  while (right < n / 2 && inside(step(minimum, right + 1)) && onFloor(step(minimum, right + 1))) ++right;
+  while (left < n / 2 && extends(step(minimum, -left), -1)) ++left;
+  while (right < n / 2 && extends(step(minimum, right), 1)) ++right;
   return step(minimum, (right - left) / 2);
 }
 
@@ -206,9 +223,6 @@ cv::Mat coreOf(const cv::Mat& codes, const HueInterval& interval) {
   return core;
 }
 
-/// Rule 1b: a cliff drops at least this share of the interval's pixels
-/// from one increment to the next (a population of one hue leaving it).
-constexpr double kCliffDrop = 0.5;
 
 /// Rule 1b, the foot of a cliff: increments that are a minimum of I on one
 /// side only, because the other side falls off a cliff of n into another
@@ -223,21 +237,27 @@ constexpr double kCliffDrop = 0.5;
 /// when it would pass rules 1 and 2 as it stands (good I, a core of the
 /// noise size): a cliff into a tail of scattered hues is the slope of
 /// nothing. Circular sweeps only (robust mode).
-std::vector<int> cliffFeet(const Characteristic& ch, const std::vector<int>& minima,
-                           const SegmentationOptions& options) {
+struct CliffFoot {
+  int increment = 0;
+  int cliffHue = 0;  // the hue that left (a drop before the foot) or enters (a rise after it)
+};
+
+std::vector<CliffFoot> cliffFeet(const Characteristic& ch, const std::vector<int>& minima, int width,
+                                 const SegmentationOptions& options) {
   const int n = static_cast<int>(ch.size());
-  auto fellFrom = [&](int from, int to) {
-    return static_cast<double>(ch[to].segmented) <= kCliffDrop * static_cast<double>(ch[from].segmented);
-  };
+  auto fellFrom = [&](int from, int to) { return ch[to].segmented < ch[from].segmented && isCliff(ch, from, to); };
   auto above = [&](int i, int than) { return ch[i].measured() && ch[i].uncertainty > ch[than].uncertainty; };
-  std::vector<int> feet;
+  std::vector<CliffFoot> feet;
   for (int i = 0; i < n; ++i) {
     const CharacteristicSample& s = ch[i];
     if (!s.measured() || s.uncertainty > options.maxUncertainty || s.surrounded < options.blobs.minArea ||
         std::binary_search(minima.begin(), minima.end(), i))
       continue;
     const int before = (i + n - 1) % n, after = (i + 1) % n;
-    if ((fellFrom(before, i) && above(after, i)) || (fellFrom(after, i) && above(before, i))) feet.push_back(i);
+    if (fellFrom(before, i) && above(after, i))
+      feet.push_back({i, before});
+    else if (fellFrom(after, i) && above(before, i))
+      feet.push_back({i, (i + width + 1) % kHueLevels});
   }
   return feet;
 }
@@ -246,8 +266,12 @@ std::vector<Candidate> acceptMinima(const cv::Mat& codes, const std::vector<std:
                                     const SegmentationOptions& options, Segmentation& result) {
   const double coreNeeded = options.blobs.noiseFraction * static_cast<double>(largestGoodCore(result, options));
   std::vector<int> looked = result.minima;
-  const std::vector<int> feet = cliffFeet(result.characteristic, result.minima, options);
-  looked.insert(looked.end(), feet.begin(), feet.end());
+  const std::vector<CliffFoot> feet = cliffFeet(result.characteristic, result.minima, options.width, options);
+  for (const CliffFoot& f : feet) looked.push_back(f.increment);
+  const auto cliffHueOf = [&](int m) {
+    const auto foot = std::find_if(feet.begin(), feet.end(), [&](const CliffFoot& f) { return f.increment == m; });
+    return foot == feet.end() ? -1 : foot->cliffHue;
+  };
   std::vector<int> order;
   for (int m : looked) {
     const CharacteristicSample& s = result.characteristic[m];
@@ -274,14 +298,21 @@ std::vector<Candidate> acceptMinima(const cv::Mat& codes, const std::vector<std:
     // handle's minimum [163,3] shares 43 % of its pixels by hue with the red
     // shelf edge's [174,14], which also holds the handle; but its core is
     // the handle alone, 18 % of theirs: two objects, which rule 4 parts.
+    // A foot and the interval that holds its cliff's hue are two
+    // populations, whatever they share: the foot is what is left of it
+    // without that hue, at most half (rule 1b).
+    const int cliffHue = cliffHueOf(m);
     const auto same = std::find_if(accepted.begin(), accepted.end(), [&](const Candidate& c) {
+      if ((cliffHue >= 0 && c.sample.interval.contains(cliffHue)) ||
+          (c.cliffHue >= 0 && s.interval.contains(c.cliffHue)))
+        return false;
       return overlapOf(histogram, c.sample.interval, s.interval) >= options.mergeOverlap &&
              intersectionOverUnion(coreOf(codes, c.sample.interval), coreOf(codes, s.interval)) >= options.mergeOverlap;
     });
     if (same == accepted.end()) {
       const CharacteristicSample& chosen =
-          result.characteristic[floorMiddle(result.characteristic, m, options.floorTolerance, true)];
-      accepted.push_back({chosen, chosen.interval});
+          result.characteristic[floorMiddle(result.characteristic, m, options.floorTolerance, true, cliffHue >= 0)];
+      accepted.push_back({chosen, chosen.interval, 0, cliffHue});
       continue;
     }
     result.rejected.push_back({m, s.interval, "duplicate of " + toString(same->sample.interval) + " (overlap " +
@@ -364,10 +395,11 @@ int singleHueCut(const Characteristic& ch, const std::vector<std::int64_t>& hist
   int spike = -1, beside = -1;  // the population's hue, and its neighbour toward the other side
   bool leaving = false;         // a drop: the population is a's
   for (int j = a.sample.increment; j != b.sample.increment; j = (j + 1) % n) {
+    if (!isCliff(ch, j, (j + 1) % n)) continue;
     const std::int64_t here = ch[j].segmented, next = ch[(j + 1) % n].segmented;
     const double ratio = static_cast<double>(std::max(here, next)) /
                          static_cast<double>(std::max<std::int64_t>(std::min(here, next), 1));
-    if (ratio * kCliffDrop < 1.0 || ratio <= steepest) continue;
+    if (ratio <= steepest) continue;
     steepest = ratio;
     leaving = here > next;
     spike = leaving ? j : (j + width + 1) % kHueLevels;

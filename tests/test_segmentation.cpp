@@ -220,6 +220,44 @@ TEST(Segmentation, AnObjectShadedAcrossAnIntervalEdgeStaysOne) {
   EXPECT_GT(seg.objects[0].area(), 0.95 * M_PI * 60 * 60);
 }
 
+/// Two red candies as a camera clips them, (R, 0, 0): hue 0, one hue
+/// whatever the light; and two orange ones, shaded so that their hues run
+/// 1..7 (G 10..60 beside R 240, B 0), as smarties.png's under gamma 1.6.
+/// Sensor noise on the channels the sensor did not clip.
+cv::Mat redBesideOrangeScene() {
+  cv::Mat bgr(220, 420, CV_8UC3, cv::Scalar(205, 210, 210));
+  cv::RNG rng(13);
+  const auto disc = [&](cv::Point centre, bool orange) {
+    for (int y = centre.y - 40; y <= centre.y + 40; ++y)
+      for (int x = centre.x - 40; x <= centre.x + 40; ++x) {
+        if ((x - centre.x) * (x - centre.x) + (y - centre.y) * (y - centre.y) > 40 * 40) continue;
+        const int green = orange ? 10 + (y - centre.y + 40) * 50 / 80 + rng.uniform(-2, 3) : 0;
+        bgr.at<cv::Vec3b>(y, x) = {0, cv::saturate_cast<uchar>(green), cv::saturate_cast<uchar>(235 + rng.uniform(-5, 6))};
+      }
+  };
+  disc({60, 60}, false);
+  disc({360, 160}, false);
+  disc({160, 150}, true);
+  disc({260, 60}, true);
+  return bgr;
+}
+
+TEST(Segmentation, AnObjectBesideARedOfOneHueIsItsOwn) {
+  // Rules 1b and 4: the orange discs' basin has no wall on red's side (I
+  // falls on into red's), and Otsu's cut would give red their lower hues.
+  const Segmentation seg = segmentScene(redBesideOrangeScene());
+  ASSERT_EQ(seg.objects.size(), 2u);
+  EXPECT_EQ(seg.objects[0].colour, "orange");
+  EXPECT_EQ(seg.objects[1].colour, "red");
+  const int disc = static_cast<int>(std::lround(M_PI * 40 * 40));
+  for (const SegmentedObject& o : seg.objects) {
+    SCOPED_TRACE(o.colour);
+    ASSERT_EQ(o.blobs.size(), 2u);
+    for (const Blob& b : o.blobs) EXPECT_NEAR(b.area, disc, 0.03 * disc);
+  }
+  EXPECT_EQ(seg.objects[0].blobs[0].bbox.y + seg.objects[0].blobs[1].bbox.y, 20 + 110);  // the orange discs' tops
+}
+
 TEST(Segmentation, ADarkAndALightObjectOfOneHueAreTwo) {
   // Rule 7: a dark and a light green bottle standing side by side, touching.
   cv::Mat bgr(200, 260, CV_8UC3, cv::Scalar(210, 210, 210));
