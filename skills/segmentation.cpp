@@ -101,6 +101,10 @@ std::string percent(double share) {
 // (docs/algorithm.md shows them on smarties.png):
 //  1. noise minima: a minimum with fewer surrounded pixels than a noise blob
 //     is a flicker of I in an almost empty tail, not an object;
+//  1b. the foot of a cliff: where a population of one hue leaves the
+//     interval (n at least halves in one step), a sample whose I rises on
+//     its other side is a minimum of its own basin, which lost its wall to
+//     the cliff (orange beside clipped red under gamma 1.6);
 //  2. poor quality: a minimum whose I says most segmented pixels are not
 //     surrounded (I > maxUncertainty) is a fringe of colour along the edges
 //     of other objects (highlights, anti-aliasing), not an object, unless
@@ -110,9 +114,9 @@ std::string percent(double share) {
 //     hue and by their unbroken regions in the image, are one object seen
 //     through a shifted interval; the lowest I wins;
 //  4. one pixel, one object: where the intervals of two objects overlap,
-//     the shared hues are split at the valley of the hue histogram, and each
-//     connected region of such hue neighbours goes whole to the object owning
-//     most of it. An object whose hues straddle an interval edge (a shaded
+//     the shared hues are split by Otsu's criterion (next to a population
+//     of one hue, right beside that hue), and each connected region of such
+//     hue neighbours goes whole to the object owning most of it. An object whose hues straddle an interval edge (a shaded
 //     blue candy, an orange candy with red shadows) stays one object;
 //  5. noise blobs below the noise size are dropped from features and mask;
 //  6. background: a segmentation covering most of the ROI, or spanning it
@@ -383,8 +387,8 @@ int otsuCut(const std::vector<std::int64_t>& histogram, const HueInterval& a, co
 ///
 /// Otsu's criterion weighs both sides alike, and beside one hue it cuts
 /// halfway between the means: smarties.png's red candies are (R, 0, 0), hue
-/// 0 under any gamma, and its cut at 3 under gamma 1.3 gave red the orange
-/// candies' hues 1 and 2, most of one of them. A population with a spread
+/// 0 under any gamma, and its cut at 4 under gamma 1.3 gave red the orange
+/// candies' hues up to 3, most of one of them. A population with a spread
 /// is left to Otsu: the white wall of smarties.png under a warm lamp, with
 /// the colour cast left in, is hue 30 with 15 % of that at 29, and a cut at
 /// 29 there made the candies' fringes one region with the wall.
