@@ -269,15 +269,13 @@ std::vector<CliffFoot> cliffFeet(const Characteristic& ch, const std::vector<int
 std::vector<Candidate> acceptMinima(const cv::Mat& codes, const std::vector<std::int64_t>& histogram,
                                     const SegmentationOptions& options, Segmentation& result) {
   const double coreNeeded = options.blobs.noiseFraction * static_cast<double>(largestGoodCore(result, options));
-  std::vector<int> looked = result.minima;
   const std::vector<CliffFoot> feet = cliffFeet(result.characteristic, result.minima, options.width, options);
-  for (const CliffFoot& f : feet) looked.push_back(f.increment);
   const auto cliffHueOf = [&](int m) {
     const auto foot = std::find_if(feet.begin(), feet.end(), [&](const CliffFoot& f) { return f.increment == m; });
     return foot == feet.end() ? -1 : foot->cliffHue;
   };
   std::vector<int> order;
-  for (int m : looked) {
+  const auto judge = [&](int m) {
     const CharacteristicSample& s = result.characteristic[m];
     if (options.seed && std::abs(circularHueDistance(options.seed->lo, m)) > options.seedRadius)
       result.rejected.push_back({m, s.interval, "outside the search around the seed " + toString(*options.seed)});
@@ -290,7 +288,9 @@ std::vector<Candidate> acceptMinima(const cv::Mat& codes, const std::vector<std:
                                                     " above " + std::to_string(options.maxUncertainty).substr(0, 4)});
     else
       order.push_back(m);
-  }
+  };
+  for (int m : result.minima) judge(m);
+  for (const CliffFoot& f : feet) judge(f.increment);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
     return result.characteristic[a].uncertainty < result.characteristic[b].uncertainty;
   });
