@@ -50,6 +50,43 @@ GreyPair greyPairOf(const cv::Mat& leftCrop, const cv::Rect& roi, const cv::Mat&
   return grey;
 }
 
+/// The object split off by rule 7 from `object`, or split from it: the
+/// other object of its interval, one of them named darkColourName of it.
+/// Null when the object is not half of a split.
+const SegmentedObject* splitPartner(const Segmentation& seg, const SegmentedObject& object) {
+  const std::string dark = darkColourName(object.interval);
+  for (const SegmentedObject& other : seg.objects)
+    if (&other != &object && other.interval == object.interval && (other.colour == dark) != (object.colour == dark))
+      return &other;
+  return nullptr;
+}
+
+/// Each object's mask in the right image (band coordinates): its
+/// interval's pixels, and for the two parts of a split interval (rule 7)
+/// each part's own, cut at the brightness that tells them apart in the
+/// left image: by hue alone the brown's right mask was the red one's too.
+std::vector<cv::Mat> rightMasksOf(const Segmentation& seg, const cv::Mat& leftCrop, const cv::Mat& rightBand,
+                                  const cv::Mat& rightCodes, const AchromaticLimits& rightLimits) {
+  std::vector<cv::Mat> masks(seg.objects.size());
+  for (std::size_t k = 0; k < seg.objects.size(); ++k) {
+    const SegmentedObject& o = seg.objects[k];
+    if (!masks[k].empty()) continue;  // the partner of one done already
+    const SegmentedObject* partner = splitPartner(seg, o);
+    if (!partner) {
+      masks[k] = thresholdHueCodes(rightCodes, o.interval);
+      continue;
+    }
+    const bool darker = o.colour == darkColourName(o.interval);
+    const SegmentedObject& dark = darker ? o : *partner;
+    const SegmentedObject& light = darker ? *partner : o;
+    const int cut = brightnessCut(brightnessLevels(leftCrop, seg.gains), dark.mask, light.mask);
+    const SplitMasks split = thresholdSplit(rightBand, rightCodes, o.interval, seg.width, rightLimits, seg.gains, cut);
+    masks[k] = darker ? split.darker : split.lighter;
+    masks[static_cast<std::size_t>(partner - seg.objects.data())] = darker ? split.lighter : split.darker;
+  }
+  return masks;
+}
+
 }  // namespace
 
 cv::Rect rightBandFor(const cv::Rect& roi) { return {0, roi.y, roi.br().x, roi.height}; }
@@ -127,13 +164,15 @@ std::vector<ObjectFeatures> stereoFeatures(const Segmentation& seg, const cv::Ma
   // interval only (the limits and gains are the segmentation's).
   const cv::Mat rightCodes = hueCodes(rightBand, rightLimits, seg.gains);
   const GreyPair grey = greyPairOf(leftCrop, seg.roi - origin, rightBand);
+  const std::vector<cv::Mat> rightMasks = rightMasksOf(seg, leftCrop, rightBand, rightCodes, rightLimits);
   std::vector<ObjectFeatures> out;
-  for (const SegmentedObject& o : seg.objects) {
+  for (std::size_t k = 0; k < seg.objects.size(); ++k) {
+    const SegmentedObject& o = seg.objects[k];
     ObjectFeatures f = planar(o);
     if (!o.blobs.empty()) {
       cv::Mat leftMask = cv::Mat::zeros(band.size(), CV_8UC1);
       o.mask.copyTo(leftMask(seg.roi - origin));
-      const cv::Mat rightMask = thresholdHueCodes(rightCodes, o.interval);
+      const cv::Mat& rightMask = rightMasks[k];
       std::vector<std::optional<MetricFeatures>> parts;
       std::vector<std::optional<double>> disparities;
       for (const Blob& blob : o.blobs) {

@@ -1002,12 +1002,30 @@ BrightnessLoop brightnessLoop(const SegmentedObject& object, const cv::Rect& box
                               const SplitContext& c, const SegmentationOptions& options) {
   BrightnessLoop loop;
   loop.pixels = object.mask(box) | ((c.codes(box) == kAchromatic) & thresholdCodes(darkCodes, object.interval));
-  cv::LUT(brightnessOf(c.crop(box), c.gains), brightnessScale(), loop.scaled);
+  loop.scaled = brightnessLevels(c.crop(box), c.gains);
   loop.levels = cv::Mat(loop.scaled.size(), CV_8UC1, cv::Scalar(kAchromatic));
   loop.scaled.copyTo(loop.levels, loop.pixels);
   const Characteristic ch = characteristicOnePass(loop.levels, SweepSpec{kBrightnessBand, false}, loop.histogram);
   loop.populations = brightnessPopulations(ch, options.maxUncertainty, options.blobs.noiseFraction, options.blobs.minArea);
   return loop;
+}
+
+/// The saturation limit alone: dark pixels keep their hue (rule 7).
+AchromaticLimits darkLimitsOf(AchromaticLimits limits) {
+  limits.minIntensity = 0;
+  return limits;
+}
+
+/// Rule 7's darker part: the dark, saturated pixels (`darkCodes`: hue codes
+/// with the saturation limit alone) within one interval width of
+/// `interval`'s hues and below `cut` (`levels`: brightnessLevels), in the
+/// regions that hold a pixel of `seeds`, and the holes they enclose: a
+/// dark candy's highlight is white, or too bright for the dark population
+/// (a lit candy's keeps its hue). Never `others`' pixels.
+cv::Mat darkPartOf(const cv::Mat& darkCodes, const cv::Mat& levels, const cv::Mat& seeds, const HueInterval& interval,
+                   int width, int cut, const cv::Mat& others) {
+  const cv::Mat darkAndSaturated = thresholdCodes(darkCodes, widened(interval, width)) & (levels < cut) & ~others;
+  return withHolesFilled(regionsHolding(darkAndSaturated, seeds), others);
 }
 
 /// Rule 7 on one object: the dark population split off as an object of its
@@ -1017,9 +1035,7 @@ BrightnessLoop brightnessLoop(const SegmentedObject& object, const cv::Rect& box
 std::optional<SegmentedObject> splitOffDark(SegmentedObject& object, const cv::Rect& box, const cv::Mat& others,
                                             const SplitContext& c, const SegmentationOptions& options,
                                             const cv::Point& origin) {
-  AchromaticLimits darkLimits = c.limits;
-  darkLimits.minIntensity = 0;  // the saturation limit alone: dark pixels keep their hue
-  const cv::Mat darkCodes = hueCodes(c.crop(box), darkLimits, c.gains);
+  const cv::Mat darkCodes = hueCodes(c.crop(box), darkLimitsOf(c.limits), c.gains);
   const BrightnessLoop loop = brightnessLoop(object, box, darkCodes, c, options);
   if (loop.populations.size() < 2) return std::nullopt;
   // The darkest and the brightest: a third between them is the shading of
@@ -1029,13 +1045,9 @@ std::optional<SegmentedObject> splitOffDark(SegmentedObject& object, const cv::R
   if (2 * dark.band.centre() > light.band.centre()) return std::nullopt;
   const int cut =
       otsuCut(loop.histogram, {dark.band.lo, light.band.centre() - 1}, {dark.band.centre() + 1, light.band.hi});
-  const cv::Mat seeds = loop.pixels & (loop.levels < cut);
-  const cv::Mat darkAndSaturated =
-      thresholdCodes(darkCodes, widened(object.interval, options.width)) & (loop.scaled < cut) & ~others;
-  // A dark candy's highlight is white, or too bright for the dark
-  // population: a hole in its region (a lit candy's keeps its hue).
   cv::Mat darkMask = cv::Mat::zeros(object.mask.size(), CV_8UC1);
-  withHolesFilled(regionsHolding(darkAndSaturated, seeds), others).copyTo(darkMask(box));
+  darkPartOf(darkCodes, loop.scaled, loop.pixels & (loop.levels < cut), object.interval, options.width, cut, others)
+      .copyTo(darkMask(box));
   SegmentedObject darker = object;
   darker.uncertainty = dark.uncertainty;
   darker.colour = darkColourName(object.interval);
@@ -1124,6 +1136,54 @@ cv::Mat thresholdHueCodes(const cv::Mat& codes, const HueInterval& interval) {
 cv::Mat thresholdInterval(const cv::Mat& bgr, const HueInterval& interval, const AchromaticLimits& limits,
                           const ColourGains& gains) {
   return thresholdHueCodes(hueCodes(bgr, limits, gains), interval);
+}
+
+cv::Mat brightnessLevels(const cv::Mat& bgr, const ColourGains& gains) {
+  cv::Mat levels;
+  cv::LUT(brightnessOf(bgr, gains), brightnessScale(), levels);
+  return levels;
+}
+
+int brightnessCut(const cv::Mat& levels, const cv::Mat& darker, const cv::Mat& lighter) {
+  requireImage(levels, "brightness levels", {CV_8UC1}, EmptyImage::refused);
+  if (darker.size() != levels.size() || lighter.size() != levels.size() || darker.type() != CV_8UC1 ||
+      lighter.type() != CV_8UC1)
+    throw InvalidInput("the parts' masks must be CV_8UC1 of the levels' size " + std::to_string(levels.cols) + "x" +
+                       std::to_string(levels.rows));
+  std::vector<std::int64_t> dark(kHueLevels + 1, 0), light(kHueLevels + 1, 0);
+  for (int y = 0; y < levels.rows; ++y)
+    for (int x = 0; x < levels.cols; ++x) {
+      const int v = std::min<int>(levels.at<std::uint8_t>(y, x), kHueLevels - 1);
+      if (darker.at<std::uint8_t>(y, x)) ++dark[v];
+      else if (lighter.at<std::uint8_t>(y, x)) ++light[v];
+    }
+  // right[t]: the darker's pixels below t and the lighter's at or above it.
+  std::int64_t darkBelow = 0, lightAbove = std::accumulate(light.begin(), light.end(), std::int64_t{0});
+  std::int64_t best = -1;
+  int first = 1, last = 1;
+  for (int t = 1; t < kHueLevels; ++t) {
+    darkBelow += dark[t - 1];
+    lightAbove -= light[t - 1];
+    const std::int64_t right = darkBelow + lightAbove;
+    if (right > best) { best = right; first = last = t; }
+    else if (right == best && last == t - 1) last = t;
+  }
+  return (first + last) / 2;
+}
+
+SplitMasks thresholdSplit(const cv::Mat& bgr, const cv::Mat& codes, const HueInterval& interval, int width,
+                          const AchromaticLimits& limits, const ColourGains& gains, int cut) {
+  requireColourImage(bgr, "image");
+  if (codes.size() != bgr.size() || codes.type() != CV_8UC1)
+    throw InvalidInput("hue codes must be CV_8UC1 of the image's size");
+  SweepSpec{width, false}.validate();
+  const cv::Mat darkCodes = hueCodes(bgr, darkLimitsOf(limits), gains);
+  const cv::Mat levels = brightnessLevels(bgr, gains);
+  const cv::Mat none = cv::Mat::zeros(bgr.size(), CV_8UC1);
+  SplitMasks out;
+  out.darker = darkPartOf(darkCodes, levels, thresholdCodes(darkCodes, interval) & (levels < cut), interval, width, cut, none);
+  out.lighter = thresholdHueCodes(codes, interval) & ~out.darker;
+  return out;
 }
 
 Segmentation segment(const cv::Mat& bgr, const cv::Rect& roi, const SegmentationOptions& options) {

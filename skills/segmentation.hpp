@@ -144,6 +144,29 @@ cv::Mat thresholdInterval(const cv::Mat& bgr, const HueInterval& interval,
 /// colour pass.
 cv::Mat thresholdHueCodes(const cv::Mat& codes, const HueInterval& interval);
 
+/// Rule 7's brightness levels: brightnessOf after `gains`, on the hue
+/// codes' 0..179 scale (CV_8UC1), which its second loop sweeps.
+cv::Mat brightnessLevels(const cv::Mat& bgr, const ColourGains& gains);
+
+/// The level (brightnessLevels) that best tells a split object's two parts
+/// apart in the image the split was made in (`darker`, `lighter`: their
+/// masks, CV_8UC1 of `levels`' size): the most of the darker's pixels below
+/// it and of the lighter's at or above it, the middle of the best run.
+/// Throws InvalidInput when the sizes or types disagree.
+int brightnessCut(const cv::Mat& levels, const cv::Mat& darker, const cv::Mat& lighter);
+
+/// Rule 7's two parts of one interval looked for in another image (the
+/// right one of the pair), as the split took them: the darker, the dark,
+/// saturated pixels within one interval width of its hues below `cut`, in
+/// regions holding a pixel of the interval, with their holes; the lighter,
+/// the interval's pixels of `codes` (hueCodes with `limits` and `gains`)
+/// outside the darker's. Throws InvalidInput for a bad image or width.
+struct SplitMasks {
+  cv::Mat darker, lighter;
+};
+SplitMasks thresholdSplit(const cv::Mat& bgr, const cv::Mat& codes, const HueInterval& interval, int width,
+                          const AchromaticLimits& limits, const ColourGains& gains, int cut);
+
 /// Segments the ROI of an 8-bit BGR image. Throws InvalidInput for a bad
 /// image, ROI or option; an ROI with no object gives an empty object list.
 Segmentation segment(const cv::Mat& bgr, const cv::Rect& roi,

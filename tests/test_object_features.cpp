@@ -1,10 +1,12 @@
-// Grouping an object's blobs into one physical object, and the height from
-// the top and bottom bands' own depths, on synthetic masks of known geometry.
+// Grouping an object's blobs into one physical object, the height from
+// the top and bottom bands' own depths, on synthetic masks of known
+// geometry; a split object's parts matched in a rendered stereo pair.
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
 #include "skills/errors.hpp"
 #include "skills/object_features.hpp"
+#include "skills/segmentation.hpp"
 
 namespace fv {
 namespace {
@@ -81,6 +83,76 @@ TEST(Bands, UprightObjectKeepsItsHeight) {
   ASSERT_TRUE(m.has_value());
   EXPECT_NEAR(m->topDisparity, m->bottomDisparity, 0.5);
   EXPECT_NEAR(m->height, 200 * 1.0 / 820, 0.01 * 200 / 820);
+}
+
+/// A red box and a brown one (the same hue, 0: G = B) at their own
+/// disparities, each with a grey texture of its own surface, which the right
+/// image sees shifted by its disparity. The brown's brightness straddles the
+/// achromatic intensity limit (HSI intensity 30 +- the texture), as the
+/// brown candies of smarties.png do: the red object holds half of its
+/// pixels, and rule 7 splits it off.
+struct SplitPair {
+  cv::Mat left, right;
+  cv::Rect red{100, 120, 120, 160}, brown{300, 120, 120, 160};
+  int redDisparity = 40, brownDisparity = 24;
+};
+
+SplitPair splitPair() {
+  SplitPair p;
+  p.left = cv::Mat(400, 640, CV_8UC3, cv::Scalar(200, 200, 200));
+  p.right = p.left.clone();
+  cv::RNG rng(17);
+  const auto paint = [&](const cv::Rect& box, int d, int red, int other) {
+    for (int y = box.y; y < box.br().y; ++y)
+      for (int x = box.x; x < box.br().x; ++x) {
+        const int grain = rng.uniform(-8, 9);
+        const cv::Vec3b c(cv::saturate_cast<uchar>(other + grain), cv::saturate_cast<uchar>(other + grain),
+                          cv::saturate_cast<uchar>(red + grain));
+        p.left.at<cv::Vec3b>(y, x) = c;
+        p.right.at<cv::Vec3b>(y, x - d) = c;
+      }
+  };
+  paint(p.red, p.redDisparity, 220, 30);
+  paint(p.brown, p.brownDisparity, 70, 10);
+  return p;
+}
+
+TEST(SplitObjects, EachPartIsMatchedInTheRightImageWithItsOwnPixels) {
+  // By hue alone the brown's right mask is the red's too: the red box's
+  // outline matched the brown's 240 px off (left 300, right 60).
+  const SplitPair p = splitPair();
+  const RectifiedGeometry geometry{820.0, 319.5, 199.5, 0.12};
+  const cv::Rect roi({0, 0}, p.left.size());
+  const Segmentation seg = segment(p.left, roi);
+  ASSERT_EQ(seg.objects.size(), 2u);
+  EXPECT_EQ(seg.objects[0].colour, "red");
+  EXPECT_EQ(seg.objects[1].colour, "brown");
+  EXPECT_EQ(seg.objects[0].interval, seg.objects[1].interval);
+  const cv::Rect band = rightBandFor(roi);
+  const std::vector<ObjectFeatures> features = stereoFeatures(seg, p.left, p.right(band), band, geometry);
+  ASSERT_EQ(features.size(), 2u);
+  const int truth[] = {p.redDisparity, p.brownDisparity};
+  const cv::Rect boxes[] = {p.red, p.brown};
+  for (std::size_t k = 0; k < 2; ++k) {
+    SCOPED_TRACE(features[k].colour);
+    ASSERT_TRUE(features[k].metric.has_value());
+    EXPECT_NEAR(features[k].metric->disparity, truth[k], 1.0);
+    EXPECT_NEAR(features[k].metric->outlineDisparity, truth[k], 1.0);
+    EXPECT_NEAR(features[k].metric->position.z(), 820.0 * 0.12 / truth[k], 0.03 * 820.0 * 0.12 / truth[k]);
+    EXPECT_EQ((features[k].metric->rightBox & (boxes[k] - cv::Point(truth[k], 0))).area(),
+              features[k].metric->rightBox.area());  // inside its own box in the right image
+  }
+}
+
+TEST(SplitObjects, TheCutBetweenTwoPartsRefusesMasksOfAnotherSize) {
+  const cv::Mat levels(10, 10, CV_8UC1, cv::Scalar(50));
+  EXPECT_THROW(brightnessCut(levels, cv::Mat::zeros(10, 9, CV_8UC1), cv::Mat::zeros(10, 10, CV_8UC1)), InvalidInput);
+  cv::Mat dark = cv::Mat::zeros(10, 10, CV_8UC1), light = dark.clone();
+  dark(cv::Rect(0, 0, 5, 10)).setTo(255);
+  light(cv::Rect(5, 0, 5, 10)).setTo(255);
+  cv::Mat two = levels.clone();
+  two(cv::Rect(5, 0, 5, 10)).setTo(150);
+  EXPECT_EQ(brightnessCut(two, dark, light), 100);  // the middle of 51..150, where both are told apart
 }
 
 }  // namespace
