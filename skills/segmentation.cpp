@@ -116,8 +116,9 @@ std::string percent(double share) {
 //  4. one pixel, one object: where the intervals of two objects overlap,
 //     the shared hues are split by Otsu's criterion (next to a population
 //     of one hue, right beside that hue), and each connected region of such
-//     hue neighbours goes whole to the object owning most of it. An object whose hues straddle an interval edge (a shaded
-//     blue candy, an orange candy with red shadows) stays one object;
+//     hue neighbours goes whole to the object owning most of it. An object
+//     whose hues straddle an interval edge (a shaded blue candy, an orange
+//     candy with red shadows) stays one object;
 //  5. noise blobs below the noise size are dropped from features and mask;
 //  6. background: a segmentation covering most of the ROI, or spanning it
 //     wall to wall, is a coloured wall or shelf, not an object;
@@ -140,7 +141,8 @@ constexpr double kCliffDrop = 0.5;
 
 bool isCliff(const Characteristic& ch, int from, int to) {
   const std::int64_t a = ch[from].segmented, b = ch[to].segmented;
-  return static_cast<double>(std::min(a, b)) <= kCliffDrop * static_cast<double>(std::max(a, b)) && std::max(a, b) > 0;
+  return std::max(a, b) > 0 &&
+         static_cast<double>(std::min(a, b)) <= kCliffDrop * static_cast<double>(std::max(a, b));
 }
 
 /// Rule 3b: the increment at the middle of the minimum's basin floor. A
@@ -227,7 +229,6 @@ cv::Mat coreOf(const cv::Mat& codes, const HueInterval& interval) {
   return core;
 }
 
-
 /// Rule 1b, the foot of a cliff: increments that are a minimum of I on one
 /// side only, because the other side falls off a cliff of n into another
 /// population's basin. Where a small population's hues come within one
@@ -246,7 +247,7 @@ struct CliffFoot {
   int cliffHue = 0;  // the hue that left (a drop before the foot) or enters (a rise after it)
 };
 
-std::vector<CliffFoot> cliffFeet(const Characteristic& ch, const std::vector<int>& minima, int width,
+std::vector<CliffFoot> cliffFeet(const Characteristic& ch, const std::vector<int>& minima,
                                  const SegmentationOptions& options) {
   const int n = static_cast<int>(ch.size());
   auto fellFrom = [&](int from, int to) { return ch[to].segmented < ch[from].segmented && isCliff(ch, from, to); };
@@ -261,7 +262,7 @@ std::vector<CliffFoot> cliffFeet(const Characteristic& ch, const std::vector<int
     if (fellFrom(before, i) && above(after, i))
       feet.push_back({i, before});
     else if (fellFrom(after, i) && above(before, i))
-      feet.push_back({i, (i + width + 1) % kHueLevels});
+      feet.push_back({i, (i + options.width + 1) % kHueLevels});
   }
   return feet;
 }
@@ -269,7 +270,7 @@ std::vector<CliffFoot> cliffFeet(const Characteristic& ch, const std::vector<int
 std::vector<Candidate> acceptMinima(const cv::Mat& codes, const std::vector<std::int64_t>& histogram,
                                     const SegmentationOptions& options, Segmentation& result) {
   const double coreNeeded = options.blobs.noiseFraction * static_cast<double>(largestGoodCore(result, options));
-  const std::vector<CliffFoot> feet = cliffFeet(result.characteristic, result.minima, options.width, options);
+  const std::vector<CliffFoot> feet = cliffFeet(result.characteristic, result.minima, options);
   const auto cliffHueOf = [&](int m) {
     const auto foot = std::find_if(feet.begin(), feet.end(), [&](const CliffFoot& f) { return f.increment == m; });
     return foot == feet.end() ? -1 : foot->cliffHue;
@@ -785,7 +786,8 @@ BlobFilter robustObjects(const cv::Mat& codes, const std::vector<std::int64_t>& 
   std::vector<Candidate> candidates = acceptMinima(codes, histogram, options, result);
   if (candidates.size() > 254) candidates.resize(254);  // owner codes are 8-bit
   groupHueNeighbours(candidates, options.width);
-  cv::Mat owner = ownerOfPixels(codes, splitSharedHues(histogram, result.characteristic, options.width, options.blobs.noiseFraction, candidates));
+  cv::Mat owner = ownerOfPixels(
+      codes, splitSharedHues(histogram, result.characteristic, options.width, options.blobs.noiseFraction, candidates));
   const int count = static_cast<int>(candidates.size());
   std::vector<cv::Rect> boxes = ownerBoxes(owner, count);
   for (int k = 0; k < count; ++k)
@@ -1181,7 +1183,8 @@ SplitMasks thresholdSplit(const cv::Mat& bgr, const cv::Mat& codes, const HueInt
   const cv::Mat levels = brightnessLevels(bgr, gains);
   const cv::Mat none = cv::Mat::zeros(bgr.size(), CV_8UC1);
   SplitMasks out;
-  out.darker = darkPartOf(darkCodes, levels, thresholdCodes(darkCodes, interval) & (levels < cut), interval, width, cut, none);
+  const cv::Mat seeds = thresholdCodes(darkCodes, interval) & (levels < cut);
+  out.darker = darkPartOf(darkCodes, levels, seeds, interval, width, cut, none);
   out.lighter = thresholdHueCodes(codes, interval) & ~out.darker;
   return out;
 }

@@ -232,7 +232,8 @@ cv::Mat redBesideOrangeScene() {
       for (int x = centre.x - 40; x <= centre.x + 40; ++x) {
         if ((x - centre.x) * (x - centre.x) + (y - centre.y) * (y - centre.y) > 40 * 40) continue;
         const int green = orange ? 10 + (y - centre.y + 40) * 50 / 80 + rng.uniform(-2, 3) : 0;
-        bgr.at<cv::Vec3b>(y, x) = {0, cv::saturate_cast<uchar>(green), cv::saturate_cast<uchar>(235 + rng.uniform(-5, 6))};
+        const int red = 235 + rng.uniform(-5, 6);
+        bgr.at<cv::Vec3b>(y, x) = {0, cv::saturate_cast<uchar>(green), cv::saturate_cast<uchar>(red)};
       }
   };
   disc({60, 60}, false);
