@@ -101,6 +101,10 @@ std::string percent(double share) {
 // (docs/algorithm.md shows them on smarties.png):
 //  1. noise minima: a minimum with fewer surrounded pixels than a noise blob
 //     is a flicker of I in an almost empty tail, not an object;
+//  1b. the foot of a cliff: where a population of one hue leaves the
+//     interval (n at least halves in one step), a sample whose I rises on
+//     its other side is a minimum of its own basin, which lost its wall to
+//     the cliff (orange beside clipped red under gamma 1.6);
 //  2. poor quality: a minimum whose I says most segmented pixels are not
 //     surrounded (I > maxUncertainty) is a fringe of colour along the edges
 //     of other objects (highlights, anti-aliasing), not an object, unless
@@ -110,10 +114,11 @@ std::string percent(double share) {
 //     hue and by their unbroken regions in the image, are one object seen
 //     through a shifted interval; the lowest I wins;
 //  4. one pixel, one object: where the intervals of two objects overlap,
-//     the shared hues are split at the valley of the hue histogram, and each
-//     connected region of such hue neighbours goes whole to the object owning
-//     most of it. An object whose hues straddle an interval edge (a shaded
-//     blue candy, an orange candy with red shadows) stays one object;
+//     the shared hues are split by Otsu's criterion (next to a population
+//     of one hue, right beside that hue), and each connected region of such
+//     hue neighbours goes whole to the object owning most of it. An object
+//     whose hues straddle an interval edge (a shaded blue candy, an orange
+//     candy with red shadows) stays one object;
 //  5. noise blobs below the noise size are dropped from features and mask;
 //  6. background: a segmentation covering most of the ROI, or spanning it
 //     wall to wall, is a coloured wall or shelf, not an object;
@@ -126,12 +131,26 @@ struct Candidate {
   CharacteristicSample sample;
   HueInterval owned;  // the hues this object alone claims (rule 4)
   int group = 0;      // candidates whose intervals overlap share a group
+  int cliffHue = -1;  // a foot's (rule 1b): the hue of the population its cliff is
 };
+
+/// Rule 1b: a cliff of the characteristic, one step of the sweep (from
+/// `from` to `to`) that at least halves or doubles the segmented pixels: a
+/// population of one hue leaves the interval or enters it.
+constexpr double kCliffDrop = 0.5;
+
+bool isCliff(const Characteristic& ch, int from, int to) {
+  const std::int64_t a = ch[from].segmented, b = ch[to].segmented;
+  return std::max(a, b) > 0 &&
+         static_cast<double>(std::min(a, b)) <= kCliffDrop * static_cast<double>(std::max(a, b));
+}
 
 /// Rule 3b: the increment at the middle of the minimum's basin floor. A
 /// uniformly coloured object narrower than the interval gives a flat floor
 /// of I whose exact lowest sample is decided by noise; its middle is not.
-int floorMiddle(const Characteristic& ch, int minimum, double tolerance, bool circular) {
+/// A foot's floor (rule 1b) ends at its cliff: beyond it is another
+/// population, whose I may be as low.
+int floorMiddle(const Characteristic& ch, int minimum, double tolerance, bool circular, bool foot = false) {
   const int n = static_cast<int>(ch.size());
   // The floor ends where I rises past the tolerance, or falls below the
   // minimum: that is the slope into another object's basin.
@@ -141,9 +160,13 @@ int floorMiddle(const Characteristic& ch, int minimum, double tolerance, bool ci
   };
   auto step = [&](int i, int d) { return circular ? (i + d + n) % n : i + d; };
   auto inside = [&](int i) { return circular || (i >= 0 && i < n); };
+  auto extends = [&](int from, int d) {
+    const int to = step(from, d);
+    return inside(to) && onFloor(to) && !(foot && isCliff(ch, from, to));
+  };
   int left = 0, right = 0;
-  while (left < n / 2 && inside(step(minimum, -left - 1)) && onFloor(step(minimum, -left - 1))) ++left;
-  while (right < n / 2 && inside(step(minimum, right + 1)) && onFloor(step(minimum, right + 1))) ++right;
+  while (left < n / 2 && extends(step(minimum, -left), -1)) ++left;
+  while (right < n / 2 && extends(step(minimum, right), 1)) ++right;
   return step(minimum, (right - left) / 2);
 }
 
@@ -206,11 +229,54 @@ cv::Mat coreOf(const cv::Mat& codes, const HueInterval& interval) {
   return core;
 }
 
+/// Rule 1b, the foot of a cliff: increments that are a minimum of I on one
+/// side only, because the other side falls off a cliff of n into another
+/// population's basin. Where a small population's hues come within one
+/// interval width of a large one's, every interval holding the small one's
+/// floor also holds the large one's edge, so I falls on toward the large
+/// one and the small one's basin has no wall there: under gamma 1.6 the
+/// orange candies of smarties.png (hues 1-6, red's at 0) lose their own
+/// minimum [3,23] of gamma 1.0, and [1,21], holding them alone, is the
+/// lowest I on its side (0.338, then 0.370 at [2,22]) while [0,20] holds
+/// the red candies too (n 12154 against 3812). A foot is a candidate only
+/// when it would pass rules 1 and 2 as it stands (good I, a core of the
+/// noise size): a cliff into a tail of scattered hues is the slope of
+/// nothing. Circular sweeps only (robust mode).
+struct CliffFoot {
+  int increment = 0;
+  int cliffHue = 0;  // the hue that left (a drop before the foot) or enters (a rise after it)
+};
+
+std::vector<CliffFoot> cliffFeet(const Characteristic& ch, const std::vector<int>& minima,
+                                 const SegmentationOptions& options) {
+  const int n = static_cast<int>(ch.size());
+  auto fellFrom = [&](int from, int to) { return ch[to].segmented < ch[from].segmented && isCliff(ch, from, to); };
+  auto above = [&](int i, int than) { return ch[i].measured() && ch[i].uncertainty > ch[than].uncertainty; };
+  std::vector<CliffFoot> feet;
+  for (int i = 0; i < n; ++i) {
+    const CharacteristicSample& s = ch[i];
+    if (!s.measured() || s.uncertainty > options.maxUncertainty || s.surrounded < options.blobs.minArea ||
+        std::binary_search(minima.begin(), minima.end(), i))
+      continue;
+    const int before = (i + n - 1) % n, after = (i + 1) % n;
+    if (fellFrom(before, i) && above(after, i))
+      feet.push_back({i, before});
+    else if (fellFrom(after, i) && above(before, i))
+      feet.push_back({i, (i + options.width + 1) % kHueLevels});
+  }
+  return feet;
+}
+
 std::vector<Candidate> acceptMinima(const cv::Mat& codes, const std::vector<std::int64_t>& histogram,
                                     const SegmentationOptions& options, Segmentation& result) {
   const double coreNeeded = options.blobs.noiseFraction * static_cast<double>(largestGoodCore(result, options));
+  const std::vector<CliffFoot> feet = cliffFeet(result.characteristic, result.minima, options);
+  const auto cliffHueOf = [&](int m) {
+    const auto foot = std::find_if(feet.begin(), feet.end(), [&](const CliffFoot& f) { return f.increment == m; });
+    return foot == feet.end() ? -1 : foot->cliffHue;
+  };
   std::vector<int> order;
-  for (int m : result.minima) {
+  const auto judge = [&](int m) {
     const CharacteristicSample& s = result.characteristic[m];
     if (options.seed && std::abs(circularHueDistance(options.seed->lo, m)) > options.seedRadius)
       result.rejected.push_back({m, s.interval, "outside the search around the seed " + toString(*options.seed)});
@@ -223,7 +289,9 @@ std::vector<Candidate> acceptMinima(const cv::Mat& codes, const std::vector<std:
                                                     " above " + std::to_string(options.maxUncertainty).substr(0, 4)});
     else
       order.push_back(m);
-  }
+  };
+  for (int m : result.minima) judge(m);
+  for (const CliffFoot& f : feet) judge(f.increment);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
     return result.characteristic[a].uncertainty < result.characteristic[b].uncertainty;
   });
@@ -235,14 +303,21 @@ std::vector<Candidate> acceptMinima(const cv::Mat& codes, const std::vector<std:
     // handle's minimum [163,3] shares 43 % of its pixels by hue with the red
     // shelf edge's [174,14], which also holds the handle; but its core is
     // the handle alone, 18 % of theirs: two objects, which rule 4 parts.
+    // A foot and the interval that holds its cliff's hue are two
+    // populations, whatever they share: the foot is what is left of it
+    // without that hue, at most half (rule 1b).
+    const int cliffHue = cliffHueOf(m);
     const auto same = std::find_if(accepted.begin(), accepted.end(), [&](const Candidate& c) {
+      if ((cliffHue >= 0 && c.sample.interval.contains(cliffHue)) ||
+          (c.cliffHue >= 0 && s.interval.contains(c.cliffHue)))
+        return false;
       return overlapOf(histogram, c.sample.interval, s.interval) >= options.mergeOverlap &&
              intersectionOverUnion(coreOf(codes, c.sample.interval), coreOf(codes, s.interval)) >= options.mergeOverlap;
     });
     if (same == accepted.end()) {
       const CharacteristicSample& chosen =
-          result.characteristic[floorMiddle(result.characteristic, m, options.floorTolerance, true)];
-      accepted.push_back({chosen, chosen.interval});
+          result.characteristic[floorMiddle(result.characteristic, m, options.floorTolerance, true, cliffHue >= 0)];
+      accepted.push_back({chosen, chosen.interval, 0, cliffHue});
       continue;
     }
     result.rejected.push_back({m, s.interval, "duplicate of " + toString(same->sample.interval) + " (overlap " +
@@ -301,17 +376,62 @@ int otsuCut(const std::vector<std::int64_t>& histogram, const HueInterval& a, co
   return (a.lo + std::max(cut, 1)) % kHueLevels;  // a keeps its first hue
 }
 
+/// Rule 4's cut beside a population of one hue between two neighbours: the
+/// steepest cliff of n (rule 1b's, one step of the sweep at least halving
+/// or doubling it) on the way from a's increment to b's is that hue leaving
+/// (a drop at step j -> j + 1: hue j) or entering (a rise: hue j + width +
+/// 1). When the hue next to it, toward the other side, holds at most
+/// `tailShare` of its pixels (it has no spread of its own there), the other
+/// side's hues begin right next to it, as far as the shared hues allow.
+/// Returns the hue where b's owned hues begin, or -1 (no such population:
+/// otsuCut decides).
+///
+/// Otsu's criterion weighs both sides alike, and beside one hue it cuts
+/// halfway between the means: smarties.png's red candies are (R, 0, 0), hue
+/// 0 under any gamma, and its cut at 4 under gamma 1.3 gave red the orange
+/// candies' hues up to 3, most of one of them. A population with a spread
+/// is left to Otsu: the white wall of smarties.png under a warm lamp, with
+/// the colour cast left in, is hue 30 with 15 % of that at 29, and a cut at
+/// 29 there made the candies' fringes one region with the wall.
+int singleHueCut(const Characteristic& ch, const std::vector<std::int64_t>& histogram, const Candidate& a,
+                 const Candidate& b, int width, double tailShare) {
+  const int n = static_cast<int>(ch.size());
+  double steepest = 0;
+  int spike = -1, beside = -1;  // the population's hue, and its neighbour toward the other side
+  bool leaving = false;         // a drop: the population is a's
+  for (int j = a.sample.increment; j != b.sample.increment; j = (j + 1) % n) {
+    if (!isCliff(ch, j, (j + 1) % n)) continue;
+    const std::int64_t here = ch[j].segmented, next = ch[(j + 1) % n].segmented;
+    const double ratio = static_cast<double>(std::max(here, next)) /
+                         static_cast<double>(std::max<std::int64_t>(std::min(here, next), 1));
+    if (ratio <= steepest) continue;
+    steepest = ratio;
+    leaving = here > next;
+    spike = leaving ? j : (j + width + 1) % kHueLevels;
+    beside = leaving ? (j + 1) % kHueLevels : (j + width) % kHueLevels;
+  }
+  if (spike < 0 || static_cast<double>(histogram[beside]) > tailShare * static_cast<double>(histogram[spike]))
+    return -1;
+  // Along the circle from a's first owned hue: b's may begin from its own
+  // first hue (never at a's first) up to the one after a's last.
+  const auto along = [&](int hue) { return (hue - a.owned.lo + kHueLevels) % kHueLevels; };
+  const int first = std::max(1, along(b.owned.lo)), last = along(a.owned.hi) + 1;
+  const int wanted = along(leaving ? beside : spike);
+  return (a.owned.lo + std::clamp(wanted, first, last)) % kHueLevels;
+}
+
 /// Rule 4, hues: neighbours on the circle whose intervals overlap split the
-/// shared hues at otsuCut. Returns, per hue, the index of the owning
-/// candidate or -1.
-std::vector<int> splitSharedHues(const std::vector<std::int64_t>& histogram,
-                                 std::vector<Candidate>& candidates) {
+/// shared hues beside a population of one hue (singleHueCut), else at
+/// otsuCut. Returns, per hue, the index of the owning candidate or -1.
+std::vector<int> splitSharedHues(const std::vector<std::int64_t>& histogram, const Characteristic& ch, int width,
+                                 double tailShare, std::vector<Candidate>& candidates) {
   const int count = static_cast<int>(candidates.size());
   for (int k = 0; count > 1 && k < count; ++k) {
     Candidate& a = candidates[k];
     Candidate& b = candidates[(k + 1) % count];
     if (!a.owned.contains(b.owned.lo) || a.owned == b.owned) continue;  // no shared hues
-    const int cut = otsuCut(histogram, a.owned, b.owned);
+    int cut = singleHueCut(ch, histogram, a, b, width, tailShare);
+    if (cut < 0) cut = otsuCut(histogram, a.owned, b.owned);
     a.owned.hi = (cut + kHueLevels - 1) % kHueLevels;
     b.owned.lo = cut;
   }
@@ -666,7 +786,8 @@ BlobFilter robustObjects(const cv::Mat& codes, const std::vector<std::int64_t>& 
   std::vector<Candidate> candidates = acceptMinima(codes, histogram, options, result);
   if (candidates.size() > 254) candidates.resize(254);  // owner codes are 8-bit
   groupHueNeighbours(candidates, options.width);
-  cv::Mat owner = ownerOfPixels(codes, splitSharedHues(histogram, candidates));
+  cv::Mat owner = ownerOfPixels(
+      codes, splitSharedHues(histogram, result.characteristic, options.width, options.blobs.noiseFraction, candidates));
   const int count = static_cast<int>(candidates.size());
   std::vector<cv::Rect> boxes = ownerBoxes(owner, count);
   for (int k = 0; k < count; ++k)
@@ -883,12 +1004,30 @@ BrightnessLoop brightnessLoop(const SegmentedObject& object, const cv::Rect& box
                               const SplitContext& c, const SegmentationOptions& options) {
   BrightnessLoop loop;
   loop.pixels = object.mask(box) | ((c.codes(box) == kAchromatic) & thresholdCodes(darkCodes, object.interval));
-  cv::LUT(brightnessOf(c.crop(box), c.gains), brightnessScale(), loop.scaled);
+  loop.scaled = brightnessLevels(c.crop(box), c.gains);
   loop.levels = cv::Mat(loop.scaled.size(), CV_8UC1, cv::Scalar(kAchromatic));
   loop.scaled.copyTo(loop.levels, loop.pixels);
   const Characteristic ch = characteristicOnePass(loop.levels, SweepSpec{kBrightnessBand, false}, loop.histogram);
   loop.populations = brightnessPopulations(ch, options.maxUncertainty, options.blobs.noiseFraction, options.blobs.minArea);
   return loop;
+}
+
+/// The saturation limit alone: dark pixels keep their hue (rule 7).
+AchromaticLimits darkLimitsOf(AchromaticLimits limits) {
+  limits.minIntensity = 0;
+  return limits;
+}
+
+/// Rule 7's darker part: the dark, saturated pixels (`darkCodes`: hue codes
+/// with the saturation limit alone) within one interval width of
+/// `interval`'s hues and below `cut` (`levels`: brightnessLevels), in the
+/// regions that hold a pixel of `seeds`, and the holes they enclose: a
+/// dark candy's highlight is white, or too bright for the dark population
+/// (a lit candy's keeps its hue). Never `others`' pixels.
+cv::Mat darkPartOf(const cv::Mat& darkCodes, const cv::Mat& levels, const cv::Mat& seeds, const HueInterval& interval,
+                   int width, int cut, const cv::Mat& others) {
+  const cv::Mat darkAndSaturated = thresholdCodes(darkCodes, widened(interval, width)) & (levels < cut) & ~others;
+  return withHolesFilled(regionsHolding(darkAndSaturated, seeds), others);
 }
 
 /// Rule 7 on one object: the dark population split off as an object of its
@@ -898,9 +1037,7 @@ BrightnessLoop brightnessLoop(const SegmentedObject& object, const cv::Rect& box
 std::optional<SegmentedObject> splitOffDark(SegmentedObject& object, const cv::Rect& box, const cv::Mat& others,
                                             const SplitContext& c, const SegmentationOptions& options,
                                             const cv::Point& origin) {
-  AchromaticLimits darkLimits = c.limits;
-  darkLimits.minIntensity = 0;  // the saturation limit alone: dark pixels keep their hue
-  const cv::Mat darkCodes = hueCodes(c.crop(box), darkLimits, c.gains);
+  const cv::Mat darkCodes = hueCodes(c.crop(box), darkLimitsOf(c.limits), c.gains);
   const BrightnessLoop loop = brightnessLoop(object, box, darkCodes, c, options);
   if (loop.populations.size() < 2) return std::nullopt;
   // The darkest and the brightest: a third between them is the shading of
@@ -910,13 +1047,9 @@ std::optional<SegmentedObject> splitOffDark(SegmentedObject& object, const cv::R
   if (2 * dark.band.centre() > light.band.centre()) return std::nullopt;
   const int cut =
       otsuCut(loop.histogram, {dark.band.lo, light.band.centre() - 1}, {dark.band.centre() + 1, light.band.hi});
-  const cv::Mat seeds = loop.pixels & (loop.levels < cut);
-  const cv::Mat darkAndSaturated =
-      thresholdCodes(darkCodes, widened(object.interval, options.width)) & (loop.scaled < cut) & ~others;
-  // A dark candy's highlight is white, or too bright for the dark
-  // population: a hole in its region (a lit candy's keeps its hue).
   cv::Mat darkMask = cv::Mat::zeros(object.mask.size(), CV_8UC1);
-  withHolesFilled(regionsHolding(darkAndSaturated, seeds), others).copyTo(darkMask(box));
+  darkPartOf(darkCodes, loop.scaled, loop.pixels & (loop.levels < cut), object.interval, options.width, cut, others)
+      .copyTo(darkMask(box));
   SegmentedObject darker = object;
   darker.uncertainty = dark.uncertainty;
   darker.colour = darkColourName(object.interval);
@@ -1005,6 +1138,55 @@ cv::Mat thresholdHueCodes(const cv::Mat& codes, const HueInterval& interval) {
 cv::Mat thresholdInterval(const cv::Mat& bgr, const HueInterval& interval, const AchromaticLimits& limits,
                           const ColourGains& gains) {
   return thresholdHueCodes(hueCodes(bgr, limits, gains), interval);
+}
+
+cv::Mat brightnessLevels(const cv::Mat& bgr, const ColourGains& gains) {
+  cv::Mat levels;
+  cv::LUT(brightnessOf(bgr, gains), brightnessScale(), levels);
+  return levels;
+}
+
+int brightnessCut(const cv::Mat& levels, const cv::Mat& darker, const cv::Mat& lighter) {
+  requireImage(levels, "brightness levels", {CV_8UC1}, EmptyImage::refused);
+  if (darker.size() != levels.size() || lighter.size() != levels.size() || darker.type() != CV_8UC1 ||
+      lighter.type() != CV_8UC1)
+    throw InvalidInput("the parts' masks must be CV_8UC1 of the levels' size " + std::to_string(levels.cols) + "x" +
+                       std::to_string(levels.rows));
+  std::vector<std::int64_t> dark(kHueLevels + 1, 0), light(kHueLevels + 1, 0);
+  for (int y = 0; y < levels.rows; ++y)
+    for (int x = 0; x < levels.cols; ++x) {
+      const int v = std::min<int>(levels.at<std::uint8_t>(y, x), kHueLevels - 1);
+      if (darker.at<std::uint8_t>(y, x)) ++dark[v];
+      else if (lighter.at<std::uint8_t>(y, x)) ++light[v];
+    }
+  // right[t]: the darker's pixels below t and the lighter's at or above it.
+  std::int64_t darkBelow = 0, lightAbove = std::accumulate(light.begin(), light.end(), std::int64_t{0});
+  std::int64_t best = -1;
+  int first = 1, last = 1;
+  for (int t = 1; t < kHueLevels; ++t) {
+    darkBelow += dark[t - 1];
+    lightAbove -= light[t - 1];
+    const std::int64_t right = darkBelow + lightAbove;
+    if (right > best) { best = right; first = last = t; }
+    else if (right == best && last == t - 1) last = t;
+  }
+  return (first + last) / 2;
+}
+
+SplitMasks thresholdSplit(const cv::Mat& bgr, const cv::Mat& codes, const HueInterval& interval, int width,
+                          const AchromaticLimits& limits, const ColourGains& gains, int cut) {
+  requireColourImage(bgr, "image");
+  if (codes.size() != bgr.size() || codes.type() != CV_8UC1)
+    throw InvalidInput("hue codes must be CV_8UC1 of the image's size");
+  SweepSpec{width, false}.validate();
+  const cv::Mat darkCodes = hueCodes(bgr, darkLimitsOf(limits), gains);
+  const cv::Mat levels = brightnessLevels(bgr, gains);
+  const cv::Mat none = cv::Mat::zeros(bgr.size(), CV_8UC1);
+  SplitMasks out;
+  const cv::Mat seeds = thresholdCodes(darkCodes, interval) & (levels < cut);
+  out.darker = darkPartOf(darkCodes, levels, seeds, interval, width, cut, none);
+  out.lighter = thresholdHueCodes(codes, interval) & ~out.darker;
+  return out;
 }
 
 Segmentation segment(const cv::Mat& bgr, const cv::Rect& roi, const SegmentationOptions& options) {
