@@ -164,7 +164,9 @@ TEST_F(Measure, AloeDisparitiesAreTheTruthsOverEachMaskWithinOnePixelBesideSgbm)
     const double ours = f.metric ? f.metric->disparity : -1.0;
     const double outlineTruth = medianOver(truth, rowEnds(mask, 5));
     ASSERT_EQ(again[k].metric.has_value(), f.metric.has_value());
-    if (f.metric) EXPECT_DOUBLE_EQ(again[k].metric->disparity, f.metric->disparity);
+    if (f.metric) {
+      EXPECT_DOUBLE_EQ(again[k].metric->disparity, f.metric->disparity);
+    }
     std::cout << "aloe object " << k << " " << f.colour << " (" << f.groupedBlobs << " of " << f.blobCount
               << " blobs): ours " << ours << " px (outline "
               << (f.metric ? f.metric->outlineDisparity : -1.0) << ", " << (f.metric ? f.metric->surfacePoints : 0)
