@@ -50,7 +50,9 @@ TEST(ThreadPriority, TheCamerasLookAheadGrabRunsAheadOfNeed) {
   }
   {
     GrabAhead ahead(*source, store, 1000ms);
-    ahead.acquire();
+    const GrabAhead::Acquired answered = ahead.acquire();
+    // Its next pair in the ring: the look-ahead thread has run, lowered first.
+    ASSERT_TRUE(store.newestAfter(answered.handle, 10s).has_value());
     EXPECT_EQ(test::threadsAtNice(kAheadOfNeedNice), 1);
   }
   EXPECT_EQ(test::threadsAtNice(kAheadOfNeedNice), 0);  // it ends with the acquisition
