@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <future>
+#include <mutex>
 
 #include <dc1394/conversions.h>
 #include <opencv2/imgproc.hpp>
@@ -69,6 +70,18 @@ int tileChannel(BayerTile tile, int y, int x) {
   return kLayout[static_cast<int>(tile)][y & 1][x & 1];
 }
 
+// libdc1394's AHD fills tables of its own on its first call, with no lock
+// ("not multi-processor safe", its source says), and the two sensors are
+// demosaiced on two threads: the first call is made here, once, alone.
+void fillAhdTablesOnce() {
+  static std::once_flag filled;
+  std::call_once(filled, [] {
+    std::uint8_t samples[8 * 8] = {};
+    std::uint8_t rgb[8 * 8 * 3];
+    dc1394_bayer_decoding_8bit(samples, rgb, 8, 8, DC1394_COLOR_FILTER_RGGB, DC1394_BAYER_METHOD_AHD);
+  });
+}
+
 // One 8-bit sensor image (W x H, contiguous) to BGR.
 cv::Mat demosaic(const std::uint8_t* samples, int width, int height, const Raw16Decoding& d) {
   if (d.tile == BayerTile::Mono) {
@@ -77,6 +90,7 @@ cv::Mat demosaic(const std::uint8_t* samples, int width, int height, const Raw16
     cv::cvtColor(grey, bgr, cv::COLOR_GRAY2BGR);
     return bgr;
   }
+  if (d.method == BayerMethod::Ahd) fillAhdTablesOnce();
   const bool half = d.method == BayerMethod::Downsample;
   // Zeroed: libdc1394's EdgeSense reads pixels of its output it has not
   // written (row H-4 for RGGB and BGGR), and a fresh buffer's old contents
@@ -133,43 +147,45 @@ BayerMethod parseBayerMethod(const std::string& name) {
 
 std::string toString(BayerMethod method) { return kMethods[static_cast<std::size_t>(method)]; }
 
-Raw16Bands::Raw16Bands(int width, int height, const Raw16Decoding& decoding) : decoding_(decoding) {
+Raw16Bands::Raw16Bands(int width, int height, const Raw16Decoding& decoding)
+    : width_(width), height_(height), decoding_(decoding) {
   if (width <= 0 || height <= 0)
     throw InvalidInput("RAW16 frame: expected a non-empty size, got " + std::to_string(width) + "x" + std::to_string(height));
   if (decoding.tile != BayerTile::Mono) requireEvenSize(width, height, "RAW16 frame");
-  raw_.create(height, width, CV_8UC2);
-  const bool half = decoding.method == BayerMethod::Downsample && decoding.tile != BayerTile::Mono;
-  for (cv::Mat& image : image_) image.create(half ? height / 2 : height, half ? width / 2 : width, CV_8UC3);
 }
 
 void Raw16Bands::add(const cv::Mat& rows) {
   requireImage(rows, "RAW16 rows", {CV_8UC2, CV_16UC1});
-  if (rows.cols != raw_.cols)
-    throw InvalidInput("RAW16 rows: expected " + std::to_string(raw_.cols) + " pixels a row, got " +
+  if (rows.cols != width_)
+    throw InvalidInput("RAW16 rows: expected " + std::to_string(width_) + " pixels a row, got " +
                        std::to_string(rows.cols));
-  if (rows.rows > raw_.rows - arrived_)
-    throw InvalidInput("RAW16 rows: " + std::to_string(rows.rows) + " more rows after " + std::to_string(arrived_) +
-                       " of a " + std::to_string(raw_.rows) + "-row frame");
+  if (rows.rows > height_ - raw_.rows)
+    throw InvalidInput("RAW16 rows: " + std::to_string(rows.rows) + " more rows after " + std::to_string(raw_.rows) +
+                       " of a " + std::to_string(height_) + "-row frame");
   // A 16-bit pixel is its two bytes in the camera's order: the same memory.
-  for (int y = 0; y < rows.rows; ++y) std::memcpy(raw_.ptr(arrived_ + y), rows.ptr(y), raw_.cols * 2);
-  arrived_ += rows.rows;
+  const cv::Mat bytes = rows.type() == CV_8UC2 ? rows : cv::Mat(rows.rows, rows.cols, CV_8UC2, rows.data, rows.step);
+  raw_.push_back(bytes);
 }
 
 void Raw16Bands::decodeArrived(Side side) {
   const int sensor = index(side);
-  const int height = raw_.rows, from = decoded_[sensor];
+  const int arrived = raw_.rows, from = decoded_[sensor];
   // Rows up to `to` have all their context here; even, so that each band
   // starts on the tile's first row.
-  const int to = complete() ? height : std::max(from, (arrived_ - kContextRows) & ~1);
+  const int to = complete() ? height_ : std::max(from, (arrived - kContextRows) & ~1);
   if (to <= from) return;
-  const int first = std::max(0, from - kContextRows), last = std::min(height, to + kContextRows);
+  const int first = std::max(0, from - kContextRows), last = std::min(height_, to + kContextRows);
   // Deinterlace the band: this sensor's byte of each pixel (what
   // dc1394_deinterlace_stereo does for the whole frame).
-  cv::Mat samples(last - first, raw_.cols, CV_8UC1);
+  cv::Mat samples(last - first, width_, CV_8UC1);
   cv::extractChannel(raw_.rowRange(first, last), samples, sensor);
-  const cv::Mat band = demosaic(samples.ptr<std::uint8_t>(), raw_.cols, last - first, decoding_);
-  const int scale = image_[sensor].rows == height ? 1 : 2;  // Downsample halves the rows
-  band.rowRange((from - first) / scale, (to - first) / scale).copyTo(image_[sensor].rowRange(from / scale, to / scale));
+  const cv::Mat band = demosaic(samples.ptr<std::uint8_t>(), width_, last - first, decoding_);
+  const int scale = band.rows == last - first ? 1 : 2;  // Downsample halves the rows
+  const cv::Mat rows = band.rowRange((from - first) / scale, (to - first) / scale);
+  if (image_[sensor].empty())
+    image_[sensor] = rows;  // no copy: a whole frame decoded at once is this one band
+  else
+    image_[sensor].push_back(rows);
   decoded_[sensor] = to;
 }
 

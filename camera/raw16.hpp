@@ -68,6 +68,10 @@ StereoPair decodeRaw16Stereo(const cv::Mat& raw, const Raw16Decoding& decoding);
 /// rows of context on either side (`CameraDecode.BandsGiveTheWholeFramesPixels`
 /// checks every method and tile).
 ///
+/// Memory grows with the rows that have come, never ahead of them: a
+/// frame's size comes from the wire, and a sender that claims a large one
+/// must send its rows for them to cost anything.
+///
 /// One thread adds; each side may be decoded on a thread of its own, but
 /// not while rows are being added.
 class Raw16Bands {
@@ -81,25 +85,26 @@ class Raw16Bands {
   /// the camera's order), after those added before. InvalidInput for
   /// another width or type, or rows past the frame's end.
   void add(const cv::Mat& rows);
-  int rowsArrived() const { return arrived_; }
-  int width() const { return raw_.cols; }
-  int height() const { return raw_.rows; }
+  int rowsArrived() const { return raw_.rows; }
+  int width() const { return width_; }
+  int height() const { return height_; }
   const Raw16Decoding& decoding() const { return decoding_; }
-  bool complete() const { return arrived_ == raw_.rows; }
+  bool complete() const { return raw_.rows == height_; }
   /// Demosaics the rows of `side` whose context has come; every row once
   /// the frame is complete.
   void decodeArrived(Side side);
-  /// The BGR image of `side` (W/2 x H/2 for BayerMethod::Downsample), in
-  /// full once complete() and decodeArrived(side) have been.
+  /// The BGR rows of `side` decoded so far: the whole image (W/2 x H/2 for
+  /// BayerMethod::Downsample) once complete() and decodeArrived(side) have
+  /// been.
   const cv::Mat& image(Side side) const { return image_[index(side)]; }
 
  private:
   int index(Side side) const { return (side == Side::Left) == decoding_.firstIsLeft ? 0 : 1; }
 
+  int width_, height_;
   Raw16Decoding decoding_;
-  cv::Mat raw_;  ///< the frame so far, CV_8UC2
-  int arrived_ = 0;
-  cv::Mat image_[2];  ///< by sensor: 0 the first (even-byte) one
+  cv::Mat raw_;  ///< the rows so far, CV_8UC2
+  cv::Mat image_[2];  ///< by sensor (0: the first, even-byte one), the rows decoded so far
   int decoded_[2] = {0, 0};  ///< frame rows decoded, by sensor
 };
 

@@ -71,9 +71,10 @@ std::string sizeText(unsigned long w, unsigned long h) { return std::to_string(w
 
 Raw16Bands rawBandsFor(const V::RawStereoFrame& first) {
   const unsigned long w = first.width, h = first.frameHeight;
-  if (w == 0 || h == 0 || w > wireLimits().maxImageSide || h > wireLimits().maxImageSide)
+  if (w == 0 || h == 0 || exceedsImageLimits(w, h))
     throw InvalidInput("a raw frame of " + sizeText(w, h) + ": expected 1.." + std::to_string(wireLimits().maxImageSide) +
-                       " a side");
+                       " a side and at most " + std::to_string(wireLimits().maxImagePixels) + " pixels");
+  // Nothing is allocated for the size claimed: Raw16Bands grows with the rows that come.
   const Raw16Decoding decoding{parseBayerTile(first.tile.in()), parseBayerMethod(first.method.in()),
                                static_cast<bool>(first.firstIsLeft)};
   return Raw16Bands(static_cast<int>(w), static_cast<int>(h), decoding);
@@ -165,6 +166,10 @@ RemoteFrames::Entry RemoteFrames::fetched(const V::FrameRef& ref) {
 
 std::shared_ptr<const StereoFrame> RemoteFrames::fetchDecoded(const V::FrameRef& ref,
                                                               const std::function<void(const cv::Mat&)>& leftDone) {
+  // A holder that stops answering must not hold the skills that wait for
+  // this pair (and the follower) for ever; the reference is the one the
+  // holder's answer carried, with no timeout of its own.
+  omniORB::setClientCallTimeout(ref.source.in(), kHolderTimeoutMs);
   using Band = std::unique_ptr<V::RawStereoFrame>;
   const auto fetchRows = [&ref](CORBA::ULong first) { return Band(ref.source->rawRows(ref, first, kBandRows)); };
   Band band;
@@ -220,6 +225,7 @@ void RemoteFrames::follow(const V::FrameRef& from) {
 void RemoteFrames::followLoop(V::AcquireStereo_var source, std::string store, unsigned long long after) {
   constexpr CORBA::ULong kWaitMs = 200;  // how soon stop() and the idle check are seen
   runThisThreadAheadOfNeed();  // a skill answering now comes before the next pair
+  omniORB::setClientCallTimeout(source.in(), kWaitMs + kHolderTimeoutMs);
   try {
     while (!stopping_ && Clock::now().time_since_epoch().count() - lastAsked_.load() <
                              std::chrono::duration_cast<Clock::duration>(kIdle).count()) {
@@ -259,7 +265,7 @@ HeldPixels FrameAccess::fetchRegion(const V::HeldRegion& held, const char* what)
   const std::string frame = "frame " + std::to_string(held.frame.id) + " of " + held.frame.store.in();
   if (CORBA::is_nil(held.frame.source)) throw FrameGone(std::string(what) + ": " + frame + " names no holder");
   try {
-    omniORB::setClientCallTimeout(held.frame.source.in(), 10000);
+    omniORB::setClientCallTimeout(held.frame.source.in(), kHolderTimeoutMs);
     // The whole pair as its raw frame, once for every skill of this process;
     // else only the region.
     if (remote_)

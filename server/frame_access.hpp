@@ -22,6 +22,10 @@
 
 namespace fv::corba {
 
+/// How long a skill waits for the holder of its pair to answer (pixels,
+/// raw rows) before the pair counts as gone.
+constexpr unsigned long kHolderTimeoutMs = 10000;
+
 /// `region` of one image of the pair `handle` of `store`, in `format`
 /// (GRAY8 converted here). InvalidInput for a region outside the image,
 /// FrameGone for a handle the ring no longer holds. The answer may be a

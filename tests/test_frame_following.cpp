@@ -100,9 +100,9 @@ TEST_F(FrameFollowing, TheNextPairIsDecodedHereBeforeItIsAskedFor) {
   next.id = second->frame.id + 1;
   EXPECT_TRUE(arrives(frames, next));
   // On a thread below the skills that answer now (camera/thread_priority.hpp).
-  EXPECT_EQ(test::threadsAtNice(kAheadOfNeedNice), 1);
+  EXPECT_EQ(test::threadsAheadOfNeed(), 1);
   frames.stop();
-  EXPECT_EQ(test::threadsAtNice(kAheadOfNeedNice), 0);
+  EXPECT_EQ(test::threadsAheadOfNeed(), 0);
 }
 
 TEST_F(FrameFollowing, FollowingEndsWhenNoSkillAsksAndStartsAgainWhenOneDoes) {

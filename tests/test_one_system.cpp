@@ -343,7 +343,12 @@ TEST(OneSystem, ARawFrameFromTheWireIsCheckedBeforeItIsDecoded) {
   corba::addRawBand(bands, raw);
   EXPECT_EQ(bands.rowsArrived(), 192);
   raw.width = 100000;
-  EXPECT_THROW_WITH(corba::rawBandsFor(raw), InvalidInput, "a raw frame of 100000x768: expected 1..8192 a side");
+  EXPECT_THROW_WITH(corba::rawBandsFor(raw), InvalidInput,
+                    "a raw frame of 100000x768: expected 1..8192 a side and at most 8388608 pixels");
+  raw.width = 8192;  // each side within the limit, the frame 64 Mpx: refused before anything is allocated for it
+  raw.frameHeight = 8192;
+  EXPECT_THROW_WITH(corba::rawBandsFor(raw), InvalidInput,
+                    "a raw frame of 8192x8192: expected 1..8192 a side and at most 8388608 pixels");
   raw.width = 10;
   raw.frameHeight = 5;
   raw.tile = "XYZW";

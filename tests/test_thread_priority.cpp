@@ -3,11 +3,6 @@
 // and the camera's look-ahead grab runs on such a thread.
 #include <gtest/gtest.h>
 
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <future>
 #include <thread>
 
@@ -22,8 +17,16 @@ namespace {
 
 using namespace std::chrono_literals;
 
+TEST(ThreadPriority, ItIsRelativeToTheThreadThatStartsIt) {
+  EXPECT_EQ(aheadOfNeedNice(0), 10);
+  EXPECT_EQ(aheadOfNeedNice(5), 15);  // a serve started at nice 5
+  EXPECT_EQ(aheadOfNeedNice(15), 19);  // no lower than the lowest
+}
+
 TEST(ThreadPriority, OnlyTheThreadThatAsksIsLowered) {
-  ASSERT_EQ(test::threadsAtNice(kAheadOfNeedNice), 0);
+  const int before = test::niceOfThisThread();
+  if (aheadOfNeedNice(before) == before) GTEST_SKIP() << "this test runs at the lowest priority already";
+  ASSERT_EQ(test::threadsAheadOfNeed(), 0);
   std::promise<void> lowered, done;
   std::thread ahead([&] {
     EXPECT_TRUE(runThisThreadAheadOfNeed());
@@ -31,31 +34,30 @@ TEST(ThreadPriority, OnlyTheThreadThatAsksIsLowered) {
     done.get_future().wait();
   });
   lowered.get_future().wait();
-  EXPECT_EQ(test::threadsAtNice(kAheadOfNeedNice), 1);
-  errno = 0;
-  EXPECT_EQ(::getpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid))), 0);  // this one as it was
-  EXPECT_EQ(errno, 0);
+  EXPECT_EQ(test::threadsAheadOfNeed(), 1);
+  EXPECT_EQ(test::niceOfThisThread(), before);  // this one as it was
   done.set_value();
   ahead.join();
-  EXPECT_EQ(test::threadsAtNice(kAheadOfNeedNice), 0);
+  EXPECT_EQ(test::threadsAheadOfNeed(), 0);
 }
 
 TEST(ThreadPriority, TheCamerasLookAheadGrabRunsAheadOfNeed) {
+  if (aheadOfNeedNice(test::niceOfThisThread()) == test::niceOfThisThread()) GTEST_SKIP() << "at the lowest priority already";
   std::unique_ptr<StereoSource> source = makeStereoSource("synthetic:fridge").source;
   FrameStore store(4);
   {
     GrabAhead none(*source, store, 0ms);  // no look-ahead: no thread of its own
     none.acquire();
-    EXPECT_EQ(test::threadsAtNice(kAheadOfNeedNice), 0);
+    EXPECT_EQ(test::threadsAheadOfNeed(), 0);
   }
   {
     GrabAhead ahead(*source, store, 1000ms);
     const GrabAhead::Acquired answered = ahead.acquire();
     // Its next pair in the ring: the look-ahead thread has run, lowered first.
     ASSERT_TRUE(store.newestAfter(answered.handle, 10s).has_value());
-    EXPECT_EQ(test::threadsAtNice(kAheadOfNeedNice), 1);
+    EXPECT_EQ(test::threadsAheadOfNeed(), 1);
   }
-  EXPECT_EQ(test::threadsAtNice(kAheadOfNeedNice), 0);  // it ends with the acquisition
+  EXPECT_EQ(test::threadsAheadOfNeed(), 0);  // it ends with the acquisition
 }
 
 }  // namespace

@@ -2,10 +2,16 @@
 // The nice value of each thread of this process, as the kernel reports it
 // (/proc/self/task/<tid>/stat, field 19): what the tests of work done
 // ahead of need (camera/thread_priority.hpp) check.
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include "camera/thread_priority.hpp"
 
 namespace fv::test {
 
@@ -26,5 +32,12 @@ inline int threadsAtNice(int nice) {
   }
   return count;
 }
+
+/// The calling thread's nice value.
+inline int niceOfThisThread() { return ::getpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid))); }
+
+/// How many threads of this process run ahead of need of this thread's
+/// priority (runThisThreadAheadOfNeed called on a thread it started).
+inline int threadsAheadOfNeed() { return threadsAtNice(aheadOfNeedNice(niceOfThisThread())); }
 
 }  // namespace fv::test
