@@ -1,7 +1,8 @@
 # Stereo sources (libdc1394 Bumblebee, file pairs), the RAW16 decode path,
 # calibration and rectification. No CORBA here (docs/architecture.md, Layers).
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(DC1394 REQUIRED IMPORTED_TARGET libdc1394-2)
+# GLOBAL: test_camera_decode checks the decode path against libdc1394 itself.
+pkg_check_modules(DC1394 REQUIRED IMPORTED_TARGET GLOBAL libdc1394-2)
 
 add_library(fv_camera
   calibration.cpp

@@ -6,6 +6,8 @@ foreach(name IN ITEMS decode calibration dc1394 file_source)
   if(EXISTS ${CMAKE_CURRENT_LIST_DIR}/test_camera_${name}.cpp)
     add_executable(test_camera_${name} ${CMAKE_CURRENT_LIST_DIR}/test_camera_${name}.cpp)
     target_link_libraries(test_camera_${name} PRIVATE fv_camera GTest::gtest_main)
+    # test_camera_decode checks the decode path against libdc1394 called directly.
+    target_link_libraries(test_camera_${name} PRIVATE PkgConfig::DC1394)
     gtest_discover_tests(test_camera_${name} DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()

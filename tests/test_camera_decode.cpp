@@ -2,6 +2,7 @@
 // encode a known pair as a Bumblebee would send it, decode it, compare.
 #include <string>
 
+#include <dc1394/conversions.h>
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -139,10 +140,37 @@ TEST(CameraDecode, EvenBytesAreTheFirstImage) {
   EXPECT_EQ(asRight.right.at<cv::Vec3b>(0, 1), cv::Vec3b(11, 11, 11));
 }
 
+/// One sensor of a RAW16 frame decoded by libdc1394 directly, the whole
+/// frame at once (dc1394_deinterlace_stereo, then the demosaicing into a
+/// zeroed buffer): the reference the decode path is checked against,
+/// written apart from it.
+cv::Mat libdc1394Decode(const cv::Mat& raw, const fv::Raw16Decoding& d, bool left) {
+  const int w = raw.cols, h = raw.rows;
+  cv::Mat both(2 * h, w, CV_8UC1);
+  cv::Mat src = raw.clone();
+  dc1394_deinterlace_stereo(src.ptr<uint8_t>(), both.data, w, 2 * h);
+  const cv::Mat sensor = both.rowRange(left == d.firstIsLeft ? 0 : h, left == d.firstIsLeft ? h : 2 * h).clone();
+  cv::Mat bgr;
+  if (d.tile == fv::BayerTile::Mono) {
+    cv::cvtColor(sensor, bgr, cv::COLOR_GRAY2BGR);
+    return bgr;
+  }
+  static const dc1394color_filter_t filters[] = {DC1394_COLOR_FILTER_RGGB, DC1394_COLOR_FILTER_GBRG,
+                                                 DC1394_COLOR_FILTER_GRBG, DC1394_COLOR_FILTER_BGGR};
+  const bool half = d.method == fv::BayerMethod::Downsample;
+  cv::Mat rgb = cv::Mat::zeros(half ? h / 2 : h, half ? w / 2 : w, CV_8UC3);
+  EXPECT_EQ(dc1394_bayer_decoding_8bit(sensor.data, rgb.data, w, h, filters[static_cast<int>(d.tile)],
+                                       static_cast<dc1394bayer_method_t>(DC1394_BAYER_METHOD_MIN + static_cast<int>(d.method))),
+            DC1394_SUCCESS);
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  return bgr;
+}
+
 TEST(CameraDecode, BandsGiveTheWholeFramesPixels) {
   // A host that decodes a frame as its rows arrive (server/frame_access.hpp)
-  // must see the pixels of the frame decoded whole: every method, every
-  // tile, bands of every kind of height, each side decoded after each band.
+  // must see the pixels of the frame decoded whole by libdc1394: every
+  // method, every tile, bands of every kind of height, each side decoded
+  // after each band; and the pair decoded at once, too.
   const cv::Rect crop(0, 0, 256, 192);
   const fv::StereoPair pair{aloePair().left(crop).clone(), aloePair().right(crop).clone()};
   using Side = fv::Raw16Bands::Side;
@@ -150,9 +178,13 @@ TEST(CameraDecode, BandsGiveTheWholeFramesPixels) {
     for (const char* method : {"nearest", "simple", "bilinear", "hqlinear", "downsample", "edgesense", "vng", "ahd"}) {
       const fv::Raw16Decoding d{fv::parseBayerTile(tile), fv::parseBayerMethod(method), true};
       const cv::Mat raw = fv::encodeRaw16Stereo(pair.left, pair.right, d.tile, d.firstIsLeft);
+      const cv::Mat left = libdc1394Decode(raw, d, true), right = libdc1394Decode(raw, d, false);
+      SCOPED_TRACE(std::string(tile) + " " + method);
       const fv::StereoPair whole = fv::decodeRaw16Stereo(raw, d);
+      EXPECT_EQ(cv::norm(whole.left, left, cv::NORM_INF), 0.0);
+      EXPECT_EQ(cv::norm(whole.right, right, cv::NORM_INF), 0.0);
       for (const int bandRows : {2, 7, 48, 100}) {
-        SCOPED_TRACE(std::string(tile) + " " + method + ", bands of " + std::to_string(bandRows) + " rows");
+        SCOPED_TRACE("bands of " + std::to_string(bandRows) + " rows");
         fv::Raw16Bands bands(raw.cols, raw.rows, d);
         for (int y = 0; y < raw.rows; y += bandRows) {
           bands.add(raw.rowRange(y, std::min(raw.rows, y + bandRows)));
@@ -160,11 +192,27 @@ TEST(CameraDecode, BandsGiveTheWholeFramesPixels) {
           bands.decodeArrived(Side::Right);
         }
         ASSERT_TRUE(bands.complete());
-        EXPECT_EQ(cv::norm(bands.image(Side::Left), whole.left, cv::NORM_INF), 0.0);
-        EXPECT_EQ(cv::norm(bands.image(Side::Right), whole.right, cv::NORM_INF), 0.0);
+        EXPECT_EQ(cv::norm(bands.image(Side::Left), left, cv::NORM_INF), 0.0);
+        EXPECT_EQ(cv::norm(bands.image(Side::Right), right, cv::NORM_INF), 0.0);
       }
     }
   }
+}
+
+TEST(CameraDecode, ABumblebeeFrameInTheFollowersBandsIsTheWholeFrame) {
+  // What RemoteFrames does: 1024x768, HQ-linear BGGR, four bands of 192 rows.
+  const fv::StereoPair pair = aloePair();
+  const fv::Raw16Decoding d;  // BGGR, HQ-linear, the first sensor the right
+  const cv::Mat raw = fv::encodeRaw16Stereo(pair.left, pair.right, d.tile, d.firstIsLeft);
+  fv::Raw16Bands bands(raw.cols, raw.rows, d);
+  for (int y = 0; y < raw.rows; y += 192) {
+    bands.add(raw.rowRange(y, y + 192));
+    bands.decodeArrived(fv::Raw16Bands::Side::Left);
+    bands.decodeArrived(fv::Raw16Bands::Side::Right);
+  }
+  EXPECT_EQ(cv::norm(bands.image(fv::Raw16Bands::Side::Left), libdc1394Decode(raw, d, true), cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(bands.image(fv::Raw16Bands::Side::Right), libdc1394Decode(raw, d, false), cv::NORM_INF), 0.0);
+  EXPECT_GT(psnrInside(bands.image(fv::Raw16Bands::Side::Left), pair.left), 30);  // and it is the left camera's
 }
 
 TEST(CameraDecode, EveryMethodGivesTheSamePixelsEachTime) {
