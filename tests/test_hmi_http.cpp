@@ -186,6 +186,9 @@ TEST_F(HmiHttp, BadRequestsGet400WithTheReasonAndTheServerKeepsServing) {
   EXPECT_EQ(client->Post("/api/click", std::string(100 * 1024, ' '), "application/json")->status, 413);
   EXPECT_EQ(client->Get("/api/scenarios")->status, 200);
   EXPECT_TRUE(hmi->running());
+  // Every skill back for the tests that come after (in any order).
+  served->restartServer({"--skills", kAllSkills, "--db", "{scratch}/world.db"});
+  ASSERT_TRUE(served->ready());
 }
 
 /// The events of a server-sent event stream, in order: (name, data).
@@ -198,11 +201,13 @@ std::vector<std::pair<std::string, json>> sseEvents(const std::string& body) {
 }
 
 TEST_F(HmiHttp, MonitorPhaseStreamsEachEventThenTheAnswerWhichTheWorldModelThenKnows) {
-  auto before = client->Get("/api/ask?class=bottle&container=fridge");
+  // The "No" of a container nothing here looks into (the tests share one
+  // World Model; none of them depends on another having run first).
+  auto before = client->Get("/api/ask?class=bottle&container=box");
   ASSERT_EQ(before->status, 200) << before->body;
   EXPECT_FALSE(jsonOf(before)["found"].get<bool>());
   EXPECT_EQ(jsonOf(before)["answer"],
-            "No: the World Model knows of no bottle in the fridge (run a phase that looks into it first).");
+            "No: the World Model knows of no bottle in the box (run a phase that looks into it first).");
 
   auto run = postJson("/api/run", R"({"scenario": "serve-a-drink", "phase": "monitor"})");
   ASSERT_EQ(run->status, 200) << run->body;
@@ -242,11 +247,14 @@ std::string detailOf(const std::vector<std::pair<std::string, json>>& events, co
 }
 
 TEST_F(HmiHttp, GraspFollowsTheMonitorAndTheLibraryRunsToo) {
+  const auto monitor = sseEvents(postJson("/api/run", R"({"scenario": "serve-a-drink", "phase": "monitor"})")->body);
+  ASSERT_FALSE(monitor.empty());
+  ASSERT_TRUE(monitor.back().second["succeeded"].get<bool>()) << monitor.back().second.dump();
   const auto grasp = sseEvents(postJson("/api/run", R"({"scenario": "serve-a-drink", "phase": "grasp"})")->body);
   ASSERT_FALSE(grasp.empty());
   EXPECT_EQ(grasp.back().first, "answer");
   EXPECT_TRUE(grasp.back().second["succeeded"].get<bool>()) << grasp.back().second.dump();
-  // recall: the monitor's interval, from the World Model the page's runs share.
+  // recall: the interval the monitor just stored, from the World Model the page's runs share.
   EXPECT_NE(detailOf(grasp, "recall", "succeeded").find("the search starts there"), std::string::npos);
   // The default scene is the fridge: no book shelf in it, so the survey looks at the whole view.
   const auto surveyed = postJson("/api/run", R"({"scenario": "library", "phase": "survey"})");
@@ -293,6 +301,9 @@ TEST_F(HmiHttp, ASkillDownOrNoCameraIsSaid503InWords) {
   EXPECT_EQ(errorOf(frame).rfind("AcquireStereo is unreachable after 2 attempts", 0), 0u) << frame->body;
   EXPECT_EQ(client->Get("/api/scenarios")->status, 200);
   EXPECT_TRUE(hmi->running());
+  // Every skill back for the tests that come after (in any order).
+  served->restartServer({"--skills", kAllSkills, "--db", "{scratch}/world.db"});
+  ASSERT_TRUE(served->ready());
 }
 
 }  // namespace
