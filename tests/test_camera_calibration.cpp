@@ -15,6 +15,7 @@
 #include "camera/calibration.hpp"
 #include "skills/data_paths.hpp"
 #include "skills/errors.hpp"
+#include "expect_throw_with.hpp"
 
 namespace {
 
@@ -43,16 +44,7 @@ fs::path scratchFile(const std::string& name) {
   return dir / name;
 }
 
-template <class E, class F>
-std::string messageOf(F&& f) {
-  try {
-    f();
-  } catch (const E& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected an exception";
-  return {};
-}
+using fv::test::messageOf;
 
 class CameraCalibration : public ::testing::Test {
  protected:

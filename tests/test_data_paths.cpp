@@ -4,18 +4,19 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
-#include <functional>
 #include <optional>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "cli_runner.hpp"
+#include "expect_throw_with.hpp"
 #include "skills/data_paths.hpp"
 #include "skills/errors.hpp"
 
 namespace fs = std::filesystem;
 using fv::test::CliRun;
+using fv::test::messageOf;
 using fv::test::runProgram;
 using fv::test::ScratchDir;
 
@@ -43,15 +44,6 @@ class ScopedEnv {
   std::optional<std::string> old_;
 };
 
-std::string messageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const fv::RuntimeFailure& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no RuntimeFailure";
-  return {};
-}
 
 /// The shipped data of this build, build/share/friend-vision.
 const fs::path kBuildShare = FV_BUILD_SHARE;
@@ -87,7 +79,7 @@ TEST(DataPaths, AFriendVisionShareThatIsNoFolderIsAnErrorNamingIt) {
   ScratchDir dir("data-paths-bad");
   const std::string missing = (dir.path() / "no-such-folder").string();
   ScopedEnv share("FRIEND_VISION_SHARE", missing);
-  const std::string message = messageOf([] { fv::shareDir(); });
+  const std::string message = messageOf<fv::RuntimeFailure>([] { fv::shareDir(); });
   EXPECT_NE(message.find("FRIEND_VISION_SHARE"), std::string::npos) << message;
   EXPECT_NE(message.find(missing), std::string::npos) << message;
   // Not silently the build tree's folder instead, for any of the data.

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "expect_throw_with.hpp"
 #include "skills/errors.hpp"
 #include "worldmodel/records.hpp"
 #include "worldmodel/world_model.hpp"
@@ -19,21 +20,6 @@ namespace fv::test {
 inline ::testing::AssertionResult contains(const std::string& text, const std::string& part) {
   if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
   return ::testing::AssertionFailure() << "\"" << text << "\" does not contain \"" << part << "\"";
-}
-
-/// Runs `action`, expects exception E, and returns its message.
-template <class E, class Action>
-std::string messageOf(Action&& action) {
-  try {
-    action();
-  } catch (const E& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "wrong exception type: " << e.what();
-    return {};
-  }
-  ADD_FAILURE() << "no exception";
-  return {};
 }
 
 /// A folder from mkdtemp, removed with everything in it.
