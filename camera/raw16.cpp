@@ -148,7 +148,10 @@ BayerMethod parseBayerMethod(const std::string& name) {
 std::string toString(BayerMethod method) { return kMethods[static_cast<std::size_t>(method)]; }
 
 Raw16Bands::Raw16Bands(int width, int height, const Raw16Decoding& decoding)
-    : width_(width), height_(height), decoding_(decoding) {
+    : width_(width),
+      height_(height),
+      decoding_(decoding),
+      rowScale_(decoding.method == BayerMethod::Downsample && decoding.tile != BayerTile::Mono ? 2 : 1) {
   if (width <= 0 || height <= 0)
     throw InvalidInput("RAW16 frame: expected a non-empty size, got " + std::to_string(width) + "x" + std::to_string(height));
   if (decoding.tile != BayerTile::Mono) requireEvenSize(width, height, "RAW16 frame");
@@ -169,7 +172,7 @@ void Raw16Bands::add(const cv::Mat& rows) {
 
 void Raw16Bands::decodeArrived(Side side) {
   const int sensor = index(side);
-  const int arrived = raw_.rows, from = decoded_[sensor];
+  const int arrived = raw_.rows, from = image_[sensor].rows * rowScale_;
   // Rows up to `to` have all their context here; even, so that each band
   // starts on the tile's first row.
   const int to = complete() ? height_ : std::max(from, (arrived - kContextRows) & ~1);
@@ -180,13 +183,11 @@ void Raw16Bands::decodeArrived(Side side) {
   cv::Mat samples(last - first, width_, CV_8UC1);
   cv::extractChannel(raw_.rowRange(first, last), samples, sensor);
   const cv::Mat band = demosaic(samples.ptr<std::uint8_t>(), width_, last - first, decoding_);
-  const int scale = band.rows == last - first ? 1 : 2;  // Downsample halves the rows
-  const cv::Mat rows = band.rowRange((from - first) / scale, (to - first) / scale);
+  const cv::Mat rows = band.rowRange((from - first) / rowScale_, (to - first) / rowScale_);
   if (image_[sensor].empty())
     image_[sensor] = rows;  // no copy: a whole frame decoded at once is this one band
   else
     image_[sensor].push_back(rows);
-  decoded_[sensor] = to;
 }
 
 StereoPair decodeRaw16Stereo(const cv::Mat& raw, const Raw16Decoding& decoding) {

@@ -105,7 +105,7 @@ class Raw16Bands {
   Raw16Decoding decoding_;
   cv::Mat raw_;  ///< the rows so far, CV_8UC2
   cv::Mat image_[2];  ///< by sensor (0: the first, even-byte one), the rows decoded so far
-  int decoded_[2] = {0, 0};  ///< frame rows decoded, by sensor
+  int rowScale_;      ///< frame rows per image row: 2 for Downsample, else 1
 };
 
 /// The inverse, for tests and simulators: mosaics each BGR image with `tile`
