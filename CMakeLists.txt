@@ -2,8 +2,9 @@ cmake_minimum_required(VERSION 3.25)
 project(friend_vision VERSION 0.1.0 LANGUAGES CXX)
 
 # The machine-vision framework of FRIEND II (see docs/architecture.md).
-# Dependency direction: skills, camera, worldmodel know nothing of CORBA;
-# server and client depend on them (and, later, on idl).
+# Layers, each folder's libraries linking only those below (scripts/check-layers):
+#   base; skills, camera, idl; simulator, worldmodel; sources, corba, reports;
+#   server, sequencer; hmi; cli. skills, camera and worldmodel know nothing of CORBA.
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -16,20 +17,20 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 
 # Where scripts/setup puts the real opencv-doc sample images (a system
 # cache, not part of the tree); the FRIEND_VISION_DATA environment variable
-# overrides it at run time (fv::sampleDir(), skills/data_paths.hpp).
+# overrides it at run time (fv::sampleDir(), base/data_paths.hpp).
 set(FV_SAMPLE_DIR "/var/cache/friend-vision/opencv-doc" CACHE PATH
     "Folder holding the opencv-doc sample images")
 
 # The data the programs read at run time, found relative to the running
-# program (skills/data_paths.hpp), never through a source path: copied on
+# program (base/data_paths.hpp), never through a source path: copied on
 # every build to build/share/friend-vision, beside build/friend-vision and
 # above build/tests, and installed to PREFIX/share/friend-vision.
 set(FV_SHARE_DIR ${PROJECT_BINARY_DIR}/share/friend-vision)
 add_custom_target(fv_data ALL
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/skills/containers ${FV_SHARE_DIR}/containers
-  COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/client/scenarios ${FV_SHARE_DIR}/scenarios
-  COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/camera/scenes ${FV_SHARE_DIR}/scenes
-  COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/client/hmi ${FV_SHARE_DIR}/hmi
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/client/sequencer/scenarios ${FV_SHARE_DIR}/scenarios
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/camera/simulator/scenes ${FV_SHARE_DIR}/scenes
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/client/hmi/page ${FV_SHARE_DIR}/hmi
   COMMENT "Copying the data to ${FV_SHARE_DIR}"
   VERBATIM)
 # The catalogue's model images from the opencv-doc photos (skills/containers),
@@ -46,10 +47,11 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
-add_subdirectory(idl)
+add_subdirectory(base)
 add_subdirectory(skills)
 add_subdirectory(camera)
 add_subdirectory(worldmodel)
+add_subdirectory(idl)
 add_subdirectory(server)
 add_subdirectory(client)
 add_subdirectory(packaging)  # install layout, systemd units, the Debian package
@@ -59,10 +61,32 @@ set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
 
 option(FV_BUILD_TESTS "Build the tests" ON)
 option(FV_BUILD_BENCH "Build the benchmarks" ON)
+# The link graph of the project's libraries, for scripts/check-layers.
+set(FV_LIBRARIES fv_base fv_skills fv_camera fv_idl fv_processes fv_simulator fv_worldmodel fv_reports
+    fv_sources fv_corba fv_server fv_sequencer fv_hmi fv_cli)
+set(FV_LINKS "")
+foreach(lib IN LISTS FV_LIBRARIES)
+  get_target_property(deps ${lib} LINK_LIBRARIES)
+  if(NOT deps)
+    set(deps "")
+  endif()
+  string(APPEND FV_LINKS "${lib}: ${deps}\n")
+endforeach()
+file(WRITE ${PROJECT_BINARY_DIR}/layers/links.txt "${FV_LINKS}")
+
 if(FV_BUILD_TESTS AND EXISTS ${PROJECT_SOURCE_DIR}/tests/CMakeLists.txt)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+  # No lower layer links or includes a higher one (docs/architecture.md).
+  add_test(NAME Layers COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-layers
+           --links ${PROJECT_BINARY_DIR}/layers/links.txt ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Layers PROPERTIES LABELS unit)
+  # The check refuses a tree where an algorithm includes a CLI header.
+  add_test(NAME LayersRefuseAnUpwardInclude COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-layers
+           ${PROJECT_SOURCE_DIR}/tests/fixtures/layers)
+  set_tests_properties(LayersRefuseAnUpwardInclude PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "upward.cpp includes client/cli/demo_command.hpp: fv_skills \\(layer 1\\) may not use fv_cli")
 endif()
 # Fuzz targets and their regression replays (fuzz/CMakeLists.txt).
 option(FV_FUZZ "Build the libFuzzer targets (needs clang)" OFF)

@@ -9,10 +9,10 @@
 
 #include "camera/calibration.hpp"
 #include "camera/raw16.hpp"
-#include "camera/scene.hpp"
-#include "camera/synthetic_scene.hpp"
-#include "skills/object_features.hpp"
-#include "skills/segmentation.hpp"
+#include "camera/simulator/scene.hpp"
+#include "camera/simulator/synthetic_scene.hpp"
+#include "skills/features/object_features.hpp"
+#include "skills/segmentation/segmentation.hpp"
 
 namespace {
 

@@ -1,6 +1,6 @@
 // The monitor cycle across hosts on 1 Gbit/s links (issue 10,
 // docs/results.md "Speed across hosts"). Test hosts of its own: Linux
-// network namespaces joined by a bridge (tests/netns_hosts.hpp: addresses of
+// network namespaces joined by a bridge (tests/support/netns_hosts.hpp: addresses of
 // 198.18.0.0/15, no route out), every link limited to 1 Gbit/s by a tbf
 // qdisc on both of its ends (this kernel has tbf, not netem). Three layouts:
 //   camera-and-skills  omniNames and one `serve` of every skill on "camera",
@@ -43,12 +43,12 @@
 #include <opencv2/core.hpp>
 
 #include "bench/in_process_cycle.hpp"
-#include "client/local_processes.hpp"
-#include "client/scenario.hpp"
-#include "client/sequencer.hpp"
-#include "client/skill_directory.hpp"
-#include "server/orb_runtime.hpp"
-#include "tests/netns_hosts.hpp"
+#include "client/processes/local_processes.hpp"
+#include "client/sequencer/scenario.hpp"
+#include "client/sequencer/sequencer.hpp"
+#include "client/sequencer/skill_directory.hpp"
+#include "idl/corba/orb_runtime.hpp"
+#include "tests/support/netns_hosts.hpp"
 
 namespace {
 
@@ -286,7 +286,7 @@ void runLayout(const Layout& layout, int cycles, const fs::path& dir) {
 int main(int argc, char** argv) {
   const int cycles = argc > 1 ? std::max(10, std::atoi(argv[1])) : 200;
   const std::string only = argc > 2 ? argv[2] : "";
-  // The skills compute on one OpenCV thread in `serve` (client/main.cpp);
+  // The skills compute on one OpenCV thread in `serve` (client/cli/main.cpp);
   // the in-process cycle of the comparison must too, or it would be a
   // different computation (and OpenCV's idle workers would spin beside
   // the servers).

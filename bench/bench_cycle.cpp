@@ -7,7 +7,7 @@
 // every skill and the default synthetic fridge source, started once before
 // the benchmarks and stopped by pid after them. This process is the client,
 // with its own ORB, and calls the skills with the Sequencer's own calls
-// (client/skill_calls.hpp: the grey left image to DefineROI, the ROI crop
+// (client/sequencer/skill_calls.hpp: the grey left image to DefineROI, the ROI crop
 // to segment, the right band to features); the store is into a World Model
 // file of this process.
 // Per-call wall times are kept in counters (acquire_ms, roi_ms, ...), the
@@ -36,18 +36,18 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "base/data_paths.hpp"
 #include "bench/in_process_cycle.hpp"
-#include "camera/synthetic_source.hpp"
-#include "client/local_processes.hpp"
-#include "client/skill_calls.hpp"
-#include "client/skill_directory.hpp"
+#include "camera/simulator/synthetic_source.hpp"
+#include "camera/sources/stereo_sources.hpp"
+#include "client/processes/local_processes.hpp"
+#include "client/sequencer/skill_calls.hpp"
+#include "client/sequencer/skill_directory.hpp"
+#include "idl/corba/idl_conversions.hpp"
+#include "idl/corba/orb_runtime.hpp"
 #include "idl/friend_vision.hh"
-#include "server/idl_conversions.hpp"
-#include "server/orb_runtime.hpp"
-#include "server/stereo_sources.hpp"
-#include "skills/container_catalogue.hpp"
-#include "skills/data_paths.hpp"
-#include "skills/vision_cycle.hpp"
+#include "skills/cycle/vision_cycle.hpp"
+#include "skills/roi/container_catalogue.hpp"
 #include "worldmodel/from_skills.hpp"
 #include "worldmodel/world_model.hpp"
 
@@ -178,7 +178,7 @@ void corbaStore(Fixture& f, CorbaCycle& c) {
 }
 
 /// What the skill calls of one cycle put on the wire between this client
-/// and the skills (client/skill_calls.cpp sends these): CDR bytes of each
+/// and the skills (client/sequencer/skill_calls.cpp sends these): CDR bytes of each
 /// request's arguments and reply. The pixels stay in AcquireStereo's ring:
 /// the skills of this benchmark's one `serve` read them in memory.
 struct Payloads {

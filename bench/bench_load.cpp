@@ -14,7 +14,7 @@
 // calls, errors by kind; every call of the run accounted; serve's memory
 // after warm-up and at the end; the looks stored against the looks the
 // World Model's file holds. --json prints the same as one JSON object
-// (tests/test_load.cpp reads it).
+// (tests/system/test_load.cpp reads it).
 //
 //   build/fv_bench_load [--sequencers N] [--hmis M] [--seconds S] [--warmup W] [--frames F] [--json] [--dir DIR]
 #include <unistd.h>
@@ -37,7 +37,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/load_clients.hpp"
-#include "client/local_processes.hpp"
+#include "client/processes/local_processes.hpp"
 #include "worldmodel/world_model.hpp"
 
 namespace {

@@ -11,10 +11,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "skills/container.hpp"
-#include "skills/container_catalogue.hpp"
-#include "skills/data_paths.hpp"
-#include "skills/roi.hpp"
+#include "base/data_paths.hpp"
+#include "skills/roi/container.hpp"
+#include "skills/roi/container_catalogue.hpp"
+#include "skills/roi/roi.hpp"
 
 namespace {
 

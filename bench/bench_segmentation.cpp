@@ -63,9 +63,9 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "skills/characteristic.hpp"
-#include "skills/colour.hpp"
-#include "skills/segmentation.hpp"
+#include "skills/colour/colour.hpp"
+#include "skills/segmentation/characteristic.hpp"
+#include "skills/segmentation/segmentation.hpp"
 
 // ---- Heap counter -------------------------------------------------------
 // malloc, free and friends of this executable forward to glibc's own

@@ -2,18 +2,18 @@
 // The monitor cycle in process, as the benchmarks take it for the reference
 // the CORBA cycle is compared with: acquire a pair of the synthetic fridge,
 // find the fridge (the pose remembered, as DefineROI does), segment and
-// measure (skills/vision_cycle.hpp), store into a World Model of this
+// measure (skills/cycle/vision_cycle.hpp), store into a World Model of this
 // process. One home for bench_cycle and bench_cross_host.
 #include <chrono>
 #include <memory>
 #include <string>
 
+#include "base/data_paths.hpp"
 #include "camera/grab_ahead.hpp"
-#include "camera/synthetic_source.hpp"
-#include "client/skill_calls.hpp"
-#include "server/stereo_sources.hpp"
-#include "skills/data_paths.hpp"
-#include "skills/vision_cycle.hpp"
+#include "camera/simulator/synthetic_source.hpp"
+#include "camera/sources/stereo_sources.hpp"
+#include "client/sequencer/skill_calls.hpp"
+#include "skills/cycle/vision_cycle.hpp"
 #include "worldmodel/from_skills.hpp"
 #include "worldmodel/world_model.hpp"
 

@@ -5,11 +5,11 @@
 #include <stdexcept>
 #include <thread>
 
-#include "client/scenario.hpp"
-#include "client/skill_calls.hpp"
-#include "client/skill_directory.hpp"
+#include "client/sequencer/scenario.hpp"
+#include "client/sequencer/skill_calls.hpp"
+#include "client/sequencer/skill_directory.hpp"
+#include "idl/corba/idl_conversions.hpp"
 #include "idl/friend_vision.hh"
-#include "server/idl_conversions.hpp"
 
 namespace fv::load {
 namespace {

@@ -15,9 +15,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "client/skill_directory.hpp"
+#include "base/errors.hpp"
+#include "client/sequencer/skill_directory.hpp"
 #include "worldmodel/storage_failure.hpp"
-#include "skills/errors.hpp"
 
 namespace fv::load {
 

@@ -11,7 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "skills/errors.hpp"
+#include "base/errors.hpp"
 
 namespace fv {
 namespace {

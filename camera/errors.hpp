@@ -2,7 +2,7 @@
 // The camera's own failure type: a RuntimeFailure that came from a device
 // (no camera, a bus that refuses bandwidth, a frame that never arrives), so
 // callers can tell "the hardware let us down" from other run-time failures.
-#include "skills/errors.hpp"
+#include "base/errors.hpp"
 
 namespace fv {
 

@@ -7,8 +7,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "base/errors.hpp"
 #include "camera/calibration.hpp"
-#include "skills/errors.hpp"
 
 namespace fv {
 namespace {

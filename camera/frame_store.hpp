@@ -13,8 +13,8 @@
 #include <optional>
 #include <string>
 
+#include "base/errors.hpp"
 #include "camera/stereo_source.hpp"
-#include "skills/errors.hpp"
 
 namespace fv {
 

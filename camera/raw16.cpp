@@ -11,8 +11,8 @@
 #include <dc1394/conversions.h>
 #include <opencv2/imgproc.hpp>
 
-#include "skills/errors.hpp"
-#include "skills/image_checks.hpp"
+#include "base/errors.hpp"
+#include "base/image_checks.hpp"
 
 namespace fv {
 namespace {

@@ -1,6 +1,6 @@
 #include "camera/rectifying_source.hpp"
 
-#include "skills/errors.hpp"
+#include "base/errors.hpp"
 
 namespace fv {
 

@@ -6,8 +6,8 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "skills/errors.hpp"
-#include "skills/image_checks.hpp"
+#include "base/errors.hpp"
+#include "base/image_checks.hpp"
 
 namespace fv {
 namespace {

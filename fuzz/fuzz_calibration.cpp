@@ -1,8 +1,8 @@
 // A stereo calibration file (camera/calibration.hpp) through
 // loadCalibration: a calibration, or InvalidInput naming the file and key.
+#include "base/errors.hpp"
 #include "camera/calibration.hpp"
 #include "fuzz/fuzz_support.hpp"
-#include "skills/errors.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = fv::fuzz::scratchFile(data, size, ".yml");

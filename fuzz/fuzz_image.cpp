@@ -2,9 +2,9 @@
 // exactly width x height pixels of its format, or InvalidInput.
 #include <cstring>
 
+#include "base/errors.hpp"
 #include "fuzz/fuzz_support.hpp"
-#include "server/idl_conversions.hpp"
-#include "skills/errors.hpp"
+#include "idl/corba/idl_conversions.hpp"
 
 namespace V = ::FRIEND::Vision;
 

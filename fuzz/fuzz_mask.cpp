@@ -2,9 +2,9 @@
 // ROI size it must have: a 0/255 mask of that size whose code is the
 // input's, or InvalidInput. The first four bytes choose the expected size
 // (up to 4096 a side), the rest is the mask's CDR.
+#include "base/errors.hpp"
 #include "fuzz/fuzz_support.hpp"
-#include "server/idl_conversions.hpp"
-#include "skills/errors.hpp"
+#include "idl/corba/idl_conversions.hpp"
 
 namespace V = ::FRIEND::Vision;
 

@@ -1,9 +1,9 @@
-// A scenario file (task knowledge as data, client/scenario.hpp) through
+// A scenario file (task knowledge as data, client/sequencer/scenario.hpp) through
 // loadScenario: a scenario whose every event leads somewhere, or
 // InvalidInput naming the file.
-#include "client/scenario.hpp"
+#include "base/errors.hpp"
+#include "client/sequencer/scenario.hpp"
 #include "fuzz/fuzz_support.hpp"
-#include "skills/errors.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = fv::fuzz::scratchFile(data, size, ".json");

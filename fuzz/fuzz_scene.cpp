@@ -1,8 +1,8 @@
-// A scene description (camera/scene.hpp, the synthetic camera's world)
+// A scene description (camera/simulator/scene.hpp, the synthetic camera's world)
 // through parseScene: a scene, or InvalidInput naming the key.
-#include "camera/scene.hpp"
+#include "base/errors.hpp"
+#include "camera/simulator/scene.hpp"
 #include "fuzz/fuzz_support.hpp"
-#include "skills/errors.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {

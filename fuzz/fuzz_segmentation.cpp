@@ -4,9 +4,9 @@
 // it returns goes back over the wire and must decode to the same thing.
 #include <cmath>
 
+#include "base/errors.hpp"
 #include "fuzz/fuzz_support.hpp"
-#include "server/idl_conversions.hpp"
-#include "skills/errors.hpp"
+#include "idl/corba/idl_conversions.hpp"
 
 namespace V = ::FRIEND::Vision;
 

@@ -10,13 +10,13 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "base/data_paths.hpp"
 #include "camera/calibration.hpp"
-#include "camera/synthetic_scene.hpp"
+#include "camera/simulator/synthetic_scene.hpp"
 #include "fuzz/fuzz_support.hpp"
-#include "server/idl_conversions.hpp"
-#include "skills/data_paths.hpp"
-#include "skills/object_features.hpp"
-#include "skills/segmentation.hpp"
+#include "idl/corba/idl_conversions.hpp"
+#include "skills/features/object_features.hpp"
+#include "skills/segmentation/segmentation.hpp"
 
 namespace fs = std::filesystem;
 namespace V = ::FRIEND::Vision;

@@ -18,3 +18,6 @@ target_include_directories(fv_idl PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/gen)
 target_link_libraries(fv_idl PUBLIC PkgConfig::OMNIORB)
 # Generated code: not ours to warn about.
 target_compile_options(fv_idl PRIVATE -w)
+
+# The CORBA layer the servants and the clients share.
+add_subdirectory(corba)

@@ -8,8 +8,8 @@
 #include "camera/raw16.hpp"
 #include "camera/thread_priority.hpp"
 
-#include "server/idl_conversions.hpp"
-#include "skills/rect_text.hpp"
+#include "base/rect_text.hpp"
+#include "idl/corba/idl_conversions.hpp"
 
 namespace fv::corba {
 

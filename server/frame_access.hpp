@@ -3,7 +3,7 @@
 // the request; from this process's FrameStore when the handle is its own
 // (a view, no copy); else only the region needed, from the AcquireStereo
 // that holds the pair, over CORBA. Every remote size and range is checked
-// before a byte is touched (server/idl_conversions.hpp).
+// before a byte is touched (idl/corba/idl_conversions.hpp).
 #include <atomic>
 #include <chrono>
 #include <deque>

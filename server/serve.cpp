@@ -4,14 +4,14 @@
 #include <memory>
 #include <ostream>
 
+#include "base/data_paths.hpp"
+#include "base/errors.hpp"
+#include "camera/sources/stereo_sources.hpp"
 #include "server/caller_identity.hpp"
 #include "server/skill_servants.hpp"
 #include "server/world_model_servant.hpp"
-#include "server/stereo_sources.hpp"
-#include "skills/container_catalogue.hpp"
-#include "skills/data_paths.hpp"
-#include "skills/errors.hpp"
-#include "skills/vision_cycle.hpp"
+#include "skills/cycle/vision_cycle.hpp"
+#include "skills/roi/container_catalogue.hpp"
 
 namespace fv {
 namespace {

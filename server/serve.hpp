@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "server/orb_runtime.hpp"
-#include "server/wire_limits.hpp"
-#include "skills/container.hpp"
+#include "idl/corba/orb_runtime.hpp"
+#include "idl/corba/wire_limits.hpp"
+#include "skills/roi/container.hpp"
 #include "worldmodel/world_model.hpp"
 
 namespace fv {
@@ -17,7 +17,7 @@ namespace fv {
 struct ServeRequest {
   std::vector<std::string> skills;  ///< empty: all of them
   corba::OrbConfig orb;
-  std::string source = "synthetic";  ///< see server/stereo_sources.hpp
+  std::string source = "synthetic";  ///< see camera/sources/stereo_sources.hpp
   std::string calibration;           ///< YAML from `calibrate`, optional
   std::string catalogue;             ///< container catalogue folder (DefineROI); empty: fv::catalogueDir()
   std::string db;                    ///< World Model file; without it no WorldModel

@@ -4,13 +4,13 @@
 
 #include <opencv2/core.hpp>
 
+#include "base/errors.hpp"
+#include "base/rect_text.hpp"
+#include "base/version.hpp"
 #include "camera/errors.hpp"
-#include "server/idl_conversions.hpp"
-#include "skills/rect_text.hpp"
-#include "skills/errors.hpp"
-#include "skills/roi.hpp"
-#include "skills/version.hpp"
-#include "skills/vision_cycle.hpp"
+#include "idl/corba/idl_conversions.hpp"
+#include "skills/cycle/vision_cycle.hpp"
+#include "skills/roi/roi.hpp"
 
 namespace fv::corba {
 

@@ -1,6 +1,6 @@
 #pragma once
 // The skill servants: thin. Each converts IDL to skills types (checking
-// every argument, server/idl_conversions.hpp), calls the algorithm, and
+// every argument, idl/corba/idl_conversions.hpp), calls the algorithm, and
 // maps errors to the operation's IDL exceptions with the reason. Nothing a
 // remote caller sends can crash the server: every exception is caught.
 #include <atomic>
@@ -14,11 +14,11 @@
 #include "camera/frame_store.hpp"
 #include "camera/grab_ahead.hpp"
 #include "camera/stereo_source.hpp"
-#include "server/frame_access.hpp"
-#include "skills/container_locator.hpp"
 #include "idl/friend_vision.hh"
-#include "skills/segmentation.hpp"
-#include "skills/stereo.hpp"
+#include "server/frame_access.hpp"
+#include "skills/roi/container_locator.hpp"
+#include "skills/segmentation/segmentation.hpp"
+#include "skills/stereo/stereo.hpp"
 
 namespace fv::corba {
 

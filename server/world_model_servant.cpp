@@ -2,10 +2,10 @@
 
 #include <iostream>
 
+#include "base/errors.hpp"
+#include "base/rect_text.hpp"
+#include "idl/corba/idl_conversions.hpp"
 #include "server/caller_identity.hpp"
-#include "server/idl_conversions.hpp"
-#include "skills/errors.hpp"
-#include "skills/rect_text.hpp"
 #include "worldmodel/from_skills.hpp"
 #include "worldmodel/storage_failure.hpp"
 
@@ -113,38 +113,6 @@ void requireLimit(CORBA::Long limit) {
 
 }  // namespace
 
-V::StoredObject toIdl(const ObjectSighting& s) {
-  const ObjectRecord& o = s.object;
-  V::StoredObject out;
-  out.id = o.id;
-  out.container = o.container.c_str();
-  out.objectClass = o.objectClass.c_str();
-  out.ageSeconds = s.ageSeconds;
-  V::ObjectFeatures& f = out.features;
-  f.colour = o.colour.c_str();
-  f.interval = {static_cast<CORBA::Short>(o.intervalLo), static_cast<CORBA::Short>(o.intervalHi)};
-  f.uncertainty = o.uncertainty;
-  f.area = o.area;
-  f.blobCount = 1;
-  f.dominant = V::Blob{};
-  f.dominant.area = o.area;
-  f.dominant.bbox = {o.bbox.x, o.bbox.y, o.bbox.width, o.bbox.height};
-  f.dominant.centroid = {o.centroid.x, o.centroid.y};
-  for (int k = 0; k < 7; ++k) {
-    f.dominant.hu[k] = o.hu[k];
-    f.dominant.central[k] = 0;
-  }
-  f.dominant.dominant = true;
-  f.extent = f.dominant;
-  f.groupedBlobs = 1;
-  const PixelRect box = o.extent.value_or(o.bbox);
-  out.extent = {box.x, box.y, box.width, box.height};
-  f.metric = V::MetricFeatures{};
-  if (o.metric)
-    f.metric = {true, o.metric->x, o.metric->y, o.metric->z, o.metric->height, o.metric->width,
-                o.metric->depthUncertainty.value_or(0), o.metric->sizeUncertainty.value_or(0), 0};
-  return out;
-}
 
 WorldModelServant::WorldModelServant(const std::string& path, const WorldModelOptions& options,
                                      std::string writerRole)

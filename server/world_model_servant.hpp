@@ -30,7 +30,4 @@ class WorldModelServant : public POA_FRIEND::Vision::WorldModel {
   fv::WorldModel world_;
 };
 
-/// One stored object as the IDL carries it.
-::FRIEND::Vision::StoredObject toIdl(const ObjectSighting& sighting);
-
 }  // namespace fv::corba

@@ -1,29 +1,26 @@
 # The algorithms: plain C++ on OpenCV and Eigen, no CORBA (docs/architecture.md,
-# Layers: tested and benchmarked without an ORB).
+# Layers: tested and benchmarked without an ORB). One folder per step.
 add_library(fv_skills
-  colour.cpp
-  container.cpp
-  container_catalogue.cpp
-  container_locator.cpp
-  container_pose.cpp
-  data_paths.cpp
-  characteristic.cpp
-  features.cpp
-  image_checks.cpp
-  mask_overlap.cpp
-  roi.cpp
-  object_features.cpp
-  segmentation.cpp
-  stereo.cpp
-  surface_match.cpp
-  vision_cycle.cpp
-  version.cpp
+  colour/colour.cpp
+  segmentation/characteristic.cpp
+  segmentation/mask_overlap.cpp
+  segmentation/rule_hue_neighbours.cpp
+  segmentation/rule_minima.cpp
+  segmentation/rule_objects.cpp
+  segmentation/rule_regions.cpp
+  segmentation/rule_two_populations.cpp
+  segmentation/rules_common.cpp
+  segmentation/segmentation.cpp
+  features/features.cpp
+  features/object_features.cpp
+  stereo/stereo.cpp
+  stereo/surface_match.cpp
+  roi/container.cpp
+  roi/container_catalogue.cpp
+  roi/container_locator.cpp
+  roi/container_pose.cpp
+  roi/roi.cpp
+  cycle/vision_cycle.cpp
 )
 target_include_directories(fv_skills PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(fv_skills PUBLIC ${OpenCV_LIBS} Eigen3::Eigen)
-target_compile_definitions(fv_skills PRIVATE FV_SAMPLE_DIR="${FV_SAMPLE_DIR}")
-# On version.cpp only: a new version recompiles one file.
-set_source_files_properties(version.cpp PROPERTIES COMPILE_DEFINITIONS FV_VERSION="${PROJECT_VERSION}")
-# Every program links fv_skills: the data is in build/share/friend-vision
-# before any of them runs (fv_data, the top CMakeLists.txt).
-add_dependencies(fv_skills fv_data)
+target_link_libraries(fv_skills PUBLIC fv_base ${OpenCV_LIBS} Eigen3::Eigen)

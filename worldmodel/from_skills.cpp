@@ -1,6 +1,6 @@
 #include "worldmodel/from_skills.hpp"
 
-#include "skills/errors.hpp"
+#include "base/errors.hpp"
 
 namespace fv {
 

@@ -1,17 +1,17 @@
 #pragma once
 // Converters from the skills' results (OpenCV-based types) to the World
 // Model's plain records. The Sequencer converts what the skills answer over
-// CORBA to these types first (server/idl_conversions.hpp), so in process
+// CORBA to these types first (idl/corba/idl_conversions.hpp), so in process
 // and distributed runs store through the same code.
 #include <chrono>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "skills/container.hpp"
-#include "skills/object_features.hpp"
-#include "skills/segmentation.hpp"
-#include "skills/stereo.hpp"
+#include "skills/features/object_features.hpp"
+#include "skills/roi/container.hpp"
+#include "skills/segmentation/segmentation.hpp"
+#include "skills/stereo/stereo.hpp"
 #include "worldmodel/records.hpp"
 
 namespace fv {

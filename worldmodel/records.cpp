@@ -5,7 +5,7 @@
 #include <cmath>
 #include <utility>
 
-#include "skills/errors.hpp"
+#include "base/errors.hpp"
 
 namespace fv {
 namespace {

@@ -4,7 +4,7 @@
 // database, written by a newer build, read-only). Callers that only care
 // whether "it worked" catch RuntimeFailure; the Sequencer catches this one
 // to tell "the store is broken" from "the skill failed".
-#include "skills/errors.hpp"
+#include "base/errors.hpp"
 
 namespace fv {
 

@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sqlite3.h>
 
-#include "skills/errors.hpp"
+#include "base/errors.hpp"
 #include "worldmodel/characteristic_blob.hpp"
 #include "worldmodel/schema.hpp"
 #include "worldmodel/world_model_impl.hpp"

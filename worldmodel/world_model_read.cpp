@@ -2,7 +2,7 @@
 // queries. Every read of more than one statement runs in one snapshot.
 #include <nlohmann/json.hpp>
 
-#include "skills/errors.hpp"
+#include "base/errors.hpp"
 #include "worldmodel/characteristic_blob.hpp"
 #include "worldmodel/schema.hpp"
 #include "worldmodel/world_model_impl.hpp"

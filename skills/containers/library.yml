@@ -1,6 +1,6 @@
 %YAML:1.0
 ---
-# The synthetic book shelf (camera/scenes/library.json): the model image on
+# The synthetic book shelf (camera/simulator/scenes/library.json): the model image on
 # the back panel of the upper compartment, the ROI is the shelf's container
 # box. The model image "scene:library" is the built-in scene's generated
 # model texture (modelTexture(4711, 480x360)), made in memory by `serve` and

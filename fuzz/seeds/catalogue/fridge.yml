@@ -1,6 +1,6 @@
 %YAML:1.0
 ---
-# The synthetic FRIEND fridge (camera/scenes/fridge.json): the textured
+# The synthetic FRIEND fridge (camera/simulator/scenes/fridge.json): the textured
 # model image on the fridge's back wall, the ROI is the fridge interior.
 # The model image is generated, not a file: "scene:fridge" is the built-in
 # scene's model texture (camera's modelTexture(2024, 480x360)), which every

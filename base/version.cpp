@@ -1,0 +1,7 @@
+#include "base/version.hpp"
+
+namespace fv {
+
+const char* version() { return FV_VERSION; }
+
+}  // namespace fv

@@ -1,0 +1,275 @@
+#include "camera/simulator/scene.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "base/data_paths.hpp"
+#include "base/errors.hpp"
+
+namespace fv {
+namespace {
+
+using nlohmann::json;
+
+constexpr int kFormatVersion = 1;
+constexpr std::size_t kMaxObjects = 64;  // the renderer keeps one bit per object and pixel
+
+// A JSON value with the file and the key path it was reached by, so that
+// every complaint can say exactly where in which file it is.
+class Node {
+ public:
+  Node(const json& value, std::string file, std::string path)
+      : value_(value), file_(std::move(file)), path_(std::move(path)) {}
+
+  [[noreturn]] void fail(const std::string& what) const {
+    throw InvalidInput("scene file '" + file_ + "': key '" + path_ + "': " + what);
+  }
+
+  bool has(const std::string& key) const { return value_.is_object() && value_.contains(key); }
+
+  Node operator[](const std::string& key) const {
+    if (!value_.is_object()) fail("expected an object, got " + typeName());
+    if (!value_.contains(key)) {
+      throw InvalidInput("scene file '" + file_ + "': missing key '" + join(key) + "'");
+    }
+    return {value_.at(key), file_, join(key)};
+  }
+
+  std::vector<Node> items() const {
+    if (!value_.is_array()) fail("expected a list, got " + typeName());
+    std::vector<Node> out;
+    for (std::size_t i = 0; i < value_.size(); ++i)
+      out.emplace_back(value_[i], file_, path_ + "[" + std::to_string(i) + "]");
+    return out;
+  }
+
+  double number() const {
+    if (!value_.is_number()) fail("expected a number, got " + typeName());
+    return value_.get<double>();
+  }
+
+  double positive() const {
+    const double v = number();
+    if (!(v > 0.0)) fail("expected a positive size, got " + std::to_string(v));
+    return v;
+  }
+
+  std::string text() const {
+    if (!value_.is_string()) fail("expected a string, got " + typeName());
+    return value_.get<std::string>();
+  }
+
+  cv::Vec3d vec3() const {
+    const std::vector<Node> v = items();
+    if (v.size() != 3) fail("expected 3 numbers, got " + std::to_string(v.size()));
+    return {v[0].number(), v[1].number(), v[2].number()};
+  }
+
+  cv::Vec3d positiveVec3() const {
+    const cv::Vec3d v = vec3();
+    for (int i = 0; i < 3; ++i)
+      if (!(v[i] > 0.0)) fail("expected positive sizes, got " + std::to_string(v[i]));
+    return v;
+  }
+
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string join(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  std::string typeName() const { return value_.type_name(); }
+
+  const json& value_;
+  std::string file_, path_;
+};
+
+int axisIndex(const Node& node) {
+  const std::string a = node.text();
+  if (a == "x") return 0;
+  if (a == "y") return 1;
+  if (a == "z") return 2;
+  node.fail("expected x, y or z, got '" + a + "'");
+}
+
+std::string checkedName(const Node& node) {
+  // Names become mask file names: keep them portable.
+  static const std::regex safe("[A-Za-z0-9_-]+");
+  const std::string name = node.text();
+  if (!std::regex_match(name, safe)) node.fail("expected letters, digits, '-' or '_', got '" + name + "'");
+  return name;
+}
+
+SceneMaterial parseMaterial(const std::string& name, const Node& node) {
+  SceneMaterial m;
+  m.name = name;
+  m.rgb = node["rgb"].vec3();
+  for (int i = 0; i < 3; ++i)
+    if (m.rgb[i] < 0 || m.rgb[i] > 255) node["rgb"].fail("expected 0..255, got " + std::to_string(m.rgb[i]));
+  if (node.has("specular")) m.specular = node["specular"].number();
+  if (node.has("shininess")) m.shininess = node["shininess"].positive();
+  return m;
+}
+
+using MaterialIndex = std::map<std::string, int>;
+
+int materialOf(const Node& node, const MaterialIndex& materials) {
+  const Node key = node["material"];
+  const std::string name = key.text();
+  const auto it = materials.find(name);
+  if (it == materials.end()) key.fail("unknown material '" + name + "' (not in 'materials')");
+  return it->second;
+}
+
+// Bounds from a centre and full extents.
+void setBounds(ScenePrimitive& p, const cv::Vec3d& centre, const cv::Vec3d& extent) {
+  p.lo = centre - extent * 0.5;
+  p.hi = centre + extent * 0.5;
+}
+
+ScenePrimitive parsePrimitive(const Node& node, const MaterialIndex& materials) {
+  ScenePrimitive p;
+  const std::string type = node["type"].text();
+  const cv::Vec3d centre = node["centre"].vec3();
+  if (type == "box") {
+    p.type = PrimitiveType::Box;
+    setBounds(p, centre, node["size"].positiveVec3());
+  } else if (type == "cylinder" || type == "bar") {
+    // A bar is a cylinder lying along x or z (a handle); a cylinder stands.
+    p.type = PrimitiveType::Cylinder;
+    p.axis = type == "bar" ? axisIndex(node["axis"]) : 1;
+    const double d = 2.0 * node["radius"].positive();
+    cv::Vec3d extent(d, d, d);
+    extent[p.axis] = node[type == "bar" ? "length" : "height"].positive();
+    setBounds(p, centre, extent);
+  } else if (type == "plane") {
+    p.type = PrimitiveType::Plane;
+    p.axis = axisIndex(node["normal"]);
+    const std::vector<Node> size = node["size"].items();
+    if (size.size() != 2) node["size"].fail("expected 2 numbers (the two in-plane sides)");
+    cv::Vec3d extent(0, 0, 0);
+    for (int i = 0, k = 0; i < 3; ++i)
+      if (i != p.axis) extent[i] = size[k++].positive();
+    setBounds(p, centre, extent);
+  } else {
+    node["type"].fail("unknown primitive type '" + type + "' (expected box, cylinder, bar or plane)");
+  }
+  p.material = materialOf(node, materials);
+  return p;
+}
+
+std::vector<ScenePrimitive> parsePrimitives(const Node& list, const MaterialIndex& materials) {
+  std::vector<ScenePrimitive> out;
+  for (const Node& item : list.items()) out.push_back(parsePrimitive(item, materials));
+  return out;
+}
+
+SceneObject parseObject(const Node& node, const MaterialIndex& materials) {
+  SceneObject o;
+  o.name = checkedName(node["name"]);
+  o.cls = node["class"].text();
+  o.colour = node["colour"].text();
+  o.parts = parsePrimitives(node["parts"], materials);
+  if (o.parts.empty()) node["parts"].fail("expected at least one part");
+  return o;
+}
+
+SceneContainer parseContainer(const Node& node) {
+  SceneContainer c;
+  c.name = checkedName(node["name"]);
+  c.lo = node["min"].vec3();
+  c.hi = node["max"].vec3();
+  for (int i = 0; i < 3; ++i)
+    if (!(c.hi[i] > c.lo[i])) node["max"].fail("expected max > min on every axis");
+  return c;
+}
+
+SceneModelImage parseModelImage(const Node& node) {
+  SceneModelImage m;
+  m.centre = node["centre"].vec3();
+  const std::vector<Node> size = node["size"].items();
+  if (size.size() != 2) node["size"].fail("expected [width, height] in metres");
+  m.size = {size[0].positive(), size[1].positive()};
+  if (node.has("pixels")) {
+    const std::vector<Node> px = node["pixels"].items();
+    if (px.size() != 2) node["pixels"].fail("expected [width, height] in pixels");
+    m.pixels = {static_cast<int>(px[0].positive()), static_cast<int>(px[1].positive())};
+  }
+  m.seed = static_cast<std::uint64_t>(node["seed"].number());
+  return m;
+}
+
+void checkUniqueNames(const Scene& scene, const Node& objects) {
+  std::map<std::string, int> seen;
+  for (const SceneObject& o : scene.objects)
+    if (++seen[o.name] > 1) objects.fail("duplicate object name '" + o.name + "'");
+  if (scene.objects.size() > kMaxObjects)
+    objects.fail("expected at most " + std::to_string(kMaxObjects) + " objects, got " +
+                 std::to_string(scene.objects.size()));
+}
+
+}  // namespace
+
+Scene parseScene(const std::string& jsonText, const std::string& source) {
+  json doc;
+  try {
+    doc = json::parse(jsonText);
+  } catch (const json::exception& e) {
+    // parse_error, and out_of_range for a number past a double (found by
+    // fuzz_scene: 6666666666666e666666).
+    throw InvalidInput("scene file '" + source + "': expected JSON: " + e.what());
+  }
+  const Node root(doc, source, "");
+  Scene s;
+  s.source = source;
+  const int version = static_cast<int>(root["format_version"].number());
+  if (version != kFormatVersion)
+    root["format_version"].fail("expected " + std::to_string(kFormatVersion) + ", got " + std::to_string(version));
+  s.name = checkedName(root["name"]);
+  if (root.has("description")) s.description = root["description"].text();
+  if (root.has("seed")) s.seed = static_cast<std::uint64_t>(root["seed"].number());
+  if (root.has("noise_sigma")) s.noiseSigma = root["noise_sigma"].number();
+  const Node lamp = root["lamp"];
+  s.lamp.position = lamp["position"].vec3();
+  s.lamp.reach = lamp["reach"].positive();
+
+  root["materials"];  // missing key -> InvalidInput naming it
+  if (!doc["materials"].is_object()) root["materials"].fail("expected an object: name -> {rgb, specular, shininess}");
+  MaterialIndex index;
+  for (const auto& [name, value] : doc["materials"].items()) {
+    index[name] = static_cast<int>(s.materials.size());
+    s.materials.push_back(parseMaterial(name, Node(value, source, "materials." + name)));
+  }
+  s.surfaces = parsePrimitives(root["surfaces"], index);
+  for (const Node& item : root["objects"].items()) s.objects.push_back(parseObject(item, index));
+  checkUniqueNames(s, root["objects"]);
+  s.container = parseContainer(root["container"]);
+  if (root.has("model_image")) s.modelImage = parseModelImage(root["model_image"]);
+  return s;
+}
+
+Scene loadScene(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InvalidInput("scene file '" + path + "': expected a readable file, cannot open it");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parseScene(text.str(), path);
+}
+
+std::vector<std::string> builtinSceneNames() { return {"fridge", "tray", "library"}; }
+
+Scene loadBuiltinScene(const std::string& name) {
+  const std::vector<std::string> names = builtinSceneNames();
+  if (std::find(names.begin(), names.end(), name) == names.end()) {
+    std::string list;
+    for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+    throw InvalidInput("scene: expected one of " + list + ", got '" + name + "'");
+  }
+  return loadScene(sceneDir() + "/" + name + ".json");
+}
+
+}  // namespace fv

@@ -1,0 +1,262 @@
+#include "client/cli/evaluate_command.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <ostream>
+
+#include "base/data_paths.hpp"
+#include "camera/simulator/scene.hpp"
+#include "camera/simulator/synthetic_scene.hpp"
+#include "camera/sources/stereo_sources.hpp"
+#include "client/sequencer/skill_calls.hpp"
+#include "client/sequencer/skill_directory.hpp"
+#include "skills/cycle/vision_cycle.hpp"
+#include "skills/roi/container_catalogue.hpp"
+#include "skills/segmentation/mask_overlap.hpp"
+
+namespace fv {
+namespace {
+
+/// The paper's own Table 1, for comparison.
+struct PaperRow { const char* cls; const char* interval; int px; double cm, truthCm; };
+constexpr PaperRow kPaper[] = {{"glass", "[97,117]", 91, 14.0, 12.6},
+                               {"bottle", "[35,55]", 118, 27.7, 28.0},
+                               {"handle", "[0,8]", 111, 18.5, 18.0}};
+
+const PaperRow* paperRow(const std::string& cls) {
+  for (const PaperRow& row : kPaper)
+    if (cls == row.cls) return &row;
+  return nullptr;
+}
+
+bool isTarget(const ObjectTruth& o) { return o.cls != "clutter" && o.cls != "tray"; }
+
+/// What is compared with the truth, said in the output.
+constexpr const char* kMatching =
+    "each target is the segmented object whose mask overlaps its visible truth mask most (IoU above 0.3)";
+constexpr const char* kMeasure =
+    "height (length for a lying handle) of the box of the object's grouped blobs, in px; in cm from the top "
+    "and bottom ends placed in 3D on their own: a curved end (a rim) by its cap's edge points, a straight one "
+    "by the band of rows at the box's edge (length: box width at the centroid's depth)";
+
+Evaluation evaluateObject(const ObjectTruth& truth, const CycleResult& cycle, const cv::Size& size) {
+  Evaluation e = truthOf(truth);
+  const Segmentation& seg = cycle.segmentation;
+  double best = 0.3;  // below this IoU the object was not found
+  for (std::size_t k = 0; k < seg.objects.size(); ++k) {
+    cv::Mat full = cv::Mat::zeros(size, CV_8UC1);
+    seg.objects[k].mask.copyTo(full(seg.roi));
+    const double o = intersectionOverUnion(full, truth.maskLeft);
+    if (o <= best) continue;
+    best = o;
+    const ObjectFeatures& f = cycle.features[k];
+    e.found = true;
+    e.colour = f.colour;
+    e.lo = f.interval.lo;
+    e.hi = f.interval.hi;
+    const bool lying = e.measure == "length";
+    e.sizePx = lying ? f.extent.bbox.width : f.extent.bbox.height;
+    e.sizeCm = f.metric ? 100.0 * (lying ? f.metric->width : f.metric->height) : 0.0;
+  }
+  return e;
+}
+
+std::string fixed(double v, int digits) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.*f", digits, v);
+  return text;
+}
+
+/// How a scene's cycle is computed: the container's ROI and the cycle on
+/// it. In process by the steps of skills/cycle/vision_cycle.hpp, or by the skills
+/// of a naming service, which call the same steps.
+class CycleRunner {
+ public:
+  virtual ~CycleRunner() = default;
+  /// Each scene starts without a remembered container pose, on both paths,
+  /// so the table does not depend on what a server saw before; within a
+  /// scene, each lighting starts from the last one's pose, as a robot's
+  /// DefineROI does.
+  virtual void forgetPoses() = 0;
+  virtual ContainerRoi containerRoi(const std::string& container, const cv::Mat& left,
+                                    const RectifiedGeometry& geometry) = 0;
+  virtual CycleResult cycle(const cv::Mat& left, const cv::Mat& right, const cv::Rect& roi,
+                            const RectifiedGeometry& geometry) = 0;
+};
+
+class InProcessCycles : public CycleRunner {
+ public:
+  InProcessCycles() : containers_(loadContainerLocator(catalogueDir())) {}
+  void forgetPoses() override { containers_->forgetPose(); }
+  ContainerRoi containerRoi(const std::string& container, const cv::Mat& left,
+                            const RectifiedGeometry& geometry) override {
+    return containerRoiStep(*containers_, container, left, geometry);
+  }
+  CycleResult cycle(const cv::Mat& left, const cv::Mat& right, const cv::Rect& roi,
+                    const RectifiedGeometry& geometry) override {
+    return runCycle(left, right, roi, geometry);
+  }
+
+ private:
+  std::shared_ptr<ContainerLocator> containers_;
+};
+
+class DistributedCycles : public CycleRunner {
+ public:
+  DistributedCycles(SkillDirectory& skills, int timeoutMs) : skills_(skills), budget_{timeoutMs, 3, {}} {}
+  void forgetPoses() override { forgetContainerPose(skills_, "", budget_); }
+  ContainerRoi containerRoi(const std::string& container, const cv::Mat& left,
+                            const RectifiedGeometry& geometry) override {
+    return fv::containerRoi(skills_, PairSource::local(left, left), geometry, container, budget_);
+  }
+  CycleResult cycle(const cv::Mat& left, const cv::Mat& right, const cv::Rect& roi,
+                    const RectifiedGeometry& geometry) override {
+    const PairSource pair = PairSource::local(left, right);
+    CycleResult out;
+    out.segmentation = segmentRoi(skills_, pair, roi, SegmentationOptions{}, budget_);
+    out.features = extractFeatures(skills_, pair, geometry, out.segmentation, budget_);
+    return out;
+  }
+
+ private:
+  SkillDirectory& skills_;
+  CallBudget budget_;
+};
+
+/// The ROI the robot would have: the container found by its model image
+/// (DefineROI) where the scene has one on its container; the whole view
+/// otherwise (the tray has none). NotFound fails the evaluation: a missed
+/// container is a result, not a fallback.
+cv::Rect evaluationRoi(const RenderedScene& rendered, const RectifiedGeometry& geometry, CycleRunner& runner) {
+  const SceneTruth& truth = rendered.truth;
+  if (!truth.hasModelImage || truth.containerName.empty()) return cv::Rect({0, 0}, rendered.left.size());
+  return runner.containerRoi(truth.containerName, rendered.left, geometry).rect;
+}
+
+std::vector<Evaluation> evaluateWith(const EvaluateRequest& request, CycleRunner& runner) {
+  const std::vector<std::string> scenes = request.scenes.empty() ? builtinSceneNames() : request.scenes;
+  const std::vector<std::string> lightings = request.lightings.empty() ? lightingNames() : request.lightings;
+  std::vector<Evaluation> out;
+  for (const std::string& sceneName : scenes) {
+    const Scene scene = loadBuiltinScene(sceneName);
+    runner.forgetPoses();
+    for (const std::string& lighting : lightings) {
+      const RenderedScene rendered = renderScene(scene, lightingByName(lighting));
+      const RectifiedGeometry geometry = geometryOf(*rendered.calibration);
+      const cv::Rect roi = evaluationRoi(rendered, geometry, runner);
+      const CycleResult cycle = runner.cycle(rendered.left, rendered.right, roi, geometry);
+      for (const ObjectTruth& object : rendered.truth.objects) {
+        if (!isTarget(object)) continue;
+        Evaluation e = evaluateObject(object, cycle, rendered.left.size());
+        e.scene = sceneName;
+        e.lighting = lighting;
+        out.push_back(e);
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+Evaluation truthOf(const ObjectTruth& truth) {
+  Evaluation e;
+  e.object = truth.name;
+  e.cls = truth.cls;
+  e.measure = truth.cls == "handle" ? "length" : "height";
+  e.truthCm = 100.0 * (truth.cls == "handle" ? truth.length : truth.height);
+  e.truthColour = truth.colour;
+  e.distance = truth.centre.z;
+  return e;
+}
+
+bool isEvaluationTarget(const ObjectTruth& object) { return isTarget(object); }
+
+double Evaluation::errorPercent() const {
+  return found && sizeCm > 0 ? 100.0 * (sizeCm - truthCm) / truthCm : NAN;
+}
+
+std::vector<Evaluation> evaluateScenes(const EvaluateRequest& request) {
+  if (request.naming.empty()) {
+    InProcessCycles inProcess;
+    return evaluateWith(request, inProcess);
+  }
+  std::vector<Evaluation> out;
+  withSkills(request.naming, request.root, request.tls, "friend-vision-evaluate", [&](SkillDirectory& skills) {
+    DistributedCycles distributed(skills, request.timeoutMs);
+    out = evaluateWith(request, distributed);
+  });
+  return out;
+}
+
+nlohmann::json toJson(const std::vector<Evaluation>& results) {
+  nlohmann::json rows = nlohmann::json::array();
+  int within = 0, measured = 0;
+  double worst = 0;
+  for (const Evaluation& e : results) {
+    nlohmann::json row = {{"scene", e.scene},     {"lighting", e.lighting}, {"object", e.object},
+                          {"class", e.cls},       {"found", e.found},       {"measure", e.measure},
+                          {"distance_m", e.distance},
+                          {"truth", {{"color", e.truthColour}, {"height_cm", e.truthCm}}}};
+    if (e.found) {
+      row["color"] = e.colour;
+      row["interval"] = {e.lo, e.hi};
+      row["height_px"] = e.sizePx;
+      row["height_cm"] = e.sizeCm;
+      if (!std::isnan(e.errorPercent())) {
+        row["error_percent"] = e.errorPercent();
+        ++measured;
+        within += std::abs(e.errorPercent()) <= 3.0;
+        row["within_3_percent"] = std::abs(e.errorPercent()) <= 3.0;
+        worst = std::max(worst, std::abs(e.errorPercent()));
+      }
+    }
+    if (const PaperRow* p = paperRow(e.cls))
+      row["paper"] = {{"interval", p->interval}, {"height_px", p->px}, {"height_cm", p->cm}, {"truth_cm", p->truthCm}};
+    rows.push_back(row);
+  }
+  return {{"objects", rows},
+          {"summary", {{"objects", results.size()}, {"measured", measured}, {"within_3_percent", within},
+                       {"max_error_percent", worst}, {"matching", kMatching}, {"measure", kMeasure}}}};
+}
+
+void runEvaluate(const EvaluateRequest& request, std::ostream& out) {
+  const std::vector<Evaluation> results = evaluateScenes(request);
+  if (request.json) {
+    out << toJson(results).dump() << "\n";
+    return;
+  }
+  printEvaluationTable(results, out);
+}
+
+void printEvaluationTable(const std::vector<Evaluation>& results, std::ostream& out) {
+  const nlohmann::json j = toJson(results);
+  out << "scene    lighting object      colour   interval   px    cm      truth cm  error   paper (interval, px, cm / truth cm)\n";
+  for (const Evaluation& e : results) {
+    char line[256];
+    const PaperRow* p = paperRow(e.cls);
+    const std::string paper = p ? std::string(p->interval) + " " + std::to_string(p->px) + "px " + fixed(p->cm, 1) +
+                                      " / " + fixed(p->truthCm, 1)
+                                : "-";
+    if (!e.found) {
+      std::snprintf(line, sizeof line, "%-8s %-8s %-12s not found                                %-8s  %s\n",
+                    e.scene.c_str(), e.lighting.c_str(), e.object.c_str(), fixed(e.truthCm, 1).c_str(), paper.c_str());
+    } else {
+      const std::string interval = "[" + std::to_string(e.lo) + "," + std::to_string(e.hi) + "]";
+      const std::string error = std::isnan(e.errorPercent()) ? "-" : fixed(e.errorPercent(), 1) + "%";
+      std::snprintf(line, sizeof line, "%-8s %-8s %-12s %-8s %-10s %-5d %-7s %-9s %-7s %s\n", e.scene.c_str(),
+                    e.lighting.c_str(), e.object.c_str(), e.colour.c_str(), interval.c_str(), e.sizePx,
+                    e.sizeCm > 0 ? fixed(e.sizeCm, 1).c_str() : "-", fixed(e.truthCm, 1).c_str(), error.c_str(),
+                    paper.c_str());
+    }
+    out << line;
+  }
+  const auto& s = j["summary"];
+  out << s["within_3_percent"].get<int>() << " of " << s["measured"].get<int>() << " measured objects within 3% of the truth ("
+      << s["objects"].get<std::size_t>() << " targets); largest error " << fixed(s["max_error_percent"].get<double>(), 1)
+      << "%\n"
+      << "matching: " << kMatching << "\nmeasure: " << kMeasure << "\n";
+}
+
+}  // namespace fv

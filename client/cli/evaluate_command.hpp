@@ -1,0 +1,60 @@
+#pragma once
+// `friend-vision evaluate`: the paper's Table 1 on the synthetic FRIEND
+// scenes. The vision cycle (container ROI, closed-loop segmentation, metric
+// features) against the scenes' ground truth, under every lighting: in
+// process, or with `--naming` through the skills of a naming service by the
+// Sequencer's own calls (client/sequencer/skill_calls.hpp). Both compute each step
+// with the one definition of skills/cycle/vision_cycle.hpp, so they print the
+// same table.
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "idl/corba/tls_transport.hpp"
+
+namespace fv {
+
+struct EvaluateRequest {
+  std::vector<std::string> scenes;     ///< empty: every built-in scene
+  std::vector<std::string> lightings;  ///< empty: every lighting
+  bool json = false;
+  /// corbaname::HOST:PORT: compute every cycle by the skills served there;
+  /// empty: in process.
+  std::string naming;
+  std::string root = "FRIEND";  ///< the naming service's first context
+  int timeoutMs = 20000;        ///< per skill call
+  corba::TlsConfig tls;         ///< with `naming`: over SSL
+};
+
+/// One target object of one rendered scene.
+struct Evaluation {
+  std::string scene, lighting, object, cls;
+  std::string measure;         ///< "height" or "length" (a handle lies down)
+  bool found = false;
+  std::string colour;
+  int lo = 0, hi = 0;          ///< the interval found
+  int sizePx = 0;              ///< the dominant blob's box height (or width)
+  double sizeCm = 0.0;         ///< from stereo; 0 when not measured
+  double truthCm = 0.0;
+  std::string truthColour;
+  double distance = 0.0;       ///< truth depth, metres
+  double errorPercent() const;
+};
+
+struct ObjectTruth;
+
+/// A row with only the truth filled in: the object, its class, the measure
+/// (a handle's length, else the height) and its true size and colour.
+Evaluation truthOf(const ObjectTruth& truth);
+/// The objects a scenario looks for (not clutter, not the tray itself).
+bool isEvaluationTarget(const ObjectTruth& object);
+
+std::vector<Evaluation> evaluateScenes(const EvaluateRequest& request);
+nlohmann::json toJson(const std::vector<Evaluation>& results);
+void runEvaluate(const EvaluateRequest& request, std::ostream& out);
+/// The table runEvaluate prints, with its summary lines.
+void printEvaluationTable(const std::vector<Evaluation>& results, std::ostream& out);
+
+}  // namespace fv

@@ -1,0 +1,33 @@
+#pragma once
+// `friend-vision run SCENARIO`: the Sequencer on the skills of a naming
+// service, with the World Model file.
+#include <iosfwd>
+#include <string>
+
+#include "idl/corba/tls_transport.hpp"
+#include "worldmodel/world_model.hpp"
+
+namespace CLI { class App; }
+
+namespace fv {
+
+struct RunRequest {
+  std::string scenario;  ///< name of a shipped scenario, or a file
+  std::string phase;     ///< empty: every phase in order
+  std::string naming;    ///< corbaname::HOST:PORT
+  std::string root = "FRIEND";
+  std::string db = "friend-vision.db";
+  corba::TlsConfig tls;  ///< empty: plain TCP
+  /// How long a connection fault (a server or the naming service down or
+  /// restarting) is retried before the operation fails (SkillDirectory::healWithin).
+  double healWithinS = 30;
+  RetentionPolicy retention;  ///< what the World Model keeps of its looks
+};
+
+/// Returns true when the run succeeded. InvalidInput for a bad scenario or
+/// configuration; RuntimeFailure when the naming service is unreachable.
+bool runScenario(const RunRequest& request, std::ostream& out);
+
+void addRunCommand(CLI::App& app);
+
+}  // namespace fv

@@ -1,0 +1,379 @@
+#include "client/sequencer/sequencer.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <map>
+#include <ostream>
+#include <sstream>
+
+#include "base/english.hpp"
+#include "base/rect_text.hpp"
+#include "client/sequencer/skill_calls.hpp"
+#include "worldmodel/from_skills.hpp"
+#include "worldmodel/storage_failure.hpp"
+
+namespace fv {
+
+/// Project types only: what a skill answered is converted once, when it
+/// arrives (client/sequencer/skill_calls.hpp). The look being made (frame, ROI,
+/// segmentation, features) stays here, not in the World Model, until the
+/// store operation writes it whole: a Sequencer killed in the middle, or a
+/// look begun again after its pair was lost, leaves no half of a look.
+struct Blackboard {
+  std::optional<AcquiredPair> pair;
+  std::string acquiredBy;  ///< the operation that took the pair: where a lost pair is taken again
+  FrameRecord frame;
+  cv::Rect roi;
+  std::optional<RoiRecord> roiRecord;
+  std::optional<Segmentation> segmentation;
+  std::vector<ObjectFeatures> features;
+  std::vector<std::string> classes;  ///< per feature, "" when unclassified
+  std::optional<HueInterval> recalled;
+  int looksStored = 0;
+  /// The World Model's id of each feature's object, once the look is stored.
+  std::map<std::size_t, RowId> storedObjectOf;
+  std::string answer;
+};
+
+namespace {
+
+constexpr int kMaxSteps = 200;  ///< a scenario that loops forever is a scenario error
+/// A pair lost with its server is taken again this many times a phase; a
+/// server that keeps losing them is a failure, not a fault to heal.
+constexpr int kMaxReacquisitions = 3;
+
+/// Where `event` of `op` leads; an event the scenario does not name fails the phase.
+std::string nextAfter(const Operation& op, OperationEvent event) {
+  const auto next = op.next.find(event);
+  return next != op.next.end() ? next->second : std::string(kFail);
+}
+
+std::string param(const Operation& op, const char* key, const std::string& fallback = {}) {
+  return op.params.value(key, fallback);
+}
+
+std::string fixed(double v, int digits) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << v;
+  return s.str();
+}
+
+std::string describeObject(const ObjectFeatures& f) {
+  return f.colour + " " + toString(f.interval);
+}
+
+}  // namespace
+
+Sequencer::Sequencer(const Scenario& scenario, SkillDirectory& skills, WorldModel& world, std::ostream& progress)
+    : scenario_(scenario), skills_(skills), world_(world), progress_(progress) {}
+
+void Sequencer::log(RowId run, RowId phase, EventKind kind, const std::string& operation, const std::string& detail) {
+  world_.logEvent(run, phase, kind, operation, detail);
+  progress_ << "  " << std::left << std::setw(16) << operation << std::setw(10) << toString(kind) << detail << std::endl;
+  if (listener_) listener_(operation, kind, detail);
+}
+
+void Sequencer::logBesideBrokenStore(PhaseIds ids, const std::string& operation, const std::string& why) {
+  try {
+    log(ids.run, ids.phase, EventKind::Failed, operation, why);
+  } catch (const StorageFailure&) {
+    // The file takes no event either (full, read-only): the reason is still printed.
+    progress_ << "  " << std::left << std::setw(16) << operation << std::setw(10) << toString(EventKind::Failed)
+              << why << std::endl;
+  }
+}
+
+RunReport Sequencer::run(const std::string& only) {
+  RunReport report;
+  report.run = world_.beginRun(scenario_.name);
+  report.succeeded = true;
+  try {
+    for (const Phase& phase : scenario_.phases) {
+      if (!only.empty() && phase.name != only) continue;
+      report.phases.push_back(runPhase(phase, report.run));
+      if (report.phases.back().outcome != Outcome::Succeeded) {
+        report.succeeded = false;
+        break;
+      }
+    }
+  } catch (const InvalidInput&) {
+    world_.endRun(report.run, Outcome::Aborted);
+    throw;
+  }
+  world_.endRun(report.run, report.succeeded ? Outcome::Succeeded : Outcome::Failed);
+  return report;
+}
+
+PhaseReport Sequencer::runPhase(const Phase& phase, RowId run) {
+  PhaseReport report{phase.name, Outcome::Failed, {}};
+  const RowId phaseId = world_.beginPhase(run, phase.name);
+  progress_ << scenario_.name << " / " << phase.name << (phase.question.empty() ? "" : ": " + phase.question) << std::endl;
+  Blackboard board;
+  std::string current = phase.start;
+  std::string lastFailure;
+  int reacquisitions = 0;
+  try {
+    for (int step = 0; current != kSucceed && current != kFail; ++step) {
+      if (step == kMaxSteps) throw InvalidInput("phase '" + phase.name + "' ran " + std::to_string(kMaxSteps) + " operations without ending: a loop in the scenario");
+      const Operation& op = phase.operation(current);
+      try {
+        current = nextAfter(op, runOperation(op, board, {run, phaseId}, lastFailure));
+      } catch (const FrameLost& e) {
+        current = afterLostFrame(op, board, {run, phaseId}, ++reacquisitions, lastFailure);
+      }
+    }
+  } catch (const InvalidInput& e) {
+    world_.endPhase(phaseId, Outcome::Aborted);
+    throw;
+  }
+  report.outcome = current == kSucceed ? Outcome::Succeeded : Outcome::Failed;
+  report.answer = report.outcome == Outcome::Succeeded ? board.answer : lastFailure;
+  world_.endPhase(phaseId, report.outcome);
+  progress_ << phase.name << ": " << toString(report.outcome) << (report.answer.empty() ? "" : ": " + report.answer) << std::endl;
+  return report;
+}
+
+std::string Sequencer::afterLostFrame(const Operation& op, const Blackboard& board, PhaseIds ids, int reacquisitions,
+                                      std::string& lastFailure) {
+  if (board.acquiredBy.empty() || reacquisitions > kMaxReacquisitions) return nextAfter(op, OperationEvent::Failure);
+  lastFailure.clear();
+  log(ids.run, ids.phase, EventKind::Retry, op.id,
+      "the pair is gone with the server that held it: the look starts again at '" + board.acquiredBy + "' (" +
+          std::to_string(reacquisitions) + " of " + std::to_string(kMaxReacquisitions) + ")");
+  return board.acquiredBy;
+}
+
+OperationEvent Sequencer::runOperation(const Operation& op, Blackboard& board, PhaseIds ids, std::string& lastFailure) {
+  OperationEvent event = OperationEvent::Failure;
+  for (int attempt = 0; attempt <= op.retries && event != OperationEvent::Success; ++attempt) {
+    if (attempt > 0)
+      log(ids.run, ids.phase, EventKind::Retry, op.id,
+          "attempt " + std::to_string(attempt + 1) + " of " + std::to_string(op.retries + 1));
+    event = attemptOperation(op, board, ids, lastFailure);
+  }
+  return event;
+}
+
+OperationEvent Sequencer::attemptOperation(const Operation& op, Blackboard& board, PhaseIds ids,
+                                           std::string& lastFailure) {
+  log(ids.run, ids.phase, EventKind::Started, op.id, op.action);
+  const auto started = std::chrono::steady_clock::now();
+  try {
+    perform(op, board, ids.run, ids.phase);
+  } catch (const OperationTimeout& e) {
+    lastFailure = op.id + ": " + e.what();
+    log(ids.run, ids.phase, EventKind::Timeout, op.id, e.what());
+    return OperationEvent::Timeout;
+  } catch (const InvalidInput& e) {
+    log(ids.run, ids.phase, EventKind::Failed, op.id, std::string("invalid argument, the scenario stops: ") + e.what());
+    throw;
+  } catch (const FrameLost& e) {
+    lastFailure = op.id + ": " + e.what();
+    log(ids.run, ids.phase, EventKind::Failed, op.id, e.what());
+    throw;  // no retry of this operation helps: the phase takes a new pair
+  } catch (const StorageFailure& e) {
+    logBesideBrokenStore(ids, op.id, e.what());
+    throw;  // the World Model cannot keep what the run finds: the run stops with the file's reason
+  } catch (const RuntimeFailure& e) {
+    lastFailure = op.id + ": " + e.what();
+    log(ids.run, ids.phase, EventKind::Failed, op.id, e.what());
+    return OperationEvent::Failure;
+  }
+  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - started);
+  log(ids.run, ids.phase, EventKind::Succeeded, op.id, board.answer + " (" + std::to_string(ms.count()) + " ms)");
+  return OperationEvent::Success;
+}
+
+namespace {
+
+/// One operation being performed: what it may use and where it answers.
+struct Step {
+  const Operation& op;
+  Blackboard& board;
+  const Scenario& scenario;
+  SkillDirectory& skills;
+  WorldModel& world;
+  CallBudget budget;
+  std::string& said;  ///< the answer the event log shows
+  RowId run, phase;
+};
+
+const AcquiredPair& requireFrame(const Step& s) {
+  if (!s.board.pair) throw InvalidInput(s.op.id + ": no frame yet (acquire first)");
+  return *s.board.pair;
+}
+
+const Segmentation& requireSegmentation(const Step& s) {
+  if (!s.board.segmentation) throw InvalidInput(s.op.id + ": nothing segmented yet");
+  return *s.board.segmentation;
+}
+
+/// A new pair starts a new look: what was found in the last one goes.
+void acquire(Step& s) {
+  s.board.pair = acquirePair(s.skills, s.budget);
+  s.board.acquiredBy = s.op.id;
+  s.board.frame = frameRecordOf(s.board.pair->frame, s.board.pair->pixels.size(), "AcquireStereo");
+  s.board.roi = cv::Rect(0, 0, s.board.frame.width, s.board.frame.height);
+  s.board.roiRecord.reset();
+  s.board.segmentation.reset();
+  s.board.features.clear();
+  s.board.classes.clear();
+  s.said = std::to_string(s.board.frame.width) + "x" + std::to_string(s.board.frame.height) + " pair #" +
+           std::to_string(s.board.pair->frame.sequence);
+}
+
+/// The whole view as a ROI of `container` (the fallback path).
+RoiRecord wholeViewRoi(const cv::Rect& view, const std::string& container) {
+  RoiRecord roi;
+  roi.source = RoiSource::Pixel;
+  roi.container = container;
+  roi.rect = toPixelRect(view);
+  return roi;
+}
+
+/// The fallback when a container was not found: the event log says so, and
+/// tests of the container path look for it.
+void fullViewRoi(Step& s) {
+  requireFrame(s);
+  s.board.roi = cv::Rect(0, 0, s.board.frame.width, s.board.frame.height);
+  s.board.roiRecord = wholeViewRoi(s.board.roi, param(s.op, "container"));
+  s.said = "fallback path: the whole view " + toString(s.board.roi);
+}
+
+/// Where the World Model last saw `container`: its model image's corners.
+std::optional<ContainerLocator::Corners> lastSeen(WorldModel& world, const std::string& container) {
+  const std::optional<RoiRecord> roi = world.latestContainerRoi(container);
+  if (!roi || roi->corners.size() != 4) return std::nullopt;
+  ContainerLocator::Corners corners;
+  for (std::size_t k = 0; k < 4; ++k) corners[k] = {roi->corners[k].x, roi->corners[k].y};
+  return corners;
+}
+
+/// The container by its model image. DefineROI starts from the pose it
+/// remembers, else from where the World Model last saw the container (a
+/// restarted server confirms instead of searching), else it searches.
+void roiOfContainer(Step& s) {
+  const AcquiredPair& pair = requireFrame(s);
+  const std::string container = param(s.op, "container");
+  const ContainerRoi roi =
+      containerRoi(s.skills, pair.pixels, pair.geometry, container, s.budget, lastSeen(s.world, container));
+  s.board.roi = roi.rect;
+  s.board.roiRecord = toRecord(roi, 0);
+  s.said = "container path: " + roi.name + " at " + toString(roi.rect) + " (" + std::to_string(roi.inliers) +
+           " inliers, " + toString(roi.path) + ")";
+}
+
+void segmentOperation(Step& s) {
+  const AcquiredPair& pair = requireFrame(s);
+  SegmentationOptions options;
+  options.mode = param(s.op, "mode", "robust") == "paper" ? SegmentationMode::Paper : SegmentationMode::Robust;
+  options.width = s.op.params.value("width", 20);
+  std::string seedNote;
+  if (param(s.op, "seed") == "recalled" && s.board.recalled) {
+    options.seed = *s.board.recalled;
+    seedNote = ", searched from the stored interval " + toString(*s.board.recalled);
+  }
+  s.board.segmentation = segmentRoi(s.skills, pair.pixels, s.board.roi, options, s.budget);
+  const std::vector<SegmentedObject>& objects = s.board.segmentation->objects;
+  s.said = std::to_string(objects.size()) + " objects";
+  for (std::size_t k = 0; k < objects.size(); ++k)
+    s.said += std::string(k ? ", " : ": ") + objects[k].colour + " " + toString(objects[k].interval);
+  s.said += seedNote;
+}
+
+void featuresOperation(Step& s) {
+  const Segmentation& seg = requireSegmentation(s);
+  const AcquiredPair& pair = requireFrame(s);
+  s.board.features = extractFeatures(s.skills, pair.pixels, pair.geometry, seg, s.budget);
+  s.board.storedObjectOf.clear();  // new features: not stored yet
+  int measured = 0;
+  for (const auto& f : s.board.features) measured += f.metric.has_value();
+  s.said = std::to_string(s.board.features.size()) + " objects, " + std::to_string(measured) + " measured in 3D";
+}
+
+void classify(Step& s) {
+  s.board.classes.clear();
+  s.said.clear();
+  for (const ObjectFeatures& f : s.board.features) {
+    s.board.classes.push_back(classOf(f, s.scenario.classes));
+    const std::string& cls = s.board.classes.back();
+    s.said += (s.said.empty() ? "" : ", ") + (cls.empty() ? describeObject(f) + " unclassified" : f.colour + " " + cls);
+  }
+}
+
+/// The look, whole, in one transaction, under a key of its run, phase and
+/// place in the phase: storing it again (a retried store) stores nothing.
+void store(Step& s) {
+  const Segmentation& seg = requireSegmentation(s);
+  const std::string container = param(s.op, "container");
+  LookRecord look;
+  look.frame = s.board.frame;
+  look.roi = s.board.roiRecord ? *s.board.roiRecord : wholeViewRoi(seg.roi, container);
+  look.segmentation = toRecord(seg, 0, std::nullopt);
+  look.objects = objectRecords(seg, {s.board.features, s.board.classes, container});
+  look.phase = s.phase;
+  look.key = "run " + std::to_string(s.run) + " phase " + std::to_string(s.phase) + " look " +
+             std::to_string(s.board.looksStored + 1);
+  const StoredLook stored = s.world.storeLook(look);
+  ++s.board.looksStored;
+  const std::vector<std::size_t> indexes = storedObjects(seg);
+  s.board.storedObjectOf.clear();
+  for (std::size_t k = 0; k < indexes.size() && k < stored.segmentation.objects.size(); ++k)
+    s.board.storedObjectOf[indexes[k]] = stored.segmentation.objects[k];
+  s.said = "segmentation " + std::to_string(stored.segmentation.segmentation) + " with " +
+           std::to_string(stored.segmentation.objects.size()) + " objects (look '" + look.key + "')";
+}
+
+std::string whereAndSize(const MetricFeatures& m) {
+  return " at (" + fixed(m.position.x(), 3) + ", " + fixed(m.position.y(), 3) + ", " + fixed(m.position.z(), 3) +
+         ") m, " + fixed(100 * m.height, 1) + " cm high and " + fixed(100 * m.width, 1) + " cm wide";
+}
+
+void expect(Step& s) {
+  const std::string cls = param(s.op, "class"), colour = param(s.op, "colour"), where = param(s.op, "where");
+  for (std::size_t k = 0; k < s.board.classes.size(); ++k) {
+    const ObjectFeatures& f = s.board.features[k];
+    if (s.board.classes[k] != cls || (!colour.empty() && f.colour != colour)) continue;
+    s.said = withArticle(f.colour + " " + cls) + " is " + where + (f.metric ? whereAndSize(*f.metric) : "");
+    if (s.op.params.value("metric", false) && !f.metric) throw RuntimeFailure("the " + cls + " was not measured in 3D");
+    // The object that answered is kept by the World Model's retention.
+    if (const auto stored = s.board.storedObjectOf.find(k); stored != s.board.storedObjectOf.end())
+      s.world.recordAnswer(s.run, stored->second);
+    return;
+  }
+  throw NotFound("no " + (colour.empty() ? "" : colour + " ") + cls + " " + where);
+}
+
+void recall(Step& s) {
+  const std::string cls = param(s.op, "class");
+  const std::optional<StoredInterval> stored = s.world.latestIntervalOfClass(cls);
+  if (!stored) throw NotFound("no " + cls + " in the World Model yet: run the monitor phase first");
+  s.board.recalled = HueInterval{stored->lo, stored->hi};
+  s.said = "the " + cls + " was stored " + fixed(stored->ageSeconds, 1) + " s ago with interval " +
+           toString(*s.board.recalled) + "; the search starts there";
+}
+
+using Action = void (*)(Step&);
+
+const std::map<std::string, Action>& actions() {
+  static const std::map<std::string, Action> table{
+      {"acquire", acquire},   {"roi.container", roiOfContainer}, {"roi.full", fullViewRoi},
+      {"segment", segmentOperation}, {"features", featuresOperation}, {"classify", classify},
+      {"store", store},       {"expect", expect},                {"recall", recall}};
+  return table;
+}
+
+}  // namespace
+
+void Sequencer::perform(const Operation& op, Blackboard& board, RowId run, RowId phase) {
+  const auto action = actions().find(op.action);
+  if (action == actions().end()) throw InvalidInput("unknown action '" + op.action + "'");
+  // Connection faults (a dead or restarted server) are retried inside one
+  // attempt of the operation: its retries plus two re-resolutions.
+  CallBudget budget{op.timeoutMs, op.retries + 2, [&](const std::string& why) { log(run, phase, EventKind::Retry, op.id, why); }};
+  Step step{op, board, scenario_, skills_, world_, std::move(budget), board.answer, run, phase};
+  action->second(step);
+}
+
+}  // namespace fv

@@ -1,0 +1,199 @@
+#include "client/sequencer/skill_calls.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include "base/rect_text.hpp"
+#include "idl/corba/idl_conversions.hpp"
+#include "idl/friend_vision.hh"
+#include "skills/colour/colour.hpp"
+#include "worldmodel/from_skills.hpp"
+
+namespace fv {
+
+namespace V = ::FRIEND::Vision;
+
+namespace {
+
+cv::Rect insideImage(const cv::Rect& rect, const cv::Size& image, const char* what) {
+  if ((rect & cv::Rect({0, 0}, image)) != rect || rect.empty())
+    throw InvalidInput(std::string(what) + " " + toString(rect) + " is not inside the " +
+                       std::to_string(image.width) + "x" + std::to_string(image.height) + " image");
+  return rect;
+}
+
+V::SegmentRequest toRequest(const SegmentationOptions& options) {
+  V::SegmentRequest request{corba::toIdl(options.mode), static_cast<CORBA::Short>(options.width), false, {0, 0}};
+  if (options.seed) {
+    request.seeded = true;
+    request.seed = corba::toIdl(*options.seed);
+  }
+  return request;
+}
+
+}  // namespace
+
+PairSource PairSource::held(const V::FrameInfo& info) {
+  PairSource out;
+  out.size_ = cv::Size(static_cast<int>(info.width), static_cast<int>(info.height));
+  out.held_ = std::make_shared<const V::FrameInfo>(info);
+  return out;
+}
+
+PairSource PairSource::local(cv::Mat left, cv::Mat right) {
+  requireColourImage(left, "left image");
+  requireColourImage(right, "right image");
+  if (left.size() != right.size())
+    throw InvalidInput("the right image is " + std::to_string(right.cols) + "x" + std::to_string(right.rows) +
+                       " but the left one " + std::to_string(left.cols) + "x" + std::to_string(left.rows));
+  PairSource out;
+  out.size_ = left.size();
+  out.left_ = std::move(left);
+  out.right_ = std::move(right);
+  return out;
+}
+
+V::ImageInput PairSource::input(V::ImageSide side, const cv::Rect& region, V::PixelFormat format) const {
+  insideImage(region, size_, side == V::LEFT ? "the left region" : "the right region");
+  V::ImageInput in;
+  if (held_) {
+    in.held(V::HeldRegion{held_->frame, side, corba::toIdl(region), format});
+    return in;
+  }
+  const cv::Mat view = (side == V::LEFT ? left_ : right_)(region);
+  cv::Mat sent = view;
+  if (format == V::GRAY8) cv::cvtColor(view, sent, cv::COLOR_BGR2GRAY);
+  in.pixels(corba::toIdl(sent));
+  return in;
+}
+
+AcquiredPair acquirePair(SkillDirectory& skills, const CallBudget& budget) {
+  V::FrameInfo_var info = skills.call<V::AcquireStereo>(
+      "AcquireStereo", budget.timeoutMs, budget.attempts, [](V::AcquireStereo_ptr s) { return s->acquire(); },
+      budget.onRetry);
+  AcquiredPair out;
+  out.frame = corba::toFrameFacts(info.in());
+  out.geometry = corba::toGeometry(info->pairGeometry);
+  out.pixels = PairSource::held(info.in());
+  return out;
+}
+
+cv::Mat heldLeftImage(SkillDirectory& skills, const PairSource& pair, const CallBudget& budget) {
+  const V::FrameInfo* info = pair.heldInfo();
+  if (!info) throw InvalidInput("the pair is this process's own, not one held by an AcquireStereo");
+  const V::Rect whole = corba::toIdl(cv::Rect({0, 0}, pair.size()));
+  V::Image_var image = skills.call<V::AcquireStereo>(
+      "AcquireStereo", budget.timeoutMs, budget.attempts,
+      [&](V::AcquireStereo_ptr s) { return s->pixels(info->frame, V::LEFT, whole, V::BGR8); }, budget.onRetry);
+  return corba::toMat(image.in(), "the left image").clone();
+}
+
+ContainerRoi containerRoi(SkillDirectory& skills, const PairSource& pair, const RectifiedGeometry& geometry,
+                          const std::string& container, const CallBudget& budget,
+                          const std::optional<ContainerLocator::Corners>& lastSeen) {
+  // SIFT needs no colour: the left image goes in grey, a third of the bytes.
+  const V::ImageInput scene = pair.input(V::LEFT, cv::Rect({0, 0}, pair.size()), V::GRAY8);
+  const V::Geometry camera = corba::toIdl(geometry);
+  const V::Points seen = corba::toIdl(lastSeen);
+  V::ROI_var found = skills.call<V::DefineROI>(
+      "DefineROI", budget.timeoutMs, budget.attempts,
+      [&](V::DefineROI_ptr s) { return s->fromContainer(scene, camera, container.c_str(), seen); }, budget.onRetry);
+  return corba::toContainerRoi(found.in());
+}
+
+ClickRoi clickRoi(SkillDirectory& skills, const PairSource& pair, int x, int y, const CallBudget& budget) {
+  const V::ImageInput scene = pair.input(V::LEFT, cv::Rect({0, 0}, pair.size()), V::BGR8);
+  V::ROI_var roi = skills.call<V::DefineROI>(
+      "DefineROI", budget.timeoutMs, budget.attempts, [&](V::DefineROI_ptr s) { return s->fromPixel(scene, x, y); },
+      budget.onRetry);
+  return {corba::toRect(roi->box), static_cast<int>(roi->iterations)};
+}
+
+void forgetContainerPose(SkillDirectory& skills, const std::string& container, const CallBudget& budget) {
+  skills.call<V::DefineROI>(
+      "DefineROI", budget.timeoutMs, budget.attempts,
+      [&](V::DefineROI_ptr s) {
+        s->forgetPose(container.c_str());
+        return 0;
+      },
+      budget.onRetry);
+}
+
+Segmentation segmentRoi(SkillDirectory& skills, const PairSource& pair, const cv::Rect& roi,
+                        const SegmentationOptions& options, const CallBudget& budget) {
+  const V::ImageInput crop = pair.input(V::LEFT, insideImage(roi, pair.size(), "the ROI"), V::BGR8);
+  const V::Rect region = corba::toIdl(roi);
+  const V::SegmentRequest request = toRequest(options);
+  V::Segmentation_var found = skills.call<V::ClosedLoopSegment>(
+      "ClosedLoopSegment", budget.timeoutMs, budget.attempts,
+      [&](V::ClosedLoopSegment_ptr s) { return s->segment(crop, region, request); }, budget.onRetry);
+  return corba::toSegmentation(found.in());
+}
+
+std::vector<ObjectFeatures> extractFeatures(SkillDirectory& skills, const PairSource& pair,
+                                            const RectifiedGeometry& geometry, const Segmentation& segmentation,
+                                            const CallBudget& budget) {
+  const V::ImageInput leftCrop =
+      pair.input(V::LEFT, insideImage(segmentation.roi, pair.size(), "the ROI"), V::BGR8);
+  const cv::Rect band = insideImage(rightBandFor(segmentation.roi), pair.size(), "the right band");
+  const V::ImageInput rightBand = pair.input(V::RIGHT, band, V::BGR8);
+  const V::Rect bandRect = corba::toIdl(band);
+  const V::Segmentation segmented = corba::toIdl(segmentation);
+  const V::Geometry stereo = corba::toIdl(geometry);
+  V::FeatureList_var list = skills.call<V::ExtractFeatures>(
+      "ExtractFeatures", budget.timeoutMs, budget.attempts,
+      [&](V::ExtractFeatures_ptr s) { return s->extract(segmented, leftCrop, rightBand, bandRect, stereo); }, budget.onRetry);
+  std::vector<ObjectFeatures> out;
+  for (CORBA::ULong k = 0; k < list->length(); ++k) out.push_back(corba::toFeatures(list[k]));
+  return out;
+}
+
+namespace {
+
+V::Look lookOf(const AcquiredPair& pair, const ContainerRoi& roi, const Segmentation& segmentation,
+               const std::vector<ObjectFeatures>& features, const std::vector<std::string>& classes) {
+  V::Look look;
+  look.stamp = corba::toIdl(pair.frame.stamp);
+  look.source = "AcquireStereo";
+  look.calibrationId = pair.frame.calibrationId.c_str();
+  look.width = static_cast<CORBA::ULong>(pair.pixels.size().width);
+  look.height = static_cast<CORBA::ULong>(pair.pixels.size().height);
+  look.region = corba::toIdl(roi);
+  look.segmented = corba::toIdl(segmentation);
+  look.features.length(static_cast<CORBA::ULong>(features.size()));
+  for (std::size_t k = 0; k < features.size(); ++k) look.features[k] = corba::toIdl(features[k]);
+  look.classes.length(static_cast<CORBA::ULong>(classes.size()));
+  for (std::size_t k = 0; k < classes.size(); ++k) look.classes[k] = classes[k].c_str();
+  return look;
+}
+
+}  // namespace
+
+StoredLook storeLook(SkillDirectory& skills, const AcquiredPair& pair, const ContainerRoi& roi,
+                     const Segmentation& segmentation, const std::vector<ObjectFeatures>& features,
+                     const std::vector<std::string>& classes, const CallBudget& budget) {
+  return storeLook(skills, lookOf(pair, roi, segmentation, features, classes), budget);
+}
+
+StoredLook storeLook(SkillDirectory& skills, const V::Look& look, const CallBudget& budget) {
+  V::StoredLook_var ids = skills.call<V::WorldModel>(
+      "WorldModel", budget.timeoutMs, budget.attempts, [&](V::WorldModel_ptr w) { return w->storeLook(look); },
+      budget.onRetry);
+  StoredLook out;
+  out.frame = ids->frame;
+  out.roi = ids->roi;
+  out.segmentation.segmentation = ids->segmentation;
+  for (CORBA::ULong k = 0; k < ids->objects.length(); ++k) out.segmentation.objects.push_back(ids->objects[k]);
+  return out;
+}
+
+FrameRecord frameRecordOf(const StereoFrame& frame, const cv::Size& size, const std::string& source) {
+  FrameRecord record;
+  record.stamp = toSeconds(frame.stamp);
+  record.source = source;
+  record.calibrationId = frame.calibrationId;
+  record.width = size.width;
+  record.height = size.height;
+  return record;
+}
+
+}  // namespace fv

@@ -1,0 +1,120 @@
+#pragma once
+// The skill calls of a vision cycle, as the Sequencer makes them, `evaluate
+// --naming` computes its table with them and the cycle benchmark measures
+// them: one home for what travels on each call, and the one place where
+// the client converts between IDL and project types (once a call, at the
+// boundary). Pixels cross the wire once: a pair AcquireStereo took stays
+// in its ring and only its handle travels through the client; each skill
+// reads the region it needs where the pair is held (the left image in grey
+// for DefineROI, the ROI's crop for ClosedLoopSegment, the right image's
+// band for ExtractFeatures). A client with a pair of its own (evaluate, an
+// HMI's photo) sends those regions inline instead.
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "camera/stereo_source.hpp"
+#include "client/sequencer/skill_directory.hpp"
+#include "idl/friend_vision.hh"
+#include "skills/features/object_features.hpp"
+#include "skills/roi/container_locator.hpp"
+#include "skills/segmentation/segmentation.hpp"
+#include "worldmodel/records.hpp"
+
+namespace fv {
+
+/// How one call may go: its timeout, how many connection attempts, and who
+/// hears of a retry (the event log).
+struct CallBudget {
+  int timeoutMs = 10000;
+  int attempts = 1;
+  std::function<void(const std::string&)> onRetry;
+};
+
+/// Where a cycle's skills take their pixels from: a pair held by an
+/// AcquireStereo (a handle), or a pair in this process (sent inline).
+class PairSource {
+ public:
+  /// The pair `info` names, held where it was taken.
+  static PairSource held(const FRIEND::Vision::FrameInfo& info);
+  /// A pair of this process's own (8-bit BGR, one size).
+  static PairSource local(cv::Mat left, cv::Mat right);
+
+  cv::Size size() const { return size_; }
+  /// What a skill is sent for `region` of one image, in `format`.
+  FRIEND::Vision::ImageInput input(FRIEND::Vision::ImageSide side, const cv::Rect& region,
+                                   FRIEND::Vision::PixelFormat format) const;
+  /// What acquire answered for a held pair (null for a local one).
+  const FRIEND::Vision::FrameInfo* heldInfo() const { return held_.get(); }
+
+ private:
+  cv::Size size_;
+  std::shared_ptr<const FRIEND::Vision::FrameInfo> held_;  ///< empty for a local pair
+  cv::Mat left_, right_;
+};
+
+/// A pair from AcquireStereo: its facts (no pixels: `frame.left` and
+/// `frame.right` are empty), its geometry, and where its pixels are.
+struct AcquiredPair {
+  StereoFrame frame;
+  RectifiedGeometry geometry;  ///< all zero when the pair carries no calibration
+  PairSource pixels;
+};
+
+AcquiredPair acquirePair(SkillDirectory& skills, const CallBudget& budget);
+
+/// The whole left image of a held pair, in colour, from the AcquireStereo
+/// that holds it (AcquireStereo.pixels): what the HMI shows. InvalidInput
+/// for a pair of this process's own (it has its pixels already).
+cv::Mat heldLeftImage(SkillDirectory& skills, const PairSource& pair, const CallBudget& budget);
+
+/// `container`'s ROI in the left image of a pair with `geometry`, tried
+/// first where it was `lastSeen` when DefineROI remembers no pose of its own.
+ContainerRoi containerRoi(SkillDirectory& skills, const PairSource& pair, const RectifiedGeometry& geometry,
+                          const std::string& container, const CallBudget& budget,
+                          const std::optional<ContainerLocator::Corners>& lastSeen = std::nullopt);
+
+/// DefineROI forgets `container`'s remembered pose ("": every one's).
+void forgetContainerPose(SkillDirectory& skills, const std::string& container, const CallBudget& budget);
+
+/// The segmentation of `roi` of the left image, asked for with `options`'
+/// mode, width and seed (the rest are the skill's, the same defaults as in
+/// process). InvalidInput when `roi` is not inside the image.
+Segmentation segmentRoi(SkillDirectory& skills, const PairSource& pair, const cv::Rect& roi,
+                        const SegmentationOptions& options, const CallBudget& budget);
+
+/// The features of every segmented object, measured in 3D with the right
+/// image's band of the segmentation's ROI and the pair's geometry.
+std::vector<ObjectFeatures> extractFeatures(SkillDirectory& skills, const PairSource& pair,
+                                            const RectifiedGeometry& geometry, const Segmentation& segmentation,
+                                            const CallBudget& budget);
+
+/// The ROI DefineROI defines around the object under pixel (x, y) of the
+/// pair's left image (the HMI's click): box and closed-loop iterations.
+struct ClickRoi {
+  cv::Rect box;
+  int iterations = 0;
+};
+ClickRoi clickRoi(SkillDirectory& skills, const PairSource& pair, int x, int y, const CallBudget& budget);
+
+/// One look into the container of `roi`, stored by the World Model servant
+/// in one transaction (a Sequencer on a host without the World Model's
+/// file): the pair's facts, the ROI, its segmentation, and per object its
+/// features and class ("" unclassified; either list may be shorter). The
+/// row ids the look got.
+StoredLook storeLook(SkillDirectory& skills, const AcquiredPair& pair, const ContainerRoi& roi,
+                     const Segmentation& segmentation, const std::vector<ObjectFeatures>& features,
+                     const std::vector<std::string>& classes, const CallBudget& budget);
+
+/// Stores `look` as it is (a client that keeps its own looks, a retry
+/// under the same key); the row ids it got.
+StoredLook storeLook(SkillDirectory& skills, const ::FRIEND::Vision::Look& look, const CallBudget& budget);
+
+/// The World Model's record of a pair of `size` taken by `source` (e.g.
+/// "AcquireStereo").
+FrameRecord frameRecordOf(const StereoFrame& frame, const cv::Size& size, const std::string& source);
+
+}  // namespace fv

@@ -1,0 +1,56 @@
+#pragma once
+// The steps of one vision cycle, one definition each (docs/architecture.md,
+// "One system"): the servants convert and check what came over the wire
+// and call these; the in-process cycle (`evaluate`, the benchmarks) calls
+// them with the same arguments. Whatever a later step needs of an earlier
+// one (the achromatic limits, the white level, the colour gains, the
+// pair's geometry) travels in the types below, and so in the IDL.
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "skills/features/object_features.hpp"
+#include "skills/roi/container_locator.hpp"
+#include "skills/segmentation/segmentation.hpp"
+
+namespace fv {
+
+/// DefineROI by container: `container` found in the rectified left image
+/// and posed with the pair's geometry, from where it was last seen when
+/// known (ContainerLocator::find).
+ContainerRoi containerRoiStep(ContainerLocator& containers, const std::string& container, const cv::Mat& left,
+                              const RectifiedGeometry& geometry,
+                              const std::optional<ContainerLocator::Corners>& lastSeen = std::nullopt);
+
+/// ClosedLoopSegment: segments the whole of `crop`, the ROI cut out of a
+/// frame at `origin`; the result (ROI, blobs) is in the frame's
+/// coordinates. The same numbers as segment(frame, roi) for crop =
+/// frame(roi): every step of the segmentation looks at the ROI's pixels only.
+Segmentation segmentStep(const cv::Mat& crop, const cv::Point& origin, const SegmentationOptions& options = {});
+
+/// ExtractFeatures: the features of every object of `segmentation`, measured
+/// in 3D from `leftCrop` (the ROI of the left image) and `rightBand` (the
+/// part `band` of the right image, see rightBandFor) when the pair has a
+/// geometry; the 2D features only when it carries none (all zero).
+std::vector<ObjectFeatures> featuresStep(const Segmentation& segmentation, const cv::Mat& leftCrop,
+                                         const cv::Mat& rightBand, const cv::Rect& band,
+                                         const RectifiedGeometry& geometry);
+
+struct CycleResult {
+  Segmentation segmentation;
+  std::vector<ObjectFeatures> features;  ///< one per segmented object
+};
+
+/// The segmentation and features steps on a pair in memory. Throws
+/// InvalidInput for a ROI outside the frame or a frame without colour.
+CycleResult runCycle(const cv::Mat& left, const cv::Mat& right, const cv::Rect& roi,
+                     const RectifiedGeometry& geometry, const SegmentationOptions& options = {});
+
+/// One cycle on a small made-up pair (a coloured square, seen 4 px apart),
+/// whose result is dropped: the first segmentation and stereo measurement
+/// of a process pay for their tables and buffers, which a server does
+/// before READY instead of in its first cycle.
+void warmUpCycle();
+
+}  // namespace fv

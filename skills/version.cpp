@@ -1,7 +1,0 @@
-#include "skills/version.hpp"
-
-namespace fv {
-
-const char* version() { return FV_VERSION; }
-
-}  // namespace fv

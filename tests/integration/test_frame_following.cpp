@@ -1,0 +1,128 @@
+// Skills on a host without the camera follow AcquireStereo's ring
+// (awaitNewer) and fetch each pair as it enters it: with the camera's
+// look-ahead, the next cycle's pair is here before anyone asks for it.
+// A real `serve` of AcquireStereo on a real omniNames; the follower is the
+// RemoteFrames of this process, as a skills-only `serve` has it.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <thread>
+
+#include "camera/thread_priority.hpp"
+#include "idl/corba/orb_runtime.hpp"
+#include "served_skills.hpp"
+#include "server/frame_access.hpp"
+#include "thread_nice.hpp"
+
+namespace fv {
+namespace {
+
+namespace V = ::FRIEND::Vision;
+using namespace std::chrono_literals;
+
+class FrameFollowing : public testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    served = new test::ServedSkills("following",
+                                    {"--skills", "AcquireStereo", "--source", "synthetic:fridge:neutral:raw",
+                                     "--grab-ahead", "10000", "--frames", "4"},
+                                    20s);
+    served->orb(20000);
+  }
+  static void TearDownTestSuite() { delete served; }
+  static V::AcquireStereo_ptr acquireStereo() { return served->resolve<V::AcquireStereo>("AcquireStereo"); }
+
+  static test::ServedSkills* served;
+};
+
+test::ServedSkills* FrameFollowing::served = nullptr;
+
+/// Waits (at most 10 s) until `frames` holds `ref`.
+bool arrives(corba::RemoteFrames& frames, const V::FrameRef& ref) {
+  for (auto end = std::chrono::steady_clock::now() + 10s; std::chrono::steady_clock::now() < end;
+       std::this_thread::sleep_for(5ms))
+    if (frames.holds(ref)) return true;
+  return false;
+}
+
+TEST_F(FrameFollowing, AwaitNewerAnswersTheLookAheadPairAndTimesOutWithoutOne) {
+  V::AcquireStereo_var acquire = acquireStereo();
+  V::FrameInfo_var info = acquire->acquire();
+  V::FrameRef_var next;
+  // The look-ahead pair is grabbed as this one is answered.
+  ASSERT_TRUE(acquire->awaitNewer(info->frame.id, 10000, next.out()));
+  EXPECT_EQ(next->id, info->frame.id + 1);
+  EXPECT_STREQ(next->store.in(), info->frame.store.in());
+  EXPECT_TRUE(acquire->_is_equivalent(next->source.in()));
+  // Nothing newer than it until the next acquire.
+  V::FrameRef_var none;
+  EXPECT_FALSE(acquire->awaitNewer(next->id, 50, none.out()));
+  V::FrameInfo_var answered = acquire->acquire();
+  EXPECT_EQ(answered->frame.id, next->id);
+}
+
+TEST_F(FrameFollowing, AWaitPastTheLimitIsRefusedWithTheLimit) {
+  V::AcquireStereo_var acquire = acquireStereo();
+  V::FrameRef_var next;
+  try {
+    acquire->awaitNewer(0, 10001, next.out());
+    FAIL() << "expected InvalidArgument";
+  } catch (const V::InvalidArgument& e) {
+    EXPECT_STREQ(e.reason.in(), "awaitNewer waits at most 10000 ms, asked 10001 ms");
+  }
+  EXPECT_EQ(acquire->state(), V::IDLE);
+}
+
+TEST_F(FrameFollowing, TheNextPairIsDecodedHereBeforeItIsAskedFor) {
+  V::AcquireStereo_var acquire = acquireStereo();
+  corba::RemoteFrames frames;
+  V::FrameInfo_var first = acquire->acquire();
+  ASSERT_NE(frames.pair(first->frame, V::LEFT), nullptr);  // a raw pair: fetched, and now followed
+  V::FrameRef next = first->frame;
+  next.id = first->frame.id + 1;  // the look-ahead pair nobody here asked for
+  EXPECT_TRUE(arrives(frames, next));
+  // It is the pair the next acquire answers, and the same pixels the holder
+  // gives for it.
+  V::FrameInfo_var second = acquire->acquire();
+  ASSERT_EQ(second->frame.id, next.id);
+  const std::shared_ptr<const StereoFrame> here = frames.pair(second->frame, V::LEFT);
+  V::Image_var there = acquire->pixels(second->frame, V::LEFT, {0, 0, 64, 48}, V::BGR8);
+  ASSERT_EQ(there->data.length(), 64u * 48 * 3);
+  const cv::Mat region = here->left(cv::Rect(0, 0, 64, 48)).clone();
+  EXPECT_EQ(std::memcmp(region.data, there->data.get_buffer(), there->data.length()), 0);
+  // The right image too (decoded after the left one, which is published first).
+  const std::shared_ptr<const StereoFrame> both = frames.pair(second->frame, V::RIGHT);
+  V::Image_var thereRight = acquire->pixels(second->frame, V::RIGHT, {100, 200, 64, 48}, V::BGR8);
+  const cv::Mat rightRegion = both->right(cv::Rect(100, 200, 64, 48)).clone();
+  ASSERT_EQ(thereRight->data.length(), rightRegion.total() * 3);
+  EXPECT_EQ(std::memcmp(rightRegion.data, thereRight->data.get_buffer(), thereRight->data.length()), 0);
+  // Following goes on: the pair after it arrives too.
+  next.id = second->frame.id + 1;
+  EXPECT_TRUE(arrives(frames, next));
+  // On a thread below the skills that answer now (camera/thread_priority.hpp).
+  EXPECT_EQ(test::threadsAheadOfNeed(), 1);
+  frames.stop();
+  EXPECT_EQ(test::threadsAheadOfNeed(), 0);
+}
+
+TEST_F(FrameFollowing, FollowingEndsWhenNoSkillAsksAndStartsAgainWhenOneDoes) {
+  V::AcquireStereo_var acquire = acquireStereo();
+  corba::RemoteFrames frames;
+  V::FrameInfo_var first = acquire->acquire();
+  ASSERT_NE(frames.pair(first->frame, V::LEFT), nullptr);
+  V::FrameRef next = first->frame;
+  next.id = first->frame.id + 1;
+  ASSERT_TRUE(arrives(frames, next));
+  std::this_thread::sleep_for(corba::RemoteFrames::kIdle + 500ms);  // idle: the follower has ended
+  V::FrameInfo_var second = acquire->acquire();  // its look-ahead pair is not fetched now
+  V::FrameRef after = second->frame;
+  after.id = second->frame.id + 1;
+  std::this_thread::sleep_for(500ms);
+  EXPECT_FALSE(frames.holds(after));
+  ASSERT_NE(frames.pair(second->frame, V::LEFT), nullptr);  // asked again: followed again
+  EXPECT_TRUE(arrives(frames, after));
+  frames.stop();
+}
+
+}  // namespace
+}  // namespace fv

@@ -1,0 +1,312 @@
+// What a hostile or broken caller sends to a real `serve` (every skill and
+// the WorldModel, one process), each case from issue 11's list: a typed
+// InvalidArgument that says what is wrong, found before anything large is
+// allocated or computed, the skill left IDLE, nothing stored, and the
+// server still serving afterwards with its memory where it was.
+#include <gtest/gtest.h>
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "idl/corba/idl_conversions.hpp"
+#include "served_skills.hpp"
+#include "test_support.hpp"
+#include "worldmodel/world_model.hpp"
+
+namespace fv {
+namespace {
+
+namespace V = ::FRIEND::Vision;
+using namespace std::chrono_literals;
+
+/// Freed memory AddressSanitizer keeps resident (its quarantine, 256 MiB
+/// by default) in a server of the sanitized build (scripts/test
+/// --sanitize): not growth of ours, so the bounds on what stays resident
+/// after a call allow it there.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr double kQuarantineMiB = 256.0;
+#else
+constexpr double kQuarantineMiB = 0.0;
+#endif
+
+/// Resident memory of `pid`, MiB.
+double residentMiB(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  return 0.0;
+}
+
+/// Peak resident memory of `pid` so far (VmHWM), MiB.
+double peakResidentMiB(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  return 0.0;
+}
+
+/// A `side` x `side` BGR image of 8x8 tiles of random colour: legal, but
+/// thousands of blobs for every hue interval (the expensive crop of issue 11).
+cv::Mat tiledNoise(int side) {
+  cv::Mat tiles((side + 7) / 8, (side + 7) / 8, CV_8UC3);
+  cv::RNG(11).fill(tiles, cv::RNG::UNIFORM, 0, 256);
+  cv::Mat image;
+  cv::resize(tiles, image, tiles.size() * 8, 0, 0, cv::INTER_NEAREST);
+  return image(cv::Rect(0, 0, side, side)).clone();
+}
+
+/// Threads of `pid`.
+int threadsOf(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("Threads:", 0) == 0) return std::stoi(line.substr(8));
+  return 0;
+}
+
+/// A segmentation of one object in a `width` x `height` ROI, its mask one
+/// run of background: small on the wire whatever size it claims.
+V::Segmentation claimedSegmentation(CORBA::Long width, CORBA::Long height) {
+  V::Segmentation s{};
+  s.roi = {0, 0, width, height};
+  s.mode = V::ROBUST;
+  s.width = 20;
+  s.gains[0] = s.gains[1] = s.gains[2] = 1.0;
+  s.limits = {true, 0.15, 30};
+  s.whiteLevel = 0;
+  s.objects.length(1);
+  V::SegmentedObject& o = s.objects[0];
+  o.increment = 40;
+  o.interval = {40, 60};
+  o.uncertainty = 0.2;
+  o.colour = "green";
+  o.mask.width = static_cast<CORBA::ULong>(width);
+  o.mask.height = static_cast<CORBA::ULong>(height);
+  o.mask.runs.length(1);
+  o.mask.runs[0] = static_cast<CORBA::ULong>(1ull * width * height);
+  o.blobs.length(1);
+  o.blobs[0].area = 1;
+  o.blobs[0].bbox = {0, 0, 1, 1};
+  o.blobs[0].centroid = {0.5, 0.5};
+  for (int k = 0; k < 7; ++k) o.blobs[0].central[k] = o.blobs[0].hu[k] = 0.0;
+  o.blobs[0].dominant = true;
+  return s;
+}
+
+class HostileInput : public testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    port = freeLoopbackPort();
+    files = new test::ScratchDir("hostile-files");
+    served = new test::ServedSkills("hostile", {"--db", db(), "--endpoint", "giop:tcp:127.0.0.1:" + std::to_string(port)});
+  }
+  static void TearDownTestSuite() {
+    delete served;
+    delete files;
+  }
+  void SetUp() override { ASSERT_TRUE(served->ready()) << "serve did not start"; }
+
+  static std::string db() { return (files->path() / "world.db").string(); }
+  template <class T>
+  typename T::_ptr_type skill(const std::string& name) { return served->resolve<T>(name); }
+  ChildProcess& server() { return served->server(); }
+  /// `call` must raise InvalidArgument with exactly `reason`.
+  template <class Call>
+  void expectRefused(Call&& call, const std::string& reason) {
+    try {
+      call();
+      ADD_FAILURE() << "expected InvalidArgument: " << reason;
+    } catch (const V::InvalidArgument& e) {
+      EXPECT_EQ(std::string(e.reason.in()), reason);
+    }
+  }
+  V::FeatureList* extract(const V::Segmentation& s) {
+    V::ExtractFeatures_var features = skill<V::ExtractFeatures>("ExtractFeatures");
+    const V::ImageInput black = corba::inlineImage(cv::Mat(8, 8, CV_8UC3, cv::Scalar(0)));
+    return features->extract(s, black, black, {0, 0, 8, 8}, {0, 0, 0, 0});
+  }
+
+  static test::ScratchDir* files;  ///< the World Model file
+  static test::ServedSkills* served;
+  static int port;
+};
+
+test::ScratchDir* HostileInput::files = nullptr;
+test::ServedSkills* HostileInput::served = nullptr;
+int HostileInput::port = 0;
+
+TEST_F(HostileInput, ASmallRequestClaimingAHugeRoiAllocatesNothing) {
+  const double before = residentMiB(server().pid());
+  // 46000 x 46000: 2 GB of mask if allocated before the check.
+  expectRefused([&] { V::FeatureList_var never = extract(claimedSegmentation(46000, 46000)); },
+                "a segmentation's ROI 46000x46000 at 0,0 is not inside an image of the limits (8192 a side, 8388608 "
+                "pixels)");
+  EXPECT_LT(residentMiB(server().pid()) - before, 64.0) << "the server's memory grew";
+}
+
+TEST_F(HostileInput, ManyObjectsOfALegalRoiCannotDecodeGigabytesOfMasks) {
+  // Found by fuzz_segmentation's reasoning: each object's mask is two runs
+  // on the wire but a whole ROI when decoded; 180 of 2896x2896 is 1.5 GB.
+  V::Segmentation s = claimedSegmentation(2896, 2896);
+  s.objects.length(180);
+  for (CORBA::ULong k = 1; k < 180; ++k) s.objects[k] = s.objects[0];
+  const double before = residentMiB(server().pid());
+  expectRefused([&] { V::FeatureList_var never = extract(s); },
+                "a segmentation of 180 object masks of 2896x2896 is 1509626880 mask pixels: at most 67108864");
+  EXPECT_LT(residentMiB(server().pid()) - before, 64.0) << "the server's memory grew";
+}
+
+TEST_F(HostileInput, AnEmptyRoiWithABlobIsInvalidNotInternalAndTheSkillStaysIdle) {
+  V::Segmentation s = claimedSegmentation(8, 8);
+  s.roi = {0, 0, 0, 0};
+  expectRefused([&] { V::FeatureList_var never = extract(s); },
+                "a segmentation's ROI 0x0 at 0,0 is not inside an image of the limits (8192 a side, 8388608 pixels)");
+  V::ExtractFeatures_var features = skill<V::ExtractFeatures>("ExtractFeatures");
+  EXPECT_EQ(features->state(), V::IDLE);
+}
+
+TEST_F(HostileInput, CoordinatesThatWouldWrapAreRefused) {
+  V::Segmentation s = claimedSegmentation(8, 8);
+  s.objects[0].blobs[0].bbox = {2147483600, 2147483600, 400, 400};
+  expectRefused([&] { V::FeatureList_var never = extract(s); },
+                "rectangle 400x400 at 2147483600,2147483600 reaches past the largest pixel position");
+  s = claimedSegmentation(8, 8);
+  s.objects[0].blobs[0].bbox = {6, 6, 4, 4};  // legal, but not inside the 8x8 ROI
+  s.objects[0].blobs[0].centroid = {7, 7};
+  expectRefused([&] { V::FeatureList_var never = extract(s); }, "object 0's blob 0 lies outside the ROI");
+}
+
+TEST_F(HostileInput, BlobAreasThatGiveNaNOrOverflowAreRefused) {
+  for (const CORBA::Long area : {0, std::numeric_limits<CORBA::Long>::max()}) {
+    V::Segmentation s = claimedSegmentation(8, 8);
+    s.objects[0].blobs[0].area = area;
+    expectRefused([&] { V::FeatureList_var never = extract(s); },
+                  "a blob's area must be 1 to 8388608 pixels, got " + std::to_string(area));
+  }
+  V::Segmentation s = claimedSegmentation(8, 8);
+  s.objects[0].blobs[0].centroid = {std::nan(""), 0.5};
+  expectRefused([&] { V::FeatureList_var never = extract(s); }, "blob centroid x is not a finite number");
+}
+
+TEST_F(HostileInput, AGeometryNoCameraHasIsRefused) {
+  V::ExtractFeatures_var features = skill<V::ExtractFeatures>("ExtractFeatures");
+  const V::Segmentation s = claimedSegmentation(8, 8);
+  expectRefused(
+      [&] {
+        const V::ImageInput black = corba::inlineImage(cv::Mat(8, 8, CV_8UC3, cv::Scalar(0)));
+        V::FeatureList_var never = features->extract(s, black, black, {0, 0, 8, 8}, {1e-300, 4, 4, 0.12});
+      },
+      "focal length (px) must be 1 to 100000, got 1e-300");
+}
+
+TEST_F(HostileInput, AStampPastTheClocksRangeIsRefusedAndNothingIsStored) {
+  V::WorldModel_var world = skill<V::WorldModel>("WorldModel");
+  V::Look look{};
+  look.stamp = {std::numeric_limits<CORBA::LongLong>::max(), 0};
+  look.source = "hostile";
+  look.calibrationId = "";
+  look.width = 8;
+  look.height = 8;
+  look.region.box = {0, 0, 8, 8};
+  look.region.source = V::FROM_PIXEL;
+  look.region.container = "fridge";
+  look.segmented = claimedSegmentation(8, 8);
+  expectRefused([&] { V::StoredLook_var never = world->storeLook(look); },
+                "a time stamp of 9223372036854775807 s and 0 ns: expected 0 to 9e9 s and under 1e9 ns");
+  WorldModelOptions readOnly;
+  readOnly.readOnly = true;
+  EXPECT_EQ(WorldModel(db(), readOnly).stats().frames, 0);
+}
+
+TEST_F(HostileInput, AMegabyteNameIsRefusedWithItsLengthNotEchoed) {
+  const std::string huge(1 << 20, 'x');
+  V::DefineROI_var roi = skill<V::DefineROI>("DefineROI");
+  expectRefused([&] { roi->forgetPose(huge.c_str()); }, "a container name of 1048576 bytes: at most 256");
+  V::WorldModel_var world = skill<V::WorldModel>("WorldModel");
+  expectRefused([&] { V::StoredObjects_var never = world->latestInContainer(huge.c_str(), "", 10); },
+                "a container name of 1048576 bytes: at most 256");
+  expectRefused([&] { V::StoredObjects_var never = world->latestOfClass(huge.c_str(), 10); },
+                "an object class of 1048576 bytes: at most 256");
+}
+
+TEST_F(HostileInput, AnImagePastThePixelLimitIsRefusedBeforeAnyWork) {
+  V::DefineROI_var roi = skill<V::DefineROI>("DefineROI");
+  const cv::Mat scene(4096, 4096, CV_8UC1, cv::Scalar(7));
+  expectRefused(
+      [&] {
+        V::ROI_var never = roi->fromContainer(corba::inlineImage(scene), {0, 0, 0, 0}, "fridge", V::Points());
+      },
+      "scene is 4096x4096, larger than the limit of 8192 a side and 8388608 pixels");
+  EXPECT_EQ(roi->state(), V::IDLE);
+}
+
+TEST_F(HostileInput, ConnectionsDoNotEachGetAThreadPastTheLimit) {
+  const int before = threadsOf(server().pid());
+  std::vector<int> sockets;
+  for (int k = 0; k < 200; ++k) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in at{};
+    at.sin_family = AF_INET;
+    at.sin_port = htons(static_cast<std::uint16_t>(port));
+    at.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&at), sizeof at), 0) << "connection " << k;
+    sockets.push_back(fd);
+  }
+  std::this_thread::sleep_for(1s);  // the server accepts them all
+  const int during = threadsOf(server().pid());
+  for (int fd : sockets) ::close(fd);
+  // 64 threads for the first 64 connections, then the pool (32 at most).
+  EXPECT_LE(during - before, 64 + 32) << before << " threads before, " << during << " with 200 connections";
+  RecordProperty("threads_with_200_connections", during - before);
+  EXPECT_GE(during - before, 32) << "the connections were not served at all";
+}
+
+TEST_F(HostileInput, ACropOfThousandsOfBlobsAnObjectIsRefusedAsTooComplexWithinBoundedMemory) {
+  V::ClosedLoopSegment_var segment = skill<V::ClosedLoopSegment>("ClosedLoopSegment");
+  const cv::Mat noise = tiledNoise(2800);  // 7.8 Mpx, under the 8 Mpx limit
+  const V::ImageInput crop = corba::inlineImage(noise);
+  const V::Rect region = corba::toIdl(cv::Rect({0, 0}, noise.size()));
+  const double before = residentMiB(server().pid()), peakBefore = peakResidentMiB(server().pid());
+  for (const V::SegmentationMode mode : {V::PAPER, V::ROBUST}) {
+    try {
+      V::Segmentation_var never = segment->segment(crop, region, {mode, 20, false, {0, 0}});
+      ADD_FAILURE() << "expected InvalidArgument: too complex";
+    } catch (const V::InvalidArgument& e) {
+      const std::string reason = e.reason.in();
+      EXPECT_EQ(reason.rfind("the ROI is too complex to segment: the object of [", 0), 0u) << reason;
+      EXPECT_NE(reason.find(" blobs, more than the limit of 4096 an object"), std::string::npos) << reason;
+    }
+    EXPECT_EQ(segment->state(), V::IDLE);
+  }
+  // Without the bound, paper mode described 30 objects of 8400 blobs each
+  // (1.4 GB in process). The crop (23.5 MB), its hue codes, one labelling
+  // (31 MB of labels and its runs) and robust mode's candidates' regions
+  // are what may be held at once.
+  const double peakGrowth = peakResidentMiB(server().pid()) - std::max(peakBefore, before);
+  EXPECT_LT(peakGrowth, 512.0) << "serve's peak memory grew by " << peakGrowth << " MiB";
+  EXPECT_LT(residentMiB(server().pid()) - before, 128.0 + kQuarantineMiB) << "serve's memory stayed up";
+  RecordProperty("peak_growth_mib", std::to_string(peakGrowth));
+  EXPECT_TRUE(server().running());
+}
+
+TEST_F(HostileInput, AfterAllOfItTheServerStillAnswersAGoodCall) {
+  V::ClosedLoopSegment_var segment = skill<V::ClosedLoopSegment>("ClosedLoopSegment");
+  const cv::Mat image = test::sampleImage("smarties.png");
+  V::Segmentation_var result = segment->segment(corba::inlineImage(image), corba::toIdl(cv::Rect({0, 0}, image.size())),
+                                                {V::ROBUST, 20, false, {0, 0}});
+  EXPECT_EQ(result->objects.length(), 5u);
+  EXPECT_TRUE(server().running());
+}
+
+}  // namespace
+}  // namespace fv

@@ -1,0 +1,162 @@
+// Issue 5, "Across hosts": omniNames, the skill server and the Sequencer
+// each on a test host of its own (a Linux network namespace; see
+// netns_hosts.hpp), joined by a bridge, addresses 198.18.0.1..3. Every
+// endpoint is set as an operator would set it (explicit -ORBendPoint /
+// --endpoint), so the test shows that the references each process
+// advertises are usable from another host, not only through loopback.
+// The commands are the worked example of docs/operations-hosts.md.
+// Needs root (CI runs as root); skipped with the reason otherwise.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <iterator>
+#include <memory>
+#include <thread>
+
+#include "cli_runner.hpp"
+#include "client/processes/local_processes.hpp"
+#include "netns_hosts.hpp"
+#include "scenario_expectations.hpp"
+#include "test_support.hpp"
+#include "worldmodel/world_model.hpp"
+
+namespace fv {
+namespace {
+
+using namespace std::chrono_literals;
+
+constexpr const char* kNamingHost = "198.18.0.1";
+constexpr const char* kSkillsHost = "198.18.0.2";
+constexpr const char* kSequencerHost = "198.18.0.3";
+constexpr int kNamingPort = 2809;  // each namespace has ports of its own: fixed ones cannot collide
+constexpr int kSkillsPort = 2810;
+
+class CrossHost : public testing::Test {
+ protected:
+  void SetUp() override {
+    const std::string reason = test::TestNetwork::unavailableReason();
+    if (!reason.empty()) GTEST_SKIP() << reason;
+    const std::string name = testing::UnitTest::GetInstance()->current_test_info()->name();
+    scratch = std::make_unique<test::ScratchDir>("cross-host-" + name);
+    network = std::make_unique<test::TestNetwork>("fv-xhost-" + std::to_string(::getpid()));
+    network->create({{"naming", kNamingHost}, {"skills", kSkillsHost}, {"sequencer", kSequencerHost}});
+
+    const std::string names = (scratch->path() / "names").string();
+    std::filesystem::create_directories(names);
+    naming = ChildProcess(network->on("naming", {"omniNames", "-start", std::to_string(kNamingPort), "-datadir", names,
+                                                 "-errlog", names + "/err.log", "-ORBendPoint",
+                                                 "giop:tcp:" + std::string(kNamingHost) + ":" +
+                                                     std::to_string(kNamingPort)}),
+                          (scratch->path() / "omniNames.log").string());
+    // Reached from the sequencer's host: the network itself works.
+    for (int k = 0; k < 500 && !network->canConnectFrom("sequencer", kNamingHost, kNamingPort); ++k)
+      std::this_thread::sleep_for(10ms);
+    ASSERT_TRUE(network->canConnectFrom("sequencer", kNamingHost, kNamingPort))
+        << "omniNames is not reachable at " << kNamingHost << ":" << kNamingPort << " from the sequencer's host";
+
+    server = ChildProcess(network->on("skills", {FV_CLI, "serve", "--naming", namingAddress(), "--endpoint",
+                                                 "giop:tcp:" + std::string(kSkillsHost) + ":" +
+                                                     std::to_string(kSkillsPort)}),
+                          serverLog());
+    ASSERT_FALSE(server.waitForLine("READY", 20s).empty()) << "the skill server did not start: " << slurp(serverLog());
+    db = (scratch->path() / "world.db").string();
+  }
+
+  void TearDown() override {
+    // Processes first (a namespace lives on while a process is in it), then
+    // the namespaces, then the files.
+    server.stop();
+    naming.stop();
+    if (network) network->remove();
+    if (network) {
+      for (const auto& ns : leftOver()) ADD_FAILURE() << "namespace " << ns << " was not removed";
+    }
+    network.reset();
+    scratch.reset();
+  }
+
+  static std::string namingAddress() { return "corbaname::" + std::string(kNamingHost) + ":" + std::to_string(kNamingPort); }
+  std::string serverLog() const { return (scratch->path() / "server.log").string(); }
+  static std::string slurp(const std::string& file) {
+    std::ifstream in(file);
+    return {std::istreambuf_iterator<char>(in), {}};
+  }
+  std::vector<std::string> leftOver() const {
+    const std::string list = test::shell("ip netns list").output;
+    std::vector<std::string> left;
+    const std::string prefix = "fv-xhost-" + std::to_string(::getpid()) + "-";
+    for (std::size_t at = list.find(prefix); at != std::string::npos; at = list.find(prefix, at + 1))
+      left.push_back(list.substr(at, list.find_first_of(" \n", at) - at));
+    return left;
+  }
+  test::ShellResult nameclt(const std::string& args) const {
+    return test::shell(network->onShell("sequencer", "nameclt -ORBInitRef NameService=" + namingAddress() + " " + args));
+  }
+
+  std::unique_ptr<test::ScratchDir> scratch;
+  std::unique_ptr<test::TestNetwork> network;
+  ChildProcess naming, server;
+  std::string db;
+};
+
+TEST_F(CrossHost, TheHostsHaveNoWayOutOfTheirOwnNetwork) {
+  for (const char* role : {"naming", "skills", "sequencer"}) {
+    const test::ShellResult routes = test::shell("ip -n " + network->host(role).namespace_ + " -4 route show");
+    EXPECT_EQ(routes.code, 0) << routes.output;
+    EXPECT_EQ(routes.output.find("default"), std::string::npos) << role << ": " << routes.output;
+    EXPECT_NE(routes.output.find("198.18.0.0/24 dev eth0"), std::string::npos) << role << ": " << routes.output;
+  }
+}
+
+TEST_F(CrossHost, TheSequencersHostSeesTheSkillsAtTheSkillsHostsAddress) {
+  const test::ShellResult list = nameclt("list FRIEND/Vision");
+  ASSERT_EQ(list.code, 0) << list.output;
+  for (const char* skill : {"AcquireStereo", "DefineROI", "ClosedLoopSegment", "ExtractFeatures"})
+    EXPECT_NE(list.output.find(skill), std::string::npos) << list.output;
+
+  // The reference omniNames hands out is the one the server advertised:
+  // its only profile is the skills host's address and port.
+  const test::ShellResult ior = nameclt("resolve FRIEND/Vision/ClosedLoopSegment");
+  ASSERT_EQ(ior.code, 0) << ior.output;
+  ASSERT_EQ(ior.output.rfind("IOR:", 0), 0u) << ior.output;
+  std::string iorText = ior.output.substr(0, ior.output.find_first_of("\r\n"));
+  const test::ShellResult profile = test::shell("catior " + iorText);
+  ASSERT_EQ(profile.code, 0) << profile.output;
+  EXPECT_NE(profile.output.find("IIOP 1.2 " + std::string(kSkillsHost) + " " + std::to_string(kSkillsPort)),
+            std::string::npos)
+      << profile.output;
+  EXPECT_EQ(profile.output.find("127.0.0.1"), std::string::npos) << profile.output;
+}
+
+TEST_F(CrossHost, TheScenarioRunsOnTheSequencersHostAgainstTheOtherTwo) {
+  const std::string command = network->onShell(
+      "sequencer", std::string(FV_CLI) + " run " + test::fixture("scenario-glass.json") + " --naming " +
+                       namingAddress() + " --db " + db);
+  const test::ShellResult r = test::shell(command);
+  ASSERT_EQ(r.code, 0) << command << "\n" << r.output << "\nserver log:\n" << slurp(serverLog());
+  EXPECT_NE(r.output.find("monitor: succeeded: a blue glass is in the fridge"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("grasp: succeeded: a blue glass is in the fridge"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("searched from the stored interval"), std::string::npos) << r.output;
+
+  test::expectGlassScenarioStored(db);  // the 1024x768 pairs crossed the bridge intact
+}
+
+TEST_F(CrossHost, AServerAdvertisingLoopbackIsNamedButCannotBeCalledFromAnotherHost) {
+  // The control for the test above: the same server with the default
+  // endpoint (127.0.0.1), under a root of its own so the good one stays.
+  ChildProcess loopback(network->on("skills", {FV_CLI, "serve", "--naming", namingAddress(), "--root", "LOOP"}),
+                        (scratch->path() / "loopback.log").string());
+  ASSERT_FALSE(loopback.waitForLine("READY", 20s).empty()) << slurp((scratch->path() / "loopback.log").string());
+  const test::ShellResult list = nameclt("list LOOP/Vision");
+  EXPECT_NE(list.output.find("AcquireStereo"), std::string::npos) << list.output;
+  const test::ShellResult r = test::shell(network->onShell(
+      "sequencer", std::string(FV_CLI) + " run " + test::fixture("scenario-glass.json") + " --phase monitor --root LOOP" +
+                       " --naming " + namingAddress() + " --db " + db +
+                       " --heal-within 2"));  // no wait heals an address no other host can reach
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("AcquireStereo is unreachable"), std::string::npos) << r.output;
+  loopback.stop();
+}
+
+}  // namespace
+}  // namespace fv
