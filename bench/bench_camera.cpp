@@ -1,5 +1,5 @@
 // Speed of the camera path and of the stereo measurement (docs/results-metric.md,
-// "Stereo and metric features (issue 3)"): one 1024x768 RAW16 pair grabbed,
+// "Stereo and metric features"): one 1024x768 RAW16 pair grabbed,
 // decoded and rectified, and the metric features of the fridge's objects.
 // Single-threaded (cv::setNumThreads(1)) so that figures compare across
 // machines and with the other benches. Run by hand:

@@ -1,5 +1,5 @@
-// The monitor cycle across hosts on 1 Gbit/s links (issue 10,
-// docs/results.md "Speed across hosts"). Test hosts of its own: Linux
+// The monitor cycle across hosts on 1 Gbit/s links
+// (docs/results.md "Speed across hosts"). Test hosts of its own: Linux
 // network namespaces joined by a bridge (tests/netns_hosts.hpp: addresses of
 // 198.18.0.0/15, no route out), every link limited to 1 Gbit/s by a tbf
 // qdisc on both of its ends (this kernel has tbf, not netem). Three layouts:

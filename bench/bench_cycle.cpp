@@ -1,7 +1,7 @@
 // One monitor cycle of serve-a-drink (acquire a 1024x768 stereo pair, the
 // fridge's ROI from its model image, segment, features, store into the
 // World Model), over CORBA on loopback against the same cycle in process,
-// in one run (issue 5, "Speed"; docs/results-cycle.md has the figures).
+// in one run (docs/results-cycle.md has the figures).
 //
 // The CORBA side: a private omniNames and one `friend-vision serve` with
 // every skill and the default synthetic fridge source, started once before

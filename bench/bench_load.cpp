@@ -1,4 +1,4 @@
-// Load (issue 11): several Sequencer-like and HMI-like clients against one
+// Load: several Sequencer-like and HMI-like clients against one
 // real `serve` for a bounded time, on loopback. A private omniNames on a
 // free loopback port and one `friend-vision serve` (every skill and the
 // WorldModel, the default synthetic fridge, a World Model file in a folder

@@ -1,5 +1,5 @@
 // Speed and memory of the closed-loop segmentation (docs/results.md,
-// "Segmentation speed (issue 2)").
+// "Segmentation speed").
 //
 // One deterministic synthetic 1024x768 BGR scene, the ROI the whole image:
 // a grey-white background with mild noise and four shaded, noisy objects of
@@ -12,7 +12,7 @@
 //                                           achromatic limits, identity gains
 //   BM_NeutralGains                         fv::neutralGains (colour cast)
 //   BM_CvtColor_HSV                         cv::cvtColor BGR->HSV of the scene:
-//                                           the yardstick (issue 10: robust
+//                                           the yardstick (the target: robust
 //                                           segment within 3 of these)
 //   BM_HueCodes_RobustWithGains             fv::hueCodes with the scene's
 //                                           gains, as robust segment() calls it
@@ -332,7 +332,7 @@ void BM_NeutralGains(benchmark::State& state) {
 }
 BENCHMARK(BM_NeutralGains)->Apply(inMilliseconds);
 
-/// The yardstick of issue 10: OpenCV's own colour conversion of the same
+/// The yardstick of the speed target: OpenCV's own colour conversion of the same
 /// frame, one core. Robust segment() should cost at most 3 of these.
 void BM_CvtColor_HSV(benchmark::State& state) {
   const cv::Mat& image = scene();

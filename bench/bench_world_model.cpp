@@ -1,10 +1,10 @@
-// A million looks (issue 14): fills a World Model file in process through
+// A million looks: fills a World Model file in process through
 // WorldModel::storeLook, the Sequencer's own call, with looks like the
 // monitor loop's (a frame, a container ROI, a robust segmentation of 180
 // samples, one to three classified objects, 20 a second on the clock), and
 // at 1k, 10k, 100k and 1M looks reports the file size, the store time per
 // look and the times of the queries the Sequencer, DefineROI and the HMI
-// ask. Run by hand (docs/results.md, "Installed on a robot (issue 14)"):
+// ask. Run by hand (docs/results.md, "Installed on a robot"):
 //   build/fv_bench_world_model [LOOKS] [--keep-looks N] [--file PATH]
 #include <algorithm>
 #include <chrono>

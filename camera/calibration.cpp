@@ -210,8 +210,8 @@ double needNumber(const cv::FileStorage& fs, const std::string& key, const std::
   return static_cast<double>(node);
 }
 
-/// A whole number of [lo, hi] (a size, a count): one past an int was
-/// undefined to convert (UBSan, fuzz_calibration: image_width 7.68e9).
+/// A whole number of [lo, hi] (a size, a count): one past an int is
+/// undefined to convert (UBSan; e.g. an image_width of 7.68e9).
 int needCount(const cv::FileStorage& fs, const std::string& key, const std::string& path, int lo, int hi) {
   const double value = needNumber(fs, key, path);
   if (!(value >= lo && value <= hi) || value != std::floor(value))
@@ -227,7 +227,7 @@ constexpr int kMaxDistortionCoefficients = 14;
 cv::Mat needMatrix(const cv::FileStorage& fs, const std::string& key, int rows, int cols,
                    const std::string& path) {
   // The declared shape is checked before OpenCV reads the data: a matrix
-  // claiming millions of rows made the read take seconds (fuzz_calibration).
+  // claiming millions of rows would make the read take seconds.
   const cv::FileNode node = need(fs, key, path);
   const int declaredRows = static_cast<int>(node["rows"]), declaredCols = static_cast<int>(node["cols"]);
   const bool shapeOk = cols == 0 ? std::min(declaredRows, declaredCols) == 1 &&
@@ -266,7 +266,7 @@ StereoCalibration loadCalibration(const std::string& path) {
     fs.open(path, cv::FileStorage::READ);
   } catch (const std::exception& e) {
     // cv::Exception, and std::length_error from OpenCV's parser on a
-    // crafted file (found by fuzz_calibration).
+    // crafted file.
     throw InvalidInput("calibration file '" + path + "' is not valid YAML: " + e.what());
   }
   if (!fs.isOpened()) throw InvalidInput("calibration file '" + path + "' cannot be opened");

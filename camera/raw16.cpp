@@ -197,7 +197,7 @@ StereoPair decodeRaw16Stereo(const cv::Mat& raw, const Raw16Decoding& decoding) 
   // Each sensor is demosaiced on its own so the seam between the two does
   // not bleed colour from one camera into the other; the right on a thread
   // of its own (they share nothing), since the cycle waits for both
-  // (9.6 ms -> 5.1 ms on two cores).
+  // (5.1 ms on two cores against 9.6 ms one after the other).
   auto right = std::async(std::launch::async, [&] { bands.decodeArrived(Raw16Bands::Side::Right); });
   bands.decodeArrived(Raw16Bands::Side::Left);
   right.get();

@@ -23,7 +23,7 @@ StereoFrame RectifyingSource::grab() {
   frame.calibration = calibration_;
   frame.calibrationId = calibration_->id;
   frame.rectified = true;
-  frame.raw.reset();  // its decode is no longer these pixels
+  frame.raw.reset();  // its decode is not these pixels
   return frame;
 }
 

@@ -219,8 +219,8 @@ Scene parseScene(const std::string& jsonText, const std::string& source) {
   try {
     doc = json::parse(jsonText);
   } catch (const json::exception& e) {
-    // parse_error, and out_of_range for a number past a double (found by
-    // fuzz_scene: 6666666666666e666666).
+    // parse_error, and out_of_range for a number past a double (e.g.
+    // 6666666666666e666666).
     throw InvalidInput("scene file '" + source + "': expected JSON: " + e.what());
   }
   const Node root(doc, source, "");

@@ -38,7 +38,7 @@ ConfigFile configFromArguments(int argc, char** argv);
 
 /// Makes every value of `config` the default of the option of that name of
 /// the commands that talk to an installation (serve, run, ask, click,
-/// evaluate, query, doctor): a required option the file sets is no longer
+/// evaluate, query, doctor): a required option the file sets is not
 /// required, and one given on the command line wins.
 void applyConfig(CLI::App& app, const ConfigFile& config);
 

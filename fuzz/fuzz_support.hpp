@@ -29,8 +29,8 @@ void initOrb();
 /// A request body as the ORB's network stream holds it: a sequence length
 /// is checked against the bytes there are before anything is allocated.
 /// cdrMemoryStream's own check multiplies in 32 bits, so 2^30 four-byte
-/// elements pass as 0 bytes and the decoder allocates 4 GiB (what the first
-/// runs of fuzz_segmentation and fuzz_store_look hit); on the wire a
+/// elements pass as 0 bytes and the decoder would allocate 4 GiB (a crafted
+/// Segmentation or Look claims that many); on the wire a
 /// message is bounded by giopMaxMsgSize in any case.
 class RequestBody : public cdrMemoryStream {
  public:

@@ -28,7 +28,7 @@ constexpr unsigned long kHolderTimeoutMs = 10000;
 
 /// `region` of one image of the pair `handle` of `store`, in `format`
 /// (GRAY8 converted here). InvalidInput for a region outside the image,
-/// FrameGone for a handle the ring no longer holds. The answer may be a
+/// FrameGone for a handle whose pair has left the ring. The answer may be a
 /// view of the held pair (valid while `owner` lives).
 struct HeldPixels {
   cv::Mat image;
@@ -121,7 +121,7 @@ class FrameAccess {
 
   /// The pixels of `input`; `what` names it in messages. A held region is
   /// read in memory when its store is `local`, else fetched from its
-  /// holder (FrameGone when the holder no longer has it or cannot be
+  /// holder (FrameGone when the holder does not have it or cannot be
   /// reached). With `remote`, a pair whose holder has its raw frame is
   /// fetched whole once and decoded here. An inline image is a view of the
   /// request's bytes.

@@ -199,7 +199,7 @@ V::TimeStamp toIdl(std::chrono::system_clock::time_point t) {
 
 std::chrono::system_clock::time_point toTimePoint(const V::TimeStamp& t) {
   // 0 to the year 2255: the clock counts nanoseconds in 64 bits, which end
-  // at 9.22e9 s (fuzz_store_look found 1e11 s, the limit before, overflowed).
+  // at 9.22e9 s (a stamp of 1e11 s would overflow them).
   if (t.seconds < 0 || t.seconds > 9000000000ll || t.nanoseconds >= 1000000000u)
     throw InvalidInput("a time stamp of " + std::to_string(t.seconds) + " s and " + std::to_string(t.nanoseconds) +
                        " ns: expected 0 to 9e9 s and under 1e9 ns");
@@ -210,7 +210,7 @@ std::chrono::system_clock::time_point toTimePoint(const V::TimeStamp& t) {
 RectifiedGeometry toGeometry(const V::Geometry& g) {
   RectifiedGeometry out{g.focalPx, g.cx, g.cy, g.baseline};
   if (g.focalPx == 0 && g.cx == 0 && g.cy == 0 && g.baseline == 0) return out;  // a pair without calibration
-  // Ranges a real camera has: a focal length of 1e-300 px made the size
+  // Ranges a real camera has: a focal length of 1e-300 px would make the size
   // uncertainties NaN.
   requireRange(g.focalPx, 1.0, 1e5, "focal length (px)");
   requireRange(g.baseline, 1e-4, 10.0, "baseline (m)");

@@ -71,7 +71,7 @@ using Options = std::vector<std::pair<std::string, std::string>>;
 Options orbOptions(const OrbConfig& config, const std::string& endpoint) {
   // Threads are bounded: a thread per connection up to the limit, then a
   // pool (omniORB switches when the connections pass the upper limit and
-  // back below the lower one), so 1100 connections no longer make 1100
+  // back below the lower one), so 1100 connections do not make 1100
   // threads. Idle incoming connections are closed after a minute.
   Options options{{"endPoint", endpoint},
                   {"giopMaxMsgSize", std::to_string(config.maxMessageBytes)},

@@ -30,7 +30,7 @@ struct OrbConfig {
   /// on a free port, giop:tcp:127.0.0.1: or, with TLS, giop:ssl:127.0.0.1:
   /// (an empty port is any free one).
   std::string endpoint;
-  TlsConfig tls;  ///< empty: plain TCP, as before SSL was added
+  TlsConfig tls;  ///< empty: plain TCP
   std::string root = "FRIEND";                   ///< first naming context
   unsigned long maxMessageBytes = kMaxMessageBytes;
   unsigned long callTimeoutMs = 0;  ///< client side; 0 waits forever

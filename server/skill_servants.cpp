@@ -74,7 +74,7 @@ bool SkillCore::currentIsRuntimeFailure() {
 
 void SkillCore::rethrowAsIdl(unsigned raises) {
   // The IDL exceptions copy a const char* (reason = _reason): a string_dup
-  // here leaked every reason (LeakSanitizer, scripts/test --sanitize).
+  // here would leak every reason (LeakSanitizer, scripts/test --sanitize).
   auto reason = [](const std::exception& e) { return e.what(); };
   try {
     throw;

@@ -119,7 +119,7 @@ std::string namingHost(const std::string& naming) {
 
 /// omniORB's log as it prints it, but for the line the SSL transport
 /// (linked into every process) writes when a process is not configured for
-/// it: a plain process's stderr stays what it was before SSL was added.
+/// it: a plain process's stderr carries no SSL notice it did not ask for.
 void logButSslDisabledNotice(const char* message) {
   if (std::strstr(message, "SSL CA certificate location is not set")) return;
   std::fputs(message, stderr);

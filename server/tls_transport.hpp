@@ -14,7 +14,7 @@ namespace fv::corba {
 constexpr const char* kKeyPasswordVariable = "FRIEND_VISION_TLS_KEY_PASSWORD";
 
 struct TlsConfig {
-  std::string caFile;    ///< the project CA (PEM); empty: no SSL, plain TCP as before
+  std::string caFile;    ///< the project CA (PEM); empty: no SSL, plain TCP
   std::string certFile;  ///< this process's certificate and its key in one PEM (scripts/make-certs); needed with caFile
   bool enabled() const { return !caFile.empty(); }
 };

@@ -230,7 +230,7 @@ Characteristic characteristicOnePass(const cv::Mat& codes, const SweepSpec& spec
   RowRanges plain(cols), turned(spec.circular ? cols : 0);
   // One histogram and one difference array: achromatic codes, the long
   // runs of one value that chained each increment on the last, are never
-  // counted (interleaved lanes of counts were tried and were slower).
+  // counted (interleaved lanes of counts are slower).
   std::vector<std::int64_t> histogram(256, 0), diff(2 * kHueLevels + 2, 0);
   std::int64_t inside = 0;
   for (int y = 1; y < codes.rows - 1; ++y) {

@@ -63,7 +63,7 @@ constexpr double kMaxGain = 1.6;
 
 /// neutralGains() and the scene's white level (whiteLevel() of
 /// skills/segmentation.hpp) from one pass over the same samples: robust
-/// segment() needs both, and each alone re-read the image.
+/// segment() needs both, and each alone would re-read the image.
 struct NeutralSurvey {
   ColourGains gains;
   double whiteLevel = 0.0;

@@ -97,7 +97,7 @@ struct FindOptions {
   /// Pyramid path: a level that failed is retried one finer, but never on
   /// more than this many pixels (SIFT doubles each side first): the work
   /// for a large or noisy scene is bounded, and every scene up to 1024x768
-  /// is searched as before, down to full resolution.
+  /// can be searched down to full resolution.
   long long maxSiftPixels = 1024ll * 768;
   /// Keypoints of the scene SIFT keeps (the strongest), bounding the
   /// matching work: a 1024x768 noise scene has about 3200, the built-in

@@ -79,7 +79,7 @@ ContainerSpec loadContainerSpec(const std::string& file, const PathVariables& va
     fsFile.open(file, cv::FileStorage::READ);
   } catch (const std::exception& e) {
     // cv::Exception, and std::length_error from OpenCV's parser on a
-    // crafted file (found by fuzz_catalogue).
+    // crafted file.
     throw InvalidInput("container catalogue '" + file + "' is not valid YAML: " + e.what());
   }
   if (!fsFile.isOpened()) throw InvalidInput("container catalogue '" + file + "' cannot be read");

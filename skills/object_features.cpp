@@ -64,7 +64,7 @@ const SegmentedObject* splitPartner(const Segmentation& seg, const SegmentedObje
 /// Each object's mask in the right image (band coordinates): its
 /// interval's pixels, and for the two parts of a split interval (rule 7)
 /// each part's own, cut at the brightness that tells them apart in the
-/// left image: by hue alone the brown's right mask was the red one's too.
+/// left image: by hue alone the brown's right mask would be the red one's too.
 std::vector<cv::Mat> rightMasksOf(const Segmentation& seg, const cv::Mat& leftCrop, const cv::Mat& rightBand,
                                   const cv::Mat& rightCodes, const AchromaticLimits& rightLimits) {
   std::vector<cv::Mat> masks(seg.objects.size());
@@ -153,7 +153,7 @@ std::vector<ObjectFeatures> stereoFeatures(const Segmentation& seg, const cv::Ma
                        ", the ROI's rows left of its right edge");
   geometry.validate();
   // The right image sees the same light: the same white-level limits (a
-  // fixed limit found the dim fridge's objects in the left image only).
+  // fixed limit would find the dim fridge's objects in the left image only).
   const AchromaticLimits rightLimits = relativeToWhite(seg.limits, seg.whiteLevel);
   // Work in the band's coordinates: the principal point moves with it.
   RectifiedGeometry local = geometry;

@@ -388,11 +388,11 @@ int otsuCut(const std::vector<std::int64_t>& histogram, const HueInterval& a, co
 ///
 /// Otsu's criterion weighs both sides alike, and beside one hue it cuts
 /// halfway between the means: smarties.png's red candies are (R, 0, 0), hue
-/// 0 under any gamma, and its cut at 4 under gamma 1.3 gave red the orange
+/// 0 under any gamma, and its cut at 4 under gamma 1.3 gives red the orange
 /// candies' hues up to 3, most of one of them. A population with a spread
 /// is left to Otsu: the white wall of smarties.png under a warm lamp, with
 /// the colour cast left in, is hue 30 with 15 % of that at 29, and a cut at
-/// 29 there made the candies' fringes one region with the wall.
+/// 29 there makes the candies' fringes one region with the wall.
 int singleHueCut(const Characteristic& ch, const std::vector<std::int64_t>& histogram, const Candidate& a,
                  const Candidate& b, int width, double tailShare) {
   const int n = static_cast<int>(ch.size());
@@ -444,7 +444,7 @@ std::vector<int> splitSharedHues(const std::vector<std::int64_t>& histogram, con
 
 /// Per-pixel owner (255 = none) from the hue owners. Achromatic pixels,
 /// most of a ROI, have none: a block of 16 of them is written in one store
-/// (cv::LUT looked up every pixel, one at a time).
+/// (cv::LUT would look up every pixel, one at a time).
 cv::Mat ownerOfPixels(const cv::Mat& codes, const std::vector<int>& hueOwner) {
   std::uint8_t table[256];
   for (int v = 0; v < 256; ++v) table[v] = hueOwner[v] < 0 ? 255 : static_cast<std::uint8_t>(hueOwner[v]);
@@ -518,11 +518,11 @@ std::vector<cv::Rect> ownerBoxes(const cv::Mat& owner, int count) {
 /// The second test is what keeps the fridge's red handle apart from the
 /// orange carton standing on it: the handle's own hues flicker across the
 /// 179/0 cut between two red candidates, thousands of seams of step 1 that
-/// made the region's mean smooth (3.3), while the 11 edges where handle and
+/// make the region's mean smooth (3.3), while the 11 edges where handle and
 /// carton touch step by 10.6 (median 11; requireSmoothContact says why the
 /// median). Demanding instead that a part be wrapped by
-/// the body (a share of its outline) was tried: blue candies of
-/// smarties.png that touch at a corner are one object and failed it.
+/// the body (a share of its outline) fails blue candies of
+/// smarties.png that touch at a corner, which are one object.
 struct RegionSeams {
   std::vector<int> votes;       // [region * count + owner] pixels
   std::vector<double> stepSum;  // [region] hue steps across the seams between owners
@@ -571,8 +571,8 @@ RegionSeams measureSeams(const cv::Mat& codes, const cv::Mat& owner, const cv::M
     }
   }
   // The hue step between the two pixels that meet at a seam (a reach
-  // further across the edge's blur was tried: it made the shaded candies of
-  // smarties.png look like two objects more often than it told touching
+  // further across the edge's blur makes the shaded candies of
+  // smarties.png look like two objects more often than it tells touching
   // objects apart). Each pixel with its right and its lower neighbour, in
   // the order forEachNeighbourPair visits them (the sums are doubles).
   // A seam needs two owners: where 16 pairs in a row have one, they are
@@ -673,7 +673,7 @@ double medianStep(const std::vector<int>& histogram) {
 /// The median, not the mean: under the fridge's warm lamp the red handle's
 /// part also holds a thin line of the orange carton's blurred left edge
 /// (hue 13, the red shelf edge's by the hue split), diagonally joined to
-/// it; its 4 contacts with the carton step by 1-5 and pulled the mean of the
+/// it; its 4 contacts with the carton step by 1-5 and pull the mean of the
 /// 15 to 7.8, while the 11 where handle and carton meet step by 8-14.
 void requireSmoothContact(const cv::Mat& codes, const cv::Mat& owner, const cv::Mat& labels, double maxStep,
                           int minArea, std::vector<std::uint8_t>& winner) {
@@ -722,7 +722,7 @@ void assignRegions(const cv::Mat& fullCodes, const std::vector<Candidate>& candi
   const cv::Rect groupBox = box;
   // Work in the box around the group's pixels, one pixel wider so that
   // every neighbour pair the full ROI would see is still seen: the group is
-  // small next to a large ROI, and these passes were most of a segment.
+  // small next to a large ROI, whose whole area would make these passes most of a segment.
   box = cv::Rect(box.x - 1, box.y - 1, box.width + 2, box.height + 2) & cv::Rect({0, 0}, fullOwner.size());
   cv::Mat owner = fullOwner(box);  // a view: the winners are written through it
   const cv::Mat codes = fullCodes(box);
@@ -823,7 +823,7 @@ BlobFilter robustObjects(const cv::Mat& codes, const std::vector<std::int64_t>& 
     // the ROI's noise size; its other regions are kept against its own
     // largest. A bottle cut in two by its label and a glass in front keeps
     // its lower part (1900 px), which 10 % of the fridge's shelf edge
-    // (19600 px) dropped; skills/object_features groups such parts.
+    // (19600 px) would drop; skills/object_features groups such parts.
     object.blobs = objectBlobs(regions[k], filter, options.blobs, result.roi.tl(), object.mask);
     if (!object.blobs.empty())
       result.objects.push_back(std::move(object));
@@ -861,7 +861,7 @@ struct SplitContext {
 };
 
 /// The brightness loop's band: 20 of its 180 levels (28 grey levels), the
-/// paper's hue width, whatever the hue width (a band of 7 cut the lit red
+/// paper's hue width, whatever the hue width (a band of 7 cuts the lit red
 /// candies in two: I poor between [154,161] and [164,171]).
 constexpr int kBrightnessBand = 20;
 
@@ -878,9 +878,9 @@ cv::Mat brightnessScale() {
 /// `minPixels` of them, so counted, darker than half its median brightness.
 /// The red object of smarties.png holds 749 such pixels (parts of the brown
 /// candies); a shaded object has its shadow in the same basin, which the
-/// loop then finds. A full pass over each object's box cost the benchmark's
+/// loop then finds. A full pass over each object's box costs the benchmark's
 /// scene 0.75 ms, a quarter of its segment; every 2nd pixel of every 2nd
-/// row 0.14 ms; this sample 0.03-0.07 ms (docs/results.md, issue 13).
+/// row 0.14 ms; this sample 0.03-0.07 ms (docs/results.md).
 constexpr int kTriggerStep = 4;
 
 bool mayHoldTwoPopulations(const std::array<int, 256>& histogram, int minPixels) {
@@ -1203,9 +1203,9 @@ Segmentation segment(const cv::Mat& bgr, const cv::Rect& roi, const Segmentation
   const bool removeCast = robust && options.removeColourCast;
   const NeutralSurvey neutrals = removeCast || limits.enabled ? surveyNeutrals(crop) : NeutralSurvey{};
   if (removeCast) result.gains = neutrals.gains;
-  // Robust: the intensity limit follows the light. A fixed limit of 30 made
-  // every object of the dim fridge (bottle at I~25 under a white of ~100)
-  // achromatic, so nothing was found.
+  // Robust: the intensity limit follows the light. A fixed limit of 30 would
+  // make every object of the dim fridge (bottle at I~25 under a white of
+  // ~100) achromatic, and nothing would be found.
   if (limits.enabled) {
     result.whiteLevel = neutrals.whiteLevel;
     limits = relativeToWhite(limits, result.whiteLevel);

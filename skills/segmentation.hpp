@@ -72,9 +72,9 @@ struct SegmentationOptions {
   /// naming the limit) as soon as its regions are labelled, before any is
   /// described, and nothing after it is computed. A crop of
   /// noise gives thousands an object (a 2800x2800 crop of 8x8 tiles of
-  /// random colour: 8400 in paper mode, which took 14 s and 1.4 GB); every
-  /// scene, photo and random image of test_segmentation_exact stays under
-  /// it (their digests are unchanged).
+  /// random colour: 8400 in paper mode, which would take 14 s and 1.4 GB);
+  /// every scene, photo and random image of test_segmentation_exact stays
+  /// under it.
   int maxBlobsPerObject = kMaxBlobsAnObject;
 };
 

@@ -122,7 +122,7 @@ Eigen::Vector3d pointAt(const RectifiedGeometry& g, double x, double y, double d
 // top of its outline, and the near half of its bottom rim as the bottom:
 // the box's top row is the rim's far apex, whose tangent is horizontal, so
 // its depth cannot be matched locally, and a band of rows at the box edge
-// mixes the apex with the nearer sides (the glass came out 3-5 % too tall).
+// mixes the apex with the nearer sides (the glass comes out 3-5 % too tall).
 // But every row of such a cap ends on the rim itself: its two endpoints are
 // the rim's points at the depth z(y) that puts the rim's plane on row y, the
 // same two 3D points in both rectified images. Each endpoint where the
@@ -130,7 +130,7 @@ Eigen::Vector3d pointAt(const RectifiedGeometry& g, double x, double y, double d
 // in) is matched along its row, and places the rim's plane on its own:
 // Y = (y - cy) B / d. The median over the cap is the end's height. A
 // straight end (a book's top edge, a box) has no cap, and its band of rows
-// at the box edge is what places it, as before.
+// at the box edge is what places it.
 
 /// First and last mask column of one row within `columns`; first < 0: empty.
 struct RowSpan {

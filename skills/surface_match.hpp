@@ -1,6 +1,6 @@
 #pragma once
 // The disparity of an object's surface: its texture matched inside its own
-// mask along the epipolar rows (issue 13). The mask's outline is the
+// mask along the epipolar rows. The mask's outline is the
 // object's silhouette, which on a round object is behind its front by its
 // radius (the aloe pot: 101 px at the outline, 111 px over the mask); the
 // texture inside the mask is the surface the camera sees. Sparse: only
