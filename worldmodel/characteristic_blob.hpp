@@ -4,7 +4,7 @@
 // and of n - n8 from the sample before (zigzag LEB128 varints: the counts
 // change little from one increment to the next, and n8 stays close to n).
 // 180 samples take a few hundred bytes where their JSON text
-// `[[n,n8],...]` took ~2 kB, a third of a look. Files of version 5 and older keep their JSON text,
+// `[[n,n8],...]` takes ~2 kB, a third of a look. Files of version 5 and older keep their JSON text,
 // which the reader still reads (worldmodel/README.md, "Schema").
 #include <string>
 #include <vector>

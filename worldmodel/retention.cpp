@@ -1,5 +1,5 @@
 // The World Model's retention (worldmodel/README.md, "Retention"): after
-// each look is stored, the looks its policy no longer keeps go, with their
+// each look is stored, the looks its policy does not keep go, with their
 // frame, ROI, segmentation and objects, and events older than keep-days.
 // Each question is one indexed step (schema version 6), so a store costs
 // the same at a thousand looks and at a million.

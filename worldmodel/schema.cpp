@@ -84,7 +84,7 @@ CREATE TABLE objects (
 );
 )sql";
 
-// Version 2: stereo measurement arrived after the first release; NULL means
+// Version 2: the stereo measurement's columns; NULL means
 // "not matched in the right image", which rows from version 1 all are.
 constexpr const char* kV2 = R"sql(
 ALTER TABLE objects ADD COLUMN x REAL;
@@ -142,7 +142,7 @@ CREATE TABLE looks (
 CREATE INDEX looks_by_phase ON looks(phase);
 )sql";
 
-// Version 6: months of service (issue 14; worldmodel/README.md,
+// Version 6: months of service (worldmodel/README.md,
 // "Retention"). A look names its container ('' for none) and says whether
 // it is kept whatever its age (`kept`: an object of it answered a run);
 // `answers` are those objects; `container_looks` counts each container's

@@ -37,7 +37,7 @@ void setJournalModeWal(sql::Connection& db) {
     throw StorageFailure("world model '" + db.path() + "' refused WAL journal mode (got '" + got + "')");
   // In WAL mode NORMAL syncs at checkpoints, not at every commit: a killed
   // process loses nothing it committed and the file is never corrupted; only
-  // a power cut can undo the last commits. FULL fsynced each of the ~16
+  // a power cut can undo the last commits. FULL would fsync each of the ~16
   // events the Sequencer logs per cycle, 0.4 ms each (docs/results.md).
   db.exec("PRAGMA synchronous = NORMAL", "setting the WAL sync level");
 }

@@ -10,7 +10,7 @@
 
 namespace fv {
 
-/// Drops what `policy` no longer keeps after a look of `container` was
+/// Drops what `policy` does not keep after a look of `container` was
 /// stored at `now`, inside the caller's write transaction; at most a batch
 /// per call (retention.cpp), so that a store never stalls on a backlog. The
 /// number of looks dropped.

@@ -221,7 +221,7 @@ std::vector<ObjectSighting> WorldModel::latestObjectsIn(const std::string& conta
   // by the ROI first, both orders walk an index (rois_by_container,
   // segmentations_by_roi) and stop at the first row, so the time stays the
   // same at a million looks; ordered by the segmentation alone, SQLite
-  // sorted every segmentation of the container (docs/results.md, issue 14).
+  // would sort every segmentation of the container (docs/results.md).
   Statement rows(impl_->db,
                  "SELECT " FV_OBJECT_COLUMNS
                  "WHERE o.segmentation = (SELECT s2.id FROM rois r "
