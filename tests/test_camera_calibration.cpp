@@ -145,7 +145,7 @@ TEST_F(CameraCalibration, LoadRejectsAMisshapenMatrix) {
 }
 
 TEST_F(CameraCalibration, LoadRejectsASizePastAnIntWithItsRange) {
-  // fuzz_calibration (UBSan): 7.68e9 was converted to int unchecked.
+  // 7.68e9 is past an int: converting it unchecked is undefined (UBSan).
   const std::string path = scratchFile("wide.yaml").string();
   fv::saveCalibration(*result_, path);
   std::ifstream in(path);

@@ -217,7 +217,7 @@ TEST(CameraDecode, ABumblebeeFrameInTheFollowersBandsIsTheWholeFrame) {
 
 TEST(CameraDecode, EveryMethodGivesTheSamePixelsEachTime) {
   // libdc1394's EdgeSense reads output pixels it has not written: decoded
-  // into memory that held something else, its row H-4 took that along.
+  // into memory that held something else, its row H-4 takes that along.
   const cv::Rect crop(0, 0, 256, 192);
   const cv::Mat left = aloePair().left(crop).clone();
   for (const char* method : {"nearest", "simple", "bilinear", "hqlinear", "downsample", "edgesense", "vng", "ahd"}) {

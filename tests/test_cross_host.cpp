@@ -1,4 +1,4 @@
-// Issue 5, "Across hosts": omniNames, the skill server and the Sequencer
+// Across hosts: omniNames, the skill server and the Sequencer
 // each on a test host of its own (a Linux network namespace; see
 // netns_hosts.hpp), joined by a bridge, addresses 198.18.0.1..3. Every
 // endpoint is set as an operator would set it (explicit -ORBendPoint /

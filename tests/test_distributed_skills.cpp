@@ -228,7 +228,7 @@ TEST_F(DistributedSkills, FeaturesWithoutGeometryAreTwoDimensional) {
 }
 
 TEST_F(DistributedSkills, ExtractFeaturesMatchesTheLeftCropsTextureAsInProcess) {
-  // A real pair (issue 13): the served skill is given the left ROI crop and
+  // A real pair: the served skill is given the left ROI crop and
   // places the pot by its surface, as featuresStep does in process; the
   // outline alone would say 102 px, the truth over its mask is 111.
   V::ExtractFeatures_var extract = resolve<V::ExtractFeatures>("ExtractFeatures");

@@ -1,4 +1,4 @@
-// `friend-vision evaluate` against the target: heights (the lying
+// `friend-vision evaluate` against its target: heights (the lying
 // handle's length) within 3% of the truth at 0.6-1.2 m under every lighting.
 // Every one of the 40 targets is found, in its own colour, and within 3%
 // (docs/results-metric.md has the table).

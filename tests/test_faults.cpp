@@ -1,4 +1,4 @@
-// Faults, each with real processes (issue 11): a skill server SIGKILLed in
+// Faults, each with real processes: a skill server SIGKILLed in
 // the middle of a scenario and started again; a remote World Model whose
 // reply is lost after it committed; omniNames killed and restarted on its
 // data folder (and restarted empty); the Sequencer SIGKILLed at random
@@ -474,7 +474,7 @@ TEST_F(Faults, AWorldModelServerOnAFullDiskAnswersStoreFailedAndStoresAgainOnceT
   ASSERT_TRUE(served.ready());
   V::WorldModel_var world = served.resolve<V::WorldModel>("WorldModel");
   // Room for a few looks: each writes ~25 pages to the WAL (its rows and
-  // every index they are in; schema 6 added the retention's).
+  // every index they are in, the retention's among them).
   disk.fill(256 * 1024);
   const V::Look look = test::smartiesLook();
   int stored = 0;

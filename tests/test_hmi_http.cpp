@@ -1,4 +1,4 @@
-// The web HMI's HTTP API (issue 12) against the real `friend-vision hmi`,
+// The web HMI's HTTP API against the real `friend-vision hmi`,
 // a real `serve` of every skill and the WorldModel, on a private omniNames:
 // status codes, JSON, the image it shows, the object under a click, a
 // scenario phase streamed event by event, bad requests refused with their

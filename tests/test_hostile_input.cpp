@@ -1,5 +1,5 @@
 // What a hostile or broken caller sends to a real `serve` (every skill and
-// the WorldModel, one process), each case from issue 11's list: a typed
+// the WorldModel, one process), each case answered the same way: a typed
 // InvalidArgument that says what is wrong, found before anything large is
 // allocated or computed, the skill left IDLE, nothing stored, and the
 // server still serving afterwards with its memory where it was.
@@ -57,7 +57,7 @@ double peakResidentMiB(pid_t pid) {
 }
 
 /// A `side` x `side` BGR image of 8x8 tiles of random colour: legal, but
-/// thousands of blobs for every hue interval (the expensive crop of issue 11).
+/// thousands of blobs for every hue interval (a legal but expensive crop).
 cv::Mat tiledNoise(int side) {
   cv::Mat tiles((side + 7) / 8, (side + 7) / 8, CV_8UC3);
   cv::RNG(11).fill(tiles, cv::RNG::UNIFORM, 0, 256);
@@ -155,8 +155,8 @@ TEST_F(HostileInput, ASmallRequestClaimingAHugeRoiAllocatesNothing) {
 }
 
 TEST_F(HostileInput, ManyObjectsOfALegalRoiCannotDecodeGigabytesOfMasks) {
-  // Found by fuzz_segmentation's reasoning: each object's mask is two runs
-  // on the wire but a whole ROI when decoded; 180 of 2896x2896 is 1.5 GB.
+  // Each object's mask is two runs on the wire but a whole ROI when
+  // decoded; 180 of 2896x2896 is 1.5 GB.
   V::Segmentation s = claimedSegmentation(2896, 2896);
   s.objects.length(180);
   for (CORBA::ULong k = 1; k < 180; ++k) s.objects[k] = s.objects[0];
@@ -288,7 +288,7 @@ TEST_F(HostileInput, ACropOfThousandsOfBlobsAnObjectIsRefusedAsTooComplexWithinB
     }
     EXPECT_EQ(segment->state(), V::IDLE);
   }
-  // Without the bound, paper mode described 30 objects of 8400 blobs each
+  // Without the bound, paper mode would describe 30 objects of 8400 blobs each
   // (1.4 GB in process). The crop (23.5 MB), its hue codes, one labelling
   // (31 MB of labels and its runs) and robust mode's candidates' regions
   // are what may be held at once.

@@ -87,14 +87,14 @@ TEST(MaskRuns, BadRunsAreRefusedWithWhatIsWrong) {
 }
 
 TEST(MaskRuns, AMaskOfNoPixelIsRefused) {
-  // fuzz_mask: an empty expected size gave an empty matrix back.
+  // An empty expected size is refused, not answered with an empty matrix.
   const V::RunLengthMask mask{0, 0, {}};
   EXPECT_EQ(thrownMessage(mask, {0, 0}), "object mask of 0x0 covers no pixel");
 }
 
 TEST(WireTimes, AStampTheClockCannotHoldIsRefusedBeforeItIsConverted) {
-  // fuzz_store_look (UBSan): 2.3e10 s was within the old limit of 1e11 s
-  // and overflowed the clock's 64-bit nanoseconds.
+  // 2.3e10 s is past what the clock's 64-bit nanoseconds hold (9.22e9 s):
+  // converting it would overflow (UBSan).
   EXPECT_THROW(corba::toTimePoint({23240636480ll, 0}), InvalidInput);
   EXPECT_THROW(corba::toTimePoint({9000000001ll, 0}), InvalidInput);
   const auto last = corba::toTimePoint({9000000000ll, 999999999u});

@@ -1,4 +1,4 @@
-// A short load against one real `serve` (issue 11): 2 Sequencer-like and 2
+// A short load against one real `serve`: 2 Sequencer-like and 2
 // HMI-like client processes for 8 s after 3 s of warm-up, run by the load
 // benchmark itself (build/fv_bench_load --json: one home for the load; this
 // test reads its report and the World Model file it leaves). Asserted:

@@ -1,4 +1,4 @@
-// `friend-vision measure` on a real rectified pair (issue 13): Middlebury's
+// `friend-vision measure` on a real rectified pair: Middlebury's
 // aloe from opencv-doc with its true disparity. The disparity the CLI
 // prints is what ExtractFeatures computes (the same runCycle); it is held
 // against the truth's median over each object's own mask (the surface its
@@ -83,7 +83,7 @@ cv::Mat fullMask(const SegmentedObject& o, const cv::Rect& roi, const cv::Size& 
 }
 
 /// The true disparity in px as CV_32F. Its scale is checked by the test
-/// (the issue: median 111 px over the pot), not assumed.
+/// (its median over the pot is 111 px), not assumed.
 cv::Mat truthDisparity() {
   const cv::Mat raw = cv::imread(aloe("GT.png"), cv::IMREAD_UNCHANGED);
   EXPECT_FALSE(raw.empty()) << "missing " << aloe("GT.png") << ": run scripts/setup";
@@ -185,10 +185,10 @@ TEST_F(Measure, AloeDisparitiesAreTheTruthsOverEachMaskWithinOnePixelBesideSgbm)
     }
     if (f.colour != "orange") continue;
     ++oranges;
-    // The issue's figure pins the truth's scale: disparity in px, unscaled.
+    // The pot's known median pins the truth's scale: disparity in px, unscaled.
     EXPECT_NEAR(truthMedian, 111.0, 1.0);
     ASSERT_TRUE(f.metric) << "the pot was not found in the right image";
-    // The issue's criterion: the surface inside the mask, from its texture.
+    // The criterion: the surface inside the mask, from its texture.
     EXPECT_GT(f.metric->surfacePoints, 1000);
     EXPECT_NEAR(f.metric->disparity, truthMedian, 1.0);
     // The mask's shape places the silhouette: on the pot, a body of

@@ -119,7 +119,7 @@ SplitPair splitPair() {
 
 TEST(SplitObjects, EachPartIsMatchedInTheRightImageWithItsOwnPixels) {
   // By hue alone the brown's right mask is the red's too: the red box's
-  // outline matched the brown's 240 px off (left 300, right 60).
+  // outline would match the brown's 240 px off (left 300, right 60).
   const SplitPair p = splitPair();
   const RectifiedGeometry geometry{820.0, 319.5, 199.5, 0.12};
   const cv::Rect roi({0, 0}, p.left.size());

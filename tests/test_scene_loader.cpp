@@ -100,7 +100,7 @@ TEST(SceneLoader, OtherMistakesAreNamed) {
                 .find("model_image.size"),
             std::string::npos);
   EXPECT_NE(errorOf("{ not json").find("expected JSON"), std::string::npos);
-  // fuzz_scene: a number past a double was nlohmann's out_of_range, not a parse error.
+  // A number past a double is nlohmann's out_of_range, not a parse error: refused the same way.
   EXPECT_NE(errorOf(R"({"format_version": 6666666666666e666666})").find("expected JSON: "), std::string::npos);
   EXPECT_NE(errorOf(sceneText(R"({"name": "a/b", "class": "c", "colour": "red", "parts": []})")).find("objects[0].name"),
             std::string::npos);

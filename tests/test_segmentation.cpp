@@ -36,7 +36,7 @@ TEST_F(Smarties, RobustModeFindsOneObjectPerCandyColour) {
   const Segmentation seg = run(SegmentationMode::Robust);
   std::multiset<std::string> colours;
   for (const auto& o : seg.objects) colours.insert(o.colour);
-  // Brown from rule 7 (issue 13): the darker population of the red interval.
+  // Brown from rule 7: the darker population of the red interval.
   EXPECT_EQ(colours, (std::multiset<std::string>{"blue", "brown", "green", "orange", "red"}));
 }
 
@@ -174,8 +174,8 @@ TEST(Segmentation, TheFridgesRedHandleIsItsOwnObjectUnderEveryLight) {
   // image and the red-brown shelf edge below it. Dim: the handle's minimum
   // is poor (I = 1.7, the shelf edge's hue tail) and shares 43 % of its
   // hues with the shelf edge's, but its own region is unbroken and its core
-  // is not theirs. Warm: a blurred line of the carton's edge joined the
-  // handle's part and smoothed the mean seam step; the median is not fooled.
+  // is not theirs. Warm: a blurred line of the carton's edge joins the
+  // handle's part and smooths the mean seam step; the median is not fooled.
   const Scene scene = loadBuiltinScene("fridge");
   for (const std::string& lighting : lightingNames()) {
     SCOPED_TRACE(lighting);

@@ -1,13 +1,13 @@
-// Whole segmentations pinned to the last bit (issue 10): the fast paths of
-// hueCodes, the one-pass characteristic and the robust rules must give
-// exactly what the code before them gave. Each case's Segmentation -
+// Whole segmentations pinned to the last bit: a faster hueCodes, one-pass
+// characteristic or robust rule must give exactly the recorded results,
+// so that speed never changes an answer. Each case's Segmentation -
 // characteristic, minima, every object's interval, I, mask and blob
 // features, every rejected minimum and its reason - is hashed and compared
-// with tests/fixtures/segmentation_digests.txt, written by the code before
-// the fast paths (commit 5c46e81) with
+// with tests/fixtures/segmentation_digests.txt. A change meant to change
+// results writes that file again with
 //   FV_WRITE_DIGESTS=tests/fixtures/segmentation_digests.txt test_segmentation_exact
-// and rewritten so by robust rule 7 (issue 13), which changed only the
-// robust cases that split a population off (docs/results.md, issue 13).
+// and only the cases it meant to change may differ in it (docs/results.md
+// says which results moved, and why).
 // Cases: real photos (whole, ROIs, re-lit), the synthetic fridge under
 // every light, random images; robust, paper and open-loop modes, and other
 // widths and options.

@@ -1,9 +1,9 @@
-// Every candy of smarties.png its own (issue 13): the robust mode's blobs
+// Every candy of smarties.png its own: the robust mode's blobs
 // against a hand-checked instance truth (tests/fixtures/smarties_instances.png,
 // one label per candy; smarties_instances.md says how it was drawn), under
-// the issue's lightings, beside OpenCV's MSER on saturation as a reference
+// five lightings, beside OpenCV's MSER on saturation as a reference
 // run on the same truth. Figures in docs/results.md, "Objects that share a
-// hue (issue 13)"; this test prints them.
+// hue"; this test prints them.
 #include <algorithm>
 #include <cstdio>
 #include <map>
@@ -27,7 +27,7 @@ struct Lighting {
   double gain, gamma, red, blue;  // test::relit's
 };
 
-// The issue's lightings: gamma 0.6 and 1.6, brightness x0.6 and x1.3, a warm tint.
+// The lightings: gamma 0.6 and 1.6, brightness x0.6 and x1.3, a warm tint.
 const Lighting kAsIs{"as-is", 1.0, 1.0, 1.0, 1.0};
 const Lighting kLightings[] = {{"gamma0.6", 1.0, 0.6, 1.0, 1.0}, {"gamma1.6", 1.0, 1.6, 1.0, 1.0},
                                {"x0.6", 0.6, 1.0, 1.0, 1.0},     {"x1.3", 1.3, 1.0, 1.0, 1.0},
@@ -162,7 +162,7 @@ TEST_F(SmartiesInstances, TheSameUnderTheIssuesLightings) {
 }
 
 TEST_F(SmartiesInstances, MserOnSaturationAsTheReference) {
-  // The issue's reference: OpenCV's MSER (default parameters) on the
+  // The reference: OpenCV's MSER (default parameters) on the
   // saturation channel, every region a candidate, no grouping by colour.
   cv::Mat hsv, channels[3];
   cv::cvtColor(image, hsv, cv::COLOR_BGR2HSV);
@@ -183,7 +183,7 @@ TEST_F(SmartiesInstances, MserOnSaturationAsTheReference) {
   std::printf("  robust segment:     matched at IoU >= 0.9: %d of 14, mean IoU %.3f\n", ours.matched, ours.meanIou);
   RecordProperty("mser_regions", static_cast<int>(regions.size()));
   RecordProperty("mser_matched", mser.matched);
-  // What the issue measured: 13 of 14 from several hundred overlapping regions.
+  // MSER's figure here: 13 of 14 from several hundred overlapping regions.
   EXPECT_GE(mser.matched, 12);
   EXPECT_GT(regions.size(), 100u);
   EXPECT_GE(ours.matched, mser.matched);

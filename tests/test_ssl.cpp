@@ -1,4 +1,4 @@
-// Who may call (issue 11): a real `serve` (every skill and the WorldModel)
+// Who may call: a real `serve` (every skill and the WorldModel)
 // over omniORB's SSL transport on loopback, with certificates made by
 // scripts/make-certs. A client with a certificate of the project CA is
 // served; one without a certificate, or with one of another CA, is refused

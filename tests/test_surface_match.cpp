@@ -1,5 +1,5 @@
 // The surface disparity of an object from its texture inside its mask
-// (skills/surface_match.hpp, issue 13), on pairs made here whose every
+// (skills/surface_match.hpp), on pairs made here whose every
 // pixel's disparity is known: a textured object in front of a textured
 // background, a plain one, an object whose texture is unevenly spread, and
 // measureBlob placing an object by its surface where its outline is behind.

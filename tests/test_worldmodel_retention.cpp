@@ -1,5 +1,5 @@
-// Months of service (issue 14): the World Model's retention drops the looks
-// its policy no longer keeps (with their frame, ROI, segmentation and
+// Months of service: the World Model's retention drops the looks
+// its policy does not keep (with their frame, ROI, segmentation and
 // objects), always keeps the newest look of each container and the looks
 // that answered a run, gives the space back, and stores the characteristic
 // compactly. A version 5 file migrates keeping everything.

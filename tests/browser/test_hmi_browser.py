@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The web HMI in a real browser (issue 12): Debian's chromium, headless,
+"""The web HMI in a real browser: Debian's chromium, headless,
 driven by Debian's python3-selenium through chromium-driver, against the
 real `friend-vision hmi`, real `serve` processes (one a skill, so that one
 can be stopped) and a private omniNames, all started here on free loopback

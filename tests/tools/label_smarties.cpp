@@ -1,5 +1,5 @@
-// Draws the instance truth of smarties.png (tests/fixtures/smarties_instances.png,
-// issue 13): one label per candy, label k for the k-th candy of
+// Draws the instance truth of smarties.png (tests/fixtures/smarties_instances.png):
+// one label per candy, label k for the k-th candy of
 // tests/fixtures/smarties_candies.csv, whose centres and radii were read off
 // the photo by eye. Each candy's outline is found in the photo itself by a
 // marker watershed (OpenCV's, on the colour image): a disc of half the
