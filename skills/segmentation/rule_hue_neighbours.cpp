@@ -74,11 +74,11 @@ namespace {
 ///
 /// Otsu's criterion weighs both sides alike, and beside one hue it cuts
 /// halfway between the means: smarties.png's red candies are (R, 0, 0), hue
-/// 0 under any gamma, and its cut at 4 under gamma 1.3 gave red the orange
+/// 0 under any gamma, and its cut at 4 under gamma 1.3 gives red the orange
 /// candies' hues up to 3, most of one of them. A population with a spread
 /// is left to Otsu: the white wall of smarties.png under a warm lamp, with
 /// the colour cast left in, is hue 30 with 15 % of that at 29, and a cut at
-/// 29 there made the candies' fringes one region with the wall.
+/// 29 there makes the candies' fringes one region with the wall.
 int singleHueCut(const Characteristic& ch, const std::vector<std::int64_t>& histogram, const Candidate& a,
                  const Candidate& b, int width, double tailShare) {
   const int n = static_cast<int>(ch.size());

@@ -34,11 +34,11 @@ namespace {
 /// The second test is what keeps the fridge's red handle apart from the
 /// orange carton standing on it: the handle's own hues flicker across the
 /// 179/0 cut between two red candidates, thousands of seams of step 1 that
-/// made the region's mean smooth (3.3), while the 11 edges where handle and
+/// make the region's mean smooth (3.3), while the 11 edges where handle and
 /// carton touch step by 10.6 (median 11; requireSmoothContact says why the
 /// median). Demanding instead that a part be wrapped by
-/// the body (a share of its outline) was tried: blue candies of
-/// smarties.png that touch at a corner are one object and failed it.
+/// the body (a share of its outline) fails blue candies of
+/// smarties.png that touch at a corner, which are one object.
 struct RegionSeams {
   std::vector<int> votes;       // [region * count + owner] pixels
   std::vector<double> stepSum;  // [region] hue steps across the seams between owners
@@ -87,8 +87,8 @@ RegionSeams measureSeams(const cv::Mat& codes, const cv::Mat& owner, const cv::M
     }
   }
   // The hue step between the two pixels that meet at a seam (a reach
-  // further across the edge's blur was tried: it made the shaded candies of
-  // smarties.png look like two objects more often than it told touching
+  // further across the edge's blur makes the shaded candies of
+  // smarties.png look like two objects more often than it tells touching
   // objects apart). Each pixel with its right and its lower neighbour, in
   // the order forEachNeighbourPair visits them (the sums are doubles).
   // A seam needs two owners: where 16 pairs in a row have one, they are
@@ -189,7 +189,7 @@ double medianStep(const std::vector<int>& histogram) {
 /// The median, not the mean: under the fridge's warm lamp the red handle's
 /// part also holds a thin line of the orange carton's blurred left edge
 /// (hue 13, the red shelf edge's by the hue split), diagonally joined to
-/// it; its 4 contacts with the carton step by 1-5 and pulled the mean of the
+/// it; its 4 contacts with the carton step by 1-5 and pull the mean of the
 /// 15 to 7.8, while the 11 where handle and carton meet step by 8-14.
 void requireSmoothContact(const cv::Mat& codes, const cv::Mat& owner, const cv::Mat& labels, double maxStep,
                           int minArea, std::vector<std::uint8_t>& winner) {
@@ -237,7 +237,7 @@ void assignRegions(const cv::Mat& fullCodes, const std::vector<Candidate>& candi
   const cv::Rect groupBox = box;
   // Work in the box around the group's pixels, one pixel wider so that
   // every neighbour pair the full ROI would see is still seen: the group is
-  // small next to a large ROI, and these passes were most of a segment.
+  // small next to a large ROI, whose whole area would make these passes most of a segment.
   box = cv::Rect(box.x - 1, box.y - 1, box.width + 2, box.height + 2) & cv::Rect({0, 0}, fullOwner.size());
   cv::Mat owner = fullOwner(box);  // a view: the winners are written through it
   const cv::Mat codes = fullCodes(box);

@@ -37,7 +37,7 @@ namespace {
 
 
 /// The brightness loop's band: 20 of its 180 levels (28 grey levels), the
-/// paper's hue width, whatever the hue width (a band of 7 cut the lit red
+/// paper's hue width, whatever the hue width (a band of 7 cuts the lit red
 /// candies in two: I poor between [154,161] and [164,171]).
 constexpr int kBrightnessBand = 20;
 
@@ -56,9 +56,9 @@ namespace {
 /// `minPixels` of them, so counted, darker than half its median brightness.
 /// The red object of smarties.png holds 749 such pixels (parts of the brown
 /// candies); a shaded object has its shadow in the same basin, which the
-/// loop then finds. A full pass over each object's box cost the benchmark's
+/// loop then finds. A full pass over each object's box costs the benchmark's
 /// scene 0.75 ms, a quarter of its segment; every 2nd pixel of every 2nd
-/// row 0.14 ms; this sample 0.03-0.07 ms (docs/results.md, issue 13).
+/// row 0.14 ms; this sample 0.03-0.07 ms (docs/results.md).
 constexpr int kTriggerStep = 4;
 
 bool mayHoldTwoPopulations(const std::array<int, 256>& histogram, int minPixels) {

@@ -143,9 +143,9 @@ Segmentation segment(const cv::Mat& bgr, const cv::Rect& roi, const Segmentation
   const bool removeCast = robust && options.removeColourCast;
   const NeutralSurvey neutrals = removeCast || limits.enabled ? surveyNeutrals(crop) : NeutralSurvey{};
   if (removeCast) result.gains = neutrals.gains;
-  // Robust: the intensity limit follows the light. A fixed limit of 30 made
-  // every object of the dim fridge (bottle at I~25 under a white of ~100)
-  // achromatic, so nothing was found.
+  // Robust: the intensity limit follows the light. A fixed limit of 30 would
+  // make every object of the dim fridge (bottle at I~25 under a white of
+  // ~100) achromatic, and nothing would be found.
   if (limits.enabled) {
     result.whiteLevel = neutrals.whiteLevel;
     limits = relativeToWhite(limits, result.whiteLevel);

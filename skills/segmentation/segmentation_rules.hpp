@@ -98,7 +98,7 @@ std::vector<int> splitSharedHues(const std::vector<std::int64_t>& histogram, con
 
 /// Per-pixel owner (255 = none) from the hue owners. Achromatic pixels,
 /// most of a ROI, have none: a block of 16 of them is written in one store
-/// (cv::LUT looked up every pixel, one at a time).
+/// (cv::LUT would look up every pixel, one at a time).
 cv::Mat ownerOfPixels(const cv::Mat& codes, const std::vector<int>& hueOwner);
 
 /// The bounding box of each candidate's pixels in `owner` (index = owner,
