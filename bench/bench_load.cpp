@@ -328,7 +328,7 @@ int runAsClient(const fv::load::ClientPlan& plan) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app("Several Sequencer-like and HMI-like clients against one serve on loopback (issue 11, load)");
+  CLI::App app("Several Sequencer-like and HMI-like clients against one serve on loopback, for a bounded time");
   LoadPlan plan;
   fv::load::ClientPlan client;
   app.add_option("--sequencers", plan.sequencers, "Sequencer-like client processes")->capture_default_str()->check(CLI::Range(0, 64));
