@@ -14,6 +14,13 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
+# gold links the project's static libraries with their debug info in about
+# a third of the time of the default linker; the build links 70 programs.
+include(CheckLinkerFlag)
+check_linker_flag(CXX -fuse-ld=gold FV_HAVE_GOLD)
+if(FV_HAVE_GOLD)
+  add_link_options(-fuse-ld=gold)
+endif()
 
 # Where scripts/setup puts the real opencv-doc sample images (a system
 # cache, not part of the tree); the FRIEND_VISION_DATA environment variable

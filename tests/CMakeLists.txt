@@ -6,13 +6,26 @@ include(GoogleTest)
 #   integration/  real omniNames and `friend-vision serve` processes (-L integration)
 #   system/       the installed-style CLI, the demo, hosts, the load and the browser (-L system)
 # Shared fixtures and helpers are in support/, data in fixtures/.
-function(fv_test level name)
+#
+# The tests' own code is compiled at -O1 with line tables only (-g1): it
+# checks, it does not compute, and the libraries it calls keep the build's
+# -O2 -g. That halves the compile time of the tests, which is most of the build.
+set(FV_TEST_COMPILE_OPTIONS -O1 -g1)
+
+# What every test target shares: its support folder, its compile options,
+# the fixtures' and the program's paths.
+function(fv_test_target level name)
   add_executable(${name} ${level}/${name}.cpp)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_link_libraries(${name} PRIVATE ${ARGN} ${OpenCV_LIBS} GTest::gtest_main)
+  target_compile_options(${name} PRIVATE ${FV_TEST_COMPILE_OPTIONS})
   target_compile_definitions(${name} PRIVATE
     FV_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
     FV_CLI="$<TARGET_FILE:friend-vision>")
+endfunction()
+
+function(fv_test level name)
+  fv_test_target(${level} ${name} ${ARGN})
   if(NOT level STREQUAL "unit")
     add_dependencies(${name} friend-vision)
   endif()
@@ -21,12 +34,7 @@ endfunction()
 
 # One ctest entry for a whole executable whose tests share one set of servers.
 function(fv_test_whole level name test timeout)
-  add_executable(${name} ${level}/${name}.cpp)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-  target_link_libraries(${name} PRIVATE ${ARGN} ${OpenCV_LIBS} GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE
-    FV_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
-    FV_CLI="$<TARGET_FILE:friend-vision>")
+  fv_test_target(${level} ${name} ${ARGN})
   add_dependencies(${name} friend-vision fv_data)
   add_test(NAME ${test} COMMAND ${name})
   set_tests_properties(${test} PROPERTIES TIMEOUT ${timeout} LABELS ${level})

@@ -28,7 +28,11 @@ TEST(Evaluate, EveryHeightWithinThreePercent) {
 }
 
 TEST(Evaluate, JsonHasTheKeysPerObjectAndASummary) {
-  const nlohmann::json j = toJson(evaluateScenes({{"library"}, {"neutral"}, true}));
+  EvaluateRequest request;
+  request.scenes = {"library"};
+  request.lightings = {"neutral"};
+  request.json = true;
+  const nlohmann::json j = toJson(evaluateScenes(request));
   ASSERT_EQ(j["objects"].size(), 3u);
   for (const auto& row : j["objects"])
     for (const char* key : {"color", "interval", "height_px", "height_cm", "truth", "measure", "within_3_percent"})
