@@ -3,7 +3,7 @@ project(friend_vision VERSION 0.1.0 LANGUAGES CXX)
 
 # The machine-vision framework of FRIEND II (see docs/architecture.md).
 # Layers, each folder's libraries linking only those below (scripts/check-layers):
-#   base; skills, camera, idl; simulator, worldmodel; sources, corba, reports;
+#   base; skills, camera, idl; simulator, worldmodel; sources, corba, reports, cycle;
 #   server, sequencer; hmi; cli. skills, camera and worldmodel know nothing of CORBA.
 
 set(CMAKE_CXX_STANDARD 17)
@@ -63,7 +63,7 @@ option(FV_BUILD_TESTS "Build the tests" ON)
 option(FV_BUILD_BENCH "Build the benchmarks" ON)
 # The link graph of the project's libraries, for scripts/check-layers.
 set(FV_LIBRARIES fv_base fv_skills fv_camera fv_idl fv_processes fv_simulator fv_worldmodel fv_reports
-    fv_sources fv_corba fv_server fv_sequencer fv_hmi fv_cli)
+    fv_cycle fv_sources fv_corba fv_server fv_sequencer fv_hmi fv_cli)
 set(FV_LINKS "")
 foreach(lib IN LISTS FV_LIBRARIES)
   get_target_property(deps ${lib} LINK_LIBRARIES)

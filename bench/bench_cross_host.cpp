@@ -44,6 +44,7 @@
 
 #include "bench/in_process_cycle.hpp"
 #include "client/processes/local_processes.hpp"
+#include "client/sequencer/corba_skills.hpp"
 #include "client/sequencer/scenario.hpp"
 #include "client/sequencer/sequencer.hpp"
 #include "client/sequencer/skill_directory.hpp"
@@ -219,7 +220,8 @@ void runLayout(const Layout& layout, int cycles, const fs::path& dir) {
       fv::WorldModel world((dir / (layout.name + "-world.db")).string());
       const fv::Scenario scenario = fv::loadScenario(fv::scenarioPath("serve-a-drink"));
       std::ostringstream log;
-      fv::Sequencer sequencer(scenario, skills, world, log);
+      fv::CorbaSkills calls(skills);
+      fv::Sequencer sequencer(scenario, calls, world, log);
       OperationTimes operations;
       sequencer.onEvent([&](const std::string& op, fv::EventKind kind, const std::string&) { operations.note(op, kind); });
       fv::bench::InProcessCycle local("synthetic:fridge:neutral:raw", (dir / (layout.name + "-local.db")).string(),

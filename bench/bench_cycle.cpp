@@ -41,6 +41,7 @@
 #include "camera/simulator/synthetic_source.hpp"
 #include "camera/sources/stereo_sources.hpp"
 #include "client/processes/local_processes.hpp"
+#include "client/sequencer/corba_skills.hpp"
 #include "client/sequencer/skill_calls.hpp"
 #include "client/sequencer/skill_directory.hpp"
 #include "idl/corba/idl_conversions.hpp"
@@ -98,6 +99,7 @@ struct Fixture {
   std::optional<fv::ChildProcess> server;
   CORBA::ORB_var orb;
   std::optional<fv::SkillDirectory> skills;
+  std::optional<fv::CorbaSkills> calls;  ///< the cycle's calls through `skills`
   std::optional<fv::WorldModel> corbaWorld;
   fv::RowId corbaRun = 0;
 
@@ -117,6 +119,7 @@ struct Fixture {
     config.naming = naming->address();
     orb = fv::corba::initOrb(config, "fv_bench_cycle");
     skills.emplace(orb, "FRIEND");
+    calls.emplace(*skills);
     corbaWorld.emplace((dir / "corba.db").string());
     corbaRun = corbaWorld->beginRun("bench-cycle");
 
@@ -124,6 +127,7 @@ struct Fixture {
   }
 
   void stop() {
+    calls.reset();
     skills.reset();
     if (!CORBA::is_nil(orb)) orb->destroy();
     if (server) server->stop();  // by pid: SIGTERM, SIGKILL after 5 s
@@ -140,7 +144,7 @@ Fixture* fixture = nullptr;
 // ---- one cycle over CORBA, call by call as the Sequencer makes them ----
 
 struct CorbaCycle {
-  fv::AcquiredPair pair;
+  fv::CyclePair pair;
   fv::ContainerRoi found;
   fv::Segmentation segmentation;
   std::vector<fv::ObjectFeatures> features;
@@ -148,21 +152,19 @@ struct CorbaCycle {
 };
 
 void corbaAcquire(Fixture& f, CorbaCycle& c) {
-  c.pair = fv::acquirePair(*f.skills, {kAcquireMs, kAcquireAttempts, {}});
+  c.pair = f.calls->acquire({kAcquireMs, kAcquireAttempts, {}});
 }
 
 void corbaRoi(Fixture& f, CorbaCycle& c) {
-  c.found = fv::containerRoi(*f.skills, c.pair.pixels, c.pair.geometry, kContainer, {kRoiMs, kRoiAttempts, {}});
+  c.found = f.calls->fromContainer(c.pair, kContainer, std::nullopt, {kRoiMs, kRoiAttempts, {}});
 }
 
 void corbaSegment(Fixture& f, CorbaCycle& c) {
-  c.segmentation = fv::segmentRoi(*f.skills, c.pair.pixels, c.found.rect, fv::SegmentationOptions{},
-                                  {kSegmentMs, kSegmentAttempts, {}});
+  c.segmentation = f.calls->segment(c.pair, c.found.rect, fv::SegmentationOptions{}, {kSegmentMs, kSegmentAttempts, {}});
 }
 
 void corbaFeatures(Fixture& f, CorbaCycle& c) {
-  c.features = fv::extractFeatures(*f.skills, c.pair.pixels, c.pair.geometry, c.segmentation,
-                                   {kFeaturesMs, kFeaturesAttempts, {}});
+  c.features = f.calls->extract(c.pair, c.segmentation, {kFeaturesMs, kFeaturesAttempts, {}});
 }
 
 /// The look whole, in one transaction, as the Sequencer's store operation
@@ -170,7 +172,7 @@ void corbaFeatures(Fixture& f, CorbaCycle& c) {
 void corbaStore(Fixture& f, CorbaCycle& c) {
   const fv::ObjectFindings findings{c.features, {}, kContainer};
   fv::LookRecord look;
-  look.frame = fv::frameRecordOf(c.pair.frame, c.pair.pixels.size(), "AcquireStereo");
+  look.frame = fv::frameRecordOf(c.pair.frame, c.pair.size, c.pair.source);
   look.roi = fv::toRecord(c.found, 0);
   look.segmentation = fv::toRecord(c.segmentation, 0, std::nullopt);
   look.objects = fv::objectRecords(c.segmentation, findings);
@@ -190,7 +192,7 @@ struct Payloads {
 
 /// The CDR sizes of what the calls sent and got, from the same conversions.
 Payloads payloadsOf(const CorbaCycle& c) {
-  const fv::PairSource& pair = c.pair.pixels;
+  const fv::PairSource& pair = fv::CorbaSkills::pixelsOf(c.pair);
   const cv::Rect roi = c.found.rect;
   const cv::Rect band = fv::rightBandFor(roi);
   const V::Geometry geometry = fv::corba::toIdl(c.pair.geometry);

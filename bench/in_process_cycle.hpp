@@ -2,17 +2,17 @@
 // The monitor cycle in process, as the benchmarks take it for the reference
 // the CORBA cycle is compared with: acquire a pair of the synthetic fridge,
 // find the fridge (the pose remembered, as DefineROI does), segment and
-// measure (skills/cycle/vision_cycle.hpp), store into a World Model of this
+// measure (client/cycle/local_skills.hpp: the steps of
+// skills/cycle/vision_cycle.hpp), store into a World Model of this
 // process. One home for bench_cycle and bench_cross_host.
 #include <chrono>
 #include <memory>
 #include <string>
 
 #include "base/data_paths.hpp"
-#include "camera/grab_ahead.hpp"
 #include "camera/simulator/synthetic_source.hpp"
 #include "camera/sources/stereo_sources.hpp"
-#include "client/sequencer/skill_calls.hpp"
+#include "client/cycle/local_skills.hpp"
 #include "skills/cycle/vision_cycle.hpp"
 #include "worldmodel/from_skills.hpp"
 #include "worldmodel/world_model.hpp"
@@ -33,35 +33,34 @@ class InProcessCycle {
   /// AcquireStereo servant's (camera/grab_ahead.hpp), so both sides of a
   /// comparison get the look-ahead or neither does.
   InProcessCycle(const std::string& source, const std::string& db, std::chrono::milliseconds grabAhead = {})
-      : world_(db) {
-    ConfiguredSource configured = makeStereoSource(source);
-    geometry_ = configured.geometry;
-    source_ = std::move(configured.source);
-    source_->open();
-    grabber_ = std::make_unique<GrabAhead>(*source_, frames_, grabAhead);
-    containers_ = loadContainerLocator(catalogueDir());
+      : world_(db), configured_(makeStereoSource(source)) {
+    configured_.source->open();
+    skills_ = std::make_unique<LocalSkills>(loadContainerLocator(catalogueDir()), *configured_.source,
+                                            configured_.geometry, grabAhead);
   }
 
   /// One cycle; its steps' wall times added to `times`. The objects stored.
   std::size_t run(InProcessTimes& times, const std::string& container = "fridge") {
+    const CallBudget budget;
     auto t = Clock::now();
-    const GrabAhead::Acquired acquired = grabber_->acquire();
-    const StereoFrame& frame = *acquired.frame;
+    const CyclePair pair = skills_->acquire(budget);
     times.acquire += msSince(t);
 
     t = Clock::now();
-    const ContainerRoi found = containerRoiStep(*containers_, container, frame.left, geometry_);
+    const ContainerRoi found = skills_->fromContainer(pair, container, std::nullopt, budget);
     lastRoi_ = found.rect;
     times.roi += msSince(t);
 
     t = Clock::now();
-    const CycleResult result = runCycle(frame.left, frame.right, found.rect, geometry_);
+    CycleResult result;
+    result.segmentation = skills_->segment(pair, found.rect, SegmentationOptions{}, budget);
+    result.features = skills_->extract(pair, result.segmentation, budget);
     times.cycle += msSince(t);
 
     t = Clock::now();
     // The look whole, in one transaction, as the Sequencer stores it.
     LookRecord look;
-    look.frame = frameRecordOf(frame, frame.left.size(), "synthetic");
+    look.frame = frameRecordOf(pair.frame, pair.size, "synthetic");
     look.roi = toRecord(found, 0);
     look.segmentation = toRecord(result.segmentation, 0, std::nullopt);
     look.objects = objectRecords(result.segmentation, {result.features, {}, container});
@@ -71,9 +70,9 @@ class InProcessCycle {
   }
 
   const cv::Rect& lastRoi() const { return lastRoi_; }
-  StereoSource& source() { return *source_; }
-  const RectifiedGeometry& geometry() const { return geometry_; }
-  ContainerLocator& containers() { return *containers_; }
+  StereoSource& source() { return *configured_.source; }
+  const RectifiedGeometry& geometry() const { return configured_.geometry; }
+  ContainerLocator& containers() { return skills_->containers(); }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -82,11 +81,8 @@ class InProcessCycle {
   }
 
   WorldModel world_;
-  std::unique_ptr<StereoSource> source_;
-  FrameStore frames_{4};
-  std::unique_ptr<GrabAhead> grabber_;  ///< declared after what it grabs from and into
-  RectifiedGeometry geometry_;
-  std::shared_ptr<ContainerLocator> containers_;
+  ConfiguredSource configured_;
+  std::unique_ptr<LocalSkills> skills_;  ///< declared after the source it grabs from
   cv::Rect lastRoi_;
 };
 

@@ -9,7 +9,8 @@
 #include "camera/simulator/scene.hpp"
 #include "camera/simulator/synthetic_scene.hpp"
 #include "camera/sources/stereo_sources.hpp"
-#include "client/sequencer/skill_calls.hpp"
+#include "client/cycle/local_skills.hpp"
+#include "client/sequencer/corba_skills.hpp"
 #include "client/sequencer/skill_directory.hpp"
 #include "skills/cycle/vision_cycle.hpp"
 #include "skills/roi/container_catalogue.hpp"
@@ -68,84 +69,43 @@ std::string fixed(double v, int digits) {
   return text;
 }
 
-/// How a scene's cycle is computed: the container's ROI and the cycle on
-/// it. In process by the steps of skills/cycle/vision_cycle.hpp, or by the skills
-/// of a naming service, which call the same steps.
-class CycleRunner {
- public:
-  virtual ~CycleRunner() = default;
-  /// Each scene starts without a remembered container pose, on both paths,
-  /// so the table does not depend on what a server saw before; within a
-  /// scene, each lighting starts from the last one's pose, as a robot's
-  /// DefineROI does.
-  virtual void forgetPoses() = 0;
-  virtual ContainerRoi containerRoi(const std::string& container, const cv::Mat& left,
-                                    const RectifiedGeometry& geometry) = 0;
-  virtual CycleResult cycle(const cv::Mat& left, const cv::Mat& right, const cv::Rect& roi,
-                            const RectifiedGeometry& geometry) = 0;
-};
-
-class InProcessCycles : public CycleRunner {
- public:
-  InProcessCycles() : containers_(loadContainerLocator(catalogueDir())) {}
-  void forgetPoses() override { containers_->forgetPose(); }
-  ContainerRoi containerRoi(const std::string& container, const cv::Mat& left,
-                            const RectifiedGeometry& geometry) override {
-    return containerRoiStep(*containers_, container, left, geometry);
-  }
-  CycleResult cycle(const cv::Mat& left, const cv::Mat& right, const cv::Rect& roi,
-                    const RectifiedGeometry& geometry) override {
-    return runCycle(left, right, roi, geometry);
-  }
-
- private:
-  std::shared_ptr<ContainerLocator> containers_;
-};
-
-class DistributedCycles : public CycleRunner {
- public:
-  DistributedCycles(SkillDirectory& skills, int timeoutMs) : skills_(skills), budget_{timeoutMs, 3, {}} {}
-  void forgetPoses() override { forgetContainerPose(skills_, "", budget_); }
-  ContainerRoi containerRoi(const std::string& container, const cv::Mat& left,
-                            const RectifiedGeometry& geometry) override {
-    return fv::containerRoi(skills_, PairSource::local(left, left), geometry, container, budget_);
-  }
-  CycleResult cycle(const cv::Mat& left, const cv::Mat& right, const cv::Rect& roi,
-                    const RectifiedGeometry& geometry) override {
-    const PairSource pair = PairSource::local(left, right);
-    CycleResult out;
-    out.segmentation = segmentRoi(skills_, pair, roi, SegmentationOptions{}, budget_);
-    out.features = extractFeatures(skills_, pair, geometry, out.segmentation, budget_);
-    return out;
-  }
-
- private:
-  SkillDirectory& skills_;
-  CallBudget budget_;
-};
-
 /// The ROI the robot would have: the container found by its model image
 /// (DefineROI) where the scene has one on its container; the whole view
 /// otherwise (the tray has none). NotFound fails the evaluation: a missed
 /// container is a result, not a fallback.
-cv::Rect evaluationRoi(const RenderedScene& rendered, const RectifiedGeometry& geometry, CycleRunner& runner) {
+cv::Rect evaluationRoi(const RenderedScene& rendered, const CyclePair& pair, CycleSkills& skills,
+                       const CallBudget& budget) {
   const SceneTruth& truth = rendered.truth;
   if (!truth.hasModelImage || truth.containerName.empty()) return cv::Rect({0, 0}, rendered.left.size());
-  return runner.containerRoi(truth.containerName, rendered.left, geometry).rect;
+  return skills.fromContainer(pair, truth.containerName, std::nullopt, budget).rect;
 }
 
-std::vector<Evaluation> evaluateWith(const EvaluateRequest& request, CycleRunner& runner) {
+/// The container's ROI and the cycle on it, by `skills`: in process by the
+/// steps of skills/cycle/vision_cycle.hpp, or by the skills of a naming
+/// service, which call the same steps.
+CycleResult cycleOf(const RenderedScene& rendered, CycleSkills& skills, const CallBudget& budget) {
+  const CyclePair pair = skills.adopt(rendered.left, rendered.right, geometryOf(*rendered.calibration));
+  const cv::Rect roi = evaluationRoi(rendered, pair, skills, budget);
+  CycleResult out;
+  out.segmentation = skills.segment(pair, roi, SegmentationOptions{}, budget);
+  out.features = skills.extract(pair, out.segmentation, budget);
+  return out;
+}
+
+std::vector<Evaluation> evaluateWith(const EvaluateRequest& request, CycleSkills& skills, const CallBudget& budget) {
   const std::vector<std::string> scenes = request.scenes.empty() ? builtinSceneNames() : request.scenes;
   const std::vector<std::string> lightings = request.lightings.empty() ? lightingNames() : request.lightings;
   std::vector<Evaluation> out;
   for (const std::string& sceneName : scenes) {
     const Scene scene = loadBuiltinScene(sceneName);
-    runner.forgetPoses();
+    // Each scene starts without a remembered container pose, on both paths,
+    // so the table does not depend on what a server saw before; within a
+    // scene, each lighting starts from the last one's pose, as a robot's
+    // DefineROI does.
+    skills.forgetPose("", budget);
     for (const std::string& lighting : lightings) {
       const RenderedScene rendered = renderScene(scene, lightingByName(lighting));
-      const RectifiedGeometry geometry = geometryOf(*rendered.calibration);
-      const cv::Rect roi = evaluationRoi(rendered, geometry, runner);
-      const CycleResult cycle = runner.cycle(rendered.left, rendered.right, roi, geometry);
+      const CycleResult cycle = cycleOf(rendered, skills, budget);
       for (const ObjectTruth& object : rendered.truth.objects) {
         if (!isTarget(object)) continue;
         Evaluation e = evaluateObject(object, cycle, rendered.left.size());
@@ -179,13 +139,13 @@ double Evaluation::errorPercent() const {
 
 std::vector<Evaluation> evaluateScenes(const EvaluateRequest& request) {
   if (request.naming.empty()) {
-    InProcessCycles inProcess;
-    return evaluateWith(request, inProcess);
+    LocalSkills inProcess(loadContainerLocator(catalogueDir()));
+    return evaluateWith(request, inProcess, CallBudget{});
   }
   std::vector<Evaluation> out;
   withSkills(request.naming, request.root, request.tls, "friend-vision-evaluate", [&](SkillDirectory& skills) {
-    DistributedCycles distributed(skills, request.timeoutMs);
-    out = evaluateWith(request, distributed);
+    CorbaSkills distributed(skills);
+    out = evaluateWith(request, distributed, CallBudget{request.timeoutMs, 3, {}});
   });
   return out;
 }

@@ -9,6 +9,7 @@
 #include "client/cli/tls_options.hpp"
 #include "client/hmi/hmi_actions.hpp"
 #include "client/hmi/hmi_server.hpp"
+#include "client/sequencer/corba_skills.hpp"
 #include "client/sequencer/skill_calls.hpp"
 #include "client/sequencer/skill_directory.hpp"
 #include "idl/corba/idl_conversions.hpp"
@@ -58,7 +59,8 @@ void runAsk(const HmiRequest& r) {
 void runClick(const HmiRequest& r) {
   withOrb(r, [&](SkillDirectory& skills) {
     const CallBudget budget{r.timeoutMs, 3, {}};
-    const ClickResult click = clickObject(skills, acquirePair(skills, budget), {r.x, r.y}, objectClassesOf(r.classes), budget);
+    CorbaSkills calls(skills);
+    const ClickResult click = clickObject(calls, calls.acquire(budget), {r.x, r.y}, objectClassesOf(r.classes), budget);
     const nlohmann::json out = toJson(click);
     if (r.json) {
       std::cout << out.dump() << "\n";

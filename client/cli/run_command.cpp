@@ -8,6 +8,7 @@
 
 #include "client/cli/config_file.hpp"
 #include "client/cli/tls_options.hpp"
+#include "client/sequencer/corba_skills.hpp"
 #include "client/sequencer/scenario.hpp"
 #include "client/sequencer/sequencer.hpp"
 #include "idl/corba/orb_runtime.hpp"
@@ -23,7 +24,8 @@ bool runScenario(const RunRequest& request, std::ostream& out) {
   bool succeeded = false;
   withSkills(request.naming, request.root, request.tls, "friend-vision-run", [&](SkillDirectory& skills) {
     skills.healWithin(std::chrono::milliseconds(static_cast<long>(request.healWithinS * 1000)));
-    Sequencer sequencer(scenario, skills, world, out);
+    CorbaSkills calls(skills);
+    Sequencer sequencer(scenario, calls, world, out);
     const RunReport report = sequencer.run(request.phase);
     succeeded = report.succeeded;
     out << "run " << report.run << " " << (succeeded ? "succeeded" : "failed") << "; World Model: " << request.db << "\n";

@@ -16,18 +16,18 @@ namespace fv {
 
 namespace V = ::FRIEND::Vision;
 
-ClickResult clickObject(SkillDirectory& skills, const AcquiredPair& pair, cv::Point pixel,
+ClickResult clickObject(CycleSkills& skills, const CyclePair& pair, cv::Point pixel,
                         const std::vector<ObjectClass>& classes, const CallBudget& budget) {
-  const cv::Size size = pair.pixels.size();
+  const cv::Size size = pair.size;
   if (!cv::Rect({0, 0}, size).contains(pixel))
     throw InvalidInput("pixel (" + std::to_string(pixel.x) + ", " + std::to_string(pixel.y) + ") is not inside the " +
                        std::to_string(size.width) + "x" + std::to_string(size.height) + " image");
   ClickResult out;
   out.pixel = pixel;
-  out.roi = clickRoi(skills, pair.pixels, pixel.x, pixel.y, budget);
-  out.segmentation = segmentRoi(skills, pair.pixels, out.roi.box, SegmentationOptions{}, budget);
+  out.roi = skills.fromPixel(pair, pixel, budget);
+  out.segmentation = skills.segment(pair, out.roi.box, SegmentationOptions{}, budget);
   if (out.segmentation.objects.empty()) throw NotFound("nothing was segmented in the ROI " + toString(out.roi.box));
-  out.features = extractFeatures(skills, pair.pixels, pair.geometry, out.segmentation, budget);
+  out.features = skills.extract(pair, out.segmentation, budget);
   for (const ObjectFeatures& f : out.features) out.classes.push_back(classOf(f, classes));
   return out;
 }

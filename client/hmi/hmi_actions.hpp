@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "client/cycle/cycle_skills.hpp"
 #include "client/sequencer/scenario.hpp"
 #include "client/sequencer/skill_calls.hpp"
 #include "idl/friend_vision.hh"
@@ -28,10 +29,11 @@ struct ClickResult {
   std::vector<std::string> classes;  ///< per feature, "" when no class fits
 };
 
-/// The object under `pixel` of `pair`'s left image, classified with
+/// The object under `pixel` of `pair`'s left image (DefineROI.fromPixel,
+/// segment, extract through `skills`), classified with
 /// `classes` (a scenario's object classes). NotFound when nothing
 /// is there; InvalidInput when the pixel is outside the image.
-ClickResult clickObject(SkillDirectory& skills, const AcquiredPair& pair, cv::Point pixel,
+ClickResult clickObject(CycleSkills& skills, const CyclePair& pair, cv::Point pixel,
                         const std::vector<ObjectClass>& classes, const CallBudget& budget);
 
 /// The object of `click` under its pixel (its mask holds the pixel), else

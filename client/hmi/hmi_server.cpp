@@ -20,6 +20,7 @@
 #include "base/data_paths.hpp"
 #include "base/errors.hpp"
 #include "client/hmi/hmi_actions.hpp"
+#include "client/sequencer/corba_skills.hpp"
 #include "client/sequencer/scenario.hpp"
 #include "client/sequencer/sequencer.hpp"
 #include "client/sequencer/skill_calls.hpp"
@@ -132,13 +133,13 @@ std::string nameParam(const httplib::Request& req, const char* key) {
 class ShownFrames {
  public:
   static constexpr std::size_t kKept = 8;  ///< as many as AcquireStereo's default ring
-  std::uint64_t add(AcquiredPair pair) {
+  std::uint64_t add(CyclePair pair) {
     std::lock_guard<std::mutex> lock(mutex_);
     frames_.emplace_back(next_, std::move(pair));
     if (frames_.size() > kKept) frames_.pop_front();
     return next_++;
   }
-  AcquiredPair get(std::uint64_t id) const {
+  CyclePair get(std::uint64_t id) const {
     std::lock_guard<std::mutex> lock(mutex_);
     for (const auto& [key, pair] : frames_)
       if (key == id) return pair;
@@ -148,7 +149,7 @@ class ShownFrames {
 
  private:
   mutable std::mutex mutex_;
-  std::deque<std::pair<std::uint64_t, AcquiredPair>> frames_;
+  std::deque<std::pair<std::uint64_t, CyclePair>> frames_;
   std::uint64_t next_ = 1;
 };
 
@@ -241,8 +242,8 @@ class Hmi {
 
   void frame(httplib::Response& res) {
     SkillDirectory skills(orb_, options_.root);
-    AcquiredPair pair = acquirePair(skills, budget());
-    const cv::Mat left = heldLeftImage(skills, pair.pixels, budget());
+    CyclePair pair = CorbaSkills(skills).acquire(budget());
+    const cv::Mat left = heldLeftImage(skills, CorbaSkills::pixelsOf(pair), budget());
     std::vector<std::uint8_t> jpeg;
     cv::imencode(".jpg", left, jpeg, {cv::IMWRITE_JPEG_QUALITY, 90});
     const std::uint64_t id = shown_.add(std::move(pair));
@@ -258,14 +259,15 @@ class Hmi {
     const long id = integerField(body, "frame");
     const long x = integerField(body, "x"), y = integerField(body, "y");
     if (id < 1) throw InvalidInput("'frame' must be an image id from /api/frame, got " + std::to_string(id));
-    const AcquiredPair pair = shown_.get(static_cast<std::uint64_t>(id));
-    const cv::Size size = pair.pixels.size();
+    const CyclePair pair = shown_.get(static_cast<std::uint64_t>(id));
+    const cv::Size size = pair.size;
     if (x < 0 || y < 0 || x >= size.width || y >= size.height)
       throw InvalidInput("pixel (" + std::to_string(x) + ", " + std::to_string(y) + ") is not inside the " +
                          std::to_string(size.width) + "x" + std::to_string(size.height) + " image");
     const auto started = Clock::now();
     SkillDirectory skills(orb_, options_.root);
-    nlohmann::json out = toJson(clickObject(skills, pair, {int(x), int(y)}, classes_, budget()));
+    CorbaSkills calls(skills);
+    nlohmann::json out = toJson(clickObject(calls, pair, {int(x), int(y)}, classes_, budget()));
     out["frame"] = id;
     out["server_ms"] = std::chrono::duration<double, std::milli>(Clock::now() - started).count();
     reply(res, 200, out);
@@ -320,8 +322,9 @@ class Hmi {
     try {
       WorldModel world(options_.db);
       SkillDirectory skills(orb_, options_.root);
+      CorbaSkills calls(skills);
       std::ostringstream printed;  // the page gets the events one by one instead
-      Sequencer sequencer(scenario, skills, world, printed);
+      Sequencer sequencer(scenario, calls, world, printed);
       sequencer.onEvent([&](const std::string& operation, EventKind kind, const std::string& detail) {
         const double ms = std::chrono::duration<double, std::milli>(Clock::now() - started).count();
         send(sseEvent("event", {{"operation", operation}, {"kind", toString(kind)}, {"detail", detail}, {"ms", ms}}));

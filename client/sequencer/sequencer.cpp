@@ -9,19 +9,18 @@
 
 #include "base/english.hpp"
 #include "base/rect_text.hpp"
-#include "client/sequencer/skill_calls.hpp"
 #include "worldmodel/from_skills.hpp"
 #include "worldmodel/storage_failure.hpp"
 
 namespace fv {
 
 /// Project types only: what a skill answered is converted once, when it
-/// arrives (client/sequencer/skill_calls.hpp). The look being made (frame, ROI,
+/// arrives (client/cycle/cycle_skills.hpp). The look being made (frame, ROI,
 /// segmentation, features) stays here, not in the World Model, until the
 /// store operation writes it whole: a Sequencer killed in the middle, or a
 /// look begun again after its pair was lost, leaves no half of a look.
 struct Blackboard {
-  std::optional<AcquiredPair> pair;
+  std::optional<CyclePair> pair;
   std::string acquiredBy;  ///< the operation that took the pair: where a lost pair is taken again
   FrameRecord frame;
   cv::Rect roi;
@@ -65,7 +64,7 @@ std::string describeObject(const ObjectFeatures& f) {
 
 }  // namespace
 
-Sequencer::Sequencer(const Scenario& scenario, SkillDirectory& skills, WorldModel& world, std::ostream& progress)
+Sequencer::Sequencer(const Scenario& scenario, CycleSkills& skills, WorldModel& world, std::ostream& progress)
     : scenario_(scenario), skills_(skills), world_(world), progress_(progress) {}
 
 void Sequencer::log(RowId run, RowId phase, EventKind kind, const std::string& operation, const std::string& detail) {
@@ -192,14 +191,14 @@ struct Step {
   const Operation& op;
   Blackboard& board;
   const Scenario& scenario;
-  SkillDirectory& skills;
+  CycleSkills& skills;
   WorldModel& world;
   CallBudget budget;
   std::string& said;  ///< the answer the event log shows
   RowId run, phase;
 };
 
-const AcquiredPair& requireFrame(const Step& s) {
+const CyclePair& requireFrame(const Step& s) {
   if (!s.board.pair) throw InvalidInput(s.op.id + ": no frame yet (acquire first)");
   return *s.board.pair;
 }
@@ -211,9 +210,9 @@ const Segmentation& requireSegmentation(const Step& s) {
 
 /// A new pair starts a new look: what was found in the last one goes.
 void acquire(Step& s) {
-  s.board.pair = acquirePair(s.skills, s.budget);
+  s.board.pair = s.skills.acquire(s.budget);
   s.board.acquiredBy = s.op.id;
-  s.board.frame = frameRecordOf(s.board.pair->frame, s.board.pair->pixels.size(), "AcquireStereo");
+  s.board.frame = frameRecordOf(s.board.pair->frame, s.board.pair->size, s.board.pair->source);
   s.board.roi = cv::Rect(0, 0, s.board.frame.width, s.board.frame.height);
   s.board.roiRecord.reset();
   s.board.segmentation.reset();
@@ -254,10 +253,9 @@ std::optional<ContainerLocator::Corners> lastSeen(WorldModel& world, const std::
 /// remembers, else from where the World Model last saw the container (a
 /// restarted server confirms instead of searching), else it searches.
 void roiOfContainer(Step& s) {
-  const AcquiredPair& pair = requireFrame(s);
+  const CyclePair& pair = requireFrame(s);
   const std::string container = param(s.op, "container");
-  const ContainerRoi roi =
-      containerRoi(s.skills, pair.pixels, pair.geometry, container, s.budget, lastSeen(s.world, container));
+  const ContainerRoi roi = s.skills.fromContainer(pair, container, lastSeen(s.world, container), s.budget);
   s.board.roi = roi.rect;
   s.board.roiRecord = toRecord(roi, 0);
   s.said = "container path: " + roi.name + " at " + toString(roi.rect) + " (" + std::to_string(roi.inliers) +
@@ -265,7 +263,7 @@ void roiOfContainer(Step& s) {
 }
 
 void segmentOperation(Step& s) {
-  const AcquiredPair& pair = requireFrame(s);
+  const CyclePair& pair = requireFrame(s);
   SegmentationOptions options;
   options.mode = param(s.op, "mode", "robust") == "paper" ? SegmentationMode::Paper : SegmentationMode::Robust;
   options.width = s.op.params.value("width", 20);
@@ -274,7 +272,7 @@ void segmentOperation(Step& s) {
     options.seed = *s.board.recalled;
     seedNote = ", searched from the stored interval " + toString(*s.board.recalled);
   }
-  s.board.segmentation = segmentRoi(s.skills, pair.pixels, s.board.roi, options, s.budget);
+  s.board.segmentation = s.skills.segment(pair, s.board.roi, options, s.budget);
   const std::vector<SegmentedObject>& objects = s.board.segmentation->objects;
   s.said = std::to_string(objects.size()) + " objects";
   for (std::size_t k = 0; k < objects.size(); ++k)
@@ -284,8 +282,8 @@ void segmentOperation(Step& s) {
 
 void featuresOperation(Step& s) {
   const Segmentation& seg = requireSegmentation(s);
-  const AcquiredPair& pair = requireFrame(s);
-  s.board.features = extractFeatures(s.skills, pair.pixels, pair.geometry, seg, s.budget);
+  const CyclePair& pair = requireFrame(s);
+  s.board.features = s.skills.extract(pair, seg, s.budget);
   s.board.storedObjectOf.clear();  // new features: not stored yet
   int measured = 0;
   for (const auto& f : s.board.features) measured += f.metric.has_value();

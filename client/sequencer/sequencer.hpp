@@ -1,7 +1,7 @@
 #pragma once
 // The Sequencer: MASSiVE's discrete-event controller. It runs a scenario's
-// phases operation by operation, calling the skills through the naming
-// service (client/sequencer/skill_directory.hpp), follows the events each operation
+// phases operation by operation, calling the skills through one seam
+// (client/cycle/cycle_skills.hpp: over CORBA or in process), follows the events each operation
 // ends with (success, failure, timeout) to the next, spends retry budgets,
 // prints every event as it happens, and writes every event and result to
 // the World Model, which later phases and scenarios read back.
@@ -11,7 +11,7 @@
 #include <string>
 
 #include "client/sequencer/scenario.hpp"
-#include "client/sequencer/skill_directory.hpp"
+#include "client/cycle/cycle_skills.hpp"
 #include "worldmodel/world_model.hpp"
 
 namespace fv {
@@ -33,7 +33,7 @@ struct RunReport {
 
 class Sequencer {
  public:
-  Sequencer(const Scenario& scenario, SkillDirectory& skills, WorldModel& world, std::ostream& progress);
+  Sequencer(const Scenario& scenario, CycleSkills& skills, WorldModel& world, std::ostream& progress);
   /// Runs one phase, or all in order (`phase` empty), stopping at the first
   /// that fails. InvalidInput from a skill (bad arguments: a scenario or
   /// configuration error, not a fault) stops the run with its reason.
@@ -62,7 +62,7 @@ class Sequencer {
   void logBesideBrokenStore(PhaseIds ids, const std::string& operation, const std::string& why);
 
   const Scenario& scenario_;
-  SkillDirectory& skills_;
+  CycleSkills& skills_;
   WorldModel& world_;
   std::ostream& progress_;
   Listener listener_;

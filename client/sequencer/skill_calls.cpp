@@ -40,11 +40,7 @@ PairSource PairSource::held(const V::FrameInfo& info) {
 }
 
 PairSource PairSource::local(cv::Mat left, cv::Mat right) {
-  requireColourImage(left, "left image");
-  requireColourImage(right, "right image");
-  if (left.size() != right.size())
-    throw InvalidInput("the right image is " + std::to_string(right.cols) + "x" + std::to_string(right.rows) +
-                       " but the left one " + std::to_string(left.cols) + "x" + std::to_string(left.rows));
+  requireColourPair(left, right);
   PairSource out;
   out.size_ = left.size();
   out.left_ = std::move(left);
@@ -184,16 +180,6 @@ StoredLook storeLook(SkillDirectory& skills, const V::Look& look, const CallBudg
   out.segmentation.segmentation = ids->segmentation;
   for (CORBA::ULong k = 0; k < ids->objects.length(); ++k) out.segmentation.objects.push_back(ids->objects[k]);
   return out;
-}
-
-FrameRecord frameRecordOf(const StereoFrame& frame, const cv::Size& size, const std::string& source) {
-  FrameRecord record;
-  record.stamp = toSeconds(frame.stamp);
-  record.source = source;
-  record.calibrationId = frame.calibrationId;
-  record.width = size.width;
-  record.height = size.height;
-  return record;
 }
 
 }  // namespace fv

@@ -17,6 +17,7 @@
 #include <opencv2/core.hpp>
 
 #include "camera/stereo_source.hpp"
+#include "client/cycle/cycle_skills.hpp"
 #include "client/sequencer/skill_directory.hpp"
 #include "idl/friend_vision.hh"
 #include "skills/features/object_features.hpp"
@@ -25,14 +26,6 @@
 #include "worldmodel/records.hpp"
 
 namespace fv {
-
-/// How one call may go: its timeout, how many connection attempts, and who
-/// hears of a retry (the event log).
-struct CallBudget {
-  int timeoutMs = 10000;
-  int attempts = 1;
-  std::function<void(const std::string&)> onRetry;
-};
 
 /// Where a cycle's skills take their pixels from: a pair held by an
 /// AcquireStereo (a handle), or a pair in this process (sent inline).
@@ -93,11 +86,7 @@ std::vector<ObjectFeatures> extractFeatures(SkillDirectory& skills, const PairSo
                                             const CallBudget& budget);
 
 /// The ROI DefineROI defines around the object under pixel (x, y) of the
-/// pair's left image (the HMI's click): box and closed-loop iterations.
-struct ClickRoi {
-  cv::Rect box;
-  int iterations = 0;
-};
+/// pair's left image (the HMI's click).
 ClickRoi clickRoi(SkillDirectory& skills, const PairSource& pair, int x, int y, const CallBudget& budget);
 
 /// One look into the container of `roi`, stored by the World Model servant
@@ -112,9 +101,5 @@ StoredLook storeLook(SkillDirectory& skills, const AcquiredPair& pair, const Con
 /// Stores `look` as it is (a client that keeps its own looks, a retry
 /// under the same key); the row ids it got.
 StoredLook storeLook(SkillDirectory& skills, const ::FRIEND::Vision::Look& look, const CallBudget& budget);
-
-/// The World Model's record of a pair of `size` taken by `source` (e.g.
-/// "AcquireStereo").
-FrameRecord frameRecordOf(const StereoFrame& frame, const cv::Size& size, const std::string& source);
 
 }  // namespace fv

@@ -31,30 +31,6 @@ CORBA::Object_ptr SkillDirectory::resolve(const std::string& skill) {
   return CORBA::Object::_duplicate(found->second);
 }
 
-namespace {
-
-std::string oneDecimal(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.1f", value);
-  return text;
-}
-
-}  // namespace
-
-void SkillDirectory::giveUpOrPause(const std::string& skill, Attempt attempt, const std::string& fault,
-                                   const std::function<void(const std::string&)>& onRetry) {
-  forget(skill);
-  const auto spent = std::chrono::steady_clock::now() - attempt.firstFault;
-  const std::string seconds = oneDecimal(std::chrono::duration<double>(spent).count());
-  if (attempt.number >= attempt.of && spent >= healWithin_)
-    throw RuntimeFailure(skill + " is unreachable after " + std::to_string(attempt.number) + " attempts in " + seconds +
-                         " s: " + fault);
-  if (onRetry)
-    onRetry(fault + "; re-resolving " + skill + " and retrying (attempt " + std::to_string(attempt.number + 1) + ", " +
-            seconds + " s after the first fault)");
-  std::this_thread::sleep_for(std::chrono::milliseconds(std::min(100 << std::min(attempt.number, 4), 1000)));
-}
-
 void SkillDirectory::rethrowUserException(const CORBA::UserException& e) {
   if (const auto* x = V::InvalidArgument::_downcast(&e)) throw InvalidInput(x->reason.in());
   if (const auto* x = V::FrameGone::_downcast(&e)) throw FrameLost(std::string("frame gone: ") + x->reason.in());

@@ -19,28 +19,11 @@
 #include <omniORB4/CORBA.h>
 
 #include "base/errors.hpp"
+#include "client/cycle/healing.hpp"
+#include "client/cycle/skill_errors.hpp"
 #include "idl/corba/orb_runtime.hpp"
 
 namespace fv {
-
-/// The call did not answer within its timeout (CORBA::TIMEOUT).
-class OperationTimeout : public RuntimeFailure {
- public:
-  using RuntimeFailure::RuntimeFailure;
-};
-
-/// A skill's typed answer that is a run-time failure, not bad input
-/// (SkillBusy, CameraFailure, FrameGone, StoreFailed): `type()` names the
-/// IDL exception, so that a caller can tell them apart (the load benchmark
-/// counts each kind); the Sequencer treats them all as a failure event.
-class SkillFailure : public RuntimeFailure {
- public:
-  SkillFailure(std::string type, const std::string& what) : RuntimeFailure(what), type_(std::move(type)) {}
-  const std::string& type() const { return type_; }
-
- private:
-  std::string type_;
-};
 
 /// A CORBA system exception that is neither a timeout nor a connection
 /// fault (INTERNAL, NO_MEMORY, BAD_PARAM, MARSHAL, ...): no typed answer.
@@ -54,13 +37,6 @@ class SystemFailure : public RuntimeFailure {
   std::string name_;
 };
 
-/// A held pair is gone (FrameGone): the AcquireStereo that held it was
-/// restarted, or the pair left its ring. Only a new acquire helps.
-class FrameLost : public SkillFailure {
- public:
-  explicit FrameLost(const std::string& what) : SkillFailure("FrameGone", what) {}
-};
-
 class SkillDirectory {
  public:
   SkillDirectory(CORBA::ORB_ptr orb, std::string root);
@@ -68,7 +44,7 @@ class SkillDirectory {
   /// Connection faults are retried for at least `window` after a call's
   /// first one (besides its attempts): long enough for a killed server or
   /// naming service to be started again. Zero (the default): attempts only.
-  void healWithin(std::chrono::milliseconds window) { healWithin_ = window; }
+  void healWithin(std::chrono::milliseconds window) { healing_.within(window); }
 
   /// Runs `call` on the skill's object (narrowed to T) with `timeoutMs`.
   /// Connection faults: re-resolve and retry, `attempts` times and for
@@ -81,36 +57,19 @@ class SkillDirectory {
   template <class T, class Call>
   auto call(const std::string& skill, int timeoutMs, int attempts, Call&& call,
             const std::function<void(const std::string&)>& onRetry = {}) -> decltype(call(typename T::_ptr_type())) {
-    std::chrono::steady_clock::time_point firstFault;
-    for (int attempt = 1;; ++attempt) {
-      try {
-        typename T::_var_type object = T::_narrow(resolve(skill));
-        if (CORBA::is_nil(object)) throw RuntimeFailure(skill + " is bound, but is not a " + skill);
-        omniORB::setClientCallTimeout(object, static_cast<CORBA::ULong>(timeoutMs));
-        return translate([&] { return call(object.in()); });
-      } catch (const ConnectionFault& fault) {
-        if (attempt == 1) firstFault = std::chrono::steady_clock::now();
-        giveUpOrPause(skill, {attempt, attempts, firstFault}, fault.what(), onRetry);
-      }
-    }
+    return healing_.run(
+        skill, attempts,
+        [&] {
+          typename T::_var_type object = T::_narrow(resolve(skill));
+          if (CORBA::is_nil(object)) throw RuntimeFailure(skill + " is bound, but is not a " + skill);
+          omniORB::setClientCallTimeout(object, static_cast<CORBA::ULong>(timeoutMs));
+          return translate([&] { return call(object.in()); });
+        },
+        onRetry, [&] { forget(skill); });
   }
 
  private:
-  class ConnectionFault : public std::runtime_error {
-   public:
-    using std::runtime_error::runtime_error;
-  };
   CORBA::Object_ptr resolve(const std::string& skill);
-  struct Attempt {
-    int number, of;
-    std::chrono::steady_clock::time_point firstFault;
-  };
-  /// After a connection fault: forgets the reference, then throws
-  /// RuntimeFailure when the attempts and healWithin are both spent, else
-  /// tells `onRetry` and pauses 200 ms, 400 ms, 800 ms, then 1 s (quick for
-  /// a blip; a restarted server is found within a second of its READY).
-  void giveUpOrPause(const std::string& skill, Attempt attempt, const std::string& fault,
-                     const std::function<void(const std::string&)>& onRetry);
   void forget(const std::string& skill) { cache_.erase(skill); }
   /// Runs a remote call, mapping CORBA exceptions as described above.
   template <class Work>
@@ -136,7 +95,7 @@ class SkillDirectory {
   CORBA::ORB_var orb_;
   std::string root_;
   std::map<std::string, CORBA::Object_var> cache_;
-  std::chrono::milliseconds healWithin_{0};
+  Healing healing_;
 };
 
 /// Runs `work(skills)` with an ORB of this process on the naming service

@@ -1,0 +1,96 @@
+#pragma once
+// The one seam between a vision cycle's callers (the Sequencer, the HMI,
+// `evaluate`, the benchmarks) and the skills that compute it: the
+// operations of AcquireStereo, DefineROI, ClosedLoopSegment and
+// ExtractFeatures in project types. Two implementations: in process
+// (client/cycle/local_skills.hpp: the steps of skills/cycle/vision_cycle.hpp,
+// no ORB) and over CORBA (client/sequencer/corba_skills.hpp: the calls of
+// skill_calls.hpp by name through the naming service). Both throw
+// InvalidInput for bad arguments and NotFound or RuntimeFailure when the
+// work fails; over a network also the types of skill_errors.hpp.
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "camera/stereo_source.hpp"
+#include "client/cycle/skill_errors.hpp"
+#include "skills/features/object_features.hpp"
+#include "skills/roi/container_locator.hpp"
+#include "skills/segmentation/segmentation.hpp"
+#include "worldmodel/records.hpp"
+
+namespace fv {
+
+/// How one call may go: its timeout, how many connection attempts, and who
+/// hears of a retry (the event log). In process nothing times out.
+struct CallBudget {
+  int timeoutMs = 10000;
+  int attempts = 1;
+  std::function<void(const std::string&)> onRetry;
+};
+
+/// Where a pair's pixels are, as the implementation that took it knows.
+class PairPlace {
+ public:
+  virtual ~PairPlace() = default;
+};
+
+/// A pair a cycle works on: its facts, its geometry, its size and where its
+/// pixels are. Only the implementation that made it can use it.
+struct CyclePair {
+  StereoFrame frame;           ///< `left` and `right` hold pixels only in process
+  RectifiedGeometry geometry;  ///< all zero when the pair carries no calibration
+  cv::Size size;
+  std::string source;  ///< who took it, for the World Model's frame record
+  std::shared_ptr<const PairPlace> place;
+};
+
+/// The ROI DefineROI defines around the object under a pixel of the left
+/// image (the HMI's click): box and closed-loop iterations.
+struct ClickRoi {
+  cv::Rect box;
+  int iterations = 0;
+};
+
+class CycleSkills {
+ public:
+  virtual ~CycleSkills() = default;
+
+  /// AcquireStereo: a new pair.
+  virtual CyclePair acquire(const CallBudget& budget) = 0;
+  /// A pair of this process's own (8-bit BGR, one size; InvalidInput
+  /// otherwise), e.g. a rendered scene: its regions are sent inline.
+  virtual CyclePair adopt(cv::Mat left, cv::Mat right, const RectifiedGeometry& geometry) = 0;
+
+  /// DefineROI by container: `container` in the pair's left image, tried
+  /// first where it was `lastSeen` when DefineROI remembers no pose of its own.
+  virtual ContainerRoi fromContainer(const CyclePair& pair, const std::string& container,
+                                     const std::optional<ContainerLocator::Corners>& lastSeen,
+                                     const CallBudget& budget) = 0;
+  /// DefineROI by click: the object under `pixel` of the left image.
+  virtual ClickRoi fromPixel(const CyclePair& pair, cv::Point pixel, const CallBudget& budget) = 0;
+  /// DefineROI forgets `container`'s remembered pose ("": every one's).
+  virtual void forgetPose(const std::string& container, const CallBudget& budget) = 0;
+
+  /// ClosedLoopSegment of `roi` of the left image (InvalidInput when it is
+  /// not inside), in the frame's coordinates.
+  virtual Segmentation segment(const CyclePair& pair, const cv::Rect& roi, const SegmentationOptions& options,
+                               const CallBudget& budget) = 0;
+  /// ExtractFeatures of every segmented object, in 3D with the right
+  /// image's band of the segmentation's ROI when the pair has a geometry.
+  virtual std::vector<ObjectFeatures> extract(const CyclePair& pair, const Segmentation& segmentation,
+                                              const CallBudget& budget) = 0;
+};
+
+/// InvalidInput unless `left` and `right` are 8-bit BGR images of one size.
+void requireColourPair(const cv::Mat& left, const cv::Mat& right);
+
+/// The World Model's record of a pair of `size` taken by `source` (e.g.
+/// "AcquireStereo").
+FrameRecord frameRecordOf(const StereoFrame& frame, const cv::Size& size, const std::string& source);
+
+}  // namespace fv

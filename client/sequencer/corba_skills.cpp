@@ -1,0 +1,65 @@
+#include "client/sequencer/corba_skills.hpp"
+
+namespace fv {
+
+namespace {
+
+struct HeldHere : PairPlace {
+  explicit HeldHere(PairSource pixels) : pixels(std::move(pixels)) {}
+  PairSource pixels;
+};
+
+CyclePair placed(PairSource pixels, const RectifiedGeometry& geometry) {
+  CyclePair out;
+  out.size = pixels.size();
+  out.geometry = geometry;
+  out.place = std::make_shared<const HeldHere>(std::move(pixels));
+  return out;
+}
+
+}  // namespace
+
+const PairSource& CorbaSkills::pixelsOf(const CyclePair& pair) {
+  const auto* here = dynamic_cast<const HeldHere*>(pair.place.get());
+  if (!here) throw InvalidInput("the pair was not taken by the skills of a naming service");
+  return here->pixels;
+}
+
+CyclePair CorbaSkills::toCyclePair(AcquiredPair acquired) {
+  CyclePair out = placed(std::move(acquired.pixels), acquired.geometry);
+  out.frame = std::move(acquired.frame);
+  out.source = "AcquireStereo";
+  return out;
+}
+
+CyclePair CorbaSkills::acquire(const CallBudget& budget) { return toCyclePair(acquirePair(skills_, budget)); }
+
+CyclePair CorbaSkills::adopt(cv::Mat left, cv::Mat right, const RectifiedGeometry& geometry) {
+  return placed(PairSource::local(std::move(left), std::move(right)), geometry);
+}
+
+ContainerRoi CorbaSkills::fromContainer(const CyclePair& pair, const std::string& container,
+                                        const std::optional<ContainerLocator::Corners>& lastSeen,
+                                        const CallBudget& budget) {
+  return containerRoi(skills_, pixelsOf(pair), pair.geometry, container, budget, lastSeen);
+}
+
+ClickRoi CorbaSkills::fromPixel(const CyclePair& pair, cv::Point pixel, const CallBudget& budget) {
+  return clickRoi(skills_, pixelsOf(pair), pixel.x, pixel.y, budget);
+}
+
+void CorbaSkills::forgetPose(const std::string& container, const CallBudget& budget) {
+  forgetContainerPose(skills_, container, budget);
+}
+
+Segmentation CorbaSkills::segment(const CyclePair& pair, const cv::Rect& roi, const SegmentationOptions& options,
+                                  const CallBudget& budget) {
+  return segmentRoi(skills_, pixelsOf(pair), roi, options, budget);
+}
+
+std::vector<ObjectFeatures> CorbaSkills::extract(const CyclePair& pair, const Segmentation& segmentation,
+                                                 const CallBudget& budget) {
+  return extractFeatures(skills_, pixelsOf(pair), pair.geometry, segmentation, budget);
+}
+
+}  // namespace fv

@@ -1,0 +1,38 @@
+#pragma once
+// The skills of a cycle over CORBA: client/cycle/cycle_skills.hpp's
+// operations as the calls of skill_calls.hpp, by name through a
+// SkillDirectory (timeouts, retries, healing). A pair AcquireStereo took
+// stays in its ring and only its handle travels; an adopted pair's regions
+// are sent inline.
+#include "client/cycle/cycle_skills.hpp"
+#include "client/sequencer/skill_calls.hpp"
+
+namespace fv {
+
+class CorbaSkills : public CycleSkills {
+ public:
+  explicit CorbaSkills(SkillDirectory& skills) : skills_(skills) {}
+
+  CyclePair acquire(const CallBudget& budget) override;
+  CyclePair adopt(cv::Mat left, cv::Mat right, const RectifiedGeometry& geometry) override;
+  ContainerRoi fromContainer(const CyclePair& pair, const std::string& container,
+                             const std::optional<ContainerLocator::Corners>& lastSeen,
+                             const CallBudget& budget) override;
+  ClickRoi fromPixel(const CyclePair& pair, cv::Point pixel, const CallBudget& budget) override;
+  void forgetPose(const std::string& container, const CallBudget& budget) override;
+  Segmentation segment(const CyclePair& pair, const cv::Rect& roi, const SegmentationOptions& options,
+                       const CallBudget& budget) override;
+  std::vector<ObjectFeatures> extract(const CyclePair& pair, const Segmentation& segmentation,
+                                      const CallBudget& budget) override;
+
+  /// Where a pair of these skills is (InvalidInput for another's).
+  static const PairSource& pixelsOf(const CyclePair& pair);
+  /// A pair AcquireStereo answered, for the calls of skill_calls.hpp.
+  static CyclePair toCyclePair(AcquiredPair acquired);
+  SkillDirectory& directory() { return skills_; }
+
+ private:
+  SkillDirectory& skills_;
+};
+
+}  // namespace fv
