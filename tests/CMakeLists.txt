@@ -76,6 +76,10 @@ fv_test(unit test_worldmodel_migration fv_worldmodel)
 fv_test(unit test_worldmodel_concurrency fv_worldmodel)
 fv_test(unit test_worldmodel_retention fv_worldmodel)
 fv_test(unit test_evaluate fv_cli)
+# The in-process skills against the cycle's steps, without an ORB.
+fv_test(unit test_local_skills fv_cycle fv_sources)
+# The Sequencer's logic on scripted skills (tests/support/scripted_skills.hpp): no process.
+fv_test(unit test_sequencer_logic fv_sequencer)
 
 ## Integration: real omniNames and `friend-vision serve` processes
 fv_test(integration test_distributed_skills fv_processes fv_sequencer)
