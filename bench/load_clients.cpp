@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "client/sequencer/scenario.hpp"
+#include "client/sequencer/corba_skills.hpp"
 #include "client/sequencer/skill_calls.hpp"
 #include "client/sequencer/skill_directory.hpp"
 #include "idl/corba/idl_conversions.hpp"
@@ -43,37 +44,38 @@ class Schedule {
 void backOff() { std::this_thread::sleep_for(std::chrono::milliseconds(2)); }
 
 /// One monitor cycle; stops at the first call that did not answer.
-void sequencerCycle(SkillDirectory& skills, const CallBudget& budget, const Scenario& scenario, Schedule& at,
+void sequencerCycle(CorbaSkills& skills, const CallBudget& budget, const Scenario& scenario, Schedule& at,
                     ClientReport& report) {
-  std::optional<AcquiredPair> pair;
-  if (!at.op("acquire").run([&] { pair = acquirePair(skills, budget); })) {
+  std::optional<CyclePair> pair;
+  if (!at.op("acquire").run([&] { pair = skills.acquire(budget); })) {
     backOff();
     return;
   }
   ContainerRoi roi;
-  if (!at.op("fromContainer").run([&] { roi = containerRoi(skills, pair->pixels, pair->geometry, kContainer, budget); }))
+  if (!at.op("fromContainer").run([&] { roi = skills.fromContainer(*pair, kContainer, std::nullopt, budget); }))
     return;
   Segmentation seg;
-  if (!at.op("segment").run([&] { seg = segmentRoi(skills, pair->pixels, roi.rect, SegmentationOptions{}, budget); }))
+  if (!at.op("segment").run([&] { seg = skills.segment(*pair, roi.rect, SegmentationOptions{}, budget); }))
     return;
   std::vector<ObjectFeatures> features;
-  if (!at.op("extract").run([&] { features = extractFeatures(skills, pair->pixels, pair->geometry, seg, budget); }))
+  if (!at.op("extract").run([&] { features = skills.extract(*pair, seg, budget); }))
     return;
   std::vector<std::string> classes;
   for (const ObjectFeatures& f : features) classes.push_back(classOf(f, scenario.classes));
-  if (at.op("storeLook").run([&] { storeLook(skills, *pair, roi, seg, features, classes, budget); }))
+  if (at.op("storeLook").run([&] { storeLook(skills.directory(), *pair, roi, seg, features, classes, budget); }))
     ++report.storedLooks;
 }
 
-void runSequencer(SkillDirectory& skills, const CallBudget& budget, Schedule& at, ClientReport& report) {
+void runSequencer(SkillDirectory& directory, const CallBudget& budget, Schedule& at, ClientReport& report) {
   const Scenario scenario = loadScenario(scenarioPath("serve-a-drink"));  // its object classes
+  CorbaSkills skills(directory);
   while (at.running()) sequencerCycle(skills, budget, scenario, at, report);
 }
 
 /// The whole left image of the held pair, as an HMI shows it.
-void showLeftImage(SkillDirectory& skills, const CallBudget& budget, const AcquiredPair& pair) {
-  const V::FrameRef& frame = pair.pixels.heldInfo()->frame;
-  const V::Rect whole = corba::toIdl(cv::Rect({0, 0}, pair.pixels.size()));
+void showLeftImage(SkillDirectory& skills, const CallBudget& budget, const CyclePair& pair) {
+  const V::FrameRef& frame = CorbaSkills::pixelsOf(pair).heldInfo()->frame;
+  const V::Rect whole = corba::toIdl(cv::Rect({0, 0}, pair.size));
   V::Image_var image = skills.call<V::AcquireStereo>(
       "AcquireStereo", budget.timeoutMs, budget.attempts,
       [&](V::AcquireStereo_ptr s) { return s->pixels(frame, V::LEFT, whole, V::BGR8); });
@@ -96,12 +98,12 @@ void askWorldModel(SkillDirectory& skills, const CallBudget& budget, Schedule& a
 }
 
 void runHmi(SkillDirectory& skills, const CallBudget& budget, Schedule& at) {
-  std::optional<AcquiredPair> held;
+  std::optional<CyclePair> held;
   int shown = 0;
   while (at.running()) {
     if (!held || shown == kImagesPerPair) {
       shown = 0;
-      if (!at.op("acquire").run([&] { held = acquirePair(skills, budget); })) {
+      if (!at.op("acquire").run([&] { held = CorbaSkills(skills).acquire(budget); })) {
         held.reset();
         backOff();
         continue;

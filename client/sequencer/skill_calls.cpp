@@ -145,14 +145,14 @@ std::vector<ObjectFeatures> extractFeatures(SkillDirectory& skills, const PairSo
 
 namespace {
 
-V::Look lookOf(const AcquiredPair& pair, const ContainerRoi& roi, const Segmentation& segmentation,
+V::Look lookOf(const CyclePair& pair, const ContainerRoi& roi, const Segmentation& segmentation,
                const std::vector<ObjectFeatures>& features, const std::vector<std::string>& classes) {
   V::Look look;
   look.stamp = corba::toIdl(pair.frame.stamp);
   look.source = "AcquireStereo";
   look.calibrationId = pair.frame.calibrationId.c_str();
-  look.width = static_cast<CORBA::ULong>(pair.pixels.size().width);
-  look.height = static_cast<CORBA::ULong>(pair.pixels.size().height);
+  look.width = static_cast<CORBA::ULong>(pair.size.width);
+  look.height = static_cast<CORBA::ULong>(pair.size.height);
   look.region = corba::toIdl(roi);
   look.segmented = corba::toIdl(segmentation);
   look.features.length(static_cast<CORBA::ULong>(features.size()));
@@ -164,7 +164,7 @@ V::Look lookOf(const AcquiredPair& pair, const ContainerRoi& roi, const Segmenta
 
 }  // namespace
 
-StoredLook storeLook(SkillDirectory& skills, const AcquiredPair& pair, const ContainerRoi& roi,
+StoredLook storeLook(SkillDirectory& skills, const CyclePair& pair, const ContainerRoi& roi,
                      const Segmentation& segmentation, const std::vector<ObjectFeatures>& features,
                      const std::vector<std::string>& classes, const CallBudget& budget) {
   return storeLook(skills, lookOf(pair, roi, segmentation, features, classes), budget);

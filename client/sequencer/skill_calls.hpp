@@ -94,7 +94,7 @@ ClickRoi clickRoi(SkillDirectory& skills, const PairSource& pair, int x, int y, 
 /// file): the pair's facts, the ROI, its segmentation, and per object its
 /// features and class ("" unclassified; either list may be shorter). The
 /// row ids the look got.
-StoredLook storeLook(SkillDirectory& skills, const AcquiredPair& pair, const ContainerRoi& roi,
+StoredLook storeLook(SkillDirectory& skills, const CyclePair& pair, const ContainerRoi& roi,
                      const Segmentation& segmentation, const std::vector<ObjectFeatures>& features,
                      const std::vector<std::string>& classes, const CallBudget& budget);
 
