@@ -80,6 +80,8 @@ fv_test(unit test_evaluate fv_cli)
 fv_test(unit test_local_skills fv_cycle fv_sources)
 # The Sequencer's logic on scripted skills (tests/support/scripted_skills.hpp): no process.
 fv_test(unit test_sequencer_logic fv_sequencer)
+# The HMI's click on scripted skills: no process.
+fv_test(unit test_hmi_click fv_hmi)
 
 ## Integration: real omniNames and `friend-vision serve` processes
 fv_test(integration test_distributed_skills fv_processes fv_sequencer)

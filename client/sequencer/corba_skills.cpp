@@ -4,8 +4,9 @@ namespace fv {
 
 namespace {
 
-struct HeldHere : PairPlace {
-  explicit HeldHere(PairSource pixels) : pixels(std::move(pixels)) {}
+/// Where the pixels of a pair of these skills are: held by an AcquireStereo, or here.
+struct CorbaPlace : PairPlace {
+  explicit CorbaPlace(PairSource pixels) : pixels(std::move(pixels)) {}
   PairSource pixels;
 };
 
@@ -13,23 +14,24 @@ CyclePair placed(PairSource pixels, const RectifiedGeometry& geometry) {
   CyclePair out;
   out.size = pixels.size();
   out.geometry = geometry;
-  out.place = std::make_shared<const HeldHere>(std::move(pixels));
+  out.place = std::make_shared<const CorbaPlace>(std::move(pixels));
+  return out;
+}
+
+/// A pair AcquireStereo answered: its facts, and its handle for the calls.
+CyclePair toCyclePair(AcquiredPair acquired) {
+  CyclePair out = placed(std::move(acquired.pixels), acquired.geometry);
+  out.frame = std::move(acquired.frame);
+  out.source = "AcquireStereo";
   return out;
 }
 
 }  // namespace
 
 const PairSource& CorbaSkills::pixelsOf(const CyclePair& pair) {
-  const auto* here = dynamic_cast<const HeldHere*>(pair.place.get());
+  const auto* here = dynamic_cast<const CorbaPlace*>(pair.place.get());
   if (!here) throw InvalidInput("the pair was not taken by the skills of a naming service");
   return here->pixels;
-}
-
-CyclePair CorbaSkills::toCyclePair(AcquiredPair acquired) {
-  CyclePair out = placed(std::move(acquired.pixels), acquired.geometry);
-  out.frame = std::move(acquired.frame);
-  out.source = "AcquireStereo";
-  return out;
 }
 
 CyclePair CorbaSkills::acquire(const CallBudget& budget) { return toCyclePair(acquirePair(skills_, budget)); }

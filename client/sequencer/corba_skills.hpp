@@ -27,8 +27,6 @@ class CorbaSkills : public CycleSkills {
 
   /// Where a pair of these skills is (InvalidInput for another's).
   static const PairSource& pixelsOf(const CyclePair& pair);
-  /// A pair AcquireStereo answered, for the calls of skill_calls.hpp.
-  static CyclePair toCyclePair(AcquiredPair acquired);
   SkillDirectory& directory() { return skills_; }
 
  private:
