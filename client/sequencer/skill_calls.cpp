@@ -40,11 +40,7 @@ PairSource PairSource::held(const V::FrameInfo& info) {
 }
 
 PairSource PairSource::local(cv::Mat left, cv::Mat right) {
-  requireColourImage(left, "left image");
-  requireColourImage(right, "right image");
-  if (left.size() != right.size())
-    throw InvalidInput("the right image is " + std::to_string(right.cols) + "x" + std::to_string(right.rows) +
-                       " but the left one " + std::to_string(left.cols) + "x" + std::to_string(left.rows));
+  requireColourPair(left, right);
   PairSource out;
   out.size_ = left.size();
   out.left_ = std::move(left);
@@ -149,14 +145,14 @@ std::vector<ObjectFeatures> extractFeatures(SkillDirectory& skills, const PairSo
 
 namespace {
 
-V::Look lookOf(const AcquiredPair& pair, const ContainerRoi& roi, const Segmentation& segmentation,
+V::Look lookOf(const CyclePair& pair, const ContainerRoi& roi, const Segmentation& segmentation,
                const std::vector<ObjectFeatures>& features, const std::vector<std::string>& classes) {
   V::Look look;
   look.stamp = corba::toIdl(pair.frame.stamp);
   look.source = "AcquireStereo";
   look.calibrationId = pair.frame.calibrationId.c_str();
-  look.width = static_cast<CORBA::ULong>(pair.pixels.size().width);
-  look.height = static_cast<CORBA::ULong>(pair.pixels.size().height);
+  look.width = static_cast<CORBA::ULong>(pair.size.width);
+  look.height = static_cast<CORBA::ULong>(pair.size.height);
   look.region = corba::toIdl(roi);
   look.segmented = corba::toIdl(segmentation);
   look.features.length(static_cast<CORBA::ULong>(features.size()));
@@ -168,7 +164,7 @@ V::Look lookOf(const AcquiredPair& pair, const ContainerRoi& roi, const Segmenta
 
 }  // namespace
 
-StoredLook storeLook(SkillDirectory& skills, const AcquiredPair& pair, const ContainerRoi& roi,
+StoredLook storeLook(SkillDirectory& skills, const CyclePair& pair, const ContainerRoi& roi,
                      const Segmentation& segmentation, const std::vector<ObjectFeatures>& features,
                      const std::vector<std::string>& classes, const CallBudget& budget) {
   return storeLook(skills, lookOf(pair, roi, segmentation, features, classes), budget);
@@ -184,16 +180,6 @@ StoredLook storeLook(SkillDirectory& skills, const V::Look& look, const CallBudg
   out.segmentation.segmentation = ids->segmentation;
   for (CORBA::ULong k = 0; k < ids->objects.length(); ++k) out.segmentation.objects.push_back(ids->objects[k]);
   return out;
-}
-
-FrameRecord frameRecordOf(const StereoFrame& frame, const cv::Size& size, const std::string& source) {
-  FrameRecord record;
-  record.stamp = toSeconds(frame.stamp);
-  record.source = source;
-  record.calibrationId = frame.calibrationId;
-  record.width = size.width;
-  record.height = size.height;
-  return record;
 }
 
 }  // namespace fv
