@@ -334,31 +334,30 @@ TEST_F(Faults, OmniNamesRestartedEmptyIsFilledAgainByTheServersAndTheScenarioRun
 
 TEST_F(Faults, ASequencerKilledAtRandomMomentsManyTimesLeavesOnlyWholeLooksAndRuns) {
   serve("faults-kill-sequencer");
-  // How long a run writes: from its first line (the run and its first
-  // phase are stored) to its exit. The kills fall anywhere in that span.
-  int cleanMs = 0;
+  // The moments come from the run's own progress, never from a clock: a
+  // clean run prints a line at each event (its phases, every operation's
+  // end), and each killed run is killed right after one of those lines,
+  // before the last, so that every kill lands while the Sequencer runs and
+  // the kills step through every stage of a run, its stores included.
+  int cleanLines = 0;
   {
     ChildProcess clean = sequencer("clean.log");
-    ASSERT_FALSE(clean.readLine(60s).empty());
-    const auto t0 = std::chrono::steady_clock::now();
+    while (!clean.readLine(60s).empty()) ++cleanLines;
     ASSERT_EQ(clean.waitForExit(120s), 0);
-    cleanMs = static_cast<int>(
-        std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - t0).count());
   }
+  ASSERT_GE(cleanLines, 3) << "a clean run prints its phases and operations";
   const RowId cleanRun = WorldModel(db).runs().at(0).id;
 
   constexpr int kKills = 25;
-  const unsigned seed = std::random_device{}();
-  std::mt19937 random(seed);
-  std::uniform_int_distribution<int> moment(0, cleanMs);
   int killed = 0;
   for (int k = 0; k < kKills; ++k) {
+    const int afterLine = 1 + k % (cleanLines - 1);
     ChildProcess run = sequencer("killed.log");
-    ASSERT_FALSE(run.readLine(60s).empty()) << "run " << k + 1 << " did not start";
-    std::this_thread::sleep_for(std::chrono::milliseconds(moment(random)));
+    for (int line = 1; line <= afterLine; ++line)
+      ASSERT_FALSE(run.readLine(60s).empty()) << "run " << k + 1 << " printed no line " << line;
     killed += run.running();
     run.stop(SIGKILL);
-    expectSoundFile(db, "after kill " + std::to_string(k + 1) + " (seed " + std::to_string(seed) + ")");
+    expectSoundFile(db, "after kill " + std::to_string(k + 1) + " (after line " + std::to_string(afterLine) + ")");
   }
   ChildProcess last = sequencer("last.log");
   ASSERT_EQ(last.waitForExit(120s), 0);
@@ -379,10 +378,10 @@ TEST_F(Faults, ASequencerKilledAtRandomMomentsManyTimesLeavesOnlyWholeLooksAndRu
   EXPECT_EQ(test::countOf(db, "SELECT count(*) FROM runs WHERE outcome = 'succeeded'"), succeeded);
   EXPECT_EQ(test::looksUnlikeThoseOf(db, cleanRun), 0) << "a look with objects missing";
   expectSoundFile(db, "at the end");
-  std::cout << "[ measured ] " << killed << " of " << kKills << " Sequencers killed while running (a clean run writes for "
-            << cleanMs << " ms; seed " << seed << "); " << runs.size() << " runs, " << succeeded << " succeeded, "
-            << s.looks << " looks" << std::endl;
-  EXPECT_GE(killed, kKills / 2) << "most kills must land while the Sequencer runs";
+  std::cout << "[ measured ] " << kKills << " Sequencers killed after lines 1 to " << cleanLines - 1 << " of "
+            << cleanLines << "; " << runs.size() << " runs, " << succeeded << " succeeded, " << s.looks << " looks"
+            << std::endl;
+  EXPECT_EQ(killed, kKills) << "a Sequencer that has a line still to print is running";
 }
 
 // --- 4. a World Model on a disk that is full or read-only ------------------
