@@ -351,7 +351,7 @@ TEST_F(Faults, ASequencerKilledAtRandomMomentsManyTimesLeavesOnlyWholeLooksAndRu
   constexpr int kKills = 25;
   int killed = 0;
   for (int k = 0; k < kKills; ++k) {
-    const int afterLine = 1 + k % (cleanLines - 1);
+    const int afterLine = 1 + k * (cleanLines - 1) / kKills;  // spread over lines 1 to the one before last
     ChildProcess run = sequencer("killed.log");
     for (int line = 1; line <= afterLine; ++line)
       ASSERT_FALSE(run.readLine(60s).empty()) << "run " << k + 1 << " printed no line " << line;
@@ -378,7 +378,7 @@ TEST_F(Faults, ASequencerKilledAtRandomMomentsManyTimesLeavesOnlyWholeLooksAndRu
   EXPECT_EQ(test::countOf(db, "SELECT count(*) FROM runs WHERE outcome = 'succeeded'"), succeeded);
   EXPECT_EQ(test::looksUnlikeThoseOf(db, cleanRun), 0) << "a look with objects missing";
   expectSoundFile(db, "at the end");
-  std::cout << "[ measured ] " << kKills << " Sequencers killed after lines 1 to " << cleanLines - 1 << " of "
+  std::cout << "[ measured ] " << kKills << " Sequencers killed, spread over lines 1 to " << cleanLines - 1 << " of "
             << cleanLines << "; " << runs.size() << " runs, " << succeeded << " succeeded, " << s.looks << " looks"
             << std::endl;
   EXPECT_EQ(killed, kKills) << "a Sequencer that has a line still to print is running";
