@@ -80,6 +80,7 @@ class ClosedLoopSegmentServant : public POA_FRIEND::Vision::ClosedLoopSegment {
   char* name() override { return CORBA::string_dup(core_.name().c_str()); }
   ::FRIEND::Vision::SkillState state() override { return core_.state(); }
   char* version() override { return CORBA::string_dup(skillVersion()); }
+  CORBA::UShort interfaceVersion() override { return ::FRIEND::Vision::INTERFACE_VERSION; }
   ::FRIEND::Vision::Segmentation* segment(const ::FRIEND::Vision::ImageInput& crop, const ::FRIEND::Vision::Rect& region,
                                           const ::FRIEND::Vision::SegmentRequest& request) override;
 
@@ -94,6 +95,7 @@ class ExtractFeaturesServant : public POA_FRIEND::Vision::ExtractFeatures {
   char* name() override { return CORBA::string_dup(core_.name().c_str()); }
   ::FRIEND::Vision::SkillState state() override { return core_.state(); }
   char* version() override { return CORBA::string_dup(skillVersion()); }
+  CORBA::UShort interfaceVersion() override { return ::FRIEND::Vision::INTERFACE_VERSION; }
   ::FRIEND::Vision::FeatureList* extract(const ::FRIEND::Vision::Segmentation& segmented,
                                          const ::FRIEND::Vision::ImageInput& leftCrop,
                                          const ::FRIEND::Vision::ImageInput& rightBand,
@@ -122,6 +124,7 @@ class AcquireStereoServant : public POA_FRIEND::Vision::AcquireStereo {
   char* name() override { return CORBA::string_dup(core_.name().c_str()); }
   ::FRIEND::Vision::SkillState state() override { return core_.state(); }
   char* version() override { return CORBA::string_dup(skillVersion()); }
+  CORBA::UShort interfaceVersion() override { return ::FRIEND::Vision::INTERFACE_VERSION; }
   ::FRIEND::Vision::FrameInfo* acquire() override;
   ::FRIEND::Vision::Image* pixels(const ::FRIEND::Vision::FrameRef& frame, ::FRIEND::Vision::ImageSide side,
                                   const ::FRIEND::Vision::Rect& region, ::FRIEND::Vision::PixelFormat format) override;
@@ -163,6 +166,7 @@ class DefineROIServant : public POA_FRIEND::Vision::DefineROI {
   char* name() override { return CORBA::string_dup(core_.name().c_str()); }
   ::FRIEND::Vision::SkillState state() override { return core_.state(); }
   char* version() override { return CORBA::string_dup(skillVersion()); }
+  CORBA::UShort interfaceVersion() override { return ::FRIEND::Vision::INTERFACE_VERSION; }
   ::FRIEND::Vision::ROI* fromContainer(const ::FRIEND::Vision::ImageInput& scene, const ::FRIEND::Vision::Geometry& camera,
                                        const char* container, const ::FRIEND::Vision::Points& lastSeen) override;
   void forgetPose(const char* container) override;

@@ -19,6 +19,7 @@ class WorldModelServant : public POA_FRIEND::Vision::WorldModel {
                              std::string writerRole = "");
   /// Remembers who calls, for the role check, then dispatches as generated.
   CORBA::Boolean _dispatch(omniCallHandle& handle) override;
+  CORBA::UShort interfaceVersion() override { return ::FRIEND::Vision::INTERFACE_VERSION; }
   ::FRIEND::Vision::StoredLook* storeLook(const ::FRIEND::Vision::Look& look) override;
   ::FRIEND::Vision::StoredObjects* latestInContainer(const char* container, const char* colour,
                                                      CORBA::Long limit) override;

@@ -89,6 +89,24 @@ fv_test(integration test_faults fv_processes fv_sequencer)
 # Who may call: serve over SSL with certificates of scripts/make-certs; needs openssl.
 fv_test(integration test_ssl fv_corba fv_processes)
 target_compile_definitions(test_ssl PRIVATE FV_MAKE_CERTS="${PROJECT_SOURCE_DIR}/scripts/make-certs")
+# A peer of interface version 1 (support/idl_v1: the IDL before ids carried a
+# version), its own program: both versions generate the same C++ names.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OMNIORB_ONLY REQUIRED IMPORTED_TARGET omniORB4)
+set(FV_IDL_V1_GEN ${CMAKE_CURRENT_BINARY_DIR}/idl_v1/gen/idl)
+add_custom_command(
+  OUTPUT ${FV_IDL_V1_GEN}/friend_vision.hh ${FV_IDL_V1_GEN}/friend_visionSK.cc
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${FV_IDL_V1_GEN}
+  COMMAND ${OMNIIDL} -bcxx -Wbh=.hh -Wbs=SK.cc -C${FV_IDL_V1_GEN} ${CMAKE_CURRENT_SOURCE_DIR}/support/idl_v1/friend_vision.idl
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/idl_v1/friend_vision.idl
+  COMMENT "omniidl the version-1 IDL")
+add_executable(fv_v1_peer support/idl_v1/v1_peer.cpp ${FV_IDL_V1_GEN}/friend_visionSK.cc)
+target_include_directories(fv_v1_peer PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/idl_v1/gen)
+target_link_libraries(fv_v1_peer PRIVATE PkgConfig::OMNIORB_ONLY)
+set_source_files_properties(${FV_IDL_V1_GEN}/friend_visionSK.cc PROPERTIES COMPILE_OPTIONS -w)
+fv_test(integration test_interface_version fv_processes fv_sequencer)
+target_compile_definitions(test_interface_version PRIVATE FV_V1_PEER="$<TARGET_FILE:fv_v1_peer>")
+add_dependencies(test_interface_version fv_v1_peer)
 # The web HMI's HTTP API against a real hmi server, serve and omniNames.
 fv_test_whole(integration test_hmi_http HmiHttp 120 fv_corba fv_processes fv_simulator PkgConfig::HTTPLIB)
 

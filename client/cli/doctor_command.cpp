@@ -17,6 +17,7 @@
 #include "camera/calibration.hpp"
 #include "client/sequencer/skill_calls.hpp"
 #include "client/sequencer/skill_directory.hpp"
+#include "idl/corba/interface_version.hpp"
 #include "idl/corba/orb_runtime.hpp"
 #include "idl/friend_vision.hh"
 #include "server/serve.hpp"
@@ -69,6 +70,7 @@ class RemoteChecks {
         add(name, false, "bound, but its server no longer has the object; restart " + unit);
         return false;
       }
+      corba::requireInterfaceVersion(object, corba::repositoryIdOf(skill).c_str(), name);
       add(name, true, "bound, its server answers");
       return true;
     } catch (const NotFound&) {

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <thread>
 
+#include "idl/corba/interface_version.hpp"
 #include "idl/corba/orb_runtime.hpp"
 #include "idl/friend_vision.hh"
 #include "worldmodel/storage_failure.hpp"
@@ -15,18 +16,27 @@ namespace V = ::FRIEND::Vision;
 SkillDirectory::SkillDirectory(CORBA::ORB_ptr orb, std::string root)
     : orb_(CORBA::ORB::_duplicate(orb)), root_(std::move(root)) {}
 
-CORBA::Object_ptr SkillDirectory::resolve(const std::string& skill) {
+CORBA::Object_ptr SkillDirectory::resolve(const std::string& skill, const char* repoId, int timeoutMs) {
   auto found = cache_.find(skill);
   if (found == cache_.end()) {
     const auto path = skill == "WorldModel" ? corba::worldModelPath(root_) : corba::skillPath(root_, skill);
+    CORBA::Object_var object;
     try {
-      found = cache_.emplace(skill, corba::resolvePath(orb_, path)).first;
+      object = corba::resolvePath(orb_, path);
     } catch (const NotFound& e) {
       // Not bound (yet, or any more): a server may be (re)starting.
       throw ConnectionFault(e.what());
     } catch (const RuntimeFailure& e) {
       throw ConnectionFault(e.what());
     }
+    // A server that stops answering must not hold the first contact longer
+    // than the call it is for.
+    omniORB::setClientCallTimeout(object, static_cast<CORBA::ULong>(timeoutMs));
+    translate([&] {
+      corba::requireInterfaceVersion(object, repoId, corba::joinPath(path));
+      return 0;
+    });
+    found = cache_.emplace(skill, object._retn()).first;
   }
   return CORBA::Object::_duplicate(found->second);
 }

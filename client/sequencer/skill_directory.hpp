@@ -73,7 +73,8 @@ class SkillDirectory {
   /// Runs `call` on the skill's object (narrowed to T) with `timeoutMs`.
   /// Connection faults: re-resolve and retry, `attempts` times and for
   /// healWithin, with a growing pause (up to 1 s), then RuntimeFailure.
-  /// FrameGone: FrameLost. TIMEOUT: OperationTimeout. The
+  /// A peer of another interface version: corba::InterfaceVersionMismatch
+  /// (an InvalidInput). FrameGone: FrameLost. TIMEOUT: OperationTimeout. The
   /// skill's own exceptions become InvalidInput (InvalidArgument), NotFound,
   /// SkillFailure (CameraFailure, SkillBusy, FrameGone, StoreFailed), with
   /// their reasons; other system exceptions SystemFailure.
@@ -84,7 +85,7 @@ class SkillDirectory {
     std::chrono::steady_clock::time_point firstFault;
     for (int attempt = 1;; ++attempt) {
       try {
-        typename T::_var_type object = T::_narrow(resolve(skill));
+        typename T::_var_type object = T::_narrow(resolve(skill, T::_PD_repoId, timeoutMs));
         if (CORBA::is_nil(object)) throw RuntimeFailure(skill + " is bound, but is not a " + skill);
         omniORB::setClientCallTimeout(object, static_cast<CORBA::ULong>(timeoutMs));
         return translate([&] { return call(object.in()); });
@@ -100,7 +101,11 @@ class SkillDirectory {
    public:
     using std::runtime_error::runtime_error;
   };
-  CORBA::Object_ptr resolve(const std::string& skill);
+  /// The cached reference of `skill`, else resolved by name and checked to
+  /// speak this client's interface version of `repoId` (first contact,
+  /// within `timeoutMs`: corba::InterfaceVersionMismatch for a peer of
+  /// another version).
+  CORBA::Object_ptr resolve(const std::string& skill, const char* repoId, int timeoutMs);
   struct Attempt {
     int number, of;
     std::chrono::steady_clock::time_point firstFault;

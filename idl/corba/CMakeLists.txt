@@ -3,6 +3,7 @@
 # conversions that check everything that comes from the wire.
 add_library(fv_corba
   idl_conversions.cpp
+  interface_version.cpp
   orb_runtime.cpp
   tls_transport.cpp
   wire_limits.cpp
