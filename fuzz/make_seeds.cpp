@@ -51,7 +51,7 @@ V::Look lookOf(const cv::Mat& image, const Segmentation& seg) {
   look.region.box = corba::toIdl(seg.roi);
   look.region.source = V::FROM_CONTAINER;
   look.region.container = "tray";
-  look.region.method = "confirm";
+  look.region.method = V::CONFIRM;
   look.segmented = corba::toIdl(seg);
   const std::vector<ObjectFeatures> features = planarFeatures(seg);
   look.features.length(static_cast<CORBA::ULong>(features.size()));

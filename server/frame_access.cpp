@@ -10,6 +10,7 @@
 
 #include "base/rect_text.hpp"
 #include "idl/corba/idl_conversions.hpp"
+#include "idl/corba/wire_error.hpp"
 
 namespace fv::corba {
 
@@ -21,7 +22,7 @@ namespace {
 void requireInside(const cv::Rect& r, const cv::Size& size, const char* image) {
   const long long right = 1ll * r.x + r.width, bottom = 1ll * r.y + r.height;
   if (r.width <= 0 || r.height <= 0 || r.x < 0 || r.y < 0 || right > size.width || bottom > size.height)
-    throw InvalidInput("region " + toString(r) + " is not inside the " + std::to_string(size.width) + "x" +
+    throw WireRefusal(V::OUTSIDE_IMAGE, "region", "", "region " + toString(r) + " is not inside the " + std::to_string(size.width) + "x" +
                        std::to_string(size.height) + " " + image + " image");
 }
 
@@ -31,9 +32,9 @@ const char* sideName(V::ImageSide side) { return side == V::LEFT ? "left" : "rig
 /// that `frame` keeps alive.
 HeldPixels cutRegion(std::shared_ptr<const StereoFrame> frame, V::ImageSide side, const cv::Rect& region,
                     V::PixelFormat format) {
-  if (side != V::LEFT && side != V::RIGHT) throw InvalidInput("unknown image side " + std::to_string(int(side)));
+  if (side != V::LEFT && side != V::RIGHT) throw WireRefusal(V::BAD_VALUE, "side", "", "unknown image side " + std::to_string(int(side)));
   if (format != V::BGR8 && format != V::GRAY8)
-    throw InvalidInput("unknown pixel format " + std::to_string(int(format)));
+    throw WireRefusal(V::BAD_VALUE, "format", "", "unknown pixel format " + std::to_string(int(format)));
   const cv::Mat& image = side == V::LEFT ? frame->left : frame->right;
   requireInside(region, image.size(), sideName(side));
   if (format == V::BGR8) return {image(region), std::move(frame)};
@@ -55,8 +56,8 @@ V::RawStereoFrame toIdl(const RawStereo& raw, int firstRow, int rows) {
   out.height = rows;
   out.firstRow = firstRow;
   out.frameHeight = raw.bytes.rows;
-  out.tile = raw.tile.c_str();
-  out.method = raw.method.c_str();
+  out.tile = toIdl(parseBayerTile(raw.tile));
+  out.method = toIdl(parseBayerMethod(raw.method));
   out.firstIsLeft = raw.firstIsLeft;
   const std::size_t rowBytes = raw.bytes.cols * raw.bytes.elemSize();
   out.data.length(static_cast<CORBA::ULong>(rowBytes * rows));
@@ -65,17 +66,13 @@ V::RawStereoFrame toIdl(const RawStereo& raw, int firstRow, int rows) {
   return out;
 }
 
-namespace {
-std::string sizeText(unsigned long w, unsigned long h) { return std::to_string(w) + "x" + std::to_string(h); }
-}  // namespace
-
 Raw16Bands rawBandsFor(const V::RawStereoFrame& first) {
   const unsigned long w = first.width, h = first.frameHeight;
   if (w == 0 || h == 0 || exceedsImageLimits(w, h))
-    throw InvalidInput("a raw frame of " + sizeText(w, h) + ": expected 1.." + std::to_string(wireLimits().maxImageSide) +
+    throw WireRefusal(V::TOO_LARGE, "raw frame", std::to_string(wireLimits().maxImagePixels) + " pixels", "a raw frame of " + sizeText(w, h) + ": expected 1.." + std::to_string(wireLimits().maxImageSide) +
                        " a side and at most " + std::to_string(wireLimits().maxImagePixels) + " pixels");
   // Nothing is allocated for the size claimed: Raw16Bands grows with the rows that come.
-  const Raw16Decoding decoding{parseBayerTile(first.tile.in()), parseBayerMethod(first.method.in()),
+  const Raw16Decoding decoding{toTile(first.tile), toMethod(first.method),
                                static_cast<bool>(first.firstIsLeft)};
   return Raw16Bands(static_cast<int>(w), static_cast<int>(h), decoding);
 }
@@ -84,18 +81,17 @@ void addRawBand(Raw16Bands& bands, const V::RawStereoFrame& band) {
   const unsigned long w = band.width, h = band.height, frameH = band.frameHeight;
   const std::string what = "a raw band of " + sizeText(w, h) + " from row " + std::to_string(band.firstRow);
   if (w != static_cast<unsigned long>(bands.width()) || frameH != static_cast<unsigned long>(bands.height()))
-    throw InvalidInput(what + " of a " + sizeText(w, frameH) + " frame: expected one of the " +
+    throw WireRefusal(V::INCONSISTENT, "raw band", "", what + " of a " + sizeText(w, frameH) + " frame: expected one of the " +
                        sizeText(bands.width(), bands.height()) + " frame begun");
   if (band.firstRow != static_cast<unsigned long>(bands.rowsArrived()) || h == 0 || h > frameH - band.firstRow)
-    throw InvalidInput(what + ": expected rows from " + std::to_string(bands.rowsArrived()) + " within the frame's " +
+    throw WireRefusal(V::INCONSISTENT, "raw band", "", what + ": expected rows from " + std::to_string(bands.rowsArrived()) + " within the frame's " +
                        std::to_string(frameH));
   if (band.data.length() != 2ull * w * h)
-    throw InvalidInput(what + " has " + std::to_string(band.data.length()) + " bytes, expected " +
+    throw WireRefusal(V::SIZE_MISMATCH, "raw band", "", what + " has " + std::to_string(band.data.length()) + " bytes, expected " +
                        std::to_string(2ull * w * h));
-  if (parseBayerTile(band.tile.in()) != bands.decoding().tile ||
-      parseBayerMethod(band.method.in()) != bands.decoding().method ||
+  if (toTile(band.tile) != bands.decoding().tile || toMethod(band.method) != bands.decoding().method ||
       static_cast<bool>(band.firstIsLeft) != bands.decoding().firstIsLeft)
-    throw InvalidInput(what + ": its tile, method or sensor order differs from the frame's first band");
+    throw WireRefusal(V::INCONSISTENT, "raw band", "", what + ": its tile, method or sensor order differs from the frame's first band");
   bands.add(cv::Mat(static_cast<int>(h), static_cast<int>(w), CV_8UC2, const_cast<CORBA::Octet*>(band.data.get_buffer())));
 }
 
@@ -252,7 +248,7 @@ void RemoteFrames::stop() {
 
 HeldPixels FrameAccess::resolve(const V::ImageInput& input, const char* what) const {
   if (input._d() == V::INLINE_IMAGE) return {toMat(input.pixels(), what), nullptr};
-  if (input._d() != V::HELD_REGION) throw InvalidInput(std::string(what) + ": unknown image kind " + std::to_string(int(input._d())));
+  if (input._d() != V::HELD_REGION) throw WireRefusal(V::BAD_VALUE, what, "", std::string(what) + ": unknown image kind " + std::to_string(int(input._d())));
   const V::HeldRegion& held = input.held();
   const cv::Rect region = toRect(held.region);
   if (local_ && local_->id() == held.frame.store.in())
@@ -274,17 +270,19 @@ HeldPixels FrameAccess::fetchRegion(const V::HeldRegion& held, const char* what)
     std::shared_ptr<V::Image> pixels(held.frame.source->pixels(held.frame, held.side, held.region, held.format));
     const cv::Mat image = toMat(*pixels, what);
     if (image.size() != region.size() || (held.format == V::GRAY8) != (image.channels() == 1))
-      throw InvalidInput(std::string(what) + ": the holder of " + frame + " answered a " +
+      throw WireRefusal(V::SIZE_MISMATCH, what, "", std::string(what) + ": the holder of " + frame + " answered a " +
                          std::to_string(image.cols) + "x" + std::to_string(image.rows) + " image for " +
                          toString(region));
     return {image, std::move(pixels)};
   } catch (const V::FrameGone& e) {
-    throw FrameGone(std::string(what) + ": " + e.reason.in());
+    throw FrameGone(std::string(what) + ": " + e.info.reason.in());
   } catch (const V::InvalidArgument& e) {
-    throw InvalidInput(std::string(what) + ": " + e.reason.in());
+    throw WireRefusal(e.info.code, what, e.info.limit.in(), std::string(what) + ": " + e.info.reason.in());
   } catch (const CORBA::SystemException& e) {
-    throw FrameGone(std::string(what) + ": the AcquireStereo holding " + frame + " cannot be reached (" +
-                    e._name() + ")");
+    throw V::FrameGone(errorInfo(V::HOLDER_UNREACHABLE,
+                                 std::string(what) + ": the AcquireStereo holding " + frame + " cannot be reached (" +
+                                     e._name() + ")",
+                                 what));
   }
 }
 

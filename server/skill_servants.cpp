@@ -9,6 +9,7 @@
 #include "base/version.hpp"
 #include "camera/errors.hpp"
 #include "idl/corba/idl_conversions.hpp"
+#include "idl/corba/wire_error.hpp"
 #include "skills/cycle/vision_cycle.hpp"
 #include "skills/roi/roi.hpp"
 
@@ -29,7 +30,7 @@ void requireWholeLeftImage(const V::ImageInput& scene) {
   if (scene._d() != V::HELD_REGION) return;
   const V::HeldRegion& held = scene.held();
   if (held.side != V::LEFT || held.region.x != 0 || held.region.y != 0)
-    throw InvalidInput("a held scene must be the whole left image (a region at 0,0 of the left side)");
+    throw WireRefusal(V::BAD_VALUE, "scene", "", "a held scene must be the whole left image (a region at 0,0 of the left side)");
 }
 
 /// The pixels of `crop`, the ROI `roi` of the left image (ClosedLoopSegment
@@ -37,10 +38,10 @@ void requireWholeLeftImage(const V::ImageInput& scene) {
 /// that region of the left side, an inline one must have its size.
 HeldPixels leftCropOf(const FrameAccess& frames, const V::ImageInput& crop, const cv::Rect& roi) {
   if (crop._d() == V::HELD_REGION && (crop.held().side != V::LEFT || toRect(crop.held().region) != roi))
-    throw InvalidInput("a held ROI crop must be the ROI " + toString(roi) + " of the left image");
+    throw WireRefusal(V::INCONSISTENT, "ROI crop", "", "a held ROI crop must be the ROI " + toString(roi) + " of the left image");
   HeldPixels pixels = frames.resolve(crop, "ROI crop");
   if (pixels.image.cols != roi.width || pixels.image.rows != roi.height)
-    throw InvalidInput("ROI crop is " + std::to_string(pixels.image.cols) + "x" + std::to_string(pixels.image.rows) +
+    throw WireRefusal(V::SIZE_MISMATCH, "ROI crop", "", "ROI crop is " + std::to_string(pixels.image.cols) + "x" + std::to_string(pixels.image.rows) +
                        " but the ROI says " + std::to_string(roi.width) + "x" + std::to_string(roi.height));
   return pixels;
 }
@@ -73,9 +74,6 @@ bool SkillCore::currentIsRuntimeFailure() {
 }
 
 void SkillCore::rethrowAsIdl(unsigned raises) {
-  // The IDL exceptions copy a const char* (reason = _reason): a string_dup
-  // here would leak every reason (LeakSanitizer, scripts/test --sanitize).
-  auto reason = [](const std::exception& e) { return e.what(); };
   try {
     throw;
   } catch (const CORBA::UserException&) {
@@ -83,21 +81,23 @@ void SkillCore::rethrowAsIdl(unsigned raises) {
   } catch (const CORBA::SystemException&) {
     throw;
   } catch (const fv::FrameGone& e) {
-    if (raises & kFrameGone) throw V::FrameGone(reason(e));
-    if (raises & kInvalidArgument) throw V::InvalidArgument(reason(e));
+    const V::ErrorInfo info = errorInfo(V::FRAME_NOT_HELD, e.what(), "frame");
+    if (raises & kFrameGone) throw V::FrameGone(info);
+    if (raises & kInvalidArgument) throw V::InvalidArgument(info);
     std::cerr << name_ << ": " << e.what() << "\n";
     throw CORBA::BAD_PARAM(0, CORBA::COMPLETED_NO);
   } catch (const fv::InvalidInput& e) {
-    if (raises & kInvalidArgument) throw V::InvalidArgument(reason(e));
+    if (raises & kInvalidArgument) throw V::InvalidArgument(invalidInputInfo(e));
     std::cerr << name_ << ": invalid input where none was expected: " << e.what() << "\n";
     throw CORBA::BAD_PARAM(0, CORBA::COMPLETED_NO);
   } catch (const fv::NotFound& e) {
-    if (raises & kNotFound) throw V::NotFound(reason(e));
-    if (raises & kCameraFailure) throw V::CameraFailure(reason(e));
+    const V::ErrorInfo info = errorInfo(V::NOT_IN_SCENE, e.what());
+    if (raises & kNotFound) throw V::NotFound(info);
+    if (raises & kCameraFailure) throw V::CameraFailure(info);
     std::cerr << name_ << ": " << e.what() << "\n";
     throw CORBA::INTERNAL(0, CORBA::COMPLETED_YES);
   } catch (const fv::CameraFailure& e) {
-    if (raises & kCameraFailure) throw V::CameraFailure(reason(e));
+    if (raises & kCameraFailure) throw V::CameraFailure(errorInfo(V::CAMERA_FAILED, e.what(), "camera"));
     std::cerr << name_ << ": " << e.what() << "\n";
     throw CORBA::INTERNAL(0, CORBA::COMPLETED_YES);
   } catch (const std::bad_alloc&) {
@@ -135,7 +135,7 @@ V::FeatureList* ExtractFeaturesServant::extract(const V::Segmentation& segmented
     const Segmentation seg = toSegmentation(segmented);
     const HeldPixels left = leftCropOf(frames_, leftCrop, seg.roi);
     if (rightBand._d() == V::HELD_REGION && (rightBand.held().side != V::RIGHT || toRect(rightBand.held().region) != toRect(band)))
-      throw InvalidInput("a held right band must be the band " + toString(toRect(band)) + " of the right image");
+      throw WireRefusal(V::INCONSISTENT, "right image band", "", "a held right band must be the band " + toString(toRect(band)) + " of the right image");
     const HeldPixels right = frames_.resolve(rightBand, "right image band");
     const std::vector<ObjectFeatures> features = featuresStep(seg, left.image, right.image, toRect(band), toGeometry(stereo));
     auto* out = new V::FeatureList;
@@ -161,7 +161,8 @@ AcquireStereoServant::~AcquireStereoServant() {
 V::FrameInfo* AcquireStereoServant::acquire() {
   return core_.run(SkillCore::kCameraFailure | SkillCore::kBusy, [&] {
     std::unique_lock<std::mutex> lock(grabbing_, std::try_to_lock);
-    if (!lock.owns_lock()) throw V::SkillBusy("AcquireStereo is grabbing a pair for another caller");
+    if (!lock.owns_lock())
+      throw V::SkillBusy(errorInfo(V::SKILL_BUSY, "AcquireStereo is grabbing a pair for another caller"));
     const GrabAhead::Acquired pair = grabber_->acquire();
     return new V::FrameInfo(toFrameInfo(*pair.frame, geometry_, frames_->id(), pair.handle, self_.in()));
   });
@@ -189,7 +190,7 @@ V::RawStereoFrame* AcquireStereoServant::rawRows(const V::FrameRef& frame, CORBA
     const std::shared_ptr<const RawStereo> raw = heldRaw(frame);
     const CORBA::ULong rows = static_cast<CORBA::ULong>(raw->bytes.rows);
     if (rowCount == 0 || firstRow >= rows)
-      throw InvalidInput("raw rows from " + std::to_string(firstRow) + ", " + std::to_string(rowCount) +
+      throw WireRefusal(V::OUTSIDE_IMAGE, "firstRow, rowCount", "rows 0.." + std::to_string(rows - 1), "raw rows from " + std::to_string(firstRow) + ", " + std::to_string(rowCount) +
                          " of them: expected at least one row of the frame's 0.." + std::to_string(rows - 1));
     return new V::RawStereoFrame(
         toIdl(*raw, static_cast<int>(firstRow), static_cast<int>(std::min(rowCount, rows - firstRow))));
@@ -199,8 +200,8 @@ V::RawStereoFrame* AcquireStereoServant::rawRows(const V::FrameRef& frame, CORBA
 std::shared_ptr<const RawStereo> AcquireStereoServant::heldRaw(const V::FrameRef& frame) const {
   const std::shared_ptr<const StereoFrame> pair = held(frame);
   if (!pair->raw)
-    throw NotFound("frame " + std::to_string(frame.id) + " has no raw frame: " + source_->description() +
-                   " gives decoded pairs only");
+    throw V::NotFound(errorInfo(V::NO_RAW_FRAME, "frame " + std::to_string(frame.id) + " has no raw frame: " +
+                                                     source_->description() + " gives decoded pairs only"));
   return pair->raw;  // kept while it is copied, should the pair leave the ring meanwhile
 }
 
@@ -208,8 +209,10 @@ CORBA::Boolean AcquireStereoServant::awaitNewer(CORBA::ULongLong after, CORBA::U
   // Not through core_.run: a follower waits here most of the time, and the
   // skill is not BUSY for it.
   if (waitMs > kMaxAwaitMs)
-    throw V::InvalidArgument(("awaitNewer waits at most " + std::to_string(kMaxAwaitMs) + " ms, asked " +
-                              std::to_string(waitMs) + " ms").c_str());
+    throw V::InvalidArgument(errorInfo(V::TOO_LARGE,
+                                       "awaitNewer waits at most " + std::to_string(kMaxAwaitMs) + " ms, asked " +
+                                           std::to_string(waitMs) + " ms",
+                                       "waitMs", std::to_string(kMaxAwaitMs) + " ms"));
   const std::optional<std::uint64_t> newer = frames_->newestAfter(after, std::chrono::milliseconds(waitMs));
   frame = new V::FrameRef(refTo(newer.value_or(0)));
   return newer.has_value();
@@ -225,7 +228,7 @@ V::FrameRef AcquireStereoServant::refTo(std::uint64_t handle) const {
 
 std::shared_ptr<const StereoFrame> AcquireStereoServant::held(const V::FrameRef& frame) const {
   if (frames_->id() != frame.store.in())
-    throw FrameGone("frame " + std::to_string(frame.id) + " belongs to the ring '" + frame.store.in() +
+    throw FrameGone("frame " + std::to_string(frame.id) + " belongs to the ring '" + capped(frame.store.in(), kMaxFieldBytes) +
                     "', this AcquireStereo holds '" + frames_->id() + "' (restarted since?)");
   return frames_->get(frame.id);
 }
@@ -268,7 +271,7 @@ V::ROI* DefineROIServant::fromPixel(const V::ImageInput& scene, CORBA::Long x, C
     out->inliers = 0;
     out->confidence = 1.0;
     out->iterations = found.iterations;
-    out->method = "click";
+    out->method = V::CLICK;
     return out;
   });
 }

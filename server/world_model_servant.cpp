@@ -5,6 +5,7 @@
 #include "base/errors.hpp"
 #include "base/rect_text.hpp"
 #include "idl/corba/idl_conversions.hpp"
+#include "idl/corba/wire_error.hpp"
 #include "server/caller_identity.hpp"
 #include "worldmodel/from_skills.hpp"
 #include "worldmodel/storage_failure.hpp"
@@ -23,7 +24,7 @@ auto guarded(Work&& work) -> decltype(work()) {
   try {
     return work();
   } catch (const InvalidInput& e) {
-    throw V::InvalidArgument(e.what());
+    throw V::InvalidArgument(invalidInputInfo(e));
   } catch (const std::bad_alloc&) {
     std::cerr << "WorldModel: out of memory\n";
     throw CORBA::NO_MEMORY(0, CORBA::COMPLETED_NO);
@@ -56,7 +57,7 @@ RoiRecord toRoiRecord(const V::ROI& roi) {
 
 FrameRecord toFrameRecord(const V::Look& look) {
   if (look.width > wireLimits().maxImageSide || look.height > wireLimits().maxImageSide)
-    throw InvalidInput("the look's frame is " + std::to_string(look.width) + "x" + std::to_string(look.height) +
+    throw WireRefusal(V::TOO_LARGE, "the look's frame", std::to_string(wireLimits().maxImageSide) + " a side", "the look's frame is " + std::to_string(look.width) + "x" + std::to_string(look.height) +
                        ", larger than the limit of " + std::to_string(wireLimits().maxImageSide) + " a side");
   FrameRecord frame;
   frame.stamp = toSeconds(toTimePoint(look.stamp));
@@ -72,7 +73,7 @@ FrameRecord toFrameRecord(const V::Look& look) {
 ObjectFindings findingsOf(const V::Look& look, const Segmentation& seg, const std::string& container) {
   const std::size_t objects = seg.objects.size();
   if (look.features.length() > objects || look.classes.length() > objects)
-    throw InvalidInput("the look has " + std::to_string(objects) + " objects but " +
+    throw WireRefusal(V::INCONSISTENT, "the look's features and classes", "", "the look has " + std::to_string(objects) + " objects but " +
                        std::to_string(look.features.length()) + " features and " +
                        std::to_string(look.classes.length()) + " classes");
   ObjectFindings findings;
@@ -89,7 +90,7 @@ LookRecord toLookRecord(const V::Look& look) {
   record.roi = toRoiRecord(look.region);
   const Segmentation seg = toSegmentation(look.segmented);
   if (seg.roi != toCvRect(record.roi.rect))
-    throw InvalidInput("the segmentation's ROI " + toString(seg.roi) + " is not the look's ROI " +
+    throw WireRefusal(V::INCONSISTENT, "the look's segmentation", "", "the segmentation's ROI " + toString(seg.roi) + " is not the look's ROI " +
                        toString(toCvRect(record.roi.rect)));
   record.segmentation = toRecord(seg, 0, std::nullopt);
   record.objects = objectRecords(seg, findingsOf(look, seg, record.roi.container));
@@ -108,7 +109,7 @@ V::StoredLook* toIdl(const StoredLook& stored) {
 }
 
 void requireLimit(CORBA::Long limit) {
-  if (limit < 1 || limit > 1000) throw InvalidInput("limit must be in [1,1000], got " + std::to_string(limit));
+  if (limit < 1 || limit > 1000) throw WireRefusal(V::BAD_VALUE, "limit", "1..1000", "limit must be in [1,1000], got " + std::to_string(limit));
 }
 
 }  // namespace
@@ -129,7 +130,7 @@ V::StoredLook* WorldModelServant::storeLook(const V::Look& look) {
   if (!writerRole_.empty())
     if (const std::string why = refusalOf("storeLook", writerRole_); !why.empty()) {
       std::cerr << "WorldModel: refused: " << why << "\n";
-      throw V::NotAllowed(why.c_str());
+      throw V::NotAllowed(errorInfo(V::ROLE_MISSING, why, "the caller's certificate", "OU=" + writerRole_));
     }
   return guarded([&] {
     const LookRecord record = toLookRecord(look);
@@ -138,7 +139,7 @@ V::StoredLook* WorldModelServant::storeLook(const V::Look& look) {
       return toIdl(world_.storeLook(record));
     } catch (const StorageFailure& e) {  // the file's fault, not the look's: the peer may retry later
       std::cerr << "WorldModel: " << e.what() << "\n";
-      throw V::StoreFailed(e.what());
+      throw V::StoreFailed(errorInfo(V::STORE_FAILED, e.what()));
     }
   });
 }

@@ -86,6 +86,8 @@ fv_test(integration test_one_system fv_processes fv_server)
 fv_test(integration test_hostile_input fv_corba fv_processes)
 fv_test(integration test_wire_limits fv_corba fv_processes)
 fv_test(integration test_faults fv_processes fv_sequencer)
+# The ErrorInfo of every exception: codes, fields, limits, retries, caps.
+fv_test(integration test_error_codes fv_processes fv_sequencer)
 # Who may call: serve over SSL with certificates of scripts/make-certs; needs openssl.
 fv_test(integration test_ssl fv_corba fv_processes)
 target_compile_definitions(test_ssl PRIVATE FV_MAKE_CERTS="${PROJECT_SOURCE_DIR}/scripts/make-certs")

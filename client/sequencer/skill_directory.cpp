@@ -65,17 +65,46 @@ void SkillDirectory::giveUpOrPause(const std::string& skill, Attempt attempt, co
   std::this_thread::sleep_for(std::chrono::milliseconds(std::min(100 << std::min(attempt.number, 4), 1000)));
 }
 
+namespace {
+
+/// The ErrorInfo every exception of the IDL carries; null for another.
+const V::ErrorInfo* errorInfoOf(const CORBA::UserException& e) {
+  if (const auto* x = V::InvalidArgument::_downcast(&e)) return &x->info;
+  if (const auto* x = V::FrameGone::_downcast(&e)) return &x->info;
+  if (const auto* x = V::StoreFailed::_downcast(&e)) return &x->info;
+  if (const auto* x = V::NotFound::_downcast(&e)) return &x->info;
+  if (const auto* x = V::CameraFailure::_downcast(&e)) return &x->info;
+  if (const auto* x = V::NotAllowed::_downcast(&e)) return &x->info;
+  if (const auto* x = V::SkillBusy::_downcast(&e)) return &x->info;
+  return nullptr;
+}
+
+}  // namespace
+
 void SkillDirectory::rethrowUserException(const CORBA::UserException& e) {
-  if (const auto* x = V::InvalidArgument::_downcast(&e)) throw InvalidInput(x->reason.in());
-  if (const auto* x = V::FrameGone::_downcast(&e)) throw FrameLost(std::string("frame gone: ") + x->reason.in());
-  if (const auto* x = V::StoreFailed::_downcast(&e)) throw StorageFailure(std::string("the World Model: ") + x->reason.in());
-  if (const auto* x = V::NotFound::_downcast(&e)) throw NotFound(x->reason.in());
-  if (const auto* x = V::CameraFailure::_downcast(&e))
-    throw SkillFailure("CameraFailure", std::string("camera: ") + x->reason.in());
-  // A certificate without the role: the configuration's fault, not a fault to retry.
-  if (const auto* x = V::NotAllowed::_downcast(&e)) throw InvalidInput(std::string("not allowed: ") + x->reason.in());
-  if (const auto* x = V::SkillBusy::_downcast(&e)) throw SkillFailure("SkillBusy", std::string("busy: ") + x->reason.in());
-  throw RuntimeFailure(std::string("the skill raised ") + e._name());
+  const V::ErrorInfo* info = errorInfoOf(e);
+  if (!info) throw RuntimeFailure(std::string("the skill raised ") + e._name());
+  const std::string reason = info->reason.in();
+  switch (info->code) {
+    case V::FRAME_NOT_HELD:
+    case V::HOLDER_UNREACHABLE:
+      throw FrameLost("frame gone: " + reason);
+    case V::STORE_FAILED:
+      throw StorageFailure("the World Model: " + reason);
+    case V::NOT_IN_SCENE:
+    case V::NO_RAW_FRAME:
+      throw NotFound(reason);
+    case V::CAMERA_FAILED:
+      throw SkillFailure("CameraFailure", "camera: " + reason);
+    case V::SKILL_BUSY:
+      throw SkillFailure("SkillBusy", "busy: " + reason);
+    case V::ROLE_MISSING:
+      // A certificate without the role: the configuration's fault, not a fault to retry.
+      throw InvalidInput("not allowed: " + reason);
+    default:
+      // The caller's input (every other code): what it sent is wrong.
+      throw InvalidInput(reason);
+  }
 }
 
 }  // namespace fv

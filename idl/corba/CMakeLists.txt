@@ -2,11 +2,18 @@
 # service, the SSL transport, the wire limits, and the IDL <-> core-type
 # conversions that check everything that comes from the wire.
 add_library(fv_corba
-  idl_conversions.cpp
+  feature_conversions.cpp
+  frame_conversions.cpp
+  image_conversions.cpp
   interface_version.cpp
   orb_runtime.cpp
   tls_transport.cpp
+  roi_conversions.cpp
+  segmentation_conversions.cpp
+  wire_checks.cpp
+  wire_error.cpp
   wire_limits.cpp
+  world_model_conversions.cpp
 )
 target_include_directories(fv_corba PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fv_corba PUBLIC fv_idl fv_skills fv_camera fv_worldmodel)

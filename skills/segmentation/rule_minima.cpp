@@ -174,14 +174,17 @@ std::vector<Candidate> acceptMinima(const cv::Mat& codes, const std::vector<std:
   const auto judge = [&](int m) {
     const CharacteristicSample& s = result.characteristic[m];
     if (options.seed && std::abs(circularHueDistance(options.seed->lo, m)) > options.seedRadius)
-      result.rejected.push_back({m, s.interval, "outside the search around the seed " + toString(*options.seed)});
+      result.rejected.push_back({m, s.interval, "outside the search around the seed " + toString(*options.seed),
+                                 Rejection::OutsideSeedSearch});
     else if (s.surrounded < options.blobs.minArea)
       result.rejected.push_back({m, s.interval, "noise: " + std::to_string(s.surrounded) +
                                                     " surrounded pixels, need " +
-                                                    std::to_string(options.blobs.minArea)});
+                                                    std::to_string(options.blobs.minArea),
+                                 Rejection::Noise});
     else if (s.uncertainty > options.maxUncertainty && !unbrokenElsewhere(codes, s, coreNeeded, options))
       result.rejected.push_back({m, s.interval, "poor quality: I=" + std::to_string(s.uncertainty).substr(0, 5) +
-                                                    " above " + std::to_string(options.maxUncertainty).substr(0, 4)});
+                                                    " above " + std::to_string(options.maxUncertainty).substr(0, 4),
+                                 Rejection::PoorQuality});
     else
       order.push_back(m);
   };
@@ -216,7 +219,8 @@ std::vector<Candidate> acceptMinima(const cv::Mat& codes, const std::vector<std:
       continue;
     }
     result.rejected.push_back({m, s.interval, "duplicate of " + toString(same->sample.interval) + " (overlap " +
-                                                  percent(overlapOf(histogram, same->sample.interval, s.interval)) + ")"});
+                                                  percent(overlapOf(histogram, same->sample.interval, s.interval)) + ")",
+                               Rejection::Duplicate});
   }
   std::sort(accepted.begin(), accepted.end(),
             [](const Candidate& a, const Candidate& b) { return a.sample.increment < b.sample.increment; });

@@ -83,7 +83,7 @@ BlobFilter robustObjects(const cv::Mat& codes, const std::vector<std::int64_t>& 
   for (std::size_t k = 0; k < candidates.size(); ++k) {
     const CharacteristicSample& s = candidates[k].sample;
     if (!verdict[k].empty()) {
-      result.rejected.push_back({s.increment, s.interval, verdict[k]});
+      result.rejected.push_back({s.increment, s.interval, verdict[k], Rejection::Background});
       continue;
     }
     SegmentedObject object;
@@ -101,11 +101,12 @@ BlobFilter robustObjects(const cv::Mat& codes, const std::vector<std::int64_t>& 
       result.objects.push_back(std::move(object));
     else if (regions[k].count() <= 1)
       result.rejected.push_back({s.increment, s.interval,
-                                 "merged: its pixels are parts of other objects' regions"});
+                                 "merged: its pixels are parts of other objects' regions", Rejection::Merged});
     else
       result.rejected.push_back({s.increment, s.interval,
                                  "noise: no region above the noise size of " +
-                                     std::to_string(filter.keepFrom(0)) + " px"});
+                                     std::to_string(filter.keepFrom(0)) + " px",
+                                 Rejection::Noise});
   }
   return filter;
 }

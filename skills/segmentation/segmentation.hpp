@@ -90,11 +90,15 @@ struct SegmentedObject {
   int area() const;            ///< pixels of all blobs
 };
 
+/// Why robust mode did not keep a minimum.
+enum class Rejection { OutsideSeedSearch, Noise, PoorQuality, Duplicate, Background, Merged };
+
 /// A minimum that robust mode looked at and did not keep, with the reason.
 struct RejectedMinimum {
   int increment = 0;
   HueInterval interval;
-  std::string reason;
+  std::string reason;  ///< in words, with the figures
+  Rejection kind = Rejection::Noise;
 };
 
 struct Segmentation {

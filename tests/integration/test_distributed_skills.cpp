@@ -101,20 +101,20 @@ TEST_F(DistributedSkills, BadInputIsRefusedWithTheReasonAndHarmsNothing) {
     segment->segment(corba::inlineImage(image), {0, 0, 10, 10}, {V::ROBUST, 20, false, {0, 0}});
     FAIL() << "expected InvalidArgument";
   } catch (const V::InvalidArgument& e) {
-    EXPECT_STREQ(e.reason.in(), "ROI crop says 10x10 BGR8, that is 300 bytes, but carries 299");
+    EXPECT_STREQ(e.info.reason.in(), "ROI crop says 10x10 BGR8, that is 300 bytes, but carries 299");
   }
   image.data.length(300);
   try {
     segment->segment(corba::inlineImage(image), {0, 0, 12, 10}, {V::ROBUST, 20, false, {0, 0}});
     FAIL() << "expected InvalidArgument";
   } catch (const V::InvalidArgument& e) {
-    EXPECT_STREQ(e.reason.in(), "ROI crop is 10x10 but the ROI says 12x10");
+    EXPECT_STREQ(e.info.reason.in(), "ROI crop is 10x10 but the ROI says 12x10");
   }
   try {
     segment->segment(corba::inlineImage(image), {0, 0, 10, 10}, {V::ROBUST, 0, false, {0, 0}});
     FAIL() << "expected InvalidArgument";
   } catch (const V::InvalidArgument& e) {
-    EXPECT_STREQ(e.reason.in(), "interval width must be in [1,60], got 0");
+    EXPECT_STREQ(e.info.reason.in(), "interval width must be in [1,60], got 0");
   }
   V::Image huge;
   huge.width = 100000;
@@ -154,13 +154,13 @@ TEST_F(DistributedSkills, AcquireAnswersAHandleAndServesRegionsOfTheHeldPair) {
     acquire->pixels(frame->frame, V::RIGHT, {600, 0, 64, 32}, V::BGR8);
     FAIL() << "expected InvalidArgument";
   } catch (const V::InvalidArgument& e) {
-    EXPECT_STREQ(e.reason.in(), "region 64x32 at 600,0 is not inside the 640x480 right image");
+    EXPECT_STREQ(e.info.reason.in(), "region 64x32 at 600,0 is not inside the 640x480 right image");
   }
   try {
     acquire->pixels(frame->frame, V::LEFT, {2147483600, 0, 64, 32}, V::BGR8);
     FAIL() << "expected InvalidArgument";
   } catch (const V::InvalidArgument& e) {
-    EXPECT_STREQ(e.reason.in(), "rectangle 64x32 at 2147483600,0 reaches past the largest pixel position");
+    EXPECT_STREQ(e.info.reason.in(), "rectangle 64x32 at 2147483600,0 reaches past the largest pixel position");
   }
 }
 
@@ -173,7 +173,7 @@ TEST_F(DistributedSkills, AHandleThatLeftTheRingIsFrameGoneAndSaysWhatIsHeld) {
     acquire->pixels(first->frame, V::LEFT, {0, 0, 8, 8}, V::BGR8);
     FAIL() << "expected FrameGone";
   } catch (const V::FrameGone& e) {
-    EXPECT_EQ(std::string(e.reason.in()), "frame " + id + " is not held: it has left the ring of 2 pairs (held: " +
+    EXPECT_EQ(std::string(e.info.reason.in()), "frame " + id + " is not held: it has left the ring of 2 pairs (held: " +
                                               std::to_string(first->frame.id + 1) + ".." +
                                               std::to_string(first->frame.id + 2) + ")");
   }
@@ -190,8 +190,8 @@ TEST_F(DistributedSkills, AHandleThatLeftTheRingIsFrameGoneAndSaysWhatIsHeld) {
     acquire->pixels(foreign, V::LEFT, {0, 0, 8, 8}, V::BGR8);
     FAIL() << "expected FrameGone";
   } catch (const V::FrameGone& e) {
-    EXPECT_NE(std::string(e.reason.in()).find("belongs to the ring 'another-host:1:2'"), std::string::npos)
-        << e.reason.in();
+    EXPECT_NE(std::string(e.info.reason.in()).find("belongs to the ring 'another-host:1:2'"), std::string::npos)
+        << e.info.reason.in();
   }
 }
 
@@ -202,7 +202,7 @@ TEST_F(DistributedSkills, ASourceWithoutRawFramesSaysSoWhenAskedForOne) {
     V::RawStereoFrame_var never = acquire->rawPair(frame->frame);
     FAIL() << "expected NotFound";
   } catch (const V::NotFound& e) {
-    EXPECT_NE(std::string(e.reason.in()).find("has no raw frame"), std::string::npos) << e.reason.in();
+    EXPECT_NE(std::string(e.info.reason.in()).find("has no raw frame"), std::string::npos) << e.info.reason.in();
   }
 }
 
@@ -259,7 +259,7 @@ TEST_F(DistributedSkills, ExtractFeaturesMatchesTheLeftCropsTextureAsInProcess) 
                      corba::toIdl(g));
     FAIL() << "expected InvalidArgument";
   } catch (const V::InvalidArgument& e) {
-    EXPECT_STREQ(e.reason.in(), "ROI crop is 640x480 but the ROI says 1282x1110");
+    EXPECT_STREQ(e.info.reason.in(), "ROI crop is 640x480 but the ROI says 1282x1110");
   }
 }
 
@@ -276,7 +276,7 @@ TEST_F(DistributedSkills, AMaskWhoseRunsDoNotCoverItsROIIsRefusedAndTheServerGoe
     extract->extract(seg.in(), corba::inlineImage(image), corba::inlineImage(image), whole, {0, 0, 0, 0});
     FAIL() << "expected InvalidArgument";
   } catch (const V::InvalidArgument& e) {
-    EXPECT_STREQ(e.reason.in(), "object mask: its runs cover more than its 147028 pixels");
+    EXPECT_STREQ(e.info.reason.in(), "object mask: its runs cover more than its 147028 pixels");
   }
   runs[runs.length() - 1] -= 7;
   V::FeatureList_var features = extract->extract(seg.in(), corba::inlineImage(image), corba::inlineImage(image), whole, {0, 0, 0, 0});

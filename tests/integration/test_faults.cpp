@@ -484,7 +484,7 @@ TEST_F(Faults, AWorldModelServerOnAFullDiskAnswersStoreFailedAndStoresAgainOnceT
       V::StoredLook_var ids = world->storeLook(look);
       ++stored;
     } catch (const V::StoreFailed& e) {
-      reason = e.reason.in();
+      reason = e.info.reason.in();
     }
   }
   ASSERT_FALSE(reason.empty()) << stored << " looks fitted in the room left";

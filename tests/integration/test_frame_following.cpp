@@ -68,7 +68,7 @@ TEST_F(FrameFollowing, AWaitPastTheLimitIsRefusedWithTheLimit) {
     acquire->awaitNewer(0, 10001, next.out());
     FAIL() << "expected InvalidArgument";
   } catch (const V::InvalidArgument& e) {
-    EXPECT_STREQ(e.reason.in(), "awaitNewer waits at most 10000 ms, asked 10001 ms");
+    EXPECT_STREQ(e.info.reason.in(), "awaitNewer waits at most 10000 ms, asked 10001 ms");
   }
   EXPECT_EQ(acquire->state(), V::IDLE);
 }

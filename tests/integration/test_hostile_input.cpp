@@ -127,7 +127,7 @@ class HostileInput : public testing::Test {
       call();
       ADD_FAILURE() << "expected InvalidArgument: " << reason;
     } catch (const V::InvalidArgument& e) {
-      EXPECT_EQ(std::string(e.reason.in()), reason);
+      EXPECT_EQ(std::string(e.info.reason.in()), reason);
     }
   }
   V::FeatureList* extract(const V::Segmentation& s) {
@@ -220,6 +220,7 @@ TEST_F(HostileInput, AStampPastTheClocksRangeIsRefusedAndNothingIsStored) {
   look.region.box = {0, 0, 8, 8};
   look.region.source = V::FROM_PIXEL;
   look.region.container = "fridge";
+  look.region.method = V::UNSTATED;
   look.segmented = claimedSegmentation(8, 8);
   expectRefused([&] { V::StoredLook_var never = world->storeLook(look); },
                 "a time stamp of 9223372036854775807 s and 0 ns: expected 0 to 9e9 s and under 1e9 ns");
@@ -282,7 +283,7 @@ TEST_F(HostileInput, ACropOfThousandsOfBlobsAnObjectIsRefusedAsTooComplexWithinB
       V::Segmentation_var never = segment->segment(crop, region, {mode, 20, false, {0, 0}});
       ADD_FAILURE() << "expected InvalidArgument: too complex";
     } catch (const V::InvalidArgument& e) {
-      const std::string reason = e.reason.in();
+      const std::string reason = e.info.reason.in();
       EXPECT_EQ(reason.rfind("the ROI is too complex to segment: the object of [", 0), 0u) << reason;
       EXPECT_NE(reason.find(" blobs, more than the limit of 4096 an object"), std::string::npos) << reason;
     }

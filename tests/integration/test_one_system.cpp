@@ -241,7 +241,7 @@ TEST(OneSystem, LastSeenCornersThatAreNotFourFinitePointsAreRefused) {
       V::ROI_var never = servant.fromContainer(corba::inlineImage(grey), geometry, "fridge", points);
       ADD_FAILURE() << "expected InvalidArgument for " << reason;
     } catch (const V::InvalidArgument& e) {
-      EXPECT_STREQ(e.reason.in(), reason);
+      EXPECT_STREQ(e.info.reason.in(), reason);
     }
   }
   EXPECT_EQ(servant.state(), V::IDLE);  // bad input leaves the skill as it was
@@ -264,7 +264,7 @@ TEST(OneSystem, SkillsInAnotherProcessDecodeTheRawPairIntoTheVeryPixelsHeld) {
     V::FrameInfo_var frame = acquire->acquire();
     V::RawStereoFrame_var raw = acquire->rawPair(frame->frame);
     EXPECT_EQ(raw->data.length(), 2u * 1024u * 768u);  // 1.5 MB against 4.7 MB of BGR
-    EXPECT_STREQ(raw->tile.in(), "BGGR");
+    EXPECT_EQ(raw->tile, V::BGGR);
     EXPECT_GE(test::segmentsHeldAsInline(acquire.in(), segment.in(), frame->frame, {224, 0, 573, 587}), 3u);
   }
 }
@@ -316,8 +316,8 @@ TEST(OneSystem, ARawFrameFromTheWireIsCheckedBeforeItIsDecoded) {
   raw.height = 192;
   raw.firstRow = 0;
   raw.frameHeight = 768;
-  raw.tile = "BGGR";
-  raw.method = "hqlinear";
+  raw.tile = V::BGGR;
+  raw.method = V::HQLINEAR;
   raw.firstIsLeft = false;
   raw.data.length(100);
   Raw16Bands bands = corba::rawBandsFor(raw);
@@ -335,11 +335,11 @@ TEST(OneSystem, ARawFrameFromTheWireIsCheckedBeforeItIsDecoded) {
                     "a raw band of 512x192 from row 0 of a 512x768 frame: expected one of the 1024x768 frame begun");
   raw.width = 1024;
   raw.data.length(2 * 1024 * 192);
-  raw.method = "vng";
+  raw.method = V::VNG;
   EXPECT_THROW_WITH(corba::addRawBand(bands, raw), InvalidInput,
                     "a raw band of 1024x192 from row 0: its tile, method or sensor order differs from the frame's first band");
   EXPECT_EQ(bands.rowsArrived(), 0);  // nothing taken from a band refused
-  raw.method = "hqlinear";
+  raw.method = V::HQLINEAR;
   corba::addRawBand(bands, raw);
   EXPECT_EQ(bands.rowsArrived(), 192);
   raw.width = 100000;
@@ -351,8 +351,8 @@ TEST(OneSystem, ARawFrameFromTheWireIsCheckedBeforeItIsDecoded) {
                     "a raw frame of 8192x8192: expected 1..8192 a side and at most 8388608 pixels");
   raw.width = 10;
   raw.frameHeight = 5;
-  raw.tile = "XYZW";
-  EXPECT_THROW(corba::rawBandsFor(raw), InvalidInput);
+  raw.tile = static_cast<V::BayerTile>(99);
+  EXPECT_THROW_WITH(corba::rawBandsFor(raw), InvalidInput, "unknown Bayer tile 99");
 }
 
 TEST(OneSystem, RawRowsAreTheRawPairsRowsAndRowsPastItsEndAreRefused) {
@@ -375,7 +375,7 @@ TEST(OneSystem, RawRowsAreTheRawPairsRowsAndRowsPastItsEndAreRefused) {
       acquire->rawRows(frame->frame, first, count);
       ADD_FAILURE() << "expected InvalidArgument";
     } catch (const V::InvalidArgument& e) {
-      EXPECT_EQ(std::string(e.reason.in()), "raw rows from " + std::to_string(first) + ", " + std::to_string(count) +
+      EXPECT_EQ(std::string(e.info.reason.in()), "raw rows from " + std::to_string(first) + ", " + std::to_string(count) +
                                                 " of them: expected at least one row of the frame's 0..767");
     }
   }
@@ -416,7 +416,7 @@ TEST(OneSystem, EveryContainerOfTheCatalogueIsServedByTheDefaultServe) {
       roi->fromContainer(corba::inlineImage(cv::Mat(64, 64, CV_8UC1, cv::Scalar(0))), V::Geometry{0, 0, 0, 0}, "shelf", V::Points());
       ADD_FAILURE() << "expected InvalidArgument";
     } catch (const V::InvalidArgument& e) {
-      EXPECT_STREQ(e.reason.in(), "no container 'shelf' in the catalogue; it has: box, fridge, book-shelf");
+      EXPECT_STREQ(e.info.reason.in(), "no container 'shelf' in the catalogue; it has: box, fridge, book-shelf");
     }
   }
 }

@@ -92,7 +92,7 @@ TEST_F(RemoteWorldModel, ABadLookIsRefusedWithTheReasonAndLeavesNothingBehind) {
     try {
       world->storeLook(look);
     } catch (const V::InvalidArgument& e) {
-      return e.reason.in();
+      return e.info.reason.in();
     }
     return "(stored)";
   };
@@ -143,7 +143,7 @@ TEST_F(RemoteWorldModel, AFullFileAnswersStoreFailedAndKeepsEveryLookStoredBefor
       lastObject = ids->objects[0];
       ++stored;
     } catch (const V::StoreFailed& e) {
-      reason = e.reason.in();
+      reason = e.info.reason.in();
     }
   }
   ASSERT_FALSE(reason.empty()) << "40 pages took " << stored << " looks";

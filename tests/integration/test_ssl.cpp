@@ -56,7 +56,7 @@ std::string inClient(const std::string& naming, const corba::TlsConfig& tls, con
       try {
         said = work(orb);
       } catch (const V::NotAllowed& e) {
-        said = std::string("NotAllowed: ") + e.reason.in();
+        said = std::string("NotAllowed: ") + e.info.reason.in();
       } catch (const CORBA::SystemException& e) {
         said = describe(e);
       }

@@ -59,7 +59,7 @@ class TightLimits : public testing::Test {
       call();
       ADD_FAILURE() << "expected InvalidArgument: " << reason;
     } catch (const V::InvalidArgument& e) {
-      EXPECT_EQ(std::string(e.reason.in()), reason);
+      EXPECT_EQ(std::string(e.info.reason.in()), reason);
     }
   }
   static test::ServedSkills* served;

@@ -33,6 +33,7 @@ inline ::FRIEND::Vision::Look smartiesLook() {
   look.region.inliers = 40;
   look.region.confidence = 0.9;
   look.region.iterations = 0;
+  look.region.method = ::FRIEND::Vision::UNSTATED;  // a client that does not say how it found the ROI
   look.segmented = fv::corba::toIdl(seg);
   const std::vector<fv::ObjectFeatures> features = fv::planarFeatures(seg);
   look.features.length(static_cast<CORBA::ULong>(features.size()));

@@ -150,6 +150,7 @@ TEST(WireRois, OnlyAContainersROIWithFourFiniteCornersIsAContainerRoi) {
   roi.inliers = 25;
   roi.confidence = 0.5;
   roi.iterations = 0;
+  roi.method = V::UNSTATED;
   const ContainerRoi back = corba::toContainerRoi(roi);
   EXPECT_EQ(back.name, "fridge");
   EXPECT_EQ(back.rect, cv::Rect(10, 20, 30, 40));

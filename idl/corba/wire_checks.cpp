@@ -1,0 +1,44 @@
+#include "idl/corba/wire_checks.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+#include "base/errors.hpp"
+#include "idl/corba/wire_error.hpp"
+
+namespace fv::corba {
+namespace {
+
+/// 1e-300 as "1e-300", 0.12 as "0.12": a number as a person reads it.
+std::string number(double v) {
+  std::ostringstream text;
+  text << v;
+  return text.str();
+}
+
+}  // namespace
+
+void requireFinite(double v, const char* what) {
+  if (!std::isfinite(v)) throw WireRefusal(V::BAD_VALUE, what, "", std::string(what) + " is not a finite number");
+}
+
+void requireRange(double v, double lo, double hi, const char* what) {
+  requireFinite(v, what);
+  if (v < lo || v > hi)
+    throw WireRefusal(V::BAD_VALUE, what, number(lo) + " to " + number(hi), std::string(what) + " must be " + number(lo) + " to " + number(hi) + ", got " + number(v));
+}
+
+std::string sizeText(unsigned long width, unsigned long height) {
+  return std::to_string(width) + "x" + std::to_string(height);
+}
+
+std::string toName(const char* text, const char* what, unsigned maxBytes) {
+  const std::size_t length = std::strlen(text);
+  if (length > maxBytes)
+    throw WireRefusal(V::TOO_LARGE, what, std::to_string(maxBytes) + " bytes", std::string(what) + " of " + std::to_string(length) + " bytes: at most " +
+                       std::to_string(maxBytes));
+  return text;
+}
+
+}  // namespace fv::corba

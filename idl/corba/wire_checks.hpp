@@ -1,0 +1,27 @@
+#pragma once
+// The checks every converter of idl/corba applies to what comes from the
+// wire: names of a bounded length, finite numbers in their range. A failed
+// check throws fv::InvalidInput, which the servants turn into
+// InvalidArgument.
+#include <string>
+
+#include "idl/corba/wire_limits.hpp"
+
+namespace fv::corba {
+
+/// Free text (reasons) is never a name: its own bound.
+constexpr unsigned kMaxTextBytes = 4096;
+
+/// `text` from the wire, at most `maxBytes` long; InvalidInput naming
+/// `what` and the length (never echoing a megabyte back).
+std::string toName(const char* text, const char* what, unsigned maxBytes = wireLimits().maxNameBytes);
+
+/// InvalidInput naming `what` unless `v` is finite.
+void requireFinite(double v, const char* what);
+/// InvalidInput naming `what` unless `v` is finite and in lo..hi.
+void requireRange(double v, double lo, double hi, const char* what);
+
+/// "640x480"
+std::string sizeText(unsigned long width, unsigned long height);
+
+}  // namespace fv::corba

@@ -1,0 +1,40 @@
+#include "idl/corba/world_model_conversions.hpp"
+
+#include "idl/corba/wire_checks.hpp"
+
+namespace fv::corba {
+
+V::StoredObject toIdl(const ObjectSighting& s) {
+  const ObjectRecord& o = s.object;
+  V::StoredObject out;
+  out.id = o.id;
+  out.container = o.container.c_str();
+  out.objectClass = o.objectClass.c_str();
+  out.ageSeconds = s.ageSeconds;
+  V::ObjectFeatures& f = out.features;
+  f.colour = o.colour.c_str();
+  f.interval = {static_cast<CORBA::Short>(o.intervalLo), static_cast<CORBA::Short>(o.intervalHi)};
+  f.uncertainty = o.uncertainty;
+  f.area = o.area;
+  f.blobCount = 1;
+  f.dominant = V::Blob{};
+  f.dominant.area = o.area;
+  f.dominant.bbox = {o.bbox.x, o.bbox.y, o.bbox.width, o.bbox.height};
+  f.dominant.centroid = {o.centroid.x, o.centroid.y};
+  for (int k = 0; k < 7; ++k) {
+    f.dominant.hu[k] = o.hu[k];
+    f.dominant.central[k] = 0;
+  }
+  f.dominant.dominant = true;
+  f.extent = f.dominant;
+  f.groupedBlobs = 1;
+  const PixelRect box = o.extent.value_or(o.bbox);
+  out.extent = {box.x, box.y, box.width, box.height};
+  f.metric = V::MetricFeatures{};
+  if (o.metric)
+    f.metric = {true, o.metric->x, o.metric->y, o.metric->z, o.metric->height, o.metric->width,
+                o.metric->depthUncertainty.value_or(0), o.metric->sizeUncertainty.value_or(0), 0};
+  return out;
+}
+
+}  // namespace fv::corba
