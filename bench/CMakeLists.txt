@@ -29,7 +29,7 @@ set_target_properties(fv_bench_camera PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJ
 # `friend-vision serve`. Run by hand,
 #   build-cycle/fv_bench_cycle --benchmark_min_time=2
 add_executable(fv_bench_cycle bench_cycle.cpp)
-target_link_libraries(fv_bench_cycle PRIVATE fv_processes fv_sequencer fv_sources benchmark::benchmark)
+target_link_libraries(fv_bench_cycle PRIVATE fv_processes fv_skill_client fv_sources benchmark::benchmark)
 target_compile_definitions(fv_bench_cycle PRIVATE FV_CLI="$<TARGET_FILE:friend-vision>")
 add_dependencies(fv_bench_cycle friend-vision)
 set_target_properties(fv_bench_cycle PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
@@ -39,7 +39,7 @@ set_target_properties(fv_bench_cycle PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJE
 # root. Run by hand,
 #   build/fv_bench_cross_host [CYCLES]
 add_executable(fv_bench_cross_host bench_cross_host.cpp)
-target_link_libraries(fv_bench_cross_host PRIVATE fv_processes fv_sequencer fv_sources)
+target_link_libraries(fv_bench_cross_host PRIVATE fv_processes fv_sequencer fv_skill_client fv_sources)
 target_compile_definitions(fv_bench_cross_host PRIVATE FV_CLI="$<TARGET_FILE:friend-vision>")
 add_dependencies(fv_bench_cross_host friend-vision)
 set_target_properties(fv_bench_cross_host PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
@@ -49,7 +49,7 @@ set_target_properties(fv_bench_cross_host PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${
 # runs it briefly. By hand,
 #   build/fv_bench_load --sequencers 2 --hmis 2 --seconds 20
 add_executable(fv_bench_load bench_load.cpp load_clients.cpp)
-target_link_libraries(fv_bench_load PRIVATE fv_processes fv_sequencer)
+target_link_libraries(fv_bench_load PRIVATE fv_processes fv_sequencer fv_skill_client)
 target_compile_definitions(fv_bench_load PRIVATE FV_CLI="$<TARGET_FILE:friend-vision>")
 add_dependencies(fv_bench_load friend-vision)
 set_target_properties(fv_bench_load PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

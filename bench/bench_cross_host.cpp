@@ -44,10 +44,10 @@
 
 #include "bench/in_process_cycle.hpp"
 #include "client/processes/local_processes.hpp"
-#include "client/sequencer/corba_skills.hpp"
+#include "client/skill_client/corba_skills.hpp"
 #include "client/sequencer/scenario.hpp"
 #include "client/sequencer/sequencer.hpp"
-#include "client/sequencer/skill_directory.hpp"
+#include "client/skill_client/skill_directory.hpp"
 #include "idl/corba/orb_runtime.hpp"
 #include "tests/support/netns_hosts.hpp"
 

@@ -7,7 +7,7 @@
 // every skill and the default synthetic fridge source, started once before
 // the benchmarks and stopped by pid after them. This process is the client,
 // with its own ORB, and calls the skills with the Sequencer's own calls
-// (client/sequencer/skill_calls.hpp: the grey left image to DefineROI, the ROI crop
+// (client/skill_client/skill_calls.hpp: the grey left image to DefineROI, the ROI crop
 // to segment, the right band to features); the store is into a World Model
 // file of this process.
 // Per-call wall times are kept in counters (acquire_ms, roi_ms, ...), the
@@ -41,9 +41,9 @@
 #include "camera/simulator/synthetic_source.hpp"
 #include "camera/sources/stereo_sources.hpp"
 #include "client/processes/local_processes.hpp"
-#include "client/sequencer/corba_skills.hpp"
-#include "client/sequencer/skill_calls.hpp"
-#include "client/sequencer/skill_directory.hpp"
+#include "client/skill_client/corba_skills.hpp"
+#include "client/skill_client/skill_calls.hpp"
+#include "client/skill_client/skill_directory.hpp"
 #include "idl/corba/idl_conversions.hpp"
 #include "idl/corba/orb_runtime.hpp"
 #include "idl/friend_vision.hh"
@@ -180,7 +180,7 @@ void corbaStore(Fixture& f, CorbaCycle& c) {
 }
 
 /// What the skill calls of one cycle put on the wire between this client
-/// and the skills (client/sequencer/skill_calls.cpp sends these): CDR bytes of each
+/// and the skills (client/skill_client/skill_calls.cpp sends these): CDR bytes of each
 /// request's arguments and reply. The pixels stay in AcquireStereo's ring:
 /// the skills of this benchmark's one `serve` read them in memory.
 struct Payloads {

@@ -6,9 +6,9 @@
 #include <thread>
 
 #include "client/sequencer/scenario.hpp"
-#include "client/sequencer/corba_skills.hpp"
-#include "client/sequencer/skill_calls.hpp"
-#include "client/sequencer/skill_directory.hpp"
+#include "client/skill_client/corba_skills.hpp"
+#include "client/skill_client/skill_calls.hpp"
+#include "client/skill_client/skill_directory.hpp"
 #include "idl/corba/idl_conversions.hpp"
 #include "idl/friend_vision.hh"
 

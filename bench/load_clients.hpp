@@ -3,7 +3,7 @@
 // process of its own with its own ORB, so each has connections of its own
 // to `serve`, as a Sequencer and an HMI on a robot do.
 //   sequencer  the monitor cycle with the Sequencer's calls
-//              (client/sequencer/skill_calls.hpp): acquire, the fridge's ROI, segment,
+//              (client/skill_client/skill_calls.hpp): acquire, the fridge's ROI, segment,
 //              features, classify, storeLook into the WorldModel servant;
 //   hmi        what an HMI showing the camera does: pixels() of the whole
 //              left image of a pair it holds (a new pair every few images,

@@ -16,7 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/errors.hpp"
-#include "client/sequencer/skill_directory.hpp"
+#include "client/skill_client/skill_directory.hpp"
 #include "worldmodel/storage_failure.hpp"
 
 namespace fv::load {

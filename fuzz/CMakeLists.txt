@@ -10,7 +10,7 @@ set(FV_FUZZ_TARGETS image mask segmentation store_look scenario catalogue calibr
 add_library(fv_fuzz_support STATIC fuzz_support.cpp)
 target_include_directories(fv_fuzz_support PUBLIC ${PROJECT_SOURCE_DIR})
 # The union of what the targets parse: every input the service takes from outside.
-target_link_libraries(fv_fuzz_support PUBLIC fv_server fv_sequencer)
+target_link_libraries(fv_fuzz_support PUBLIC fv_server fv_sequencer fv_skill_client)
 
 add_executable(fv_fuzz_seeds make_seeds.cpp)
 target_link_libraries(fv_fuzz_seeds PRIVATE fv_fuzz_support)

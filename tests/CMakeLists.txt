@@ -92,16 +92,16 @@ fv_test(unit test_sequencer_logic fv_sequencer)
 fv_test(unit test_hmi_click fv_hmi)
 
 ## Integration: real omniNames and `friend-vision serve` processes
-fv_test(integration test_distributed_skills fv_processes fv_sequencer)
+fv_test(integration test_distributed_skills fv_processes fv_skill_client)
 fv_test(integration test_frame_following fv_processes fv_server)
 fv_test(integration test_remote_world_model fv_corba fv_processes)
 fv_test(integration test_sequencer fv_processes fv_worldmodel)
 fv_test(integration test_one_system fv_processes fv_server)
 fv_test(integration test_hostile_input fv_corba fv_processes)
 fv_test(integration test_wire_limits fv_corba fv_processes)
-fv_test(integration test_faults fv_processes fv_sequencer)
+fv_test(integration test_faults fv_processes fv_skill_client)
 # The ErrorInfo of every exception: codes, fields, limits, retries, caps.
-fv_test(integration test_error_codes fv_processes fv_sequencer)
+fv_test(integration test_error_codes fv_processes fv_skill_client)
 # Who may call: serve over SSL with certificates of scripts/make-certs; needs openssl.
 fv_test(integration test_ssl fv_corba fv_processes)
 target_compile_definitions(test_ssl PRIVATE FV_MAKE_CERTS="${PROJECT_SOURCE_DIR}/scripts/make-certs")
@@ -120,7 +120,7 @@ add_executable(fv_v1_peer support/idl_v1/v1_peer.cpp ${FV_IDL_V1_GEN}/friend_vis
 target_include_directories(fv_v1_peer PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/idl_v1/gen)
 target_link_libraries(fv_v1_peer PRIVATE PkgConfig::OMNIORB_ONLY)
 set_source_files_properties(${FV_IDL_V1_GEN}/friend_visionSK.cc PROPERTIES COMPILE_OPTIONS -w)
-fv_test(integration test_interface_version fv_processes fv_sequencer)
+fv_test(integration test_interface_version fv_processes fv_skill_client)
 target_compile_definitions(test_interface_version PRIVATE FV_V1_PEER="$<TARGET_FILE:fv_v1_peer>")
 add_dependencies(test_interface_version fv_v1_peer)
 # The web HMI's HTTP API against a real hmi server, serve and omniNames.

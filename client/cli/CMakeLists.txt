@@ -15,7 +15,7 @@ add_library(fv_cli
 )
 target_include_directories(fv_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fv_cli
-  PUBLIC fv_server fv_hmi fv_sequencer fv_reports fv_processes fv_sources CLI11::CLI11
+  PUBLIC fv_server fv_hmi fv_sequencer fv_skill_client fv_reports fv_processes fv_sources CLI11::CLI11
   PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(friend-vision main.cpp)

@@ -15,8 +15,8 @@
 
 #include "base/errors.hpp"
 #include "camera/calibration.hpp"
-#include "client/sequencer/skill_calls.hpp"
-#include "client/sequencer/skill_directory.hpp"
+#include "client/skill_client/skill_calls.hpp"
+#include "client/skill_client/skill_directory.hpp"
 #include "idl/corba/interface_version.hpp"
 #include "idl/corba/orb_runtime.hpp"
 #include "idl/friend_vision.hh"

@@ -3,7 +3,7 @@
 // scenes. The vision cycle (container ROI, closed-loop segmentation, metric
 // features) against the scenes' ground truth, under every lighting: in
 // process, or with `--naming` through the skills of a naming service by the
-// Sequencer's own calls (client/sequencer/skill_calls.hpp). Both compute each step
+// Sequencer's own calls (client/skill_client/skill_calls.hpp). Both compute each step
 // with the one definition of skills/cycle/vision_cycle.hpp, so they print the
 // same table.
 #include <iosfwd>

@@ -8,7 +8,7 @@
 
 #include "client/cli/config_file.hpp"
 #include "client/cli/tls_options.hpp"
-#include "client/sequencer/corba_skills.hpp"
+#include "client/skill_client/corba_skills.hpp"
 #include "client/sequencer/scenario.hpp"
 #include "client/sequencer/sequencer.hpp"
 #include "idl/corba/orb_runtime.hpp"

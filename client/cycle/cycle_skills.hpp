@@ -4,7 +4,7 @@
 // operations of AcquireStereo, DefineROI, ClosedLoopSegment and
 // ExtractFeatures in project types. Two implementations: in process
 // (client/cycle/local_skills.hpp: the steps of skills/cycle/vision_cycle.hpp,
-// no ORB) and over CORBA (client/sequencer/corba_skills.hpp: the calls of
+// no ORB) and over CORBA (client/skill_client/corba_skills.hpp: the calls of
 // skill_calls.hpp by name through the naming service). Both throw
 // InvalidInput for bad arguments and NotFound or RuntimeFailure when the
 // work fails; over a network also the types of skill_errors.hpp.

@@ -13,7 +13,7 @@
 
 #include "client/cycle/cycle_skills.hpp"
 #include "client/sequencer/scenario.hpp"
-#include "client/sequencer/skill_calls.hpp"
+#include "client/skill_client/skill_calls.hpp"
 #include "idl/friend_vision.hh"
 
 namespace fv {

@@ -1,12 +1,10 @@
-# The Sequencer (a discrete-event controller), its scenarios (task
-# knowledge, in scenarios/), and the skills' calls through the naming service,
-# behind the seam of client/cycle (corba_skills).
+# The Sequencer (a discrete-event controller) and its scenarios (task
+# knowledge, in scenarios/). It calls the skills through the seam of
+# client/cycle only, so it links no CORBA: the same Sequencer runs over
+# client/skill_client, in process, or on a test's fake.
 add_library(fv_sequencer
-  corba_skills.cpp
   scenario.cpp
   sequencer.cpp
-  skill_calls.cpp
-  skill_directory.cpp
 )
 target_include_directories(fv_sequencer PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(fv_sequencer PUBLIC fv_cycle fv_corba fv_worldmodel fv_skills PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(fv_sequencer PUBLIC fv_cycle fv_worldmodel fv_skills PRIVATE nlohmann_json::nlohmann_json)

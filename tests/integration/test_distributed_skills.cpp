@@ -12,7 +12,7 @@
 #include "base/errors.hpp"
 #include "cli_runner.hpp"
 #include "client/processes/local_processes.hpp"
-#include "client/sequencer/skill_calls.hpp"
+#include "client/skill_client/skill_calls.hpp"
 #include "held_frames.hpp"
 #include "idl/corba/idl_conversions.hpp"
 #include "idl/corba/orb_runtime.hpp"

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "base/errors.hpp"
-#include "client/sequencer/skill_directory.hpp"
+#include "client/skill_client/skill_directory.hpp"
 #include "idl/corba/idl_conversions.hpp"
 #include "expect_throw_with.hpp"
 #include "idl/corba/wire_error.hpp"

@@ -23,8 +23,8 @@
 #include <random>
 #include <thread>
 
-#include "client/sequencer/skill_calls.hpp"
-#include "client/sequencer/skill_directory.hpp"
+#include "client/skill_client/skill_calls.hpp"
+#include "client/skill_client/skill_directory.hpp"
 #include "scenario_expectations.hpp"
 #include "served_skills.hpp"
 #include "smarties_look.hpp"

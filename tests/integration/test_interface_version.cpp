@@ -7,7 +7,7 @@
 
 #include "cli_runner.hpp"
 #include "client/processes/local_processes.hpp"
-#include "client/sequencer/skill_directory.hpp"
+#include "client/skill_client/skill_directory.hpp"
 #include "expect_throw_with.hpp"
 #include "idl/corba/interface_version.hpp"
 #include "idl/friend_vision.hh"

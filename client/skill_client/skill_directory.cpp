@@ -1,4 +1,4 @@
-#include "client/sequencer/skill_directory.hpp"
+#include "client/skill_client/skill_directory.hpp"
 
 #include <algorithm>
 #include <cstdio>

@@ -18,7 +18,7 @@
 
 #include "camera/stereo_source.hpp"
 #include "client/cycle/cycle_skills.hpp"
-#include "client/sequencer/skill_directory.hpp"
+#include "client/skill_client/skill_directory.hpp"
 #include "idl/friend_vision.hh"
 #include "skills/features/object_features.hpp"
 #include "skills/roi/container_locator.hpp"

@@ -5,7 +5,7 @@
 // stays in its ring and only its handle travels; an adopted pair's regions
 // are sent inline.
 #include "client/cycle/cycle_skills.hpp"
-#include "client/sequencer/skill_calls.hpp"
+#include "client/skill_client/skill_calls.hpp"
 
 namespace fv {
 

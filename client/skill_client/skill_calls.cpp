@@ -1,4 +1,4 @@
-#include "client/sequencer/skill_calls.hpp"
+#include "client/skill_client/skill_calls.hpp"
 
 #include <opencv2/imgproc.hpp>
 

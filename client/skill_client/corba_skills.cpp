@@ -1,4 +1,4 @@
-#include "client/sequencer/corba_skills.hpp"
+#include "client/skill_client/corba_skills.hpp"
 
 namespace fv {
 
