@@ -2,9 +2,9 @@ cmake_minimum_required(VERSION 3.25)
 project(friend_vision VERSION 0.1.0 LANGUAGES CXX)
 
 # The machine-vision framework of FRIEND II (see docs/architecture.md).
-# Layers, each folder's libraries linking only those below (scripts/check-layers):
-#   base; skills, camera, idl; simulator, worldmodel; sources, corba, reports, cycle;
-#   server, sequencer; hmi; cli. skills, camera and worldmodel know nothing of CORBA.
+# A folder per role, each one library; a library links and includes only
+# lower layers (docs/architecture.md, Layers; scripts/check-layers holds the
+# table and checks it), and those that know nothing of CORBA never reach it.
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -94,6 +94,11 @@ if(FV_BUILD_TESTS AND EXISTS ${PROJECT_SOURCE_DIR}/tests/CMakeLists.txt)
            ${PROJECT_SOURCE_DIR}/tests/fixtures/layers)
   set_tests_properties(LayersRefuseAnUpwardInclude PROPERTIES LABELS unit
                        PASS_REGULAR_EXPRESSION "upward.cpp includes client/cli/demo_command.hpp: fv_skills \\(layer 1\\) may not use fv_cli")
+  # ... and a World Model that includes omniORB, whatever its layer.
+  add_test(NAME LayersRefuseCorbaBelowTheServants COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-layers
+           ${PROJECT_SOURCE_DIR}/tests/fixtures/layers-corba)
+  set_tests_properties(LayersRefuseCorbaBelowTheServants PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "servant_inside.cpp includes <omniORB4/CORBA.h>: fv_worldmodel knows nothing of CORBA")
 endif()
 # Fuzz targets and their regression replays (fuzz/CMakeLists.txt).
 option(FV_FUZZ "Build the libFuzzer targets (needs clang)" OFF)

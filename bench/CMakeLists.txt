@@ -1,5 +1,5 @@
 # Speed and memory of the closed-loop segmentation (docs/results.md,
-# "Segmentation speed (issue 2)"). Not registered with ctest: run it by hand,
+# "Segmentation speed"). Not registered with ctest: run it by hand,
 #   build/fv_bench --benchmark_min_time=0.5
 add_executable(fv_bench bench_segmentation.cpp)
 target_link_libraries(fv_bench PRIVATE fv_skills benchmark::benchmark)
@@ -25,7 +25,7 @@ target_link_libraries(fv_bench_camera PRIVATE fv_simulator fv_skills benchmark::
 set_target_properties(fv_bench_camera PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 # One monitor cycle over CORBA on loopback against the same cycle in process
-# (docs/results-cycle.md, issue 5). Starts its own omniNames and
+# (docs/results-cycle.md). Starts its own omniNames and
 # `friend-vision serve`. Run by hand,
 #   build-cycle/fv_bench_cycle --benchmark_min_time=2
 add_executable(fv_bench_cycle bench_cycle.cpp)
@@ -35,7 +35,7 @@ add_dependencies(fv_bench_cycle friend-vision)
 set_target_properties(fv_bench_cycle PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 # The monitor cycle across hosts on 1 Gbit/s links (docs/results.md, "Speed
-# across hosts", issue 10): network namespaces and tc of its own, needs
+# across hosts"): network namespaces and tc of its own, needs
 # root. Run by hand,
 #   build/fv_bench_cross_host [CYCLES]
 add_executable(fv_bench_cross_host bench_cross_host.cpp)
@@ -44,8 +44,8 @@ target_compile_definitions(fv_bench_cross_host PRIVATE FV_CLI="$<TARGET_FILE:fri
 add_dependencies(fv_bench_cross_host friend-vision)
 set_target_properties(fv_bench_cross_host PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
-# Load (issue 11): Sequencer-like and HMI-like client processes against one
-# serve on loopback for a bounded time (docs/results.md, "Load"); tests/test_load
+# Load: Sequencer-like and HMI-like client processes against one
+# serve on loopback for a bounded time (docs/results.md, "Load"); tests/system/test_load.cpp
 # runs it briefly. By hand,
 #   build/fv_bench_load --sequencers 2 --hmis 2 --seconds 20
 add_executable(fv_bench_load bench_load.cpp load_clients.cpp)
@@ -54,7 +54,7 @@ target_compile_definitions(fv_bench_load PRIVATE FV_CLI="$<TARGET_FILE:friend-vi
 add_dependencies(fv_bench_load friend-vision)
 set_target_properties(fv_bench_load PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
-# A million looks in a World Model (issue 14): file size, store and query
+# A million looks in a World Model: file size, store and query
 # times at 1k, 10k, 100k, 1M looks (docs/results.md). Run by hand,
 #   build/fv_bench_world_model [LOOKS] [--keep-looks N] [--file PATH]
 add_executable(fv_bench_world_model bench_world_model.cpp)

@@ -1,4 +1,4 @@
-# Fuzz targets (issue 11): one fuzz_<target>.cpp per input the service
+# Fuzz targets: one fuzz_<target>.cpp per input the service
 # takes from outside, each defining LLVMFuzzerTestOneInput.
 #  - FV_FUZZ=ON (clang, scripts/fuzz): libFuzzer binaries fv_fuzz_<target>,
 #    the whole project built with -fsanitize=fuzzer-no-link,address,undefined.

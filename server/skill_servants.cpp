@@ -91,9 +91,9 @@ void SkillCore::rethrowAsIdl(unsigned raises) {
     std::cerr << name_ << ": invalid input where none was expected: " << e.what() << "\n";
     throw CORBA::BAD_PARAM(0, CORBA::COMPLETED_NO);
   } catch (const fv::NotFound& e) {
-    const V::ErrorInfo info = errorInfo(V::NOT_IN_SCENE, e.what());
-    if (raises & kNotFound) throw V::NotFound(info);
-    if (raises & kCameraFailure) throw V::CameraFailure(info);
+    if (raises & kNotFound) throw V::NotFound(errorInfo(V::NOT_IN_SCENE, e.what()));
+    // acquire: a source with nothing left to give is a camera that cannot deliver.
+    if (raises & kCameraFailure) throw V::CameraFailure(errorInfo(V::CAMERA_FAILED, e.what(), "camera"));
     std::cerr << name_ << ": " << e.what() << "\n";
     throw CORBA::INTERNAL(0, CORBA::COMPLETED_YES);
   } catch (const fv::CameraFailure& e) {

@@ -41,46 +41,22 @@ CORBA::Object_ptr SkillDirectory::resolve(const std::string& skill, const char* 
   return CORBA::Object::_duplicate(found->second);
 }
 
-namespace {
-
-/// The ErrorInfo every exception of the IDL carries; null for another.
-const V::ErrorInfo* errorInfoOf(const CORBA::UserException& e) {
-  if (const auto* x = V::InvalidArgument::_downcast(&e)) return &x->info;
-  if (const auto* x = V::FrameGone::_downcast(&e)) return &x->info;
-  if (const auto* x = V::StoreFailed::_downcast(&e)) return &x->info;
-  if (const auto* x = V::NotFound::_downcast(&e)) return &x->info;
-  if (const auto* x = V::CameraFailure::_downcast(&e)) return &x->info;
-  if (const auto* x = V::NotAllowed::_downcast(&e)) return &x->info;
-  if (const auto* x = V::SkillBusy::_downcast(&e)) return &x->info;
-  return nullptr;
-}
-
-}  // namespace
-
+// The C++ type follows the IDL exception's type, as each operation's
+// raises clause promises it; the code in its ErrorInfo says more within
+// that type (docs/idl.md, Error codes) and never moves a fault to another
+// type: a peer cannot make an InvalidArgument a retryable failure by its code.
 void SkillDirectory::rethrowUserException(const CORBA::UserException& e) {
-  const V::ErrorInfo* info = errorInfoOf(e);
-  if (!info) throw RuntimeFailure(std::string("the skill raised ") + e._name());
-  const std::string reason = info->reason.in();
-  switch (info->code) {
-    case V::FRAME_NOT_HELD:
-    case V::HOLDER_UNREACHABLE:
-      throw FrameLost("frame gone: " + reason);
-    case V::STORE_FAILED:
-      throw StorageFailure("the World Model: " + reason);
-    case V::NOT_IN_SCENE:
-    case V::NO_RAW_FRAME:
-      throw NotFound(reason);
-    case V::CAMERA_FAILED:
-      throw SkillFailure("CameraFailure", "camera: " + reason);
-    case V::SKILL_BUSY:
-      throw SkillFailure("SkillBusy", "busy: " + reason);
-    case V::ROLE_MISSING:
-      // A certificate without the role: the configuration's fault, not a fault to retry.
-      throw InvalidInput("not allowed: " + reason);
-    default:
-      // The caller's input (every other code): what it sent is wrong.
-      throw InvalidInput(reason);
-  }
+  if (const auto* x = V::InvalidArgument::_downcast(&e)) throw InvalidInput(x->info.reason.in());
+  if (const auto* x = V::FrameGone::_downcast(&e)) throw FrameLost(std::string("frame gone: ") + x->info.reason.in());
+  if (const auto* x = V::StoreFailed::_downcast(&e))
+    throw StorageFailure(std::string("the World Model: ") + x->info.reason.in());
+  if (const auto* x = V::NotFound::_downcast(&e)) throw NotFound(x->info.reason.in());
+  if (const auto* x = V::CameraFailure::_downcast(&e))
+    throw SkillFailure("CameraFailure", std::string("camera: ") + x->info.reason.in());
+  // A certificate without the role: the configuration's fault, not a fault to retry.
+  if (const auto* x = V::NotAllowed::_downcast(&e)) throw InvalidInput(std::string("not allowed: ") + x->info.reason.in());
+  if (const auto* x = V::SkillBusy::_downcast(&e)) throw SkillFailure("SkillBusy", std::string("busy: ") + x->info.reason.in());
+  throw RuntimeFailure(std::string("the skill raised ") + e._name());
 }
 
 }  // namespace fv

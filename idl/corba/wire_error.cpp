@@ -18,7 +18,12 @@ bool retryable(V::ErrorCode code) {
 
 std::string capped(const std::string& text, std::size_t maxBytes) {
   if (text.size() <= maxBytes) return text;
-  return text.substr(0, maxBytes - 3) + "...";
+  // Cut at a character's first byte, never inside a UTF-8 sequence (its
+  // continuation bytes are 10xxxxxx): a reader that checks UTF-8 (the HMI's
+  // JSON) must get a whole text.
+  std::size_t cut = maxBytes - 3;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
+  return text.substr(0, cut) + "...";
 }
 
 V::ErrorInfo errorInfo(V::ErrorCode code, const std::string& reason, const std::string& field,

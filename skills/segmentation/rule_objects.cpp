@@ -95,7 +95,7 @@ BlobFilter robustObjects(const cv::Mat& codes, const std::vector<std::int64_t>& 
     // the ROI's noise size; its other regions are kept against its own
     // largest. A bottle cut in two by its label and a glass in front keeps
     // its lower part (1900 px), which 10 % of the fridge's shelf edge
-    // (19600 px) would drop; skills/object_features groups such parts.
+    // (19600 px) would drop; skills/features/object_features groups such parts.
     object.blobs = objectBlobs(regions[k], filter, options.blobs, result.roi.tl(), object.mask);
     if (!object.blobs.empty())
       result.objects.push_back(std::move(object));

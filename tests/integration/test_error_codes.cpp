@@ -140,7 +140,7 @@ TEST_F(ErrorCodes, ALongValueIsNeverEchoedWhole) {
   EXPECT_STREQ(limit.limit.in(), "1..1000");
 }
 
-TEST_F(ErrorCodes, TheClientChoosesItsTypeByTheCode) {
+TEST_F(ErrorCodes, TheClientsTypeFollowsTheExceptionsType) {
   SkillDirectory skills(served->orb(), "FRIEND");
   V::FrameInfo_var first =
       skills.call<V::AcquireStereo>("AcquireStereo", 10000, 1, [](V::AcquireStereo_ptr s) { return s->acquire(); });
@@ -172,6 +172,17 @@ TEST(ErrorInfo, OnlyTheCodesWhereTheSameCallLaterCanSucceedAreRetryable) {
   EXPECT_EQ(std::string(info.reason.in()).size(), corba::kMaxReasonBytes);
   EXPECT_EQ(std::string(info.reason.in()).substr(corba::kMaxReasonBytes - 3), "...");
   EXPECT_EQ(std::string(info.field.in()).size(), corba::kMaxFieldBytes);
+}
+
+TEST(ErrorInfo, AReasonIsCutBetweenCharactersNeverInsideOne) {
+  // "é" is two bytes (0xC3 0xA9): the cap falls inside one of them.
+  std::string accents;
+  for (int k = 0; k < 1000; ++k) accents += "\xC3\xA9";
+  const std::string cut = corba::errorInfo(V::BAD_VALUE, accents).reason.in();
+  ASSERT_EQ(cut.substr(cut.size() - 3), "...");
+  const std::string kept = cut.substr(0, cut.size() - 3);
+  EXPECT_EQ(kept.size() % 2, 0u) << "a character was cut in two";
+  EXPECT_EQ(kept.size(), corba::kMaxReasonBytes - 4);
 }
 
 TEST(ErrorInfo, RawFrameChoicesAndRejectedMinimaAreEnumsOnTheWire) {

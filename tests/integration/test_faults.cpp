@@ -1,8 +1,8 @@
 // Faults, each with real processes: a skill server SIGKILLed in
 // the middle of a scenario and started again; a remote World Model whose
 // reply is lost after it committed; omniNames killed and restarted on its
-// data folder (and restarted empty); the Sequencer SIGKILLed at random
-// moments while it writes, many times over; a World Model file on a disk
+// data folder (and restarted empty); the Sequencer SIGKILLed after each
+// event of its run in turn, many times over; a World Model file on a disk
 // that is full or read-only. Each test asserts what the World Model holds
 // afterwards, row by row. The heal times are printed ("[ measured ]"),
 // never asserted: docs/results.md reports them.
@@ -330,9 +330,9 @@ TEST_F(Faults, OmniNamesRestartedEmptyIsFilledAgainByTheServersAndTheScenarioRun
                  firstEventAfter(db, EventKind::Succeeded, secondsSinceEpoch(back)) - secondsSinceEpoch(back));
 }
 
-// --- 3. the Sequencer SIGKILLed at random moments while it writes ---------
+// --- 3. the Sequencer SIGKILLed after each event of its run in turn ------
 
-TEST_F(Faults, ASequencerKilledAtRandomMomentsManyTimesLeavesOnlyWholeLooksAndRuns) {
+TEST_F(Faults, ASequencerKilledAfterEachEventOfItsRunLeavesOnlyWholeLooksAndRuns) {
   serve("faults-kill-sequencer");
   // The moments come from the run's own progress, never from a clock: a
   // clean run prints a line at each event (its phases, every operation's
