@@ -7,7 +7,9 @@
 // no ORB) and over CORBA (client/skill_client/corba_skills.hpp: the calls of
 // skill_calls.hpp by name through the naming service). Both throw
 // InvalidInput for bad arguments and NotFound or RuntimeFailure when the
-// work fails; over a network also the types of skill_errors.hpp.
+// work fails; over a network also the types of skill_errors.hpp, and
+// SystemFailure (client/skill_client/skill_directory.hpp) for a CORBA
+// system exception that is neither a timeout nor a connection fault.
 #include <functional>
 #include <memory>
 #include <optional>

@@ -90,8 +90,8 @@ std::vector<ObjectFeatures> extractFeatures(SkillDirectory& skills, const PairSo
 ClickRoi clickRoi(SkillDirectory& skills, const PairSource& pair, int x, int y, const CallBudget& budget);
 
 /// One look into the container of `roi`, stored by the World Model servant
-/// in one transaction (a Sequencer on a host without the World Model's
-/// file): the pair's facts, the ROI, its segmentation, and per object its
+/// in one transaction (a client that does not hold the World Model's file:
+/// the load benchmark and the tests; the Sequencer writes its own file): the pair's facts, the ROI, its segmentation, and per object its
 /// features and class ("" unclassified; either list may be shorter). The
 /// row ids the look got.
 StoredLook storeLook(SkillDirectory& skills, const CyclePair& pair, const ContainerRoi& roi,
