@@ -1,7 +1,9 @@
 # The small base every layer may use: the two error types, where the data
-# is at run time, the version, image checks and a little text.
+# is at run time, the version, image checks, a ring of held results and a
+# little text.
 add_library(fv_base
   data_paths.cpp
+  held_ring.cpp
   image_checks.cpp
   version.cpp
 )

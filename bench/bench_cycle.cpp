@@ -146,7 +146,7 @@ Fixture* fixture = nullptr;
 struct CorbaCycle {
   fv::CyclePair pair;
   fv::ContainerRoi found;
-  fv::Segmentation segmentation;
+  fv::CycleSegmentation segmentation;
   std::vector<fv::ObjectFeatures> features;
   std::size_t stored = 0;
 };
@@ -160,7 +160,8 @@ void corbaRoi(Fixture& f, CorbaCycle& c) {
 }
 
 void corbaSegment(Fixture& f, CorbaCycle& c) {
-  c.segmentation = f.calls->segment(c.pair, c.found.rect, fv::SegmentationOptions{}, {kSegmentMs, kSegmentAttempts, {}});
+  c.segmentation = f.calls->segment(c.pair, c.found.rect, fv::SegmentationOptions{}, fv::Masks::Held,
+                                    {kSegmentMs, kSegmentAttempts, {}});
 }
 
 void corbaFeatures(Fixture& f, CorbaCycle& c) {
@@ -170,12 +171,8 @@ void corbaFeatures(Fixture& f, CorbaCycle& c) {
 /// The look whole, in one transaction, as the Sequencer's store operation
 /// writes it (frame, ROI, segmentation, objects).
 void corbaStore(Fixture& f, CorbaCycle& c) {
-  const fv::ObjectFindings findings{c.features, {}, kContainer};
-  fv::LookRecord look;
-  look.frame = fv::frameRecordOf(c.pair.frame, c.pair.size, c.pair.source);
-  look.roi = fv::toRecord(c.found, 0);
-  look.segmentation = fv::toRecord(c.segmentation, 0, std::nullopt);
-  look.objects = fv::objectRecords(c.segmentation, findings);
+  const fv::LookRecord look = fv::lookRecordOf(fv::frameRecordOf(c.pair.frame, c.pair.size, c.pair.source),
+                                               fv::toRecord(c.found, 0), c.segmentation, {c.features, {}, kContainer});
   c.stored = f.corbaWorld->storeLook(look).segmentation.objects.size();
 }
 
@@ -196,7 +193,13 @@ Payloads payloadsOf(const CorbaCycle& c) {
   const cv::Rect roi = c.found.rect;
   const cv::Rect band = fv::rightBandFor(roi);
   const V::Geometry geometry = fv::corba::toIdl(c.pair.geometry);
-  const V::Segmentation segmented = fv::corba::toIdl(c.segmentation);
+  // segment answers the segmentation without its masks and a handle, which
+  // ExtractFeatures gets instead of the segmentation (segmentations by
+  // reference: the masks stay in the skills' process).
+  const V::SegmentationInput held = fv::CorbaSkills::inputOf(c.segmentation);
+  V::HeldSegmentation answered;
+  answered.ref = held.held();
+  answered.segmented = fv::corba::toIdl(c.segmentation, fv::corba::WithMasks::No);
   V::FeatureList features;
   features.length(static_cast<CORBA::ULong>(c.features.size()));
   for (std::size_t k = 0; k < c.features.size(); ++k) features[k] = fv::corba::toIdl(c.features[k]);
@@ -205,9 +208,9 @@ Payloads payloadsOf(const CorbaCycle& c) {
               cdrBytes(kContainer) + cdrBytes(fv::corba::toIdl(std::optional<fv::ContainerLocator::Corners>(c.found.corners))),
           cdrBytes(fv::corba::toIdl(c.found)),
           cdrBytes(pair.input(V::LEFT, roi, V::BGR8)) + cdrBytes(fv::corba::toIdl(roi)) +
-              cdrBytes(V::SegmentRequest{V::ROBUST, 20, false, {0, 0}}),
-          cdrBytes(segmented),
-          cdrBytes(segmented) + cdrBytes(pair.input(V::RIGHT, band, V::BGR8)) + cdrBytes(fv::corba::toIdl(band)) +
+              cdrBytes(V::SegmentRequest{V::ROBUST, 20, false, {0, 0}, false}),
+          cdrBytes(answered),
+          cdrBytes(held) + cdrBytes(pair.input(V::RIGHT, band, V::BGR8)) + cdrBytes(fv::corba::toIdl(band)) +
               cdrBytes(geometry),
           cdrBytes(features)};
 }
@@ -331,6 +334,25 @@ void BM_FeaturesInProcess(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(fv::stereoFeatures(seg, frame.left(roi), frame.right(band), band, f.local->geometry()));
 }
 
+/// One crossing of a cycle's masks, as the wire took it before segmentations
+/// were held: encoded as runs where they were made, decoded where they were
+/// used, the segmentation's other fields with them. Before, a cycle made
+/// two crossings between the Sequencer and the skills (segment's reply,
+/// extract's request) and a third to a remote World Model (storeLook);
+/// now it makes none where the consumers share ClosedLoopSegment's
+/// process, and one (held, withMasks) per other process that needs them.
+void BM_MaskCrossing(benchmark::State& state) {
+  Fixture& f = *fixture;
+  const fv::StereoFrame frame = f.local->source().grab();
+  const fv::Segmentation seg = fv::segment(frame.left, fridgeRoi(f, frame), fv::SegmentationOptions{});
+  for (auto _ : state) benchmark::DoNotOptimize(fv::corba::toSegmentation(fv::corba::toIdl(seg)));
+  const double withMasks = cdrBytes(fv::corba::toIdl(seg));
+  const double without = cdrBytes(fv::corba::toIdl(seg, fv::corba::WithMasks::No));
+  state.counters["objects"] = static_cast<double>(seg.objects.size());
+  state.counters["segmentation_B"] = withMasks;
+  state.counters["masks_B"] = withMasks - without;
+}
+
 // Wall time decides the iteration count and is the figure to read; the CPU
 // column is this (client) process's, every thread of it. The server's CPU
 // time is the server_cpu_ms counter.
@@ -339,6 +361,7 @@ BENCHMARK(BM_CycleCorba)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureP
 BENCHMARK(BM_CycleInterleaved)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK(BM_SegmentInProcess)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK(BM_FeaturesInProcess)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_MaskCrossing)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
 }  // namespace
 

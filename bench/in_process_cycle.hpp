@@ -52,18 +52,14 @@ class InProcessCycle {
     times.roi += msSince(t);
 
     t = Clock::now();
-    CycleResult result;
-    result.segmentation = skills_->segment(pair, found.rect, SegmentationOptions{}, budget);
-    result.features = skills_->extract(pair, result.segmentation, budget);
+    const CycleSegmentation segmentation = skills_->segment(pair, found.rect, SegmentationOptions{}, Masks::Held, budget);
+    const CycleResult result{segmentation, skills_->extract(pair, segmentation, budget)};
     times.cycle += msSince(t);
 
     t = Clock::now();
     // The look whole, in one transaction, as the Sequencer stores it.
-    LookRecord look;
-    look.frame = frameRecordOf(pair.frame, pair.size, "synthetic");
-    look.roi = toRecord(found, 0);
-    look.segmentation = toRecord(result.segmentation, 0, std::nullopt);
-    look.objects = objectRecords(result.segmentation, {result.features, {}, container});
+    const LookRecord look = lookRecordOf(frameRecordOf(pair.frame, pair.size, "synthetic"), toRecord(found, 0),
+                                         result.segmentation, {result.features, {}, container});
     const std::size_t stored = world_.storeLook(look).segmentation.objects.size();
     times.store += msSince(t);
     return stored;

@@ -54,15 +54,15 @@ void sequencerCycle(CorbaSkills& skills, const CallBudget& budget, const Scenari
   ContainerRoi roi;
   if (!at.op("fromContainer").run([&] { roi = skills.fromContainer(*pair, kContainer, std::nullopt, budget); }))
     return;
-  Segmentation seg;
-  if (!at.op("segment").run([&] { seg = skills.segment(*pair, roi.rect, SegmentationOptions{}, budget); }))
+  CycleSegmentation seg;
+  if (!at.op("segment").run([&] { seg = skills.segment(*pair, roi.rect, SegmentationOptions{}, Masks::Held, budget); }))
     return;
   std::vector<ObjectFeatures> features;
   if (!at.op("extract").run([&] { features = skills.extract(*pair, seg, budget); }))
     return;
   std::vector<std::string> classes;
   for (const ObjectFeatures& f : features) classes.push_back(classOf(f, scenario.classes));
-  if (at.op("storeLook").run([&] { storeLook(skills.directory(), *pair, roi, seg, features, classes, budget); }))
+  if (at.op("storeLook").run([&] { storeLook(skills.directory(), *pair, roi, CorbaSkills::inputOf(seg), features, classes, budget); }))
     ++report.storedLooks;
 }
 

@@ -5,15 +5,13 @@
 // server's process, over CORBA when they do not), so a pair's pixels cross
 // the wire at most once, as regions, and never through the Sequencer.
 #include <chrono>
-#include <condition_variable>
 #include <cstdint>
-#include <deque>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
 
 #include "base/errors.hpp"
+#include "base/held_ring.hpp"
 #include "camera/stereo_source.hpp"
 
 namespace fv {
@@ -30,33 +28,26 @@ class FrameStore {
  public:
   /// Holds at most `capacity` pairs (1..kMaxCapacity; InvalidInput
   /// otherwise). Its id is unique to this process and start.
-  explicit FrameStore(std::size_t capacity);
+  explicit FrameStore(std::size_t capacity) : ring_(capacity, kMaxCapacity, "frame", "pairs") {}
   static constexpr std::size_t kMaxCapacity = 64;
 
-  const std::string& id() const { return id_; }
-  std::size_t capacity() const { return capacity_; }
+  const std::string& id() const { return ring_.id(); }
+  std::size_t capacity() const { return ring_.capacity(); }
 
   /// Keeps `frame`, dropping the oldest beyond the capacity; its handle.
-  std::uint64_t put(StereoFrame frame);
+  std::uint64_t put(StereoFrame frame) { return ring_.put(std::move(frame)); }
   /// The pair under `handle`, shared (no copy; it stays valid for the
   /// holder after it leaves the ring). FrameGone naming what is held.
   std::shared_ptr<const StereoFrame> get(std::uint64_t handle) const;
   /// The handle of the newest pair put after `after`, waiting up to `wait`
   /// for one; nullopt when none came. A follower on another host learns
   /// of each pair as it enters the ring, without polling.
-  std::optional<std::uint64_t> newestAfter(std::uint64_t after, std::chrono::milliseconds wait) const;
+  std::optional<std::uint64_t> newestAfter(std::uint64_t after, std::chrono::milliseconds wait) const {
+    return ring_.newestAfter(after, wait);
+  }
 
  private:
-  struct Held {
-    std::uint64_t handle;
-    std::shared_ptr<const StereoFrame> frame;
-  };
-  std::string id_;
-  std::size_t capacity_;
-  mutable std::mutex mutex_;
-  mutable std::condition_variable added_;
-  std::deque<Held> ring_;
-  std::uint64_t next_ = 1;
+  HeldRing<StereoFrame> ring_;
 };
 
 }  // namespace fv

@@ -52,12 +52,15 @@ fv::corba::WorldModelServant& worldModel() {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto look = fv::fuzz::fromCdr<V::Look>(data, size);
-  if (!look) return 0;
+  // A held segmentation names a peer to fetch it from: a fuzzer sends
+  // nothing to an address its bytes chose. The inline form is the input.
+  if (!look || look->segmented._d() != V::INLINE_SEGMENTATION) return 0;
   try {
     V::StoredLook_var stored = worldModel().storeLook(*look);
-    if (stored->objects.length() > look->segmented.objects.length())
+    if (stored->objects.length() > look->segmented.whole().objects.length())
       fv::fuzz::finding("more objects stored than the look holds");
   } catch (const V::InvalidArgument&) {
+  } catch (const V::FrameGone&) {
   } catch (const V::StoreFailed&) {
   }
   return 0;

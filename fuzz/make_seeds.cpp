@@ -52,7 +52,7 @@ V::Look lookOf(const cv::Mat& image, const Segmentation& seg) {
   look.region.source = V::FROM_CONTAINER;
   look.region.container = "tray";
   look.region.method = V::CONFIRM;
-  look.segmented = corba::toIdl(seg);
+  look.segmented = corba::inlineSegmentation(corba::toIdl(seg));
   const std::vector<ObjectFeatures> features = planarFeatures(seg);
   look.features.length(static_cast<CORBA::ULong>(features.size()));
   for (std::size_t k = 0; k < features.size(); ++k) look.features[k] = corba::toIdl(features[k]);

@@ -3,6 +3,7 @@
 add_library(fv_server
   caller_identity.cpp
   frame_access.cpp
+  segmentation_access.cpp
   serve.cpp
   skill_servants.cpp
   world_model_servant.cpp

@@ -52,13 +52,20 @@ bool needsSource(const std::vector<std::string>& skills) {
 
 /// What the skills of one process share: the configured source (for
 /// AcquireStereo) and, when AcquireStereo is one of them, its ring of held
-/// pairs, which the others read in memory (no copy).
+/// pairs; ClosedLoopSegment's ring of segmentations. The others read both
+/// in memory (no copy).
 struct ProcessParts {
   ConfiguredSource source;
   std::shared_ptr<FrameStore> frames;
   /// Pairs held elsewhere, fetched raw once for all of this process's skills.
   std::shared_ptr<corba::RemoteFrames> remote = std::make_shared<corba::RemoteFrames>();
+  std::shared_ptr<SegmentationStore> segmentations = std::make_shared<SegmentationStore>();
+  /// Segmentations held elsewhere, fetched once for this process.
+  std::shared_ptr<corba::RemoteSegmentations> remoteSegmentations = std::make_shared<corba::RemoteSegmentations>();
   corba::FrameAccess access() const { return corba::FrameAccess(frames, remote); }
+  corba::SegmentationAccess segmentationAccess() const {
+    return corba::SegmentationAccess(segmentations, remoteSegmentations);
+  }
 };
 
 PortableServer::Servant makeServant(const std::string& skill, const ServeRequest& request, ProcessParts& parts,
@@ -66,8 +73,10 @@ PortableServer::Servant makeServant(const std::string& skill, const ServeRequest
   // Each skill's first call is paid for here, before READY: the first cycle
   // after READY costs what a later one does (docs/results.md).
   if (skill == "ClosedLoopSegment" || skill == "ExtractFeatures") warmUpCycle();
-  if (skill == "ClosedLoopSegment") return servants.make<corba::ClosedLoopSegmentServant>(parts.access());
-  if (skill == "ExtractFeatures") return servants.make<corba::ExtractFeaturesServant>(parts.access());
+  if (skill == "ClosedLoopSegment")
+    return servants.make<corba::ClosedLoopSegmentServant>(parts.access(), parts.segmentations);
+  if (skill == "ExtractFeatures")
+    return servants.make<corba::ExtractFeaturesServant>(parts.access(), parts.segmentationAccess());
   if (skill == "WorldModel") {
     WorldModelOptions options;
     options.maxPages = request.dbMaxPages;
@@ -75,7 +84,7 @@ PortableServer::Servant makeServant(const std::string& skill, const ServeRequest
     // Over SSL anyone with a certificate of the CA may query; only a
     // writer's may change what the arm believes.
     const std::string writerRole = request.orb.tls.enabled() ? corba::kWorldModelWriter : "";
-    return servants.make<corba::WorldModelServant>(request.db, options, writerRole);
+    return servants.make<corba::WorldModelServant>(request.db, options, writerRole, parts.segmentationAccess());
   }
   // Every model of the catalogue is built here, before READY: a container
   // that cannot be served stops the start with its reason, and the first
@@ -124,11 +133,8 @@ void runServe(const ServeRequest& request, std::ostream& out) {
                                               : corba::skillPath(request.orb.root, skill);
       PortableServer::Servant servant = makeServant(skill, request, parts, servants);
       CORBA::Object_var object = server.serve(servant, skill, path);
-      // Every FrameRef it answers names it, for skills in other processes.
-      if (auto* acquire = dynamic_cast<corba::AcquireStereoServant*>(servant)) {
-        ::FRIEND::Vision::AcquireStereo_var self = ::FRIEND::Vision::AcquireStereo::_narrow(object);
-        acquire->setSelf(self.in());
-      }
+      // Every handle it answers names it, for consumers in other processes.
+      if (auto* holder = dynamic_cast<corba::HoldsResults*>(servant)) holder->setSelf(object.in());
       ready += " " + corba::joinPath(path);
     }
     server.publish();

@@ -81,7 +81,9 @@ void SkillCore::rethrowAsIdl(unsigned raises) {
   } catch (const CORBA::SystemException&) {
     throw;
   } catch (const fv::FrameGone& e) {
-    const V::ErrorInfo info = errorInfo(V::FRAME_NOT_HELD, e.what(), "frame");
+    const bool segmentation = dynamic_cast<const SegmentationGone*>(&e) != nullptr;
+    const V::ErrorInfo info = segmentation ? errorInfo(V::SEGMENTATION_NOT_HELD, e.what(), "segmentation")
+                                           : errorInfo(V::FRAME_NOT_HELD, e.what(), "frame");
     if (raises & kFrameGone) throw V::FrameGone(info);
     if (raises & kInvalidArgument) throw V::InvalidArgument(info);
     std::cerr << name_ << ": " << e.what() << "\n";
@@ -114,8 +116,8 @@ void SkillCore::rethrowAsIdl(unsigned raises) {
   }
 }
 
-V::Segmentation* ClosedLoopSegmentServant::segment(const V::ImageInput& crop, const V::Rect& region,
-                                                   const V::SegmentRequest& request) {
+V::HeldSegmentation* ClosedLoopSegmentServant::segment(const V::ImageInput& crop, const V::Rect& region,
+                                                       const V::SegmentRequest& request) {
   return core_.run(SkillCore::kInvalidArgument | SkillCore::kFrameGone, [&] {
     const cv::Rect roi = toRect(region);
     const HeldPixels pixels = leftCropOf(frames_, crop, roi);
@@ -124,15 +126,31 @@ V::Segmentation* ClosedLoopSegmentServant::segment(const V::ImageInput& crop, co
     options.mode = toMode(request.mode);
     options.width = request.width;
     if (request.seeded) options.seed = toInterval(request.seed);
-    return new V::Segmentation(toIdl(segmentStep(image, roi.tl(), options)));
+    Segmentation segmentation = segmentStep(image, roi.tl(), options);
+    auto* out = new V::HeldSegmentation;
+    out->segmented = toIdl(segmentation, WithMasks(request.withMasks));
+    out->ref.store = store_->id().c_str();
+    out->ref.id = store_->put(std::move(segmentation));
+    out->ref.holder = V::ClosedLoopSegment::_duplicate(self_.in());
+    return out;
   });
 }
 
-V::FeatureList* ExtractFeaturesServant::extract(const V::Segmentation& segmented, const V::ImageInput& leftCrop,
+V::Segmentation* ClosedLoopSegmentServant::held(const V::SegmentationRef& ref, CORBA::Boolean withMasks) {
+  return core_.run(SkillCore::kFrameGone, [&] {
+    if (store_->id() != ref.store.in())
+      throw SegmentationGone("segmentation " + std::to_string(ref.id) + " names the ring '" +
+                             toName(ref.store.in(), "a segmentation ring") + "', not this ClosedLoopSegment's");
+    return new V::Segmentation(toIdl(*store_->get(ref.id), WithMasks(withMasks)));
+  });
+}
+
+V::FeatureList* ExtractFeaturesServant::extract(const V::SegmentationInput& segmented, const V::ImageInput& leftCrop,
                                                 const V::ImageInput& rightBand, const V::Rect& band,
                                                 const V::Geometry& stereo) {
   return core_.run(SkillCore::kInvalidArgument | SkillCore::kFrameGone, [&] {
-    const Segmentation seg = toSegmentation(segmented);
+    const std::shared_ptr<const Segmentation> held = segmentations_.resolve(segmented, WithMasks::Yes, "segmentation");
+    const Segmentation& seg = *held;
     const HeldPixels left = leftCropOf(frames_, leftCrop, seg.roi);
     if (rightBand._d() == V::HELD_REGION && (rightBand.held().side != V::RIGHT || toRect(rightBand.held().region) != toRect(band)))
       throw WireRefusal(V::INCONSISTENT, "right image band", "", "a held right band must be the band " + toString(toRect(band)) + " of the right image");

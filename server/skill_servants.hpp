@@ -16,6 +16,8 @@
 #include "camera/stereo_source.hpp"
 #include "idl/friend_vision.hh"
 #include "server/frame_access.hpp"
+#include "server/segmentation_access.hpp"
+#include "server/segmentation_store.hpp"
 #include "skills/roi/container_locator.hpp"
 #include "skills/segmentation/segmentation.hpp"
 #include "skills/stereo/stereo.hpp"
@@ -74,29 +76,49 @@ class SkillCore {
 /// The version every servant reports.
 const char* skillVersion();
 
-class ClosedLoopSegmentServant : public POA_FRIEND::Vision::ClosedLoopSegment {
+/// A servant whose answers carry its own object reference (a handle's
+/// holder, for consumers in other processes): set once it is activated,
+/// before it is published.
+class HoldsResults {
  public:
-  explicit ClosedLoopSegmentServant(FrameAccess frames = FrameAccess()) : core_("ClosedLoopSegment"), frames_(std::move(frames)) {}
+  virtual ~HoldsResults() = default;
+  virtual void setSelf(CORBA::Object_ptr self) = 0;
+};
+
+/// Keeps each segmentation in `store` (which the process's ExtractFeatures
+/// and WorldModel read in memory) and answers its handle; the masks go to
+/// the caller only when it asks for them.
+class ClosedLoopSegmentServant : public POA_FRIEND::Vision::ClosedLoopSegment, public HoldsResults {
+ public:
+  explicit ClosedLoopSegmentServant(FrameAccess frames = FrameAccess(),
+                                    std::shared_ptr<SegmentationStore> store = std::make_shared<SegmentationStore>())
+      : core_("ClosedLoopSegment"), frames_(std::move(frames)), store_(std::move(store)) {}
+  void setSelf(CORBA::Object_ptr self) override { self_ = ::FRIEND::Vision::ClosedLoopSegment::_narrow(self); }
   char* name() override { return CORBA::string_dup(core_.name().c_str()); }
   ::FRIEND::Vision::SkillState state() override { return core_.state(); }
   char* version() override { return CORBA::string_dup(skillVersion()); }
   CORBA::UShort interfaceVersion() override { return ::FRIEND::Vision::INTERFACE_VERSION; }
-  ::FRIEND::Vision::Segmentation* segment(const ::FRIEND::Vision::ImageInput& crop, const ::FRIEND::Vision::Rect& region,
-                                          const ::FRIEND::Vision::SegmentRequest& request) override;
+  ::FRIEND::Vision::HeldSegmentation* segment(const ::FRIEND::Vision::ImageInput& crop,
+                                              const ::FRIEND::Vision::Rect& region,
+                                              const ::FRIEND::Vision::SegmentRequest& request) override;
+  ::FRIEND::Vision::Segmentation* held(const ::FRIEND::Vision::SegmentationRef& ref, CORBA::Boolean withMasks) override;
 
  private:
   SkillCore core_;
   FrameAccess frames_;
+  std::shared_ptr<SegmentationStore> store_;
+  ::FRIEND::Vision::ClosedLoopSegment_var self_;
 };
 
 class ExtractFeaturesServant : public POA_FRIEND::Vision::ExtractFeatures {
  public:
-  explicit ExtractFeaturesServant(FrameAccess frames = FrameAccess()) : core_("ExtractFeatures"), frames_(std::move(frames)) {}
+  explicit ExtractFeaturesServant(FrameAccess frames = FrameAccess(), SegmentationAccess segmentations = SegmentationAccess())
+      : core_("ExtractFeatures"), frames_(std::move(frames)), segmentations_(std::move(segmentations)) {}
   char* name() override { return CORBA::string_dup(core_.name().c_str()); }
   ::FRIEND::Vision::SkillState state() override { return core_.state(); }
   char* version() override { return CORBA::string_dup(skillVersion()); }
   CORBA::UShort interfaceVersion() override { return ::FRIEND::Vision::INTERFACE_VERSION; }
-  ::FRIEND::Vision::FeatureList* extract(const ::FRIEND::Vision::Segmentation& segmented,
+  ::FRIEND::Vision::FeatureList* extract(const ::FRIEND::Vision::SegmentationInput& segmented,
                                          const ::FRIEND::Vision::ImageInput& leftCrop,
                                          const ::FRIEND::Vision::ImageInput& rightBand,
                                          const ::FRIEND::Vision::Rect& band,
@@ -105,22 +127,22 @@ class ExtractFeaturesServant : public POA_FRIEND::Vision::ExtractFeatures {
  private:
   SkillCore core_;
   FrameAccess frames_;
+  SegmentationAccess segmentations_;
 };
 
 /// Serves one StereoSource into a ring of held pairs (`frames`, which the
 /// process's other skills read in memory); acquire answers a handle. Grabs
 /// are serialised (a camera grabs one pair at a time), a second concurrent
 /// acquire gets SkillBusy; pixels() serves any number of callers.
-class AcquireStereoServant : public POA_FRIEND::Vision::AcquireStereo {
+class AcquireStereoServant : public POA_FRIEND::Vision::AcquireStereo, public HoldsResults {
  public:
   /// `grabAhead`: how old a look-ahead pair may be when it is answered
   /// (camera/grab_ahead.hpp); zero grabs each pair when it is asked for.
   AcquireStereoServant(std::unique_ptr<StereoSource> source, RectifiedGeometry geometry,
                        std::shared_ptr<FrameStore> frames, std::chrono::milliseconds grabAhead = {});
   ~AcquireStereoServant() override;
-  /// Its own object reference, which every FrameRef it answers carries
-  /// (set once it is activated, before it is published).
-  void setSelf(::FRIEND::Vision::AcquireStereo_ptr self) { self_ = ::FRIEND::Vision::AcquireStereo::_duplicate(self); }
+  /// Its own object reference, which every FrameRef it answers carries.
+  void setSelf(CORBA::Object_ptr self) override { self_ = ::FRIEND::Vision::AcquireStereo::_narrow(self); }
   char* name() override { return CORBA::string_dup(core_.name().c_str()); }
   ::FRIEND::Vision::SkillState state() override { return core_.state(); }
   char* version() override { return CORBA::string_dup(skillVersion()); }

@@ -23,6 +23,8 @@ template <class Work>
 auto guarded(Work&& work) -> decltype(work()) {
   try {
     return work();
+  } catch (const SegmentationGone& e) {  // the look's held segmentation: a new cycle helps
+    throw V::FrameGone(errorInfo(V::SEGMENTATION_NOT_HELD, e.what(), "the look's segmentation"));
   } catch (const InvalidInput& e) {
     throw V::InvalidArgument(invalidInputInfo(e));
   } catch (const std::bad_alloc&) {
@@ -84,18 +86,18 @@ ObjectFindings findingsOf(const V::Look& look, const Segmentation& seg, const st
   return findings;
 }
 
-LookRecord toLookRecord(const V::Look& look) {
-  LookRecord record;
-  record.frame = toFrameRecord(look);
-  record.roi = toRoiRecord(look.region);
-  const Segmentation seg = toSegmentation(look.segmented);
-  if (seg.roi != toCvRect(record.roi.rect))
-    throw WireRefusal(V::INCONSISTENT, "the look's segmentation", "", "the segmentation's ROI " + toString(seg.roi) + " is not the look's ROI " +
-                       toString(toCvRect(record.roi.rect)));
-  record.segmentation = toRecord(seg, 0, std::nullopt);
-  record.objects = objectRecords(seg, findingsOf(look, seg, record.roi.container));
-  record.key = toName(look.key.in(), "the look's key");
-  return record;
+/// The look as the World Model stores it. Its segmentation is read where
+/// it is held (in memory when this process segmented it), without masks:
+/// the World Model keeps none.
+LookRecord toLookRecord(const V::Look& look, const SegmentationAccess& segmentations) {
+  const FrameRecord frame = toFrameRecord(look);
+  const RoiRecord roi = toRoiRecord(look.region);
+  const std::shared_ptr<const Segmentation> seg =
+      segmentations.resolve(look.segmented, WithMasks::No, "the look's segmentation");
+  if (seg->roi != toCvRect(roi.rect))
+    throw WireRefusal(V::INCONSISTENT, "the look's segmentation", "", "the segmentation's ROI " + toString(seg->roi) + " is not the look's ROI " +
+                       toString(toCvRect(roi.rect)));
+  return lookRecordOf(frame, roi, *seg, findingsOf(look, *seg, roi.container), toName(look.key.in(), "the look's key"));
 }
 
 V::StoredLook* toIdl(const StoredLook& stored) {
@@ -116,8 +118,8 @@ void requireLimit(CORBA::Long limit) {
 
 
 WorldModelServant::WorldModelServant(const std::string& path, const WorldModelOptions& options,
-                                     std::string writerRole)
-    : writerRole_(std::move(writerRole)), world_(path, options) {}
+                                     std::string writerRole, SegmentationAccess segmentations)
+    : writerRole_(std::move(writerRole)), segmentations_(std::move(segmentations)), world_(path, options) {}
 
 CORBA::Boolean WorldModelServant::_dispatch(omniCallHandle& handle) {
   const CallerScope caller(handle);
@@ -133,7 +135,7 @@ V::StoredLook* WorldModelServant::storeLook(const V::Look& look) {
       throw V::NotAllowed(errorInfo(V::ROLE_MISSING, why, "the caller's certificate", "OU=" + writerRole_));
     }
   return guarded([&] {
-    const LookRecord record = toLookRecord(look);
+    const LookRecord record = toLookRecord(look, segmentations_);
     std::lock_guard<std::mutex> lock(mutex_);
     try {
       return toIdl(world_.storeLook(record));

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "idl/friend_vision.hh"
+#include "server/segmentation_access.hpp"
 #include "worldmodel/world_model.hpp"
 
 namespace fv::corba {
@@ -15,8 +16,10 @@ class WorldModelServant : public POA_FRIEND::Vision::WorldModel {
   /// Opens (or creates) the World Model file. `writerRole`: the OU a
   /// caller's certificate must carry for storeLook (NotAllowed otherwise);
   /// empty: anyone who reaches it may store (plain loopback).
+  /// `segmentations`: where a look's held segmentation is read (in memory
+  /// from this process's ClosedLoopSegment, else fetched from its holder).
   explicit WorldModelServant(const std::string& path, const WorldModelOptions& options = {},
-                             std::string writerRole = "");
+                             std::string writerRole = "", SegmentationAccess segmentations = SegmentationAccess());
   /// Remembers who calls, for the role check, then dispatches as generated.
   CORBA::Boolean _dispatch(omniCallHandle& handle) override;
   CORBA::UShort interfaceVersion() override { return ::FRIEND::Vision::INTERFACE_VERSION; }
@@ -27,6 +30,7 @@ class WorldModelServant : public POA_FRIEND::Vision::WorldModel {
 
  private:
   std::string writerRole_;
+  SegmentationAccess segmentations_;
   std::mutex mutex_;  ///< one SQLite connection, calls from several ORB threads
   fv::WorldModel world_;
 };

@@ -42,6 +42,7 @@ endfunction()
 
 ## Unit
 fv_test(unit test_image_checks fv_base)
+fv_test(unit test_held_ring fv_base)
 fv_test(unit test_colour fv_skills)
 fv_test(unit test_characteristic fv_skills)
 fv_test(unit test_mask_overlap fv_skills)
@@ -93,6 +94,7 @@ fv_test(unit test_hmi_click fv_hmi)
 
 ## Integration: real omniNames and `friend-vision serve` processes
 fv_test(integration test_distributed_skills fv_processes fv_skill_client)
+fv_test(integration test_held_segmentations fv_corba fv_processes)
 fv_test(integration test_frame_following fv_processes fv_server)
 fv_test(integration test_remote_world_model fv_corba fv_processes)
 fv_test(integration test_sequencer fv_processes fv_worldmodel)

@@ -89,4 +89,15 @@ std::vector<ObjectRecord> objectRecords(const Segmentation& segmentation, const 
   return records;
 }
 
+LookRecord lookRecordOf(const FrameRecord& frame, const RoiRecord& roi, const Segmentation& segmentation,
+                        const ObjectFindings& findings, const std::string& key) {
+  LookRecord look;
+  look.frame = frame;
+  look.roi = roi;
+  look.segmentation = toRecord(segmentation, 0, std::nullopt);
+  look.objects = objectRecords(segmentation, findings);
+  look.key = key;
+  return look;
+}
+
 }  // namespace fv

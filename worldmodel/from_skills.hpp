@@ -54,4 +54,11 @@ std::vector<std::size_t> storedObjects(const Segmentation& segmentation);
 /// without one has no image features to store), with its findings.
 std::vector<ObjectRecord> objectRecords(const Segmentation& segmentation, const ObjectFindings& findings = {});
 
+/// A look as the World Model stores it, whole: the frame's facts, the ROI,
+/// the segmentation's own fields and its objects with their findings,
+/// under the writer's `key` ("" for none). The one place a look is built:
+/// the Sequencer, the WorldModel servant and the benchmarks use it.
+LookRecord lookRecordOf(const FrameRecord& frame, const RoiRecord& roi, const Segmentation& segmentation,
+                        const ObjectFindings& findings, const std::string& key = "");
+
 }  // namespace fv

@@ -86,10 +86,10 @@ cv::Rect evaluationRoi(const RenderedScene& rendered, const CyclePair& pair, Cyc
 CycleResult cycleOf(const RenderedScene& rendered, CycleSkills& skills, const CallBudget& budget) {
   const CyclePair pair = skills.adopt(rendered.left, rendered.right, geometryOf(*rendered.calibration));
   const cv::Rect roi = evaluationRoi(rendered, pair, skills, budget);
-  CycleResult out;
-  out.segmentation = skills.segment(pair, roi, SegmentationOptions{}, budget);
-  out.features = skills.extract(pair, out.segmentation, budget);
-  return out;
+  // The masks here: they are compared with the truth's.
+  CycleSegmentation segmentation = skills.segment(pair, roi, SegmentationOptions{}, Masks::Answered, budget);
+  std::vector<ObjectFeatures> features = skills.extract(pair, segmentation, budget);
+  return {std::move(segmentation), std::move(features)};
 }
 
 std::vector<Evaluation> evaluateWith(const EvaluateRequest& request, CycleSkills& skills, const CallBudget& budget) {

@@ -51,6 +51,23 @@ struct CyclePair {
   std::shared_ptr<const PairPlace> place;
 };
 
+/// Where a segmentation is held, as the implementation that made it knows.
+class SegmentationPlace {
+ public:
+  virtual ~SegmentationPlace() = default;
+};
+
+/// A segmentation a cycle works on: the result and where it is held. Over
+/// CORBA its masks stay with ClosedLoopSegment unless they were asked for
+/// (the objects' masks are empty then); ExtractFeatures reads them there.
+struct CycleSegmentation : Segmentation {
+  std::shared_ptr<const SegmentationPlace> place;
+};
+
+/// Whether a caller needs a segmentation's masks itself (the HMI's click,
+/// `evaluate` against the truth, reports), or only passes it on.
+enum class Masks : bool { Held, Answered };
+
 /// The ROI DefineROI defines around the object under a pixel of the left
 /// image (the HMI's click): box and closed-loop iterations.
 struct ClickRoi {
@@ -79,12 +96,13 @@ class CycleSkills {
   virtual void forgetPose(const std::string& container, const CallBudget& budget) = 0;
 
   /// ClosedLoopSegment of `roi` of the left image (InvalidInput when it is
-  /// not inside), in the frame's coordinates.
-  virtual Segmentation segment(const CyclePair& pair, const cv::Rect& roi, const SegmentationOptions& options,
-                               const CallBudget& budget) = 0;
+  /// not inside), in the frame's coordinates; its masks here when `masks`
+  /// is Answered (in process they always are).
+  virtual CycleSegmentation segment(const CyclePair& pair, const cv::Rect& roi, const SegmentationOptions& options,
+                                    Masks masks, const CallBudget& budget) = 0;
   /// ExtractFeatures of every segmented object, in 3D with the right
   /// image's band of the segmentation's ROI when the pair has a geometry.
-  virtual std::vector<ObjectFeatures> extract(const CyclePair& pair, const Segmentation& segmentation,
+  virtual std::vector<ObjectFeatures> extract(const CyclePair& pair, const CycleSegmentation& segmentation,
                                               const CallBudget& budget) = 0;
 };
 

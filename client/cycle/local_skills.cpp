@@ -61,14 +61,16 @@ ClickRoi LocalSkills::fromPixel(const CyclePair& pair, cv::Point pixel, const Ca
 
 void LocalSkills::forgetPose(const std::string& container, const CallBudget&) { containers_->forgetPose(container); }
 
-Segmentation LocalSkills::segment(const CyclePair& pair, const cv::Rect& roi, const SegmentationOptions& options,
-                                  const CallBudget&) {
+CycleSegmentation LocalSkills::segment(const CyclePair& pair, const cv::Rect& roi, const SegmentationOptions& options,
+                                       Masks, const CallBudget&) {
   const cv::Mat& left = pixelsOf(pair).left;
   requireRoiInside(roi, left.size());
-  return segmentStep(left(roi), roi.tl(), options);
+  CycleSegmentation out;
+  static_cast<Segmentation&>(out) = segmentStep(left(roi), roi.tl(), options);
+  return out;
 }
 
-std::vector<ObjectFeatures> LocalSkills::extract(const CyclePair& pair, const Segmentation& segmentation,
+std::vector<ObjectFeatures> LocalSkills::extract(const CyclePair& pair, const CycleSegmentation& segmentation,
                                                  const CallBudget&) {
   const StereoFrame& frame = pixelsOf(pair);
   requireRoiInside(segmentation.roi, frame.left.size());

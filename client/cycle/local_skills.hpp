@@ -31,9 +31,10 @@ class LocalSkills : public CycleSkills {
                              const CallBudget& budget) override;
   ClickRoi fromPixel(const CyclePair& pair, cv::Point pixel, const CallBudget& budget) override;
   void forgetPose(const std::string& container, const CallBudget& budget) override;
-  Segmentation segment(const CyclePair& pair, const cv::Rect& roi, const SegmentationOptions& options,
-                       const CallBudget& budget) override;
-  std::vector<ObjectFeatures> extract(const CyclePair& pair, const Segmentation& segmentation,
+  /// In process the masks are always here: `masks` changes nothing.
+  CycleSegmentation segment(const CyclePair& pair, const cv::Rect& roi, const SegmentationOptions& options, Masks masks,
+                            const CallBudget& budget) override;
+  std::vector<ObjectFeatures> extract(const CyclePair& pair, const CycleSegmentation& segmentation,
                                       const CallBudget& budget) override;
 
   ContainerLocator& containers() { return *containers_; }

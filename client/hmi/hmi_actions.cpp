@@ -25,7 +25,8 @@ ClickResult clickObject(CycleSkills& skills, const CyclePair& pair, cv::Point pi
   ClickResult out;
   out.pixel = pixel;
   out.roi = skills.fromPixel(pair, pixel, budget);
-  out.segmentation = skills.segment(pair, out.roi.box, SegmentationOptions{}, budget);
+  // The masks here: the object under the pixel is found in them.
+  out.segmentation = skills.segment(pair, out.roi.box, SegmentationOptions{}, Masks::Answered, budget);
   if (out.segmentation.objects.empty()) throw NotFound("nothing was segmented in the ROI " + toString(out.roi.box));
   out.features = skills.extract(pair, out.segmentation, budget);
   for (const ObjectFeatures& f : out.features) out.classes.push_back(classOf(f, classes));

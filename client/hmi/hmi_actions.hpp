@@ -24,7 +24,7 @@ namespace fv {
 struct ClickResult {
   cv::Point pixel;
   ClickRoi roi;
-  Segmentation segmentation;
+  CycleSegmentation segmentation;
   std::vector<ObjectFeatures> features;
   std::vector<std::string> classes;  ///< per feature, "" when no class fits
 };

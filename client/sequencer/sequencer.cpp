@@ -25,7 +25,7 @@ struct Blackboard {
   FrameRecord frame;
   cv::Rect roi;
   std::optional<RoiRecord> roiRecord;
-  std::optional<Segmentation> segmentation;
+  std::optional<CycleSegmentation> segmentation;
   std::vector<ObjectFeatures> features;
   std::vector<std::string> classes;  ///< per feature, "" when unclassified
   std::optional<HueInterval> recalled;
@@ -203,7 +203,7 @@ const CyclePair& requireFrame(const Step& s) {
   return *s.board.pair;
 }
 
-const Segmentation& requireSegmentation(const Step& s) {
+const CycleSegmentation& requireSegmentation(const Step& s) {
   if (!s.board.segmentation) throw InvalidInput(s.op.id + ": nothing segmented yet");
   return *s.board.segmentation;
 }
@@ -272,7 +272,9 @@ void segmentOperation(Step& s) {
     options.seed = *s.board.recalled;
     seedNote = ", searched from the stored interval " + toString(*s.board.recalled);
   }
-  s.board.segmentation = s.skills.segment(pair, s.board.roi, options, s.budget);
+  // The Sequencer needs no mask: they stay with the skill, which hands them
+  // to ExtractFeatures.
+  s.board.segmentation = s.skills.segment(pair, s.board.roi, options, Masks::Held, s.budget);
   const std::vector<SegmentedObject>& objects = s.board.segmentation->objects;
   s.said = std::to_string(objects.size()) + " objects";
   for (std::size_t k = 0; k < objects.size(); ++k)
@@ -281,7 +283,7 @@ void segmentOperation(Step& s) {
 }
 
 void featuresOperation(Step& s) {
-  const Segmentation& seg = requireSegmentation(s);
+  const CycleSegmentation& seg = requireSegmentation(s);
   const CyclePair& pair = requireFrame(s);
   s.board.features = s.skills.extract(pair, seg, s.budget);
   s.board.storedObjectOf.clear();  // new features: not stored yet
@@ -305,14 +307,11 @@ void classify(Step& s) {
 void store(Step& s) {
   const Segmentation& seg = requireSegmentation(s);
   const std::string container = param(s.op, "container");
-  LookRecord look;
-  look.frame = s.board.frame;
-  look.roi = s.board.roiRecord ? *s.board.roiRecord : wholeViewRoi(seg.roi, container);
-  look.segmentation = toRecord(seg, 0, std::nullopt);
-  look.objects = objectRecords(seg, {s.board.features, s.board.classes, container});
+  LookRecord look = lookRecordOf(s.board.frame, s.board.roiRecord ? *s.board.roiRecord : wholeViewRoi(seg.roi, container),
+                                 seg, {s.board.features, s.board.classes, container},
+                                 "run " + std::to_string(s.run) + " phase " + std::to_string(s.phase) + " look " +
+                                     std::to_string(s.board.looksStored + 1));
   look.phase = s.phase;
-  look.key = "run " + std::to_string(s.run) + " phase " + std::to_string(s.phase) + " look " +
-             std::to_string(s.board.looksStored + 1);
   const StoredLook stored = s.world.storeLook(look);
   ++s.board.looksStored;
   const std::vector<std::size_t> indexes = storedObjects(seg);

@@ -2,6 +2,8 @@
 
 namespace fv {
 
+namespace V = ::FRIEND::Vision;
+
 namespace {
 
 /// Where the pixels of a pair of these skills are: held by an AcquireStereo, or here.
@@ -26,7 +28,19 @@ CyclePair toCyclePair(AcquiredPair acquired) {
   return out;
 }
 
+/// Where a segmentation of these skills is held: its ClosedLoopSegment's handle.
+struct HeldBySegment : SegmentationPlace {
+  explicit HeldBySegment(const V::SegmentationRef& ref) : ref(ref) {}
+  V::SegmentationRef ref;
+};
+
 }  // namespace
+
+V::SegmentationInput CorbaSkills::inputOf(const CycleSegmentation& segmentation) {
+  if (const auto* held = dynamic_cast<const HeldBySegment*>(segmentation.place.get()))
+    return corba::heldSegmentation(held->ref);
+  return corba::inlineSegmentation(corba::toIdl(segmentation));
+}
 
 const PairSource& CorbaSkills::pixelsOf(const CyclePair& pair) {
   const auto* here = dynamic_cast<const CorbaPlace*>(pair.place.get());
@@ -54,14 +68,18 @@ void CorbaSkills::forgetPose(const std::string& container, const CallBudget& bud
   forgetContainerPose(skills_, container, budget);
 }
 
-Segmentation CorbaSkills::segment(const CyclePair& pair, const cv::Rect& roi, const SegmentationOptions& options,
-                                  const CallBudget& budget) {
-  return segmentRoi(skills_, pixelsOf(pair), roi, options, budget);
+CycleSegmentation CorbaSkills::segment(const CyclePair& pair, const cv::Rect& roi, const SegmentationOptions& options,
+                                       Masks masks, const CallBudget& budget) {
+  SegmentedRoi found = segmentRoi(skills_, pixelsOf(pair), roi, options, corba::WithMasks(masks == Masks::Answered), budget);
+  CycleSegmentation out;
+  static_cast<Segmentation&>(out) = std::move(found.segmentation);
+  out.place = std::make_shared<const HeldBySegment>(found.ref);
+  return out;
 }
 
-std::vector<ObjectFeatures> CorbaSkills::extract(const CyclePair& pair, const Segmentation& segmentation,
+std::vector<ObjectFeatures> CorbaSkills::extract(const CyclePair& pair, const CycleSegmentation& segmentation,
                                                  const CallBudget& budget) {
-  return extractFeatures(skills_, pixelsOf(pair), pair.geometry, segmentation, budget);
+  return extractFeatures(skills_, pixelsOf(pair), pair.geometry, segmentation.roi, inputOf(segmentation), budget);
 }
 
 }  // namespace fv

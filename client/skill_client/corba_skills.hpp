@@ -20,13 +20,16 @@ class CorbaSkills : public CycleSkills {
                              const CallBudget& budget) override;
   ClickRoi fromPixel(const CyclePair& pair, cv::Point pixel, const CallBudget& budget) override;
   void forgetPose(const std::string& container, const CallBudget& budget) override;
-  Segmentation segment(const CyclePair& pair, const cv::Rect& roi, const SegmentationOptions& options,
-                       const CallBudget& budget) override;
-  std::vector<ObjectFeatures> extract(const CyclePair& pair, const Segmentation& segmentation,
+  CycleSegmentation segment(const CyclePair& pair, const cv::Rect& roi, const SegmentationOptions& options,
+                            Masks masks, const CallBudget& budget) override;
+  std::vector<ObjectFeatures> extract(const CyclePair& pair, const CycleSegmentation& segmentation,
                                       const CallBudget& budget) override;
 
   /// Where a pair of these skills is (InvalidInput for another's).
   static const PairSource& pixelsOf(const CyclePair& pair);
+  /// How ExtractFeatures and the WorldModel get `segmentation`: its handle
+  /// when ClosedLoopSegment holds it, else whole, masks included.
+  static ::FRIEND::Vision::SegmentationInput inputOf(const CycleSegmentation& segmentation);
   SkillDirectory& directory() { return skills_; }
 
  private:

@@ -114,26 +114,25 @@ void forgetContainerPose(SkillDirectory& skills, const std::string& container, c
       budget.onRetry);
 }
 
-Segmentation segmentRoi(SkillDirectory& skills, const PairSource& pair, const cv::Rect& roi,
-                        const SegmentationOptions& options, const CallBudget& budget) {
+SegmentedRoi segmentRoi(SkillDirectory& skills, const PairSource& pair, const cv::Rect& roi,
+                        const SegmentationOptions& options, corba::WithMasks masks, const CallBudget& budget) {
   const V::ImageInput crop = pair.input(V::LEFT, insideImage(roi, pair.size(), "the ROI"), V::BGR8);
   const V::Rect region = corba::toIdl(roi);
-  const V::SegmentRequest request = toRequest(options);
-  V::Segmentation_var found = skills.call<V::ClosedLoopSegment>(
+  V::SegmentRequest request = toRequest(options);
+  request.withMasks = masks == corba::WithMasks::Yes;
+  V::HeldSegmentation_var found = skills.call<V::ClosedLoopSegment>(
       "ClosedLoopSegment", budget.timeoutMs, budget.attempts,
       [&](V::ClosedLoopSegment_ptr s) { return s->segment(crop, region, request); }, budget.onRetry);
-  return corba::toSegmentation(found.in());
+  return {corba::toSegmentation(found->segmented, masks), found->ref};
 }
 
 std::vector<ObjectFeatures> extractFeatures(SkillDirectory& skills, const PairSource& pair,
-                                            const RectifiedGeometry& geometry, const Segmentation& segmentation,
-                                            const CallBudget& budget) {
-  const V::ImageInput leftCrop =
-      pair.input(V::LEFT, insideImage(segmentation.roi, pair.size(), "the ROI"), V::BGR8);
-  const cv::Rect band = insideImage(rightBandFor(segmentation.roi), pair.size(), "the right band");
+                                            const RectifiedGeometry& geometry, const cv::Rect& roi,
+                                            const V::SegmentationInput& segmented, const CallBudget& budget) {
+  const V::ImageInput leftCrop = pair.input(V::LEFT, insideImage(roi, pair.size(), "the ROI"), V::BGR8);
+  const cv::Rect band = insideImage(rightBandFor(roi), pair.size(), "the right band");
   const V::ImageInput rightBand = pair.input(V::RIGHT, band, V::BGR8);
   const V::Rect bandRect = corba::toIdl(band);
-  const V::Segmentation segmented = corba::toIdl(segmentation);
   const V::Geometry stereo = corba::toIdl(geometry);
   V::FeatureList_var list = skills.call<V::ExtractFeatures>(
       "ExtractFeatures", budget.timeoutMs, budget.attempts,
@@ -145,7 +144,7 @@ std::vector<ObjectFeatures> extractFeatures(SkillDirectory& skills, const PairSo
 
 namespace {
 
-V::Look lookOf(const CyclePair& pair, const ContainerRoi& roi, const Segmentation& segmentation,
+V::Look lookOf(const CyclePair& pair, const ContainerRoi& roi, const V::SegmentationInput& segmented,
                const std::vector<ObjectFeatures>& features, const std::vector<std::string>& classes) {
   V::Look look;
   look.stamp = corba::toIdl(pair.frame.stamp);
@@ -154,7 +153,7 @@ V::Look lookOf(const CyclePair& pair, const ContainerRoi& roi, const Segmentatio
   look.width = static_cast<CORBA::ULong>(pair.size.width);
   look.height = static_cast<CORBA::ULong>(pair.size.height);
   look.region = corba::toIdl(roi);
-  look.segmented = corba::toIdl(segmentation);
+  look.segmented = segmented;
   look.features.length(static_cast<CORBA::ULong>(features.size()));
   for (std::size_t k = 0; k < features.size(); ++k) look.features[k] = corba::toIdl(features[k]);
   look.classes.length(static_cast<CORBA::ULong>(classes.size()));
@@ -165,9 +164,9 @@ V::Look lookOf(const CyclePair& pair, const ContainerRoi& roi, const Segmentatio
 }  // namespace
 
 StoredLook storeLook(SkillDirectory& skills, const CyclePair& pair, const ContainerRoi& roi,
-                     const Segmentation& segmentation, const std::vector<ObjectFeatures>& features,
+                     const V::SegmentationInput& segmented, const std::vector<ObjectFeatures>& features,
                      const std::vector<std::string>& classes, const CallBudget& budget) {
-  return storeLook(skills, lookOf(pair, roi, segmentation, features, classes), budget);
+  return storeLook(skills, lookOf(pair, roi, segmented, features, classes), budget);
 }
 
 StoredLook storeLook(SkillDirectory& skills, const V::Look& look, const CallBudget& budget) {

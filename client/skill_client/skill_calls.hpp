@@ -19,6 +19,7 @@
 #include "camera/stereo_source.hpp"
 #include "client/cycle/cycle_skills.hpp"
 #include "client/skill_client/skill_directory.hpp"
+#include "idl/corba/segmentation_conversions.hpp"
 #include "idl/friend_vision.hh"
 #include "skills/features/object_features.hpp"
 #include "skills/roi/container_locator.hpp"
@@ -73,16 +74,25 @@ ContainerRoi containerRoi(SkillDirectory& skills, const PairSource& pair, const 
 /// DefineROI forgets `container`'s remembered pose ("": every one's).
 void forgetContainerPose(SkillDirectory& skills, const std::string& container, const CallBudget& budget);
 
+/// A segmentation as ClosedLoopSegment answered it, and its handle there.
+struct SegmentedRoi {
+  Segmentation segmentation;  ///< the objects' masks empty unless asked for
+  ::FRIEND::Vision::SegmentationRef ref;
+};
+
 /// The segmentation of `roi` of the left image, asked for with `options`'
 /// mode, width and seed (the rest are the skill's, the same defaults as in
-/// process). InvalidInput when `roi` is not inside the image.
-Segmentation segmentRoi(SkillDirectory& skills, const PairSource& pair, const cv::Rect& roi,
-                        const SegmentationOptions& options, const CallBudget& budget);
+/// process), its masks answered when `masks` says so. InvalidInput when
+/// `roi` is not inside the image.
+SegmentedRoi segmentRoi(SkillDirectory& skills, const PairSource& pair, const cv::Rect& roi,
+                        const SegmentationOptions& options, corba::WithMasks masks, const CallBudget& budget);
 
-/// The features of every segmented object, measured in 3D with the right
-/// image's band of the segmentation's ROI and the pair's geometry.
+/// The features of every object of `segmented`, a segmentation of `roi`,
+/// measured in 3D with the right image's band of the ROI and the pair's
+/// geometry.
 std::vector<ObjectFeatures> extractFeatures(SkillDirectory& skills, const PairSource& pair,
-                                            const RectifiedGeometry& geometry, const Segmentation& segmentation,
+                                            const RectifiedGeometry& geometry, const cv::Rect& roi,
+                                            const ::FRIEND::Vision::SegmentationInput& segmented,
                                             const CallBudget& budget);
 
 /// The ROI DefineROI defines around the object under pixel (x, y) of the
@@ -91,11 +101,11 @@ ClickRoi clickRoi(SkillDirectory& skills, const PairSource& pair, int x, int y, 
 
 /// One look into the container of `roi`, stored by the World Model servant
 /// in one transaction (a client that does not hold the World Model's file:
-/// the load benchmark and the tests; the Sequencer writes its own file): the pair's facts, the ROI, its segmentation, and per object its
+/// the load benchmark and the tests; the Sequencer writes its own file): the pair's facts, the ROI, its segmentation (held or inline), and per object its
 /// features and class ("" unclassified; either list may be shorter). The
 /// row ids the look got.
 StoredLook storeLook(SkillDirectory& skills, const CyclePair& pair, const ContainerRoi& roi,
-                     const Segmentation& segmentation, const std::vector<ObjectFeatures>& features,
+                     const ::FRIEND::Vision::SegmentationInput& segmented, const std::vector<ObjectFeatures>& features,
                      const std::vector<std::string>& classes, const CallBudget& budget);
 
 /// Stores `look` as it is (a client that keeps its own looks, a retry

@@ -127,7 +127,7 @@ V::RejectReason toIdl(Rejection kind) {
   return V::NOISE;
 }
 
-V::Segmentation toIdl(const Segmentation& s) {
+V::Segmentation toIdl(const Segmentation& s, WithMasks masks) {
   V::Segmentation out;
   out.roi = toIdl(s.roi);
   out.mode = toIdl(s.mode);
@@ -153,7 +153,7 @@ V::Segmentation toIdl(const Segmentation& s) {
     t.colour = o.colour.c_str();
     t.blobs.length(static_cast<CORBA::ULong>(o.blobs.size()));
     for (std::size_t b = 0; b < o.blobs.size(); ++b) t.blobs[b] = toIdl(o.blobs[b]);
-    t.mask = toIdlMask(o.mask);
+    t.mask = masks == WithMasks::Yes ? toIdlMask(o.mask) : V::RunLengthMask{0, 0, {}};
   }
   out.rejected.length(static_cast<CORBA::ULong>(s.rejected.size()));
   for (std::size_t k = 0; k < s.rejected.size(); ++k) {
@@ -164,7 +164,7 @@ V::Segmentation toIdl(const Segmentation& s) {
   return out;
 }
 
-Segmentation toSegmentation(const V::Segmentation& s) {
+Segmentation toSegmentation(const V::Segmentation& s, WithMasks masks) {
   Segmentation out;
   out.roi = toRect(s.roi);
   requireRoiWithinLimits(out.roi);
@@ -207,7 +207,12 @@ Segmentation toSegmentation(const V::Segmentation& s) {
     if (o.blobs.length() > wireLimits().maxBlobsPerObject)
       throw WireRefusal(V::TOO_LARGE, "an object's blobs", std::to_string(wireLimits().maxBlobsPerObject) + " blobs", "an object of " + std::to_string(o.blobs.length()) + " blobs: at most " +
                          std::to_string(wireLimits().maxBlobsPerObject));
-    t.mask = toMask(o.mask, out.roi.size(), "object mask");
+    if (masks == WithMasks::Yes) {
+      if (o.mask.width == 0 && o.mask.height == 0 && o.mask.runs.length() == 0)
+        throw WireRefusal(V::SIZE_MISMATCH, "object mask", "", "object " + std::to_string(k) +
+                          "'s mask was not sent (0x0): send the masks, or the segmentation's handle");
+      t.mask = toMask(o.mask, out.roi.size(), "object mask");
+    }
     unsigned long long area = 0;
     for (CORBA::ULong b = 0; b < o.blobs.length(); ++b) {
       t.blobs.push_back(toBlob(o.blobs[b]));
@@ -221,6 +226,18 @@ Segmentation toSegmentation(const V::Segmentation& s) {
     out.objects.push_back(std::move(t));
   }
   return out;
+}
+
+V::SegmentationInput heldSegmentation(const V::SegmentationRef& ref) {
+  V::SegmentationInput input;
+  input.held(ref);
+  return input;
+}
+
+V::SegmentationInput inlineSegmentation(const V::Segmentation& whole) {
+  V::SegmentationInput input;
+  input.whole(whole);
+  return input;
 }
 
 }  // namespace fv::corba

@@ -73,11 +73,11 @@ TEST_F(DistributedSkills, SegmentAnswersWithTheObjectsOfSmarties) {
   V::ClosedLoopSegment_var segment = resolve<V::ClosedLoopSegment>("ClosedLoopSegment");
   const cv::Mat image = test::sampleImage("smarties.png");
   const cv::Rect roi(0, 0, image.cols, image.rows);
-  V::Segmentation_var result = segment->segment(corba::inlineImage(image), corba::toIdl(roi), {V::ROBUST, 20, false, {0, 0}});
-  ASSERT_EQ(result->objects.length(), 5u);
-  EXPECT_STREQ(result->objects[0].colour.in(), "orange");
-  EXPECT_EQ(result->characteristic.length(), 180u);
-  EXPECT_EQ(result->objects[0].mask.width, 413u);
+  V::HeldSegmentation_var result = segment->segment(corba::inlineImage(image), corba::toIdl(roi), {V::ROBUST, 20, false, {0, 0}, true});
+  ASSERT_EQ(result->segmented.objects.length(), 5u);
+  EXPECT_STREQ(result->segmented.objects[0].colour.in(), "orange");
+  EXPECT_EQ(result->segmented.characteristic.length(), 180u);
+  EXPECT_EQ(result->segmented.objects[0].mask.width, 413u);
   CORBA::String_var name = segment->name();
   EXPECT_STREQ(name.in(), "ClosedLoopSegment");
   EXPECT_EQ(segment->state(), V::IDLE);
@@ -87,10 +87,10 @@ TEST_F(DistributedSkills, ACropOfAROIIsAnsweredInFullImageCoordinates) {
   V::ClosedLoopSegment_var segment = resolve<V::ClosedLoopSegment>("ClosedLoopSegment");
   const cv::Mat image = test::sampleImage("smarties.png");
   const cv::Rect roi(240, 85, 60, 62);
-  V::Segmentation_var result = segment->segment(corba::inlineImage(image(roi).clone()), corba::toIdl(roi), {V::ROBUST, 20, false, {0, 0}});
-  ASSERT_EQ(result->objects.length(), 1u);
-  EXPECT_NEAR(result->objects[0].blobs[0].centroid.x, 269, 3);
-  EXPECT_NEAR(result->objects[0].blobs[0].centroid.y, 117, 3);
+  V::HeldSegmentation_var result = segment->segment(corba::inlineImage(image(roi).clone()), corba::toIdl(roi), {V::ROBUST, 20, false, {0, 0}});
+  ASSERT_EQ(result->segmented.objects.length(), 1u);
+  EXPECT_NEAR(result->segmented.objects[0].blobs[0].centroid.x, 269, 3);
+  EXPECT_NEAR(result->segmented.objects[0].blobs[0].centroid.y, 117, 3);
 }
 
 TEST_F(DistributedSkills, BadInputIsRefusedWithTheReasonAndHarmsNothing) {
@@ -123,8 +123,8 @@ TEST_F(DistributedSkills, BadInputIsRefusedWithTheReasonAndHarmsNothing) {
   EXPECT_THROW(segment->segment(corba::inlineImage(huge), {0, 0, 3, 3}, {V::ROBUST, 20, false, {0, 0}}), V::InvalidArgument);
   // Still serving, and not marked failed: the input was bad, not the skill.
   EXPECT_EQ(segment->state(), V::IDLE);
-  V::Segmentation_var ok = segment->segment(corba::inlineImage(image), {0, 0, 10, 10}, {V::ROBUST, 20, false, {0, 0}});
-  EXPECT_EQ(ok->characteristic.length(), 180u);
+  V::HeldSegmentation_var ok = segment->segment(corba::inlineImage(image), {0, 0, 10, 10}, {V::ROBUST, 20, false, {0, 0}});
+  EXPECT_EQ(ok->segmented.characteristic.length(), 180u);
 }
 
 TEST_F(DistributedSkills, AcquireAnswersAHandleAndServesRegionsOfTheHeldPair) {
@@ -219,8 +219,8 @@ TEST_F(DistributedSkills, FeaturesWithoutGeometryAreTwoDimensional) {
   V::ExtractFeatures_var extract = resolve<V::ExtractFeatures>("ExtractFeatures");
   V::ClosedLoopSegment_var segment = resolve<V::ClosedLoopSegment>("ClosedLoopSegment");
   const cv::Mat image = test::sampleImage("smarties.png");
-  V::Segmentation_var seg = segment->segment(corba::inlineImage(image), {0, 0, image.cols, image.rows}, {V::ROBUST, 20, false, {0, 0}});
-  V::FeatureList_var features = extract->extract(seg.in(), corba::inlineImage(image), corba::inlineImage(image),
+  V::HeldSegmentation_var seg = segment->segment(corba::inlineImage(image), {0, 0, image.cols, image.rows}, {V::ROBUST, 20, false, {0, 0}});
+  V::FeatureList_var features = extract->extract(corba::heldSegmentation(seg->ref), corba::inlineImage(image), corba::inlineImage(image),
                                                   {0, 0, image.cols, image.rows}, {0, 0, 0, 0});
   ASSERT_EQ(features->length(), 5u);
   EXPECT_FALSE(features[0].metric.known);
@@ -236,10 +236,10 @@ TEST_F(DistributedSkills, ExtractFeaturesMatchesTheLeftCropsTextureAsInProcess) 
   const cv::Mat left = test::sampleImage("aloeL.jpg"), right = test::sampleImage("aloeR.jpg");
   const V::Rect whole{0, 0, left.cols, left.rows};
   const RectifiedGeometry g{3740.0, (left.cols - 1) / 2.0, (left.rows - 1) / 2.0, 0.16};
-  V::Segmentation_var seg = segment->segment(corba::inlineImage(left), whole, {V::ROBUST, 20, false, {0, 0}});
-  V::FeatureList_var served = extract->extract(seg.in(), corba::inlineImage(left), corba::inlineImage(right), whole,
+  V::HeldSegmentation_var seg = segment->segment(corba::inlineImage(left), whole, {V::ROBUST, 20, false, {0, 0}, true});
+  V::FeatureList_var served = extract->extract(corba::heldSegmentation(seg->ref), corba::inlineImage(left), corba::inlineImage(right), whole,
                                                corba::toIdl(g));
-  const Segmentation inProcess = corba::toSegmentation(seg.in());
+  const Segmentation inProcess = corba::toSegmentation(seg->segmented);
   const std::vector<ObjectFeatures> local = featuresStep(inProcess, left, right, cv::Rect({0, 0}, left.size()), g);
   ASSERT_EQ(served->length(), local.size());
   int pots = 0;
@@ -255,7 +255,7 @@ TEST_F(DistributedSkills, ExtractFeaturesMatchesTheLeftCropsTextureAsInProcess) 
   EXPECT_EQ(pots, 1);
   // The crop must be the segmentation's ROI.
   try {
-    extract->extract(seg.in(), corba::inlineImage(left(cv::Rect(0, 0, 640, 480))), corba::inlineImage(right), whole,
+    extract->extract(corba::heldSegmentation(seg->ref), corba::inlineImage(left(cv::Rect(0, 0, 640, 480))), corba::inlineImage(right), whole,
                      corba::toIdl(g));
     FAIL() << "expected InvalidArgument";
   } catch (const V::InvalidArgument& e) {
@@ -268,18 +268,18 @@ TEST_F(DistributedSkills, AMaskWhoseRunsDoNotCoverItsROIIsRefusedAndTheServerGoe
   V::ClosedLoopSegment_var segment = resolve<V::ClosedLoopSegment>("ClosedLoopSegment");
   const cv::Mat image = test::sampleImage("smarties.png");
   const V::Rect whole{0, 0, image.cols, image.rows};
-  V::Segmentation_var seg = segment->segment(corba::inlineImage(image), whole, {V::ROBUST, 20, false, {0, 0}});
-  ASSERT_GT(seg->objects.length(), 0u);
-  V::RunLengths& runs = seg->objects[0].mask.runs;
+  V::HeldSegmentation_var seg = segment->segment(corba::inlineImage(image), whole, {V::ROBUST, 20, false, {0, 0}, true});
+  ASSERT_GT(seg->segmented.objects.length(), 0u);
+  V::RunLengths& runs = seg->segmented.objects[0].mask.runs;
   runs[runs.length() - 1] += 7;  // seven pixels past the ROI's end
   try {
-    extract->extract(seg.in(), corba::inlineImage(image), corba::inlineImage(image), whole, {0, 0, 0, 0});
+    extract->extract(corba::inlineSegmentation(seg->segmented), corba::inlineImage(image), corba::inlineImage(image), whole, {0, 0, 0, 0});
     FAIL() << "expected InvalidArgument";
   } catch (const V::InvalidArgument& e) {
     EXPECT_STREQ(e.info.reason.in(), "object mask: its runs cover more than its 147028 pixels");
   }
   runs[runs.length() - 1] -= 7;
-  V::FeatureList_var features = extract->extract(seg.in(), corba::inlineImage(image), corba::inlineImage(image), whole, {0, 0, 0, 0});
+  V::FeatureList_var features = extract->extract(corba::inlineSegmentation(seg->segmented), corba::inlineImage(image), corba::inlineImage(image), whole, {0, 0, 0, 0});
   EXPECT_EQ(features->length(), 5u);
 }
 
@@ -287,7 +287,7 @@ TEST_F(DistributedSkills, ARoiOutsideTheFrameIsRefusedBeforeAnythingIsSent) {
   SkillDirectory skills(served->orb(), "FRIEND");
   const cv::Mat left(48, 64, CV_8UC3, cv::Scalar(0, 0, 255));
   try {
-    segmentRoi(skills, PairSource::local(left, left), {50, 10, 30, 30}, SegmentationOptions{}, {});
+    segmentRoi(skills, PairSource::local(left, left), {50, 10, 30, 30}, SegmentationOptions{}, corba::WithMasks::No, {});
     FAIL() << "expected InvalidInput";
   } catch (const InvalidInput& e) {
     EXPECT_STREQ(e.what(), "the ROI 30x30 at 50,10 is not inside the 64x48 image");

@@ -133,7 +133,7 @@ class HostileInput : public testing::Test {
   V::FeatureList* extract(const V::Segmentation& s) {
     V::ExtractFeatures_var features = skill<V::ExtractFeatures>("ExtractFeatures");
     const V::ImageInput black = corba::inlineImage(cv::Mat(8, 8, CV_8UC3, cv::Scalar(0)));
-    return features->extract(s, black, black, {0, 0, 8, 8}, {0, 0, 0, 0});
+    return features->extract(corba::inlineSegmentation(s), black, black, {0, 0, 8, 8}, {0, 0, 0, 0});
   }
 
   static test::ScratchDir* files;  ///< the World Model file
@@ -204,7 +204,7 @@ TEST_F(HostileInput, AGeometryNoCameraHasIsRefused) {
   expectRefused(
       [&] {
         const V::ImageInput black = corba::inlineImage(cv::Mat(8, 8, CV_8UC3, cv::Scalar(0)));
-        V::FeatureList_var never = features->extract(s, black, black, {0, 0, 8, 8}, {1e-300, 4, 4, 0.12});
+        V::FeatureList_var never = features->extract(corba::inlineSegmentation(s), black, black, {0, 0, 8, 8}, {1e-300, 4, 4, 0.12});
       },
       "focal length (px) must be 1 to 100000, got 1e-300");
 }
@@ -221,7 +221,7 @@ TEST_F(HostileInput, AStampPastTheClocksRangeIsRefusedAndNothingIsStored) {
   look.region.source = V::FROM_PIXEL;
   look.region.container = "fridge";
   look.region.method = V::UNSTATED;
-  look.segmented = claimedSegmentation(8, 8);
+  look.segmented = corba::inlineSegmentation(claimedSegmentation(8, 8));
   expectRefused([&] { V::StoredLook_var never = world->storeLook(look); },
                 "a time stamp of 9223372036854775807 s and 0 ns: expected 0 to 9e9 s and under 1e9 ns");
   WorldModelOptions readOnly;
@@ -280,7 +280,7 @@ TEST_F(HostileInput, ACropOfThousandsOfBlobsAnObjectIsRefusedAsTooComplexWithinB
   const double before = residentMiB(server().pid()), peakBefore = peakResidentMiB(server().pid());
   for (const V::SegmentationMode mode : {V::PAPER, V::ROBUST}) {
     try {
-      V::Segmentation_var never = segment->segment(crop, region, {mode, 20, false, {0, 0}});
+      V::HeldSegmentation_var never = segment->segment(crop, region, {mode, 20, false, {0, 0}});
       ADD_FAILURE() << "expected InvalidArgument: too complex";
     } catch (const V::InvalidArgument& e) {
       const std::string reason = e.info.reason.in();
@@ -303,9 +303,9 @@ TEST_F(HostileInput, ACropOfThousandsOfBlobsAnObjectIsRefusedAsTooComplexWithinB
 TEST_F(HostileInput, AfterAllOfItTheServerStillAnswersAGoodCall) {
   V::ClosedLoopSegment_var segment = skill<V::ClosedLoopSegment>("ClosedLoopSegment");
   const cv::Mat image = test::sampleImage("smarties.png");
-  V::Segmentation_var result = segment->segment(corba::inlineImage(image), corba::toIdl(cv::Rect({0, 0}, image.size())),
+  V::HeldSegmentation_var result = segment->segment(corba::inlineImage(image), corba::toIdl(cv::Rect({0, 0}, image.size())),
                                                 {V::ROBUST, 20, false, {0, 0}});
-  EXPECT_EQ(result->objects.length(), 5u);
+  EXPECT_EQ(result->segmented.objects.length(), 5u);
   EXPECT_TRUE(server().running());
 }
 

@@ -72,14 +72,14 @@ TEST_F(TightLimits, AnImageTheDefaultsTakeIsPastTheConfiguredPixelLimit) {
   const cv::Mat image = test::sampleImage("smarties.png");  // 413x356: 147028 pixels
   expectRefused(
       [&] {
-        V::Segmentation_var never = segment->segment(
+        V::HeldSegmentation_var never = segment->segment(
             corba::inlineImage(image), corba::toIdl(cv::Rect({0, 0}, image.size())), {V::ROBUST, 20, false, {0, 0}});
       },
       "ROI crop is 413x356, larger than the limit of 8192 a side and 65536 pixels");
   const cv::Mat small = image(cv::Rect(0, 0, 200, 200)).clone();
-  V::Segmentation_var result = segment->segment(corba::inlineImage(small), corba::toIdl(cv::Rect(0, 0, 200, 200)),
+  V::HeldSegmentation_var result = segment->segment(corba::inlineImage(small), corba::toIdl(cv::Rect(0, 0, 200, 200)),
                                                 {V::ROBUST, 20, false, {0, 0}});
-  EXPECT_GT(result->objects.length(), 0u) << "an image within the limit is segmented";
+  EXPECT_GT(result->segmented.objects.length(), 0u) << "an image within the limit is segmented";
 }
 
 TEST_F(TightLimits, ANameTheDefaultsTakeIsPastTheConfiguredLength) {

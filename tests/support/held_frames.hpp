@@ -21,17 +21,17 @@ inline unsigned segmentsHeldAsInline(FRIEND::Vision::AcquireStereo_ptr acquire,
   const V::SegmentRequest request{V::ROBUST, 20, false, {0, 0}};
   V::ImageInput held;
   held.held(V::HeldRegion{frame, V::LEFT, corba::toIdl(roi), V::BGR8});
-  V::Segmentation_var byHandle = segment->segment(held, corba::toIdl(roi), request);
+  V::HeldSegmentation_var byHandle = segment->segment(held, corba::toIdl(roi), request);
   V::Image_var pixels = acquire->pixels(frame, V::LEFT, corba::toIdl(roi), V::BGR8);
-  V::Segmentation_var byValue = segment->segment(corba::inlineImage(pixels.in()), corba::toIdl(roi), request);
-  EXPECT_EQ(byHandle->characteristic.length(), 180u);  // robust: circular hue
-  EXPECT_EQ(byHandle->characteristic.length(), byValue->characteristic.length());
-  for (CORBA::ULong i = 0; i < byHandle->characteristic.length() && i < byValue->characteristic.length(); ++i) {
-    EXPECT_EQ(byHandle->characteristic[i].segmented, byValue->characteristic[i].segmented) << i;
-    EXPECT_EQ(byHandle->characteristic[i].surrounded, byValue->characteristic[i].surrounded) << i;
+  V::HeldSegmentation_var byValue = segment->segment(corba::inlineImage(pixels.in()), corba::toIdl(roi), request);
+  EXPECT_EQ(byHandle->segmented.characteristic.length(), 180u);  // robust: circular hue
+  EXPECT_EQ(byHandle->segmented.characteristic.length(), byValue->segmented.characteristic.length());
+  for (CORBA::ULong i = 0; i < byHandle->segmented.characteristic.length() && i < byValue->segmented.characteristic.length(); ++i) {
+    EXPECT_EQ(byHandle->segmented.characteristic[i].segmented, byValue->segmented.characteristic[i].segmented) << i;
+    EXPECT_EQ(byHandle->segmented.characteristic[i].surrounded, byValue->segmented.characteristic[i].surrounded) << i;
   }
-  EXPECT_EQ(byHandle->objects.length(), byValue->objects.length());
-  return byHandle->objects.length();
+  EXPECT_EQ(byHandle->segmented.objects.length(), byValue->segmented.objects.length());
+  return byHandle->segmented.objects.length();
 }
 
 }  // namespace fv::test

@@ -96,14 +96,14 @@ class ScriptedSkills : public CycleSkills {
   void forgetPose(const std::string&, const CallBudget& budget) override {
     run(kRoi, budget, [] { return 0; });
   }
-  Segmentation segment(const CyclePair& pair, const cv::Rect& roi, const SegmentationOptions& options,
+  CycleSegmentation segment(const CyclePair& pair, const cv::Rect& roi, const SegmentationOptions& options, Masks masks,
                        const CallBudget& budget) override {
     return run(kSegment, budget, [&] {
       seeds_.push_back(options.seed);
-      return local_.segment(pair, roi, options, budget);
+      return local_.segment(pair, roi, options, masks, budget);
     });
   }
-  std::vector<ObjectFeatures> extract(const CyclePair& pair, const Segmentation& segmentation,
+  std::vector<ObjectFeatures> extract(const CyclePair& pair, const CycleSegmentation& segmentation,
                                       const CallBudget& budget) override {
     return run(kExtract, budget, [&] { return local_.extract(pair, segmentation, budget); });
   }

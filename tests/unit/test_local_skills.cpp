@@ -29,7 +29,7 @@ TEST_F(LocalSkillsTest, ACycleThroughTheSeamEqualsRunCycleDigitForDigit) {
   EXPECT_EQ(pair.source, "AcquireStereo");
   const ContainerRoi fridge = skills.fromContainer(pair, "fridge", std::nullopt, budget);
   EXPECT_EQ(fridge.name, "fridge");
-  const Segmentation seg = skills.segment(pair, fridge.rect, SegmentationOptions{}, budget);
+  const CycleSegmentation seg = skills.segment(pair, fridge.rect, SegmentationOptions{}, Masks::Held, budget);
   const std::vector<ObjectFeatures> features = skills.extract(pair, seg, budget);
 
   const CycleResult direct = runCycle(pair.frame.left, pair.frame.right, fridge.rect, configured.geometry);
@@ -56,7 +56,7 @@ TEST_F(LocalSkillsTest, EachAcquireIsTheSourcesNextPair) {
 
 TEST_F(LocalSkillsTest, ARoiOutsideThePairIsInvalidInput) {
   const CyclePair pair = skills.acquire(budget);
-  EXPECT_THROW(skills.segment(pair, cv::Rect(pair.size.width - 10, 0, 20, 20), SegmentationOptions{}, budget),
+  EXPECT_THROW(skills.segment(pair, cv::Rect(pair.size.width - 10, 0, 20, 20), SegmentationOptions{}, Masks::Held, budget),
                InvalidInput);
 }
 
@@ -64,7 +64,7 @@ TEST(LocalSkills, APairWithoutItsPixelsHereIsInvalidInput) {
   LocalSkills skills(nullptr);
   CyclePair elsewhere;  // as the skills of a naming service hand one out: a handle, no pixels
   elsewhere.size = cv::Size(64, 48);
-  EXPECT_THROW(skills.segment(elsewhere, cv::Rect(0, 0, 8, 8), SegmentationOptions{}, {}), InvalidInput);
+  EXPECT_THROW(skills.segment(elsewhere, cv::Rect(0, 0, 8, 8), SegmentationOptions{}, Masks::Held, {}), InvalidInput);
   EXPECT_THROW(skills.acquire({}), InvalidInput) << "no source: adopted pairs only";
   EXPECT_THROW(skills.adopt(cv::Mat(4, 4, CV_8UC3), cv::Mat(4, 5, CV_8UC3), {}), InvalidInput);
 }
