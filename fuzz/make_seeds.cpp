@@ -83,9 +83,9 @@ void writeRequestSeeds(const fs::path& source) {
 }
 
 void writeFileSeeds(const fs::path& source) {
-  copyFolder(source / "client" / "scenarios", seedsOf(source, "scenario"), ".json");
+  copyFolder(source / "client" / "sequencer" / "scenarios", seedsOf(source, "scenario"), ".json");
   copyFolder(source / "skills" / "containers", seedsOf(source, "catalogue"), ".yml");
-  copyFolder(source / "camera" / "scenes", seedsOf(source, "scene"), ".json");
+  copyFolder(source / "camera" / "simulator" / "scenes", seedsOf(source, "scene"), ".json");
   saveCalibration(syntheticCalibration(), (seedsOf(source, "calibration") / "synthetic.yml").string());
 }
 }  // namespace
