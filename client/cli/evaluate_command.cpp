@@ -10,6 +10,7 @@
 #include "camera/simulator/synthetic_scene.hpp"
 #include "camera/sources/stereo_sources.hpp"
 #include "client/cycle/local_skills.hpp"
+#include "client/reports/output_files.hpp"
 #include "client/skill_client/corba_skills.hpp"
 #include "client/skill_client/skill_directory.hpp"
 #include "skills/cycle/vision_cycle.hpp"
@@ -183,6 +184,11 @@ nlohmann::json toJson(const std::vector<Evaluation>& results) {
 
 void runEvaluate(const EvaluateRequest& request, std::ostream& out) {
   const std::vector<Evaluation> results = evaluateScenes(request);
+  if (!request.jsonFile.empty()) {
+    OutputFiles files;
+    files.stageText(request.jsonFile, toJson(results).dump() + "\n");
+    files.commit();
+  }
   if (request.json) {
     out << toJson(results).dump() << "\n";
     return;

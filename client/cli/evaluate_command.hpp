@@ -20,6 +20,9 @@ struct EvaluateRequest {
   std::vector<std::string> scenes;     ///< empty: every built-in scene
   std::vector<std::string> lightings;  ///< empty: every lighting
   bool json = false;
+  /// Also the JSON into this file ("": none), beside the table: one
+  /// evaluation, both forms.
+  std::string jsonFile;
   /// corbaname::HOST:PORT: compute every cycle by the skills served there;
   /// empty: in process.
   std::string naming;

@@ -48,6 +48,7 @@ void addSceneCommands(CLI::App& app) {
   ev->add_option("SCENES", evaluate->scenes, "scenes (default: all)");
   ev->add_option("--lighting", evaluate->lightings, "lightings (default: all)")->delimiter(',');
   ev->add_flag("--json", evaluate->json, "print the table as JSON");
+  ev->add_option("--json-file", evaluate->jsonFile, "also write the table as JSON into FILE");
   ev->add_option("--naming", evaluate->naming,
                  "corbaname::HOST:PORT: compute the cycles by the skills of this naming service (default: in process)");
   ev->add_option("--root", evaluate->root, "first naming context")->capture_default_str();

@@ -19,21 +19,29 @@ OutputFiles::~OutputFiles() {
 }
 
 void OutputFiles::stage(const std::string& path, const cv::Mat& image) {
-  const fs::path target(path);
-  const fs::path temporary =
-      target.parent_path() / ("." + target.stem().string() + ".partial" + target.extension().string());
   std::vector<unsigned char> bytes;
   bool encoded = false;
   try {
-    encoded = cv::imencode(target.extension().string(), image, bytes);
+    encoded = cv::imencode(fs::path(path).extension().string(), image, bytes);
   } catch (const cv::Exception&) {
     encoded = false;
   }
   if (!encoded)
     throw InvalidInput("cannot encode " + path + ": use a .png (or .jpg) file name");
+  stageBytes(path, reinterpret_cast<const char*>(bytes.data()), bytes.size());
+}
+
+void OutputFiles::stageText(const std::string& path, const std::string& text) {
+  stageBytes(path, text.data(), text.size());
+}
+
+void OutputFiles::stageBytes(const std::string& path, const char* bytes, std::size_t size) {
+  const fs::path target(path);
+  const fs::path temporary =
+      target.parent_path() / ("." + target.stem().string() + ".partial" + target.extension().string());
   staged_.push_back({temporary.string(), target.string()});
   std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.write(bytes, static_cast<std::streamsize>(size));
   out.close();
   if (!out)
     throw RuntimeFailure("cannot write " + path + ": " + std::strerror(errno));

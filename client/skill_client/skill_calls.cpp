@@ -22,7 +22,7 @@ cv::Rect insideImage(const cv::Rect& rect, const cv::Size& image, const char* wh
 }
 
 V::SegmentRequest toRequest(const SegmentationOptions& options) {
-  V::SegmentRequest request{corba::toIdl(options.mode), static_cast<CORBA::Short>(options.width), false, {0, 0}};
+  V::SegmentRequest request{corba::toIdl(options.mode), static_cast<CORBA::Short>(options.width), false, {0, 0}, false};
   if (options.seed) {
     request.seeded = true;
     request.seed = corba::toIdl(*options.seed);

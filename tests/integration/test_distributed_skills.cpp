@@ -87,7 +87,7 @@ TEST_F(DistributedSkills, ACropOfAROIIsAnsweredInFullImageCoordinates) {
   V::ClosedLoopSegment_var segment = resolve<V::ClosedLoopSegment>("ClosedLoopSegment");
   const cv::Mat image = test::sampleImage("smarties.png");
   const cv::Rect roi(240, 85, 60, 62);
-  V::HeldSegmentation_var result = segment->segment(corba::inlineImage(image(roi).clone()), corba::toIdl(roi), {V::ROBUST, 20, false, {0, 0}});
+  V::HeldSegmentation_var result = segment->segment(corba::inlineImage(image(roi).clone()), corba::toIdl(roi), {V::ROBUST, 20, false, {0, 0}, false});
   ASSERT_EQ(result->segmented.objects.length(), 1u);
   EXPECT_NEAR(result->segmented.objects[0].blobs[0].centroid.x, 269, 3);
   EXPECT_NEAR(result->segmented.objects[0].blobs[0].centroid.y, 117, 3);
@@ -98,20 +98,20 @@ TEST_F(DistributedSkills, BadInputIsRefusedWithTheReasonAndHarmsNothing) {
   V::Image image = corba::toIdl(cv::Mat(10, 10, CV_8UC3, cv::Scalar(0, 0, 255)));
   image.data.length(299);  // one byte short
   try {
-    segment->segment(corba::inlineImage(image), {0, 0, 10, 10}, {V::ROBUST, 20, false, {0, 0}});
+    segment->segment(corba::inlineImage(image), {0, 0, 10, 10}, {V::ROBUST, 20, false, {0, 0}, false});
     FAIL() << "expected InvalidArgument";
   } catch (const V::InvalidArgument& e) {
     EXPECT_STREQ(e.info.reason.in(), "ROI crop says 10x10 BGR8, that is 300 bytes, but carries 299");
   }
   image.data.length(300);
   try {
-    segment->segment(corba::inlineImage(image), {0, 0, 12, 10}, {V::ROBUST, 20, false, {0, 0}});
+    segment->segment(corba::inlineImage(image), {0, 0, 12, 10}, {V::ROBUST, 20, false, {0, 0}, false});
     FAIL() << "expected InvalidArgument";
   } catch (const V::InvalidArgument& e) {
     EXPECT_STREQ(e.info.reason.in(), "ROI crop is 10x10 but the ROI says 12x10");
   }
   try {
-    segment->segment(corba::inlineImage(image), {0, 0, 10, 10}, {V::ROBUST, 0, false, {0, 0}});
+    segment->segment(corba::inlineImage(image), {0, 0, 10, 10}, {V::ROBUST, 0, false, {0, 0}, false});
     FAIL() << "expected InvalidArgument";
   } catch (const V::InvalidArgument& e) {
     EXPECT_STREQ(e.info.reason.in(), "interval width must be in [1,60], got 0");
@@ -120,10 +120,10 @@ TEST_F(DistributedSkills, BadInputIsRefusedWithTheReasonAndHarmsNothing) {
   huge.width = 100000;
   huge.height = 100000;
   huge.format = V::BGR8;
-  EXPECT_THROW(segment->segment(corba::inlineImage(huge), {0, 0, 3, 3}, {V::ROBUST, 20, false, {0, 0}}), V::InvalidArgument);
+  EXPECT_THROW(segment->segment(corba::inlineImage(huge), {0, 0, 3, 3}, {V::ROBUST, 20, false, {0, 0}, false}), V::InvalidArgument);
   // Still serving, and not marked failed: the input was bad, not the skill.
   EXPECT_EQ(segment->state(), V::IDLE);
-  V::HeldSegmentation_var ok = segment->segment(corba::inlineImage(image), {0, 0, 10, 10}, {V::ROBUST, 20, false, {0, 0}});
+  V::HeldSegmentation_var ok = segment->segment(corba::inlineImage(image), {0, 0, 10, 10}, {V::ROBUST, 20, false, {0, 0}, false});
   EXPECT_EQ(ok->segmented.characteristic.length(), 180u);
 }
 
@@ -181,7 +181,7 @@ TEST_F(DistributedSkills, AHandleThatLeftTheRingIsFrameGoneAndSaysWhatIsHeld) {
   V::ClosedLoopSegment_var segment = resolve<V::ClosedLoopSegment>("ClosedLoopSegment");
   V::ImageInput crop;
   crop.held(V::HeldRegion{first->frame, V::LEFT, {0, 0, 32, 32}, V::BGR8});
-  EXPECT_THROW(segment->segment(crop, {0, 0, 32, 32}, {V::ROBUST, 20, false, {0, 0}}), V::FrameGone);
+  EXPECT_THROW(segment->segment(crop, {0, 0, 32, 32}, {V::ROBUST, 20, false, {0, 0}, false}), V::FrameGone);
   EXPECT_EQ(segment->state(), V::IDLE);
   // A handle of another ring (a restarted AcquireStereo) is refused by name.
   V::FrameRef foreign = first->frame;
@@ -219,7 +219,7 @@ TEST_F(DistributedSkills, FeaturesWithoutGeometryAreTwoDimensional) {
   V::ExtractFeatures_var extract = resolve<V::ExtractFeatures>("ExtractFeatures");
   V::ClosedLoopSegment_var segment = resolve<V::ClosedLoopSegment>("ClosedLoopSegment");
   const cv::Mat image = test::sampleImage("smarties.png");
-  V::HeldSegmentation_var seg = segment->segment(corba::inlineImage(image), {0, 0, image.cols, image.rows}, {V::ROBUST, 20, false, {0, 0}});
+  V::HeldSegmentation_var seg = segment->segment(corba::inlineImage(image), {0, 0, image.cols, image.rows}, {V::ROBUST, 20, false, {0, 0}, false});
   V::FeatureList_var features = extract->extract(corba::heldSegmentation(seg->ref), corba::inlineImage(image), corba::inlineImage(image),
                                                   {0, 0, image.cols, image.rows}, {0, 0, 0, 0});
   ASSERT_EQ(features->length(), 5u);

@@ -53,7 +53,7 @@ class ErrorCodes : public testing::Test {
 };
 test::ServedSkills* ErrorCodes::served = nullptr;
 
-V::SegmentRequest robust() { return {V::ROBUST, 20, false, {0, 0}}; }
+V::SegmentRequest robust() { return {V::ROBUST, 20, false, {0, 0}, false}; }
 
 TEST_F(ErrorCodes, BadInputSaysItsCodeFieldAndLimitAndThatNoRetryHelps) {
   V::ClosedLoopSegment_var segment = served->resolve<V::ClosedLoopSegment>("ClosedLoopSegment");
@@ -81,7 +81,7 @@ TEST_F(ErrorCodes, BadInputSaysItsCodeFieldAndLimitAndThatNoRetryHelps) {
   EXPECT_STREQ(info.reason.in(), "ROI crop is 10x10 but the ROI says 12x10");
   // A check of the algorithms' own (the interval width) is BAD_VALUE.
   info = infoOf<V::InvalidArgument>(
-      [&] { segment->segment(corba::inlineImage(image), {0, 0, 10, 10}, {V::ROBUST, 0, false, {0, 0}}); });
+      [&] { segment->segment(corba::inlineImage(image), {0, 0, 10, 10}, {V::ROBUST, 0, false, {0, 0}, false}); });
   EXPECT_EQ(info.code, V::BAD_VALUE);
   EXPECT_STREQ(info.reason.in(), "interval width must be in [1,60], got 0");
 }

@@ -280,7 +280,7 @@ TEST_F(HostileInput, ACropOfThousandsOfBlobsAnObjectIsRefusedAsTooComplexWithinB
   const double before = residentMiB(server().pid()), peakBefore = peakResidentMiB(server().pid());
   for (const V::SegmentationMode mode : {V::PAPER, V::ROBUST}) {
     try {
-      V::HeldSegmentation_var never = segment->segment(crop, region, {mode, 20, false, {0, 0}});
+      V::HeldSegmentation_var never = segment->segment(crop, region, {mode, 20, false, {0, 0}, false});
       ADD_FAILURE() << "expected InvalidArgument: too complex";
     } catch (const V::InvalidArgument& e) {
       const std::string reason = e.info.reason.in();
@@ -304,7 +304,7 @@ TEST_F(HostileInput, AfterAllOfItTheServerStillAnswersAGoodCall) {
   V::ClosedLoopSegment_var segment = skill<V::ClosedLoopSegment>("ClosedLoopSegment");
   const cv::Mat image = test::sampleImage("smarties.png");
   V::HeldSegmentation_var result = segment->segment(corba::inlineImage(image), corba::toIdl(cv::Rect({0, 0}, image.size())),
-                                                {V::ROBUST, 20, false, {0, 0}});
+                                                {V::ROBUST, 20, false, {0, 0}, false});
   EXPECT_EQ(result->segmented.objects.length(), 5u);
   EXPECT_TRUE(server().running());
 }

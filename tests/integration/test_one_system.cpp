@@ -59,22 +59,27 @@ class ServedSkills : public test::ServedSkills {
 
 // ---- the evaluate table, in process and distributed ----
 
+nlohmann::json readJson(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  return nlohmann::json::parse(in);
+}
+
 TEST(OneSystem, EvaluateOverCorbaPrintsTheInProcessTableDigitForDigit) {
   const ServedSkills skills({});
   ASSERT_TRUE(skills.ready()) << "serve did not start";
-  const test::CliRun local = skills.cli("evaluate");
-  const test::CliRun remote = skills.cli("evaluate --naming " + skills.address());
+  const std::filesystem::path localJson = skills.scratch() / "local.json", remoteJson = skills.scratch() / "remote.json";
+  const test::CliRun local = skills.cli("evaluate --json-file " + localJson.string());
+  const test::CliRun remote = skills.cli("evaluate --json-file " + remoteJson.string() + " --naming " + skills.address());
   ASSERT_EQ(local.code, 0) << local.err;
   ASSERT_EQ(remote.code, 0) << remote.err;
   // 3 scenes x 5 lightings; 40 targets, every one found within 3%.
   EXPECT_NE(local.out.find("40 of 40 measured objects within 3% of the truth (40 targets)"), std::string::npos)
       << local.out;
   EXPECT_EQ(remote.out, local.out);
-  // The JSON carries every figure unrounded: equal too.
-  const test::CliRun localJson = skills.cli("evaluate --json");
-  const test::CliRun remoteJson = skills.cli("evaluate --json --naming " + skills.address());
-  ASSERT_EQ(remoteJson.code, 0) << remoteJson.err;
-  EXPECT_EQ(nlohmann::json::parse(remoteJson.out), nlohmann::json::parse(localJson.out));
+  // The JSON of the same runs carries every figure unrounded: equal too.
+  const nlohmann::json localFigures = readJson(localJson), remoteFigures = readJson(remoteJson);
+  EXPECT_EQ(localFigures["summary"]["within_3_percent"], 40);
+  EXPECT_EQ(remoteFigures, localFigures);
 }
 
 TEST(OneSystem, ASecondDistributedEvaluationDoesNotDependOnTheFirst) {

@@ -73,12 +73,12 @@ TEST_F(TightLimits, AnImageTheDefaultsTakeIsPastTheConfiguredPixelLimit) {
   expectRefused(
       [&] {
         V::HeldSegmentation_var never = segment->segment(
-            corba::inlineImage(image), corba::toIdl(cv::Rect({0, 0}, image.size())), {V::ROBUST, 20, false, {0, 0}});
+            corba::inlineImage(image), corba::toIdl(cv::Rect({0, 0}, image.size())), {V::ROBUST, 20, false, {0, 0}, false});
       },
       "ROI crop is 413x356, larger than the limit of 8192 a side and 65536 pixels");
   const cv::Mat small = image(cv::Rect(0, 0, 200, 200)).clone();
   V::HeldSegmentation_var result = segment->segment(corba::inlineImage(small), corba::toIdl(cv::Rect(0, 0, 200, 200)),
-                                                {V::ROBUST, 20, false, {0, 0}});
+                                                {V::ROBUST, 20, false, {0, 0}, false});
   EXPECT_GT(result->segmented.objects.length(), 0u) << "an image within the limit is segmented";
 }
 

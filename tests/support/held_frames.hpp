@@ -18,7 +18,7 @@ inline unsigned segmentsHeldAsInline(FRIEND::Vision::AcquireStereo_ptr acquire,
                                      FRIEND::Vision::ClosedLoopSegment_ptr segment,
                                      const FRIEND::Vision::FrameRef& frame, const cv::Rect& roi) {
   namespace V = ::FRIEND::Vision;
-  const V::SegmentRequest request{V::ROBUST, 20, false, {0, 0}};
+  const V::SegmentRequest request{V::ROBUST, 20, false, {0, 0}, false};
   V::ImageInput held;
   held.held(V::HeldRegion{frame, V::LEFT, corba::toIdl(roi), V::BGR8});
   V::HeldSegmentation_var byHandle = segment->segment(held, corba::toIdl(roi), request);

@@ -2,11 +2,17 @@
 // handle's length) within 3% of the truth at 0.6-1.2 m under every lighting.
 // Every one of the 40 targets is found, in its own colour, and within 3%
 // (docs/results-metric.md has the table).
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
 
+#include "base/errors.hpp"
 #include "client/cli/evaluate_command.hpp"
 
 namespace fv {
@@ -41,6 +47,31 @@ TEST(Evaluate, JsonHasTheKeysPerObjectAndASummary) {
   EXPECT_EQ(j["summary"]["within_3_percent"], 3);
   EXPECT_TRUE(j["summary"].contains("measure"));
   EXPECT_TRUE(j["summary"].contains("matching"));
+}
+
+TEST(Evaluate, TheJsonFileHoldsWhatJsonPrintsBesideTheTable) {
+  EvaluateRequest request;
+  request.scenes = {"library"};
+  request.lightings = {"neutral"};
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / ("fv-evaluate-" + std::to_string(::getpid()) + ".json");
+  request.jsonFile = file.string();
+  std::ostringstream table;
+  runEvaluate(request, table);
+  EXPECT_NE(table.str().find("3 of 3 measured objects within 3% of the truth"), std::string::npos) << table.str();
+  std::ifstream in(file);
+  const nlohmann::json written = nlohmann::json::parse(in);
+  std::filesystem::remove(file);
+  EXPECT_EQ(written, toJson(evaluateScenes(request)));
+
+  request.jsonFile = "/nonexistent-folder/table.json";
+  try {
+    runEvaluate(request, table);
+    FAIL() << "expected RuntimeFailure";
+  } catch (const RuntimeFailure& e) {
+    EXPECT_STREQ(e.what(), "cannot write /nonexistent-folder/table.json: No such file or directory");
+  }
+  EXPECT_FALSE(std::filesystem::exists("/nonexistent-folder"));
 }
 
 }  // namespace
