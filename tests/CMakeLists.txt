@@ -12,24 +12,50 @@ include(GoogleTest)
 # -O2 -g. That halves the compile time of the tests, which is most of the build.
 set(FV_TEST_COMPILE_OPTIONS -O1 -g1)
 
+# The compile options and definitions of every test (and of the
+# precompiled header they share, which must be built as they are).
+function(fv_test_flags target)
+  target_compile_options(${target} PRIVATE ${FV_TEST_COMPILE_OPTIONS})
+  target_compile_definitions(${target} PRIVATE
+    FV_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
+    FV_CLI="$<TARGET_FILE:friend-vision>")
+endfunction()
+
+# What nearly every test includes, precompiled once and reused by each:
+# GoogleTest, OpenCV's core and imgproc, the standard library's common
+# headers (1 s of every test file's compile). Nothing of CORBA: a unit test
+# sees only what it includes.
+add_library(fv_test_headers OBJECT support/precompiled_headers.cpp)
+target_link_libraries(fv_test_headers PRIVATE ${OpenCV_LIBS} GTest::gtest)
+fv_test_flags(fv_test_headers)
+target_precompile_headers(fv_test_headers PRIVATE
+  <gtest/gtest.h> <opencv2/core.hpp> <opencv2/imgproc.hpp>
+  <filesystem> <fstream> <memory> <string> <thread> <vector>)
+
 # What every test target shares: its support folder, its compile options,
-# the fixtures' and the program's paths.
+# the precompiled headers, the fixtures' and the program's paths.
 function(fv_test_target level name)
   add_executable(${name} ${level}/${name}.cpp)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_link_libraries(${name} PRIVATE ${ARGN} ${OpenCV_LIBS} GTest::gtest_main)
-  target_compile_options(${name} PRIVATE ${FV_TEST_COMPILE_OPTIONS})
-  target_compile_definitions(${name} PRIVATE
-    FV_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
-    FV_CLI="$<TARGET_FILE:friend-vision>")
+  fv_test_flags(${name})
+  target_precompile_headers(${name} REUSE_FROM fv_test_headers)
 endfunction()
+
+# The order ctest starts tests in on a fresh build, which has no record of
+# their times: the longest first (programs and servers), the unit tests to
+# fill the cores at the end. A later run orders by the times it measured.
+set(FV_TEST_COST_unit 1)
+set(FV_TEST_COST_integration 10)
+set(FV_TEST_COST_system 20)
+set(FV_TEST_COST_whole 100)
 
 function(fv_test level name)
   fv_test_target(${level} ${name} ${ARGN})
   if(NOT level STREQUAL "unit")
     add_dependencies(${name} friend-vision)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${level})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${level} COST ${FV_TEST_COST_${level}})
 endfunction()
 
 # One ctest entry for a whole executable whose tests share one set of servers.
@@ -37,7 +63,7 @@ function(fv_test_whole level name test timeout)
   fv_test_target(${level} ${name} ${ARGN})
   add_dependencies(${name} friend-vision fv_data)
   add_test(NAME ${test} COMMAND ${name})
-  set_tests_properties(${test} PROPERTIES TIMEOUT ${timeout} LABELS ${level})
+  set_tests_properties(${test} PROPERTIES TIMEOUT ${timeout} LABELS ${level} COST ${FV_TEST_COST_whole})
 endfunction()
 
 ## Unit
@@ -155,4 +181,4 @@ endif()
 # and the click latency in build/test-artifacts/hmi.
 add_test(NAME HmiBrowser COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/system/browser/test_hmi_browser.py
   --cli $<TARGET_FILE:friend-vision> --artifacts ${PROJECT_BINARY_DIR}/test-artifacts/hmi)
-set_tests_properties(HmiBrowser PROPERTIES TIMEOUT 120 LABELS system)
+set_tests_properties(HmiBrowser PROPERTIES TIMEOUT 120 LABELS system COST ${FV_TEST_COST_whole})
