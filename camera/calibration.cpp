@@ -12,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "base/errors.hpp"
+#include "base/rect_text.hpp"
 
 namespace fv {
 namespace {
@@ -19,8 +20,6 @@ namespace {
 // Written into every file so a later layout can be told from this one.
 constexpr int kFormatVersion = 1;
 constexpr int kMinPairs = 3;  // fewer views leave the intrinsics unconstrained
-
-std::string sizeText(cv::Size s) { return std::to_string(s.width) + "x" + std::to_string(s.height); }
 
 cv::Mat readGrey(const std::string& file) {
   // Checked first so the message is ours, not OpenCV's warning on stderr.

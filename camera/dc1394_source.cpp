@@ -9,6 +9,7 @@
 
 #include <dc1394/dc1394.h>
 
+#include "base/rect_text.hpp"
 #include "camera/calibration.hpp"
 #include "camera/errors.hpp"
 
@@ -86,8 +87,6 @@ bool isStereoModel(const std::string& model) {
   return model.find("Bumblebee") != std::string::npos || model.find("BB2") != std::string::npos ||
          model.find("XB3") != std::string::npos;
 }
-
-std::string sizeText(cv::Size s) { return std::to_string(s.width) + "x" + std::to_string(s.height); }
 
 }  // namespace
 

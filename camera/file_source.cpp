@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "base/errors.hpp"
+#include "base/rect_text.hpp"
 #include "camera/calibration.hpp"
 
 namespace fv {
@@ -45,10 +46,6 @@ std::vector<std::string> imagesIn(const std::string& folder, const std::string& 
   }
   std::sort(files.begin(), files.end());
   return files;
-}
-
-std::string sizeText(const cv::Mat& m) {
-  return std::to_string(m.cols) + "x" + std::to_string(m.rows);
 }
 
 cv::Mat readColour(const std::string& file) {

@@ -13,6 +13,7 @@
 
 #include "base/errors.hpp"
 #include "base/image_checks.hpp"
+#include "base/rect_text.hpp"
 
 namespace fv {
 namespace {
@@ -21,10 +22,6 @@ std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return s;
-}
-
-std::string sizeText(const cv::Mat& m) {
-  return std::to_string(m.cols) + "x" + std::to_string(m.rows);
 }
 
 struct TileName {

@@ -12,6 +12,10 @@ target_include_directories(fv_fuzz_support PUBLIC ${PROJECT_SOURCE_DIR})
 # The union of what the targets parse: every input the service takes from outside.
 target_link_libraries(fv_fuzz_support PUBLIC fv_server fv_sequencer fv_skill_client)
 
+# The replaying main, compiled once for every target's replay program.
+add_library(fv_fuzz_replay_main STATIC replay_main.cpp)
+target_link_libraries(fv_fuzz_replay_main PUBLIC fv_fuzz_support)
+
 add_executable(fv_fuzz_seeds make_seeds.cpp)
 target_link_libraries(fv_fuzz_seeds PRIVATE fv_fuzz_support)
 
@@ -22,8 +26,8 @@ foreach(target IN LISTS FV_FUZZ_TARGETS)
     target_link_options(fv_fuzz_${target} PRIVATE -fsanitize=fuzzer)
   endif()
   if(FV_BUILD_TESTS)
-    add_executable(fv_fuzz_replay_${target} fuzz_${target}.cpp replay_main.cpp)
-    target_link_libraries(fv_fuzz_replay_${target} PRIVATE fv_fuzz_support)
+    add_executable(fv_fuzz_replay_${target} fuzz_${target}.cpp)
+    target_link_libraries(fv_fuzz_replay_${target} PRIVATE fv_fuzz_replay_main)
     add_test(NAME FuzzReplay.${target}
              COMMAND fv_fuzz_replay_${target} ${CMAKE_CURRENT_SOURCE_DIR}/seeds/${target}
                      ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${target})

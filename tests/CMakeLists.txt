@@ -23,14 +23,21 @@ endfunction()
 
 # What nearly every test includes, precompiled once and reused by each:
 # GoogleTest, OpenCV's core and imgproc, the standard library's common
-# headers (1 s of every test file's compile). Nothing of CORBA: a unit test
-# sees only what it includes.
+# headers (1 s of every test file's compile). A test that links the CORBA
+# libraries shares a second one with the IDL's stubs and omniORB on top
+# (omniORB's headers make a program link omniORB, so no other test may);
+# the rest see only what they include.
+set(FV_TEST_HEADERS
+  <gtest/gtest.h> <opencv2/core.hpp> <opencv2/imgproc.hpp>
+  <filesystem> <fstream> <memory> <string> <thread> <vector>)
 add_library(fv_test_headers OBJECT support/precompiled_headers.cpp)
 target_link_libraries(fv_test_headers PRIVATE ${OpenCV_LIBS} GTest::gtest)
 fv_test_flags(fv_test_headers)
-target_precompile_headers(fv_test_headers PRIVATE
-  <gtest/gtest.h> <opencv2/core.hpp> <opencv2/imgproc.hpp>
-  <filesystem> <fstream> <memory> <string> <thread> <vector>)
+target_precompile_headers(fv_test_headers PRIVATE ${FV_TEST_HEADERS})
+add_library(fv_test_corba_headers OBJECT support/precompiled_headers.cpp)
+target_link_libraries(fv_test_corba_headers PRIVATE fv_corba ${OpenCV_LIBS} GTest::gtest)
+fv_test_flags(fv_test_corba_headers)
+target_precompile_headers(fv_test_corba_headers PRIVATE ${FV_TEST_HEADERS} <idl/corba/idl_conversions.hpp>)
 
 # What every test target shares: its support folder, its compile options,
 # the precompiled headers, the fixtures' and the program's paths.
@@ -39,7 +46,13 @@ function(fv_test_target level name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_link_libraries(${name} PRIVATE ${ARGN} ${OpenCV_LIBS} GTest::gtest_main)
   fv_test_flags(${name})
-  target_precompile_headers(${name} REUSE_FROM fv_test_headers)
+  set(corba ${ARGN})
+  list(FILTER corba INCLUDE REGEX "^fv_(corba|skill_client|server|hmi|cli)$")
+  if(corba)
+    target_precompile_headers(${name} REUSE_FROM fv_test_corba_headers)
+  else()
+    target_precompile_headers(${name} REUSE_FROM fv_test_headers)
+  endif()
 endfunction()
 
 # The order ctest starts tests in on a fresh build, which has no record of

@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 
 #include "base/errors.hpp"
+#include "base/rect_text.hpp"
 #include "camera/calibration.hpp"
 #include "client/skill_client/skill_calls.hpp"
 #include "client/skill_client/skill_directory.hpp"
@@ -28,8 +29,6 @@ namespace {
 
 namespace fs = std::filesystem;
 namespace V = ::FRIEND::Vision;
-
-std::string sizeText(int width, int height) { return std::to_string(width) + "x" + std::to_string(height); }
 
 /// The checks of the naming service and what is bound in it; they need an ORB.
 class RemoteChecks {

@@ -12,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "base/errors.hpp"
+#include "base/rect_text.hpp"
 #include "camera/calibration.hpp"
 #include "camera/sources/stereo_sources.hpp"
 #include "client/cli/segment_command.hpp"
@@ -20,8 +21,6 @@
 
 namespace fv {
 namespace {
-
-std::string sizeText(const cv::Size& s) { return std::to_string(s.width) + "x" + std::to_string(s.height); }
 
 /// A number of the command line: NaN, infinity and 0 parse as doubles but
 /// place nothing, so they are refused here with the option's name.

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "base/errors.hpp"
+#include "base/rect_text.hpp"
 #include "idl/corba/wire_error.hpp"
 
 namespace fv::corba {
@@ -27,10 +28,6 @@ void requireRange(double v, double lo, double hi, const char* what) {
   requireFinite(v, what);
   if (v < lo || v > hi)
     throw WireRefusal(V::BAD_VALUE, what, number(lo) + " to " + number(hi), std::string(what) + " must be " + number(lo) + " to " + number(hi) + ", got " + number(v));
-}
-
-std::string sizeText(unsigned long width, unsigned long height) {
-  return std::to_string(width) + "x" + std::to_string(height);
 }
 
 std::string toName(const char* text, const char* what, unsigned maxBytes) {

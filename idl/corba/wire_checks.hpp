@@ -5,6 +5,7 @@
 // InvalidArgument.
 #include <string>
 
+#include "base/rect_text.hpp"
 #include "idl/corba/wire_limits.hpp"
 
 namespace fv::corba {
@@ -20,8 +21,5 @@ std::string toName(const char* text, const char* what, unsigned maxBytes = wireL
 void requireFinite(double v, const char* what);
 /// InvalidInput naming `what` unless `v` is finite and in lo..hi.
 void requireRange(double v, double lo, double hi, const char* what);
-
-/// "640x480"
-std::string sizeText(unsigned long width, unsigned long height);
 
 }  // namespace fv::corba

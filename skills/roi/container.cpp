@@ -11,6 +11,7 @@
 
 #include "base/errors.hpp"
 #include "base/image_checks.hpp"
+#include "base/rect_text.hpp"
 #include "skills/roi/container_catalogue.hpp"
 #include "skills/roi/container_pose.hpp"
 
@@ -40,10 +41,6 @@ constexpr int kFineSearchRadius = 2;  // later passes start from a warp good to 
 constexpr int kMaxTrackPasses = 3;
 constexpr double kSettledShift = 0.5;  // px of corner motion below which another pass is moot
 
-std::string sizeText(const cv::Size& s) {
-  return std::to_string(s.width) + "x" + std::to_string(s.height);
-}
-
 cv::Mat toGray(const cv::Mat& image) {
   if (image.channels() == 1) return image;
   cv::Mat gray;
@@ -63,7 +60,6 @@ void validate(const ContainerSpec& s) {
   if (!(s.boxMin.x <= s.boxMax.x && s.boxMin.y <= s.boxMax.y && s.boxMin.z <= s.boxMax.z))
     throw InvalidInput(who + "box min must not exceed box max on any axis");
 }
-
 
 std::shared_ptr<ContainerModel::Features> computeFeatures(const cv::Mat& gray,
                                                           const std::string& name) {

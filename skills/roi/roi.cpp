@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "base/errors.hpp"
+#include "base/rect_text.hpp"
 #include "skills/colour/colour.hpp"
 
 namespace fv {
@@ -15,10 +16,6 @@ namespace {
 
 std::string pointText(const cv::Point& p) {
   return "(" + std::to_string(p.x) + ", " + std::to_string(p.y) + ")";
-}
-
-std::string sizeText(const cv::Size& s) {
-  return std::to_string(s.width) + "x" + std::to_string(s.height);
 }
 
 void requirePixelInside(const cv::Point& pixel, const cv::Size& size) {
