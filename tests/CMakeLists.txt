@@ -71,7 +71,10 @@ function(fv_test level name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${level} COST ${FV_TEST_COST_${level}})
 endfunction()
 
-# One ctest entry for a whole executable whose tests share one set of servers.
+# One ctest entry for a whole executable whose tests share one set of
+# servers (SetUpTestSuite): run apart, each of its tests would start its own
+# naming service, servers and certificates, five times the suite's time.
+# Every test still runs and is reported by name in the entry's output.
 function(fv_test_whole level name test timeout)
   fv_test_target(${level} ${name} ${ARGN})
   add_dependencies(${name} friend-vision fv_data)
@@ -132,19 +135,19 @@ fv_test(unit test_sequencer_logic fv_sequencer)
 fv_test(unit test_hmi_click fv_hmi)
 
 ## Integration: real omniNames and `friend-vision serve` processes
-fv_test(integration test_distributed_skills fv_processes fv_skill_client)
-fv_test(integration test_held_segmentations fv_corba fv_processes)
+fv_test_whole(integration test_distributed_skills DistributedSkills 300 fv_processes fv_skill_client)
+fv_test_whole(integration test_held_segmentations HeldSegmentations 300 fv_corba fv_processes)
 fv_test(integration test_frame_following fv_processes fv_server)
 fv_test(integration test_remote_world_model fv_corba fv_processes)
 fv_test(integration test_sequencer fv_processes fv_worldmodel)
 fv_test(integration test_one_system fv_processes fv_server)
-fv_test(integration test_hostile_input fv_corba fv_processes)
-fv_test(integration test_wire_limits fv_corba fv_processes)
+fv_test_whole(integration test_hostile_input HostileInput 300 fv_corba fv_processes)
+fv_test_whole(integration test_wire_limits WireLimits 300 fv_corba fv_processes)
 fv_test(integration test_faults fv_processes fv_skill_client)
 # The ErrorInfo of every exception: codes, fields, limits, retries, caps.
-fv_test(integration test_error_codes fv_processes fv_skill_client)
+fv_test_whole(integration test_error_codes ErrorCodes 300 fv_processes fv_skill_client)
 # Who may call: serve over SSL with certificates of scripts/make-certs; needs openssl.
-fv_test(integration test_ssl fv_corba fv_processes)
+fv_test_whole(integration test_ssl Ssl 300 fv_corba fv_processes)
 target_compile_definitions(test_ssl PRIVATE FV_MAKE_CERTS="${PROJECT_SOURCE_DIR}/scripts/make-certs")
 # A peer of interface version 1 (support/idl_v1: the IDL before ids carried a
 # version), its own program: both versions generate the same C++ names.
@@ -161,7 +164,7 @@ add_executable(fv_v1_peer support/idl_v1/v1_peer.cpp ${FV_IDL_V1_GEN}/friend_vis
 target_include_directories(fv_v1_peer PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/idl_v1/gen)
 target_link_libraries(fv_v1_peer PRIVATE PkgConfig::OMNIORB_ONLY)
 set_source_files_properties(${FV_IDL_V1_GEN}/friend_visionSK.cc PROPERTIES COMPILE_OPTIONS -w)
-fv_test(integration test_interface_version fv_processes fv_skill_client)
+fv_test_whole(integration test_interface_version InterfaceVersion 300 fv_processes fv_skill_client)
 target_compile_definitions(test_interface_version PRIVATE FV_V1_PEER="$<TARGET_FILE:fv_v1_peer>")
 add_dependencies(test_interface_version fv_v1_peer)
 # The web HMI's HTTP API against a real hmi server, serve and omniNames.
@@ -178,7 +181,7 @@ fv_test(system test_cli_camera fv_camera)
 fv_test(system test_measure fv_simulator fv_skills)
 fv_test(system test_demo fv_processes fv_worldmodel)
 # Installed on a robot: doctor and the config file against a real omniNames and serve.
-fv_test(system test_doctor fv_corba fv_processes fv_simulator)
+fv_test_whole(system test_doctor Doctor 300 fv_corba fv_processes fv_simulator)
 target_compile_definitions(test_doctor PRIVATE FV_PROJECT_VERSION="${PROJECT_VERSION}")
 # Across hosts: omniNames, skills and Sequencer in network namespaces of their own; needs root.
 fv_test(system test_cross_host fv_processes fv_worldmodel)
