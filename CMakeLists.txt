@@ -43,6 +43,7 @@ set(FV_SAMPLE_DIR "/var/cache/friend-vision/opencv-doc" CACHE PATH
 set(FV_SHARE_DIR ${PROJECT_BINARY_DIR}/share/friend-vision)
 add_custom_target(fv_data ALL
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/skills/containers ${FV_SHARE_DIR}/containers
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/skills/classes ${FV_SHARE_DIR}/classes
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/client/sequencer/scenarios ${FV_SHARE_DIR}/scenarios
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/camera/simulator/scenes ${FV_SHARE_DIR}/scenes
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/client/hmi/page ${FV_SHARE_DIR}/hmi

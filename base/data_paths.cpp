@@ -45,6 +45,8 @@ std::string shareDir() {
 
 std::string catalogueDir() { return (fs::path(shareDir()) / "containers").string(); }
 
+std::string classDir() { return (fs::path(shareDir()) / "classes").string(); }
+
 std::string scenarioDir() { return (fs::path(shareDir()) / "scenarios").string(); }
 
 std::string sceneDir() {

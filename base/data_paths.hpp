@@ -6,7 +6,7 @@
 //   build tree:  build/friend-vision, build/tests/test_*  -> build/share/friend-vision
 //   installed:   PREFIX/bin/friend-vision                 -> PREFIX/share/friend-vision
 //
-// The build copies skills/containers, client/sequencer/scenarios and camera/simulator/scenes
+// The build copies skills/containers, skills/classes, client/sequencer/scenarios and camera/simulator/scenes
 // there (the fv_data target); `cmake --install` puts them beside the program.
 #include <string>
 
@@ -21,6 +21,9 @@ std::string shareDir();
 
 /// shareDir()/containers: the container catalogue of DefineROI.
 std::string catalogueDir();
+
+/// shareDir()/classes: the class models the World Model holds.
+std::string classDir();
 
 /// shareDir()/scenarios: the Sequencer's shipped scenarios.
 std::string scenarioDir();

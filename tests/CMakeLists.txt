@@ -85,6 +85,7 @@ endfunction()
 ## Unit
 fv_test(unit test_image_checks fv_base)
 fv_test(unit test_held_ring fv_base)
+fv_test(unit test_class_models fv_simulator fv_worldmodel)
 fv_test(unit test_colour fv_skills)
 fv_test(unit test_characteristic fv_skills)
 fv_test(unit test_mask_overlap fv_skills)

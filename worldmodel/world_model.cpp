@@ -204,7 +204,8 @@ WorldModel::Impl::Impl(const std::string& path, const WorldModelOptions& options
                                 : sql::Connection::Access::ReadWrite),
       clock(options.clock ? options.clock : WorldClock(systemSeconds)),
       readOnly(options.readOnly),
-      retention(options.retention) {
+      retention(options.retention),
+      classFolder(options.classes) {
   if (options.busyTimeoutMs < 0)
     throw InvalidInput("busy timeout must not be negative, got " +
                        std::to_string(options.busyTimeoutMs) + " ms");

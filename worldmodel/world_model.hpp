@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "skills/reconstruction/class_model.hpp"
 #include "worldmodel/records.hpp"
 
 namespace fv {
@@ -48,6 +49,9 @@ struct WorldModelOptions {
   /// flash. SQLite reports the cap as "disk full", which the tests use.
   std::int64_t maxPages = 0;
   RetentionPolicy retention;  ///< none by default
+  /// The class models' folder (skills/classes' format); "": classDir()
+  /// (base/data_paths.hpp), the shipped ones.
+  std::string classes;
 };
 
 /// The latest hue interval stored for a colour or class (the grasp phase
@@ -122,6 +126,14 @@ class WorldModel {
                                               std::size_t limit = 100);
   std::optional<StoredInterval> latestIntervalOfClass(const std::string& objectClass);
   std::optional<StoredInterval> latestIntervalOfColour(const std::string& colour);
+
+  // --- what a class is (the class models, read at the first ask) ---
+  /// Every class model, sorted by file name. InvalidInput when the folder
+  /// holds none, or a file is not a valid model (naming the file and key).
+  const std::vector<ClassModel>& classModels();
+  /// The model of `objectClass`; InvalidInput listing the classes for one
+  /// it does not know.
+  const ClassModel& classModel(const std::string& objectClass);
 
   WorldModelStats stats();
   const std::string& path() const;

@@ -1,8 +1,10 @@
 #pragma once
 // Internal: what world_model.cpp (writes) and world_model_read.cpp (reads)
 // share. Not part of the public API.
+#include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "worldmodel/sqlite.hpp"
 #include "worldmodel/storage_failure.hpp"
@@ -24,6 +26,8 @@ struct WorldModel::Impl {
   WorldClock clock;
   bool readOnly;
   RetentionPolicy retention;
+  std::string classFolder;
+  std::optional<std::vector<ClassModel>> classes;  ///< read at the first ask
 
   double now() const { return clock(); }
 

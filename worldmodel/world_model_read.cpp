@@ -2,6 +2,7 @@
 // queries. Every read of more than one statement runs in one snapshot.
 #include <nlohmann/json.hpp>
 
+#include "base/data_paths.hpp"
 #include "base/errors.hpp"
 #include "worldmodel/characteristic_blob.hpp"
 #include "worldmodel/schema.hpp"
@@ -257,6 +258,16 @@ std::optional<StoredInterval> WorldModel::latestIntervalOfClass(const std::strin
 
 std::optional<StoredInterval> WorldModel::latestIntervalOfColour(const std::string& colour) {
   return intervalOf(objectsOfColour(colour, 1));
+}
+
+const std::vector<ClassModel>& WorldModel::classModels() {
+  if (!impl_->classes)
+    impl_->classes = loadClassModels(impl_->classFolder.empty() ? classDir() : impl_->classFolder);
+  return *impl_->classes;
+}
+
+const ClassModel& WorldModel::classModel(const std::string& objectClass) {
+  return findClassModel(classModels(), objectClass);
 }
 
 WorldModelStats WorldModel::stats() {

@@ -1,6 +1,7 @@
 # The `friend-vision` commands, their options and configuration file.
 add_library(fv_cli
   camera_commands.cpp
+  class_commands.cpp
   command_line.cpp
   config_file.cpp
   demo_command.cpp
@@ -15,10 +16,10 @@ add_library(fv_cli
   tls_options.cpp
 )
 target_include_directories(fv_cli PUBLIC ${PROJECT_SOURCE_DIR})
-# Compiled as two sources of seven files each: CLI11 (2.1, header
+# Compiled as two sources of eight files each: CLI11 (2.1, header
 # only) generates its validators and parser in every file that includes it,
 # 5 s a file, which was half of this library's compile time.
-set_target_properties(fv_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 7)
+set_target_properties(fv_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 target_link_libraries(fv_cli
   PUBLIC fv_server fv_hmi fv_sequencer fv_skill_client fv_reports fv_processes fv_sources CLI11::CLI11
   PRIVATE nlohmann_json::nlohmann_json)

@@ -10,6 +10,7 @@
 #include "camera/frame_store.hpp"
 #include "camera/grab_ahead.hpp"
 #include "client/cli/camera_commands.hpp"
+#include "client/cli/class_commands.hpp"
 #include "client/cli/config_file.hpp"
 #include "client/cli/demo_command.hpp"
 #include "client/cli/doctor_command.hpp"
@@ -164,6 +165,7 @@ int runCommandLine(int argc, char** argv) {
   addSegment(app, segment);
   fv::addCameraCommands(app);
   fv::addSceneCommands(app);
+  fv::addClassCommands(app);
   fv::addRoiCommand(app);
   fv::addMeasureCommand(app);
   fv::addRunCommand(app);

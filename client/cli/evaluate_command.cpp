@@ -6,6 +6,7 @@
 #include <ostream>
 
 #include "base/data_paths.hpp"
+#include "base/english.hpp"
 #include "camera/simulator/scene.hpp"
 #include "camera/simulator/synthetic_scene.hpp"
 #include "camera/sources/stereo_sources.hpp"
@@ -62,12 +63,6 @@ Evaluation evaluateObject(const ObjectTruth& truth, const CycleResult& cycle, co
     e.sizeCm = f.metric ? 100.0 * (lying ? f.metric->width : f.metric->height) : 0.0;
   }
   return e;
-}
-
-std::string fixed(double v, int digits) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.*f", digits, v);
-  return text;
 }
 
 /// The ROI the robot would have: the container found by its model image

@@ -52,12 +52,6 @@ std::string param(const Operation& op, const char* key, const std::string& fallb
   return op.params.value(key, fallback);
 }
 
-std::string fixed(double v, int digits) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << v;
-  return s.str();
-}
-
 std::string describeObject(const ObjectFeatures& f) {
   return f.colour + " " + toString(f.interval);
 }

@@ -1,5 +1,6 @@
 // The front door as a user runs it: friend-vision segment, its JSON, its
 // files, and its one-line refusals with exit code 2 and no partial output.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -133,6 +134,34 @@ TEST_F(Cli, HelpIsNotAnError) {
   const CliRun r = run("segment --help");
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("--open-loop"), std::string::npos);
+}
+
+TEST_F(Cli, ClassesPrintsWhatTheWorldModelKnowsOfEachClass) {
+  const CliRun all = run("classes");
+  ASSERT_EQ(all.code, 0) << all.err;
+  EXPECT_EQ(std::count(all.out.begin(), all.out.end(), '\n'), 6) << all.out;
+  EXPECT_NE(all.out.find("bottle: standing_cylinder; radius 0.020-0.060 m, height 0.150-0.400 m; feature points: top centre,"),
+            std::string::npos)
+      << all.out;
+  const CliRun one = run("classes handle --json");
+  ASSERT_EQ(one.code, 0) << one.err;
+  const nlohmann::json handle = nlohmann::json::parse(one.out);
+  ASSERT_EQ(handle.size(), 1u);
+  EXPECT_EQ(handle[0]["shape"], "lying_bar");
+  EXPECT_EQ(handle[0]["sizes_m"]["length"], nlohmann::json::array({0.08, 0.30}));
+  EXPECT_EQ(handle[0]["feature_points"].size(), 2u);
+
+  const CliRun unknown = run("classes cup");
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_EQ(unknown.err, "friend-vision: no class 'cup' among the class models; there are: book, bottle, "
+                         "fridge-door-handle, glass, handle, tray\n");
+  const std::filesystem::path folder = dir / "classes";
+  std::filesystem::create_directories(folder);
+  std::ofstream(folder / "glass.yml") << "%YAML:1.0\n---\nname: glass\nshape: cone\n";
+  const CliRun bad = run("classes --classes " + folder.string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(bad.err, "friend-vision: class model '" + (folder / "glass.yml").string() +
+                         "', key 'shape': 'cone' is not a shape: expected standing_cylinder, lying_bar or box\n");
 }
 
 }  // namespace
