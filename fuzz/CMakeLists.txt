@@ -5,7 +5,7 @@
 #  - Always with the tests: fv_fuzz_replay_<target>, the same code fed every
 #    seed and every input a fuzzing run ever found (fuzz/regressions), a
 #    ctest test per target.
-set(FV_FUZZ_TARGETS image mask segmentation store_look scenario catalogue calibration scene)
+set(FV_FUZZ_TARGETS image mask segmentation store_look scenario catalogue class_model calibration scene)
 
 add_library(fv_fuzz_support STATIC fuzz_support.cpp)
 target_include_directories(fv_fuzz_support PUBLIC ${PROJECT_SOURCE_DIR})

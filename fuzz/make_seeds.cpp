@@ -85,6 +85,7 @@ void writeRequestSeeds(const fs::path& source) {
 void writeFileSeeds(const fs::path& source) {
   copyFolder(source / "client" / "sequencer" / "scenarios", seedsOf(source, "scenario"), ".json");
   copyFolder(source / "skills" / "containers", seedsOf(source, "catalogue"), ".yml");
+  copyFolder(source / "skills" / "classes", seedsOf(source, "class_model"), ".yml");
   copyFolder(source / "camera" / "simulator" / "scenes", seedsOf(source, "scene"), ".json");
   saveCalibration(syntheticCalibration(), (seedsOf(source, "calibration") / "synthetic.yml").string());
 }
