@@ -167,4 +167,23 @@ V::StoredObjects* WorldModelServant::latestOfClass(const char* objectClass, CORB
   });
 }
 
+V::ClassModel* WorldModelServant::describeClass(const char* objectClass) {
+  return guarded([&] {
+    const std::string name = toName(objectClass, "an object class");
+    std::lock_guard<std::mutex> lock(mutex_);
+    return new V::ClassModel(toIdl(world_.classModel(name)));
+  });
+}
+
+V::ClassModelList* WorldModelServant::listClasses() {
+  return guarded([&] {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::vector<ClassModel>& models = world_.classModels();
+    auto* out = new V::ClassModelList;
+    out->length(static_cast<CORBA::ULong>(models.size()));
+    for (std::size_t k = 0; k < models.size(); ++k) (*out)[k] = toIdl(models[k]);
+    return out;
+  });
+}
+
 }  // namespace fv::corba

@@ -27,6 +27,8 @@ class WorldModelServant : public POA_FRIEND::Vision::WorldModel {
   ::FRIEND::Vision::StoredObjects* latestInContainer(const char* container, const char* colour,
                                                      CORBA::Long limit) override;
   ::FRIEND::Vision::StoredObjects* latestOfClass(const char* objectClass, CORBA::Long limit) override;
+  ::FRIEND::Vision::ClassModel* describeClass(const char* objectClass) override;
+  ::FRIEND::Vision::ClassModelList* listClasses() override;
 
  private:
   std::string writerRole_;

@@ -37,4 +37,38 @@ V::StoredObject toIdl(const ObjectSighting& s) {
   return out;
 }
 
+namespace {
+
+V::ShapeKind toIdl(ShapeKind kind) {
+  switch (kind) {
+    case ShapeKind::StandingCylinder: return V::STANDING_CYLINDER;
+    case ShapeKind::LyingBar: return V::LYING_BAR;
+    case ShapeKind::Box: return V::BOX;
+  }
+  return V::STANDING_CYLINDER;
+}
+
+V::Point3 toPoint3(const cv::Point3d& p) { return {p.x, p.y, p.z}; }
+
+}  // namespace
+
+V::ClassModel toIdl(const ClassModel& model) {
+  V::ClassModel out;
+  out.name = model.name.c_str();
+  out.shape = toIdl(model.shape);
+  const std::vector<std::string>& dimensions = dimensionsOf(model.shape);
+  out.sizes.length(static_cast<CORBA::ULong>(dimensions.size()));
+  for (std::size_t k = 0; k < dimensions.size(); ++k) {
+    const SizeRange& range = model.sizes.at(dimensions[k]);
+    out.sizes[k] = {dimensions[k].c_str(), range.min, range.max};
+  }
+  out.featurePoints.length(static_cast<CORBA::ULong>(model.featurePoints.size()));
+  for (std::size_t k = 0; k < model.featurePoints.size(); ++k)
+    out.featurePoints[k] = {model.featurePoints[k].name.c_str(), toPoint3(model.featurePoints[k].at)};
+  out.graspPosition = toPoint3(model.grasp.position);
+  const cv::Vec3d& rpy = model.grasp.rpyDegrees;
+  out.graspRpyDegrees = {rpy[0], rpy[1], rpy[2]};
+  return out;
+}
+
 }  // namespace fv::corba

@@ -84,6 +84,30 @@ TEST_F(RemoteWorldModel, AStoredLookIsWhatTheHmiThenFindsInTheContainer) {
   EXPECT_EQ(s.objects, 5);
 }
 
+TEST_F(RemoteWorldModel, AClientAsksWhatAClassIs) {
+  V::WorldModel_var world = serve();
+  V::ClassModel_var bottle = world->describeClass("bottle");
+  EXPECT_STREQ(bottle->name.in(), "bottle");
+  EXPECT_EQ(bottle->shape, V::STANDING_CYLINDER);
+  ASSERT_EQ(bottle->sizes.length(), 2u);
+  EXPECT_STREQ(bottle->sizes[0].dimension.in(), "radius");
+  EXPECT_DOUBLE_EQ(bottle->sizes[0].min, 0.02);
+  EXPECT_DOUBLE_EQ(bottle->sizes[1].max, 0.40);
+  ASSERT_EQ(bottle->featurePoints.length(), 4u);
+  EXPECT_STREQ(bottle->featurePoints[0].name.in(), "top centre");
+  EXPECT_DOUBLE_EQ(bottle->featurePoints[0].at.z, 1.0);
+  EXPECT_DOUBLE_EQ(bottle->graspRpyDegrees.y, 90.0);
+  V::ClassModelList_var all = world->listClasses();
+  EXPECT_EQ(all->length(), 6u);
+  try {
+    V::ClassModel_var never = world->describeClass("cup");
+    FAIL() << "expected InvalidArgument";
+  } catch (const V::InvalidArgument& e) {
+    EXPECT_STREQ(e.info.reason.in(),
+                 "no class 'cup' among the class models; there are: book, bottle, fridge-door-handle, glass, handle, tray");
+  }
+}
+
 TEST_F(RemoteWorldModel, ABadLookIsRefusedWithTheReasonAndLeavesNothingBehind) {
   V::WorldModel_var world = serve();
   V::StoredLook_var first = world->storeLook(test::smartiesLook());
