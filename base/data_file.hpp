@@ -9,6 +9,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "base/errors.hpp"
+
 namespace fv {
 
 class DataFile {
@@ -48,5 +50,31 @@ class DataFile {
 /// Every *.yml / *.yaml file of `folder`, sorted by name. InvalidInput
 /// "KIND folder 'F' does not exist" or "... holds no .yml entry".
 std::vector<std::string> dataFilesIn(const std::string& folder, const std::string& kind);
+
+/// Every entry `load` reads from the files of `folder` (dataFilesIn), in
+/// their order; InvalidInput `twice(name, file)` when two share a `.name`.
+template <class Load, class Twice>
+auto loadNamedEntries(const std::string& folder, const std::string& kind, Load&& load, Twice&& twice) {
+  std::vector<decltype(load(std::string()))> entries;
+  for (const std::string& file : dataFilesIn(folder, kind)) {
+    entries.push_back(load(file));
+    for (std::size_t k = 0; k + 1 < entries.size(); ++k)
+      if (entries[k].name == entries.back().name) twice(entries.back().name, file);
+  }
+  return entries;
+}
+
+/// The entry of `entries` whose `.name` is `name`; else `missing(names)`,
+/// which throws, with the names there are (", " between them, "none").
+template <class Entry, class Missing>
+const Entry& findNamedEntry(const std::vector<Entry>& entries, const std::string& name, Missing&& missing) {
+  std::string names;
+  for (const Entry& entry : entries) {
+    if (entry.name == name) return entry;
+    names += (names.empty() ? "" : ", ") + entry.name;
+  }
+  missing(names.empty() ? std::string("none") : names);
+  throw InvalidInput("no entry '" + name + "'");  // when `missing` does not throw
+}
 
 }  // namespace fv

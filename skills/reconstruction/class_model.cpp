@@ -115,23 +115,15 @@ ClassModel loadClassModel(const std::string& path) {
 }
 
 std::vector<ClassModel> loadClassModels(const std::string& folder) {
-  std::vector<ClassModel> models;
-  for (const std::string& file : dataFilesIn(folder, kKind)) {
-    models.push_back(loadClassModel(file));
-    for (std::size_t k = 0; k + 1 < models.size(); ++k)
-      if (models[k].name == models.back().name)
-        throw InvalidInput("class models '" + folder + "': two are called '" + models.back().name + "' (" + file + ")");
-  }
-  return models;
+  return loadNamedEntries(folder, kKind, loadClassModel, [&](const std::string& name, const std::string& file) {
+    throw InvalidInput("class models '" + folder + "': two are called '" + name + "' (" + file + ")");
+  });
 }
 
 const ClassModel& findClassModel(const std::vector<ClassModel>& models, const std::string& name) {
-  std::string names;
-  for (const ClassModel& model : models) {
-    if (model.name == name) return model;
-    names += (names.empty() ? "" : ", ") + model.name;
-  }
-  throw InvalidInput("no class '" + name + "' among the class models; there are: " + (names.empty() ? "none" : names));
+  return findNamedEntry(models, name, [&](const std::string& names) {
+    throw InvalidInput("no class '" + name + "' among the class models; there are: " + names);
+  });
 }
 
 }  // namespace fv

@@ -72,25 +72,16 @@ ContainerSpec loadContainerSpec(const std::string& path, const PathVariables& va
 }
 
 std::vector<ContainerSpec> loadCatalogue(const std::string& folder, const PathVariables& variables) {
-  std::vector<ContainerSpec> catalogue;
-  for (const auto& file : dataFilesIn(folder, "container catalogue")) {
-    catalogue.push_back(loadContainerSpec(file, variables));
-    for (size_t k = 0; k + 1 < catalogue.size(); ++k)
-      if (catalogue[k].name == catalogue.back().name)
-        throw InvalidInput("container catalogue '" + folder + "': two entries are called '" +
-                           catalogue.back().name + "' (" + file + ")");
-  }
-  return catalogue;
+  const auto load = [&](const std::string& file) { return loadContainerSpec(file, variables); };
+  return loadNamedEntries(folder, "container catalogue", load, [&](const std::string& name, const std::string& file) {
+    throw InvalidInput("container catalogue '" + folder + "': two entries are called '" + name + "' (" + file + ")");
+  });
 }
 
 const ContainerSpec& findSpec(const std::vector<ContainerSpec>& catalogue, const std::string& name) {
-  std::string names;
-  for (const auto& spec : catalogue) {
-    if (spec.name == name) return spec;
-    names += (names.empty() ? "" : ", ") + spec.name;
-  }
-  throw InvalidInput("no container '" + name + "' in the catalogue; it has: " +
-                     (names.empty() ? "none" : names));
+  return findNamedEntry(catalogue, name, [&](const std::string& names) {
+    throw InvalidInput("no container '" + name + "' in the catalogue; it has: " + names);
+  });
 }
 
 }  // namespace fv
