@@ -1,0 +1,38 @@
+#pragma once
+// Where the camera sits on the robot: the rigid transform from the left
+// camera's frame (x right, y down, z along the optical axis; metres) to the
+// robot base's frame, in a file of its own beside the calibration
+// (`mount.yml`). On FRIEND II the Bumblebee sits on a rack behind the
+// user's head and looks down; positions and shapes for the arm are in the
+// base frame, heights along the base's vertical.
+#include <string>
+
+#include <opencv2/core.hpp>
+
+namespace fv {
+
+struct CameraMount {
+  cv::Matx33d rotation = cv::Matx33d::eye();  ///< base <- camera
+  cv::Vec3d translation{0, 0, 0};              ///< the camera's origin in the base frame, metres
+
+  /// A point of the camera frame in the base frame.
+  cv::Vec3d toBase(const cv::Vec3d& camera) const { return rotation * camera + translation; }
+  /// A direction (an axis) of the camera frame in the base frame.
+  cv::Vec3d directionToBase(const cv::Vec3d& camera) const { return rotation * camera; }
+};
+
+/// InvalidInput unless `mount` is a rigid transform: every value finite,
+/// the rotation orthonormal and proper (R^T R = I and det R = +1 within
+/// 1e-6, so no scale, shear or mirror) and the translation within 10 m.
+/// `what` names it in the message.
+void requireRigid(const CameraMount& mount, const std::string& what);
+
+/// Writes `mount` (OpenCV YAML: rotation 3x3, translation 3x1, metres).
+void saveCameraMount(const CameraMount& mount, const std::string& path);
+
+/// Reads what saveCameraMount wrote; InvalidInput naming the file and the
+/// key for one that cannot be read, a missing or malformed key, or a mount
+/// that is not rigid.
+CameraMount loadCameraMount(const std::string& path);
+
+}  // namespace fv
