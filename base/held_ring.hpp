@@ -6,6 +6,7 @@
 // after it leaves the ring. The ring's id is unique to its process and
 // start, so a handle is never read from another ring by mistake.
 #include <chrono>
+#include <cstddef>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -26,10 +27,16 @@ template <class T>
 class HeldRing {
  public:
   /// Holds at most `capacity` results (1..`maxCapacity`; InvalidInput
-  /// otherwise). `singular` and `plural` name them in messages ("frame",
-  /// "pairs").
-  HeldRing(std::size_t capacity, std::size_t maxCapacity, std::string singular, std::string plural)
-      : id_(uniqueRingId()), capacity_(capacity), singular_(std::move(singular)), plural_(std::move(plural)) {
+  /// otherwise) and, of their weights (bytes, say), at most `maxWeight` in
+  /// all: the oldest leave first, the newest always stays. `singular` and
+  /// `plural` name them in messages ("frame", "pairs").
+  HeldRing(std::size_t capacity, std::size_t maxCapacity, std::string singular, std::string plural,
+           std::size_t maxWeight = SIZE_MAX)
+      : id_(uniqueRingId()),
+        capacity_(capacity),
+        maxWeight_(maxWeight),
+        singular_(std::move(singular)),
+        plural_(std::move(plural)) {
     if (capacity < 1 || capacity > maxCapacity)
       throw InvalidInput("a ring of " + plural_ + " holds 1 to " + std::to_string(maxCapacity) + ", got " +
                          std::to_string(capacity));
@@ -38,13 +45,18 @@ class HeldRing {
   const std::string& id() const { return id_; }
   std::size_t capacity() const { return capacity_; }
 
-  /// Keeps `value`, dropping the oldest beyond the capacity; its handle.
-  std::uint64_t put(T value) {
+  /// Keeps `value` of `weight`, dropping the oldest beyond the capacity
+  /// and the weight; its handle.
+  std::uint64_t put(T value, std::size_t weight = 0) {
     auto held = std::make_shared<const T>(std::move(value));
     std::lock_guard<std::mutex> lock(mutex_);
     const std::uint64_t handle = next_++;
-    ring_.push_back({handle, std::move(held)});
-    while (ring_.size() > capacity_) ring_.pop_front();
+    ring_.push_back({handle, std::move(held), weight});
+    weight_ += weight;
+    while (ring_.size() > capacity_ || (ring_.size() > 1 && weight_ > maxWeight_)) {
+      weight_ -= ring_.front().weight;
+      ring_.pop_front();
+    }
     added_.notify_all();
     return handle;
   }
@@ -81,9 +93,11 @@ class HeldRing {
   struct Held {
     std::uint64_t handle;
     std::shared_ptr<const T> value;
+    std::size_t weight;
   };
   std::string id_;
-  std::size_t capacity_;
+  std::size_t capacity_, maxWeight_;
+  std::size_t weight_ = 0;
   std::string singular_, plural_;
   mutable std::mutex mutex_;
   mutable std::condition_variable added_;

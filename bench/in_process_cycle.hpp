@@ -52,8 +52,9 @@ class InProcessCycle {
     times.roi += msSince(t);
 
     t = Clock::now();
-    const CycleSegmentation segmentation = skills_->segment(pair, found.rect, SegmentationOptions{}, Masks::Held, budget);
-    const CycleResult result{segmentation, skills_->extract(pair, segmentation, budget)};
+    CycleSegmentation segmentation = skills_->segment(pair, found.rect, SegmentationOptions{}, Masks::Held, budget);
+    std::vector<ObjectFeatures> features = skills_->extract(pair, segmentation, budget);
+    const CycleResult result{std::move(segmentation), std::move(features)};
     times.cycle += msSince(t);
 
     t = Clock::now();

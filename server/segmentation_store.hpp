@@ -24,15 +24,23 @@ class SegmentationGone : public FrameGone {
 class SegmentationStore {
  public:
   /// Holds at most `capacity` segmentations (1..kMaxCapacity): more than a
-  /// cycle's few calls take, so a cycle's own is never gone by its end.
-  explicit SegmentationStore(std::size_t capacity = kDefaultCapacity)
-      : ring_(capacity, kMaxCapacity, "segmentation", "segmentations") {}
+  /// cycle's few calls take, so a cycle's own is never gone by its end;
+  /// and at most `maxMaskBytes` of their masks, so that segmentations of
+  /// large crops, which a caller may send sixteen of, hold no more memory
+  /// than a few (the newest is always kept).
+  explicit SegmentationStore(std::size_t capacity = kDefaultCapacity, std::size_t maxMaskBytes = kDefaultMaskBytes)
+      : ring_(capacity, kMaxCapacity, "segmentation", "segmentations", maxMaskBytes) {}
   static constexpr std::size_t kDefaultCapacity = 16;
   static constexpr std::size_t kMaxCapacity = 256;
+  static constexpr std::size_t kDefaultMaskBytes = 64u << 20;
 
   const std::string& id() const { return ring_.id(); }
 
-  std::uint64_t put(Segmentation segmentation) { return ring_.put(std::move(segmentation)); }
+  std::uint64_t put(Segmentation segmentation) {
+    std::size_t bytes = 0;
+    for (const SegmentedObject& object : segmentation.objects) bytes += object.mask.total() * object.mask.elemSize();
+    return ring_.put(std::move(segmentation), bytes);
+  }
   /// The segmentation under `handle`, shared. SegmentationGone otherwise.
   std::shared_ptr<const Segmentation> get(std::uint64_t handle) const {
     if (auto held = ring_.find(handle)) return held;

@@ -138,9 +138,10 @@ V::HeldSegmentation* ClosedLoopSegmentServant::segment(const V::ImageInput& crop
 
 V::Segmentation* ClosedLoopSegmentServant::held(const V::SegmentationRef& ref, CORBA::Boolean withMasks) {
   return core_.run(SkillCore::kFrameGone, [&] {
+    // The caller's store name is not echoed: it may be of any length.
     if (store_->id() != ref.store.in())
-      throw SegmentationGone("segmentation " + std::to_string(ref.id) + " names the ring '" +
-                             toName(ref.store.in(), "a segmentation ring") + "', not this ClosedLoopSegment's");
+      throw SegmentationGone("segmentation " + std::to_string(ref.id) +
+                             " names another ring than this ClosedLoopSegment's");
     return new V::Segmentation(toIdl(*store_->get(ref.id), WithMasks(withMasks)));
   });
 }

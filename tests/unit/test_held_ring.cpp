@@ -23,6 +23,22 @@ TEST(HeldRing, KeepsTheLastFewUnderRisingHandlesAndSaysWhatLeft) {
   EXPECT_EQ(ring.goneReason(1), "result 1 is not held: it has left the ring of 3 results (held: 2..4)");
 }
 
+TEST(HeldRing, TheOldestLeaveWhenTheWeightIsPastItsBoundButTheNewestStays) {
+  HeldRing<std::string> ring(8, 8, "result", "results", 100);
+  ring.put("a", 40);
+  ring.put("b", 40);
+  ring.put("c", 40);  // 120: "a" leaves
+  EXPECT_EQ(ring.find(1), nullptr);
+  EXPECT_NE(ring.find(2), nullptr);
+  ring.put("huge", 500);  // past the bound alone: kept, the rest leave
+  EXPECT_EQ(ring.find(3), nullptr);
+  ASSERT_NE(ring.find(4), nullptr);
+  EXPECT_EQ(*ring.find(4), "huge");
+  ring.put("d", 10);  // "huge" leaves: 10 held
+  EXPECT_EQ(ring.find(4), nullptr);
+  EXPECT_NE(ring.find(5), nullptr);
+}
+
 TEST(HeldRing, AResultTakenStaysValidAfterItLeavesTheRing) {
   HeldRing<std::string> ring(1, 8, "result", "results");
   const std::uint64_t first = ring.put("kept by its reader");
