@@ -2,6 +2,7 @@
 # is at run time, the version, image checks, a ring of held results and a
 # little text.
 add_library(fv_base
+  camera_mount.cpp
   data_file.cpp
   data_paths.cpp
   held_ring.cpp

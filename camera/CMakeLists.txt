@@ -7,7 +7,6 @@ pkg_check_modules(DC1394 REQUIRED IMPORTED_TARGET GLOBAL libdc1394-2)
 
 add_library(fv_camera
   calibration.cpp
-  camera_mount.cpp
   dc1394_source.cpp
   file_source.cpp
   frame_store.cpp

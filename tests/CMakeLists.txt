@@ -107,7 +107,7 @@ fv_test(unit test_roi_container fv_skills)
 fv_test(unit test_roi_pixel fv_skills)
 fv_test(unit test_roi_synthetic fv_simulator fv_skills)
 fv_test(unit test_camera_calibration fv_camera)
-fv_test(unit test_camera_mount fv_camera)
+fv_test(unit test_camera_mount fv_base)
 fv_test(unit test_camera_dc1394 fv_camera)
 fv_test(unit test_camera_decode fv_camera)
 # The decode path against libdc1394 called directly.

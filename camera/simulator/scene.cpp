@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/calib3d.hpp>
 
 #include "base/data_paths.hpp"
 #include "base/errors.hpp"
@@ -79,6 +80,8 @@ class Node {
   }
 
   const std::string& path() const { return path_; }
+  const std::string& file() const { return file_; }
+  bool isText() const { return value_.is_string(); }
 
  private:
   std::string join(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
@@ -168,6 +171,35 @@ std::vector<ScenePrimitive> parsePrimitives(const Node& list, const MaterialInde
   return out;
 }
 
+cv::Vec3d boundsCentre(const std::vector<ScenePrimitive>& parts) {
+  cv::Vec3d lo = parts[0].lo, hi = parts[0].hi;
+  for (const ScenePrimitive& p : parts)
+    for (int i = 0; i < 3; ++i) lo[i] = std::min(lo[i], p.lo[i]), hi[i] = std::max(hi[i], p.hi[i]);
+  return (lo + hi) * 0.5;
+}
+
+cv::Matx33d axisAngle(cv::Vec3d axis, double degrees) {
+  cv::Matx33d r;
+  cv::Rodrigues(cv::normalize(axis) * (degrees * CV_PI / 180.0), r);
+  return r;
+}
+
+// "rotate": {"axis": "y" or [x, y, z], "degrees": D, "about": [x, y, z]}:
+// the whole object turned about `about` (default: its bounds' centre).
+void parseRotation(const Node& node, SceneObject& o) {
+  cv::Vec3d axis;
+  if (node["axis"].isText()) {
+    axis[axisIndex(node["axis"])] = 1;
+  } else {
+    axis = node["axis"].vec3();
+    if (!(cv::norm(axis) > 1e-9)) node["axis"].fail("expected a direction, got a zero vector");
+  }
+  const double degrees = node["degrees"].number();
+  if (!(std::abs(degrees) <= 360)) node["degrees"].fail("expected -360..360 degrees");
+  o.rotation = axisAngle(axis, degrees);
+  o.pivot = node.has("about") ? node["about"].vec3() : boundsCentre(o.parts);
+}
+
 SceneObject parseObject(const Node& node, const MaterialIndex& materials) {
   SceneObject o;
   o.name = checkedName(node["name"]);
@@ -175,7 +207,26 @@ SceneObject parseObject(const Node& node, const MaterialIndex& materials) {
   o.colour = node["colour"].text();
   o.parts = parsePrimitives(node["parts"], materials);
   if (o.parts.empty()) node["parts"].fail("expected at least one part");
+  if (node.has("rotate")) parseRotation(node["rotate"], o);
   return o;
+}
+
+// "views": {"rack": {"tilt_degrees": 30, "about": [0, 0, 1]}}.
+std::vector<SceneView> parseViews(const Node& node, const json& value) {
+  if (!value.is_object()) node.fail("expected an object: view name -> {tilt_degrees, about}");
+  std::vector<SceneView> views;
+  for (const auto& [name, item] : value.items()) {
+    const Node v(item, node.file(), node.path() + "." + name);
+    if (name == "straight") v.fail("'straight' is the view every scene has; name the others differently");
+    SceneView view;
+    view.name = name;
+    view.tiltDegrees = v["tilt_degrees"].number();
+    if (!(std::abs(view.tiltDegrees) <= 80)) v["tilt_degrees"].fail("expected -80..80 degrees");
+    view.about = v["about"].vec3();
+    if (!(view.about[2] > 0.05)) v["about"].fail("expected a point in front of the straight camera (z > 0.05 m)");
+    views.push_back(view);
+  }
+  return views;
 }
 
 SceneContainer parseContainer(const Node& node) {
@@ -249,7 +300,40 @@ Scene parseScene(const std::string& jsonText, const std::string& source) {
   checkUniqueNames(s, root["objects"]);
   s.container = parseContainer(root["container"]);
   if (root.has("model_image")) s.modelImage = parseModelImage(root["model_image"]);
+  if (root.has("views")) s.views = parseViews(root["views"], doc["views"]);
   return s;
+}
+
+CameraMount cameraInScene(const SceneView& view) {
+  // Tilting down turns the optical axis toward +y (down): a rotation about
+  // x by -tilt. The camera then moves so that `about` stays on its old ray.
+  const cv::Matx33d r = axisAngle({1, 0, 0}, -view.tiltDegrees);
+  return {r, view.about - r * view.about};
+}
+
+CameraMount sceneToBase() {
+  return {cv::Matx33d(0, 0, 1,    //
+                      -1, 0, 0,   //
+                      0, -1, 0),  //
+          cv::Vec3d(0, 0, 0)};
+}
+
+CameraMount cameraMountOf(const Scene& scene) { return compose(sceneToBase(), cameraInScene(scene.view)); }
+
+Scene withView(Scene scene, const std::string& name) {
+  if (name == "straight") {
+    scene.view = SceneView{};
+    return scene;
+  }
+  std::string list = "straight";
+  for (const SceneView& v : scene.views) {
+    if (v.name == name) {
+      scene.view = v;
+      return scene;
+    }
+    list += ", " + v.name;
+  }
+  throw InvalidInput("scene '" + scene.name + "': expected a view of " + list + ", got '" + name + "'");
 }
 
 Scene loadScene(const std::string& path) {
@@ -262,14 +346,17 @@ Scene loadScene(const std::string& path) {
 
 std::vector<std::string> builtinSceneNames() { return {"fridge", "tray", "library"}; }
 
-Scene loadBuiltinScene(const std::string& name) {
+Scene loadBuiltinScene(const std::string& nameAndView) {
+  const std::size_t at = nameAndView.find('@');
+  const std::string name = nameAndView.substr(0, at);
   const std::vector<std::string> names = builtinSceneNames();
   if (std::find(names.begin(), names.end(), name) == names.end()) {
     std::string list;
     for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-    throw InvalidInput("scene: expected one of " + list + ", got '" + name + "'");
+    throw InvalidInput("scene: expected one of " + list + " (optionally @VIEW), got '" + nameAndView + "'");
   }
-  return loadScene(sceneDir() + "/" + name + ".json");
+  Scene scene = loadScene(sceneDir() + "/" + name + ".json");
+  return at == std::string::npos ? scene : withView(std::move(scene), nameAndView.substr(at + 1));
 }
 
 }  // namespace fv

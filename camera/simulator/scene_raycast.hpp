@@ -20,9 +20,10 @@ struct RaycastView {
 };
 
 /// `texture`: the model image as CV_32FC3 linear RGB, sized for its
-/// on-screen footprint (empty if the scene has none).
+/// on-screen footprint (empty if the scene has none). `camera`: this
+/// view's camera in the scene frame (scene <- camera).
 RaycastView raycastView(const Scene& scene, const cv::Mat& texture, const Lighting& lighting,
-                        const SyntheticRig& rig, const cv::Vec3d& eye, bool silhouettes);
+                        const SyntheticRig& rig, const CameraMount& camera, bool silhouettes);
 
 /// sRGB-ish (gamma 2.2) 0..255 to linear 0..1, and back.
 double toLinear(double srgb255);

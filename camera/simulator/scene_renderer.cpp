@@ -17,12 +17,17 @@ constexpr double kShadowOffset = 1e-4;  // lifts shadow rays off their surface (
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // A primitive ready for intersection; textured ones carry the model image.
+// A turned object's parts keep their bounds in the object's frame; rays
+// are turned into it (`toLocal` = the object's rotation transposed).
 struct Prim {
   PrimitiveType type;
   cv::Vec3d lo, hi;
   int axis;
   int material;  // -1: the model image
   int object;    // -1: a surface
+  bool rotated = false;
+  cv::Matx33d toLocal = cv::Matx33d::eye();
+  cv::Vec3d pivot{0, 0, 0};
 };
 
 struct Hit {
@@ -112,7 +117,7 @@ bool hitCylinder(const Prim& p, const cv::Vec3d& o, const cv::Vec3d& d, double t
   return found;
 }
 
-bool intersect(const Prim& p, const cv::Vec3d& o, const cv::Vec3d& d, double tmax, Hit& hit) {
+bool intersectAligned(const Prim& p, const cv::Vec3d& o, const cv::Vec3d& d, double tmax, Hit& hit) {
   switch (p.type) {
     case PrimitiveType::Box: return hitBox(p, o, d, tmax, hit);
     case PrimitiveType::Plane: return hitPlane(p, o, d, tmax, hit);
@@ -121,13 +126,28 @@ bool intersect(const Prim& p, const cv::Vec3d& o, const cv::Vec3d& d, double tma
   return false;
 }
 
+// A rigid turn keeps the ray's parameter t, so only the normal turns back.
+bool intersect(const Prim& p, const cv::Vec3d& o, const cv::Vec3d& d, double tmax, Hit& hit) {
+  if (!p.rotated) return intersectAligned(p, o, d, tmax, hit);
+  if (!intersectAligned(p, p.toLocal * (o - p.pivot) + p.pivot, p.toLocal * d, tmax, hit)) return false;
+  hit.normal = p.toLocal.t() * hit.normal;
+  return true;
+}
+
 class Caster {
  public:
   Caster(const Scene& scene, const cv::Mat& texture, const Lighting& lighting)
       : scene_(scene), texture_(texture), light_(lighting) {
     for (const ScenePrimitive& s : scene.surfaces) add(s, -1);
-    for (std::size_t i = 0; i < scene.objects.size(); ++i)
-      for (const ScenePrimitive& s : scene.objects[i].parts) add(s, static_cast<int>(i));
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+      const SceneObject& o = scene.objects[i];
+      for (const ScenePrimitive& s : o.parts) {
+        add(s, static_cast<int>(i));
+        prims_.back().rotated = o.rotated();
+        prims_.back().toLocal = o.rotation.t();
+        prims_.back().pivot = o.pivot;
+      }
+    }
     if (scene.modelImage) addModelImage(*scene.modelImage);
     for (const SceneMaterial& m : scene.materials)
       albedo_.emplace_back(toLinear(m.rgb[0]), toLinear(m.rgb[1]), toLinear(m.rgb[2]));
@@ -178,12 +198,12 @@ class Caster {
 
  private:
   void add(const ScenePrimitive& s, int object) {
-    prims_.push_back({s.type, s.lo, s.hi, s.axis, s.material, object});
+    prims_.push_back({s.type, s.lo, s.hi, s.axis, s.material, object, false, cv::Matx33d::eye(), {0, 0, 0}});
   }
 
   void addModelImage(const SceneModelImage& m) {
     const cv::Vec3d half(m.size.width / 2, m.size.height / 2, 0);
-    prims_.push_back({PrimitiveType::Plane, m.centre - half, m.centre + half, 2, -1, -1});
+    prims_.push_back({PrimitiveType::Plane, m.centre - half, m.centre + half, 2, -1, -1, false, cv::Matx33d::eye(), {0, 0, 0}});
   }
 
   Shading shadingAt(const Prim& p, const cv::Vec3d& q) const {
@@ -221,7 +241,8 @@ double toLinear(double srgb255) { return std::pow(std::clamp(srgb255, 0.0, 255.0
 double toEncoded(double linear) { return 255.0 * std::pow(std::clamp(linear, 0.0, 1.0), 1 / 2.2); }
 
 RaycastView raycastView(const Scene& scene, const cv::Mat& texture, const Lighting& lighting,
-                        const SyntheticRig& rig, const cv::Vec3d& eye, bool silhouettes) {
+                        const SyntheticRig& rig, const CameraMount& camera, bool silhouettes) {
+  const cv::Vec3d eye = camera.translation;
   const Caster caster(scene, texture, lighting);
   const cv::Size size = rig.imageSize;
   const cv::Point2d c = rig.centre();
@@ -236,7 +257,8 @@ RaycastView raycastView(const Scene& scene, const cv::Mat& texture, const Lighti
       std::uint8_t* lab = view.labels.ptr<std::uint8_t>(y);
       std::uint64_t* bits = silhouettes ? &view.silhouettes[std::size_t(y) * size.width] : nullptr;
       for (int x = 0; x < size.width; ++x) {
-        const cv::Vec3d d = cv::normalize(cv::Vec3d((x - c.x) / rig.focalPx, (y - c.y) / rig.focalPx, 1.0));
+        const cv::Vec3d d =
+            camera.rotation * cv::normalize(cv::Vec3d((x - c.x) / rig.focalPx, (y - c.y) / rig.focalPx, 1.0));
         const Hit h = caster.trace(eye, d, bits ? bits + x : nullptr);
         const cv::Vec3d r = caster.shade(eye, d, h);
         rad[x] = cv::Vec3f(float(r[0]), float(r[1]), float(r[2]));

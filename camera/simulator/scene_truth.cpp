@@ -14,7 +14,8 @@ namespace {
 
 using nlohmann::json;
 
-constexpr int kTruthVersion = 1;
+// 2: the view, the camera mount and each object's pose (rotation, base frame).
+constexpr int kTruthVersion = 2;
 
 json rect(const cv::Rect& r) { return {r.x, r.y, r.width, r.height}; }
 json point(const cv::Point3d& p) { return {p.x, p.y, p.z}; }
@@ -26,6 +27,10 @@ json points(const T& list) {
   return out;
 }
 
+json matrix(const cv::Matx33d& m) {  // row-major
+  return {{m(0, 0), m(0, 1), m(0, 2)}, {m(1, 0), m(1, 1), m(1, 2)}, {m(2, 0), m(2, 1), m(2, 2)}};
+}
+
 std::string maskFile(const ObjectTruth& o, const char* side) { return "masks/" + o.name + "-" + side + ".png"; }
 
 json objectJson(const ObjectTruth& o) {
@@ -33,6 +38,8 @@ json objectJson(const ObjectTruth& o) {
           {"class", o.cls},
           {"colour", o.colour},
           {"centre", point(o.centre)},
+          {"rotation", matrix(o.rotation)},
+          {"base", {{"centre", point(o.baseCentre)}, {"rotation", matrix(o.baseRotation)}}},
           {"size", {o.size[0], o.size[1], o.size[2]}},
           {"height", o.height},
           {"width", o.width},
@@ -63,6 +70,10 @@ std::string truthJson(const SceneTruth& t) {
   json j = {{"format_version", kTruthVersion},
             {"scene", t.scene},
             {"lighting", t.lighting},
+            {"view", t.view},
+            {"mount",
+             {{"rotation", matrix(t.mount.rotation)},
+              {"translation", {t.mount.translation[0], t.mount.translation[1], t.mount.translation[2]}}}},
             {"image_width", t.imageSize.width},
             {"image_height", t.imageSize.height},
             {"focal_px", t.focalPx},

@@ -34,13 +34,14 @@ cv::Point2d project(const SyntheticRig& rig, const cv::Vec3d& p, double eyeX) {
   return {c.x + rig.focalPx * (p[0] - eyeX) / p[2], c.y + rig.focalPx * p[1] / p[2]};
 }
 
-// The image box of a 3D box (its 8 corners), clipped to the image. Boxes
-// reaching behind the camera are clipped at a near plane first.
-cv::Rect projectBox(const SyntheticRig& rig, cv::Vec3d lo, const cv::Vec3d& hi) {
-  lo[2] = std::max(lo[2], 0.05);
+// The image box of a scene-frame box (its 8 corners in the camera's
+// frame), clipped to the image. Corners behind the camera are clipped at a
+// near plane first.
+cv::Rect projectBox(const SyntheticRig& rig, const CameraMount& camera, const cv::Vec3d& lo, const cv::Vec3d& hi) {
   std::vector<cv::Point2f> corners;
   for (int i = 0; i < 8; ++i) {
-    const cv::Vec3d p(i & 1 ? hi[0] : lo[0], i & 2 ? hi[1] : lo[1], i & 4 ? hi[2] : lo[2]);
+    cv::Vec3d p = camera.toCamera({i & 1 ? hi[0] : lo[0], i & 2 ? hi[1] : lo[1], i & 4 ? hi[2] : lo[2]});
+    p[2] = std::max(p[2], 0.05);
     corners.push_back(project(rig, p, 0.0));
   }
   return cv::boundingRect(corners) & cv::Rect(cv::Point(0, 0), rig.imageSize);
@@ -48,8 +49,9 @@ cv::Rect projectBox(const SyntheticRig& rig, cv::Vec3d lo, const cv::Vec3d& hi) 
 
 // The model image resampled to about its on-screen size (area averaging,
 // so the ray caster's single sample per pixel does not alias), linear RGB.
-cv::Mat screenTexture(const cv::Mat& bgr, const SceneModelImage& m, const SyntheticRig& rig) {
-  const double px = rig.focalPx * m.size.width / std::max(m.centre[2], 0.05);
+cv::Mat screenTexture(const cv::Mat& bgr, const SceneModelImage& m, const SyntheticRig& rig,
+                      const CameraMount& camera) {
+  const double px = rig.focalPx * m.size.width / std::max(camera.toCamera(m.centre)[2], 0.05);
   const int w = std::clamp(int(px * 1.5), 2, bgr.cols);
   const int h = std::max(2, int(std::lround(double(w) * bgr.rows / bgr.cols)));
   cv::Mat small, rgb, linear;
@@ -104,14 +106,20 @@ void silhouetteStats(const std::vector<std::uint64_t>& bits, cv::Size size, int 
 }
 
 ObjectTruth objectTruth(const SceneObject& o, int index, const detail::RaycastView& left,
-                        const detail::RaycastView& right, const SyntheticRig& rig) {
+                        const detail::RaycastView& right, const SyntheticRig& rig, const CameraMount& camera) {
   ObjectTruth t;
   t.name = o.name, t.cls = o.cls, t.colour = o.colour;
   cv::Vec3d lo = o.parts[0].lo, hi = o.parts[0].hi;
   for (const ScenePrimitive& p : o.parts)
     for (int i = 0; i < 3; ++i) lo[i] = std::min(lo[i], p.lo[i]), hi[i] = std::max(hi[i], p.hi[i]);
-  const cv::Vec3d centre = (lo + hi) * 0.5;
+  const cv::Vec3d scene = o.toScene((lo + hi) * 0.5);
+  const cv::Vec3d centre = camera.toCamera(scene);
   t.centre = {centre[0], centre[1], centre[2]};
+  t.rotation = camera.rotation.t() * o.rotation;
+  const CameraMount base = sceneToBase();
+  const cv::Vec3d inBase = base.toBase(scene);
+  t.baseCentre = {inBase[0], inBase[1], inBase[2]};
+  t.baseRotation = base.rotation * o.rotation;
   t.size = hi - lo;
   t.width = t.size[0], t.height = t.size[1];
   t.length = std::max({t.size[0], t.size[1], t.size[2]});
@@ -125,13 +133,13 @@ ObjectTruth objectTruth(const SceneObject& o, int index, const detail::RaycastVi
   return t;
 }
 
-void modelTruth(const SceneModelImage& m, const SyntheticRig& rig, SceneTruth& truth) {
+void modelTruth(const SceneModelImage& m, const SyntheticRig& rig, const CameraMount& camera, SceneTruth& truth) {
   truth.hasModelImage = true;
   truth.modelSize = m.size;
   const double w = m.size.width / 2, h = m.size.height / 2;
   const cv::Vec3d offsets[4] = {{-w, -h, 0}, {w, -h, 0}, {w, h, 0}, {-w, h, 0}};  // TL TR BR BL
   for (int i = 0; i < 4; ++i) {
-    const cv::Vec3d p = m.centre + offsets[i];
+    const cv::Vec3d p = camera.toCamera(m.centre + offsets[i]);
     truth.modelCorners[i] = {p[0], p[1], p[2]};
     truth.modelCornersLeft[i] = project(rig, p, 0.0);
     truth.modelCornersRight[i] = project(rig, p, rig.baseline);
@@ -208,26 +216,28 @@ RenderedScene renderScene(const Scene& scene, const Lighting& lighting, const Re
   const SyntheticRig& rig = options.rig;
   checkRig(rig);
   RenderedScene out;
+  const CameraMount camera = cameraInScene(scene.view);
+  const CameraMount rightCamera = compose(camera, {cv::Matx33d::eye(), {rig.baseline, 0, 0}});
   cv::Mat texture;
   if (scene.modelImage) {
     out.modelImage = modelTexture(scene.modelImage->seed, scene.modelImage->pixels);
-    texture = screenTexture(out.modelImage, *scene.modelImage, rig);
+    texture = screenTexture(out.modelImage, *scene.modelImage, rig, camera);
   }
-  const detail::RaycastView left = detail::raycastView(scene, texture, lighting, rig, {0, 0, 0}, true);
-  const detail::RaycastView right =
-      detail::raycastView(scene, texture, lighting, rig, {rig.baseline, 0, 0}, false);
+  const detail::RaycastView left = detail::raycastView(scene, texture, lighting, rig, camera, true);
+  const detail::RaycastView right = detail::raycastView(scene, texture, lighting, rig, rightCamera, false);
   out.left = develop(left.radiance, options, scene.noiseSigma, scene.seed * 2 + 1);
   out.right = develop(right.radiance, options, scene.noiseSigma, scene.seed * 2 + 2);
   out.calibration = std::make_shared<const StereoCalibration>(syntheticCalibration(rig));
 
   SceneTruth& t = out.truth;
-  t.scene = scene.name, t.lighting = lighting.name;
+  t.scene = scene.name, t.lighting = lighting.name, t.view = scene.view.name;
+  t.mount = cameraMountOf(scene);
   t.imageSize = rig.imageSize, t.focalPx = rig.focalPx, t.baseline = rig.baseline, t.principal = rig.centre();
   for (std::size_t i = 0; i < scene.objects.size(); ++i)
-    t.objects.push_back(objectTruth(scene.objects[i], int(i), left, right, rig));
+    t.objects.push_back(objectTruth(scene.objects[i], int(i), left, right, rig, camera));
   t.containerName = scene.container.name;
-  t.containerBoxLeft = projectBox(rig, scene.container.lo, scene.container.hi);
-  if (scene.modelImage) modelTruth(*scene.modelImage, rig, t);
+  t.containerBoxLeft = projectBox(rig, camera, scene.container.lo, scene.container.hi);
+  if (scene.modelImage) modelTruth(*scene.modelImage, rig, camera, t);
   return out;
 }
 

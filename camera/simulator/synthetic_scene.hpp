@@ -64,14 +64,19 @@ cv::Mat modelTexture(std::uint64_t seed, cv::Size pixels);
 /// model image.
 cv::Mat builtinSceneModelImage(const std::string& scene);
 
-/// Ground truth of one object in one rendered pair.
+/// Ground truth of one object in one rendered pair. The object's frame is
+/// the scene frame's axes as the object had them before it was turned
+/// (SceneObject::rotation), at the centre of its parts' bounds.
 struct ObjectTruth {
   std::string name, cls, colour;
   cv::Mat maskLeft, maskRight;  ///< CV_8UC1, 255 = visible pixel of this object
-  cv::Point3d centre;           ///< centre of its 3D bounds, metres, left camera frame
-  cv::Vec3d size;               ///< extents along x, y, z, metres
-  double height = 0.0;          ///< along y (bottle, glass), metres
-  double width = 0.0;           ///< along x, metres
+  cv::Point3d centre;           ///< centre of its bounds, metres, left camera frame
+  cv::Matx33d rotation = cv::Matx33d::eye();  ///< object frame -> left camera frame
+  cv::Point3d baseCentre;       ///< the centre in the robot base's frame (sceneToBase)
+  cv::Matx33d baseRotation = cv::Matx33d::eye();  ///< object frame -> base frame
+  cv::Vec3d size;               ///< extents along the object frame's x, y, z, metres
+  double height = 0.0;          ///< along its y, the vertical (bottle, glass), metres
+  double width = 0.0;           ///< along its x, metres
   double length = 0.0;          ///< largest extent (a handle's length), metres
   cv::Rect bboxLeft, bboxRight;  ///< of the visible mask; empty if not visible
   cv::Rect projectedBoxLeft;    ///< of the whole silhouette, hidden parts included
@@ -82,6 +87,8 @@ struct ObjectTruth {
 
 struct SceneTruth {
   std::string scene, lighting;
+  std::string view = "straight";  ///< SceneView::name
+  CameraMount mount;              ///< base <- left camera (cameraMountOf)
   cv::Size imageSize;
   double focalPx = 0, baseline = 0;
   cv::Point2d principal;

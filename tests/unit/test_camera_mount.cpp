@@ -12,7 +12,7 @@
 #include <string>
 
 #include "base/errors.hpp"
-#include "camera/camera_mount.hpp"
+#include "base/camera_mount.hpp"
 
 namespace fv {
 namespace {

@@ -19,7 +19,18 @@ struct CameraMount {
   cv::Vec3d toBase(const cv::Vec3d& camera) const { return rotation * camera + translation; }
   /// A direction (an axis) of the camera frame in the base frame.
   cv::Vec3d directionToBase(const cv::Vec3d& camera) const { return rotation * camera; }
+  /// The base's point in the camera frame (the inverse of toBase).
+  cv::Vec3d toCamera(const cv::Vec3d& base) const { return rotation.t() * (base - translation); }
+  /// The camera's position in the base frame, the same as translation.
+  cv::Vec3d cameraCentre() const { return translation; }
 };
+
+/// `outer` after `inner`: a point p goes to outer.toBase(inner.toBase(p)).
+/// (The simulator composes a scene's camera pose with its base this way.)
+CameraMount compose(const CameraMount& outer, const CameraMount& inner);
+
+/// The transform back: inverse(m).toBase(m.toBase(p)) == p.
+CameraMount inverse(const CameraMount& transform);
 
 /// InvalidInput unless `mount` is a rigid transform: every value finite,
 /// the rotation orthonormal and proper (R^T R = I and det R = +1 within

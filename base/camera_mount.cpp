@@ -1,4 +1,4 @@
-#include "camera/camera_mount.hpp"
+#include "base/camera_mount.hpp"
 
 #include <cmath>
 
@@ -21,6 +21,15 @@ bool allFinite(const CameraMount& m) {
 }
 
 }  // namespace
+
+CameraMount compose(const CameraMount& outer, const CameraMount& inner) {
+  return {outer.rotation * inner.rotation, outer.rotation * inner.translation + outer.translation};
+}
+
+CameraMount inverse(const CameraMount& m) {
+  const cv::Matx33d back = m.rotation.t();
+  return {back, -(back * m.translation)};
+}
 
 void requireRigid(const CameraMount& m, const std::string& what) {
   if (!allFinite(m)) throw InvalidInput(what + ": a value is not finite");
