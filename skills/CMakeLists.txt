@@ -21,7 +21,12 @@ add_library(fv_skills
   roi/container_pose.cpp
   roi/roi.cpp
   cycle/vision_cycle.cpp
+  reconstruction/bar_fit.cpp
+  reconstruction/box_fit.cpp
   reconstruction/class_model.cpp
+  reconstruction/cylinder_fit.cpp
+  reconstruction/reconstruction.cpp
+  reconstruction/silhouette.cpp
 )
 target_include_directories(fv_skills PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fv_skills PUBLIC fv_base ${OpenCV_LIBS} Eigen3::Eigen)

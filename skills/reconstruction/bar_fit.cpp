@@ -1,0 +1,203 @@
+// A lying bar from its two ends' disparities and its width across
+// (reconstruction.hpp has the method). Its long edges run along the rows,
+// the epipolar lines, so they place nothing: its ends do.
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "base/errors.hpp"
+#include "skills/reconstruction/shape_fits.hpp"
+
+namespace fv::detail {
+namespace {
+
+struct BarMeasurements {
+  RectifiedGeometry geometry;
+  CameraMount mount;
+  std::array<cv::Point2d, 2> ends;  // left image: each end's extreme on the centre line (pixel edge)
+  std::array<double, 2> disparity{};
+  std::array<double, 2> sigmaU{}, sigmaD{};
+  double sigmaV = 0;
+  double widthPx = 0, sigmaWidth = 0;  // across the bar, left image
+};
+
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return s / double(v.size());
+}
+
+double spread(const std::vector<double>& v) {
+  const double m = mean(v);
+  double s = 0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / std::max<double>(1.0, double(v.size()) - 1));
+}
+
+double median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+cv::Vec3d triangulated(const RectifiedGeometry& g, const cv::Point2d& left, double d) {
+  const double z = g.focalPx * g.baseline / d;
+  return {(left.x - g.cx) * z / g.focalPx, (left.y - g.cy) * z / g.focalPx, z};
+}
+
+// The point nearest both rays o1 + t d1 and o2 + s d2 (their midpoint).
+cv::Vec3d nearestToBoth(const cv::Vec3d& o1, const cv::Vec3d& d1, const cv::Vec3d& o2, const cv::Vec3d& d2) {
+  const cv::Vec3d w = o1 - o2;
+  const double a = d1.dot(d1), b = d1.dot(d2), c = d2.dot(d2), d = d1.dot(w), e = d2.dot(w);
+  const double den = a * c - b * b;
+  if (std::abs(den) < 1e-12) return o1;
+  const double t = (b * e - c * d) / den, u = (a * e - b * d) / den;
+  return 0.5 * ((o1 + t * d1) + (o2 + u * d2));
+}
+
+// Each image's extreme column of an end is the point of the cap's rim that
+// goes furthest along that image's columns: a radius from the cap's centre
+// along the column's gradient (Z, 0, -X), in the camera's own frame, taken
+// across the axis. The two cameras see different rim points (an end between
+// them shows its far rim to one and its near rim to the other), so the
+// centre is where the two rays meet once each is moved back by its own
+// offset. `sign`: -1 for the least column (left end), +1 for the greatest.
+cv::Vec3d capCentre(const BarMeasurements& m, int end, const cv::Vec3d& a, double r, cv::Vec3d centre) {
+  const RectifiedGeometry& g = m.geometry;
+  const double sign = end == 0 ? -1 : 1;
+  const cv::Point2d left = m.ends[end];
+  const cv::Vec3d rightEye(g.baseline, 0, 0);
+  const cv::Vec3d dl = rayOf(g, left.x, left.y), dr = rayOf(g, left.x - m.disparity[end], left.y);
+  const auto offset = [&](const cv::Vec3d& p, const cv::Vec3d& eye) {
+    const cv::Vec3d q = p - eye, gradient(q[2], 0, -q[0]);
+    const cv::Vec3d across = gradient - gradient.dot(a) * a;
+    return cv::norm(across) < 1e-9 ? cv::Vec3d(0, 0, 0) : sign * r * cv::normalize(across);
+  };
+  for (int pass = 0; pass < 4; ++pass)
+    centre = nearestToBoth(-offset(centre, {0, 0, 0}), dl, rightEye - offset(centre, rightEye), dr);
+  return centre;
+}
+
+ShapeParameters fitBar(const BarMeasurements& m) {
+  std::array<cv::Vec3d, 2> p;
+  for (int i = 0; i < 2; ++i) {
+    if (!(m.disparity[i] > 0)) throw RuntimeFailure("lying bar: an end has no disparity");
+    p[i] = triangulated(m.geometry, m.ends[i], m.disparity[i]);
+  }
+  double r = 0;
+  for (int pass = 0; pass < 3; ++pass) {
+    const cv::Vec3d a = cv::normalize(p[1] - p[0]);
+    r = m.widthPx / 2 * 0.5 * (p[0][2] + p[1][2]) / m.geometry.focalPx;
+    p = {capCentre(m, 0, a, r, p[0]), capCentre(m, 1, a, r, p[1])};
+  }
+  const cv::Vec3d x = cv::normalize(p[1] - p[0]);
+  const cv::Vec3d up = m.mount.rotation.t() * cv::Vec3d(0, 0, 1);
+  const cv::Vec3d z = cv::normalize(up - up.dot(x) * x), y = z.cross(x);
+  ShapeParameters out;
+  out.position = m.mount.toBase(0.5 * (p[0] + p[1]));
+  out.rotation = m.mount.rotation * cv::Matx33d(x[0], y[0], z[0], x[1], y[1], z[1], x[2], y[2], z[2]);
+  out.dimensions = {r, cv::norm(p[1] - p[0])};
+  return out;
+}
+
+// The rows of one end about the centre line, each with its extreme column
+// in both masks; their mean places the end and its disparity.
+void measureEnd(const ObjectView& view, double centreRow, double halfBand, int end, double tolerance,
+                const ReconstructionOptions& o, BarMeasurements& m) {
+  std::vector<double> us, ds;
+  const int shift = static_cast<int>(std::lround(view.disparity));
+  for (int y = int(std::ceil(centreRow - halfBand)); y <= int(std::floor(centreRow + halfBand)); ++y) {
+    if (y < view.box.y || y >= view.box.br().y) continue;
+    const std::uint8_t* left = view.leftMask.ptr<std::uint8_t>(y);
+    const std::uint8_t* right = view.rightMask.ptr<std::uint8_t>(y);
+    int l = -1;
+    for (int k = 0; k < view.box.width && l < 0; ++k) {
+      const int x = end == 0 ? view.box.x + k : view.box.br().x - 1 - k;
+      if (left[x]) l = x;
+    }
+    if (l < 0) continue;
+    // The right mask's extreme within `search` of where the disparity puts
+    // it; a window that starts inside the mask has it beyond: not this row.
+    int r = -1;
+    bool beyond = false;
+    for (int k = 0; k <= 2 * o.search && r < 0 && !beyond; ++k) {
+      const int x = end == 0 ? l - shift - o.search + k : l - shift + o.search - k;
+      if (x < 0 || x >= view.rightMask.cols || !right[x]) continue;
+      beyond = k == 0;
+      r = beyond ? -1 : x;
+    }
+    if (r < 0) continue;
+    us.push_back(end == 0 ? l - 0.5 : l + 0.5);
+    ds.push_back(double(l - r));
+  }
+  if (int(ds.size()) < 2)
+    throw RuntimeFailure("lying bar: its " + std::string(end == 0 ? "left" : "right") +
+                         " end shows in both images in fewer than 2 rows");
+  const double d0 = median(ds);
+  std::vector<double> keptU, keptD;
+  for (std::size_t i = 0; i < ds.size(); ++i)
+    if (std::abs(ds[i] - d0) <= tolerance) keptU.push_back(us[i]), keptD.push_back(ds[i]);
+  const double n = double(keptD.size());
+  m.ends[end].x = mean(keptU);
+  m.disparity[end] = mean(keptD);
+  m.sigmaU[end] = std::sqrt(std::pow(spread(keptU), 2) / n + o.edgeFloor * o.edgeFloor);
+  m.sigmaD[end] = std::sqrt(std::pow(spread(keptD), 2) / n + 2 * o.edgeFloor * o.edgeFloor);
+}
+
+BarMeasurements measureBar(const ObjectView& view, const RectifiedGeometry& g, const CameraMount& mount,
+                           const ReconstructionOptions& o) {
+  const cv::Moments mo = cv::moments(view.leftMask(view.box), true);
+  if (mo.m00 < 2.0 * o.minRows) throw RuntimeFailure("lying bar: its mask has too few pixels");
+  const cv::Point2d centre(view.box.x + mo.m10 / mo.m00, view.box.y + mo.m01 / mo.m00);
+  const double angle = 0.5 * std::atan2(2 * mo.mu11, mo.mu20 - mo.mu02);
+  if (std::abs(std::sin(angle)) > 0.5)
+    throw RuntimeFailure("lying bar: it runs " + std::to_string(int(std::lround(std::abs(angle) * 180 / CV_PI))) +
+                         " degrees from the rows in the image, and its ends are placed along the rows");
+  const double slope = std::tan(angle);
+  const auto rowAt = [&](double x) { return centre.y + slope * (x - centre.x); };
+  // Its width across: the columns' heights in the middle of its length.
+  std::vector<double> heights;
+  const int x0 = view.box.x + int(view.box.width * 0.2), x1 = view.box.x + int(view.box.width * 0.8);
+  for (int x = x0; x < x1; ++x) {
+    int top = -1, bottom = -1;
+    for (int y = view.box.y; y < view.box.br().y; ++y)
+      if (view.leftMask.at<std::uint8_t>(y, x)) bottom = y, top = top < 0 ? y : top;
+    if (top >= 0) heights.push_back(bottom - top + 1);
+  }
+  if (int(heights.size()) < o.minRows)
+    throw RuntimeFailure("lying bar: its mask is " + std::to_string(heights.size()) + " columns long, fewer than " +
+                         std::to_string(o.minRows));
+  BarMeasurements m;
+  m.geometry = g, m.mount = mount;
+  m.widthPx = median(heights) * std::cos(angle);
+  m.sigmaWidth = std::sqrt(std::pow(spread(heights), 2) / double(heights.size()) + 4 * o.edgeFloor * o.edgeFloor);
+  m.sigmaV = o.edgeFloor;
+  const double halfBand = std::max(1.0, 0.35 * m.widthPx);
+  measureEnd(view, rowAt(view.box.x), halfBand, 0, o.edgeTolerance, o, m);
+  measureEnd(view, rowAt(view.box.br().x - 1), halfBand, 1, o.edgeTolerance, o, m);
+  for (cv::Point2d& e : m.ends) e.y = rowAt(e.x);
+  return m;
+}
+
+std::vector<Perturbation<BarMeasurements>> barPerturbations(const ReconstructionOptions& o) {
+  std::vector<Perturbation<BarMeasurements>> moves;
+  for (int i = 0; i < 2; ++i) {
+    moves.push_back([i](BarMeasurements& b) { b.ends[i].x += b.sigmaU[i]; });
+    moves.push_back([i](BarMeasurements& b) { b.disparity[i] += b.sigmaD[i]; });
+    moves.push_back([i](BarMeasurements& b) { b.ends[i].y += b.sigmaV; });
+  }
+  moves.push_back([](BarMeasurements& b) { b.widthPx += b.sigmaWidth; });
+  const double e = o.erosionSigma;
+  moves.push_back([e](BarMeasurements& b) { b.ends[0].x -= e, b.ends[1].x += e, b.widthPx += 2 * e; });
+  return moves;
+}
+
+}  // namespace
+
+ShapeEstimate reconstructLyingBar(const ObjectView& view, const RectifiedGeometry& geometry, const CameraMount& mount,
+                                  const ReconstructionOptions& options) {
+  return propagate<BarMeasurements>(measureBar(view, geometry, mount, options), fitBar, barPerturbations(options), 0);
+}
+
+}  // namespace fv::detail

@@ -1,0 +1,126 @@
+#include "skills/reconstruction/reconstruction.hpp"
+
+#include <cmath>
+
+#include <Eigen/Dense>
+
+#include "base/english.hpp"
+#include "base/errors.hpp"
+#include "base/rect_text.hpp"
+#include "skills/reconstruction/shape_fits.hpp"
+
+namespace fv {
+namespace detail {
+
+cv::Vec3d rayOf(const RectifiedGeometry& g, double u, double v) {
+  return {(u - g.cx) / g.focalPx, (v - g.cy) / g.focalPx, 1.0};
+}
+
+ShapeEstimate estimateOf(const ShapeParameters& best, const std::vector<Eigen::VectorXd>& changes, int mainAxis) {
+  ShapeEstimate e;
+  e.position = best.position;
+  e.rotation = best.rotation;
+  e.dimensions = best.dimensions;
+  const Eigen::Index n = 12 + Eigen::Index(best.dimensions.size());
+  Eigen::MatrixXd covariance = Eigen::MatrixXd::Zero(n, n);
+  for (const Eigen::VectorXd& g : changes) covariance += g * g.transpose();
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) e.positionCovariance(i, k) = covariance(i, k);
+  for (int i = 0; i < 3; ++i) e.positionSigma[i] = std::sqrt(covariance(i, i));
+  double axisVariance = 0;  // a unit vector's change is across it: its length is the angle
+  for (int row = 0; row < 3; ++row) axisVariance += covariance(3 + 3 * row + mainAxis, 3 + 3 * row + mainAxis);
+  e.axisSigmaDegrees = std::sqrt(axisVariance) * 180.0 / CV_PI;
+  for (std::size_t i = 0; i < best.dimensions.size(); ++i)
+    e.dimensionSigmas.push_back(std::sqrt(covariance(12 + Eigen::Index(i), 12 + Eigen::Index(i))));
+  return e;
+}
+
+}  // namespace detail
+
+namespace {
+
+int mainAxisOf(ShapeKind kind) { return kind == ShapeKind::LyingBar ? 0 : 2; }
+
+void checkView(const ObjectView& v, const RectifiedGeometry& geometry, const CameraMount& mount) {
+  if (v.leftMask.empty() || v.leftMask.type() != CV_8UC1 || v.rightMask.type() != CV_8UC1 ||
+      v.leftMask.size() != v.rightMask.size())
+    throw InvalidInput("reconstruction: expected two masks of one size, 8-bit one-channel, got " +
+                       sizeText(v.leftMask.size()) + " and " + sizeText(v.rightMask.size()));
+  if (v.box.empty() || (v.box & cv::Rect(cv::Point(), v.leftMask.size())) != v.box)
+    throw InvalidInput("reconstruction: the object's box " + toString(v.box) + " is empty or leaves the " +
+                       sizeText(v.leftMask.size()) + " masks");
+  if (!(v.disparity > 0) || !std::isfinite(v.disparity))
+    throw InvalidInput("reconstruction: expected the object's disparity > 0 px, got " + std::to_string(v.disparity));
+  geometry.validate();
+  requireRigid(mount, "reconstruction's camera mount");
+}
+
+// The class's feature points: model units scaled by the dimensions, placed
+// on the shape (class_model.hpp, FeaturePoint).
+cv::Vec3d scaled(ShapeKind kind, const cv::Point3d& at, const std::vector<double>& d) {
+  switch (kind) {
+    case ShapeKind::StandingCylinder: return {at.x * d[0], at.y * d[0], at.z * d[1]};
+    case ShapeKind::LyingBar: return {at.x * d[1], at.y * d[0], at.z * d[0]};
+    case ShapeKind::Box: return {at.x * d[0] / 2, at.y * d[1] / 2, at.z * d[2] / 2};
+  }
+  return {};
+}
+
+std::string rangeProblem(const ClassModel& model, const ShapeEstimate& e) {
+  const std::vector<std::string>& names = dimensionsOf(model.shape);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const SizeRange& range = model.sizes.at(names[i]);
+    if (!std::isfinite(e.dimensions[i]) || !range.holds(e.dimensions[i]))
+      return names[i] + " " + fixed(e.dimensions[i] * 100, 1) + " cm is outside " + withArticle(model.name) +
+             "'s " + fixed(range.min * 100, 1) + "-" + fixed(range.max * 100, 1) + " cm";
+  }
+  return {};
+}
+
+}  // namespace
+
+cv::Vec3d ShapeEstimate::mainAxis() const {
+  const int k = mainAxisOf(shape);
+  return {rotation(0, k), rotation(1, k), rotation(2, k)};
+}
+
+ShapeEstimate reconstruct(const ClassModel& model, const ObjectView& view, const RectifiedGeometry& geometry,
+                          const CameraMount& mount, const ReconstructionOptions& options) {
+  checkView(view, geometry, mount);
+  ShapeEstimate e;
+  switch (model.shape) {
+    case ShapeKind::StandingCylinder: e = detail::reconstructStandingCylinder(view, geometry, mount, options); break;
+    case ShapeKind::LyingBar: e = detail::reconstructLyingBar(view, geometry, mount, options); break;
+    case ShapeKind::Box: e = detail::reconstructBox(model, view, geometry, mount, options); break;
+  }
+  e.cls = model.name;
+  e.shape = model.shape;
+  e.featurePoints = featurePointsOf(model, e.position, e.rotation, e.dimensions);
+  e.outOfRange = rangeProblem(model, e);
+  return e;
+}
+
+std::vector<cv::Vec3d> featurePointsOf(const ClassModel& model, const cv::Vec3d& position,
+                                       const cv::Matx33d& rotation, const std::vector<double>& dimensions) {
+  if (dimensions.size() != dimensionsOf(model.shape).size())
+    throw InvalidInput("feature points of " + model.name + ": expected " +
+                       std::to_string(dimensionsOf(model.shape).size()) + " dimensions, got " +
+                       std::to_string(dimensions.size()));
+  std::vector<cv::Vec3d> out;
+  for (const FeaturePoint& p : model.featurePoints)
+    out.push_back(position + rotation * scaled(model.shape, p.at, dimensions));
+  return out;
+}
+
+ShapeEstimate transformed(const ShapeEstimate& e, const CameraMount& frame) {
+  ShapeEstimate out = e;
+  out.position = frame.toBase(e.position);
+  out.rotation = frame.rotation * e.rotation;
+  for (cv::Vec3d& p : out.featurePoints) p = frame.toBase(p);
+  // The uncertainty's ellipsoid turns with the frame.
+  out.positionCovariance = frame.rotation * e.positionCovariance * frame.rotation.t();
+  for (int i = 0; i < 3; ++i) out.positionSigma[i] = std::sqrt(out.positionCovariance(i, i));
+  return out;
+}
+
+}  // namespace fv

@@ -1,0 +1,63 @@
+#pragma once
+// Internal to reconstruction: an object's silhouette in both images of a
+// rectified pair, row by row, with each edge's own disparity. An edge
+// whose disparity is not the object's belongs to something in front of it
+// (the glass before the fridge's bottle cuts its right side): the masks
+// alone tell an occluded edge from the object's own.
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace fv::detail {
+
+/// One row of the left mask within the object's box, and the same row of
+/// the right mask near the object's disparity. Columns are pixel
+/// boundaries: `left0` is the left edge of the row's first pixel (x - 0.5).
+struct SilhouetteRow {
+  int y = 0;
+  double left0 = 0, left1 = 0;    ///< left image: the row's outer edges
+  double right0 = 0, right1 = 0;  ///< right image, the same edges
+  bool hasRight = false;          ///< the right mask has the row near the disparity
+  bool trustedStart = false, trustedEnd = false;  ///< the edge is the object's own (its disparity agrees)
+  double width() const { return left1 - left0; }
+};
+
+struct Silhouette {
+  std::vector<SilhouetteRow> rows;  ///< top to bottom, rows of the box with pixels
+  double disparity = 0;             ///< px: the median of the edges' own disparities
+};
+
+/// The rows of `box` in `leftMask` with pixels, each matched in
+/// `rightMask` within `search` px of `disparity`; with grey images (the
+/// masks' size, CV_8UC1; empty: none) each edge moves to where the grey
+/// level crosses half way between inside and outside, sub-pixel (a mask's
+/// edge is whole pixels: from 41 rows its line's slope is off by a pixel
+/// over the rows). An edge is trusted when
+/// its disparity is within `tolerance` px of its side's own (the 20 %
+/// quantile of that side's edges: occluders are nearer).
+Silhouette silhouetteOf(const cv::Mat& leftMask, const cv::Mat& rightMask, const cv::Rect& box, double disparity,
+                        int search, double tolerance, const cv::Mat& leftGrey = {}, const cv::Mat& rightGrey = {});
+
+/// Marks each edge of the rows in `rows` the object's own or not, as
+/// silhouetteOf does for all rows: the object's ends (a glass's rims seen
+/// from above) bend its edges' disparities off the line its straight part
+/// follows, so a cylinder judges its straight rows alone. Rows outside
+/// `rows` are not trusted.
+void markOwnEdges(Silhouette& silhouette, const cv::Range& rows, double tolerance);
+
+/// A straight line x = slope * y + offset through image edge points, fitted
+/// by least squares with its residual standard deviation (px).
+struct EdgeLine {
+  double slope = 0, offset = 0;
+  double residual = 0;  ///< px
+  int points = 0;
+  double yMin = 0, yMax = 0;
+  double at(double y) const { return slope * y + offset; }
+};
+
+/// The line through (x_i, y_i); at least two distinct rows. Rows whose
+/// point lies more than `reject` px off the first fit are dropped once.
+std::optional<EdgeLine> fitEdgeLine(const std::vector<cv::Point2d>& points, double reject = 1.5);
+
+}  // namespace fv::detail
