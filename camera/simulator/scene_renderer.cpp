@@ -235,6 +235,37 @@ class Caster {
   std::vector<cv::Vec3d> albedo_;
 };
 
+// A sensor's pixel gathers the light of its whole area: where an object's
+// outline crosses a pixel, its value mixes the two sides, and that mix is
+// what places an edge to a fraction of a pixel. So every pixel whose label
+// differs from a neighbour's is the mean of four rays spread over it (its
+// label stays its centre's, the masks of the truth are unchanged).
+template <typename RayAt>
+void antialiasObjectEdges(const Caster& caster, const cv::Vec3d& eye, const RayAt& rayAt, RaycastView& view) {
+  const cv::Mat& labels = view.labels;
+  cv::parallel_for_(cv::Range(0, labels.rows), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      const std::uint8_t* up = labels.ptr<std::uint8_t>(std::max(y - 1, 0));
+      const std::uint8_t* here = labels.ptr<std::uint8_t>(y);
+      const std::uint8_t* down = labels.ptr<std::uint8_t>(std::min(y + 1, labels.rows - 1));
+      cv::Vec3f* rad = view.radiance.ptr<cv::Vec3f>(y);
+      for (int x = 0; x < labels.cols; ++x) {
+        const std::uint8_t l = here[x];
+        const bool edge = up[x] != l || down[x] != l || (x > 0 && here[x - 1] != l) ||
+                          (x + 1 < labels.cols && here[x + 1] != l);
+        if (!edge) continue;
+        cv::Vec3d sum(0, 0, 0);
+        for (const cv::Point2d offset : {cv::Point2d(-0.25, -0.25), cv::Point2d(0.25, -0.25), cv::Point2d(-0.25, 0.25),
+                                         cv::Point2d(0.25, 0.25)}) {
+          const cv::Vec3d d = rayAt(x + offset.x, y + offset.y);
+          sum += caster.shade(eye, d, caster.trace(eye, d, nullptr));
+        }
+        rad[x] = cv::Vec3f(float(sum[0] / 4), float(sum[1] / 4), float(sum[2] / 4));
+      }
+    }
+  });
+}
+
 }  // namespace
 
 double toLinear(double srgb255) { return std::pow(std::clamp(srgb255, 0.0, 255.0) / 255.0, 2.2); }
@@ -250,6 +281,9 @@ RaycastView raycastView(const Scene& scene, const cv::Mat& texture, const Lighti
   view.radiance.create(size, CV_32FC3);
   view.labels.create(size, CV_8UC1);
   if (silhouettes) view.silhouettes.assign(std::size_t(size.area()), 0);
+  const auto rayAt = [&](double x, double y) {
+    return camera.rotation * cv::normalize(cv::Vec3d((x - c.x) / rig.focalPx, (y - c.y) / rig.focalPx, 1.0));
+  };
   // Rows are independent, so the two cores share them; no allocation inside.
   cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
     for (int y = rows.start; y < rows.end; ++y) {
@@ -257,8 +291,7 @@ RaycastView raycastView(const Scene& scene, const cv::Mat& texture, const Lighti
       std::uint8_t* lab = view.labels.ptr<std::uint8_t>(y);
       std::uint64_t* bits = silhouettes ? &view.silhouettes[std::size_t(y) * size.width] : nullptr;
       for (int x = 0; x < size.width; ++x) {
-        const cv::Vec3d d =
-            camera.rotation * cv::normalize(cv::Vec3d((x - c.x) / rig.focalPx, (y - c.y) / rig.focalPx, 1.0));
+        const cv::Vec3d d = rayAt(x, y);
         const Hit h = caster.trace(eye, d, bits ? bits + x : nullptr);
         const cv::Vec3d r = caster.shade(eye, d, h);
         rad[x] = cv::Vec3f(float(r[0]), float(r[1]), float(r[2]));
@@ -266,6 +299,7 @@ RaycastView raycastView(const Scene& scene, const cv::Mat& texture, const Lighti
       }
     }
   });
+  antialiasObjectEdges(caster, eye, rayAt, view);
   return view;
 }
 

@@ -32,6 +32,45 @@ std::vector<ObjectFeatures> featuresStep(const Segmentation& segmentation, const
   return stereoFeatures(segmentation, leftCrop, rightBand, band, geometry);
 }
 
+std::vector<ObjectShape> reconstructStep(const Segmentation& seg, const std::vector<ObjectFeatures>& features,
+                                         const std::vector<std::string>& classes,
+                                         const std::vector<ClassModel>& models, const cv::Mat& leftCrop,
+                                         const cv::Mat& rightBand, const cv::Rect& band,
+                                         const RectifiedGeometry& geometry, const CameraMount& mount) {
+  if (classes.size() != features.size() || features.size() != seg.objects.size())
+    throw InvalidInput("reconstruction needs one class and one feature set per object, got " +
+                       std::to_string(classes.size()) + " classes and " + std::to_string(features.size()) +
+                       " feature sets for " + std::to_string(seg.objects.size()) + " objects");
+  requireRigid(mount, "the camera mount");
+  for (const std::string& cls : classes)
+    if (!cls.empty()) findClassModel(models, cls);  // an unknown class refuses the whole request
+  const StereoMasks masks = stereoMasksOf(seg, leftCrop, rightBand, band, geometry);
+  std::vector<ObjectShape> out;
+  for (std::size_t k = 0; k < features.size(); ++k) {
+    if (classes[k].empty()) continue;
+    ObjectShape shape{k, classes[k], std::nullopt, {}};
+    const ObjectFeatures& f = features[k];
+    // The outline's disparity starts the silhouette's match; an outline
+    // that matched nothing leaves the surface's.
+    const double disparity = !f.metric ? 0 : f.metric->outlineDisparity > 0 ? f.metric->outlineDisparity : f.metric->disparity;
+    if (!(disparity > 0)) {
+      shape.failure = "not measured in 3D";
+    } else {
+      ObjectView view{masks.left[k], masks.right[k], f.extent.bbox - band.tl(), disparity, masks.grey.left,
+                      masks.grey.right, {}};
+      for (const Blob& b : seg.objects[k].blobs)
+        if ((b.bbox & f.extent.bbox) != b.bbox) view.pieces.push_back(b.bbox - band.tl());
+      try {
+        shape.shape = reconstruct(findClassModel(models, classes[k]), view, masks.geometry, mount);
+      } catch (const RuntimeFailure& e) {
+        shape.failure = e.what();
+      }
+    }
+    out.push_back(std::move(shape));
+  }
+  return out;
+}
+
 CycleResult runCycle(const cv::Mat& left, const cv::Mat& right, const cv::Rect& roi, const RectifiedGeometry& geometry,
                      const SegmentationOptions& options) {
   requireColourImage(left, "left image");

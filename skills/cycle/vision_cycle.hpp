@@ -10,7 +10,9 @@
 
 #include <opencv2/core.hpp>
 
+#include "base/camera_mount.hpp"
 #include "skills/features/object_features.hpp"
+#include "skills/reconstruction/reconstruction.hpp"
 #include "skills/roi/container_locator.hpp"
 #include "skills/segmentation/segmentation.hpp"
 
@@ -36,6 +38,27 @@ Segmentation segmentStep(const cv::Mat& crop, const cv::Point& origin, const Seg
 std::vector<ObjectFeatures> featuresStep(const Segmentation& segmentation, const cv::Mat& leftCrop,
                                          const cv::Mat& rightBand, const cv::Rect& band,
                                          const RectifiedGeometry& geometry);
+
+/// What reconstruction made of one object.
+struct ObjectShape {
+  std::size_t object = 0;              ///< index into the segmentation's objects
+  std::string cls;
+  std::optional<ShapeEstimate> shape;  ///< empty: not reconstructed, `failure` says why
+  std::string failure;
+};
+
+/// Reconstruct: every object whose class (classes[k], one per feature;
+/// empty: unclassified, skipped) has a model in `models`, fitted to the
+/// masks featuresStep matched (stereoMasksOf), its extent and its
+/// outline's disparity, in the base frame of `mount`. InvalidInput for a
+/// class with no model, classes and features of different lengths, or the
+/// inputs featuresStep refuses; an object the masks cannot hold (or not
+/// measured in 3D) gets its reason in ObjectShape::failure.
+std::vector<ObjectShape> reconstructStep(const Segmentation& segmentation, const std::vector<ObjectFeatures>& features,
+                                         const std::vector<std::string>& classes,
+                                         const std::vector<ClassModel>& models, const cv::Mat& leftCrop,
+                                         const cv::Mat& rightBand, const cv::Rect& band,
+                                         const RectifiedGeometry& geometry, const CameraMount& mount);
 
 struct CycleResult {
   Segmentation segmentation;

@@ -136,9 +136,8 @@ std::vector<ObjectFeatures> planarFeatures(const Segmentation& segmentation) {
   return out;
 }
 
-std::vector<ObjectFeatures> stereoFeatures(const Segmentation& seg, const cv::Mat& leftCrop, const cv::Mat& rightBand,
-                                           const cv::Rect& band, const RectifiedGeometry& geometry,
-                                           const StereoMatchOptions& match, const GroupingOptions& grouping) {
+StereoMasks stereoMasksOf(const Segmentation& seg, const cv::Mat& leftCrop, const cv::Mat& rightBand,
+                          const cv::Rect& band, const RectifiedGeometry& geometry) {
   requireColourImage(leftCrop, "left ROI crop");
   if (leftCrop.size() != seg.roi.size())
     throw InvalidInput("left ROI crop is " + std::to_string(leftCrop.cols) + "x" + std::to_string(leftCrop.rows) +
@@ -152,31 +151,43 @@ std::vector<ObjectFeatures> stereoFeatures(const Segmentation& seg, const cv::Ma
     throw InvalidInput("right image band " + toString(band) + " does not hold " + toString(needed) +
                        ", the ROI's rows left of its right edge");
   geometry.validate();
+  StereoMasks out;
+  out.band = band;
   // The right image sees the same light: the same white-level limits (a
   // fixed limit would find the dim fridge's objects in the left image only).
   const AchromaticLimits rightLimits = relativeToWhite(seg.limits, seg.whiteLevel);
   // Work in the band's coordinates: the principal point moves with it.
-  RectifiedGeometry local = geometry;
-  local.cx -= band.x;
-  local.cy -= band.y;
-  const cv::Point origin = band.tl();
+  out.geometry = geometry;
+  out.geometry.cx -= band.x;
+  out.geometry.cy -= band.y;
   // One colour pass over the band for every object: the objects differ by
   // interval only (the limits and gains are the segmentation's).
   const cv::Mat rightCodes = hueCodes(rightBand, rightLimits, seg.gains);
-  const GreyPair grey = greyPairOf(leftCrop, seg.roi - origin, rightBand);
-  const std::vector<cv::Mat> rightMasks = rightMasksOf(seg, leftCrop, rightBand, rightCodes, rightLimits);
+  out.grey = greyPairOf(leftCrop, seg.roi - band.tl(), rightBand);
+  out.right = rightMasksOf(seg, leftCrop, rightBand, rightCodes, rightLimits);
+  for (const SegmentedObject& o : seg.objects) {
+    out.left.push_back(cv::Mat::zeros(band.size(), CV_8UC1));
+    o.mask.copyTo(out.left.back()(seg.roi - band.tl()));
+  }
+  return out;
+}
+
+std::vector<ObjectFeatures> stereoFeatures(const Segmentation& seg, const cv::Mat& leftCrop, const cv::Mat& rightBand,
+                                           const cv::Rect& band, const RectifiedGeometry& geometry,
+                                           const StereoMatchOptions& match, const GroupingOptions& grouping) {
+  const StereoMasks masks = stereoMasksOf(seg, leftCrop, rightBand, band, geometry);
+  const cv::Point origin = band.tl();
   std::vector<ObjectFeatures> out;
   for (std::size_t k = 0; k < seg.objects.size(); ++k) {
     const SegmentedObject& o = seg.objects[k];
     ObjectFeatures f = planar(o);
     if (!o.blobs.empty()) {
-      cv::Mat leftMask = cv::Mat::zeros(band.size(), CV_8UC1);
-      o.mask.copyTo(leftMask(seg.roi - origin));
-      const cv::Mat& rightMask = rightMasks[k];
+      const cv::Mat& leftMask = masks.left[k];
+      const cv::Mat& rightMask = masks.right[k];
       std::vector<std::optional<MetricFeatures>> parts;
       std::vector<std::optional<double>> disparities;
       for (const Blob& blob : o.blobs) {
-        parts.push_back(measureBlob(leftMask, shifted(blob, -origin), rightMask, local, match, grey));
+        parts.push_back(measureBlob(leftMask, shifted(blob, -origin), rightMask, masks.geometry, match, masks.grey));
         disparities.push_back(parts.back() ? std::optional<double>(parts.back()->disparity) : std::nullopt);
       }
       const std::vector<std::size_t> members = groupParts(o.blobs, disparities, grouping);
@@ -184,7 +195,8 @@ std::vector<ObjectFeatures> stereoFeatures(const Segmentation& seg, const cv::Ma
       f.groupedBlobs = static_cast<int>(members.size());
       // The dominant blob alone is its own extent, measured already.
       f.metric = members.size() == 1 ? parts.front()
-                                     : measureBlob(leftMask, shifted(f.extent, -origin), rightMask, local, match, grey);
+                                     : measureBlob(leftMask, shifted(f.extent, -origin), rightMask, masks.geometry,
+                                                   match, masks.grey);
       if (f.metric) f.metric->rightBox += origin;
     }
     out.push_back(f);

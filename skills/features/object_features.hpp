@@ -72,6 +72,23 @@ std::vector<ObjectFeatures> stereoFeatures(const Segmentation& segmentation, con
                                            const StereoMatchOptions& match = {},
                                            const GroupingOptions& grouping = {});
 
+/// What stereoFeatures matches, in the band's coordinates (the part `band`
+/// of the right image, rightBandFor): each object's mask in the left image
+/// and, thresholded as the segmentation thresholded the left one, in the
+/// right; both images in grey (the left one black outside the ROI); the
+/// geometry with its principal point moved with the band. Reconstruction
+/// fits its shapes to the same.
+struct StereoMasks {
+  cv::Rect band;
+  RectifiedGeometry geometry;
+  std::vector<cv::Mat> left, right;  ///< one per segmented object, CV_8UC1
+  GreyPair grey;
+};
+
+/// The stereo masks of `segmentation`; the same checks as stereoFeatures.
+StereoMasks stereoMasksOf(const Segmentation& segmentation, const cv::Mat& leftCrop, const cv::Mat& rightBand,
+                          const cv::Rect& band, const RectifiedGeometry& geometry);
+
 /// The part of a right image that stereoFeatures needs for `roi`.
 cv::Rect rightBandFor(const cv::Rect& roi);
 

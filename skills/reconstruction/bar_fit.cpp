@@ -9,6 +9,7 @@
 
 #include "base/errors.hpp"
 #include "skills/reconstruction/shape_fits.hpp"
+#include "skills/reconstruction/silhouette.hpp"
 
 namespace fv::detail {
 namespace {
@@ -46,36 +47,28 @@ cv::Vec3d triangulated(const RectifiedGeometry& g, const cv::Point2d& left, doub
   return {(left.x - g.cx) * z / g.focalPx, (left.y - g.cy) * z / g.focalPx, z};
 }
 
-// The point nearest both rays o1 + t d1 and o2 + s d2 (their midpoint).
-cv::Vec3d nearestToBoth(const cv::Vec3d& o1, const cv::Vec3d& d1, const cv::Vec3d& o2, const cv::Vec3d& d2) {
-  const cv::Vec3d w = o1 - o2;
-  const double a = d1.dot(d1), b = d1.dot(d2), c = d2.dot(d2), d = d1.dot(w), e = d2.dot(w);
-  const double den = a * c - b * b;
-  if (std::abs(den) < 1e-12) return o1;
-  const double t = (b * e - c * d) / den, u = (a * e - b * d) / den;
-  return 0.5 * ((o1 + t * d1) + (o2 + u * d2));
-}
-
-// Each image's extreme column of an end is the point of the cap's rim that
-// goes furthest along that image's columns: a radius from the cap's centre
-// along the column's gradient (Z, 0, -X), in the camera's own frame, taken
-// across the axis. The two cameras see different rim points (an end between
-// them shows its far rim to one and its near rim to the other), so the
-// centre is where the two rays meet once each is moved back by its own
-// offset. `sign`: -1 for the least column (left end), +1 for the greatest.
+// Each image's extreme column of an end is the point of its cap's rim that
+// goes furthest along that image's columns: from the cap's centre C, the
+// rim reaches r |g across the axis| further along the column's gradient g
+// = (Z, 0, -X) (in that camera's frame), which is f / Z^2 * that in
+// columns. So each image's column of the centre is its extreme's less that
+// reach, and the centre is triangulated from those two columns; the two
+// cameras see different rim points (an end between them shows its far rim
+// to one and its near rim to the other). `sign`: -1 for the least column
+// (the left end), +1 for the greatest.
 cv::Vec3d capCentre(const BarMeasurements& m, int end, const cv::Vec3d& a, double r, cv::Vec3d centre) {
   const RectifiedGeometry& g = m.geometry;
   const double sign = end == 0 ? -1 : 1;
-  const cv::Point2d left = m.ends[end];
-  const cv::Vec3d rightEye(g.baseline, 0, 0);
-  const cv::Vec3d dl = rayOf(g, left.x, left.y), dr = rayOf(g, left.x - m.disparity[end], left.y);
-  const auto offset = [&](const cv::Vec3d& p, const cv::Vec3d& eye) {
-    const cv::Vec3d q = p - eye, gradient(q[2], 0, -q[0]);
-    const cv::Vec3d across = gradient - gradient.dot(a) * a;
-    return cv::norm(across) < 1e-9 ? cv::Vec3d(0, 0, 0) : sign * r * cv::normalize(across);
+  const auto reach = [&](const cv::Vec3d& p, double eyeX) {
+    const cv::Vec3d gradient(p[2], 0, -(p[0] - eyeX));
+    return sign * r * cv::norm(gradient - gradient.dot(a) * a) * g.focalPx / (p[2] * p[2]);
   };
-  for (int pass = 0; pass < 4; ++pass)
-    centre = nearestToBoth(-offset(centre, {0, 0, 0}), dl, rightEye - offset(centre, rightEye), dr);
+  for (int pass = 0; pass < 4; ++pass) {
+    const double left = m.ends[end].x - reach(centre, 0);
+    const double right = m.ends[end].x - m.disparity[end] - reach(centre, g.baseline);
+    if (!(left - right > 0)) throw RuntimeFailure("lying bar: an end's cap lies at or beyond infinity");
+    centre = triangulated(g, {left, m.ends[end].y}, left - right);
+  }
   return centre;
 }
 
@@ -86,7 +79,7 @@ ShapeParameters fitBar(const BarMeasurements& m) {
     p[i] = triangulated(m.geometry, m.ends[i], m.disparity[i]);
   }
   double r = 0;
-  for (int pass = 0; pass < 3; ++pass) {
+  for (int pass = 0; pass < 8; ++pass) {
     const cv::Vec3d a = cv::normalize(p[1] - p[0]);
     r = m.widthPx / 2 * 0.5 * (p[0][2] + p[1][2]) / m.geometry.focalPx;
     p = {capCentre(m, 0, a, r, p[0]), capCentre(m, 1, a, r, p[1])};
@@ -101,11 +94,32 @@ ShapeParameters fitBar(const BarMeasurements& m) {
   return out;
 }
 
+// The extreme column of an end's boundary over its rows: a cap seen
+// obliquely is an ellipse whose extreme lies on one row, and the rows
+// about it fall short of it along a parabola; its vertex is the extreme.
+// A straight end (no curve, or the vertex outside the rows): their mean.
+double extremeOf(const std::vector<double>& rows, const std::vector<double>& columns, bool least) {
+  const double centre = mean(rows);
+  cv::Mat a(int(rows.size()), 3, CV_64F), b(int(rows.size()), 1, CV_64F), p;
+  for (int i = 0; i < a.rows; ++i) {
+    const double t = rows[std::size_t(i)] - centre;
+    a.at<double>(i, 0) = 1, a.at<double>(i, 1) = t, a.at<double>(i, 2) = t * t;
+    b.at<double>(i) = columns[std::size_t(i)];
+  }
+  if (a.rows < 5 || !cv::solve(a, b, p, cv::DECOMP_SVD)) return mean(columns);
+  const double c0 = p.at<double>(0), c1 = p.at<double>(1), c2 = p.at<double>(2);
+  const double half = 0.5 * (*std::max_element(rows.begin(), rows.end()) - *std::min_element(rows.begin(), rows.end()));
+  const bool curved = least ? c2 > 1e-6 : c2 < -1e-6;
+  const double vertex = curved ? -c1 / (2 * c2) : 0;
+  if (!curved || std::abs(vertex) > half) return mean(columns);
+  return c0 - c1 * c1 / (4 * c2);
+}
+
 // The rows of one end about the centre line, each with its extreme column
 // in both masks; their mean places the end and its disparity.
 void measureEnd(const ObjectView& view, double centreRow, double halfBand, int end, double tolerance,
                 const ReconstructionOptions& o, BarMeasurements& m) {
-  std::vector<double> us, ds;
+  std::vector<double> us, ds, ys;
   const int shift = static_cast<int>(std::lround(view.disparity));
   for (int y = int(std::ceil(centreRow - halfBand)); y <= int(std::floor(centreRow + halfBand)); ++y) {
     if (y < view.box.y || y >= view.box.br().y) continue;
@@ -128,21 +142,26 @@ void measureEnd(const ObjectView& view, double centreRow, double halfBand, int e
       r = beyond ? -1 : x;
     }
     if (r < 0) continue;
-    us.push_back(end == 0 ? l - 0.5 : l + 0.5);
-    ds.push_back(double(l - r));
+    const double u = refinedEdge(view.leftGrey, y, l, end == 0);
+    us.push_back(u);
+    ds.push_back(u - refinedEdge(view.rightGrey, y, r, end == 0));
+    ys.push_back(y);
   }
   if (int(ds.size()) < 2)
     throw RuntimeFailure("lying bar: its " + std::string(end == 0 ? "left" : "right") +
                          " end shows in both images in fewer than 2 rows");
   const double d0 = median(ds);
-  std::vector<double> keptU, keptD;
-  for (std::size_t i = 0; i < ds.size(); ++i)
-    if (std::abs(ds[i] - d0) <= tolerance) keptU.push_back(us[i]), keptD.push_back(ds[i]);
+  std::vector<double> keptU, keptD, keptR, keptY;
+  for (std::size_t i = 0; i < ds.size(); ++i) {
+    if (std::abs(ds[i] - d0) > tolerance) continue;
+    keptU.push_back(us[i]), keptD.push_back(ds[i]), keptR.push_back(us[i] - ds[i]), keptY.push_back(ys[i]);
+  }
   const double n = double(keptD.size());
-  m.ends[end].x = mean(keptU);
-  m.disparity[end] = mean(keptD);
-  m.sigmaU[end] = std::sqrt(std::pow(spread(keptU), 2) / n + o.edgeFloor * o.edgeFloor);
-  m.sigmaD[end] = std::sqrt(std::pow(spread(keptD), 2) / n + 2 * o.edgeFloor * o.edgeFloor);
+  const bool least = end == 0;
+  m.ends[end].x = extremeOf(keptY, keptU, least);
+  m.disparity[end] = m.ends[end].x - extremeOf(keptY, keptR, least);
+  m.sigmaU[end] = std::sqrt(std::pow(spread(keptU), 2) / n + o.capFloor * o.capFloor);
+  m.sigmaD[end] = std::sqrt(std::pow(spread(keptD), 2) / n + 2 * o.capFloor * o.capFloor);
 }
 
 BarMeasurements measureBar(const ObjectView& view, const RectifiedGeometry& g, const CameraMount& mount,

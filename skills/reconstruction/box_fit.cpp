@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <tuple>
+#include <cstdio>
+#include <cstdlib>
 
 #include "base/errors.hpp"
 #include "skills/reconstruction/shape_fits.hpp"
@@ -23,9 +26,12 @@ struct BoxMeasurements {
   RectifiedGeometry geometry;
   CameraMount mount;
   std::array<Line, 4> lines;
-  std::array<double, 2> topRow{}, bottomRow{};  // per side (start, end): its edge's first and last row, pixel edges
-  double frontTopRow = 0;                       // > 0: the front face's top edge seen inside the mask (top face visible)
-  std::vector<cv::Point2d> silhouetteTop;       // the mask's top boundary, central columns: the top face's far edge
+  // The mask's top and bottom boundary over the face's central columns
+  // (pixel edges): the front face's top and bottom edge, or with the top
+  // face in view, the top face's far edge.
+  std::vector<cv::Point2d> silhouetteTop, silhouetteBottom;
+  double frontTopRow = 0;  // > 0: the front face's top edge seen inside the mask (top face visible)
+  double endQuantile = 0.25;
   double depthPrior = 0, depthPriorSigma = 0;   // the class's range, for a depth the view does not show
   double depthShift = 0;                        // the perturbation of the prior
 };
@@ -77,12 +83,26 @@ ShapeParameters fitBox(const BoxMeasurements& m) {
   const Line3 start = edgeInSpace(m, m.lines[kLeftStart], m.lines[kRightStart], upCamera);
   const Line3 end = edgeInSpace(m, m.lines[kLeftEnd], m.lines[kRightEnd], upCamera);
   const cv::Vec3d up = cv::normalize(start.direction + end.direction);
-  // An occluder only shortens a side: the face reaches the higher top and
-  // the lower bottom of its two sides.
+  // The front face's plane holds both edges; its top and bottom are where
+  // the rays of the mask's boundary meet it, from the outside in (an
+  // occluder cuts columns short, never long).
+  cv::Vec3d normal = cv::normalize(up.cross(end.point - start.point));
+  if (normal.dot(start.point) > 0) normal = -normal;  // toward the camera
+  const auto heightsOf = [&](const std::vector<cv::Point2d>& boundary, bool top) {
+    std::vector<double> h;
+    for (const cv::Point2d& p : boundary) {
+      const cv::Vec3d w = rayOf(m.geometry, p.x, p.y);
+      if (std::abs(w.dot(normal)) < 1e-9) continue;
+      h.push_back((top ? -1 : 1) * up.dot(normal.dot(start.point) / w.dot(normal) * w));
+    }
+    if (h.empty()) throw RuntimeFailure("box: its mask's boundary does not meet its front face");
+    std::sort(h.begin(), h.end());
+    return (top ? -1 : 1) * h[std::size_t(std::lround(m.endQuantile * double(h.size() - 1)))];
+  };
   const auto height = [&](const Line3& e, double row) { return up.dot(atRow(m.geometry, e, row)); };
-  double top = std::max(height(start, m.topRow[0]), height(end, m.topRow[1]));
-  if (m.frontTopRow > 0) top = 0.5 * (height(start, m.frontTopRow) + height(end, m.frontTopRow));
-  const double bottom = std::min(height(start, m.bottomRow[0]), height(end, m.bottomRow[1]));
+  const double top = m.frontTopRow > 0 ? 0.5 * (height(start, m.frontTopRow) + height(end, m.frontTopRow))
+                                       : heightsOf(m.silhouetteTop, true);
+  const double bottom = heightsOf(m.silhouetteBottom, false);
   const std::array<cv::Vec3d, 4> corners = {atHeight(start, up, top), atHeight(end, up, top),
                                             atHeight(start, up, bottom), atHeight(end, up, bottom)};
   cv::Vec3d x = (corners[1] - corners[0]) + (corners[3] - corners[2]);
@@ -111,38 +131,62 @@ ShapeParameters fitBox(const BoxMeasurements& m) {
   return p;
 }
 
-// The longest run of rows whose edge lies within 1 px of the side's line:
-// above a box's front face its silhouette turns along the top face.
-std::pair<EdgeLine, EdgeLine> sideRun(const Silhouette& s, bool start, const ReconstructionOptions& o) {
-  std::vector<const SilhouetteRow*> rows;
-  std::vector<cv::Point2d> points;
-  for (const SilhouetteRow& r : s.rows) {
-    if (!(start ? r.trustedStart : r.trustedEnd)) continue;
-    rows.push_back(&r);
-    points.emplace_back(start ? r.left0 : r.left1, r.y);
-  }
-  const std::optional<EdgeLine> first = fitEdgeLine(points);
-  if (!first || first->points < o.minRows)
-    throw RuntimeFailure("box: its own " + std::string(start ? "left" : "right") + " edge shows in " +
-                         std::to_string(points.size()) + " rows, fewer than " + std::to_string(o.minRows));
-  std::size_t best = 0, bestLength = 0;
-  for (std::size_t i = 0; i < rows.size();) {
+// The longest run of rows whose edge lies within 1 px of one line: above
+// a box's front face its silhouette turns along the top face, and
+// something just in front of it (the library's bookend) continues a side
+// with another edge at nearly its depth. Each block of rows proposes its
+// own line; the line with the longest run wins, refitted on its run.
+std::pair<std::size_t, std::size_t> longestRun(const std::vector<cv::Point2d>& points, const std::vector<int>& rows,
+                                               const EdgeLine& line) {
+  std::size_t best = 0, length = 0;
+  for (std::size_t i = 0; i < points.size();) {
     std::size_t j = i;
-    while (j < rows.size() && std::abs(points[j].x - first->at(points[j].y)) <= 1.0 &&
-           (j == i || rows[j]->y - rows[j - 1]->y <= 3))
+    while (j < points.size() && std::abs(points[j].x - line.at(points[j].y)) <= 1.0 &&
+           (j == i || rows[j] - rows[j - 1] <= 3))
       ++j;
-    if (j - i > bestLength) best = i, bestLength = j - i;
+    if (j - i > length) best = i, length = j - i;
     i = std::max(j, i + 1);
   }
+  return {best, length};
+}
+
+std::pair<EdgeLine, EdgeLine> sideRun(const Silhouette& s, bool start, const ReconstructionOptions& o) {
+  std::vector<const SilhouetteRow*> own;
+  std::vector<cv::Point2d> points;
+  std::vector<int> rows;
+  for (const SilhouetteRow& r : s.rows) {
+    if (!(start ? r.trustedStart : r.trustedEnd)) continue;
+    own.push_back(&r);
+    points.emplace_back(start ? r.left0 : r.left1, r.y);
+    rows.push_back(r.y);
+  }
+  const std::string side = start ? "left" : "right";
+  if (int(points.size()) < o.minRows)
+    throw RuntimeFailure("box: its own " + side + " edge shows in " + std::to_string(points.size()) +
+                         " rows, fewer than " + std::to_string(o.minRows));
+  std::size_t best = 0, length = 0;
+  const std::size_t block = std::max<std::size_t>(std::size_t(o.minRows), 12);
+  for (std::size_t from = 0; from + block <= points.size(); from += block / 2) {
+    const std::optional<EdgeLine> local =
+        fitEdgeLine(std::vector<cv::Point2d>(points.begin() + std::ptrdiff_t(from), points.begin() + std::ptrdiff_t(from + block)), 1.0);
+    if (!local) continue;
+    auto [at, n] = longestRun(points, rows, *local);
+    // Refit on the run once: the block's line is short, the run's long.
+    if (const auto longer = fitEdgeLine(std::vector<cv::Point2d>(points.begin() + std::ptrdiff_t(at), points.begin() + std::ptrdiff_t(at + n)), 1.0)) {
+      const auto again = longestRun(points, rows, *longer);
+      if (again.second > n) at = again.first, n = again.second;
+    }
+    if (n > length) best = at, length = n;
+  }
   std::vector<cv::Point2d> inLeft, inRight;
-  for (std::size_t k = best; k < best + bestLength; ++k) {
-    inLeft.emplace_back(start ? rows[k]->left0 : rows[k]->left1, rows[k]->y);
-    inRight.emplace_back(start ? rows[k]->right0 : rows[k]->right1, rows[k]->y);
+  for (std::size_t k = best; k < best + length; ++k) {
+    inLeft.emplace_back(start ? own[k]->left0 : own[k]->left1, own[k]->y);
+    inRight.emplace_back(start ? own[k]->right0 : own[k]->right1, own[k]->y);
   }
   const std::optional<EdgeLine> l = fitEdgeLine(inLeft, 1.0), r = fitEdgeLine(inRight, 1.0);
-  if (!l || !r || int(bestLength) < o.minRows)
-    throw RuntimeFailure("box: its " + std::string(start ? "left" : "right") + " edge is straight over " +
-                         std::to_string(bestLength) + " rows, fewer than " + std::to_string(o.minRows));
+  if (!l || !r || int(length) < o.minRows)
+    throw RuntimeFailure("box: its " + side + " edge is straight over " + std::to_string(length) +
+                         " rows, fewer than " + std::to_string(o.minRows));
   return {*l, *r};
 }
 
@@ -176,19 +220,79 @@ double frontTopEdge(const ObjectView& view, const BoxMeasurements& m, double fir
   return row;
 }
 
+// The front face's extent in one row of one image: the run about the
+// silhouette's middle whose grey level stays within `kFaceLevels` of the
+// middle's. A side face the camera also sees (a book beside a gap, or off
+// to one side of the camera) is shaded otherwise, so its edge with the
+// front is a step inside the silhouette: the face's edge moves there.
+constexpr double kFaceLevels = 10.0;
+
+std::pair<double, double> faceExtent(const cv::Mat& grey, const cv::Mat& mask, int y, double from, double to) {
+  const std::uint8_t* g = grey.ptr<std::uint8_t>(y);
+  const std::uint8_t* in = mask.ptr<std::uint8_t>(y);
+  const int a = std::max(0, int(std::ceil(from))), b = std::min(grey.cols - 1, int(std::floor(to)));  // its first and last pixel
+  if (b - a < 4) return {from, to};
+  const int mid = (a + b) / 2, half = std::max(1, int(0.15 * (b - a)));
+  std::vector<int> levels;
+  for (int x = std::max(a, mid - half); x <= std::min(b, mid + half); ++x) levels.push_back(g[x]);
+  std::nth_element(levels.begin(), levels.begin() + std::ptrdiff_t(levels.size() / 2), levels.end());
+  const double level = levels[levels.size() / 2];
+  int x0 = mid, x1 = mid;
+  while (x0 - 1 >= a && in[x0 - 1] && std::abs(g[x0 - 1] - level) <= kFaceLevels) --x0;
+  while (x1 + 1 <= b && in[x1 + 1] && std::abs(g[x1 + 1] - level) <= kFaceLevels) ++x1;
+  // Within a pixel of the silhouette: the silhouette's own (sub-pixel) edge.
+  return {x0 <= a + 1 ? from : refinedEdge(grey, y, x0, true), x1 >= b - 1 ? to : refinedEdge(grey, y, x1, false)};
+}
+
+void toFrontFace(Silhouette& s, const ObjectView& view, const ReconstructionOptions& o) {
+  if (view.leftGrey.empty() || view.rightGrey.empty()) return;
+  for (SilhouetteRow& r : s.rows) {
+    if (!r.hasRight) continue;
+    std::tie(r.left0, r.left1) = faceExtent(view.leftGrey, view.leftMask, r.y, r.left0, r.left1);
+    std::tie(r.right0, r.right1) = faceExtent(view.rightGrey, view.rightMask, r.y, r.right0, r.right1);
+  }
+  markOwnEdges(s, cv::Range(view.box.y, view.box.br().y), o.edgeTolerance);
+}
+
+// The mask's boundary at the top (or bottom) over the face's columns
+// between its edge lines at `row` (a pixel in from each), one point a
+// column. A box's edge is straight, so unlike a rim every column counts.
+std::vector<cv::Point2d> faceBoundary(const ObjectView& view, const BoxMeasurements& m, double row, bool top) {
+  const double a = m.lines[kLeftStart].at(row), b = m.lines[kLeftEnd].at(row);
+  const double mid = 0.5 * (a + b), half = 0.5 * (b - a) - 1;
+  std::vector<cv::Point2d> out;
+  for (int x = std::max(view.box.x, int(std::ceil(mid - half))); x <= std::min(view.box.br().x - 1, int(mid + half)); ++x)
+    for (int k = 0; k < view.box.height; ++k) {
+      const int y = top ? view.box.y + k : view.box.br().y - 1 - k;
+      if (view.leftMask.at<std::uint8_t>(y, x)) {
+        out.emplace_back(x, top ? y - 0.5 : y + 0.5);
+        break;
+      }
+    }
+  if (out.empty())
+    throw RuntimeFailure("box: its mask has no columns at its " + std::string(top ? "top" : "bottom") +
+                         " between its edges (" + std::to_string(a) + " to " + std::to_string(b) + " at row " +
+                         std::to_string(row) + ")");
+  return out;
+}
+
 BoxMeasurements measureBox(const ClassModel& model, const ObjectView& view, const RectifiedGeometry& g,
                            const CameraMount& mount, const ReconstructionOptions& o) {
-  const Silhouette s = silhouetteOf(view.leftMask, view.rightMask, view.box, view.disparity, o.search, o.edgeTolerance,
-                                     view.leftGrey, view.rightGrey);
+  Silhouette s = silhouetteOf(view.leftMask, view.rightMask, view.box, view.disparity, o.search, o.edgeTolerance,
+                               view.leftGrey, view.rightGrey);
   if (!(s.disparity > 0)) throw RuntimeFailure("box: its masks do not match along the rows, so it has no disparity");
+  toFrontFace(s, view, o);
   BoxMeasurements m;
   m.geometry = g, m.mount = mount;
   const auto [leftStart, rightStart] = sideRun(s, true, o);
   const auto [leftEnd, rightEnd] = sideRun(s, false, o);
   m.lines = {lineOf(leftStart, o.edgeFloor), lineOf(leftEnd, o.edgeFloor), lineOf(rightStart, o.edgeFloor),
              lineOf(rightEnd, o.edgeFloor)};
-  m.topRow = {leftStart.yMin - 0.5, leftEnd.yMin - 0.5};
-  m.bottomRow = {leftStart.yMax + 0.5, leftEnd.yMax + 0.5};
+  if (std::getenv("FV_DEBUG_FIT"))
+    for (const EdgeLine& e : {leftStart, leftEnd, rightStart, rightEnd}) std::fprintf(stderr, "line %.0f..%.0f at top %.1f slope %.3f n %d\n", e.yMin, e.yMax, e.at(e.yMin), e.slope, e.points);
+  m.endQuantile = o.boxEndQuantile;
+  m.silhouetteTop = faceBoundary(view, m, s.rows.front().y, true);
+  m.silhouetteBottom = faceBoundary(view, m, s.rows.back().y, false);
   const SizeRange depth = model.sizes.at("depth");
   m.depthPrior = 0.5 * (depth.min + depth.max);
   m.depthPriorSigma = (depth.max - depth.min) / std::sqrt(12.0);
@@ -201,15 +305,6 @@ BoxMeasurements measureBox(const ClassModel& model, const ObjectView& view, cons
   const double topOfBox = (rough.position + rough.rotation * cv::Vec3d(0, 0, rough.dimensions[2] / 2))[2];
   if (cameraInBase[2] > topOfBox + 0.02) {
     m.frontTopRow = frontTopEdge(view, m, firstRow, firstRow + 0.45 * (lastRow - firstRow));
-    if (m.frontTopRow > 0) {
-      const double a = m.lines[kLeftStart].at(firstRow), b = m.lines[kLeftEnd].at(firstRow);
-      for (int x = int(a + 0.3 * (b - a)); x <= int(b - 0.3 * (b - a)); ++x)
-        for (int y = view.box.y; y < view.box.br().y; ++y)
-          if (x >= 0 && x < view.leftMask.cols && view.leftMask.at<std::uint8_t>(y, x)) {
-            m.silhouetteTop.emplace_back(x, y - 0.5);
-            break;
-          }
-    }
   }
   return m;
 }
@@ -222,15 +317,16 @@ std::vector<Perturbation<BoxMeasurements>> boxPerturbations(const BoxMeasurement
   }
   const double end = o.endFloor, e = o.erosionSigma;
   moves.push_back([end](BoxMeasurements& b) {
-    for (double& r : b.topRow) r -= end;
+    for (cv::Point2d& p : b.silhouetteTop) p.y -= end;
     if (b.frontTopRow > 0) b.frontTopRow -= end;
   });
   moves.push_back([end](BoxMeasurements& b) {
-    for (double& r : b.bottomRow) r += end;
+    for (cv::Point2d& p : b.silhouetteBottom) p.y += end;
   });
   moves.push_back([e](BoxMeasurements& b) {
     b.lines[kLeftStart].mid -= e, b.lines[kRightStart].mid -= e, b.lines[kLeftEnd].mid += e, b.lines[kRightEnd].mid += e;
     for (cv::Point2d& p : b.silhouetteTop) p.y -= e;
+    for (cv::Point2d& p : b.silhouetteBottom) p.y += e;
   });
   if (m.frontTopRow <= 0 || m.silhouetteTop.empty())
     moves.push_back([](BoxMeasurements& b) { b.depthShift = b.depthPriorSigma; });

@@ -7,7 +7,9 @@
 #include "base/english.hpp"
 #include "base/errors.hpp"
 #include "base/rect_text.hpp"
+#include "skills/features/object_features.hpp"
 #include "skills/reconstruction/shape_fits.hpp"
+#include "skills/reconstruction/silhouette.hpp"
 
 namespace fv {
 namespace detail {
@@ -77,6 +79,40 @@ std::string rangeProblem(const ClassModel& model, const ShapeEstimate& e) {
   return {};
 }
 
+// A piece continues the object when its own edges lie where the object's
+// edges' disparity, along the rows (seen from above a bottle's top is
+// nearer than its foot), puts them at the piece's rows.
+bool continuesObject(const ObjectView& v, const detail::EdgeLine& own, const cv::Rect& piece, const ReconstructionOptions& o) {
+  const detail::Silhouette s = detail::silhouetteOf(v.leftMask, v.rightMask, piece, v.disparity, o.search, o.edgeTolerance);
+  const std::optional<detail::EdgeLine> line = detail::ownDisparityLine(s, o.edgeTolerance);
+  if (!line || line->points < 4) return false;
+  const double y = piece.y + 0.5 * piece.height;
+  return std::abs(line->at(y) - own.at(y)) <= std::max(2 * o.edgeTolerance, 0.02 * own.at(y));
+}
+
+ObjectView withPieces(const ObjectView& v, const ReconstructionOptions& o) {
+  if (v.pieces.empty()) return v;
+  const std::optional<detail::EdgeLine> own = detail::ownDisparityLine(
+      detail::silhouetteOf(v.leftMask, v.rightMask, v.box, v.disparity, o.search, o.edgeTolerance), o.edgeTolerance);
+  if (!own) return v;
+  // groupParts joins by place those whose disparity is known: the ones
+  // that continue the object are given its own.
+  std::vector<Blob> blobs(1);
+  blobs[0].bbox = v.box;
+  std::vector<std::optional<double>> disparities{v.disparity};
+  for (const cv::Rect& piece : v.pieces) {
+    if (piece.empty() || (piece & cv::Rect(cv::Point(), v.leftMask.size())) != piece) continue;
+    Blob b;
+    b.bbox = piece;
+    blobs.push_back(b);
+    disparities.push_back(continuesObject(v, *own, piece, o) ? std::optional<double>(v.disparity) : std::nullopt);
+  }
+  ObjectView out = v;
+  for (std::size_t k : groupParts(blobs, disparities)) out.box |= blobs[k].bbox;
+  out.pieces.clear();
+  return out;
+}
+
 }  // namespace
 
 cv::Vec3d ShapeEstimate::mainAxis() const {
@@ -84,9 +120,10 @@ cv::Vec3d ShapeEstimate::mainAxis() const {
   return {rotation(0, k), rotation(1, k), rotation(2, k)};
 }
 
-ShapeEstimate reconstruct(const ClassModel& model, const ObjectView& view, const RectifiedGeometry& geometry,
+ShapeEstimate reconstruct(const ClassModel& model, const ObjectView& given, const RectifiedGeometry& geometry,
                           const CameraMount& mount, const ReconstructionOptions& options) {
-  checkView(view, geometry, mount);
+  checkView(given, geometry, mount);
+  const ObjectView view = withPieces(given, options);
   ShapeEstimate e;
   switch (model.shape) {
     case ShapeKind::StandingCylinder: e = detail::reconstructStandingCylinder(view, geometry, mount, options); break;

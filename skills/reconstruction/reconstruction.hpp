@@ -48,6 +48,13 @@ struct ObjectView {
   /// and a box's front edge below its visible top face is found as a step
   /// of the grey level.
   cv::Mat leftGrey, rightGrey;
+  /// The boxes of the object's other pieces (blobs outside `box`): each
+  /// joins the box when it lies above or below it and its own silhouette
+  /// is at the box's disparity (within GroupingOptions' share). The
+  /// features' extent joins a piece only when its own match placed it,
+  /// which a bottle's lower piece, cut by the glass before it, does not
+  /// always get; the silhouette's farthest edges still place it.
+  std::vector<cv::Rect> pieces;
 };
 
 struct ReconstructionOptions {
@@ -62,11 +69,18 @@ struct ReconstructionOptions {
   /// An end's row: this quantile of the columns' ends from the outside
   /// (an occluder in front cuts some columns short, never long).
   double endQuantile = 0.25;
+  /// A box's top and bottom edges are straight: every column of its face
+  /// places them, and an occluder (the library's bookend) may hide most.
+  double boxEndQuantile = 0.1;
   /// px, floors of the 1-sigma of an edge line's offset, of an end's row,
   /// and of the masks' common erosion (the threshold moves every edge).
   double edgeFloor = 0.2;
   double endFloor = 0.5;
   double erosionSigma = 0.3;
+  /// px: the floor of a bar's end in each image. Its cap's face, shaded
+  /// unlike its side, moves the grey level's half-way point inside the
+  /// outline by 0.2-0.5 px (the built-in scenes from the rack).
+  double capFloor = 0.35;
   /// Degrees: a standing cylinder's axis is the robot's vertical, known
   /// from the mount to this 1-sigma (its calibration's); a silhouette
   /// whose own axis leans more than maxLean from it does not stand.

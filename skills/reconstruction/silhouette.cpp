@@ -29,7 +29,9 @@ double median(std::vector<double> values) {
 // The edge of a row whose first (start) or last inside pixel is `x`: the
 // pixel boundary, or with a grey image where its level crosses half way
 // between two pixels in and two out, within a pixel and a half of it.
-double refined(const cv::Mat& grey, int y, int x, bool start) {
+}  // namespace
+
+double refinedEdge(const cv::Mat& grey, int y, int x, bool start) {
   const double boundary = start ? x - 0.5 : x + 0.5;
   const int dir = start ? 1 : -1;  // toward the inside
   if (grey.empty() || x - 3 < 0 || x + 3 >= grey.cols) return boundary;
@@ -47,6 +49,8 @@ double refined(const cv::Mat& grey, int y, int x, bool start) {
   }
   return boundary;
 }
+
+namespace {
 
 // The line x(y) through the points that are not nearer than it: refitted
 // without those more than `tolerance` above it until none is dropped.
@@ -75,10 +79,10 @@ Silhouette silhouetteOf(const cv::Mat& leftMask, const cv::Mat& rightMask, const
     if (!left) continue;
     SilhouetteRow r;
     r.y = y;
-    r.left0 = refined(leftGrey, y, left->first, true), r.left1 = refined(leftGrey, y, left->second, false);
+    r.left0 = refinedEdge(leftGrey, y, left->first, true), r.left1 = refinedEdge(leftGrey, y, left->second, false);
     if (const auto right = extent(rightMask, y, left->first - shift - search, left->second - shift + search + 1)) {
       r.hasRight = true;
-      r.right0 = refined(rightGrey, y, right->first, true), r.right1 = refined(rightGrey, y, right->second, false);
+      r.right0 = refinedEdge(rightGrey, y, right->first, true), r.right1 = refinedEdge(rightGrey, y, right->second, false);
       disparities.push_back(r.left0 - r.right0);
       disparities.push_back(r.left1 - r.right1);
     }
@@ -88,6 +92,13 @@ Silhouette silhouetteOf(const cv::Mat& leftMask, const cv::Mat& rightMask, const
   s.disparity = median(disparities);
   markOwnEdges(s, cv::Range(box.y, box.br().y), tolerance);
   return s;
+}
+
+std::optional<EdgeLine> ownDisparityLine(const Silhouette& s, double tolerance) {
+  std::vector<cv::Point2d> points;
+  for (const SilhouetteRow& r : s.rows)
+    if (r.hasRight) points.emplace_back(r.left0 - r.right0, r.y), points.emplace_back(r.left1 - r.right1, r.y);
+  return farthestLine(points, tolerance);
 }
 
 void markOwnEdges(Silhouette& s, const cv::Range& rows, double tolerance) {

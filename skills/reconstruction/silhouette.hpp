@@ -28,24 +28,6 @@ struct Silhouette {
   double disparity = 0;             ///< px: the median of the edges' own disparities
 };
 
-/// The rows of `box` in `leftMask` with pixels, each matched in
-/// `rightMask` within `search` px of `disparity`; with grey images (the
-/// masks' size, CV_8UC1; empty: none) each edge moves to where the grey
-/// level crosses half way between inside and outside, sub-pixel (a mask's
-/// edge is whole pixels: from 41 rows its line's slope is off by a pixel
-/// over the rows). An edge is trusted when
-/// its disparity is within `tolerance` px of its side's own (the 20 %
-/// quantile of that side's edges: occluders are nearer).
-Silhouette silhouetteOf(const cv::Mat& leftMask, const cv::Mat& rightMask, const cv::Rect& box, double disparity,
-                        int search, double tolerance, const cv::Mat& leftGrey = {}, const cv::Mat& rightGrey = {});
-
-/// Marks each edge of the rows in `rows` the object's own or not, as
-/// silhouetteOf does for all rows: the object's ends (a glass's rims seen
-/// from above) bend its edges' disparities off the line its straight part
-/// follows, so a cylinder judges its straight rows alone. Rows outside
-/// `rows` are not trusted.
-void markOwnEdges(Silhouette& silhouette, const cv::Range& rows, double tolerance);
-
 /// A straight line x = slope * y + offset through image edge points, fitted
 /// by least squares with its residual standard deviation (px).
 struct EdgeLine {
@@ -59,5 +41,34 @@ struct EdgeLine {
 /// The line through (x_i, y_i); at least two distinct rows. Rows whose
 /// point lies more than `reject` px off the first fit are dropped once.
 std::optional<EdgeLine> fitEdgeLine(const std::vector<cv::Point2d>& points, double reject = 1.5);
+
+/// The rows of `box` in `leftMask` with pixels, each matched in
+/// `rightMask` within `search` px of `disparity`; with grey images (the
+/// masks' size, CV_8UC1; empty: none) each edge moves to where the grey
+/// level crosses half way between inside and outside, sub-pixel (a mask's
+/// edge is whole pixels: from 41 rows its line's slope is off by a pixel
+/// over the rows). An edge is trusted when
+/// its disparity is within `tolerance` px of its side's own (the 20 %
+/// quantile of that side's edges: occluders are nearer).
+Silhouette silhouetteOf(const cv::Mat& leftMask, const cv::Mat& rightMask, const cv::Rect& box, double disparity,
+                        int search, double tolerance, const cv::Mat& leftGrey = {}, const cv::Mat& rightGrey = {});
+
+/// The edge of row `y` whose first (`start`) or last inside pixel is
+/// column `x`: the pixel boundary, or with a grey image (non-empty) where
+/// its level crosses half way between two pixels inside and two outside,
+/// within a pixel and a half of that boundary.
+double refinedEdge(const cv::Mat& grey, int y, int x, bool start);
+
+/// The disparity of the object's own edges along its rows, d(y) as the
+/// line's x(y): both sides' edges, without those nearer than it by more
+/// than `tolerance` (an occluder's). Empty without two rows matched.
+std::optional<EdgeLine> ownDisparityLine(const Silhouette& silhouette, double tolerance);
+
+/// Marks each edge of the rows in `rows` the object's own or not, as
+/// silhouetteOf does for all rows: the object's ends (a glass's rims seen
+/// from above) bend its edges' disparities off the line its straight part
+/// follows, so a cylinder judges its straight rows alone. Rows outside
+/// `rows` are not trusted.
+void markOwnEdges(Silhouette& silhouette, const cv::Range& rows, double tolerance);
 
 }  // namespace fv::detail

@@ -15,6 +15,7 @@
 #include "camera/simulator/scene.hpp"
 #include "camera/simulator/synthetic_scene.hpp"
 #include "shape_truth.hpp"
+#include "skills/cycle/vision_cycle.hpp"
 #include "skills/reconstruction/reconstruction.hpp"
 
 namespace fv {
@@ -61,55 +62,69 @@ TEST(Reconstruction, Explore) {
   }
 }
 
-}  // namespace
-}  // namespace fv
-namespace fv {
-TEST(Reconstruction, Debug) {
-  const std::vector<ClassModel> models = loadClassModels(classDir());
-  const RenderedScene r = renderScene(loadBuiltinScene("tray@rack"), lightingByName("neutral"));
-  const ObjectTruth& o = r.truth.object("glass");
-  const CameraMount back = inverse(r.truth.mount);
-  const test::TruthShape t = test::truthShapeOf(findClassModel(models, "glass"), o, r.truth.mount);
-  const cv::Vec3d axis = back.rotation * t.mainAxis(ShapeKind::StandingCylinder);
-  const cv::Vec3d bottom = back.toBase(t.position);
-  std::printf("truth axis %.4f %.4f %.4f bottom %.4f %.4f %.4f\n", axis[0], axis[1], axis[2], bottom[0], bottom[1], bottom[2]);
-  cv::Mat lg, rg;
-  cv::cvtColor(r.left, lg, cv::COLOR_BGR2GRAY);
-  cv::cvtColor(r.right, rg, cv::COLOR_BGR2GRAY);
-  ObjectView view{o.maskLeft, o.maskRight, o.bboxLeft, o.disparity, lg, rg};
-  setenv("FV_DEBUG_FIT", "1", 1);
-  reconstruct(findClassModel(models, "glass"), view, {r.truth.focalPx, r.truth.principal.x, r.truth.principal.y, r.truth.baseline}, r.truth.mount);
-  unsetenv("FV_DEBUG_FIT");
+// The truth object a segmented object shows: the one its mask covers most.
+const ObjectTruth* truthOf(const SegmentedObject& o, const cv::Rect& roi, const SceneTruth& truth) {
+  const ObjectTruth* best = nullptr;
+  int bestCount = 0;
+  for (const ObjectTruth& t : truth.objects) {
+    cv::Mat both;
+    cv::bitwise_and(o.mask, t.maskLeft(roi), both);
+    const int n = cv::countNonZero(both);
+    if (n > bestCount) best = &t, bestCount = n;
+  }
+  return bestCount * 2 > cv::countNonZero(o.mask) ? best : nullptr;
 }
-}  // namespace fv
-namespace fv {
-TEST(Reconstruction, Debug2) {
-  const RenderedScene r = renderScene(loadBuiltinScene("fridge@rack"), lightingByName("neutral"));
-  const CameraMount back = inverse(r.truth.mount);
-  const ObjectTruth& o = r.truth.object("glass");
+
+TEST(Reconstruction, ExplorePipeline) {
   const std::vector<ClassModel> models = loadClassModels(classDir());
-  const test::TruthShape t = test::truthShapeOf(findClassModel(models, "glass"), o, r.truth.mount);
-  const cv::Vec3d a = back.rotation * t.mainAxis(ShapeKind::StandingCylinder);
-  const cv::Vec3d bottom = back.toBase(t.position);
-  const double rad = 0.036;
-  const double f = r.truth.focalPx, cx = r.truth.principal.x, cy = r.truth.principal.y;
-  for (int eye = 0; eye < 2; ++eye) {
-    const cv::Vec3d c(eye * r.truth.baseline, 0, 0);
-    for (double v : {480.0, 517.0, 550.0}) {
-      // scan u for rays hitting the infinite cylinder
-      double first = -1, last = -1;
-      for (double u = 200; u < 600; u += 0.01) {
-        cv::Vec3d w((u - cx) / f, (v - cy) / f, 1);
-        const cv::Vec3d q = c - bottom;
-        const cv::Vec3d wp = w - w.dot(a) * a, qp = q - q.dot(a) * a;
-        const double A = wp.dot(wp), B = 2 * wp.dot(qp), C = qp.dot(qp) - rad * rad;
-        if (B * B - 4 * A * C >= 0) { if (first < 0) first = u; last = u; }
+  for (const std::string scene : {"fridge", "tray", "library", "fridge@rack", "tray@rack", "library@rack"}) {
+    if (std::getenv("SCENE") && scene != std::getenv("SCENE")) continue;
+    for (const std::string& lighting : lightingNames()) {
+      const RenderedScene r = renderScene(loadBuiltinScene(scene), lightingByName(lighting));
+      const cv::Rect roi = r.truth.containerBoxLeft;
+      SegmentationOptions options;
+      options.width = 20;
+      const CycleResult cycle = runCycle(r.left, r.right, roi, geometryOf(r.truth), options);
+      std::vector<std::string> classes;
+      std::vector<const ObjectTruth*> truths;
+      for (const SegmentedObject& o : cycle.segmentation.objects) {
+        const ObjectTruth* t = truthOf(o, roi, r.truth);
+        const bool wanted = t && (t->cls == "bottle" || t->cls == "glass" || t->cls == "handle" || t->cls == "book");
+        classes.push_back(wanted ? t->cls : "");
+        truths.push_back(t);
       }
-      int mf = -1, ml = -1;
-      const cv::Mat& mask = eye ? o.maskRight : o.maskLeft;
-      for (int x = 0; x < mask.cols; ++x) if (mask.at<uchar>(int(v), x)) { if (mf < 0) mf = x; ml = x; }
-      std::printf("eye %d row %.0f analytic %.2f %.2f mask %.1f %.1f\n", eye, v, first, last, mf - 0.5, ml + 0.5);
+      if (std::getenv("DBG"))
+        for (std::size_t k = 0; k < cycle.segmentation.objects.size(); ++k) {
+          const SegmentedObject& o = cycle.segmentation.objects[k];
+          std::printf("obj %zu %s truth %s blobs %zu:", k, o.colour.c_str(), truths[k] ? truths[k]->name.c_str() : "-", o.blobs.size());
+          for (const Blob& b : o.blobs) std::printf(" [%d %d %d %d a%d]", b.bbox.x, b.bbox.y, b.bbox.width, b.bbox.height, b.area);
+          std::printf(" extent [%d %d %d %d]\n", cycle.features[k].extent.bbox.x, cycle.features[k].extent.bbox.y, cycle.features[k].extent.bbox.width, cycle.features[k].extent.bbox.height);
+        }
+      const cv::Rect band = rightBandFor(roi);
+      const std::vector<ObjectShape> shapes = reconstructStep(cycle.segmentation, cycle.features, classes, models,
+                                                              r.left(roi), r.right(band), band, geometryOf(r.truth), r.truth.mount);
+      for (const ObjectShape& s : shapes) {
+        const ObjectTruth& o = *truths[s.object];
+        if (!s.shape) {
+          std::printf("%-14s %-8s %-10s FAILED %s\n", scene.c_str(), lighting.c_str(), o.name.c_str(), s.failure.c_str());
+          continue;
+        }
+        const ShapeEstimate& e = *s.shape;
+        const ClassModel& model = findClassModel(models, o.cls);
+        const test::TruthShape t = test::truthShapeOf(model, o, r.truth.mount);
+        double worst = 0;
+        for (std::size_t i = 0; i < e.featurePoints.size(); ++i)
+          worst = std::max(worst, cv::norm(e.featurePoints[i] - t.featurePoints[i]));
+        std::printf("%-14s %-8s %-10s pos %6.1f mm axis %5.2f", scene.c_str(), lighting.c_str(), o.name.c_str(),
+                    cv::norm(e.position - t.position) * 1000,
+                    test::angleDegrees(e.mainAxis(), t.mainAxis(model.shape), model.shape == ShapeKind::LyingBar));
+        for (std::size_t i = 0; i < e.dimensions.size(); ++i)
+          std::printf(" d%zu %6.1f/%6.1f", i, e.dimensions[i] * 1000, t.dimensions[i] * 1000);
+        std::printf(" fp %5.1f mm %s\n", worst * 1000, e.outOfRange.c_str());
+      }
     }
   }
 }
+
+}  // namespace
 }  // namespace fv
