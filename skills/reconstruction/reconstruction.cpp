@@ -51,8 +51,9 @@ void checkView(const ObjectView& v, const RectifiedGeometry& geometry, const Cam
   if (v.box.empty() || (v.box & cv::Rect(cv::Point(), v.leftMask.size())) != v.box)
     throw InvalidInput("reconstruction: the object's box " + toString(v.box) + " is empty or leaves the " +
                        sizeText(v.leftMask.size()) + " masks");
-  if (!(v.disparity > 0) || !std::isfinite(v.disparity))
-    throw InvalidInput("reconstruction: expected the object's disparity > 0 px, got " + std::to_string(v.disparity));
+  if (!(v.disparity > 0) || !(v.disparity < v.leftMask.cols))
+    throw InvalidInput("reconstruction: expected the object's disparity in (0, " + std::to_string(v.leftMask.cols) +
+                       ") px, the masks' width, got " + std::to_string(v.disparity));
   geometry.validate();
   requireRigid(mount, "reconstruction's camera mount");
 }
