@@ -22,6 +22,13 @@ bool allFinite(const CameraMount& m) {
 
 }  // namespace
 
+CameraMount levelCameraMount() {
+  return {cv::Matx33d(0, 0, 1,    //
+                      -1, 0, 0,   //
+                      0, -1, 0),  //
+          cv::Vec3d(0, 0, 0)};
+}
+
 CameraMount compose(const CameraMount& outer, const CameraMount& inner) {
   return {outer.rotation * inner.rotation, outer.rotation * inner.translation + outer.translation};
 }

@@ -25,6 +25,11 @@ struct CameraMount {
   cv::Vec3d cameraCentre() const { return translation; }
 };
 
+/// A camera level at the base's origin looking along the base's x (REP
+/// 103: x forward, y left, z up): the camera's z is the base's x, its -x
+/// the base's y, its -y the base's z. The mount of a pair that names none.
+CameraMount levelCameraMount();
+
 /// `outer` after `inner`: a point p goes to outer.toBase(inner.toBase(p)).
 /// (The simulator composes a scene's camera pose with its base this way.)
 CameraMount compose(const CameraMount& outer, const CameraMount& inner);

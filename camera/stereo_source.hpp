@@ -8,6 +8,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "base/camera_mount.hpp"
+
 namespace fv {
 
 struct StereoCalibration;
@@ -40,6 +42,10 @@ struct StereoFrame {
   /// The raw frame `left` and `right` were decoded from, when the source
   /// has one and nothing changed the pixels since (rectification drops it).
   std::shared_ptr<const RawStereo> raw;
+  /// Where the left camera sits on the robot (base <- camera): the
+  /// simulator's scene says it; a camera's comes with serve --mount, else
+  /// it is a level camera at the base's origin.
+  CameraMount mount = levelCameraMount();
 };
 
 /// A source of stereo pairs. Errors: InvalidInput when used against its

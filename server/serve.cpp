@@ -77,6 +77,8 @@ PortableServer::Servant makeServant(const std::string& skill, const ServeRequest
     return servants.make<corba::ClosedLoopSegmentServant>(parts.access(), parts.segmentations);
   if (skill == "ExtractFeatures")
     return servants.make<corba::ExtractFeaturesServant>(parts.access(), parts.segmentationAccess());
+  if (skill == "Reconstruct")
+    return servants.make<corba::ReconstructServant>(parts.access(), parts.segmentationAccess());
   if (skill == "WorldModel") {
     WorldModelOptions options;
     options.maxPages = request.dbMaxPages;
@@ -108,7 +110,7 @@ PortableServer::Servant makeServant(const std::string& skill, const ServeRequest
 
 const std::vector<std::string>& servableSkills() {
   static const std::vector<std::string> skills{"AcquireStereo", "DefineROI", "ClosedLoopSegment", "ExtractFeatures",
-                                               "WorldModel"};
+                                               "Reconstruct", "WorldModel"};
   return skills;
 }
 

@@ -46,6 +46,25 @@ HeldPixels leftCropOf(const FrameAccess& frames, const V::ImageInput& crop, cons
   return pixels;
 }
 
+/// What ExtractFeatures and Reconstruct both read: the segmentation with
+/// its masks, the ROI crop of the left image and the right image's band.
+struct StereoInputs {
+  std::shared_ptr<const Segmentation> segmentation;
+  HeldPixels left, right;
+};
+
+StereoInputs stereoInputsOf(const SegmentationAccess& segmentations, const FrameAccess& frames,
+                            const V::SegmentationInput& segmented, const V::ImageInput& leftCrop,
+                            const V::ImageInput& rightBand, const V::Rect& band) {
+  StereoInputs in;
+  in.segmentation = segmentations.resolve(segmented, WithMasks::Yes, "segmentation");
+  in.left = leftCropOf(frames, leftCrop, in.segmentation->roi);
+  if (rightBand._d() == V::HELD_REGION && (rightBand.held().side != V::RIGHT || toRect(rightBand.held().region) != toRect(band)))
+    throw WireRefusal(V::INCONSISTENT, "right image band", "", "a held right band must be the band " + toString(toRect(band)) + " of the right image");
+  in.right = frames.resolve(rightBand, "right image band");
+  return in;
+}
+
 }  // namespace
 
 SkillCore::StateGuard::StateGuard(SkillCore& core) : core_(core) {
@@ -150,17 +169,43 @@ V::FeatureList* ExtractFeaturesServant::extract(const V::SegmentationInput& segm
                                                 const V::ImageInput& rightBand, const V::Rect& band,
                                                 const V::Geometry& stereo) {
   return core_.run(SkillCore::kInvalidArgument | SkillCore::kFrameGone, [&] {
-    const std::shared_ptr<const Segmentation> held = segmentations_.resolve(segmented, WithMasks::Yes, "segmentation");
-    const Segmentation& seg = *held;
-    const HeldPixels left = leftCropOf(frames_, leftCrop, seg.roi);
-    if (rightBand._d() == V::HELD_REGION && (rightBand.held().side != V::RIGHT || toRect(rightBand.held().region) != toRect(band)))
-      throw WireRefusal(V::INCONSISTENT, "right image band", "", "a held right band must be the band " + toString(toRect(band)) + " of the right image");
-    const HeldPixels right = frames_.resolve(rightBand, "right image band");
-    const std::vector<ObjectFeatures> features = featuresStep(seg, left.image, right.image, toRect(band), toGeometry(stereo));
+    const StereoInputs in = stereoInputsOf(segmentations_, frames_, segmented, leftCrop, rightBand, band);
+    const std::vector<ObjectFeatures> features =
+        featuresStep(*in.segmentation, in.left.image, in.right.image, toRect(band), toGeometry(stereo));
     auto* out = new V::FeatureList;
     out->length(static_cast<CORBA::ULong>(features.size()));
     for (std::size_t k = 0; k < features.size(); ++k) (*out)[k] = toIdl(features[k]);
     return out;
+  });
+}
+
+V::ObjectShapes* ReconstructServant::fitShapes(const V::SegmentationInput& segmented, const V::ImageInput& leftCrop,
+                                               const V::ImageInput& rightBand, const V::Rect& band,
+                                               const V::Geometry& stereo, const V::Mount& cameraMount,
+                                               const V::FeatureList& featureList, const V::Strings& classList,
+                                               const V::ClassModelList& modelList) {
+  return core_.run(SkillCore::kInvalidArgument | SkillCore::kFrameGone, [&] {
+    // The cheap checks first: nothing is fetched for a request refused anyway.
+    const CameraMount mount = toMount(cameraMount, "camera mount");
+    const std::vector<ClassModel> models = toClassModels(modelList);
+    if (featureList.length() != classList.length())
+      throw WireRefusal(V::SIZE_MISMATCH, "classes", std::to_string(featureList.length()),
+                        "classes: expected one per feature set (" + std::to_string(featureList.length()) + "), got " +
+                            std::to_string(classList.length()));
+    const StereoInputs in = stereoInputsOf(segmentations_, frames_, segmented, leftCrop, rightBand, band);
+    const Segmentation& seg = *in.segmentation;
+    if (featureList.length() != seg.objects.size())
+      throw WireRefusal(V::SIZE_MISMATCH, "features", std::to_string(seg.objects.size()),
+                        "features: expected one per segmented object (" + std::to_string(seg.objects.size()) + "), got " +
+                            std::to_string(featureList.length()));
+    std::vector<ObjectFeatures> features;
+    std::vector<std::string> classes;
+    for (CORBA::ULong k = 0; k < featureList.length(); ++k) {
+      features.push_back(toFeatures(featureList[k]));
+      classes.push_back(toName(classList[k].in(), "class"));
+    }
+    return new V::ObjectShapes(toIdl(reconstructStep(seg, features, classes, models, in.left.image, in.right.image,
+                                                     toRect(band), toGeometry(stereo), mount)));
   });
 }
 

@@ -130,6 +130,33 @@ class ExtractFeaturesServant : public POA_FRIEND::Vision::ExtractFeatures {
   SegmentationAccess segmentations_;
 };
 
+/// Fits each classified object's class shape (the fifth skill, after
+/// classify): reads the segmentation and the images as ExtractFeatures does
+/// and calls reconstructStep; the class models come with the request (the
+/// Sequencer has them from the World Model) and are checked as a file's.
+class ReconstructServant : public POA_FRIEND::Vision::Reconstruct {
+ public:
+  explicit ReconstructServant(FrameAccess frames = FrameAccess(), SegmentationAccess segmentations = SegmentationAccess())
+      : core_("Reconstruct"), frames_(std::move(frames)), segmentations_(std::move(segmentations)) {}
+  char* name() override { return CORBA::string_dup(core_.name().c_str()); }
+  ::FRIEND::Vision::SkillState state() override { return core_.state(); }
+  char* version() override { return CORBA::string_dup(skillVersion()); }
+  CORBA::UShort interfaceVersion() override { return ::FRIEND::Vision::INTERFACE_VERSION; }
+  ::FRIEND::Vision::ObjectShapes* fitShapes(const ::FRIEND::Vision::SegmentationInput& segmented,
+                                            const ::FRIEND::Vision::ImageInput& leftCrop,
+                                            const ::FRIEND::Vision::ImageInput& rightBand,
+                                            const ::FRIEND::Vision::Rect& band, const ::FRIEND::Vision::Geometry& stereo,
+                                            const ::FRIEND::Vision::Mount& cameraMount,
+                                            const ::FRIEND::Vision::FeatureList& features,
+                                            const ::FRIEND::Vision::Strings& classes,
+                                            const ::FRIEND::Vision::ClassModelList& models) override;
+
+ private:
+  SkillCore core_;
+  FrameAccess frames_;
+  SegmentationAccess segmentations_;
+};
+
 /// Serves one StereoSource into a ring of held pairs (`frames`, which the
 /// process's other skills read in memory); acquire answers a handle. Grabs
 /// are serialised (a camera grabs one pair at a time), a second concurrent

@@ -311,12 +311,7 @@ CameraMount cameraInScene(const SceneView& view) {
   return {r, view.about - r * view.about};
 }
 
-CameraMount sceneToBase() {
-  return {cv::Matx33d(0, 0, 1,    //
-                      -1, 0, 0,   //
-                      0, -1, 0),  //
-          cv::Vec3d(0, 0, 0)};
-}
+CameraMount sceneToBase() { return levelCameraMount(); }
 
 CameraMount cameraMountOf(const Scene& scene) { return compose(sceneToBase(), cameraInScene(scene.view)); }
 

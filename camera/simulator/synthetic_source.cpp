@@ -53,11 +53,13 @@ StereoFrame SyntheticStereoSource::grab() {
   frame.calibration = r.calibration;
   frame.calibrationId = r.calibration->id;
   frame.rectified = true;  // the rig is rectified by construction
+  frame.mount = r.truth.mount;
   return frame;
 }
 
 std::string SyntheticStereoSource::description() const {
-  return "synthetic scene '" + scene_.name + "', lighting '" + lighting_.name + "'";
+  const std::string view = scene_.view.name == "straight" ? "" : "@" + scene_.view.name;
+  return "synthetic scene '" + scene_.name + view + "', lighting '" + lighting_.name + "'";
 }
 
 }  // namespace fv

@@ -46,7 +46,7 @@ std::string selfExecutable() { return fs::read_symlink("/proc/self/exe").string(
 /// sit on different hosts).
 std::vector<ChildProcess> startSkillServers(const NamingService& naming, const fs::path& logs) {
   std::vector<ChildProcess> servers;
-  for (const char* skills : {"AcquireStereo", "DefineROI", "ClosedLoopSegment", "ExtractFeatures"}) {
+  for (const char* skills : {"AcquireStereo", "DefineROI", "ClosedLoopSegment", "ExtractFeatures", "Reconstruct"}) {
     servers.emplace_back(std::vector<std::string>{selfExecutable(), "serve", "--naming", naming.address(), "--skills", skills},
                          (logs / (std::string(skills) + ".log")).string());
     if (servers.back().waitForLine("READY", 60s).empty())
@@ -113,7 +113,7 @@ int runDemo(const DemoRequest& request) {
     NamingService naming(namesDir);
     progress << "naming service: omniNames on " << naming.address() << " (data in " << namesDir.string() << ")\n";
     std::vector<ChildProcess> servers = startSkillServers(naming, out / "logs");
-    progress << "skill servers: AcquireStereo, DefineROI, ClosedLoopSegment, ExtractFeatures, one process each\n";
+    progress << "skill servers: AcquireStereo, DefineROI, ClosedLoopSegment, ExtractFeatures, Reconstruct, one process each\n";
     RunRequest run;
     run.scenario = "serve-a-drink";
     run.naming = naming.address();

@@ -1,8 +1,8 @@
 #pragma once
 // The one seam between a vision cycle's callers (the Sequencer, the HMI,
 // `evaluate`, the benchmarks) and the skills that compute it: the
-// operations of AcquireStereo, DefineROI, ClosedLoopSegment and
-// ExtractFeatures in project types. Two implementations: in process
+// operations of AcquireStereo, DefineROI, ClosedLoopSegment,
+// ExtractFeatures and Reconstruct in project types. Two implementations: in process
 // (client/cycle/local_skills.hpp: the steps of skills/cycle/vision_cycle.hpp,
 // no ORB) and over CORBA (client/skill_client/corba_skills.hpp: the calls of
 // skill_calls.hpp by name through the naming service). Both throw
@@ -20,6 +20,7 @@
 
 #include "camera/stereo_source.hpp"
 #include "client/cycle/skill_errors.hpp"
+#include "skills/cycle/vision_cycle.hpp"
 #include "skills/features/object_features.hpp"
 #include "skills/roi/container_locator.hpp"
 #include "skills/segmentation/segmentation.hpp"
@@ -104,6 +105,13 @@ class CycleSkills {
   /// image's band of the segmentation's ROI when the pair has a geometry.
   virtual std::vector<ObjectFeatures> extract(const CyclePair& pair, const CycleSegmentation& segmentation,
                                               const CallBudget& budget) = 0;
+  /// Reconstruct: each object whose class (`classes`, one per feature set;
+  /// "" unclassified) has a model in `models`, as its shape in the base
+  /// frame of the pair's mount (CyclePair::frame.mount).
+  virtual std::vector<ObjectShape> reconstruct(const CyclePair& pair, const CycleSegmentation& segmentation,
+                                               const std::vector<ObjectFeatures>& features,
+                                               const std::vector<std::string>& classes,
+                                               const std::vector<ClassModel>& models, const CallBudget& budget) = 0;
 };
 
 /// InvalidInput unless `left` and `right` are 8-bit BGR images of one size.

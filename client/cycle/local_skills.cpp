@@ -78,4 +78,15 @@ std::vector<ObjectFeatures> LocalSkills::extract(const CyclePair& pair, const Cy
   return featuresStep(segmentation, frame.left(segmentation.roi), frame.right(band), band, pair.geometry);
 }
 
+std::vector<ObjectShape> LocalSkills::reconstruct(const CyclePair& pair, const CycleSegmentation& segmentation,
+                                                  const std::vector<ObjectFeatures>& features,
+                                                  const std::vector<std::string>& classes,
+                                                  const std::vector<ClassModel>& models, const CallBudget&) {
+  const StereoFrame& frame = pixelsOf(pair);
+  requireRoiInside(segmentation.roi, frame.left.size());
+  const cv::Rect band = rightBandFor(segmentation.roi);
+  return reconstructStep(segmentation, features, classes, models, frame.left(segmentation.roi), frame.right(band), band,
+                         pair.geometry, pair.frame.mount);
+}
+
 }  // namespace fv

@@ -36,6 +36,9 @@ class LocalSkills : public CycleSkills {
                             const CallBudget& budget) override;
   std::vector<ObjectFeatures> extract(const CyclePair& pair, const CycleSegmentation& segmentation,
                                       const CallBudget& budget) override;
+  std::vector<ObjectShape> reconstruct(const CyclePair& pair, const CycleSegmentation& segmentation,
+                                       const std::vector<ObjectFeatures>& features, const std::vector<std::string>& classes,
+                                       const std::vector<ClassModel>& models, const CallBudget& budget) override;
 
   ContainerLocator& containers() { return *containers_; }
 

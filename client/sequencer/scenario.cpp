@@ -102,7 +102,7 @@ const Phase& Scenario::phase(const std::string& wanted) const {
 
 const std::vector<std::string>& knownActions() {
   static const std::vector<std::string> actions{"acquire", "roi.container", "roi.full", "segment", "features",
-                                                "classify", "store", "expect", "recall"};
+                                                "classify", "reconstruct", "store", "expect", "recall"};
   return actions;
 }
 

@@ -1,5 +1,6 @@
 #include "client/sequencer/sequencer.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -28,6 +29,9 @@ struct Blackboard {
   std::optional<CycleSegmentation> segmentation;
   std::vector<ObjectFeatures> features;
   std::vector<std::string> classes;  ///< per feature, "" when unclassified
+  /// Per reconstructed object (ObjectShape::object indexes the features):
+  /// its shape in the robot's base frame, or why none.
+  std::vector<ObjectShape> shapes;
   std::optional<HueInterval> recalled;
   int looksStored = 0;
   /// The World Model's id of each feature's object, once the look is stored.
@@ -280,6 +284,7 @@ void featuresOperation(Step& s) {
   const CycleSegmentation& seg = requireSegmentation(s);
   const CyclePair& pair = requireFrame(s);
   s.board.features = s.skills.extract(pair, seg, s.budget);
+  s.board.shapes.clear();  // of the features before
   s.board.storedObjectOf.clear();  // new features: not stored yet
   int measured = 0;
   for (const auto& f : s.board.features) measured += f.metric.has_value();
@@ -294,6 +299,43 @@ void classify(Step& s) {
     const std::string& cls = s.board.classes.back();
     s.said += (s.said.empty() ? "" : ", ") + (cls.empty() ? describeObject(f) + " unclassified" : f.colour + " " + cls);
   }
+}
+
+std::string centimetres(double metres) { return fixed(100 * metres, 1) + " cm"; }
+
+/// "a standing cylinder 28.0 cm high, 7.2 cm across", in the class's words.
+std::string shapeWords(const ShapeEstimate& e) {
+  const std::vector<double>& d = e.dimensions;
+  switch (e.shape) {
+    case ShapeKind::StandingCylinder:
+      return "a standing cylinder " + centimetres(d[1]) + " high, " + centimetres(2 * d[0]) + " across";
+    case ShapeKind::LyingBar: return "a bar " + centimetres(d[1]) + " long, " + centimetres(2 * d[0]) + " thick";
+    case ShapeKind::Box:
+      return "a box " + centimetres(d[2]) + " high, " + centimetres(d[0]) + " wide, " + centimetres(d[1]) + " deep";
+  }
+  return {};
+}
+
+/// Reconstruct: the classified objects as their classes' shapes in the
+/// robot's base frame; the models are the World Model's.
+void reconstructOperation(Step& s) {
+  const CycleSegmentation& seg = requireSegmentation(s);
+  const CyclePair& pair = requireFrame(s);
+  if (s.board.classes.size() != s.board.features.size()) throw InvalidInput("reconstruct needs classify before it");
+  std::vector<ClassModel> models;
+  for (const std::string& cls : s.board.classes)
+    if (!cls.empty() && std::none_of(models.begin(), models.end(), [&](const ClassModel& m) { return m.name == cls; }))
+      models.push_back(s.world.classModel(cls));
+  s.board.shapes = s.skills.reconstruct(pair, seg, s.board.features, s.board.classes, models, s.budget);
+  s.said.clear();
+  for (const ObjectShape& shape : s.board.shapes) {
+    const std::string who = s.board.features.at(shape.object).colour + " " + shape.cls;
+    s.said += (s.said.empty() ? "" : "; ") + who + ": " +
+              (!shape.shape ? "not reconstructed (" + shape.failure + ")"
+               : shape.shape->plausible() ? shapeWords(*shape.shape)
+                                          : "no " + shape.cls + " shape (" + shape.shape->outOfRange + ")");
+  }
+  if (s.board.shapes.empty()) s.said = "no classified object to reconstruct";
 }
 
 /// The look, whole, in one transaction, under a key of its run, phase and
@@ -321,12 +363,29 @@ std::string whereAndSize(const MetricFeatures& m) {
          ") m, " + fixed(100 * m.height, 1) + " cm high and " + fixed(100 * m.width, 1) + " cm wide";
 }
 
+/// Where the arm finds it: its shape's origin in the robot's base frame,
+/// with the largest 1-sigma of the three coordinates.
+std::string whereAndShape(const ShapeEstimate& e) {
+  const double sigma = std::max({e.positionSigma[0], e.positionSigma[1], e.positionSigma[2]});
+  return " at (" + fixed(e.position[0], 3) + ", " + fixed(e.position[1], 3) + ", " + fixed(e.position[2], 3) +
+         ") m in the robot's frame (+-" + fixed(1000 * sigma, 0) + " mm), " + shapeWords(e);
+}
+
+/// The object's plausible shape, if reconstructed.
+const ShapeEstimate* shapeOf(const Blackboard& board, std::size_t object) {
+  for (const ObjectShape& shape : board.shapes)
+    if (shape.object == object && shape.shape && shape.shape->plausible()) return &*shape.shape;
+  return nullptr;
+}
+
 void expect(Step& s) {
   const std::string cls = param(s.op, "class"), colour = param(s.op, "colour"), where = param(s.op, "where");
   for (std::size_t k = 0; k < s.board.classes.size(); ++k) {
     const ObjectFeatures& f = s.board.features[k];
     if (s.board.classes[k] != cls || (!colour.empty() && f.colour != colour)) continue;
-    s.said = withArticle(f.colour + " " + cls) + " is " + where + (f.metric ? whereAndSize(*f.metric) : "");
+    const ShapeEstimate* shape = shapeOf(s.board, k);
+    s.said = withArticle(f.colour + " " + cls) + " is " + where +
+             (shape ? whereAndShape(*shape) : f.metric ? whereAndSize(*f.metric) : "");
     if (s.op.params.value("metric", false) && !f.metric) throw RuntimeFailure("the " + cls + " was not measured in 3D");
     // The object that answered is kept by the World Model's retention.
     if (const auto stored = s.board.storedObjectOf.find(k); stored != s.board.storedObjectOf.end())
@@ -350,7 +409,7 @@ using Action = void (*)(Step&);
 const std::map<std::string, Action>& actions() {
   static const std::map<std::string, Action> table{
       {"acquire", acquire},   {"roi.container", roiOfContainer}, {"roi.full", fullViewRoi},
-      {"segment", segmentOperation}, {"features", featuresOperation}, {"classify", classify},
+      {"segment", segmentOperation}, {"features", featuresOperation}, {"classify", classify}, {"reconstruct", reconstructOperation},
       {"store", store},       {"expect", expect},                {"recall", recall}};
   return table;
 }

@@ -82,4 +82,12 @@ std::vector<ObjectFeatures> CorbaSkills::extract(const CyclePair& pair, const Cy
   return extractFeatures(skills_, pixelsOf(pair), pair.geometry, segmentation.roi, inputOf(segmentation), budget);
 }
 
+std::vector<ObjectShape> CorbaSkills::reconstruct(const CyclePair& pair, const CycleSegmentation& segmentation,
+                                                  const std::vector<ObjectFeatures>& features,
+                                                  const std::vector<std::string>& classes,
+                                                  const std::vector<ClassModel>& models, const CallBudget& budget) {
+  return fitShapes(skills_, pixelsOf(pair), pair.geometry, pair.frame.mount, segmentation.roi, inputOf(segmentation),
+                   features, classes, models, segmentation.objects.size(), budget);
+}
+
 }  // namespace fv

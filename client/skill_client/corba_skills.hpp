@@ -24,6 +24,9 @@ class CorbaSkills : public CycleSkills {
                             Masks masks, const CallBudget& budget) override;
   std::vector<ObjectFeatures> extract(const CyclePair& pair, const CycleSegmentation& segmentation,
                                       const CallBudget& budget) override;
+  std::vector<ObjectShape> reconstruct(const CyclePair& pair, const CycleSegmentation& segmentation,
+                                       const std::vector<ObjectFeatures>& features, const std::vector<std::string>& classes,
+                                       const std::vector<ClassModel>& models, const CallBudget& budget) override;
 
   /// Where a pair of these skills is (InvalidInput for another's).
   static const PairSource& pixelsOf(const CyclePair& pair);

@@ -142,6 +142,34 @@ std::vector<ObjectFeatures> extractFeatures(SkillDirectory& skills, const PairSo
   return out;
 }
 
+std::vector<ObjectShape> fitShapes(SkillDirectory& skills, const PairSource& pair, const RectifiedGeometry& geometry,
+                                   const CameraMount& mount, const cv::Rect& roi, const V::SegmentationInput& segmented,
+                                   const std::vector<ObjectFeatures>& features, const std::vector<std::string>& classes,
+                                   const std::vector<ClassModel>& models, std::size_t objects, const CallBudget& budget) {
+  const V::ImageInput leftCrop = pair.input(V::LEFT, insideImage(roi, pair.size(), "the ROI"), V::BGR8);
+  const cv::Rect band = insideImage(rightBandFor(roi), pair.size(), "the right band");
+  const V::ImageInput rightBand = pair.input(V::RIGHT, band, V::BGR8);
+  const V::Rect bandRect = corba::toIdl(band);
+  const V::Geometry stereo = corba::toIdl(geometry);
+  const V::Mount cameraMount = corba::toIdl(mount);
+  V::FeatureList featureList;
+  featureList.length(static_cast<CORBA::ULong>(features.size()));
+  for (std::size_t k = 0; k < features.size(); ++k) featureList[CORBA::ULong(k)] = corba::toIdl(features[k]);
+  V::Strings classList;
+  classList.length(static_cast<CORBA::ULong>(classes.size()));
+  for (std::size_t k = 0; k < classes.size(); ++k) classList[CORBA::ULong(k)] = classes[k].c_str();
+  V::ClassModelList modelList;
+  modelList.length(static_cast<CORBA::ULong>(models.size()));
+  for (std::size_t k = 0; k < models.size(); ++k) modelList[CORBA::ULong(k)] = corba::toIdl(models[k]);
+  V::ObjectShapes_var shapes = skills.call<V::Reconstruct>(
+      "Reconstruct", budget.timeoutMs, budget.attempts,
+      [&](V::Reconstruct_ptr s) {
+        return s->fitShapes(segmented, leftCrop, rightBand, bandRect, stereo, cameraMount, featureList, classList, modelList);
+      },
+      budget.onRetry);
+  return corba::toObjectShapes(shapes.in(), objects);
+}
+
 namespace {
 
 V::Look lookOf(const CyclePair& pair, const ContainerRoi& roi, const V::SegmentationInput& segmented,

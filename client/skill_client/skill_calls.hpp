@@ -95,6 +95,15 @@ std::vector<ObjectFeatures> extractFeatures(SkillDirectory& skills, const PairSo
                                             const ::FRIEND::Vision::SegmentationInput& segmented,
                                             const CallBudget& budget);
 
+/// Reconstruct: each classified object's shape in the base frame of
+/// `mount`, from the same images as extractFeatures and the `features` it
+/// answered (`objects`: how many the segmentation has, which bounds what
+/// may come back).
+std::vector<ObjectShape> fitShapes(SkillDirectory& skills, const PairSource& pair, const RectifiedGeometry& geometry,
+                                   const CameraMount& mount, const cv::Rect& roi, const ::FRIEND::Vision::SegmentationInput& segmented,
+                                   const std::vector<ObjectFeatures>& features, const std::vector<std::string>& classes,
+                                   const std::vector<ClassModel>& models, std::size_t objects, const CallBudget& budget);
+
 /// The ROI DefineROI defines around the object under pixel (x, y) of the
 /// pair's left image (the HMI's click).
 ClickRoi clickRoi(SkillDirectory& skills, const PairSource& pair, int x, int y, const CallBudget& budget);

@@ -8,6 +8,7 @@ add_library(fv_corba
   interface_version.cpp
   orb_runtime.cpp
   tls_transport.cpp
+  reconstruction_conversions.cpp
   roi_conversions.cpp
   segmentation_conversions.cpp
   wire_checks.cpp

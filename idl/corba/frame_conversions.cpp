@@ -3,6 +3,7 @@
 #include <string>
 
 #include "base/errors.hpp"
+#include "idl/corba/reconstruction_conversions.hpp"
 #include "idl/corba/wire_checks.hpp"
 #include "idl/corba/wire_error.hpp"
 
@@ -69,6 +70,7 @@ V::FrameInfo toFrameInfo(const StereoFrame& frame, const RectifiedGeometry& geom
   out.calibrationId = frame.calibrationId.c_str();
   out.rectified = frame.rectified;
   out.pairGeometry = toIdl(geometry);
+  out.cameraMount = toIdl(frame.mount);
   return out;
 }
 
@@ -83,6 +85,7 @@ StereoFrame toFrameFacts(const V::FrameInfo& info) {
   out.sequence = info.frameNumber;
   out.calibrationId = info.calibrationId.in();
   out.rectified = info.rectified;
+  out.mount = toMount(info.cameraMount, "the frame's camera mount");
   return out;
 }
 

@@ -6,6 +6,7 @@
 #include "idl/corba/feature_conversions.hpp"
 #include "idl/corba/frame_conversions.hpp"
 #include "idl/corba/image_conversions.hpp"
+#include "idl/corba/reconstruction_conversions.hpp"
 #include "idl/corba/roi_conversions.hpp"
 #include "idl/corba/segmentation_conversions.hpp"
 #include "idl/corba/wire_checks.hpp"

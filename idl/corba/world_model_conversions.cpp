@@ -1,5 +1,7 @@
 #include "idl/corba/world_model_conversions.hpp"
 
+#include "idl/corba/reconstruction_conversions.hpp"
+
 #include "idl/corba/wire_checks.hpp"
 
 namespace fv::corba {
@@ -38,15 +40,6 @@ V::StoredObject toIdl(const ObjectSighting& s) {
 }
 
 namespace {
-
-V::ShapeKind toIdl(ShapeKind kind) {
-  switch (kind) {
-    case ShapeKind::StandingCylinder: return V::STANDING_CYLINDER;
-    case ShapeKind::LyingBar: return V::LYING_BAR;
-    case ShapeKind::Box: return V::BOX;
-  }
-  return V::STANDING_CYLINDER;
-}
 
 V::Point3 toPoint3(const cv::Point3d& p) { return {p.x, p.y, p.z}; }
 

@@ -120,6 +120,31 @@ std::vector<ClassModel> loadClassModels(const std::string& folder) {
   });
 }
 
+void validateClassModel(const ClassModel& m, const std::string& what) {
+  const auto fail = [&](const std::string& why) { throw InvalidInput(what + " '" + m.name + "': " + why); };
+  if (m.name.empty()) fail("it has no name");
+  const std::vector<std::string>& dimensions = dimensionsOf(m.shape);
+  if (m.sizes.size() != dimensions.size()) fail("a " + toString(m.shape) + " has " + std::to_string(dimensions.size()) + " dimensions, got " + std::to_string(m.sizes.size()));
+  for (const std::string& d : dimensions) {
+    const auto range = m.sizes.find(d);
+    if (range == m.sizes.end()) fail("no size range for its " + d);
+    if (!(range->second.min > 0) || !(range->second.min <= range->second.max) || !(range->second.max <= kMaxSizeMetres))
+      fail("its " + d + " range is not 0 < min <= max <= 10 m");
+  }
+  if (m.featurePoints.size() < 2) fail("expected at least two feature points");
+  for (std::size_t k = 0; k < m.featurePoints.size(); ++k) {
+    const FeaturePoint& p = m.featurePoints[k];
+    for (double c : {p.at.x, p.at.y, p.at.z})
+      if (!(std::abs(c) <= kMaxUnits)) fail("feature point '" + p.name + "' lies off the shape (a coordinate past 2 units)");
+    for (std::size_t j = 0; j < k; ++j)
+      if (m.featurePoints[j].name == p.name) fail("feature point '" + p.name + "' is named twice");
+  }
+  for (double c : {m.grasp.position.x, m.grasp.position.y, m.grasp.position.z})
+    if (!(std::abs(c) <= kMaxUnits)) fail("its grasp lies off the shape");
+  for (int k = 0; k < 3; ++k)
+    if (!(std::abs(m.grasp.rpyDegrees[k]) <= kMaxDegrees)) fail("a grasp angle past 360 degrees");
+}
+
 const ClassModel& findClassModel(const std::vector<ClassModel>& models, const std::string& name) {
   return findNamedEntry(models, name, [&](const std::string& names) {
     throw InvalidInput("no class '" + name + "' among the class models; there are: " + names);

@@ -69,6 +69,13 @@ struct ClassModel {
 /// coordinate past 2 units, an angle past 360 degrees.
 ClassModel loadClassModel(const std::string& file);
 
+/// InvalidInput naming `what` unless `model` is one loadClassModel could
+/// have read: a name, each of its shape's dimensions (and no other) in a
+/// range 0 < min <= max <= 10 m, at least two feature points with unique
+/// names and finite coordinates within 2 units, angles within 360 degrees.
+/// For a model that arrives from elsewhere (over the wire).
+void validateClassModel(const ClassModel& model, const std::string& what);
+
 /// Every class model of `folder` (*.yml), sorted by file name; InvalidInput
 /// when the folder has none or two models share a name.
 std::vector<ClassModel> loadClassModels(const std::string& folder);

@@ -157,7 +157,7 @@ TEST_F(Faults, ASegmentServerKilledDuringItsCallAndTheCameraServerWithThePairAre
   // waits on its connection; both are then SIGKILLed and started again.
   serve("faults-kill-two", {"--skills", "AcquireStereo"});
   const std::vector<std::string> segmenter{FV_CLI, "serve", "--naming", skills->address(), "--skills",
-                                           "DefineROI,ClosedLoopSegment,ExtractFeatures"};
+                                           "DefineROI,ClosedLoopSegment,ExtractFeatures,Reconstruct"};
   ChildProcess other(segmenter, (skills->scratch() / "segmenter-1.log").string());
   ASSERT_FALSE(other.waitForLine("READY", 60s).empty());
   other.pause();

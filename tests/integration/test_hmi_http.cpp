@@ -25,7 +25,7 @@ using namespace std::chrono_literals;
 using nlohmann::json;
 
 constexpr int kTimeoutMs = 3000;  ///< the hmi's per call: a hung skill is told in 3 s
-const char* const kAllSkills = "AcquireStereo,DefineROI,ClosedLoopSegment,ExtractFeatures,WorldModel";
+const char* const kAllSkills = "AcquireStereo,DefineROI,ClosedLoopSegment,ExtractFeatures,Reconstruct,WorldModel";
 
 class HmiHttp : public testing::Test {
  protected:
@@ -286,14 +286,14 @@ TEST_F(HmiHttp, AnImageTheCameraNoLongerHoldsIsSaid410) {
 }
 
 TEST_F(HmiHttp, ASkillDownOrNoCameraIsSaid503InWords) {
-  served->restartServer({"--skills", "AcquireStereo,ClosedLoopSegment,ExtractFeatures,WorldModel", "--db",
+  served->restartServer({"--skills", "AcquireStereo,ClosedLoopSegment,ExtractFeatures,Reconstruct,WorldModel", "--db",
                          "{scratch}/world.db"});
   ASSERT_TRUE(served->ready());
   auto r = postJson("/api/click", clickBody(newFrame(), centreOf(object("bottle").bboxLeft)));
   EXPECT_EQ(r->status, 503) << r->body;
   EXPECT_EQ(errorOf(r).rfind("DefineROI is unreachable after 2 attempts", 0), 0u) << r->body;
 
-  served->restartServer({"--skills", "DefineROI,ClosedLoopSegment,ExtractFeatures,WorldModel", "--db",
+  served->restartServer({"--skills", "DefineROI,ClosedLoopSegment,ExtractFeatures,Reconstruct,WorldModel", "--db",
                          "{scratch}/world.db"});
   ASSERT_TRUE(served->ready());
   auto frame = client->Get("/api/frame");

@@ -18,8 +18,8 @@ namespace {
 
 namespace V = ::FRIEND::Vision;
 
-constexpr const char* kOldDefineRoi = "FRIEND/Vision/DefineROI speaks interface version 1, this client speaks 3";
-constexpr const char* kOldWorldModel = "FRIEND/WorldModel speaks interface version 1, this client speaks 3";
+constexpr const char* kOldDefineRoi = "FRIEND/Vision/DefineROI speaks interface version 1, this client speaks 4";
+constexpr const char* kOldWorldModel = "FRIEND/WorldModel speaks interface version 1, this client speaks 4";
 
 /// A naming service on which a version-1 DefineROI and WorldModel are bound.
 class OldPeer : public ::testing::Test {
@@ -94,10 +94,10 @@ TEST_F(OldPeer, DoctorSaysWhichNameSpeaksAnOlderVersion) {
 TEST(InterfaceVersion, EveryRepositoryIdCarriesTheVersion) {
   const std::string major = ":" + std::to_string(V::INTERFACE_VERSION) + ".0";
   for (const char* id : {V::AcquireStereo::_PD_repoId, V::DefineROI::_PD_repoId, V::ClosedLoopSegment::_PD_repoId,
-                         V::ExtractFeatures::_PD_repoId, V::WorldModel::_PD_repoId, V::Skill::_PD_repoId,
+                         V::ExtractFeatures::_PD_repoId, V::Reconstruct::_PD_repoId, V::WorldModel::_PD_repoId, V::Skill::_PD_repoId,
                          V::InvalidArgument::_PD_repoId, V::FrameGone::_PD_repoId, V::NotAllowed::_PD_repoId})
     EXPECT_EQ(std::string(id).substr(std::string(id).size() - major.size()), major) << id;
-  EXPECT_STREQ(V::DefineROI::_PD_repoId, "IDL:FRIEND/Vision/DefineROI:3.0");
+  EXPECT_STREQ(V::DefineROI::_PD_repoId, "IDL:FRIEND/Vision/DefineROI:4.0");
 }
 
 TEST(InterfaceVersion, AVersion1ClientFindsNoWorldModelOfItsVersionInANewServer) {

@@ -283,7 +283,7 @@ std::pair<std::string, std::vector<ObjectSighting>> drinkWithSkillsElsewhere(con
   ServedSkills served(args);
   EXPECT_TRUE(served.ready());
   ChildProcess skills({FV_CLI, "serve", "--naming", served.address(), "--skills",
-                       "DefineROI,ClosedLoopSegment,ExtractFeatures"},
+                       "DefineROI,ClosedLoopSegment,ExtractFeatures,Reconstruct"},
                       (served.scratch() / "skills.log").string());
   EXPECT_FALSE(skills.waitForLine("READY", 60s).empty());
   const std::string db = (served.scratch() / "world.db").string();

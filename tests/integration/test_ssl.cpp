@@ -192,7 +192,7 @@ TEST_F(Ssl, SkillsInOtherProcessesCallEachOtherOverSsl) {
                                            "--tls-cert", file("project/server.pem")});
   ASSERT_TRUE(camera.ready());
   ChildProcess others({FV_CLI, "serve", "--naming", camera.address(), "--skills",
-                       "DefineROI,ClosedLoopSegment,ExtractFeatures", "--tls-ca", file("project/ca.pem"), "--tls-cert",
+                       "DefineROI,ClosedLoopSegment,ExtractFeatures,Reconstruct", "--tls-ca", file("project/ca.pem"), "--tls-cert",
                        file("project/server.pem")},
                       (camera.scratch() / "others.log").string());
   ASSERT_FALSE(others.waitForLine("READY", 60s).empty());

@@ -27,6 +27,7 @@ class ScriptedSkills : public CycleSkills {
   static constexpr const char* kRoi = "DefineROI";
   static constexpr const char* kSegment = "ClosedLoopSegment";
   static constexpr const char* kExtract = "ExtractFeatures";
+  static constexpr const char* kReconstruct = "Reconstruct";
 
   ScriptedSkills() : local_(nullptr), healing_(Healing::Time{[this] { return now_; }, [this](auto d) { now_ += d; }}) {
     left_ = cv::Mat(96, 128, CV_8UC3, cv::Scalar(200, 200, 200));
@@ -106,6 +107,12 @@ class ScriptedSkills : public CycleSkills {
   std::vector<ObjectFeatures> extract(const CyclePair& pair, const CycleSegmentation& segmentation,
                                       const CallBudget& budget) override {
     return run(kExtract, budget, [&] { return local_.extract(pair, segmentation, budget); });
+  }
+  std::vector<ObjectShape> reconstruct(const CyclePair& pair, const CycleSegmentation& segmentation,
+                                       const std::vector<ObjectFeatures>& features, const std::vector<std::string>& classes,
+                                       const std::vector<ClassModel>& models, const CallBudget& budget) override {
+    return run(kReconstruct, budget,
+               [&] { return local_.reconstruct(pair, segmentation, features, classes, models, budget); });
   }
 
   /// The seed of each segment call that was answered.

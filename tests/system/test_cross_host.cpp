@@ -111,7 +111,7 @@ TEST_F(CrossHost, TheHostsHaveNoWayOutOfTheirOwnNetwork) {
 TEST_F(CrossHost, TheSequencersHostSeesTheSkillsAtTheSkillsHostsAddress) {
   const test::ShellResult list = nameclt("list FRIEND/Vision");
   ASSERT_EQ(list.code, 0) << list.output;
-  for (const char* skill : {"AcquireStereo", "DefineROI", "ClosedLoopSegment", "ExtractFeatures"})
+  for (const char* skill : {"AcquireStereo", "DefineROI", "ClosedLoopSegment", "ExtractFeatures", "Reconstruct"})
     EXPECT_NE(list.output.find(skill), std::string::npos) << list.output;
 
   // The reference omniNames hands out is the one the server advertised:

@@ -140,7 +140,7 @@ TEST(DoctorConfig, AnUnknownKeyIsNamedWithItsLine) {
   EXPECT_EQ(r.err, "friend-vision: config file '" + file.string() +
                        "' line 3: unknown key 'colour' (known: calibration, db, db-max-pages, keep-days, keep-looks, "
                        "min-free-mb, naming, root, source, endpoint.<Skill> (AcquireStereo, DefineROI, "
-                       "ClosedLoopSegment, ExtractFeatures, WorldModel))\n");
+                       "ClosedLoopSegment, ExtractFeatures, Reconstruct, WorldModel))\n");
 }
 
 TEST(DoctorConfig, AMissingExplicitFileAndALineWithoutEqualsAreErrors) {
