@@ -68,6 +68,25 @@ RoiRecord toRecord(const ContainerRoi& roi, RowId frame) {
   return record;
 }
 
+ShapeRecord toRecord(const ShapeEstimate& e) {
+  ShapeRecord r;
+  r.kind = toString(e.shape);
+  for (int i = 0; i < 3; ++i) r.position[std::size_t(i)] = e.position[i], r.positionSigma[std::size_t(i)] = e.positionSigma[i];
+  for (int i = 0; i < 9; ++i) r.rotation[std::size_t(i)] = e.rotation.val[i];
+  r.dimensions = e.dimensions;
+  r.dimensionSigmas = e.dimensionSigmas;
+  r.axisSigmaDegrees = e.axisSigmaDegrees;
+  for (const cv::Vec3d& p : e.featurePoints) r.featurePoints.push_back({p[0], p[1], p[2]});
+  return r;
+}
+
+std::array<double, 12> toRecord(const CameraMount& mount) {
+  std::array<double, 12> out{};
+  for (int i = 0; i < 9; ++i) out[std::size_t(i)] = mount.rotation.val[i];
+  for (int i = 0; i < 3; ++i) out[std::size_t(9 + i)] = mount.translation[i];
+  return out;
+}
+
 std::vector<std::size_t> storedObjects(const Segmentation& segmentation) {
   std::vector<std::size_t> indexes;
   for (std::size_t k = 0; k < segmentation.objects.size(); ++k)
@@ -84,6 +103,8 @@ std::vector<ObjectRecord> objectRecords(const Segmentation& segmentation, const 
         toRecord(segmentation.objects[k], k < findings.classes.size() ? findings.classes[k] : "", metric);
     if (k < findings.features.size()) record.extent = toPixelRect(findings.features[k].extent.bbox);
     record.container = findings.container;
+    for (const ObjectShape& shape : findings.shapes)
+      if (shape.object == k && shape.shape && shape.shape->plausible()) record.shape = toRecord(*shape.shape);
     records.push_back(std::move(record));
   }
   return records;

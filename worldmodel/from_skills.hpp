@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "skills/cycle/vision_cycle.hpp"
 #include "skills/features/object_features.hpp"
 #include "skills/roi/container.hpp"
 #include "skills/segmentation/segmentation.hpp"
@@ -44,7 +45,17 @@ struct ObjectFindings {
   std::vector<ObjectFeatures> features;
   std::vector<std::string> classes;  ///< "" for unclassified
   std::string container;             ///< where the look went, "" when unknown
+  /// What Reconstruct made of the objects (ObjectShape::object indexes
+  /// them): a plausible shape is stored with its object, one outside its
+  /// class's ranges is not.
+  std::vector<ObjectShape> shapes;
 };
+
+/// The record of a shape (base frame).
+ShapeRecord toRecord(const ShapeEstimate& shape);
+
+/// A mount as a frame record keeps it: rotation row by row, translation.
+std::array<double, 12> toRecord(const CameraMount& mount);
 
 /// The indexes of the segmentation's objects that objectRecords stores, in
 /// its order: the k-th stored object is objects[storedObjects(s)[k]].

@@ -1,5 +1,8 @@
 #include "worldmodel/records.hpp"
 
+#include <cmath>
+#include <map>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -134,6 +137,27 @@ void validate(const SegmentationRecord& s) {
   }
 }
 
+void validate(const ShapeRecord& shape) {
+  static const std::map<std::string, std::size_t> dimensions{{"standing_cylinder", 2}, {"lying_bar", 2}, {"box", 3}};
+  const auto kind = dimensions.find(shape.kind);
+  if (kind == dimensions.end())
+    throw InvalidInput("shape kind must be standing_cylinder, lying_bar or box, got '" + shape.kind + "'");
+  if (shape.dimensions.size() != kind->second || shape.dimensionSigmas.size() != kind->second)
+    throw InvalidInput("a " + shape.kind + " has " + std::to_string(kind->second) + " dimensions and sigmas, got " +
+                       std::to_string(shape.dimensions.size()) + " and " + std::to_string(shape.dimensionSigmas.size()));
+  // Nothing the arm reaches is past 100 m: a larger value is a broken fit.
+  const auto metres = [](double v, const std::string& what) {
+    if (!(std::abs(v) <= 100)) throw InvalidInput(what + " must be finite and within 100 m, got " + std::to_string(v));
+  };
+  for (std::size_t i = 0; i < 3; ++i) metres(shape.position[i], "shape position"), metres(shape.positionSigma[i], "shape position sigma");
+  for (double r : shape.rotation) metres(r, "shape rotation");
+  for (double d : shape.dimensions) metres(d, "shape dimension");
+  for (double d : shape.dimensionSigmas) metres(d, "shape dimension sigma");
+  for (const auto& p : shape.featurePoints)
+    for (double c : p) metres(c, "shape feature point");
+  requireNonNegative(shape.axisSigmaDegrees, "shape axis sigma");
+}
+
 void validate(const ObjectRecord& o) {
   requireName(o.colour, "object colour");
   requireHue(o.intervalLo, "object interval lo");
@@ -151,6 +175,7 @@ void validate(const ObjectRecord& o) {
                          std::to_string(b.width) + "x" + std::to_string(b.height) + " at " + std::to_string(b.x) +
                          "," + std::to_string(b.y));
   }
+  if (o.shape) validate(*o.shape);
   requireFinite(o.centroid.x, "object centroid x");
   requireFinite(o.centroid.y, "object centroid y");
   for (std::size_t i = 0; i < o.hu.size(); ++i)

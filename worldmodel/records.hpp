@@ -73,6 +73,10 @@ struct FrameRecord {
   std::string calibrationId;       ///< empty when uncalibrated
   int width = 0, height = 0;
   double storedAt = 0.0;           ///< set by the store
+  /// Where the left camera sat on the robot (base <- camera: rotation row
+  /// by row, then the translation), so that a shape stored in the base
+  /// frame is also known in the camera's. Empty before schema version 7.
+  std::optional<std::array<double, 12>> mount;
 };
 
 struct RoiRecord {
@@ -114,6 +118,19 @@ struct MetricRecord {
 
 /// One object of a segmentation. The image features are those of its
 /// dominant blob: the one stereo measures and the arm grasps.
+/// An object's class shape in the robot base's frame (Reconstruct),
+/// metres, stored only when every dimension lies in its class's range.
+struct ShapeRecord {
+  std::string kind;                  ///< "standing_cylinder", "lying_bar", "box" (toString(ShapeKind))
+  std::array<double, 3> position{};  ///< the shape frame's origin
+  std::array<double, 9> rotation{};  ///< shape frame -> base, row by row
+  std::vector<double> dimensions;    ///< the class's order (dimensionsOf)
+  std::array<double, 3> positionSigma{};
+  double axisSigmaDegrees = 0.0;
+  std::vector<double> dimensionSigmas;
+  std::vector<std::array<double, 3>> featurePoints;  ///< the class's, in its order
+};
+
 struct ObjectRecord {
   RowId id = 0;
   RowId segmentation = 0;          ///< set by the store
@@ -132,6 +149,9 @@ struct ObjectRecord {
   /// with it (the paper's height is this box's). Empty: only the dominant
   /// blob is known (stored before schema version 4, or without features).
   std::optional<PixelRect> extent;
+  /// Its class's shape in the base frame (schema version 7 on); empty: not
+  /// reconstructed, or a fit outside the class's ranges.
+  std::optional<ShapeRecord> shape;
 };
 
 /// An object found by a query, with where and when it was seen.
@@ -187,7 +207,7 @@ FV_RECORD_EQ(RunRecord, r.id, r.scenario, r.startedAt, r.endedAt, r.outcome)
 FV_RECORD_EQ(PhaseRecord, r.id, r.run, r.name, r.startedAt, r.endedAt, r.outcome)
 FV_RECORD_EQ(EventRecord, r.id, r.run, r.phase, r.time, r.kind, r.operation, r.detail)
 FV_RECORD_EQ(FrameRecord, r.id, r.stamp, r.source, r.calibrationId, r.width, r.height,
-             r.storedAt)
+             r.storedAt, r.mount)
 FV_RECORD_EQ(RoiRecord, r.id, r.frame, r.source, r.container, r.rect, r.corners, r.inliers,
              r.confidence)
 FV_RECORD_EQ(CharacteristicCount, r.segmented, r.surrounded)
@@ -195,9 +215,11 @@ FV_RECORD_EQ(SegmentationRecord, r.id, r.frame, r.roi, r.mode, r.width, r.charac
              r.storedAt)
 FV_RECORD_EQ(MetricRecord, r.x, r.y, r.z, r.height, r.width, r.depthUncertainty,
              r.sizeUncertainty)
+FV_RECORD_EQ(ShapeRecord, r.kind, r.position, r.rotation, r.dimensions, r.positionSigma, r.axisSigmaDegrees,
+             r.dimensionSigmas, r.featurePoints)
 FV_RECORD_EQ(ObjectRecord, r.id, r.segmentation, r.container, r.objectClass, r.colour,
              r.intervalLo, r.intervalHi, r.increment, r.uncertainty, r.area, r.bbox,
-             r.centroid, r.hu, r.metric, r.extent)
+             r.centroid, r.hu, r.metric, r.extent, r.shape)
 #undef FV_RECORD_EQ
 
 // Boundary checks: InvalidInput naming the field and the value. The store
@@ -205,7 +227,8 @@ FV_RECORD_EQ(ObjectRecord, r.id, r.segmentation, r.container, r.objectClass, r.c
 void validate(const FrameRecord& frame);
 void validate(const RoiRecord& roi);
 void validate(const SegmentationRecord& segmentation);
-void validate(const ObjectRecord& object);
+void validate(const ObjectRecord& object);  ///< its shape too
+void validate(const ShapeRecord& shape);
 /// A scenario, phase, operation or source name: not empty, not only blanks.
 void requireName(const std::string& value, const char* what);
 

@@ -62,6 +62,9 @@ void dropLook(sql::Connection& db, RowId look) {
   if (!row.bindAll(look).step()) return;
   const RowId frame = row.int64(0), roi = row.int64(1), segmentation = row.int64(2);
   Statement(db, "DELETE FROM looks WHERE id = ?1").bindAll(look).run();
+  Statement(db, "DELETE FROM shapes WHERE object IN (SELECT id FROM objects WHERE segmentation = ?1)")
+      .bindAll(segmentation)
+      .run();
   Statement(db, "DELETE FROM objects WHERE segmentation = ?1").bindAll(segmentation).run();
   Statement(db, "DELETE FROM segmentations WHERE id = ?1").bindAll(segmentation).run();
   Statement(db, "DELETE FROM rois WHERE id = ?1 AND NOT EXISTS (SELECT 1 FROM segmentations WHERE roi = ?1)")

@@ -181,6 +181,26 @@ CREATE TRIGGER looks_uncounted AFTER DELETE ON looks BEGIN
 END;
 )sql";
 
+// Version 7: what the arm uses. Each reconstructed object's class shape
+// in the robot base's frame (worldmodel/README.md, "Shapes"): its origin,
+// rotation (JSON, 9 numbers row by row), dimensions and the 1-sigma of
+// each, the class's feature points (JSON). And each frame's camera mount
+// (JSON: rotation, translation), so the camera frame stays known.
+constexpr const char* kV7 = R"sql(
+ALTER TABLE frames ADD COLUMN mount TEXT;
+CREATE TABLE shapes (
+  object INTEGER PRIMARY KEY REFERENCES objects(id),
+  kind TEXT NOT NULL CHECK (kind IN ('standing_cylinder', 'lying_bar', 'box')),
+  x REAL NOT NULL, y REAL NOT NULL, z REAL NOT NULL,
+  rotation TEXT NOT NULL,
+  dimensions TEXT NOT NULL,
+  sigma_x REAL NOT NULL, sigma_y REAL NOT NULL, sigma_z REAL NOT NULL,
+  axis_sigma_degrees REAL NOT NULL CHECK (axis_sigma_degrees >= 0),
+  dimension_sigmas TEXT NOT NULL,
+  feature_points TEXT NOT NULL
+) WITHOUT ROWID;
+)sql";
+
 void setVersion(sql::Connection& connection, int version) {
   // PRAGMA takes no bound parameters; the number is one of our own
   // constants, never a value from outside.
@@ -197,6 +217,7 @@ const std::vector<Migration>& migrations() {
       {4, "the extent of an object's grouped parts", kV4},
       {5, "looks, with their writers' idempotency keys", kV5},
       {6, "retention: looks by container and age, answers kept, compact characteristics", kV6},
+      {7, "shapes in the robot's frame, and each frame's camera mount", kV7},
   };
   return steps;
 }

@@ -140,6 +140,20 @@ std::optional<Field> fieldOrNull(const std::optional<Record>& record, Field Reco
   return (*record).*field;
 }
 
+std::string jsonOf(const std::vector<double>& values) { return nlohmann::json(values).dump(); }
+
+void insertShape(sql::Connection& db, RowId object, const ShapeRecord& s) {
+  Statement(db,
+            "INSERT INTO shapes (object, kind, x, y, z, rotation, dimensions, sigma_x, sigma_y, sigma_z, "
+            "axis_sigma_degrees, dimension_sigmas, feature_points) "
+            "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)")
+      .bindAll(object, s.kind, s.position[0], s.position[1], s.position[2],
+               jsonOf(std::vector<double>(s.rotation.begin(), s.rotation.end())), jsonOf(s.dimensions),
+               s.positionSigma[0], s.positionSigma[1], s.positionSigma[2], s.axisSigmaDegrees,
+               jsonOf(s.dimensionSigmas), nlohmann::json(s.featurePoints).dump())
+      .run();
+}
+
 RowId insertObject(sql::Connection& db, RowId segmentation, const ObjectRecord& o) {
   Statement insert(db,
                    "INSERT INTO objects (segmentation, container, class, colour, interval_lo, "
@@ -168,7 +182,9 @@ RowId insertObject(sql::Connection& db, RowId segmentation, const ObjectRecord& 
       .bind(32, fieldOrNull(o.extent, &PixelRect::width))
       .bind(33, fieldOrNull(o.extent, &PixelRect::height));
   insert.run();
-  return db.lastInsertId();
+  const RowId id = db.lastInsertId();
+  if (o.shape) insertShape(db, id, *o.shape);
+  return id;
 }
 
 /// The ids of the look stored under `key`, none when no look was (or the
@@ -299,9 +315,10 @@ RowId WorldModel::logEvent(RowId run, std::optional<RowId> phase, EventKind kind
 // holds: one each for the stores below, one for a whole look.
 RowId WorldModel::insertFrame(const FrameRecord& frame) {
   Statement(impl_->db,
-            "INSERT INTO frames (stamp, source, calibration, width, height, stored_at) "
-            "VALUES (?1, ?2, ?3, ?4, ?5, ?6)")
-      .bindAll(frame.stamp, frame.source, frame.calibrationId, frame.width, frame.height, impl_->now())
+            "INSERT INTO frames (stamp, source, calibration, width, height, stored_at, mount) "
+            "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)")
+      .bindAll(frame.stamp, frame.source, frame.calibrationId, frame.width, frame.height, impl_->now(),
+               frame.mount ? std::optional<std::string>(nlohmann::json(*frame.mount).dump()) : std::nullopt)
       .run();
   return impl_->db.lastInsertId();
 }

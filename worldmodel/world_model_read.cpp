@@ -20,9 +20,12 @@ using sql::Statement;
   "o.centroid_x, o.centroid_y, o.hu1, o.hu2, o.hu3, o.hu4, o.hu5, o.hu6, o.hu7, "         \
   "o.x, o.y, o.z, o.metric_height, o.metric_width, o.depth_uncertainty, "                \
   "o.size_uncertainty, o.extent_x, o.extent_y, o.extent_width, o.extent_height, "      \
-  "s.frame, s.stored_at "                                                                 \
-  "FROM objects o JOIN segmentations s ON s.id = o.segmentation "
+  "s.frame, s.stored_at, "                                                                \
+  "sh.kind, sh.x, sh.y, sh.z, sh.rotation, sh.dimensions, sh.sigma_x, sh.sigma_y, sh.sigma_z, " \
+  "sh.axis_sigma_degrees, sh.dimension_sigmas, sh.feature_points "                         \
+  "FROM objects o JOIN segmentations s ON s.id = o.segmentation LEFT JOIN shapes sh ON sh.object = o.id "
 constexpr int kExtentColumn = 30;
+constexpr int kShapeColumn = 36;
 constexpr int kFrameColumn = 34;
 constexpr int kStoredAtColumn = 35;
 
@@ -34,6 +37,29 @@ nlohmann::json parseJson(const std::string& text, const std::string& what) {
   } catch (const nlohmann::json::exception& e) {
     throw StorageFailure("corrupt " + what + " in the world model: " + e.what());
   }
+}
+
+template <std::size_t N>
+std::array<double, N> numbers(const nlohmann::json& j, const std::string& what) {
+  if (!j.is_array() || j.size() != N) throw StorageFailure("corrupt " + what + " in the world model");
+  std::array<double, N> out{};
+  for (std::size_t k = 0; k < N; ++k) out[k] = j[k].get<double>();
+  return out;
+}
+
+ShapeRecord readShape(const Statement& row) {
+  const int c = kShapeColumn;
+  ShapeRecord shape;
+  shape.kind = row.text(c);
+  shape.position = {row.real(c + 1), row.real(c + 2), row.real(c + 3)};
+  shape.rotation = numbers<9>(parseJson(row.text(c + 4), "shape rotation"), "shape rotation");
+  shape.dimensions = parseJson(row.text(c + 5), "shape dimensions").get<std::vector<double>>();
+  shape.positionSigma = {row.real(c + 6), row.real(c + 7), row.real(c + 8)};
+  shape.axisSigmaDegrees = row.real(c + 9);
+  shape.dimensionSigmas = parseJson(row.text(c + 10), "shape dimension sigmas").get<std::vector<double>>();
+  for (const nlohmann::json& p : parseJson(row.text(c + 11), "shape feature points"))
+    shape.featurePoints.push_back(numbers<3>(p, "shape feature point"));
+  return shape;
 }
 
 ObjectRecord readObject(const Statement& row) {
@@ -57,6 +83,7 @@ ObjectRecord readObject(const Statement& row) {
   }
   const int e = kExtentColumn;
   if (!row.isNull(e)) o.extent = PixelRect{row.integer(e), row.integer(e + 1), row.integer(e + 2), row.integer(e + 3)};
+  if (!row.isNull(kShapeColumn)) o.shape = readShape(row);
   return o;
 }
 
@@ -155,12 +182,14 @@ std::vector<EventRecord> WorldModel::eventsOf(RowId run) {
 
 FrameRecord WorldModel::frame(RowId id) {
   Statement row(impl_->db,
-                "SELECT id, stamp, source, calibration, width, height, stored_at FROM frames "
+                "SELECT id, stamp, source, calibration, width, height, stored_at, mount FROM frames "
                 "WHERE id = ?1");
   row.bindAll(id);
   requireRow(row, "frame", id);
-  return {row.int64(0), row.real(1), row.text(2), row.text(3),
-          row.integer(4), row.integer(5), row.real(6)};
+  FrameRecord frame{row.int64(0), row.real(1), row.text(2), row.text(3),
+                    row.integer(4), row.integer(5), row.real(6), std::nullopt};
+  if (!row.isNull(7)) frame.mount = numbers<12>(parseJson(row.text(7), "frame mount"), "frame mount");
+  return frame;
 }
 
 RoiRecord WorldModel::roi(RowId id) {

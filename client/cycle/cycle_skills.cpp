@@ -20,6 +20,7 @@ FrameRecord frameRecordOf(const StereoFrame& frame, const cv::Size& size, const 
   record.calibrationId = frame.calibrationId;
   record.width = size.width;
   record.height = size.height;
+  record.mount = toRecord(frame.mount);
   return record;
 }
 

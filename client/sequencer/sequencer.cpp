@@ -344,7 +344,7 @@ void store(Step& s) {
   const Segmentation& seg = requireSegmentation(s);
   const std::string container = param(s.op, "container");
   LookRecord look = lookRecordOf(s.board.frame, s.board.roiRecord ? *s.board.roiRecord : wholeViewRoi(seg.roi, container),
-                                 seg, {s.board.features, s.board.classes, container},
+                                 seg, {s.board.features, s.board.classes, container, s.board.shapes},
                                  "run " + std::to_string(s.run) + " phase " + std::to_string(s.phase) + " look " +
                                      std::to_string(s.board.looksStored + 1));
   look.phase = s.phase;

@@ -8,6 +8,7 @@
 #include "base/errors.hpp"
 #include "base/rect_text.hpp"
 #include "skills/colour/colour.hpp"
+#include "skills/reconstruction/silhouette.hpp"
 
 namespace fv {
 namespace {
@@ -85,6 +86,19 @@ std::vector<cv::Mat> rightMasksOf(const Segmentation& seg, const cv::Mat& leftCr
     masks[static_cast<std::size_t>(partner - seg.objects.data())] = darker ? split.lighter : split.darker;
   }
   return masks;
+}
+
+/// The disparity of a region's own silhouette edges in the two masks (the
+/// farthest line through its rows' edge disparities: an occluder's edges
+/// are nearer), at its middle row; looked for within 10 px of `expected`.
+std::optional<double> edgeDisparity(const cv::Mat& leftMask, const cv::Mat& rightMask, const cv::Rect& box,
+                                    double expected) {
+  constexpr int kSearch = 10;
+  constexpr double kTolerance = 1.5;
+  const detail::Silhouette s = detail::silhouetteOf(leftMask, rightMask, box, expected, kSearch, kTolerance);
+  const std::optional<detail::EdgeLine> own = detail::ownDisparityLine(s, kTolerance);
+  if (!own || own->points < 6) return std::nullopt;
+  return own->at(box.y + 0.5 * box.height);
 }
 
 }  // namespace
@@ -189,6 +203,15 @@ std::vector<ObjectFeatures> stereoFeatures(const Segmentation& seg, const cv::Ma
       for (const Blob& blob : o.blobs) {
         parts.push_back(measureBlob(leftMask, shifted(blob, -origin), rightMask, masks.geometry, match, masks.grey));
         disparities.push_back(parts.back() ? std::optional<double>(parts.back()->disparity) : std::nullopt);
+      }
+      // A piece its own match did not place near the dominant piece (a
+      // bottle's lower piece, cut by the glass before it differently in
+      // each view, matches the glass's edge) is placed by its silhouette's
+      // own edges, when they are there: an occluder's edges are nearer.
+      for (std::size_t b = 1; b < o.blobs.size() && disparities[0]; ++b) {
+        const double d0 = *disparities[0];
+        if (disparities[b] && std::abs(*disparities[b] - d0) <= grouping.maxDisparityShare * d0) continue;
+        if (const auto own = edgeDisparity(leftMask, rightMask, shifted(o.blobs[b], -origin).bbox, d0)) disparities[b] = own;
       }
       const std::vector<std::size_t> members = groupParts(o.blobs, disparities, grouping);
       f.extent = unionOf(o.blobs, members);

@@ -1,7 +1,6 @@
 #include "skills/roi/roi.hpp"
 
 #include <algorithm>
-#include <optional>
 #include <cmath>
 #include <optional>
 
@@ -10,6 +9,7 @@
 #include "base/errors.hpp"
 #include "base/rect_text.hpp"
 #include "skills/colour/colour.hpp"
+#include "skills/features/object_features.hpp"
 
 namespace fv {
 namespace {
@@ -78,7 +78,7 @@ cv::Rect regionBox(const cv::Mat& mask, const cv::Point& seed) {
 
 /// `box` grown by the other regions of `mask` that are parts of the same
 /// physical object: above or below it, overlapping its columns by half the
-/// narrower width, at most one box width away. A bottle's label or an
+/// narrower width, at most 1.5 box widths away (GroupingOptions). A bottle's label or an
 /// object standing in front of it cuts its colour region into pieces
 /// stacked on each other; the clicked piece alone is not the bottle.
 cv::Rect withParts(const cv::Mat& mask, cv::Rect box, int minArea) {
@@ -92,7 +92,10 @@ cv::Rect withParts(const cv::Mat& mask, cv::Rect box, int minArea) {
       if (stats.at<int>(k, cv::CC_STAT_AREA) < minArea || (r & box) == r) continue;
       const int overlap = std::min(r.br().x, box.br().x) - std::max(r.x, box.x);
       const int gap = std::max(r.y - box.br().y, box.y - r.br().y);
-      if (overlap < std::min(r.width, box.width) / 2 || gap > box.width) continue;
+      // The features' grouping's bounds (GroupingOptions): one rule for a
+      // bottle cut by its label, whether clicked or segmented.
+      const GroupingOptions rule;
+      if (overlap < rule.minColumnOverlap * std::min(r.width, box.width) || gap > rule.maxGapPerWidth * box.width) continue;
       box |= r;
       grew = true;
     }

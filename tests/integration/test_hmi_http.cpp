@@ -220,8 +220,8 @@ TEST_F(HmiHttp, MonitorPhaseStreamsEachEventThenTheAnswerWhichTheWorldModelThenK
   std::vector<std::string> succeeded;
   for (const auto& [name, data] : events)
     if (name == "event" && data["kind"] == "succeeded") succeeded.push_back(data["operation"]);
-  EXPECT_EQ(succeeded, (std::vector<std::string>{"acquire", "find-fridge", "segment", "features", "classify", "store",
-                                                 "answer"}));
+  EXPECT_EQ(succeeded, (std::vector<std::string>{"acquire", "find-fridge", "segment", "features", "classify",
+                                                 "reconstruct", "store", "answer"}));
   EXPECT_EQ(events.back().first, "answer");
   EXPECT_TRUE(events.back().second["succeeded"].get<bool>());
   EXPECT_EQ(events.back().second["answer"].get<std::string>().rfind("a green bottle is in the fridge at (", 0), 0u);

@@ -19,7 +19,7 @@ class Doctor : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     served_ = new test::ServedSkills(
-        "doctor", {"--skills", "AcquireStereo,ClosedLoopSegment,ExtractFeatures,WorldModel", "--db", "{scratch}/world.db"});
+        "doctor", {"--skills", "AcquireStereo,ClosedLoopSegment,ExtractFeatures,Reconstruct,WorldModel", "--db", "{scratch}/world.db"});
   }
   static void TearDownTestSuite() {
     delete served_;
@@ -59,7 +59,7 @@ TEST_F(Doctor, SaysWhichNameIsNotBoundAndWhichUnitToStart) {
                          ": writable, open in a server (its journal is there)"))
       << r.out;
   EXPECT_NE(r.out.find("ok    free disk: "), std::string::npos) << r.out;
-  EXPECT_EQ(r.err, "friend-vision: 1 of 9 checks failed\n");
+  EXPECT_EQ(r.err, "friend-vision: 1 of 10 checks failed\n");
 }
 
 TEST_F(Doctor, AWorldModelThatCannotBeWrittenFails) {
@@ -121,7 +121,7 @@ TEST_F(Doctor, ANamingServiceThatDoesNotAnswerStopsTheNameChecks) {
 TEST_F(Doctor, AServerThatIsGoneLeavesAStaleNameThatIsReported) {
   served_->server().stop();
   const test::CliRun r = doctor(config());
-  served_->restartServer({"--skills", "AcquireStereo,ClosedLoopSegment,ExtractFeatures,WorldModel", "--db",
+  served_->restartServer({"--skills", "AcquireStereo,ClosedLoopSegment,ExtractFeatures,Reconstruct,WorldModel", "--db",
                           "{scratch}/world.db"});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("FAIL  FRIEND/Vision/AcquireStereo: bound, but its server does not answer (TRANSIENT); is "
