@@ -334,6 +334,61 @@ void BM_FeaturesInProcess(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(fv::stereoFeatures(seg, frame.left(roi), frame.right(band), band, f.local->geometry()));
 }
 
+/// The serve-a-drink scenario's classes by colour (its classify step in
+/// short): the bench measures the reconstruction, not the classifier.
+std::vector<std::string> fridgeClasses(const fv::Segmentation& seg) {
+  std::vector<std::string> classes;
+  bool handle = false;
+  for (const fv::SegmentedObject& o : seg.objects) {
+    std::string cls = o.colour == "green" ? "bottle" : o.colour == "blue" ? "glass" : "";
+    if (o.colour == "red" && !handle) cls = "handle", handle = true;
+    classes.push_back(cls);
+  }
+  return classes;
+}
+
+const std::vector<fv::ClassModel>& classModels() {
+  static const std::vector<fv::ClassModel> models = fv::loadClassModels(fv::classDir());
+  return models;
+}
+
+// Reconstruct in process: the step the servant runs, on the fridge's
+// bottle, glass and handle (docs/results.md, "Reconstruction", cost).
+void BM_ReconstructInProcess(benchmark::State& state) {
+  Fixture& f = *fixture;
+  const fv::StereoFrame frame = f.local->source().grab();
+  const cv::Rect roi = fridgeRoi(f, frame);
+  const fv::Segmentation seg = fv::segment(frame.left, roi, fv::SegmentationOptions{});
+  const cv::Rect band = fv::rightBandFor(roi);
+  const auto features = fv::stereoFeatures(seg, frame.left(roi), frame.right(band), band, f.local->geometry());
+  const std::vector<std::string> classes = fridgeClasses(seg);
+  std::size_t shapes = 0;
+  for (auto _ : state) {
+    const auto out = fv::reconstructStep(seg, features, classes, classModels(), frame.left(roi), frame.right(band), band,
+                                         f.local->geometry(), frame.mount);
+    shapes = out.size();
+    benchmark::DoNotOptimize(out);
+  }
+  state.counters["objects"] = static_cast<double>(shapes);
+}
+
+// Reconstruct over CORBA after one cycle's calls: the request (features,
+// classes, models, the mount; the masks and pixels stay held) and the
+// servant's work, as the Sequencer's reconstruct operation makes it.
+void BM_ReconstructCorba(benchmark::State& state) {
+  Fixture& f = *fixture;
+  CorbaCycle c;
+  CorbaTimes times;
+  runCorbaCycle(f, c, times);
+  const std::vector<std::string> classes = fridgeClasses(c.segmentation);
+  const double serverBefore = processCpuMs(f.server->pid());
+  std::size_t shapes = 0;
+  for (auto _ : state)
+    shapes = f.calls->reconstruct(c.pair, c.segmentation, c.features, classes, classModels(), {kFeaturesMs, 1, {}}).size();
+  state.counters["server_cpu_ms"] = (processCpuMs(f.server->pid()) - serverBefore) / static_cast<double>(state.iterations());
+  state.counters["objects"] = static_cast<double>(shapes);
+}
+
 /// One crossing of a cycle's masks, as the wire took it before segmentations
 /// were held: encoded as runs where they were made, decoded where they were
 /// used, the segmentation's other fields with them. Before, a cycle made
@@ -361,6 +416,8 @@ BENCHMARK(BM_CycleCorba)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureP
 BENCHMARK(BM_CycleInterleaved)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK(BM_SegmentInProcess)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK(BM_FeaturesInProcess)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_ReconstructInProcess)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_ReconstructCorba)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK(BM_MaskCrossing)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
 }  // namespace
