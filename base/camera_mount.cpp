@@ -8,7 +8,6 @@
 namespace fv {
 namespace {
 
-constexpr double kTolerance = 1e-6;
 constexpr double kMaxTranslation = 10;  ///< metres: the rack is on the wheelchair
 constexpr int kFormatVersion = 1;
 
@@ -38,14 +37,14 @@ CameraMount inverse(const CameraMount& m) {
   return {back, -(back * m.translation)};
 }
 
-void requireRigid(const CameraMount& m, const std::string& what) {
+void requireRigid(const CameraMount& m, const std::string& what, double tolerance) {
   if (!allFinite(m)) throw InvalidInput(what + ": a value is not finite");
   const double orthogonality = cv::norm(m.rotation.t() * m.rotation - cv::Matx33d::eye(), cv::NORM_INF);
-  if (orthogonality > kTolerance)
+  if (orthogonality > tolerance)
     throw InvalidInput(what + ": the rotation is not orthonormal (R^T R differs from I by " + std::to_string(orthogonality) +
                        "): a mount is rigid, without scale or shear");
   const double det = cv::determinant(m.rotation);
-  if (std::abs(det - 1) > kTolerance)
+  if (std::abs(det - 1) > tolerance)
     throw InvalidInput(what + ": the rotation's determinant is " + std::to_string(det) + ", not +1: a mirror is not a mount");
   if (!(cv::norm(m.translation) <= kMaxTranslation))
     throw InvalidInput(what + ": the camera is " + std::to_string(cv::norm(m.translation)) +

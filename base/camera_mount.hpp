@@ -41,7 +41,9 @@ CameraMount inverse(const CameraMount& transform);
 /// the rotation orthonormal and proper (R^T R = I and det R = +1 within
 /// 1e-6, so no scale, shear or mirror) and the translation within 10 m.
 /// `what` names it in the message.
-void requireRigid(const CameraMount& mount, const std::string& what);
+/// `tolerance` loosens the 1e-6 for poses written with fewer digits (a
+/// robot controller's, which calibrate-mount reads and orthonormalises).
+void requireRigid(const CameraMount& mount, const std::string& what, double tolerance = 1e-6);
 
 /// Writes `mount` (OpenCV YAML: rotation 3x3, translation 3x1, metres).
 void saveCameraMount(const CameraMount& mount, const std::string& path);

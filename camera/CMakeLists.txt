@@ -7,6 +7,7 @@ pkg_check_modules(DC1394 REQUIRED IMPORTED_TARGET GLOBAL libdc1394-2)
 
 add_library(fv_camera
   calibration.cpp
+  mount_calibration.cpp
   dc1394_source.cpp
   file_source.cpp
   frame_store.cpp

@@ -102,8 +102,10 @@ PortableServer::Servant makeServant(const std::string& skill, const ServeRequest
   // Opened before READY: a camera that is not there fails the start, and
   // the first acquire() does not pay for opening (or rendering) it.
   parts.source.source->open();
+  std::optional<CameraMount> mount;
+  if (!request.mount.empty()) mount = loadCameraMount(request.mount);
   return servants.make<corba::AcquireStereoServant>(std::move(parts.source.source), parts.source.geometry,
-                                                    parts.frames, request.grabAhead);
+                                                    parts.frames, request.grabAhead, mount);
 }
 
 }  // namespace

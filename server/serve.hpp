@@ -19,6 +19,7 @@ struct ServeRequest {
   corba::OrbConfig orb;
   std::string source = "synthetic";  ///< see camera/sources/stereo_sources.hpp
   std::string calibration;           ///< YAML from `calibrate`, optional
+  std::string mount;                 ///< YAML from `calibrate-mount`, optional: every pair's camera mount
   std::string catalogue;             ///< container catalogue folder (DefineROI); empty: fv::catalogueDir()
   std::string db;                    ///< World Model file; without it no WorldModel
   std::int64_t dbMaxPages = 0;       ///< quota on the file, in SQLite pages (0: none)

@@ -210,10 +210,12 @@ V::ObjectShapes* ReconstructServant::fitShapes(const V::SegmentationInput& segme
 }
 
 AcquireStereoServant::AcquireStereoServant(std::unique_ptr<StereoSource> source, RectifiedGeometry geometry,
-                                           std::shared_ptr<FrameStore> frames, std::chrono::milliseconds grabAhead)
+                                           std::shared_ptr<FrameStore> frames, std::chrono::milliseconds grabAhead,
+                                           std::optional<CameraMount> mount)
     : core_("AcquireStereo"),
       source_(std::move(source)),
       geometry_(geometry),
+      mount_(mount),
       frames_(std::move(frames)),
       grabber_(std::make_unique<GrabAhead>(*source_, *frames_, grabAhead)) {}
 
@@ -228,7 +230,9 @@ V::FrameInfo* AcquireStereoServant::acquire() {
     if (!lock.owns_lock())
       throw V::SkillBusy(errorInfo(V::SKILL_BUSY, "AcquireStereo is grabbing a pair for another caller"));
     const GrabAhead::Acquired pair = grabber_->acquire();
-    return new V::FrameInfo(toFrameInfo(*pair.frame, geometry_, frames_->id(), pair.handle, self_.in()));
+    auto* info = new V::FrameInfo(toFrameInfo(*pair.frame, geometry_, frames_->id(), pair.handle, self_.in()));
+    if (mount_) info->cameraMount = toIdl(*mount_);
+    return info;
   });
 }
 

@@ -165,8 +165,11 @@ class AcquireStereoServant : public POA_FRIEND::Vision::AcquireStereo, public Ho
  public:
   /// `grabAhead`: how old a look-ahead pair may be when it is answered
   /// (camera/grab_ahead.hpp); zero grabs each pair when it is asked for.
+  /// `mount`, when given, is every pair's camera mount (serve --mount);
+  /// else each pair's own (StereoFrame::mount).
   AcquireStereoServant(std::unique_ptr<StereoSource> source, RectifiedGeometry geometry,
-                       std::shared_ptr<FrameStore> frames, std::chrono::milliseconds grabAhead = {});
+                       std::shared_ptr<FrameStore> frames, std::chrono::milliseconds grabAhead = {},
+                       std::optional<CameraMount> mount = std::nullopt);
   ~AcquireStereoServant() override;
   /// Its own object reference, which every FrameRef it answers carries.
   void setSelf(CORBA::Object_ptr self) override { self_ = ::FRIEND::Vision::AcquireStereo::_narrow(self); }
@@ -188,6 +191,7 @@ class AcquireStereoServant : public POA_FRIEND::Vision::AcquireStereo, public Ho
   SkillCore core_;
   std::unique_ptr<StereoSource> source_;
   RectifiedGeometry geometry_;
+  std::optional<CameraMount> mount_;
   std::shared_ptr<FrameStore> frames_;
   std::unique_ptr<GrabAhead> grabber_;  ///< reset before source_ closes
   ::FRIEND::Vision::AcquireStereo_var self_;

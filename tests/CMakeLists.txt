@@ -109,6 +109,7 @@ fv_test(unit test_roi_pixel fv_skills)
 fv_test(unit test_roi_synthetic fv_simulator fv_skills)
 fv_test(unit test_camera_calibration fv_camera)
 fv_test(unit test_camera_mount fv_base)
+fv_test(unit test_mount_calibration fv_camera)
 fv_test(unit test_camera_dc1394 fv_camera)
 fv_test(unit test_camera_decode fv_camera)
 # The decode path against libdc1394 called directly.
@@ -180,6 +181,7 @@ target_compile_definitions(test_data_paths PRIVATE FV_BUILD_SHARE="${FV_SHARE_DI
 fv_test(system test_cli fv_base)
 fv_test(system test_cli_roi fv_base)
 fv_test(system test_cli_camera fv_camera)
+fv_test(system test_cli_mount fv_simulator)
 # A real rectified pair: measure on Middlebury's aloe, beside StereoSGBM.
 fv_test(system test_measure fv_simulator fv_skills)
 fv_test(system test_demo fv_processes fv_worldmodel)

@@ -9,6 +9,7 @@ add_library(fv_cli
   evaluate_command.cpp
   hmi_commands.cpp
   measure_command.cpp
+  mount_commands.cpp
   roi_command.cpp
   run_command.cpp
   scene_commands.cpp

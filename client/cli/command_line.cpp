@@ -16,6 +16,7 @@
 #include "client/cli/doctor_command.hpp"
 #include "client/cli/hmi_commands.hpp"
 #include "client/cli/measure_command.hpp"
+#include "client/cli/mount_commands.hpp"
 #include "client/cli/roi_command.hpp"
 #include "client/cli/run_command.hpp"
 #include "client/cli/scene_commands.hpp"
@@ -108,6 +109,9 @@ void addServe(CLI::App& app, fv::ServeRequest& request, const fv::ConfigFile& co
   cmd->add_option("--source", request.source, "camera source of AcquireStereo (see docs/operations.md)")
       ->default_val("synthetic");
   cmd->add_option("--calibration", request.calibration, "stereo calibration YAML for the source");
+  cmd->add_option("--mount", request.mount,
+                  "camera mount YAML (calibrate-mount) for the source's pairs (default: the source's own, else a "
+                  "level camera at the base's origin)");
   cmd->add_option("--db", request.db, "World Model file: serve the WorldModel too");
   cmd->add_option("--frames", request.frames,
                   "AcquireStereo's ring: how many pairs it holds for the other skills (1-64)")
@@ -164,6 +168,7 @@ int runCommandLine(int argc, char** argv) {
   fv::SegmentRequest segment;
   addSegment(app, segment);
   fv::addCameraCommands(app);
+  fv::addMountCommands(app);
   fv::addSceneCommands(app);
   fv::addClassCommands(app);
   fv::addRoiCommand(app);
