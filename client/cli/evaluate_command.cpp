@@ -11,6 +11,7 @@
 #include "camera/simulator/synthetic_scene.hpp"
 #include "camera/sources/stereo_sources.hpp"
 #include "client/cycle/local_skills.hpp"
+#include "client/reports/shape_truth.hpp"
 #include "client/reports/output_files.hpp"
 #include "client/skill_client/corba_skills.hpp"
 #include "client/skill_client/skill_directory.hpp"
@@ -114,7 +115,135 @@ std::vector<Evaluation> evaluateWith(const EvaluateRequest& request, CycleSkills
   return out;
 }
 
+// --- shapes -------------------------------------------------------------
+
+std::vector<std::string> scenesAndViews(const EvaluateRequest& request) {
+  if (!request.scenes.empty()) return request.scenes;
+  std::vector<std::string> out;
+  for (const std::string& scene : builtinSceneNames()) out.push_back(scene), out.push_back(scene + "@" + kRackView);
+  return out;
+}
+
+bool reconstructedClass(const std::string& cls) {
+  return cls == "bottle" || cls == "glass" || cls == "handle" || cls == "book";
+}
+
+// The truth each segmented object shows (its mask's largest overlap, IoU
+// above 0.3 as for Table 1), and so the class the scenario would give it.
+std::vector<const ObjectTruth*> truthsOf(const CycleResult& cycle, const SceneTruth& truth, const cv::Size& size) {
+  std::vector<const ObjectTruth*> out;
+  for (const SegmentedObject& o : cycle.segmentation.objects) {
+    cv::Mat full = cv::Mat::zeros(size, CV_8UC1);
+    o.mask.copyTo(full(cycle.segmentation.roi));
+    const ObjectTruth* best = nullptr;
+    double bestIou = 0.3;
+    for (const ObjectTruth& t : truth.objects)
+      if (const double iou = intersectionOverUnion(full, t.maskLeft); iou > bestIou) best = &t, bestIou = iou;
+    out.push_back(best);
+  }
+  return out;
+}
+
+ShapeEvaluation compared(const ObjectShape& s, const ObjectTruth& t, const ClassModel& model, const CameraMount& mount) {
+  ShapeEvaluation e;
+  e.object = t.name, e.cls = t.cls, e.shape = toString(model.shape);
+  const TruthShape truth = truthShapeOf(model, t, mount);
+  e.truthDimensions = truth.dimensions;
+  if (!s.shape) {
+    e.failure = s.failure;
+    return e;
+  }
+  const ShapeEstimate& est = *s.shape;
+  e.reconstructed = true;
+  e.failure = est.outOfRange;
+  e.dimensions = est.dimensions;
+  e.positionErrorMm = 1000 * cv::norm(est.position - truth.position);
+  e.axisErrorDegrees = angleDegrees(est.mainAxis(), truth.mainAxis(model.shape), model.shape == ShapeKind::LyingBar);
+  for (std::size_t i = 0; i < truth.featurePoints.size(); ++i)
+    e.worstPointErrorMm = std::max(e.worstPointErrorMm, 1000 * cv::norm(est.featurePoints[i] - truth.featurePoints[i]));
+  const auto count = [&](double error, double sigma) { ++e.parameters, e.withinTwoSigma += error <= 2 * sigma; };
+  for (int i = 0; i < 3; ++i) count(std::abs(est.position[i] - truth.position[i]), est.positionSigma[i]);
+  for (std::size_t i = 0; i < est.dimensions.size(); ++i)
+    count(std::abs(est.dimensions[i] - truth.dimensions[i]), est.dimensionSigmas[i]);
+  count(e.axisErrorDegrees, est.axisSigmaDegrees);
+  return e;
+}
+
+std::vector<ShapeEvaluation> shapesWith(const EvaluateRequest& request, CycleSkills& skills, const CallBudget& budget) {
+  const std::vector<ClassModel> models = loadClassModels(classDir());
+  const std::vector<std::string> lightings = request.lightings.empty() ? lightingNames() : request.lightings;
+  std::vector<ShapeEvaluation> out;
+  for (const std::string& sceneName : scenesAndViews(request)) {
+    const Scene scene = loadBuiltinScene(sceneName);
+    skills.forgetPose("", budget);
+    for (const std::string& lighting : lightings) {
+      const RenderedScene rendered = renderScene(scene, lightingByName(lighting));
+      CyclePair pair = skills.adopt(rendered.left, rendered.right, geometryOf(*rendered.calibration));
+      pair.frame.mount = rendered.truth.mount;
+      const cv::Rect roi = evaluationRoi(rendered, pair, skills, budget);
+      CycleSegmentation segmentation = skills.segment(pair, roi, SegmentationOptions{}, Masks::Answered, budget);
+      std::vector<ObjectFeatures> features = skills.extract(pair, segmentation, budget);
+      const CycleResult cycle{segmentation, features};
+      const std::vector<const ObjectTruth*> truths = truthsOf(cycle, rendered.truth, rendered.left.size());
+      std::vector<std::string> classes;
+      for (const ObjectTruth* t : truths) classes.push_back(t && reconstructedClass(t->cls) ? t->cls : "");
+      std::vector<ClassModel> wanted;
+      for (const std::string& cls : classes)
+        if (!cls.empty() && std::none_of(wanted.begin(), wanted.end(), [&](const ClassModel& m) { return m.name == cls; }))
+          wanted.push_back(findClassModel(models, cls));
+      for (const ObjectShape& s : skills.reconstruct(pair, segmentation, features, classes, wanted, budget)) {
+        ShapeEvaluation e = compared(s, *truths.at(s.object), findClassModel(models, s.cls), rendered.truth.mount);
+        e.scene = sceneName, e.lighting = lighting;
+        out.push_back(std::move(e));
+      }
+    }
+  }
+  return out;
+}
+
 }  // namespace
+
+std::vector<ShapeEvaluation> evaluateShapes(const EvaluateRequest& request) {
+  if (request.naming.empty()) {
+    LocalSkills inProcess(loadContainerLocator(catalogueDir()));
+    return shapesWith(request, inProcess, CallBudget{});
+  }
+  std::vector<ShapeEvaluation> out;
+  withSkills(request.naming, request.root, request.tls, "friend-vision-evaluate", [&](SkillDirectory& skills) {
+    CorbaSkills distributed(skills);
+    out = shapesWith(request, distributed, CallBudget{request.timeoutMs, 3, {}});
+  });
+  return out;
+}
+
+void printShapeTable(const std::vector<ShapeEvaluation>& rows, std::ostream& out) {
+  out << "scene          lighting object      shape              origin mm  axis deg  dimensions mm (truth)          "
+         "points mm  2-sigma\n";
+  int parameters = 0, within = 0, reconstructed = 0;
+  for (const ShapeEvaluation& e : rows) {
+    char line[320];
+    if (!e.reconstructed) {
+      std::snprintf(line, sizeof line, "%-14s %-8s %-11s %-18s not reconstructed: %s\n", e.scene.c_str(), e.lighting.c_str(),
+                    e.object.c_str(), e.shape.c_str(), e.failure.c_str());
+      out << line;
+      continue;
+    }
+    ++reconstructed;
+    std::string dims;
+    for (std::size_t i = 0; i < e.dimensions.size(); ++i)
+      dims += (i ? " " : "") + fixed(1000 * e.dimensions[i], 1) + " (" + fixed(1000 * e.truthDimensions[i], 1) + ")";
+    std::snprintf(line, sizeof line, "%-14s %-8s %-11s %-18s %9.1f %9.2f  %-30s %9.1f  %d/%d%s\n", e.scene.c_str(),
+                  e.lighting.c_str(), e.object.c_str(), e.shape.c_str(), e.positionErrorMm, e.axisErrorDegrees,
+                  dims.c_str(), e.worstPointErrorMm, e.withinTwoSigma, e.parameters,
+                  e.failure.empty() ? "" : ("  (" + e.failure + ")").c_str());
+    out << line;
+    parameters += e.parameters, within += e.withinTwoSigma;
+  }
+  out << reconstructed << " of " << rows.size() << " objects reconstructed; the truth within 2 sigma for " << within
+      << " of " << parameters << " parameters (" << fixed(parameters ? 100.0 * within / parameters : 0.0, 1) << " %)\n"
+      << "truth: the renderer's pose and size of each object (camera/simulator, truth.json version 2), in the robot "
+         "base's frame of the scene's mount; origin: a standing cylinder's bottom centre, a bar's or a box's centre\n";
+}
 
 Evaluation truthOf(const ObjectTruth& truth) {
   Evaluation e;
@@ -178,6 +307,10 @@ nlohmann::json toJson(const std::vector<Evaluation>& results) {
 }
 
 void runEvaluate(const EvaluateRequest& request, std::ostream& out) {
+  if (request.shapes) {
+    printShapeTable(evaluateShapes(request), out);
+    return;
+  }
   const std::vector<Evaluation> results = evaluateScenes(request);
   if (!request.jsonFile.empty()) {
     OutputFiles files;

@@ -29,7 +29,27 @@ struct EvaluateRequest {
   std::string root = "FRIEND";  ///< the naming service's first context
   int timeoutMs = 20000;        ///< per skill call
   corba::TlsConfig tls;         ///< with `naming`: over SSL
+  /// The objects as their classes' shapes in the robot's frame against
+  /// the truth (Reconstruct), every scene straight and from the rack,
+  /// instead of Table 1.
+  bool shapes = false;
 };
+
+/// One object's reconstruction against its truth, base frame.
+struct ShapeEvaluation {
+  std::string scene, lighting, object, cls, shape;
+  bool reconstructed = false;
+  std::string failure;               ///< why not, or the range it fails
+  double positionErrorMm = 0;        ///< the shape frame's origin
+  double axisErrorDegrees = 0;
+  std::vector<double> dimensions, truthDimensions;  ///< metres
+  double worstPointErrorMm = 0;      ///< the class's feature points
+  int parameters = 0, withinTwoSigma = 0;  ///< position x y z, dimensions, axis
+};
+
+/// The shapes' table: in process, or with `naming` over CORBA.
+std::vector<ShapeEvaluation> evaluateShapes(const EvaluateRequest& request);
+void printShapeTable(const std::vector<ShapeEvaluation>& rows, std::ostream& out);
 
 /// One target object of one rendered scene.
 struct Evaluation {

@@ -48,6 +48,9 @@ void addSceneCommands(CLI::App& app) {
   ev->add_option("SCENES", evaluate->scenes, "scenes (default: all)");
   ev->add_option("--lighting", evaluate->lightings, "lightings (default: all)")->delimiter(',');
   ev->add_flag("--json", evaluate->json, "print the table as JSON");
+  ev->add_flag("--shapes", evaluate->shapes,
+               "the objects as their classes' shapes in the robot's frame against the truth (every scene straight "
+               "and @rack unless SCENES are given), instead of Table 1");
   ev->add_option("--json-file", evaluate->jsonFile, "also write the table as JSON into FILE");
   ev->add_option("--naming", evaluate->naming,
                  "corbaname::HOST:PORT: compute the cycles by the skills of this naming service (default: in process)");

@@ -25,7 +25,7 @@ V::ObjectFeatures toIdl(const ObjectFeatures& f) {
   if (f.metric) {
     const MetricFeatures& m = *f.metric;
     out.metric = {true, m.position.x(), m.position.y(), m.position.z(), m.height, m.width,
-                  m.depthUncertainty, m.sizeUncertainty, m.disparity};
+                  m.depthUncertainty, m.sizeUncertainty, m.disparity, m.outlineDisparity};
   }
   return out;
 }
@@ -52,7 +52,7 @@ ObjectFeatures toFeatures(const V::ObjectFeatures& f) {
   requireFinite(f.uncertainty, "an object's uncertainty");
   if (f.metric.known) {
     for (double v : {f.metric.x, f.metric.y, f.metric.z, f.metric.height, f.metric.width, f.metric.depthUncertainty,
-                     f.metric.sizeUncertainty, f.metric.disparity})
+                     f.metric.sizeUncertainty, f.metric.disparity, f.metric.outlineDisparity})
       requireFinite(v, "a metric feature");
     MetricFeatures m;
     m.position = {f.metric.x, f.metric.y, f.metric.z};
@@ -61,6 +61,7 @@ ObjectFeatures toFeatures(const V::ObjectFeatures& f) {
     m.depthUncertainty = f.metric.depthUncertainty;
     m.sizeUncertainty = f.metric.sizeUncertainty;
     m.disparity = f.metric.disparity;
+    m.outlineDisparity = f.metric.outlineDisparity;
     out.metric = m;
   }
   return out;

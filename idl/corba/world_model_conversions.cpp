@@ -35,7 +35,7 @@ V::StoredObject toIdl(const ObjectSighting& s) {
   f.metric = V::MetricFeatures{};
   if (o.metric)
     f.metric = {true, o.metric->x, o.metric->y, o.metric->z, o.metric->height, o.metric->width,
-                o.metric->depthUncertainty.value_or(0), o.metric->sizeUncertainty.value_or(0), 0};
+                o.metric->depthUncertainty.value_or(0), o.metric->sizeUncertainty.value_or(0), 0, 0};
   return out;
 }
 

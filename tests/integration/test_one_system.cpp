@@ -82,6 +82,21 @@ TEST(OneSystem, EvaluateOverCorbaPrintsTheInProcessTableDigitForDigit) {
   EXPECT_EQ(remoteFigures, localFigures);
 }
 
+TEST(OneSystem, ShapesOverCorbaAreTheInProcessShapesDigitForDigit) {
+  // Reconstruct, the fifth skill, against the truth in the robot's frame:
+  // every scene straight and from the rack, under two lightings (the unit
+  // test takes all five in process).
+  const ServedSkills skills({});
+  ASSERT_TRUE(skills.ready()) << "serve did not start";
+  const std::string args = "evaluate --shapes --lighting neutral,dim";
+  const test::CliRun local = skills.cli(args);
+  const test::CliRun remote = skills.cli(args + " --naming " + skills.address());
+  ASSERT_EQ(local.code, 0) << local.err;
+  ASSERT_EQ(remote.code, 0) << remote.err;
+  EXPECT_NE(local.out.find("objects reconstructed; the truth within 2 sigma for"), std::string::npos) << local.out;
+  EXPECT_EQ(remote.out, local.out);
+}
+
 TEST(OneSystem, ASecondDistributedEvaluationDoesNotDependOnTheFirst) {
   // DefineROI remembers poses; evaluate starts every scene without one.
   const ServedSkills skills({});

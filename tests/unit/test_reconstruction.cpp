@@ -17,7 +17,7 @@
 #include "camera/simulator/scene.hpp"
 #include "camera/simulator/synthetic_scene.hpp"
 #include "expect_throw_with.hpp"
-#include "shape_truth.hpp"
+#include "client/reports/shape_truth.hpp"
 #include "skills/cycle/vision_cycle.hpp"
 #include "skills/reconstruction/reconstruction.hpp"
 
@@ -53,11 +53,11 @@ struct Comparison {
   std::string what;  ///< scene, lighting, object
   ShapeKind shape;
   ShapeEstimate estimate;
-  test::TruthShape truth;
+  TruthShape truth;
 
   double positionError() const { return cv::norm(estimate.position - truth.position); }
   double axisError() const {
-    return test::angleDegrees(estimate.mainAxis(), truth.mainAxis(shape), shape == ShapeKind::LyingBar);
+    return angleDegrees(estimate.mainAxis(), truth.mainAxis(shape), shape == ShapeKind::LyingBar);
   }
   double worstPointError() const {
     double worst = 0;
@@ -127,7 +127,7 @@ const PipelineRun& pipelineRun() {
             continue;
           }
           const ClassModel& model = findClassModel(models(), t.cls);
-          out.compared.push_back({what, model.shape, *s.shape, test::truthShapeOf(model, t, r.truth.mount)});
+          out.compared.push_back({what, model.shape, *s.shape, truthShapeOf(model, t, r.truth.mount)});
         }
       }
     }
@@ -217,7 +217,7 @@ struct Fixture {
 TEST(Reconstruction, TheTrueMasksOfTheFridgesGlassGiveItsShape) {
   const Fixture f;
   const ShapeEstimate e = f.run(f.view());
-  const test::TruthShape t = test::truthShapeOf(findClassModel(models(), "glass"), f.glass, f.rendered.truth.mount);
+  const TruthShape t = truthShapeOf(findClassModel(models(), "glass"), f.glass, f.rendered.truth.mount);
   EXPECT_LT(cv::norm(e.position - t.position), 0.003);
   EXPECT_EQ(e.featurePoints.size(), 4u);
   EXPECT_TRUE(e.plausible());

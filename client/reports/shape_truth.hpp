@@ -12,7 +12,7 @@
 #include "skills/reconstruction/class_model.hpp"
 #include "skills/reconstruction/reconstruction.hpp"
 
-namespace fv::test {
+namespace fv {
 
 struct TruthShape {
   cv::Vec3d position;
@@ -72,4 +72,4 @@ inline double angleDegrees(cv::Vec3d a, cv::Vec3d b, bool eitherSign) {
   return std::acos(std::min(1.0, c)) * 180.0 / CV_PI;
 }
 
-}  // namespace fv::test
+}  // namespace fv
