@@ -11,7 +11,7 @@
 #include "camera/simulator/synthetic_scene.hpp"
 #include "camera/sources/stereo_sources.hpp"
 #include "client/cycle/local_skills.hpp"
-#include "client/reports/shape_truth.hpp"
+#include "client/cli/shape_truth.hpp"
 #include "client/reports/output_files.hpp"
 #include "client/skill_client/corba_skills.hpp"
 #include "client/skill_client/skill_directory.hpp"

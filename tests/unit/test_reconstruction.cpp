@@ -17,7 +17,7 @@
 #include "camera/simulator/scene.hpp"
 #include "camera/simulator/synthetic_scene.hpp"
 #include "expect_throw_with.hpp"
-#include "client/reports/shape_truth.hpp"
+#include "client/cli/shape_truth.hpp"
 #include "skills/cycle/vision_cycle.hpp"
 #include "skills/reconstruction/reconstruction.hpp"
 
