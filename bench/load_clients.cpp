@@ -62,7 +62,7 @@ void sequencerCycle(CorbaSkills& skills, const CallBudget& budget, const Scenari
     return;
   std::vector<std::string> classes;
   for (const ObjectFeatures& f : features) classes.push_back(classOf(f, scenario.classes));
-  if (at.op("storeLook").run([&] { storeLook(skills.directory(), *pair, roi, CorbaSkills::inputOf(seg), features, classes, budget); }))
+  if (at.op("storeLook").run([&] { storeLook(skills.directory(), *pair, roi, CorbaSkills::inputOf(seg), features, classes, {}, budget); }))
     ++report.storedLooks;
 }
 

@@ -67,6 +67,12 @@ FrameRecord toFrameRecord(const V::Look& look) {
   frame.calibrationId = toName(look.calibrationId.in(), "the look's calibration id");
   frame.width = static_cast<int>(look.width);
   frame.height = static_cast<int>(look.height);
+  // An all-zero mount is a writer that knows none (a client of before
+  // the mount, a camera never calibrated).
+  const V::Mount& m = look.cameraMount;
+  bool any = m.translation.x != 0 || m.translation.y != 0 || m.translation.z != 0;
+  for (int k = 0; k < 9; ++k) any = any || m.rotation[k] != 0;
+  if (any) frame.mount = toRecord(toMount(m, "the look's camera mount"));
   return frame;
 }
 
@@ -83,6 +89,7 @@ ObjectFindings findingsOf(const V::Look& look, const Segmentation& seg, const st
   for (CORBA::ULong k = 0; k < look.classes.length(); ++k)
     findings.classes.push_back(toName(look.classes[k].in(), "an object class"));
   findings.container = container;
+  findings.shapes = toObjectShapes(look.shapes, objects);
   return findings;
 }
 

@@ -80,6 +80,23 @@ ShapeRecord toRecord(const ShapeEstimate& e) {
   return r;
 }
 
+ShapeEstimate toShape(const ShapeRecord& r, const std::string& cls) {
+  ShapeEstimate e;
+  e.cls = cls;
+  for (ShapeKind kind : {ShapeKind::StandingCylinder, ShapeKind::LyingBar, ShapeKind::Box})
+    if (toString(kind) == r.kind) e.shape = kind;
+  for (int i = 0; i < 3; ++i) {
+    e.position[i] = r.position[std::size_t(i)], e.positionSigma[i] = r.positionSigma[std::size_t(i)];
+    e.positionCovariance(i, i) = e.positionSigma[i] * e.positionSigma[i];
+  }
+  for (int i = 0; i < 9; ++i) e.rotation.val[i] = r.rotation[std::size_t(i)];
+  e.dimensions = r.dimensions;
+  e.dimensionSigmas = r.dimensionSigmas;
+  e.axisSigmaDegrees = r.axisSigmaDegrees;
+  for (const auto& p : r.featurePoints) e.featurePoints.push_back({p[0], p[1], p[2]});
+  return e;
+}
+
 std::array<double, 12> toRecord(const CameraMount& mount) {
   std::array<double, 12> out{};
   for (int i = 0; i < 9; ++i) out[std::size_t(i)] = mount.rotation.val[i];

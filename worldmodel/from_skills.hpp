@@ -54,6 +54,10 @@ struct ObjectFindings {
 /// The record of a shape (base frame).
 ShapeRecord toRecord(const ShapeEstimate& shape);
 
+/// The estimate a stored shape is, for an object of class `cls` (its
+/// covariance the sigmas' diagonal).
+ShapeEstimate toShape(const ShapeRecord& shape, const std::string& cls);
+
 /// A mount as a frame record keeps it: rotation row by row, translation.
 std::array<double, 12> toRecord(const CameraMount& mount);
 

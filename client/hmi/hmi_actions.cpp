@@ -11,6 +11,7 @@
 #include "base/rect_text.hpp"
 #include "client/reports/segmentation_json.hpp"
 #include "client/reports/segmentation_report.hpp"
+#include "idl/corba/reconstruction_conversions.hpp"
 
 namespace fv {
 
@@ -158,6 +159,27 @@ nlohmann::json toJson(const V::StoredObject& o) {
   if (o.features.metric.known)
     j["position_m"] = {o.features.metric.x, o.features.metric.y, o.features.metric.z},
     j["height_cm"] = 100 * o.features.metric.height, j["width_cm"] = 100 * o.features.metric.width;
+  // Its shape in the robot's frame, as Reconstruct fitted it.
+  if (o.hasShape) {
+    const V::Shape& s = o.fittedShape;
+    nlohmann::json dimensions = nlohmann::json::array(), sigmas = nlohmann::json::array(), points = nlohmann::json::array();
+    for (CORBA::ULong k = 0; k < s.dimensions.length(); ++k) dimensions.push_back(s.dimensions[k]), sigmas.push_back(s.dimensionSigmas[k]);
+    for (CORBA::ULong k = 0; k < s.featurePoints.length(); ++k)
+      points.push_back({s.featurePoints[k].x, s.featurePoints[k].y, s.featurePoints[k].z});
+    nlohmann::json rotation = nlohmann::json::array();
+    for (CORBA::ULong k = 0; k < s.rotation.length(); ++k) rotation.push_back(s.rotation[k]);
+    nlohmann::json shape;
+    shape["kind"] = toString(corba::toShapeKind(s.kind));
+    shape["position_m"] = {s.position.x, s.position.y, s.position.z};
+    shape["position_sigma_m"] = {s.positionSigma.x, s.positionSigma.y, s.positionSigma.z};
+    shape["rotation"] = rotation;
+    shape["dimensions_m"] = dimensions;
+    shape["dimension_sigmas_m"] = sigmas;
+    shape["axis_sigma_deg"] = s.axisSigmaDegrees;
+    shape["feature_points_m"] = points;
+    shape["frame"] = "robot base";
+    j["shape"] = shape;
+  }
   return j;
 }
 

@@ -173,7 +173,8 @@ std::vector<ObjectShape> fitShapes(SkillDirectory& skills, const PairSource& pai
 namespace {
 
 V::Look lookOf(const CyclePair& pair, const ContainerRoi& roi, const V::SegmentationInput& segmented,
-               const std::vector<ObjectFeatures>& features, const std::vector<std::string>& classes) {
+               const std::vector<ObjectFeatures>& features, const std::vector<std::string>& classes,
+               const std::vector<ObjectShape>& shapes) {
   V::Look look;
   look.stamp = corba::toIdl(pair.frame.stamp);
   look.source = "AcquireStereo";
@@ -186,6 +187,8 @@ V::Look lookOf(const CyclePair& pair, const ContainerRoi& roi, const V::Segmenta
   for (std::size_t k = 0; k < features.size(); ++k) look.features[k] = corba::toIdl(features[k]);
   look.classes.length(static_cast<CORBA::ULong>(classes.size()));
   for (std::size_t k = 0; k < classes.size(); ++k) look.classes[k] = classes[k].c_str();
+  look.shapes = corba::toIdl(shapes);
+  look.cameraMount = corba::toIdl(pair.frame.mount);
   return look;
 }
 
@@ -193,8 +196,9 @@ V::Look lookOf(const CyclePair& pair, const ContainerRoi& roi, const V::Segmenta
 
 StoredLook storeLook(SkillDirectory& skills, const CyclePair& pair, const ContainerRoi& roi,
                      const V::SegmentationInput& segmented, const std::vector<ObjectFeatures>& features,
-                     const std::vector<std::string>& classes, const CallBudget& budget) {
-  return storeLook(skills, lookOf(pair, roi, segmented, features, classes), budget);
+                     const std::vector<std::string>& classes, const std::vector<ObjectShape>& shapes,
+                     const CallBudget& budget) {
+  return storeLook(skills, lookOf(pair, roi, segmented, features, classes, shapes), budget);
 }
 
 StoredLook storeLook(SkillDirectory& skills, const V::Look& look, const CallBudget& budget) {

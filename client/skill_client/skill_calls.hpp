@@ -115,7 +115,8 @@ ClickRoi clickRoi(SkillDirectory& skills, const PairSource& pair, int x, int y, 
 /// row ids the look got.
 StoredLook storeLook(SkillDirectory& skills, const CyclePair& pair, const ContainerRoi& roi,
                      const ::FRIEND::Vision::SegmentationInput& segmented, const std::vector<ObjectFeatures>& features,
-                     const std::vector<std::string>& classes, const CallBudget& budget);
+                     const std::vector<std::string>& classes, const std::vector<ObjectShape>& shapes,
+                     const CallBudget& budget);
 
 /// Stores `look` as it is (a client that keeps its own looks, a retry
 /// under the same key); the row ids it got.

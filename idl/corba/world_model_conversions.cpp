@@ -3,6 +3,7 @@
 #include "idl/corba/reconstruction_conversions.hpp"
 
 #include "idl/corba/wire_checks.hpp"
+#include "worldmodel/from_skills.hpp"
 
 namespace fv::corba {
 
@@ -13,6 +14,10 @@ V::StoredObject toIdl(const ObjectSighting& s) {
   out.container = o.container.c_str();
   out.objectClass = o.objectClass.c_str();
   out.ageSeconds = s.ageSeconds;
+  out.hasShape = o.shape.has_value();
+  ShapeRecord none;
+  none.kind = "standing_cylinder", none.dimensions = none.dimensionSigmas = {0, 0};
+  out.fittedShape = toIdl(toShape(o.shape.value_or(none), o.objectClass));
   V::ObjectFeatures& f = out.features;
   f.colour = o.colour.c_str();
   f.interval = {static_cast<CORBA::Short>(o.intervalLo), static_cast<CORBA::Short>(o.intervalHi)};

@@ -5,11 +5,14 @@
 // every look stored before stays.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <filesystem>
 #include <memory>
 
 #include "cli_runner.hpp"
 #include "client/processes/local_processes.hpp"
+#include "idl/corba/reconstruction_conversions.hpp"
 #include "idl/corba/idl_conversions.hpp"
 #include "idl/corba/orb_runtime.hpp"
 #include "skills/features/object_features.hpp"
@@ -82,6 +85,59 @@ TEST_F(RemoteWorldModel, AStoredLookIsWhatTheHmiThenFindsInTheContainer) {
   EXPECT_EQ(s.rois, 1);
   EXPECT_EQ(s.segmentations, 1);
   EXPECT_EQ(s.objects, 5);
+}
+
+/// A cup's shape as Reconstruct answers it: a standing cylinder in the
+/// robot's frame, its four feature points.
+V::ObjectShapes cupShape(double x) {
+  ShapeEstimate e;
+  e.cls = "cup";
+  e.position = {x, 0.1, -0.2};
+  e.dimensions = {0.04, 0.1};
+  e.dimensionSigmas = {0.001, 0.002};
+  e.positionSigma = {0.002, 0.001, 0.001};
+  e.axisSigmaDegrees = 0.1;
+  e.featurePoints = {{x, 0.1, -0.1}, {x, 0.1, -0.2}};
+  return corba::toIdl(std::vector<ObjectShape>{{0, "cup", e, ""}});
+}
+
+TEST_F(RemoteWorldModel, AShapeStoredWithItsLookIsAnsweredInTheRobotsFrame) {
+  V::WorldModel_var world = serve();
+  V::Look look = test::smartiesLook();
+  look.shapes = cupShape(0.9);
+  look.cameraMount = corba::toIdl(levelCameraMount());
+  world->storeLook(look);
+  V::StoredObjects_var found = world->latestInContainer("tray", "", 10);
+  ASSERT_EQ(found->length(), 5u);
+  EXPECT_TRUE(found[0].hasShape);
+  EXPECT_FALSE(found[1].hasShape);
+  const ShapeEstimate back = corba::toShape(found[0].fittedShape);
+  EXPECT_EQ(back.shape, ShapeKind::StandingCylinder);
+  EXPECT_DOUBLE_EQ(back.position[0], 0.9);
+  EXPECT_DOUBLE_EQ(back.dimensions[1], 0.1);
+  EXPECT_DOUBLE_EQ(back.positionSigma[0], 0.002);
+  ASSERT_EQ(back.featurePoints.size(), 2u);
+  // The frame keeps the mount, so the camera frame is known too.
+  WorldModelOptions options;
+  options.readOnly = true;
+  WorldModel file(db, options);
+  EXPECT_TRUE(file.frame(1).mount.has_value());
+}
+
+TEST_F(RemoteWorldModel, AShapeWithANotANumberOrAHugeValueIsRefusedAndNothingIsStored) {
+  V::WorldModel_var world = serve();
+  for (double bad : {std::numeric_limits<double>::quiet_NaN(), 1e9}) {
+    V::Look look = test::smartiesLook();
+    look.shapes = cupShape(bad);
+    try {
+      world->storeLook(look);
+      ADD_FAILURE() << "a shape at " << bad << " was stored";
+    } catch (const V::InvalidArgument& e) {
+      EXPECT_EQ(e.info.code, V::BAD_VALUE);
+      EXPECT_NE(std::string(e.info.reason.in()).find("within 100 m"), std::string::npos) << e.info.reason.in();
+    }
+  }
+  EXPECT_EQ(stats().frames, 0);
 }
 
 TEST_F(RemoteWorldModel, AClientAsksWhatAClassIs) {

@@ -40,6 +40,7 @@ inline ::FRIEND::Vision::Look smartiesLook() {
   for (std::size_t k = 0; k < features.size(); ++k) look.features[k] = fv::corba::toIdl(features[k]);
   look.classes.length(1);
   look.classes[0] = "cup";
+  look.cameraMount = corba::toIdl(levelCameraMount());  // omniORB leaves a struct's doubles unset
   return look;
 }
 
