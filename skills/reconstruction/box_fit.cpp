@@ -15,12 +15,7 @@
 namespace fv::detail {
 namespace {
 
-enum Edge { kLeftStart, kLeftEnd, kRightStart, kRightEnd };
 
-struct Line {
-  double mid = 0, slope = 0, yMid = 0, sigmaMid = 0, sigmaSlope = 0;
-  double at(double y) const { return mid + slope * (y - yMid); }
-};
 
 struct BoxMeasurements {
   RectifiedGeometry geometry;
@@ -36,15 +31,6 @@ struct BoxMeasurements {
   double depthShift = 0;                        // the perturbation of the prior
 };
 
-Line lineOf(const EdgeLine& e, double floor) {
-  Line l;
-  l.yMid = 0.5 * (e.yMin + e.yMax);
-  l.mid = e.at(l.yMid), l.slope = e.slope;
-  const double n = e.points, span = std::max(1.0, e.yMax - e.yMin);
-  l.sigmaMid = std::sqrt(e.residual * e.residual / n + floor * floor);
-  l.sigmaSlope = std::sqrt(12 * e.residual * e.residual / (n * span * span) + std::pow(2 * floor / span, 2));
-  return l;
-}
 
 cv::Vec3d planeNormal(const RectifiedGeometry& g, const Line& line) {
   return cv::normalize(rayOf(g, line.at(line.yMid - 50), line.yMid - 50).cross(rayOf(g, line.at(line.yMid + 50), line.yMid + 50)));

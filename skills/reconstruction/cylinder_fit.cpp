@@ -13,17 +13,7 @@
 namespace fv::detail {
 namespace {
 
-// The four edges: the left image's start (left) and end (right) edge, then
-// the right image's.
-enum Edge { kLeftStart, kLeftEnd, kRightStart, kRightEnd };
 
-// An image line as x at row y, about its middle row (so that moving the
-// offset and the slope are independent).
-struct Line {
-  double mid = 0, slope = 0, yMid = 0;
-  double sigmaMid = 0, sigmaSlope = 0;
-  double at(double y) const { return mid + slope * (y - yMid); }
-};
 
 struct CylinderMeasurements {
   RectifiedGeometry geometry;
@@ -148,17 +138,6 @@ ShapeParameters fitCylinder(const CylinderMeasurements& m) {
   return p;
 }
 
-// A fitted edge as a Line with its 1-sigma: the residual over the root of
-// its rows, and a floor for what the rows share.
-Line lineOf(const EdgeLine& e, double floor) {
-  Line l;
-  l.yMid = 0.5 * (e.yMin + e.yMax);
-  l.mid = e.at(l.yMid), l.slope = e.slope;
-  const double n = e.points, span = std::max(1.0, e.yMax - e.yMin);
-  l.sigmaMid = std::sqrt(e.residual * e.residual / n + floor * floor);
-  l.sigmaSlope = std::sqrt(12 * e.residual * e.residual / (n * span * span) + std::pow(2 * floor / span, 2));
-  return l;
-}
 
 using RowEdge = double (*)(const SilhouetteRow&);
 

@@ -31,6 +31,16 @@ double median(std::vector<double> values) {
 // between two pixels in and two out, within a pixel and a half of it.
 }  // namespace
 
+Line lineOf(const EdgeLine& e, double floor) {
+  Line l;
+  l.yMid = 0.5 * (e.yMin + e.yMax);
+  l.mid = e.at(l.yMid), l.slope = e.slope;
+  const double n = e.points, span = std::max(1.0, e.yMax - e.yMin);
+  l.sigmaMid = std::sqrt(e.residual * e.residual / n + floor * floor);
+  l.sigmaSlope = std::sqrt(12 * e.residual * e.residual / (n * span * span) + std::pow(2 * floor / span, 2));
+  return l;
+}
+
 double refinedEdge(const cv::Mat& grey, int y, int x, bool start) {
   const double boundary = start ? x - 0.5 : x + 0.5;
   const int dir = start ? 1 : -1;  // toward the inside

@@ -53,6 +53,22 @@ std::optional<EdgeLine> fitEdgeLine(const std::vector<cv::Point2d>& points, doub
 Silhouette silhouetteOf(const cv::Mat& leftMask, const cv::Mat& rightMask, const cv::Rect& box, double disparity,
                         int search, double tolerance, const cv::Mat& leftGrey = {}, const cv::Mat& rightGrey = {});
 
+/// The four edges a fit uses: the left image's start (left) and end
+/// (right) edge, then the right image's.
+enum Edge { kLeftStart, kLeftEnd, kRightStart, kRightEnd };
+
+/// An image line as x at row y about its middle row (so that moving its
+/// offset and its slope are independent), with the 1-sigma of each.
+struct Line {
+  double mid = 0, slope = 0, yMid = 0;
+  double sigmaMid = 0, sigmaSlope = 0;
+  double at(double y) const { return mid + slope * (y - yMid); }
+};
+
+/// A fitted edge as a Line: its sigmas the residual over the root of its
+/// rows, with `floor` px for what the rows share (the threshold, the blur).
+Line lineOf(const EdgeLine& edge, double floor);
+
 /// The edge of row `y` whose first (`start`) or last inside pixel is
 /// column `x`: the pixel boundary, or with a grey image (non-empty) where
 /// its level crosses half way between two pixels inside and two outside,
