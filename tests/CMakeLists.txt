@@ -72,8 +72,9 @@ function(fv_test level name)
 endfunction()
 
 # One ctest entry for a whole executable whose tests share one set of
-# servers (SetUpTestSuite): run apart, each of its tests would start its own
-# naming service, servers and certificates, five times the suite's time.
+# servers (SetUpTestSuite), or one costly set of inputs: run apart, each of
+# its tests would start its own naming service, servers and certificates
+# (or render its own 30 pairs), five times the suite's time.
 # Every test still runs and is reported by name in the entry's output.
 function(fv_test_whole level name test timeout)
   fv_test_target(${level} ${name} ${ARGN})
@@ -86,7 +87,8 @@ endfunction()
 fv_test(unit test_image_checks fv_base)
 fv_test(unit test_held_ring fv_base)
 fv_test(unit test_class_models fv_simulator fv_worldmodel)
-fv_test(unit test_reconstruction fv_simulator fv_skills)
+# Five of its tests share the 30 pairs they render and run the pipeline on.
+fv_test_whole(unit test_reconstruction Reconstruction 300 fv_simulator fv_skills)
 fv_test(unit test_colour fv_skills)
 fv_test(unit test_characteristic fv_skills)
 fv_test(unit test_mask_overlap fv_skills)
