@@ -188,7 +188,9 @@ std::string sentence(const V::StoredObject& o, const std::string& where) {
   s << std::fixed << std::setprecision(2)
     << withArticle(std::string(o.features.colour.in()) + " " + (*o.objectClass.in() ? o.objectClass.in() : "object"))
     << " " << where;
-  if (o.features.metric.known)
+  if (o.hasShape)
+    s << " at " << whereInWords(corba::toShape(o.fittedShape));  // the robot's frame, for the arm
+  else if (o.features.metric.known)
     s << " at (" << o.features.metric.x << ", " << o.features.metric.y << ", " << o.features.metric.z << ") m, "
       << std::setprecision(1) << 100 * o.features.metric.height << " cm high";
   s << std::setprecision(0) << ", seen " << o.ageSeconds << " s ago";

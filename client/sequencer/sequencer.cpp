@@ -301,21 +301,6 @@ void classify(Step& s) {
   }
 }
 
-std::string centimetres(double metres) { return fixed(100 * metres, 1) + " cm"; }
-
-/// "a standing cylinder 28.0 cm high, 7.2 cm across", in the class's words.
-std::string shapeWords(const ShapeEstimate& e) {
-  const std::vector<double>& d = e.dimensions;
-  switch (e.shape) {
-    case ShapeKind::StandingCylinder:
-      return "a standing cylinder " + centimetres(d[1]) + " high, " + centimetres(2 * d[0]) + " across";
-    case ShapeKind::LyingBar: return "a bar " + centimetres(d[1]) + " long, " + centimetres(2 * d[0]) + " thick";
-    case ShapeKind::Box:
-      return "a box " + centimetres(d[2]) + " high, " + centimetres(d[0]) + " wide, " + centimetres(d[1]) + " deep";
-  }
-  return {};
-}
-
 /// Reconstruct: the classified objects as their classes' shapes in the
 /// robot's base frame; the models are the World Model's.
 void reconstructOperation(Step& s) {
@@ -366,9 +351,7 @@ std::string whereAndSize(const MetricFeatures& m) {
 /// Where the arm finds it: its shape's origin in the robot's base frame,
 /// with the largest 1-sigma of the three coordinates.
 std::string whereAndShape(const ShapeEstimate& e) {
-  const double sigma = std::max({e.positionSigma[0], e.positionSigma[1], e.positionSigma[2]});
-  return " at (" + fixed(e.position[0], 3) + ", " + fixed(e.position[1], 3) + ", " + fixed(e.position[2], 3) +
-         ") m in the robot's frame (+-" + fixed(1000 * sigma, 0) + " mm), " + shapeWords(e);
+  return " at " + whereInWords(e);
 }
 
 /// The object's plausible shape, if reconstructed.

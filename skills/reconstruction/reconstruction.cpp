@@ -1,5 +1,6 @@
 #include "skills/reconstruction/reconstruction.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Dense>
@@ -148,6 +149,24 @@ std::vector<cv::Vec3d> featurePointsOf(const ClassModel& model, const cv::Vec3d&
   for (const FeaturePoint& p : model.featurePoints)
     out.push_back(position + rotation * scaled(model.shape, p.at, dimensions));
   return out;
+}
+
+std::string shapeWords(const ShapeEstimate& e) {
+  const auto cm = [](double metres) { return fixed(100 * metres, 1) + " cm"; };
+  const std::vector<double>& d = e.dimensions;
+  if (d.size() != dimensionsOf(e.shape).size()) return toString(e.shape);
+  switch (e.shape) {
+    case ShapeKind::StandingCylinder: return "a standing cylinder " + cm(d[1]) + " high, " + cm(2 * d[0]) + " across";
+    case ShapeKind::LyingBar: return "a bar " + cm(d[1]) + " long, " + cm(2 * d[0]) + " thick";
+    case ShapeKind::Box: return "a box " + cm(d[2]) + " high, " + cm(d[0]) + " wide, " + cm(d[1]) + " deep";
+  }
+  return {};
+}
+
+std::string whereInWords(const ShapeEstimate& e) {
+  const double sigma = std::max({e.positionSigma[0], e.positionSigma[1], e.positionSigma[2]});
+  return "(" + fixed(e.position[0], 3) + ", " + fixed(e.position[1], 3) + ", " + fixed(e.position[2], 3) +
+         ") m in the robot's frame (+-" + fixed(1000 * sigma, 0) + " mm), " + shapeWords(e);
 }
 
 ShapeEstimate transformed(const ShapeEstimate& e, const CameraMount& frame) {

@@ -128,6 +128,14 @@ ShapeEstimate reconstruct(const ClassModel& model, const ObjectView& view, const
 std::vector<cv::Vec3d> featurePointsOf(const ClassModel& model, const cv::Vec3d& position,
                                        const cv::Matx33d& rotation, const std::vector<double>& dimensions);
 
+/// "a standing cylinder 28.0 cm high, 7.1 cm across" ("a bar 18.0 cm long,
+/// 2.2 cm thick", "a box 24.0 cm high, 3.5 cm wide, 17.0 cm deep").
+std::string shapeWords(const ShapeEstimate& shape);
+
+/// "(1.021, 0.130, -0.160) m in the robot's frame (+-2 mm), " and the shape
+/// in words: the origin with the largest 1-sigma of its coordinates.
+std::string whereInWords(const ShapeEstimate& shape);
+
 /// `estimate` in another frame: its pose moved by `frame` (base -> other),
 /// e.g. the left camera's, with `frame` the mount's inverse.
 ShapeEstimate transformed(const ShapeEstimate& estimate, const CameraMount& frame);
