@@ -117,6 +117,14 @@ TEST_F(RemoteWorldModel, AShapeStoredWithItsLookIsAnsweredInTheRobotsFrame) {
   EXPECT_DOUBLE_EQ(back.dimensions[1], 0.1);
   EXPECT_DOUBLE_EQ(back.positionSigma[0], 0.002);
   ASSERT_EQ(back.featurePoints.size(), 2u);
+  // The HMI's answer says it in the robot's frame.
+  const test::CliRun r = test::runCli("ask cup --container tray --naming " + naming->address(), scratch->path());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("an orange cup is in the tray at (0.900, 0.100, -0.200) m in the robot's frame (+-2 mm), a "
+                        "standing cylinder 10.0 cm high, 8.0 cm across, seen ",
+                        0),
+            0u)
+      << r.out;
   // The frame keeps the mount, so the camera frame is known too.
   WorldModelOptions options;
   options.readOnly = true;
