@@ -37,11 +37,6 @@ double spread(const std::vector<double>& v) {
   return std::sqrt(s / std::max<double>(1.0, double(v.size()) - 1));
 }
 
-double median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
-
 cv::Vec3d triangulated(const RectifiedGeometry& g, const cv::Point2d& left, double d) {
   const double z = g.focalPx * g.baseline / d;
   return {(left.x - g.cx) * z / g.focalPx, (left.y - g.cy) * z / g.focalPx, z};

@@ -32,10 +32,6 @@ struct BoxMeasurements {
 };
 
 
-cv::Vec3d planeNormal(const RectifiedGeometry& g, const Line& line) {
-  return cv::normalize(rayOf(g, line.at(line.yMid - 50), line.yMid - 50).cross(rayOf(g, line.at(line.yMid + 50), line.yMid + 50)));
-}
-
 struct Line3 {
   cv::Vec3d point, direction;
 };
@@ -43,7 +39,7 @@ struct Line3 {
 // Where the plane through the left camera and one image line meets the
 // plane through the right camera and the other.
 Line3 edgeInSpace(const BoxMeasurements& m, const Line& left, const Line& right, const cv::Vec3d& up) {
-  const cv::Vec3d n1 = planeNormal(m.geometry, left), n2 = planeNormal(m.geometry, right);
+  const cv::Vec3d n1 = planeThrough(m.geometry, left), n2 = planeThrough(m.geometry, right);
   cv::Vec3d d = n1.cross(n2);
   if (cv::norm(d) < 1e-9) throw RuntimeFailure("box: an edge's two planes are parallel (it lies along the baseline)");
   d = cv::normalize(d);

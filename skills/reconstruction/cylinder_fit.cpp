@@ -36,9 +36,7 @@ cv::Vec3d centreOf(const RectifiedGeometry& g, int edge) {
 
 // The plane through the camera and an edge line, its normal toward the object.
 cv::Vec3d tangentNormal(const RectifiedGeometry& g, const Line& line, int edge) {
-  const cv::Vec3d r1 = rayOf(g, line.at(line.yMid - 50), line.yMid - 50);
-  const cv::Vec3d r2 = rayOf(g, line.at(line.yMid + 50), line.yMid + 50);
-  cv::Vec3d n = cv::normalize(r1.cross(r2));
+  const cv::Vec3d n = planeThrough(g, line);
   const bool start = edge == kLeftStart || edge == kRightStart;
   const cv::Vec3d inside = rayOf(g, line.at(line.yMid) + (start ? 2.0 : -2.0), line.yMid);
   return n.dot(inside) < 0 ? -n : n;
@@ -254,8 +252,7 @@ CylinderMeasurements measureCylinder(const ObjectView& view, const RectifiedGeom
   return m;
 }
 
-std::vector<Perturbation<CylinderMeasurements>> cylinderPerturbations(const CylinderMeasurements& m,
-                                                                      const ReconstructionOptions& o) {
+std::vector<Perturbation<CylinderMeasurements>> cylinderPerturbations(const ReconstructionOptions& o) {
   std::vector<Perturbation<CylinderMeasurements>> moves;
   for (int i = 0; i < 4; ++i) {
     moves.push_back([i](CylinderMeasurements& c) { c.lines[i].mid += c.lines[i].sigmaMid; });
@@ -272,7 +269,6 @@ std::vector<Perturbation<CylinderMeasurements>> cylinderPerturbations(const Cyli
   });
   moves.push_back([end, shiftRows](CylinderMeasurements& c) { shiftRows(c.top, -end); });
   moves.push_back([end, shiftRows](CylinderMeasurements& c) { shiftRows(c.bottom, end); });
-  (void)m;
   return moves;
 }
 
@@ -289,7 +285,7 @@ ShapeEstimate reconstructStandingCylinder(const ObjectView& view, const Rectifie
     throw RuntimeFailure("standing cylinder: its silhouette's axis is " + std::to_string(int(std::lround(off))) +
                          " degrees off the robot's vertical, more than " + std::to_string(int(options.maxLean)) +
                          ": it does not stand");
-  ShapeEstimate e = propagate<CylinderMeasurements>(m, fitCylinder, cylinderPerturbations(m, options), 2);
+  ShapeEstimate e = propagate<CylinderMeasurements>(m, fitCylinder, cylinderPerturbations(options), 2);
   e.axisSigmaDegrees = options.mountSigmaDegrees;
   return e;
 }

@@ -19,6 +19,12 @@ cv::Vec3d rayOf(const RectifiedGeometry& g, double u, double v) {
   return {(u - g.cx) / g.focalPx, (v - g.cy) / g.focalPx, 1.0};
 }
 
+cv::Vec3d planeThrough(const RectifiedGeometry& g, const Line& line) {
+  const cv::Vec3d r1 = rayOf(g, line.at(line.yMid - 50), line.yMid - 50);
+  const cv::Vec3d r2 = rayOf(g, line.at(line.yMid + 50), line.yMid + 50);
+  return cv::normalize(r1.cross(r2));
+}
+
 ShapeEstimate estimateOf(const ShapeParameters& best, const std::vector<Eigen::VectorXd>& changes, int mainAxis) {
   ShapeEstimate e;
   e.position = best.position;

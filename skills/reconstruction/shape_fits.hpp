@@ -12,6 +12,7 @@
 
 #include "base/camera_mount.hpp"
 #include "skills/reconstruction/reconstruction.hpp"
+#include "skills/reconstruction/silhouette.hpp"
 
 namespace fv::detail {
 
@@ -37,6 +38,10 @@ ShapeEstimate propagate(const Measurements& m, const std::function<ShapeParamete
 
 /// The ray of pixel (u, v) of a rectified camera, unnormalised (z = 1).
 cv::Vec3d rayOf(const RectifiedGeometry& g, double u, double v);
+
+/// The unit normal of the plane through a camera's centre and image line
+/// `line` (its sign unchosen); the same for either camera of the pair.
+cv::Vec3d planeThrough(const RectifiedGeometry& g, const Line& line);
 
 ShapeEstimate reconstructStandingCylinder(const ObjectView& view, const RectifiedGeometry& geometry,
                                           const CameraMount& mount, const ReconstructionOptions& options);

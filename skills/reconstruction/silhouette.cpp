@@ -20,16 +20,14 @@ std::optional<std::pair<int, int>> extent(const cv::Mat& mask, int y, int from, 
   return std::make_pair(first, last);
 }
 
+
+}  // namespace
+
 double median(std::vector<double> values) {
   const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
   std::nth_element(values.begin(), mid, values.end());
   return *mid;
 }
-
-// The edge of a row whose first (start) or last inside pixel is `x`: the
-// pixel boundary, or with a grey image where its level crosses half way
-// between two pixels in and two out, within a pixel and a half of it.
-}  // namespace
 
 Line lineOf(const EdgeLine& e, double floor) {
   Line l;

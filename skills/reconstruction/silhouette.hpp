@@ -53,6 +53,9 @@ std::optional<EdgeLine> fitEdgeLine(const std::vector<cv::Point2d>& points, doub
 Silhouette silhouetteOf(const cv::Mat& leftMask, const cv::Mat& rightMask, const cv::Rect& box, double disparity,
                         int search, double tolerance, const cv::Mat& leftGrey = {}, const cv::Mat& rightGrey = {});
 
+/// The median of `values` (not empty).
+double median(std::vector<double> values);
+
 /// The four edges a fit uses: the left image's start (left) and end
 /// (right) edge, then the right image's.
 enum Edge { kLeftStart, kLeftEnd, kRightStart, kRightEnd };

@@ -19,7 +19,9 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "base/data_paths.hpp"
 #include "idl/corba/idl_conversions.hpp"
+#include "skills/reconstruction/class_model.hpp"
 #include "served_skills.hpp"
 #include "test_support.hpp"
 #include "worldmodel/world_model.hpp"
@@ -207,6 +209,39 @@ TEST_F(HostileInput, AGeometryNoCameraHasIsRefused) {
         V::FeatureList_var never = features->extract(corba::inlineSegmentation(s), black, black, {0, 0, 8, 8}, {1e-300, 4, 4, 0.12});
       },
       "focal length (px) must be 1 to 100000, got 1e-300");
+}
+
+/// Reconstruct of the claimed segmentation with `mount`, one class, `models`.
+V::ObjectShapes* fitShapes(V::Reconstruct_ptr reconstruct, const V::Mount& mount, const V::ClassModelList& models,
+                           CORBA::ULong classes) {
+  const V::ImageInput black = corba::inlineImage(cv::Mat(8, 8, CV_8UC3, cv::Scalar(0)));
+  V::FeatureList features;
+  features.length(1);
+  features[0] = corba::toIdl(ObjectFeatures{});
+  V::Strings names;
+  names.length(classes);
+  for (CORBA::ULong k = 0; k < classes; ++k) names[k] = "bottle";
+  return reconstruct->fitShapes(corba::inlineSegmentation(claimedSegmentation(8, 8)), black, black, {0, 0, 8, 8},
+                                {800, 4, 4, 0.12}, mount, features, names, models);
+}
+
+TEST_F(HostileInput, AMountThatIsNotRigidAModelThatIsNotOneAndListsThatDisagreeAreRefusedByReconstruct) {
+  V::Reconstruct_var reconstruct = skill<V::Reconstruct>("Reconstruct");
+  V::ClassModelList models;
+  models.length(1);
+  models[0] = corba::toIdl(loadClassModel(classDir() + "/bottle.yml"));
+  V::Mount scaled = corba::toIdl(levelCameraMount());
+  for (double& r : scaled.rotation) r *= 2;
+  expectRefused([&] { V::ObjectShapes_var never = fitShapes(reconstruct, scaled, models, 1); },
+                "camera mount: the rotation is not orthonormal (R^T R differs from I by 3.000000): a mount is rigid, "
+                "without scale or shear");
+  V::ClassModelList impossible = models;
+  impossible[0].sizes[0].min = 1.0;  // above its max
+  expectRefused([&] { V::ObjectShapes_var never = fitShapes(reconstruct, corba::toIdl(levelCameraMount()), impossible, 1); },
+                "class model 'bottle': its radius range is not 0 < min <= max <= 10 m");
+  expectRefused([&] { V::ObjectShapes_var never = fitShapes(reconstruct, corba::toIdl(levelCameraMount()), models, 2); },
+                "classes: expected one per feature set (1), got 2");
+  EXPECT_EQ(reconstruct->state(), V::IDLE);
 }
 
 TEST_F(HostileInput, AStampPastTheClocksRangeIsRefusedAndNothingIsStored) {
