@@ -49,6 +49,8 @@ set(CPACK_DEBIAN_PACKAGE_HOMEPAGE "https://github.com/friend-vision/friend-visio
 # naming service and adduser (postinst) by name.
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "omniorb-nameserver, adduser")
+# The HMI draws the scene in 3D with it; without it the page shows a table only.
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libjs-three")
 set(CPACK_STRIP_FILES ON)
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
     ${CMAKE_CURRENT_SOURCE_DIR}/debian/postinst ${CMAKE_CURRENT_SOURCE_DIR}/debian/prerm

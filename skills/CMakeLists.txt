@@ -29,6 +29,7 @@ add_library(fv_skills
   reconstruction/reconstruction.cpp
   reconstruction/silhouette.cpp
   scene/planning_scene.cpp
+  scene/scene_projection.cpp
 )
 target_include_directories(fv_skills PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fv_skills PUBLIC fv_base ${OpenCV_LIBS} Eigen3::Eigen)

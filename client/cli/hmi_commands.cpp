@@ -122,6 +122,8 @@ void addHmiCommands(CLI::App& app) {
   hmi->add_option("--classes", h->classes, "the scenario whose object classes name what a click finds")
       ->capture_default_str();
   hmi->add_option("--page", h->pageDir, "folder of the page's files (default: share/friend-vision/hmi beside the program)");
+  hmi->add_option("--three", h->threeDir, "three.js's folder (Debian's libjs-three), for the 3D view of the scene")
+      ->capture_default_str();
   addTlsOptions(*hmi, h->tls);
   hmi->callback([h] { runHmi(*h, std::cout); });
 

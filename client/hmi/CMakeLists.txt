@@ -5,6 +5,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 add_library(fv_hmi
   hmi_actions.cpp
+  hmi_scene.cpp
   hmi_server.cpp
 )
 target_include_directories(fv_hmi PUBLIC ${PROJECT_SOURCE_DIR})

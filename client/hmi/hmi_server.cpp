@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <ostream>
 #include <set>
 #include <sstream>
@@ -20,6 +21,7 @@
 #include "base/data_paths.hpp"
 #include "base/errors.hpp"
 #include "client/hmi/hmi_actions.hpp"
+#include "client/hmi/hmi_scene.hpp"
 #include "client/scene/gltf_scene.hpp"
 #include "client/scene/moveit_scene.hpp"
 #include "client/skill_client/corba_skills.hpp"
@@ -221,6 +223,13 @@ class Hmi {
     http.Get("/api/scene.glb", [this](const httplib::Request&, httplib::Response& res) {
       answer(res, [&] { download(res, planning::gltfOf(scene()), "model/gltf-binary", "friend-vision.glb"); });
     });
+    http.Get("/api/scene.json", [this](const httplib::Request& req, httplib::Response& res) {
+      answer(res, [&] {
+        std::string whyNone;
+        const std::optional<ImageCamera> camera = cameraOfFrame(req, whyNone);
+        reply(res, 200, sceneJson(scene(), camera, whyNone));
+      });
+    });
     http.Get("/api/scene.scene", [this](const httplib::Request&, httplib::Response& res) {
       answer(res, [&] {
         std::ostringstream text;
@@ -235,21 +244,61 @@ class Hmi {
     std::string body, type;
   };
 
+  static std::optional<std::string> fileText(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return std::nullopt;
+    std::ostringstream body;
+    body << in.rdbuf();
+    return body.str();
+  }
+
   /// The page's plain files, read once: only these are served, so no path
-  /// from the browser ever reaches the file system.
+  /// from the browser ever reaches the file system. three.js (Debian's
+  /// libjs-three) draws the 3D view; without it the page says so and shows
+  /// the scene as a table only.
   void loadPage() {
     const fs::path dir = options_.pageDir.empty() ? fs::path(shareDir()) / "hmi" : fs::path(options_.pageDir);
     const std::map<std::string, std::pair<std::string, std::string>> files{
         {"/", {"index.html", "text/html; charset=utf-8"}},
         {"/hmi.css", {"hmi.css", "text/css; charset=utf-8"}},
-        {"/hmi.js", {"hmi.js", "text/javascript; charset=utf-8"}}};
+        {"/hmi.js", {"hmi.js", "text/javascript; charset=utf-8"}},
+        {"/hmi-scene.js", {"hmi-scene.js", "text/javascript; charset=utf-8"}}};
     for (const auto& [path, file] : files) {
-      std::ifstream in(dir / file.first, std::ios::binary);
-      if (!in) throw InvalidInput("the HMI page file " + (dir / file.first).string() + " cannot be read");
-      std::ostringstream body;
-      body << in.rdbuf();
-      page_[path] = {body.str(), file.second};
+      const std::optional<std::string> body = fileText(dir / file.first);
+      if (!body) throw InvalidInput("the HMI page file " + (dir / file.first).string() + " cannot be read");
+      page_[path] = {*body, file.second};
     }
+    const fs::path three = options_.threeDir;
+    for (const auto& [path, file] : std::map<std::string, std::string>{
+             {"/three/three.min.js", "build/three.min.js"},
+             {"/three/GLTFLoader.js", "examples/js/loaders/GLTFLoader.js"},
+             {"/three/OrbitControls.js", "examples/js/controls/OrbitControls.js"}}) {
+      const std::optional<std::string> body = fileText(three / file);
+      if (body)
+        page_[path] = {*body, "text/javascript; charset=utf-8"};
+      else
+        std::fprintf(stderr, "hmi: no %s: the page shows the scene without its 3D view\n",
+                     (three / file).string().c_str());
+    }
+  }
+
+  /// The camera of the image on screen that `req` names (?frame=ID), to
+  /// draw the scene on it; none, and `whyNone` says why, without an id or
+  /// when the pair carries no calibration.
+  std::optional<ImageCamera> cameraOfFrame(const httplib::Request& req, std::string& whyNone) const {
+    if (!req.has_param("frame")) {
+      whyNone = "no image named (ask with ?frame=ID of an image from /api/frame)";
+      return std::nullopt;
+    }
+    const std::string text = req.get_param_value("frame");
+    if (text.empty() || text.size() > 19 || text.find_first_not_of("0123456789") != std::string::npos)
+      throw InvalidInput("'frame' must be an image id from /api/frame, got '" + text.substr(0, 20) + "'");
+    const CyclePair pair = shown_.get(std::stoull(text));
+    if (!pair.geometry.known()) {
+      whyNone = "image " + text + " carries no calibration";
+      return std::nullopt;
+    }
+    return ImageCamera{pair.frame.mount, pair.geometry, pair.size};
   }
 
   CallBudget budget() const { return CallBudget{options_.timeoutMs, 2, {}}; }

@@ -31,6 +31,7 @@ struct HmiOptions {
   int port = 8080;                    ///< 0: any free port (the READY line names it)
   std::string db = "friend-vision.db";  ///< the Sequencer's World Model file (scenario runs)
   std::string pageDir;                ///< the page's files; empty: shareDir()/hmi
+  std::string threeDir = "/usr/share/javascript/three";  ///< three.js (libjs-three), for the 3D view
   std::string classes = "serve-a-drink";  ///< the scenario whose object classes name what a click finds
   int timeoutMs = 5000;               ///< per remote call
   corba::TlsConfig tls;

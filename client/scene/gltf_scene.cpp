@@ -21,10 +21,16 @@ using tinygltf::Value;
 
 constexpr int kCylinderSegments = 32;
 
-// One mesh's vertices (float x y z) and triangle indices.
+// One mesh's vertices (float x y z), their normals (unit, outwards: a
+// viewer shades the shape by them) and triangle indices.
 struct MeshData {
-  std::vector<float> positions;
+  std::vector<float> positions, normals;
   std::vector<std::uint16_t> indices;
+  std::uint16_t vertex(const cv::Vec3f& p, const cv::Vec3f& n) {
+    positions.insert(positions.end(), {p[0], p[1], p[2]});
+    normals.insert(normals.end(), {n[0], n[1], n[2]});
+    return std::uint16_t(positions.size() / 3 - 1);
+  }
 };
 
 // A unit box: -0.5..0.5 on every axis; each face its own four vertices.
@@ -33,40 +39,54 @@ MeshData unitBox() {
   for (int axis = 0; axis < 3; ++axis)
     for (const float side : {-0.5f, 0.5f}) {
       const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-      const auto base = std::uint16_t(m.positions.size() / 3);
+      cv::Vec3f normal(0, 0, 0);
+      normal[axis] = side * 2;
+      std::uint16_t corner[4];
+      int k = 0;
       for (const auto& [a, b] : {std::pair{-0.5f, -0.5f}, {0.5f, -0.5f}, {0.5f, 0.5f}, {-0.5f, 0.5f}}) {
-        float p[3];
+        cv::Vec3f p;
         p[axis] = side, p[u] = a, p[v] = b;
-        m.positions.insert(m.positions.end(), p, p + 3);
+        corner[k++] = m.vertex(p, normal);
       }
       // Counter-clockwise seen from outside.
       const bool flip = side < 0;
-      const std::uint16_t quad[6] = {0, 1, 2, 0, 2, 3};
-      for (int k = 0; k < 6; ++k) m.indices.push_back(std::uint16_t(base + quad[flip ? 5 - k : k]));
+      const int quad[6] = {0, 1, 2, 0, 2, 3};
+      for (int q = 0; q < 6; ++q) m.indices.push_back(corner[quad[flip ? 5 - q : q]]);
     }
   return m;
 }
 
-// A unit cylinder along y: radius 1, from y = -0.5 to 0.5, closed.
+// A unit cylinder along y: radius 1, from y = -0.5 to 0.5, closed. The
+// side and the two caps have vertices of their own, for their normals.
 MeshData unitCylinder() {
   MeshData m;
-  const auto ring = [&](float y) {
-    for (int k = 0; k < kCylinderSegments; ++k) {
-      const double a = 2 * CV_PI * k / kCylinderSegments;
-      m.positions.insert(m.positions.end(), {float(std::cos(a)), y, float(-std::sin(a))});
-    }
+  const int n = kCylinderSegments;
+  const auto around = [&](int k) {
+    const double a = 2 * CV_PI * (k % n) / n;
+    return cv::Vec3f(float(std::cos(a)), 0, float(-std::sin(a)));
   };
-  ring(-0.5f), ring(0.5f);
-  const auto n = std::uint16_t(kCylinderSegments);
-  for (std::uint16_t k = 0; k < n; ++k) {
-    const std::uint16_t k1 = std::uint16_t((k + 1) % n);
-    m.indices.insert(m.indices.end(), {k, k1, std::uint16_t(n + k1), k, std::uint16_t(n + k1), std::uint16_t(n + k)});
+  std::vector<std::uint16_t> low, high;
+  for (int k = 0; k < n; ++k) {
+    const cv::Vec3f r = around(k);
+    low.push_back(m.vertex(r + cv::Vec3f(0, -0.5f, 0), r));
+    high.push_back(m.vertex(r + cv::Vec3f(0, 0.5f, 0), r));
   }
-  const auto bottom = std::uint16_t(2 * n), top = std::uint16_t(2 * n + 1);
-  m.positions.insert(m.positions.end(), {0, -0.5f, 0, 0, 0.5f, 0});
-  for (std::uint16_t k = 0; k < n; ++k) {
-    const std::uint16_t k1 = std::uint16_t((k + 1) % n);
-    m.indices.insert(m.indices.end(), {bottom, k1, k, top, std::uint16_t(n + k), std::uint16_t(n + k1)});
+  for (int k = 0; k < n; ++k) {
+    const int k1 = (k + 1) % n;
+    m.indices.insert(m.indices.end(), {low[k], low[k1], high[k1], low[k], high[k1], high[k]});
+  }
+  for (const float y : {-0.5f, 0.5f}) {
+    const cv::Vec3f normal(0, y * 2, 0);
+    const std::uint16_t centre = m.vertex({0, y, 0}, normal);
+    std::vector<std::uint16_t> rim;
+    for (int k = 0; k < n; ++k) rim.push_back(m.vertex(around(k) + cv::Vec3f(0, y, 0), normal));
+    for (int k = 0; k < n; ++k) {
+      const int k1 = (k + 1) % n;
+      if (y < 0)
+        m.indices.insert(m.indices.end(), {centre, rim[k1], rim[k]});
+      else
+        m.indices.insert(m.indices.end(), {centre, rim[k], rim[k1]});
+    }
   }
   return m;
 }
@@ -95,6 +115,12 @@ int addMesh(tinygltf::Model& model, const MeshData& mesh, const std::string& nam
     positions.maxValues[i % 3] = std::max(positions.maxValues[i % 3], double(mesh.positions[i]));
   }
   model.accessors.push_back(positions);
+  const int positionAccessor = int(model.accessors.size() - 1);
+  tinygltf::Accessor normals = positions;
+  normals.bufferView = append(mesh.normals.data(), mesh.normals.size() * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER);
+  normals.minValues.clear(), normals.maxValues.clear();  // optional but for POSITION
+  model.accessors.push_back(normals);
+  const int normalAccessor = int(model.accessors.size() - 1);
   tinygltf::Accessor indices;
   indices.bufferView = append(mesh.indices.data(), mesh.indices.size() * sizeof(std::uint16_t),
                               TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
@@ -103,7 +129,8 @@ int addMesh(tinygltf::Model& model, const MeshData& mesh, const std::string& nam
   indices.type = TINYGLTF_TYPE_SCALAR;
   model.accessors.push_back(indices);
   tinygltf::Primitive primitive;
-  primitive.attributes["POSITION"] = int(model.accessors.size() - 2);
+  primitive.attributes["POSITION"] = positionAccessor;
+  primitive.attributes["NORMAL"] = normalAccessor;
   primitive.indices = int(model.accessors.size() - 1);
   primitive.material = material;
   primitive.mode = TINYGLTF_MODE_TRIANGLES;

@@ -248,6 +248,42 @@ TEST_F(HmiHttp, MonitorPhaseStreamsEachEventThenTheAnswerWhichTheWorldModelThenK
   ASSERT_EQ(glb->status, 200) << glb->body;
   EXPECT_EQ(glb->get_header_value("Content-Type"), "model/gltf-binary");
   EXPECT_EQ(glb->body.substr(0, 4), "glTF");
+
+  // The same scene for the page: the bottle's shape drawn on the image on
+  // screen where the renderer drew the bottle, and the 3D view's camera.
+  const long frame = newFrame();
+  const json shown = jsonOf(client->Get("/api/scene.json?frame=" + std::to_string(frame)));
+  ASSERT_TRUE(shown["image"]["drawn"].get<bool>()) << shown["image"].dump();
+  EXPECT_EQ(shown["image"]["camera"]["width"], truth->imageSize.width);
+  const json* drawnBottle = nullptr;
+  for (const json& o : shown["objects"])
+    if (o["class"] == "bottle") drawnBottle = &o;
+  ASSERT_NE(drawnBottle, nullptr) << shown.dump();
+  EXPECT_EQ((*drawnBottle)["shape"], "standing cylinder");
+  EXPECT_EQ((*drawnBottle)["dimensions"][1]["name"], "height");
+  EXPECT_NEAR((*drawnBottle)["dimensions"][1]["m"].get<double>(), object("bottle").height, 0.02 * object("bottle").height);
+  double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+  for (const json& line : (*drawnBottle)["outline"])
+    for (const json& p : line) {
+      x0 = std::min(x0, p[0].get<double>()), x1 = std::max(x1, p[0].get<double>());
+      y0 = std::min(y0, p[1].get<double>()), y1 = std::max(y1, p[1].get<double>());
+    }
+  const cv::Rect& rendered = object("bottle").projectedBoxLeft;
+  EXPECT_NEAR(x0, rendered.x, 8);
+  EXPECT_NEAR(y0, rendered.y, 8);
+  EXPECT_NEAR(x1, rendered.br().x, 8);
+  EXPECT_NEAR(y1, rendered.br().y, 8);
+  const json unseen = jsonOf(client->Get("/api/scene.json"));
+  EXPECT_FALSE(unseen["image"]["drawn"].get<bool>());
+  EXPECT_EQ(unseen["image"]["reason"], "no image named (ask with ?frame=ID of an image from /api/frame)");
+  EXPECT_FALSE(unseen["objects"][0].contains("outline"));
+  for (const auto& [query, reason] : std::vector<std::pair<std::string, std::string>>{
+           {"?frame=abc", "'frame' must be an image id from /api/frame, got 'abc'"},
+           {"?frame=99999999", "no image 99999999 is on screen"}}) {
+    auto bad = client->Get("/api/scene.json" + query);
+    EXPECT_EQ(bad->status, 400) << query;
+    EXPECT_EQ(errorOf(bad).rfind(reason, 0), 0u) << bad->body;
+  }
 }
 
 /// The detail of the first event of `operation` of `kind`, "" when there is none.

@@ -92,6 +92,7 @@ async function loadFrame() {
   document.body.dataset.frame = String(frame.id);
   if (!state.cursor) state.cursor = { x: Math.round(frame.width / 2), y: Math.round(frame.height / 2) };
   drawCursor();
+  document.dispatchEvent(new CustomEvent("hmi:frame", { detail: frame }));
 }
 
 async function refresh() {
@@ -357,6 +358,7 @@ async function runPhase(scenario, phase) {
     showError(`${scenario} / ${phase}: ${e.message}`);
   } finally {
     buttons.forEach((b) => (b.disabled = false));
+    document.dispatchEvent(new CustomEvent("hmi:world-changed"));  // the scene view reloads
     document.body.dataset.run = "done";
   }
 }

@@ -21,6 +21,7 @@ against WCAG 2.1 A and AA: no violation may remain.
 import argparse
 import base64
 import json
+import math
 import os
 import re
 import select
@@ -325,6 +326,111 @@ def test_world_model(driver, check, artifacts):
 
 
 THREE_DIR = "/usr/share/javascript/three"  # Debian's libjs-three (r111)
+SCAN_PACE_MS = 1500
+
+
+def bounds(outline):
+    xs = [p[0] for line in outline for p in line]
+    ys = [p[1] for line in outline for p in line]
+    return min(xs), min(ys), max(xs), max(ys)
+
+
+def hue_of(rgba):
+    r, g, b = [v / 255 for v in rgba[:3]]
+    hi, lo = max(r, g, b), min(r, g, b)
+    if hi - lo < 0.15:
+        return None  # grey: no hue
+    if hi == r:
+        return (60 * (g - b) / (hi - lo)) % 360
+    return 60 * ((b - r) / (hi - lo) + 2) if hi == g else 60 * ((r - g) / (hi - lo) + 4)
+
+
+def element_shot(driver, element_id, path):
+    element = driver.find_element(By.ID, element_id)
+    driver.execute_script("arguments[0].scrollIntoView()", element)
+    element.screenshot(path)
+
+
+def press_switch(driver):
+    ActionChains(driver).send_keys(Keys.SPACE).perform()
+
+
+def test_scene_view(driver, check, truth, artifacts, url):
+    """The scene the World Model holds after the monitor run, as the page
+    shows it: the bottle's shape drawn on the camera image where the
+    renderer drew the bottle, the 3D view's pixels there in the bottle's
+    colour, and one-switch selection with the Space key alone."""
+    driver.set_window_size(1400, 2600)  # the whole scene section in one screenshot
+    driver.get(f"{url}?scan=on&pace={SCAN_PACE_MS}")
+    wait_for(driver, lambda d: body_data(d, "scene").endswith(" objects") and body_data(d, "frame"), "the scene shown")
+    objects = driver.execute_script("return hmiScene.data.objects")
+    bottles = [o for o in objects if o["class"] == "bottle"]
+    check(len(bottles) == 1 and driver.execute_script("return hmiScene.view !== null"),
+          f"scene: {len(objects)} objects, {len(bottles)} bottle, a 3D view")
+    bottle, others = bottles[0], [o for o in objects if o["class"] != "bottle"]
+    truth_bottle = next(o for o in truth["objects"] if o["class"] == "bottle")
+    x, y, w, h = truth_bottle["projected_bbox_left"]
+    x0, y0, x1, y1 = bounds(bottle["outline"])
+    worst = max(abs(x0 - x), abs(y0 - y), abs(x1 - (x + w)), abs(y1 - (y + h)))
+    check(worst <= 8, f"overlay: the bottle's shape drawn {worst:.1f} px from where the renderer drew it")
+    drawn = driver.execute_script("return document.querySelectorAll('#overlay-scene .scene-shape').length")
+    check(drawn == len(objects), f"overlay: {drawn} shapes on the image for {len(objects)} objects")
+
+    centre = truth_bottle["base"]["centre"]
+    wait_for(driver, lambda d: body_data(d, "highlighted") == bottle["id"], "the bottle highlighted", 30)
+    at_bottle = driver.execute_script("return hmiScene.view.pixelAt(arguments[0])", centre)
+    hue = hue_of(at_bottle["rgba"])
+    check(hue is not None and 40 <= hue <= 60, f"3D view: the bottle's pixel {at_bottle['rgba'][:3]} at "
+          f"({at_bottle['x']}, {at_bottle['y']}) is the highlight's yellow (hue {hue})")
+    if others:
+        other = next(o for o in truth["objects"] if o["class"] == others[0]["class"])
+        plain = hue_of(driver.execute_script("return hmiScene.view.pixelAt(arguments[0])", other["base"]["centre"])["rgba"])
+        check(plain is not None and 15 <= plain <= 35, f"3D view: the {others[0]['class']} meanwhile plain orange (hue {plain})")
+    element_shot(driver, "scene", os.path.join(artifacts, "hmi-scene-highlighted.png"))
+    element_shot(driver, "camera", os.path.join(artifacts, "hmi-scene-overlay.png"))
+    axe_check(driver, check, "one-switch stepping", AXE)
+
+    # The switch alone: pressed while the bottle is highlighted it selects
+    # it; had the step moved on first, a press steps again and waits.
+    for attempt in range(3):
+        wait_for(driver, lambda d: body_data(d, "highlighted") == bottle["id"], "the bottle highlighted", 30)
+        press_switch(driver)
+        last = driver.execute_script("return hmiScene.scan.presses.at(-1)")
+        if last["selected"] == bottle["id"]:
+            break
+        check(last["selected"] == last["highlighted"], f"switch: selected what was highlighted ({last})")
+        press_switch(driver)
+    presses = driver.execute_script("return hmiScene.scan.presses")
+    check(all(p["selected"] == p["highlighted"] for p in presses) and presses[-1]["selected"] == bottle["id"],
+          f"switch: Space selected the highlighted bottle ({len(presses)} presses)")
+    check(text(driver, "s-class").startswith("bottle, a standing cylinder") and body_data(driver, "scan") == "selected",
+          f"switch: the details name the bottle: {text(driver, 'scene-selected')!r}")
+    selected = hue_of(driver.execute_script("return hmiScene.view.pixelAt(arguments[0])", centre)["rgba"])
+    check(selected is not None and 200 <= selected <= 225, f"3D view: the selected bottle blue (hue {selected})")
+    element_shot(driver, "scene", os.path.join(artifacts, "hmi-scene-selected.png"))
+    axe_check(driver, check, "an object selected by the switch", AXE)
+
+    # Turned by the keyboard the bottle moves on the canvas; 0 brings the
+    # camera's view back, and a click on the bottle there selects it.
+    pose = "const c = hmiScene.view.controls; return [c.getAzimuthalAngle(), c.object.position.distanceTo(c.target)]"
+    before = driver.execute_script("return hmiScene.view.pixelAt(arguments[0])", centre)
+    azimuth, distance = driver.execute_script(pose)
+    driver.execute_script("document.getElementById('scene-3d').focus()")
+    ActionChains(driver).send_keys(Keys.ARROW_LEFT * 6 + "++").perform()
+    turned_azimuth, turned_distance = driver.execute_script(pose)
+    turned = math.degrees(azimuth - turned_azimuth)
+    check(abs(turned - 30) < 0.1 and abs(turned_distance / distance - 0.81) < 1e-3,
+          f"3D view: six left arrows turned it {turned:.1f} degrees, two + brought it to {turned_distance / distance:.3f}")
+    ActionChains(driver).send_keys("0").perform()
+    driver.execute_script("hmiScene.selected = null")
+    back = driver.execute_script("return hmiScene.view.pixelAt(arguments[0])", centre)
+    canvas = driver.find_element(By.ID, "scene-canvas")
+    shown = canvas.rect
+    ActionChains(driver).move_to_element_with_offset(
+        canvas, round((back["x"] + 0.5) * shown["width"] / back["width"] - shown["width"] / 2),
+        round((back["y"] + 0.5) * shown["height"] / back["height"] - shown["height"] / 2)).click().perform()
+    check(back["x"] == before["x"] and body_data(driver, "selected") == bottle["id"],
+          f"3D view: back at the camera's view, a click on the bottle selects it ({body_data(driver, 'selected')})")
 
 
 def test_scene_in_three(driver, check, cli, scratch, db):
@@ -410,7 +516,8 @@ def main():
     try:
         global AXE
         AXE = axe_source()
-        bottle = next(o for o in scene_truth(args.cli, scratch)["objects"] if o["class"] == "bottle")
+        truth = scene_truth(args.cli, scratch)
+        bottle = next(o for o in truth["objects"] if o["class"] == "bottle")
         system = System(args.cli, scratch)
         driver = browser()
         latencies = test_mouse(driver, check, bottle, args.artifacts, system.url)
@@ -418,6 +525,7 @@ def main():
         test_keyboard(driver, check, bottle, args.artifacts, system.url)
         test_monitor(driver, check, args.artifacts)
         test_world_model(driver, check, args.artifacts)
+        test_scene_view(driver, check, truth, args.artifacts, system.url)
         test_scene_in_three(driver, check, args.cli, scratch, system.db)
         test_skill_down(driver, check, system, bottle, args.artifacts, system.url)
     except Exception as e:  # a step that could not go on: the test fails with why
