@@ -80,3 +80,13 @@ if(PCL_FOUND)
 else()
   message(STATUS "PCL not found: fv_bench_pcl is not built (scripts/setup --peers installs it)")
 endif()
+
+# The scene of a World Model of 1000 looks, in process and over CORBA
+# (docs/results.md, "The scene"). Starts its own omniNames and
+# `friend-vision serve --skills WorldModel`. Run by hand,
+#   build/fv_bench_scene [LOOKS]
+add_executable(fv_bench_scene bench_scene.cpp)
+target_link_libraries(fv_bench_scene PRIVATE fv_processes fv_scene_export fv_skill_client fv_worldmodel)
+target_compile_definitions(fv_bench_scene PRIVATE FV_CLI="$<TARGET_FILE:friend-vision>")
+add_dependencies(fv_bench_scene friend-vision)
+set_target_properties(fv_bench_scene PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -17,65 +17,16 @@
 #include <string>
 #include <vector>
 
+#include "bench/stored_looks.hpp"
 #include "worldmodel/world_model.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-
-const char* const kContainers[] = {"fridge", "shelf", "tray"};
-struct Kind {
-  const char* objectClass;
-  const char* colour;
-  int lo;
-};
-const Kind kKinds[] = {{"bottle", "green", 56}, {"glass", "blue", 102}, {"handle", "red", 162}, {"book", "red", 170}};
-
-/// A robust characteristic: a smooth count per increment, n8 a little below n.
-std::vector<fv::CharacteristicCount> characteristic(int seed) {
-  std::vector<fv::CharacteristicCount> samples;
-  for (int i = 0; i < 180; ++i) {
-    const auto n = static_cast<std::int64_t>(20000 + 15000 * std::sin((i + seed % 7) * 0.07));
-    samples.push_back({n, n - 40 - (i * 13 + seed) % 200});
-  }
-  return samples;
-}
-
-fv::ObjectRecord object(const Kind& kind, int k, const std::string& container) {
-  fv::ObjectRecord o;
-  o.container = container;
-  o.objectClass = kind.objectClass;
-  o.colour = kind.colour;
-  o.intervalLo = kind.lo;
-  o.intervalHi = (kind.lo + 20) % 180;
-  o.increment = kind.lo;
-  o.uncertainty = 0.02 + (k % 10) * 0.001;
-  o.area = 4000 + k % 1000;
-  o.bbox = {200 + k % 50, 100, 60, 230};
-  o.extent = o.bbox;
-  o.centroid = {230.5, 215.25};
-  o.hu = {0.2, 0.01, 1e-4, 1e-5, 1e-9, 1e-6, -1e-10};
-  o.metric = fv::MetricRecord{-0.13, 0.01, 1.0, 0.276, 0.073, 0.004, 0.003};
-  return o;
-}
-
-fv::LookRecord look(int k) {
-  const std::string container = kContainers[k % 3];
-  fv::LookRecord l;
-  l.frame = {0, 1.7e9 + k * 0.05, "synthetic", "synthetic-bumblebee2-1024x768", 1024, 768, 0, std::nullopt};
-  l.roi.source = fv::RoiSource::Container;
-  l.roi.container = container;
-  l.roi.rect = {225, 0, 574, 587};
-  l.roi.corners = {{225.5, 0.25}, {799.0, 0.5}, {798.5, 587.0}, {226.0, 586.5}};
-  l.roi.inliers = 81;
-  l.roi.confidence = 0.9;
-  l.segmentation.mode = "robust";
-  l.segmentation.characteristic = characteristic(k);
-  for (int j = 0; j <= k % 3; ++j) l.objects.push_back(object(kKinds[(k + j) % 4], k, container));
-  l.key = "bench look " + std::to_string(k);
-  return l;
-}
+using fv::bench::kContainers;
+using fv::bench::kKinds;
+using fv::bench::look;
 
 struct Percentiles {
   double p50, p99, max;
@@ -152,7 +103,7 @@ int main(int argc, char** argv) {
   std::vector<double> storeUs;
   long next = 1000;
   for (long k = 0; k < total; ++k) {
-    const fv::LookRecord l = look(static_cast<int>(k));
+    const fv::LookRecord l = look(static_cast<int>(k), false);
     now += 0.05;  // 20 looks a second
     const auto start = Clock::now();
     world.storeLook(l);
