@@ -157,12 +157,20 @@ std::vector<Scenario> shippedScenarios() {
   return out;
 }
 
+bool sizeFits(const ObjectClass& c, double metres) { return 100 * metres >= c.minCm && 100 * metres <= c.maxCm; }
+
 std::string classOf(const ObjectFeatures& f, const std::vector<ObjectClass>& classes) {
   for (const ObjectClass& c : classes) {
-    const double cm = !f.metric ? 0.0 : 100.0 * (c.measure == "length" ? f.metric->width : f.metric->height);
-    if (c.colour == f.colour && cm >= c.minCm && cm <= c.maxCm) return c.name;
+    const double metres = !f.metric ? 0.0 : c.measure == "length" ? f.metric->width : f.metric->height;
+    if (c.colour == f.colour && sizeFits(c, metres)) return c.name;
   }
   return "";
+}
+
+const ObjectClass* classByColour(const ObjectFeatures& f, const std::vector<ObjectClass>& classes) {
+  for (const ObjectClass& c : classes)
+    if (c.colour == f.colour) return &c;
+  return nullptr;
 }
 
 }  // namespace fv

@@ -46,6 +46,15 @@ struct ObjectFeatures;
 /// (the Sequencer's classify, and the load benchmark's Sequencer-like clients).
 std::string classOf(const ObjectFeatures& f, const std::vector<ObjectClass>& classes);
 
+/// The first of `classes` of `f`'s colour whatever its size, nullptr for
+/// none: what an object may be when its features' size cannot tell (a
+/// bottle half hidden behind a glass from the rack; the box of rows a
+/// tilted camera sees is not the height along the robot's vertical).
+const ObjectClass* classByColour(const ObjectFeatures& f, const std::vector<ObjectClass>& classes);
+
+/// Whether `metres` lies in `c`'s size range.
+bool sizeFits(const ObjectClass& c, double metres);
+
 struct Scenario {
   std::string name, description, file;
   std::vector<ObjectClass> classes;

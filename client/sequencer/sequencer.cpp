@@ -29,6 +29,9 @@ struct Blackboard {
   std::optional<CycleSegmentation> segmentation;
   std::vector<ObjectFeatures> features;
   std::vector<std::string> classes;  ///< per feature, "" when unclassified
+  /// Per feature: classed by its colour alone, its size left to its
+  /// reconstructed shape (Reconstruct keeps the class or takes it back).
+  std::vector<bool> bySizeOfShape;
   /// Per reconstructed object (ObjectShape::object indexes the features):
   /// its shape in the robot's base frame, or why none.
   std::vector<ObjectShape> shapes;
@@ -291,14 +294,61 @@ void featuresOperation(Step& s) {
   s.said = std::to_string(s.board.features.size()) + " objects, " + std::to_string(measured) + " measured in 3D";
 }
 
+bool hasModel(WorldModel& world, const std::string& cls) {
+  const std::vector<ClassModel>& models = world.classModels();
+  return std::any_of(models.begin(), models.end(), [&](const ClassModel& m) { return m.name == cls; });
+}
+
+/// By colour and size. An object of a class's colour whose features' size
+/// misses the class's range is classed by colour alone when the class has
+/// a shape model: the size along the robot's vertical is then its
+/// reconstructed shape's (reconstructOperation), not the box of rows a
+/// tilted camera sees, or the part of it a nearer object leaves visible.
 void classify(Step& s) {
   s.board.classes.clear();
+  s.board.bySizeOfShape.clear();
   s.said.clear();
   for (const ObjectFeatures& f : s.board.features) {
-    s.board.classes.push_back(classOf(f, s.scenario.classes));
-    const std::string& cls = s.board.classes.back();
-    s.said += (s.said.empty() ? "" : ", ") + (cls.empty() ? describeObject(f) + " unclassified" : f.colour + " " + cls);
+    std::string cls = classOf(f, s.scenario.classes);
+    const ObjectClass* byColour = cls.empty() ? classByColour(f, s.scenario.classes) : nullptr;
+    const bool pending = byColour && hasModel(s.world, byColour->name);
+    if (pending) cls = byColour->name;
+    s.board.classes.push_back(cls);
+    s.board.bySizeOfShape.push_back(pending);
+    s.said += (s.said.empty() ? "" : ", ") +
+              (cls.empty() ? describeObject(f) + " unclassified"
+               : pending   ? f.colour + " " + cls + "? (its shape's " + byColour->measure + " decides)"
+                           : f.colour + " " + cls);
   }
+}
+
+const ObjectClass& scenarioClass(const Scenario& scenario, const std::string& name) {
+  for (const ObjectClass& c : scenario.classes)
+    if (c.name == name) return c;
+  throw InvalidInput("scenario '" + scenario.name + "' has no class '" + name + "'");
+}
+
+/// The shape's dimension the class is sized by ("height", "length"), if
+/// the shape has one of that name.
+std::optional<double> sizeOfShape(const ObjectClass& c, const ShapeEstimate& e) {
+  const std::vector<std::string>& names = dimensionsOf(e.shape);
+  for (std::size_t k = 0; k < names.size() && k < e.dimensions.size(); ++k)
+    if (names[k] == c.measure) return e.dimensions[k];
+  return std::nullopt;
+}
+
+/// For an object classed by colour alone: keeps its class when its shape
+/// is plausible and of the class's size, else takes class and shape back.
+/// Says which.
+std::string settleByShape(Step& s, const ObjectShape& shape, bool& keep) {
+  const ObjectClass& c = scenarioClass(s.scenario, shape.cls);
+  const std::optional<double> size = shape.shape && shape.shape->plausible() ? sizeOfShape(c, *shape.shape) : std::nullopt;
+  keep = size && sizeFits(c, *size);
+  if (!size) return "not a " + c.name + ": no " + c.name + " shape to size it by";
+  const std::string words = fixed(100 * *size, 1) + " cm " + (c.measure == "length" ? "long" : "high");
+  return keep ? "a " + c.name + " by its shape, " + words
+              : "not a " + c.name + ": its shape is " + words + ", a " + c.name + " " + fixed(c.minCm, 0) + " to " +
+                    fixed(c.maxCm, 0) + " cm";
 }
 
 /// Reconstruct: the classified objects as their classes' shapes in the
@@ -311,16 +361,24 @@ void reconstructOperation(Step& s) {
   for (const std::string& cls : s.board.classes)
     if (!cls.empty() && std::none_of(models.begin(), models.end(), [&](const ClassModel& m) { return m.name == cls; }))
       models.push_back(s.world.classModel(cls));
-  s.board.shapes = s.skills.reconstruct(pair, seg, s.board.features, s.board.classes, models, s.budget);
+  const std::vector<ObjectShape> shapes =
+      s.skills.reconstruct(pair, seg, s.board.features, s.board.classes, models, s.budget);
+  s.board.shapes.clear();
   s.said.clear();
-  for (const ObjectShape& shape : s.board.shapes) {
+  for (const ObjectShape& shape : shapes) {
     const std::string who = s.board.features.at(shape.object).colour + " " + shape.cls;
-    s.said += (s.said.empty() ? "" : "; ") + who + ": " +
-              (!shape.shape ? "not reconstructed (" + shape.failure + ")"
-               : shape.shape->plausible() ? shapeWords(*shape.shape)
-                                          : "no " + shape.cls + " shape (" + shape.shape->outOfRange + ")");
+    std::string words = !shape.shape ? "not reconstructed (" + shape.failure + ")"
+                        : shape.shape->plausible() ? shapeWords(*shape.shape)
+                                                   : "no " + shape.cls + " shape (" + shape.shape->outOfRange + ")";
+    bool keep = true;
+    if (shape.object < s.board.bySizeOfShape.size() && s.board.bySizeOfShape[shape.object]) {
+      words = settleByShape(s, shape, keep) + (keep ? ": " + words : "");
+      if (!keep) s.board.classes[shape.object].clear();
+    }
+    if (keep) s.board.shapes.push_back(shape);
+    s.said += (s.said.empty() ? "" : "; ") + who + ": " + words;
   }
-  if (s.board.shapes.empty()) s.said = "no classified object to reconstruct";
+  if (shapes.empty()) s.said = "no classified object to reconstruct";
 }
 
 /// The look, whole, in one transaction, under a key of its run, phase and
