@@ -73,7 +73,7 @@ void answer(httplib::Response& res, Work&& work) {
     fail(res, 410, std::string("the image on screen has left the camera's ring (") + e.what() +
                        "): take a new image and point again");
   } catch (const OperationTimeout& e) {
-    fail(res, 504, std::string("a skill did not answer in time: ") + e.what());
+    fail(res, 504, e.what());  // "DefineROI did not answer within 5000 ms"
   } catch (const NotFound& e) {
     fail(res, 404, std::string("nothing found: ") + e.what());
   } catch (const RuntimeFailure& e) {

@@ -32,7 +32,7 @@ CORBA::Object_ptr SkillDirectory::resolve(const std::string& skill, const char* 
     // A server that stops answering must not hold the first contact longer
     // than the call it is for.
     omniORB::setClientCallTimeout(object, static_cast<CORBA::ULong>(timeoutMs));
-    translate([&] {
+    translate(skill, timeoutMs, [&] {
       corba::requireInterfaceVersion(object, repoId, corba::joinPath(path));
       return 0;
     });

@@ -64,7 +64,7 @@ class SkillDirectory {
           typename T::_var_type object = T::_narrow(resolve(skill, T::_PD_repoId, timeoutMs));
           if (CORBA::is_nil(object)) throw RuntimeFailure(skill + " is bound, but is not a " + skill);
           omniORB::setClientCallTimeout(object, static_cast<CORBA::ULong>(timeoutMs));
-          return translate([&] { return call(object.in()); });
+          return translate(skill, timeoutMs, [&] { return call(object.in()); });
         },
         onRetry, [&] { forget(skill); });
   }
@@ -76,13 +76,14 @@ class SkillDirectory {
   /// another version).
   CORBA::Object_ptr resolve(const std::string& skill, const char* repoId, int timeoutMs);
   void forget(const std::string& skill) { cache_.erase(skill); }
-  /// Runs a remote call, mapping CORBA exceptions as described above.
+  /// Runs a remote call of `skill`, mapping CORBA exceptions as described
+  /// above; a timeout names the skill and the bound it missed.
   template <class Work>
-  static auto translate(Work&& work) -> decltype(work()) {
+  static auto translate(const std::string& skill, int timeoutMs, Work&& work) -> decltype(work()) {
     try {
       return work();
     } catch (const CORBA::TIMEOUT&) {
-      throw OperationTimeout("no answer within the timeout");
+      throw OperationTimeout(skill + " did not answer within " + std::to_string(timeoutMs) + " ms");
     } catch (const CORBA::TRANSIENT& e) {
       throw ConnectionFault(std::string("TRANSIENT (") + e.NP_minorString() + ")");
     } catch (const CORBA::COMM_FAILURE& e) {

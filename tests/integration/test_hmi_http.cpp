@@ -319,7 +319,7 @@ TEST_F(HmiHttp, AHungSkillIsATimeoutSaid504InWords) {
   auto r = postJson("/api/click", clickBody(frame, centreOf(object("bottle").bboxLeft)));
   served->server().resume();
   EXPECT_EQ(r->status, 504) << r->body;
-  EXPECT_EQ(errorOf(r), "a skill did not answer in time: no answer within the timeout");
+  EXPECT_EQ(errorOf(r), "DefineROI did not answer within 3000 ms");  // the skill and the bound it missed
   EXPECT_EQ(postJson("/api/click", clickBody(frame, centreOf(object("bottle").bboxLeft)))->status, 200);
 }
 
