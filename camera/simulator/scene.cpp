@@ -339,7 +339,7 @@ Scene loadScene(const std::string& path) {
   return parseScene(text.str(), path);
 }
 
-std::vector<std::string> builtinSceneNames() { return {"fridge", "tray", "library"}; }
+std::vector<std::string> builtinSceneNames() { return {"fridge", "tray", "library", "microwave"}; }
 
 Scene loadBuiltinScene(const std::string& nameAndView) {
   const std::size_t at = nameAndView.find('@');

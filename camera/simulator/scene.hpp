@@ -133,7 +133,7 @@ Scene parseScene(const std::string& jsonText, const std::string& source);
 /// Reads and parses a scene file (InvalidInput if it cannot be read).
 Scene loadScene(const std::string& path);
 
-/// The scenes compiled in: "fridge", "tray", "library".
+/// The scenes compiled in: "fridge", "tray", "library", "microwave".
 std::vector<std::string> builtinSceneNames();
 
 /// The view every built-in scene has besides "straight": "rack", the
