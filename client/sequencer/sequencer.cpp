@@ -10,6 +10,7 @@
 
 #include "base/english.hpp"
 #include "base/rect_text.hpp"
+#include "skills/scene/planning_scene.hpp"
 #include "worldmodel/from_skills.hpp"
 #include "worldmodel/storage_failure.hpp"
 
@@ -354,6 +355,19 @@ std::string whereAndShape(const ShapeEstimate& e) {
   return " at " + whereInWords(e);
 }
 
+/// Where and how the gripper takes the object: its class's grasp frame
+/// placed on the shape (the frame a scene export gives it), said as the
+/// point and the approach (the gripper's z) in the robot's frame.
+std::string graspInWords(const ClassModel& model, const ShapeEstimate& shape) {
+  cv::Vec3d at;
+  cv::Matx33d gripper;
+  planning::placeGrasp(model, shape, at, gripper);
+  const auto vec = [](const cv::Vec3d& v, int digits) {
+    return "(" + fixed(v[0], digits) + ", " + fixed(v[1], digits) + ", " + fixed(v[2], digits) + ")";
+  };
+  return "; grasp at " + vec(at, 3) + " m approaching along " + vec({gripper(0, 2), gripper(1, 2), gripper(2, 2)}, 2);
+}
+
 /// The object's plausible shape, if reconstructed.
 const ShapeEstimate* shapeOf(const Blackboard& board, std::size_t object) {
   for (const ObjectShape& shape : board.shapes)
@@ -370,6 +384,11 @@ void expect(Step& s) {
     s.said = withArticle(f.colour + " " + cls) + " is " + where +
              (shape ? whereAndShape(*shape) : f.metric ? whereAndSize(*f.metric) : "");
     if (s.op.params.value("metric", false) && !f.metric) throw RuntimeFailure("the " + cls + " was not measured in 3D");
+    if (s.op.params.value("grasp", false)) {
+      // A grasp phase answers what the arm needs: no shape, no answer.
+      if (!shape) throw RuntimeFailure("the " + cls + " has no " + cls + " shape, so no grasp frame");
+      s.said += graspInWords(s.world.classModel(cls), *shape);
+    }
     // The object that answered is kept by the World Model's retention.
     if (const auto stored = s.board.storedObjectOf.find(k); stored != s.board.storedObjectOf.end())
       s.world.recordAnswer(s.run, stored->second);
