@@ -103,7 +103,8 @@ TEST_P(ContainerParts, LieWithinOneCentimetreOfTheTruthAndCutNoObject) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, ContainerParts,
-                         testing::Values(Case{"fridge", "fridge"}, Case{"library", "book-shelf"}),
+                         testing::Values(Case{"fridge", "fridge"}, Case{"library", "book-shelf"},
+                                         Case{"microwave", "microwave"}),
                          [](const auto& info) { return info.param.scene; });
 
 // --- the catalogue's parts ------------------------------------------------

@@ -1,6 +1,6 @@
 // `friend-vision evaluate` against its target: heights (the lying
 // handle's length) within 3% of the truth at 0.6-1.2 m under every lighting.
-// Every one of the 40 targets is found, in its own colour, and within 3%
+// Every one of the 45 targets is found, in its own colour, and within 3%
 // (docs/results-metric.md has the table).
 #include <unistd.h>
 
@@ -20,7 +20,7 @@ namespace {
 
 TEST(Evaluate, EveryHeightWithinThreePercent) {
   const std::vector<Evaluation> results = evaluateScenes({});
-  ASSERT_EQ(results.size(), 40u);
+  ASSERT_EQ(results.size(), 45u);
   for (const Evaluation& e : results) {
     const std::string key = e.scene + "/" + e.lighting + "/" + e.object;
     SCOPED_TRACE(key + ": " + (e.found ? e.colour + " " + std::to_string(e.sizeCm) + " cm" : "not found"));

@@ -79,7 +79,7 @@ struct Comparison {
 
 /// Every scene and view under every lighting through segmentation,
 /// features and reconstruction, each object classed as the truth it shows
-/// (the Sequencer's classify is tested on its own). Renders 30 pairs: done
+/// (the Sequencer's classify is tested on its own). Renders 40 pairs: done
 /// once for the tests below.
 struct PipelineRun {
   std::vector<Comparison> compared;
@@ -152,7 +152,7 @@ TEST(Reconstruction, LyingBarsEndsLieWithinEightMillimetresAndTheirAxisWithinTwo
     EXPECT_LT(c.axisError(), 2.0);
     EXPECT_LT(std::abs(c.estimate.dimensions[0] - c.truth.dimensions[0]), 0.002);
   }
-  EXPECT_GE(bars, 18);  // the fridge's and the tray's handle, both views, five lightings (one may not segment)
+  EXPECT_GE(bars, 28);  // the fridge's, the tray's and the microwave's handle, both views, five lightings (one may not segment)
 }
 
 TEST(Reconstruction, BoxesHaveTheirHeightWithinSevenPercentAndTheUprightBooksCornersWithinTenMillimetres) {

@@ -198,10 +198,10 @@ TEST(ContainerCatalogue, ReadsTheShippedEntry) {
   EXPECT_DOUBLE_EQ(box.modelWidth, 0.10);
   EXPECT_DOUBLE_EQ(box.boxMax.z, 0.03);
   try {
-    findSpec(catalogue, "microwave");
+    findSpec(catalogue, "cupboard");
     FAIL();
   } catch (const InvalidInput& e) {
-    EXPECT_NE(std::string(e.what()).find("it has: box, fridge, book-shelf"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("it has: box, fridge, book-shelf, microwave"), std::string::npos) << e.what();
   }
 }
 

@@ -93,7 +93,8 @@ TEST_P(ContainerOnSyntheticScene, EnclosesEveryObjectInsideAndLittleElseUnderEve
 
 INSTANTIATE_TEST_SUITE_P(Scenes, ContainerOnSyntheticScene,
                          testing::Values(ContainerCase{"fridge", "fridge", 0.95, 1.5},
-                                         ContainerCase{"library", "book-shelf", 0.95, 1.5}),
+                                         ContainerCase{"library", "book-shelf", 0.95, 1.5},
+                                         ContainerCase{"microwave", "microwave", 0.95, 1.5}),
                          [](const auto& info) { return info.param.scene; });
 
 bool isTarget(const ObjectTruth& o) {
@@ -136,7 +137,7 @@ TEST_P(ClickOnSyntheticScene, EachTargetObjectGetsARoiOfItsOwn) {
   EXPECT_GT(targets, 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, ClickOnSyntheticScene, testing::Values("fridge", "tray", "library"));
+INSTANTIATE_TEST_SUITE_P(Scenes, ClickOnSyntheticScene, testing::Values("fridge", "tray", "library", "microwave"));
 
 }  // namespace
 }  // namespace fv

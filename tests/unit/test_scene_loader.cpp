@@ -59,7 +59,7 @@ TEST(SceneLoader, UnknownBuiltinListsTheNames) {
     loadBuiltinScene("kitchen");
     FAIL();
   } catch (const InvalidInput& e) {
-    EXPECT_NE(std::string(e.what()).find("fridge, tray, library"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("fridge, tray, library, microwave"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("kitchen"), std::string::npos);
   }
 }

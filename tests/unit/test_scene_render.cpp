@@ -137,7 +137,7 @@ TEST_P(EveryScene, ObjectsAreFindableByHue) {
   EXPECT_GT(checked, 0) << "no red, green or blue object to check";
 }
 
-INSTANTIATE_TEST_SUITE_P(Builtin, EveryScene, ::testing::Values("fridge", "tray", "library"));
+INSTANTIATE_TEST_SUITE_P(Builtin, EveryScene, ::testing::Values("fridge", "tray", "library", "microwave"));
 
 TEST(FridgeScene, HasThePapersObjectsWithTheirRealSizes) {
   const SceneTruth& t = rendered("fridge").truth;
