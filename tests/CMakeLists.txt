@@ -87,7 +87,7 @@ endfunction()
 fv_test(unit test_image_checks fv_base)
 fv_test(unit test_held_ring fv_base)
 fv_test(unit test_class_models fv_simulator fv_worldmodel)
-# Five of its tests share the 30 pairs they render and run the pipeline on.
+# Five of its tests share the 40 pairs they render and run the pipeline on.
 fv_test_whole(unit test_reconstruction Reconstruction 300 fv_simulator fv_skills)
 fv_test(unit test_colour fv_skills)
 fv_test(unit test_characteristic fv_skills)
@@ -189,7 +189,7 @@ fv_test(system test_cli_mount fv_simulator)
 # A real rectified pair: measure on Middlebury's aloe, beside StereoSGBM.
 fv_test(system test_measure fv_simulator fv_skills)
 fv_test(system test_demo fv_processes fv_worldmodel)
-fv_test_whole(system test_cli_scene SceneExportCli 120 fv_simulator fv_scene_export fv_processes)
+fv_test_whole(system test_cli_scene SceneExportCli 240 fv_simulator fv_scene_export fv_processes)
 # Installed on a robot: doctor and the config file against a real omniNames and serve.
 fv_test_whole(system test_doctor Doctor 300 fv_corba fv_processes fv_simulator)
 target_compile_definitions(test_doctor PRIVATE FV_PROJECT_VERSION="${PROJECT_VERSION}")

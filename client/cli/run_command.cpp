@@ -36,7 +36,7 @@ bool runScenario(const RunRequest& request, std::ostream& out) {
 void addRunCommand(CLI::App& app) {
   auto request = std::make_shared<RunRequest>();
   CLI::App* cmd = app.add_subcommand("run", "Run a scenario's phases on the skills of a naming service");
-  cmd->add_option("SCENARIO", request->scenario, "serve-a-drink, library, or a scenario file")->required();
+  cmd->add_option("SCENARIO", request->scenario, "serve-a-drink, library, prepare-a-meal, or a scenario file")->required();
   cmd->add_option("--phase", request->phase, "one phase only (default: all in order)");
   cmd->add_option("--naming", request->naming, "naming service, corbaname::HOST:PORT")->required();
   cmd->add_option("--root", request->root, "first naming context")->capture_default_str();

@@ -105,7 +105,7 @@ void addSceneCommands(CLI::App& app) {
   });
   auto render = std::make_shared<RenderRequest>();
   CLI::App* cmd = scene->add_subcommand("render", "Render a scene's stereo pair with its ground truth into a folder");
-  cmd->add_option("SCENE", render->scene, "fridge, tray or library")->required();
+  cmd->add_option("SCENE", render->scene, "fridge, tray, library or microwave")->required();
   cmd->add_option("--lighting", render->lighting, "neutral, dim, warm, cool or bright")->default_val("neutral");
   cmd->add_option("--out", render->out, "folder to write")->required();
   cmd->callback([render] { runRender(*render, std::cout); });

@@ -177,7 +177,7 @@ TEST_F(HmiHttp, BadRequestsGet400WithTheReasonAndTheServerKeepsServing) {
   EXPECT_EQ(path->status, 400);
   EXPECT_EQ(errorOf(path), "'scenario' must be 1 to 40 of a-z, 0-9 and '-', got '../../etc/passwd'");
   auto unknown = postJson("/api/run", R"({"scenario": "make-tea", "phase": "monitor"})");
-  EXPECT_EQ(errorOf(unknown), "no shipped scenario 'make-tea' (shipped: library, serve-a-drink)");
+  EXPECT_EQ(errorOf(unknown), "no shipped scenario 'make-tea' (shipped: library, prepare-a-meal, serve-a-drink)");
   auto phase = postJson("/api/run", R"({"scenario": "library", "phase": "monitor"})");
   EXPECT_EQ(errorOf(phase), "scenario 'library' has no phase 'monitor' (phases: survey)");
   auto ask = client->Get("/api/ask?class=bottle");

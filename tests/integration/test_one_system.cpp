@@ -25,6 +25,7 @@
 #include "camera/simulator/synthetic_scene.hpp"
 #include "camera/sources/stereo_sources.hpp"
 #include "cli_runner.hpp"
+#include "client/cli/shape_truth.hpp"
 #include "client/processes/local_processes.hpp"
 #include "expect_throw_with.hpp"
 #include "held_frames.hpp"
@@ -33,6 +34,7 @@
 #include "served_skills.hpp"
 #include "server/frame_access.hpp"
 #include "server/skill_servants.hpp"
+#include "skills/reconstruction/class_model.hpp"
 #include "test_support.hpp"
 #include "worldmodel/world_model.hpp"
 
@@ -72,13 +74,13 @@ TEST(OneSystem, EvaluateOverCorbaPrintsTheInProcessTableDigitForDigit) {
   const test::CliRun remote = skills.cli("evaluate --json-file " + remoteJson.string() + " --naming " + skills.address());
   ASSERT_EQ(local.code, 0) << local.err;
   ASSERT_EQ(remote.code, 0) << remote.err;
-  // 3 scenes x 5 lightings; 40 targets, every one found within 3%.
-  EXPECT_NE(local.out.find("40 of 40 measured objects within 3% of the truth (40 targets)"), std::string::npos)
+  // 4 scenes x 5 lightings; 45 targets, every one found within 3%.
+  EXPECT_NE(local.out.find("45 of 45 measured objects within 3% of the truth (45 targets)"), std::string::npos)
       << local.out;
   EXPECT_EQ(remote.out, local.out);
   // The JSON of the same runs carries every figure unrounded: equal too.
   const nlohmann::json localFigures = readJson(localJson), remoteFigures = readJson(remoteJson);
-  EXPECT_EQ(localFigures["summary"]["within_3_percent"], 40);
+  EXPECT_EQ(localFigures["summary"]["within_3_percent"], 45);
   EXPECT_EQ(remoteFigures, localFigures);
 }
 
@@ -122,12 +124,40 @@ struct ScenarioCase {
 void PrintTo(const ScenarioCase& c, std::ostream* os) { *os << c.scenario << " on " << c.scene << ":" << c.lighting; }
 
 std::string caseName(const testing::TestParamInfo<ScenarioCase>& info) {
-  std::string name = std::string(info.param.scenario) + "_" + info.param.lighting;
+  std::string name = std::string(info.param.scenario) + "_" + info.param.scene + "_" + info.param.lighting;
   std::replace(name.begin(), name.end(), '-', '_');
+  std::replace(name.begin(), name.end(), '@', '_');
   return name;
 }
 
 class ScenarioOverCorba : public testing::TestWithParam<ScenarioCase> {};
+
+/// The meal's answer: the handle stored as its class's lying bar, its ends
+/// within 8 mm and its axis within 2 degrees of the truth (the
+/// reconstruction's own tolerances, here over CORBA), and the answer's
+/// grasp frame at the bar's middle, approached from above.
+void expectTheHandleAsABarWithItsGraspFrame(const std::string& said, const ObjectRecord& stored,
+                                            const ObjectTruth& object, const CameraMount& mount) {
+  ASSERT_TRUE(stored.shape.has_value()) << "the handle was stored without its shape";
+  EXPECT_EQ(stored.shape->kind, "lying_bar");
+  const ClassModel model = findClassModel(loadClassModels(classDir()), "handle");
+  const TruthShape truth = truthShapeOf(model, object, mount);
+  ASSERT_EQ(stored.shape->featurePoints.size(), truth.featurePoints.size());
+  for (std::size_t k = 0; k < truth.featurePoints.size(); ++k) {
+    const cv::Vec3d end(stored.shape->featurePoints[k].data());
+    EXPECT_LT(cv::norm(end - truth.featurePoints[k]), 0.008) << model.featurePoints[k].name;
+  }
+  const cv::Vec3d axis(stored.shape->rotation[0], stored.shape->rotation[3], stored.shape->rotation[6]);
+  EXPECT_LT(angleDegrees(axis, truth.mainAxis(ShapeKind::LyingBar), true), 2.0);
+  const std::regex grasp(R"(a bar [0-9.]+ cm long, [0-9.]+ cm thick; grasp at \((-?[0-9.]+), (-?[0-9.]+), (-?[0-9.]+)\) m )"
+                         R"(approaching along \((-?[0-9.]+), (-?[0-9.]+), (-?[0-9.]+)\))");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(said, m, grasp)) << said;
+  const cv::Vec3d at(std::stod(m[1]), std::stod(m[2]), std::stod(m[3]));
+  const cv::Vec3d approach(std::stod(m[4]), std::stod(m[5]), std::stod(m[6]));
+  EXPECT_LT(cv::norm(at - truth.position), 0.008) << "the grasp is the handle's middle";
+  EXPECT_LT(approach[2], -0.99) << "the gripper comes from above";
+}
 
 TEST_P(ScenarioOverCorba, SucceedsByTheContainerPathAndStoresTheObjectAtItsTrueSize) {
   const ScenarioCase& c = GetParam();
@@ -157,15 +187,21 @@ TEST_P(ScenarioOverCorba, SucceedsByTheContainerPathAndStoresTheObjectAtItsTrueS
   for (const ObjectSighting& s : world.objectsOfClass(c.objectClass, 10))
     if (s.object.colour == object.colour) seen.push_back(s);
   ASSERT_EQ(static_cast<int>(seen.size()), phases) << "one sighting per phase";
+  const bool lying = object.cls == "handle";  // its size is its length, as evaluate measures it
   for (const ObjectSighting& s : seen) {
     EXPECT_EQ(s.object.container, c.container);
     ASSERT_TRUE(s.object.metric.has_value());
-    EXPECT_NEAR(s.object.metric->height, object.height, 0.03 * object.height);
+    if (lying) {
+      EXPECT_NEAR(s.object.metric->width, object.length, 0.03 * object.length);
+    } else {
+      EXPECT_NEAR(s.object.metric->height, object.height, 0.03 * object.height);
+    }
     // Stereo sees the object's front: its depth lies between the near face
     // and the centre of its 3D bounds (a book is 17 cm deep).
     EXPECT_GE(s.object.metric->z, object.centre.z - object.size[2] / 2 - 0.02);
     EXPECT_LE(s.object.metric->z, object.centre.z + 0.02);
   }
+  if (lying) expectTheHandleAsABarWithItsGraspFrame(r.out, seen.front().object, object, truth.truth.mount);
 }
 
 std::vector<ScenarioCase> scenarioCases() {
@@ -175,6 +211,10 @@ std::vector<ScenarioCase> scenarioCases() {
                    "fridge", "bottle", "bottle"});
     out.push_back({"library", "library", lighting, "survey: succeeded: a red book is on the shelf at", "book-shelf",
                    "book", "book-red"});
+    // The meal, straight ahead and from the rack.
+    for (const char* view : {"microwave", "microwave@rack"})
+      out.push_back({"prepare-a-meal", view, lighting, "grasp: succeeded: a red handle is in the microwave at",
+                     "microwave", "handle", "handle"});
   }
   return out;
 }
@@ -415,10 +455,12 @@ TEST(OneSystem, EveryContainerOfTheCatalogueIsServedByTheDefaultServe) {
     };
     const RenderedScene library = renderScene(loadBuiltinScene("library"), lightingByName("warm"));
     const RenderedScene fridge = renderScene(loadBuiltinScene("fridge"), lightingByName("dim"));
+    const RenderedScene microwave = renderScene(loadBuiltinScene("microwave"), lightingByName("cool"));
     const std::vector<Case> cases{
         {"box", cv::imread(test::sampleDir() + "/box_in_scene.png", cv::IMREAD_GRAYSCALE), {}},
         {"book-shelf", library.left, library.truth.containerBoxLeft},
-        {"fridge", fridge.left, fridge.truth.containerBoxLeft}};
+        {"fridge", fridge.left, fridge.truth.containerBoxLeft},
+        {"microwave", microwave.left, microwave.truth.containerBoxLeft}};
     for (const Case& c : cases) {
       ASSERT_FALSE(c.scene.empty()) << c.container;
       cv::Mat grey = c.scene;
@@ -436,7 +478,7 @@ TEST(OneSystem, EveryContainerOfTheCatalogueIsServedByTheDefaultServe) {
       roi->fromContainer(corba::inlineImage(cv::Mat(64, 64, CV_8UC1, cv::Scalar(0))), V::Geometry{0, 0, 0, 0}, "shelf", V::Points());
       ADD_FAILURE() << "expected InvalidArgument";
     } catch (const V::InvalidArgument& e) {
-      EXPECT_STREQ(e.info.reason.in(), "no container 'shelf' in the catalogue; it has: box, fridge, book-shelf");
+      EXPECT_STREQ(e.info.reason.in(), "no container 'shelf' in the catalogue; it has: box, fridge, book-shelf, microwave");
     }
   }
 }

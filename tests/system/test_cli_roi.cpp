@@ -73,7 +73,7 @@ TEST_F(CliRoi, BadInputIsExitTwoWithOneLine) {
   for (const std::string& args :
        {"--model /nonexistent/box.png --scene " + sample("box_in_scene.png"),
         "--model " + sample("box.png") + " --scene " + notImage,
-        "--model " + sample("box.png") + " --scene " + sample("box_in_scene.png") + " --container microwave",
+        "--model " + sample("box.png") + " --scene " + sample("box_in_scene.png") + " --container cupboard",
         "--pixel 100,100 --scene " + grey, "--pixel 100 --scene " + sample("smarties.png"),
         "--scene " + sample("smarties.png")}) {
     SCOPED_TRACE(args);
