@@ -109,7 +109,7 @@ TEST(ClassModels, EveryObjectOfTheBuiltInScenesFitsItsClass) {
             << name << " " << object.name << " " << dimension << " " << value;
       ++fitted;
     }
-  EXPECT_EQ(fitted, 10);
+  EXPECT_EQ(fitted, 12);  // fridge 4, tray 3, library 3, microwave 2 (handle and tray)
 }
 
 TEST(ClassModels, AnUnknownClassIsNamedWithTheKnownOnes) {
