@@ -113,6 +113,20 @@ TEST_F(SequencerLogic, AWholeLookIsStoredOnceAndTheQuestionAnswered) {
   EXPECT_EQ(count("whole-view", EventKind::Started), 0) << "the container was found: no fallback";
 }
 
+TEST_F(SequencerLogic, AnAnswerThatMustGiveTheGraspFrameFailsWithoutAShape) {
+  // The monitor's expect asking for the grasp frame: nothing reconstructed
+  // the box, so there is no frame to give and no answer.
+  std::string text = kScenario;
+  const std::string plain = R"("class": "box", "where": "in the fridge",)";
+  text.replace(text.find(plain), plain.size(), R"("class": "box", "where": "in the fridge", "grasp": true,)");
+  const std::string file = (scratch.path() / "grasp.json").string();
+  std::ofstream(file) << text;
+  scenario = loadScenario(file);
+  EXPECT_FALSE(run().succeeded);
+  EXPECT_EQ(phase().answer, "answer: the box has no box shape, so no grasp frame");
+  EXPECT_EQ(world.stats().looks, 1) << "the look was stored before the answer";
+}
+
 TEST_F(SequencerLogic, AFailedAttemptIsRetriedWithinTheOperationsRetries) {
   skills.fail(ScriptedSkills::kSegment, SkillFailure("SkillBusy", "busy: segmenting for another caller"), 2);
   ASSERT_TRUE(run().succeeded) << printed.str();
