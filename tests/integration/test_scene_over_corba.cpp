@@ -41,6 +41,7 @@ std::vector<SceneCase> sceneCases() {
   for (const std::string& lighting : lightingNames())
     for (const bool rack : {false, true}) {
       out.push_back({"serve-a-drink", "fridge", "fridge", lighting, rack});
+      out.push_back({"prepare-a-meal", "microwave", "microwave", lighting, rack});
       // From the rack under warm light the red book touches the shelf at
       // a hue step that rule 4 (skills/segmentation/rule_regions.cpp)
       // takes for shading: its pixels go to the shelf's region, rejected

@@ -17,6 +17,7 @@
 #include "camera/simulator/scene.hpp"
 #include "camera/simulator/synthetic_scene.hpp"
 #include "expect_throw_with.hpp"
+#include "shape_comparison.hpp"
 #include "client/cli/shape_truth.hpp"
 #include "skills/cycle/vision_cycle.hpp"
 #include "skills/reconstruction/reconstruction.hpp"
@@ -48,34 +49,7 @@ std::vector<std::string> scenesAndViews() {
   return out;
 }
 
-/// One estimate against its truth.
-struct Comparison {
-  std::string what;  ///< scene, lighting, object
-  ShapeKind shape;
-  ShapeEstimate estimate;
-  TruthShape truth;
-
-  double positionError() const { return cv::norm(estimate.position - truth.position); }
-  double axisError() const {
-    return angleDegrees(estimate.mainAxis(), truth.mainAxis(shape), shape == ShapeKind::LyingBar);
-  }
-  double worstPointError() const {
-    double worst = 0;
-    for (std::size_t i = 0; i < truth.featurePoints.size(); ++i)
-      worst = std::max(worst, cv::norm(estimate.featurePoints[i] - truth.featurePoints[i]));
-    return worst;
-  }
-  /// Each parameter's error over its sigma: position x y z, the
-  /// dimensions, the axis.
-  std::vector<double> zScores() const {
-    std::vector<double> z;
-    for (int i = 0; i < 3; ++i) z.push_back(std::abs(estimate.position[i] - truth.position[i]) / estimate.positionSigma[i]);
-    for (std::size_t i = 0; i < truth.dimensions.size(); ++i)
-      z.push_back(std::abs(estimate.dimensions[i] - truth.dimensions[i]) / estimate.dimensionSigmas[i]);
-    z.push_back(axisError() / estimate.axisSigmaDegrees);
-    return z;
-  }
-};
+using test::Comparison;
 
 /// Every scene and view under every lighting through segmentation,
 /// features and reconstruction, each object classed as the truth it shows
