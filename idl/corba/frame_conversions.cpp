@@ -49,8 +49,11 @@ RectifiedGeometry toGeometry(const V::Geometry& g) {
   // uncertainties NaN.
   requireRange(g.focalPx, 1.0, 1e5, "focal length (px)");
   requireRange(g.baseline, 1e-4, 10.0, "baseline (m)");
-  requireRange(g.cx, -1e5, 1e5, "principal point x");
-  requireRange(g.cy, -1e5, 1e5, "principal point y");
+  // The principal point lies in the image (of at most the largest side):
+  // one at (1e5, -1e5) turns every ray and gives heights of -9 m.
+  const double side = wireLimits().maxImageSide;
+  requireRange(g.cx, 0.0, side, "principal point x");
+  requireRange(g.cy, 0.0, side, "principal point y");
   out.validate();
   return out;
 }

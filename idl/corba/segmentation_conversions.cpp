@@ -1,5 +1,7 @@
 #include "idl/corba/segmentation_conversions.hpp"
 
+#include <cmath>
+
 #include <string>
 
 #include "base/errors.hpp"
@@ -9,19 +11,6 @@
 
 namespace fv::corba {
 namespace {
-
-/// A ROI a segmentation can have: inside an image of the limits.
-void requireRoiWithinLimits(const cv::Rect& roi) {
-  const WireLimits& limits = wireLimits();
-  if (roi.width <= 0 || roi.height <= 0 || roi.x < 0 || roi.y < 0 ||
-      static_cast<unsigned>(roi.width) > limits.maxImageSide || static_cast<unsigned>(roi.height) > limits.maxImageSide ||
-      1ull * roi.width * roi.height > limits.maxImagePixels || 1ll * roi.x + roi.width > limits.maxImageSide ||
-      1ll * roi.y + roi.height > limits.maxImageSide)
-    throw WireRefusal(V::OUTSIDE_IMAGE, "a segmentation's ROI", std::to_string(wireLimits().maxImageSide) + " a side, " + std::to_string(wireLimits().maxImagePixels) + " pixels", "a segmentation's ROI " + std::to_string(roi.width) + "x" + std::to_string(roi.height) + " at " +
-                       std::to_string(roi.x) + "," + std::to_string(roi.y) + " is not inside an image of the limits (" +
-                       std::to_string(limits.maxImageSide) + " a side, " + std::to_string(limits.maxImagePixels) +
-                       " pixels)");
-}
 
 }  // namespace
 
@@ -167,7 +156,7 @@ V::Segmentation toIdl(const Segmentation& s, WithMasks masks) {
 Segmentation toSegmentation(const V::Segmentation& s, WithMasks masks) {
   Segmentation out;
   out.roi = toRect(s.roi);
-  requireRoiWithinLimits(out.roi);
+  requireRoiWithinLimits(out.roi, "a segmentation's ROI");
   if (s.objects.length() > wireLimits().maxObjects)
     throw WireRefusal(V::TOO_LARGE, "objects", std::to_string(wireLimits().maxObjects) + " objects", "a segmentation of " + std::to_string(s.objects.length()) + " objects: at most " +
                        std::to_string(wireLimits().maxObjects));
@@ -182,7 +171,9 @@ Segmentation toSegmentation(const V::Segmentation& s, WithMasks masks) {
                        std::to_string(wireLimits().maxSegmentationMaskPixels));
   out.mode = toMode(s.mode);
   out.width = s.width;
-  for (int c = 0; c < 3; ++c) requireFinite(s.gains[c], "colour gain");
+  // A white balance turns a channel by a factor of a few: 0 blanks it,
+  // a negative one is no colour.
+  for (int c = 0; c < 3; ++c) requireRange(s.gains[c], 1.0 / 16, 16.0, "colour gain");
   out.gains = {s.gains[0], s.gains[1], s.gains[2]};
   out.limits = toLimits(s.limits);
   requireFinite(s.whiteLevel, "white level");
@@ -194,6 +185,11 @@ Segmentation toSegmentation(const V::Segmentation& s, WithMasks masks) {
     if (c.segmented < 0 || c.surrounded < 0 || c.surrounded > c.segmented)
       throw WireRefusal(V::BAD_VALUE, "characteristic sample", "", "characteristic sample " + std::to_string(i) + " has n=" + std::to_string(c.segmented) +
                          ", n8=" + std::to_string(c.surrounded));
+    // I(i) is a ratio of counts: finite and not negative, or the sample is not one.
+    if (!(c.uncertainty >= 0) || !std::isfinite(c.uncertainty))
+      throw WireRefusal(V::BAD_VALUE, "characteristic sample", "a finite I >= 0",
+                        "characteristic sample " + std::to_string(i) + " has the uncertainty I=" +
+                            std::to_string(c.uncertainty) + ": I is finite and not negative");
     out.characteristic.push_back({c.increment, toInterval(c.interval), c.segmented, c.surrounded, c.uncertainty});
   }
   for (CORBA::ULong k = 0; k < s.objects.length(); ++k) {

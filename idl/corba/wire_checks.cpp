@@ -38,4 +38,16 @@ std::string toName(const char* text, const char* what, unsigned maxBytes) {
   return text;
 }
 
+void requireRoiWithinLimits(const cv::Rect& roi, const std::string& what) {
+  const WireLimits& limits = wireLimits();
+  if (roi.width <= 0 || roi.height <= 0 || roi.x < 0 || roi.y < 0 ||
+      static_cast<unsigned>(roi.width) > limits.maxImageSide || static_cast<unsigned>(roi.height) > limits.maxImageSide ||
+      1ull * roi.width * roi.height > limits.maxImagePixels || 1ll * roi.x + roi.width > limits.maxImageSide ||
+      1ll * roi.y + roi.height > limits.maxImageSide)
+    throw WireRefusal(V::OUTSIDE_IMAGE, what.c_str(), std::to_string(wireLimits().maxImageSide) + " a side, " + std::to_string(wireLimits().maxImagePixels) + " pixels", what + " " + std::to_string(roi.width) + "x" + std::to_string(roi.height) + " at " +
+                       std::to_string(roi.x) + "," + std::to_string(roi.y) + " is not inside an image of the limits (" +
+                       std::to_string(limits.maxImageSide) + " a side, " + std::to_string(limits.maxImagePixels) +
+                       " pixels)");
+}
+
 }  // namespace fv::corba

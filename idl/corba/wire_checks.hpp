@@ -5,6 +5,8 @@
 // InvalidArgument.
 #include <string>
 
+#include <opencv2/core.hpp>
+
 #include "base/rect_text.hpp"
 #include "idl/corba/wire_limits.hpp"
 
@@ -21,5 +23,10 @@ std::string toName(const char* text, const char* what, unsigned maxBytes = wireL
 void requireFinite(double v, const char* what);
 /// InvalidInput naming `what` unless `v` is finite and in lo..hi.
 void requireRange(double v, double lo, double hi, const char* what);
+
+/// InvalidInput (OUTSIDE_IMAGE) naming `what` unless `roi` is a region of
+/// an image of the wire limits: not empty, at x, y >= 0, within the
+/// largest side and pixel count.
+void requireRoiWithinLimits(const cv::Rect& roi, const std::string& what);
 
 }  // namespace fv::corba

@@ -5,6 +5,8 @@
 // server still serving afterwards with its memory where it was.
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -209,6 +211,29 @@ TEST_F(HostileInput, AGeometryNoCameraHasIsRefused) {
         V::FeatureList_var never = features->extract(corba::inlineSegmentation(s), black, black, {0, 0, 8, 8}, {1e-300, 4, 4, 0.12});
       },
       "focal length (px) must be 1 to 100000, got 1e-300");
+}
+
+TEST_F(HostileInput, NonsenseThatPassedTheRangesIsRefused) {
+  // Found by a probe (issue 23): each was taken, and gave nonsense later.
+  V::ExtractFeatures_var features = skill<V::ExtractFeatures>("ExtractFeatures");
+  const V::ImageInput black = corba::inlineImage(cv::Mat(8, 8, CV_8UC3, cv::Scalar(0)));
+  const V::Segmentation good = claimedSegmentation(8, 8);
+  expectRefused(
+      [&] { V::FeatureList_var never = features->extract(corba::inlineSegmentation(good), black, black, {0, 0, 8, 8}, {800, 1e5, -1e5, 0.12}); },
+      "principal point x must be 0 to 8192, got 100000");
+  for (const auto& [gains, reason] : std::vector<std::pair<std::array<double, 3>, std::string>>{
+           {{0, 0, 0}, "colour gain must be 0.0625 to 16, got 0"}, {{-1e308, 1, 1}, "colour gain must be 0.0625 to 16, got -1e+308"}}) {
+    V::Segmentation s = good;
+    for (int c = 0; c < 3; ++c) s.gains[c] = gains[c];
+    expectRefused([&] { V::FeatureList_var never = extract(s); }, reason);
+  }
+  V::ClosedLoopSegment_var segment = skill<V::ClosedLoopSegment>("ClosedLoopSegment");
+  const cv::Mat crop(8, 8, CV_8UC3, cv::Scalar(0, 200, 0));
+  for (const V::Rect& region : {V::Rect{-10, 0, 8, 8}, V::Rect{100000, 0, 8, 8}, V::Rect{-2147483647 - 1, 0, 8, 8}})
+    expectRefused([&] { V::HeldSegmentation_var never = segment->segment(corba::inlineImage(crop), region, {V::ROBUST, 20, false, {0, 0}, false}); },
+                  "the region to segment 8x8 at " + std::to_string(region.x) +
+                      ",0 is not inside an image of the limits (8192 a side, 8388608 pixels)");
+  EXPECT_EQ(segment->state(), V::IDLE);
 }
 
 /// Reconstruct of the claimed segmentation with `mount`, one class, `models`.

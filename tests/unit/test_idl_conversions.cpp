@@ -113,6 +113,22 @@ TEST(MaskRuns, ASegmentationWithAMaskOfTheWrongSizeIsRefused) {
   }
 }
 
+TEST(WireSegmentations, ACharacteristicSampleWhoseUncertaintyIsNotANumberIsRefused) {
+  const cv::Mat image = test::sampleImage("smarties.png");
+  const V::Segmentation good = corba::toIdl(segment(image, cv::Rect({0, 0}, image.size())));
+  for (const double bad : {std::nan(""), -0.5, std::numeric_limits<double>::infinity()}) {
+    V::Segmentation wire = good;
+    wire.characteristic[7].uncertainty = bad;
+    try {
+      corba::toSegmentation(wire);
+      FAIL() << "expected InvalidInput for I=" << bad;
+    } catch (const InvalidInput& e) {
+      EXPECT_EQ(std::string(e.what()), "characteristic sample 7 has the uncertainty I=" + std::to_string(bad) +
+                                           ": I is finite and not negative");
+    }
+  }
+}
+
 /// The message of the InvalidInput `work` throws.
 template <class Work>
 std::string refusal(Work&& work) {
