@@ -251,6 +251,9 @@ HeldPixels FrameAccess::resolve(const V::ImageInput& input, const char* what) co
   if (input._d() != V::HELD_REGION) throw WireRefusal(V::BAD_VALUE, what, "", std::string(what) + ": unknown image kind " + std::to_string(int(input._d())));
   const V::HeldRegion& held = input.held();
   const cv::Rect region = toRect(held.region);
+  // A store's name is an id of a few dozen bytes: a longer one is refused
+  // by its length, so that no reason below echoes 30 MB back.
+  toName(held.frame.store.in(), "a held frame's store");
   if (local_ && local_->id() == held.frame.store.in())
     return heldRegion(*local_, held.frame.id, held.side, region, held.format);
   return fetchRegion(held, what);

@@ -313,6 +313,19 @@ TEST_F(HostileInput, AMegabyteNameIsRefusedWithItsLengthNotEchoed) {
                 "a container name of 1048576 bytes: at most 256");
   expectRefused([&] { V::StoredObjects_var never = world->latestOfClass(huge.c_str(), 10); },
                 "an object class of 1048576 bytes: at most 256");
+  // A held frame's store name came back whole in FrameGone's reason (a
+  // probe's 30 MB, issue 23): refused by its length now.
+  V::HeldRegion held;
+  held.frame.store = huge.c_str();
+  held.frame.id = 1;
+  held.side = V::LEFT;
+  held.region = {0, 0, 8, 8};
+  held.format = V::BGR8;
+  V::ImageInput crop;
+  crop.held(held);
+  V::ClosedLoopSegment_var segment = skill<V::ClosedLoopSegment>("ClosedLoopSegment");
+  expectRefused([&] { V::HeldSegmentation_var never = segment->segment(crop, held.region, {V::ROBUST, 20, false, {0, 0}, false}); },
+                "a held frame's store of 1048576 bytes: at most 256");
 }
 
 TEST_F(HostileInput, AnImagePastThePixelLimitIsRefusedBeforeAnyWork) {
