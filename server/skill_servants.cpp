@@ -139,10 +139,10 @@ V::HeldSegmentation* ClosedLoopSegmentServant::segment(const V::ImageInput& crop
                                                        const V::SegmentRequest& request) {
   return core_.run(SkillCore::kInvalidArgument | SkillCore::kFrameGone, [&] {
     const cv::Rect roi = toRect(region);
+    const HeldPixels pixels = leftCropOf(frames_, crop, roi);
     // Where the crop lies in its frame: a segmentation elsewhere (x = -10)
     // would only be refused later, by the skills it is passed to.
     requireRoiWithinLimits(roi, "the region to segment");
-    const HeldPixels pixels = leftCropOf(frames_, crop, roi);
     const cv::Mat& image = pixels.image;
     SegmentationOptions options;
     options.mode = toMode(request.mode);

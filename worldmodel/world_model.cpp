@@ -203,6 +203,32 @@ std::optional<StoredLook> lookStoredAs(sql::Connection& db, const std::string& k
   return stored;
 }
 
+/// Whether the look stored as `stored` is `look` again (a writer that lost
+/// the reply storing once more): the same frame (stamp, source, size), the
+/// same ROI and the same objects' intervals. A key that names another look
+/// is another writer's, or a key reused by mistake.
+bool sameLook(sql::Connection& db, const StoredLook& stored, const LookRecord& look) {
+  Statement frame(db, "SELECT stamp, source, width, height FROM frames WHERE id = ?1");
+  if (!frame.bindAll(stored.frame).step()) return false;
+  if (frame.real(0) != look.frame.stamp || frame.text(1) != look.frame.source || frame.int64(2) != look.frame.width ||
+      frame.int64(3) != look.frame.height)
+    return false;
+  Statement roi(db, "SELECT COALESCE(container, ''), x, y, width, height FROM rois WHERE id = ?1");
+  if (!roi.bindAll(stored.roi).step()) return false;
+  const PixelRect& r = look.roi.rect;
+  if (roi.text(0) != look.roi.container || roi.int64(1) != r.x || roi.int64(2) != r.y || roi.int64(3) != r.width ||
+      roi.int64(4) != r.height)
+    return false;
+  Statement objects(db, "SELECT interval_lo, interval_hi FROM objects WHERE segmentation = ?1 ORDER BY id");
+  objects.bindAll(stored.segmentation.segmentation);
+  std::size_t k = 0;
+  for (; objects.step(); ++k)
+    if (k >= look.objects.size() || objects.int64(0) != look.objects[k].intervalLo ||
+        objects.int64(1) != look.objects[k].intervalHi)
+      return false;
+  return k == look.objects.size();
+}
+
 void requirePhase(sql::Connection& db, RowId phase) {
   Statement row(db, "SELECT 1 FROM phases WHERE id = ?1");
   if (!row.bindAll(phase).step()) throw InvalidInput("unknown " + idText("phase", phase));
@@ -373,7 +399,13 @@ StoredLook WorldModel::storeLook(const LookRecord& look) {
   // Validated once linked: an error rolls back what came before it.
   const StoredLook result = impl_->write("storing a look", [&] {
     // Under the write lock: two writers retrying the same key store it once.
-    if (std::optional<StoredLook> earlier = lookStoredAs(impl_->db, look.key)) return *earlier;
+    if (std::optional<StoredLook> earlier = lookStoredAs(impl_->db, look.key)) {
+      if (!sameLook(impl_->db, *earlier, look))
+        throw InvalidInput("look key of " + std::to_string(look.key.size()) +
+                           " bytes is already stored with another look (frame " + std::to_string(earlier->frame) +
+                           "): a key names one look, stored once");
+      return *earlier;
+    }
     if (look.phase) requirePhase(impl_->db, *look.phase);
     StoredLook stored;
     stored.frame = insertFrame(look.frame);

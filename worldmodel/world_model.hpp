@@ -92,8 +92,10 @@ class WorldModel {
   /// one transaction: all of it or, on any error, none. The ids that link
   /// them (the ROI's and the segmentation's frame, the segmentation's ROI)
   /// are set here; what the records say of them is ignored. Once per
-  /// `look.key`: a key already stored answers the first store's ids and
-  /// stores nothing. `look.phase`, when given, must exist.
+  /// `look.key`: the same look stored again under its key answers the
+  /// first store's ids and stores nothing; another look under a key already
+  /// stored is InvalidInput, and nothing is stored. `look.phase`, when
+  /// given, must exist.
   StoredLook storeLook(const LookRecord& look);
   /// `object` answered `run` (the Sequencer's expect): the look holding it
   /// is kept whatever the retention. Twice is once.

@@ -95,6 +95,28 @@ TEST(WorldModelFaults, ALookStoredAgainUnderItsKeyIsStoredOnce) {
   EXPECT_EQ(wm.stats().frames, 4);
 }
 
+TEST(WorldModelFaults, AnotherLookUnderAKeyAlreadyStoredIsAnErrorAndStoresNothing) {
+  // A probe (issue 23) stored a different look under a used key and got the
+  // first look's ids back, as a success: the second look was lost.
+  WorldModel wm(":memory:");
+  const LookRecord first{sampleFrame(), sampleRoi(0), sampleSegmentation(0, std::nullopt),
+                         {sampleObject("red", "cup")}, "host 1 look 1", std::nullopt};
+  const StoredLook stored = wm.storeLook(first);
+  LookRecord later = first, moved = first, other = first;
+  later.frame.stamp += 0.05;                       // another pair
+  moved.roi.rect.x += 1;                           // another ROI
+  other.objects.push_back(sampleObject("green", "bottle"));  // other objects
+  for (const LookRecord* look : {&later, &moved, &other})
+    EXPECT_EQ(messageOf<InvalidInput>([&] { wm.storeLook(*look); }),
+              "look key of 13 bytes is already stored with another look (frame " + std::to_string(stored.frame) +
+                  "): a key names one look, stored once");
+  EXPECT_EQ(wm.storeLook(first).frame, stored.frame);  // the same look again is still its first store
+  const WorldModelStats s = wm.stats();
+  EXPECT_EQ(s.looks, 1);
+  EXPECT_EQ(s.frames, 1);
+  EXPECT_EQ(s.objects, 1);
+}
+
 TEST(WorldModelFaults, RunsAndPhasesEndOnceAndPhasesStayInTheirRun) {
   WorldModel wm(":memory:");
   const RowId run = wm.beginRun("serve-drink");
