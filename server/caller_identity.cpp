@@ -11,6 +11,8 @@ namespace fv::corba {
 namespace {
 
 thread_local std::optional<Caller> current;
+thread_local std::string currentAddress;  ///< the caller's peer address, "" in process
+thread_local std::string currentOwnAddress;  ///< this end of the caller's connection
 
 std::string text(X509_NAME* name) {
   BIO* bio = BIO_new(BIO_s_mem());
@@ -46,9 +48,44 @@ std::optional<Caller> callerOf(omniCallHandle& handle) {
 
 }  // namespace
 
-CallerScope::CallerScope(omniCallHandle& handle) : outer_(std::move(current)) { current = callerOf(handle); }
+CallerScope::CallerScope(omniCallHandle& handle)
+    : outer_(std::move(current)), outerAddress_(std::move(currentAddress)), outerOwnAddress_(std::move(currentOwnAddress)) {
+  current = callerOf(handle);
+  const char* address = handle.peeraddress();
+  const char* own = handle.myaddress();
+  currentAddress = address ? address : "";
+  currentOwnAddress = own ? own : "";
+}
 
-CallerScope::~CallerScope() { current = std::move(outer_); }
+CallerScope::~CallerScope() {
+  current = std::move(outer_);
+  currentAddress = std::move(outerAddress_);
+  currentOwnAddress = std::move(outerOwnAddress_);
+}
+
+std::string callerAddress() { return currentAddress; }
+
+namespace {
+/// "giop:tcp:198.18.0.3:40112" -> "198.18.0.3" (an IPv6 host keeps its brackets).
+std::string hostOf(const std::string& address) {
+  const std::string prefix = "giop:tcp:";
+  if (address.rfind(prefix, 0) != 0) return "";
+  const std::string rest = address.substr(prefix.size());
+  const std::size_t colon = rest.rfind(':');
+  return colon == std::string::npos ? rest : rest.substr(0, colon);
+}
+}  // namespace
+
+bool callerOnThisHost() {
+  const std::string& a = currentAddress;
+  const auto starts = [&](const char* prefix) { return a.rfind(prefix, 0) == 0; };
+  if (a.empty() || starts("giop:unix:") || starts("giop:tcp:127.") || starts("giop:tcp:[::1]") ||
+      starts("giop:tcp:[::ffff:127."))
+    return true;
+  // A client of this host that reached one of its other addresses.
+  const std::string host = hostOf(a);
+  return !host.empty() && host == hostOf(currentOwnAddress);
+}
 
 std::string refusalOf(const std::string& operation, const std::string& role) {
   if (!current) return operation + " needs a client certificate with OU=" + role + "; the caller presented none";

@@ -20,8 +20,8 @@ struct Caller {
   std::vector<std::string> units;  ///< the subject's OUs: the roles
 };
 
-/// Keeps the caller of the call `handle` dispatches for this thread while
-/// it lives, and the one before it after (a call in process dispatches
+/// Keeps the caller (and its address) of the call `handle` dispatches for
+/// this thread while it lives, and the one before it after (a call in process dispatches
 /// inside another's upcall). A call in process, or over a connection
 /// without a verified certificate, has no caller.
 class CallerScope {
@@ -33,10 +33,20 @@ class CallerScope {
 
  private:
   std::optional<Caller> outer_;
+  std::string outerAddress_, outerOwnAddress_;
 };
 
 /// Why the current caller may not do `operation`, which needs `role`; ""
 /// when it may.
 std::string refusalOf(const std::string& operation, const std::string& role);
+
+/// The current caller's address as omniORB names it ("giop:tcp:
+/// 198.18.0.3:40112"); "" for a call in process.
+std::string callerAddress();
+
+/// Whether the current caller runs on this host: a call in process, over
+/// a Unix socket, from a loopback address, or from the very address of
+/// this end of its connection.
+bool callerOnThisHost();
 
 }  // namespace fv::corba

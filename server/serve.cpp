@@ -85,8 +85,10 @@ PortableServer::Servant makeServant(const std::string& skill, const ServeRequest
     options.retention = request.retention;
     // Over SSL anyone with a certificate of the CA may query; only a
     // writer's may change what the arm believes.
-    const std::string writerRole = request.orb.tls.enabled() ? corba::kWorldModelWriter : "";
-    return servants.make<corba::WorldModelServant>(request.db, options, writerRole, parts.segmentationAccess());
+    corba::WritePolicy writers;
+    writers.role = request.orb.tls.enabled() ? corba::kWorldModelWriter : "";
+    writers.remoteWriters = request.remoteWriters;
+    return servants.make<corba::WorldModelServant>(request.db, options, writers, parts.segmentationAccess());
   }
   // Every model of the catalogue is built here, before READY: a container
   // that cannot be served stops the start with its reason, and the first

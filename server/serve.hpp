@@ -23,6 +23,8 @@ struct ServeRequest {
   std::string catalogue;             ///< container catalogue folder (DefineROI); empty: fv::catalogueDir()
   std::string db;                    ///< World Model file; without it no WorldModel
   std::int64_t dbMaxPages = 0;       ///< quota on the file, in SQLite pages (0: none)
+  /// Without TLS: let other hosts store looks too (default: this host's only).
+  bool remoteWriters = false;
   RetentionPolicy retention;         ///< what the World Model keeps of its looks
   std::size_t frames = 8;            ///< AcquireStereo's ring: pairs held for the other skills
   /// How old AcquireStereo's look-ahead pair may be when answered

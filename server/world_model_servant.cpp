@@ -124,9 +124,9 @@ void requireLimit(CORBA::Long limit) {
 }  // namespace
 
 
-WorldModelServant::WorldModelServant(const std::string& path, const WorldModelOptions& options,
-                                     std::string writerRole, SegmentationAccess segmentations)
-    : writerRole_(std::move(writerRole)), segmentations_(std::move(segmentations)), world_(path, options) {}
+WorldModelServant::WorldModelServant(const std::string& path, const WorldModelOptions& options, WritePolicy writers,
+                                     SegmentationAccess segmentations)
+    : writers_(std::move(writers)), segmentations_(std::move(segmentations)), world_(path, options) {}
 
 CORBA::Boolean WorldModelServant::_dispatch(omniCallHandle& handle) {
   const CallerScope caller(handle);
@@ -136,11 +136,19 @@ CORBA::Boolean WorldModelServant::_dispatch(omniCallHandle& handle) {
 V::StoredLook* WorldModelServant::storeLook(const V::Look& look) {
   // Checked first: a refused look is neither checked nor stored, and the
   // caller is told which role it lacks, not what is wrong with its look.
-  if (!writerRole_.empty())
-    if (const std::string why = refusalOf("storeLook", writerRole_); !why.empty()) {
+  if (!writers_.role.empty()) {
+    if (const std::string why = refusalOf("storeLook", writers_.role); !why.empty()) {
       std::cerr << "WorldModel: refused: " << why << "\n";
-      throw V::NotAllowed(errorInfo(V::ROLE_MISSING, why, "the caller's certificate", "OU=" + writerRole_));
+      throw V::NotAllowed(errorInfo(V::ROLE_MISSING, why, "the caller's certificate", "OU=" + writers_.role));
     }
+  } else if (!writers_.remoteWriters && !callerOnThisHost()) {
+    const std::string why = "storeLook on plain TCP is for this host's own clients; the caller is at " +
+                            callerAddress() +
+                            " (serve --remote-writers lets any host that reaches the port store, or serve with "
+                            "--tls-ca and give writers a certificate with OU=" + std::string(kWorldModelWriter) + ")";
+    std::cerr << "WorldModel: refused: " << why << "\n";
+    throw V::NotAllowed(errorInfo(V::ROLE_MISSING, why, "the caller's host", "this host"));
+  }
   return guarded([&] {
     const LookRecord record = toLookRecord(look, segmentations_);
     std::lock_guard<std::mutex> lock(mutex_);

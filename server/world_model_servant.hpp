@@ -14,15 +14,23 @@
 
 namespace fv::corba {
 
+/// Who may storeLook. Over SSL: a caller whose certificate carries
+/// OU=`role`. On plain TCP (`role` empty) nobody can be told from anybody,
+/// so by default only this host's own clients (in process, a Unix socket,
+/// loopback) may; `remoteWriters` lets every host that reaches the port.
+struct WritePolicy {
+  std::string role;
+  bool remoteWriters = false;
+};
+
 class WorldModelServant : public POA_FRIEND::Vision::WorldModel {
  public:
-  /// Opens (or creates) the World Model file. `writerRole`: the OU a
-  /// caller's certificate must carry for storeLook (NotAllowed otherwise);
-  /// empty: anyone who reaches it may store (plain loopback).
-  /// `segmentations`: where a look's held segmentation is read (in memory
-  /// from this process's ClosedLoopSegment, else fetched from its holder).
+  /// Opens (or creates) the World Model file. `writers`: who may
+  /// storeLook (NotAllowed otherwise). `segmentations`: where a look's held
+  /// segmentation is read (in memory from this process's ClosedLoopSegment,
+  /// else fetched from its holder).
   explicit WorldModelServant(const std::string& path, const WorldModelOptions& options = {},
-                             std::string writerRole = "", SegmentationAccess segmentations = SegmentationAccess());
+                             WritePolicy writers = {}, SegmentationAccess segmentations = SegmentationAccess());
   /// Remembers who calls, for the role check, then dispatches as generated.
   CORBA::Boolean _dispatch(omniCallHandle& handle) override;
   CORBA::UShort interfaceVersion() override { return ::FRIEND::Vision::INTERFACE_VERSION; }
@@ -36,7 +44,7 @@ class WorldModelServant : public POA_FRIEND::Vision::WorldModel {
   ::FRIEND::Vision::PlanningScene* scene(const ::FRIEND::Vision::Strings& containers) override;
 
  private:
-  std::string writerRole_;
+  WritePolicy writers_;
   SegmentationAccess segmentations_;
   std::mutex mutex_;  ///< one SQLite connection, calls from several ORB threads
   fv::WorldModel world_;

@@ -197,6 +197,14 @@ fv_test_whole(system test_doctor Doctor 300 fv_corba fv_processes fv_simulator)
 target_compile_definitions(test_doctor PRIVATE FV_PROJECT_VERSION="${PROJECT_VERSION}")
 # Across hosts: omniNames, skills and Sequencer in network namespaces of their own; needs root.
 fv_test(system test_cross_host fv_processes fv_worldmodel)
+# A remote writer for the cross-host test: stores one look into a WorldModel.
+add_executable(fv_store_look tools/store_look.cpp)
+target_include_directories(fv_store_look PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(fv_store_look PRIVATE fv_corba fv_skills GTest::gtest)
+fv_test_flags(fv_store_look)
+set_target_properties(fv_store_look PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+add_dependencies(test_cross_host fv_store_look)
+target_compile_definitions(test_cross_host PRIVATE FV_STORE_LOOK="$<TARGET_FILE:fv_store_look>")
 # Load: runs the load benchmark briefly and checks its report and World Model
 # (one ctest entry: its tests share one 11 s load).
 if(FV_BUILD_BENCH)

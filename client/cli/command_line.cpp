@@ -123,6 +123,8 @@ void addServe(CLI::App& app, fv::ServeRequest& request, const fv::ConfigFile& co
          "(0: grab each pair when asked; docs/operations.md)")
       ->default_str("0")
       ->check(CLI::Range(0l, static_cast<long>(fv::GrabAhead::kMaxAge.count())));
+  cmd->add_flag("--remote-writers", request.remoteWriters,
+               "without TLS, let any host that reaches the WorldModel store looks (default: this host's own clients only)");
   cmd->add_option("--db-max-pages", request.dbMaxPages,
                   "quota on the World Model file, in SQLite pages of 4 KiB (0: none); a store past it fails with StoreFailed")
       ->check(CLI::Validator(

@@ -128,6 +128,40 @@ TEST_F(CrossHost, TheSequencersHostSeesTheSkillsAtTheSkillsHostsAddress) {
   EXPECT_EQ(profile.output.find("127.0.0.1"), std::string::npos) << profile.output;
 }
 
+TEST_F(CrossHost, OnPlainTcpOnlyTheWorldModelsOwnHostMayStoreUnlessRemoteWritersAreLet) {
+  // Without TLS a caller cannot be told from any other: by default a look
+  // from another host is refused (issue 23), one from the WorldModel's own
+  // host stored; --remote-writers lets every host that reaches the port.
+  const auto worldModel = [&](const char* root, int port, std::vector<std::string> extra) {
+    std::vector<std::string> argv{FV_CLI, "serve", "--naming", namingAddress(), "--root", root, "--skills",
+                                  "WorldModel", "--db", (scratch->path() / (std::string(root) + ".db")).string(),
+                                  "--endpoint", "giop:tcp:" + std::string(kSkillsHost) + ":" + std::to_string(port)};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return ChildProcess(network->on("skills", argv), (scratch->path() / (std::string(root) + ".log")).string());
+  };
+  ChildProcess closed = worldModel("CLOSED", 2811, {}), open = worldModel("OPEN", 2812, {"--remote-writers"});
+  ASSERT_FALSE(closed.waitForLine("READY", 20s).empty());
+  ASSERT_FALSE(open.waitForLine("READY", 20s).empty());
+  const auto store = [&](const char* host, const char* root) {
+    return test::shell(network->onShell(host, std::string(FV_STORE_LOOK) + " " + namingAddress() + " " + root));
+  };
+  const test::ShellResult refused = store("sequencer", "CLOSED");
+  EXPECT_EQ(refused.code, 3) << refused.output;
+  EXPECT_NE(refused.output.find("refused: storeLook on plain TCP is for this host's own clients; the caller is at "
+                                "giop:tcp:198.18.0.3:"),
+            std::string::npos)
+      << refused.output;
+  const test::ShellResult local = store("skills", "CLOSED");
+  EXPECT_EQ(local.code, 0) << local.output;
+  EXPECT_EQ(local.output.rfind("stored frame ", 0), 0u) << local.output;
+  const test::ShellResult let = store("sequencer", "OPEN");
+  EXPECT_EQ(let.code, 0) << let.output;
+  closed.stop();
+  open.stop();
+  WorldModel stored((scratch->path() / "CLOSED.db").string());
+  EXPECT_EQ(stored.stats().looks, 1) << "only the WorldModel's own host's look";
+}
+
 TEST_F(CrossHost, TheScenarioRunsOnTheSequencersHostAgainstTheOtherTwo) {
   const std::string command = network->onShell(
       "sequencer", std::string(FV_CLI) + " run " + test::fixture("scenario-glass.json") + " --naming " +
