@@ -51,20 +51,36 @@ cv::Vec3d atHeight(const Line3& edge, const cv::Vec3d& up, double h) {
 // The front face's disparity on row `y`. Each side's edges give one, and
 // a side face that a camera sees beside the front (through a gap, or off to
 // one side) moves one of them: widening that camera's silhouette, it makes
-// its side's disparity smaller or larger, and the silhouettes alone cannot
-// tell which (the difference of the two is the difference of the two
-// images' widths either way). The face's is the middle of the two; half
+// its side's disparity smaller. Which camera sees one shows as the wider of
+// the two silhouettes; which side it is, the box's place tells: a camera
+// right of a box's left side sees that side, one left of its right side
+// that one. The other side's disparity is then the face's (the leaning
+// green book from the rack: the left camera sees 4 px of its left cover,
+// which put the face 2 cm deep). When the widths agree, or the wider
+// camera can see neither side, the face's is the middle of the two. Half
 // their difference is its ambiguity, which the 1-sigma carries
 // (boxPerturbations) as a uniform spread.
 struct FaceDisparity {
   double at = 0, spread = 0;
 };
 
+constexpr double kWiderPx = 1.0;  // silhouettes this much wider than the other's show a side face
+
 FaceDisparity faceDisparityOf(const BoxMeasurements& m, double y) {
-  const double start = m.lines[kLeftStart].at(y) - m.lines[kRightStart].at(y);
-  const double end = m.lines[kLeftEnd].at(y) - m.lines[kRightEnd].at(y);
+  const double leftStart = m.lines[kLeftStart].at(y), leftEnd = m.lines[kLeftEnd].at(y);
+  const double rightStart = m.lines[kRightStart].at(y), rightEnd = m.lines[kRightEnd].at(y);
+  const double start = leftStart - rightStart, end = leftEnd - rightEnd;
   const double spread = std::abs(end - start) / std::sqrt(12.0);
-  return {0.5 * (start + end) + m.disparityShift * spread, spread};
+  const double wider = (leftEnd - leftStart) - (rightEnd - rightStart), cx = m.geometry.cx;
+  double at = 0.5 * (start + end);
+  if (wider > kWiderPx) {           // the left camera sees a side face
+    if (rightStart + 0.5 * (start + end) > cx) at = end;  // right of the box's left side: that one
+    else if (leftEnd < cx) at = start;                     // left of its right side
+  } else if (wider < -kWiderPx) {   // the right camera sees one
+    if (rightEnd < cx) at = start;                          // left of the box's right side
+    else if (rightStart > cx) at = end;                     // right of its left side
+  }
+  return {at + m.disparityShift * spread, spread};
 }
 
 // A vertical edge of the front face, camera frame: what both cameras see

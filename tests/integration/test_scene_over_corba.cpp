@@ -86,7 +86,7 @@ void expectWithinTheFigures(const test::Comparison& c) {
       EXPECT_LT(c.axisError(), 2.0);
       break;
     case ShapeKind::Box:
-      if (c.what.find("book-green") == std::string::npos) EXPECT_LT(c.worstPointError(), 0.010);
+      if (c.what.find("book-green") == std::string::npos) EXPECT_LT(c.worstPointError(), 0.008);
       break;
   }
 }

@@ -129,11 +129,13 @@ TEST(Reconstruction, LyingBarsEndsLieWithinEightMillimetresAndTheirAxisWithinTwo
   EXPECT_GE(bars, 28);  // the fridge's, the tray's and the microwave's handle, both views, five lightings (one may not segment)
 }
 
-TEST(Reconstruction, BoxesHaveTheirHeightWithinSevenPercentAndTheUprightBooksCornersWithinTenMillimetres) {
-  // Short of the issue's 8 mm on every corner: an edge's disparity is
-  // good to about half a pixel, and the leaning green book shows a side
-  // face to each camera, which moves both its sides' disparities the same
-  // way (docs/results.md). Straight and from the rack.
+TEST(Reconstruction, BoxesHaveTheirHeightWithinSevenPercentAndTheUprightBooksCornersWithinEightMillimetres) {
+  // The issue's 8 mm on every corner of the red and the blue book,
+  // straight and from the rack. The leaning green book is short of it: the
+  // side face its left camera sees from the rack is now told by the wider
+  // silhouette (38 mm before), but straight its edges' sub-pixel biases,
+  // a shading step in one image against a silhouette in the other, still
+  // move its face's disparity by half a pixel (docs/results.md).
   int boxes = 0;
   for (const Comparison& c : pipelineRun().compared) {
     if (c.shape != ShapeKind::Box) continue;
@@ -141,10 +143,13 @@ TEST(Reconstruction, BoxesHaveTheirHeightWithinSevenPercentAndTheUprightBooksCor
     SCOPED_TRACE(c.what);
     EXPECT_LT(std::abs(c.estimate.dimensions[2] / c.truth.dimensions[2] - 1), 0.07);  // the green from the rack 6.4 %
     if (c.what.find("book-green") == std::string::npos) {
-      EXPECT_LT(c.worstPointError(), 0.010);
+      EXPECT_LT(c.worstPointError(), 0.008);
       // A side face seen through the gap beside the blue book no longer
       // widens it (49.6 mm for 40 before the inner edges).
       EXPECT_NEAR(c.estimate.dimensions[0], c.truth.dimensions[0], 0.003);
+    } else {
+      const bool rack = c.what.find("@rack") != std::string::npos;
+      EXPECT_LT(c.worstPointError(), rack ? 0.0105 : 0.017);  // issue 21 stays open on it
     }
   }
   EXPECT_GE(boxes, 28);  // three books, both views, five lightings (the red one from the rack may not segment)
