@@ -4,6 +4,7 @@
 add_library(fv_base
   camera_mount.cpp
   data_file.cpp
+  yaml_reader.cpp
   data_paths.cpp
   held_ring.cpp
   image_checks.cpp

@@ -5,23 +5,14 @@
 #include <filesystem>
 
 #include "base/errors.hpp"
+#include "base/yaml_reader.hpp"
 
 namespace fv {
 
 namespace fs = std::filesystem;
 
-DataFile::DataFile(std::string kind, std::string file) : kind_(std::move(kind)), file_(std::move(file)) {
-  // Checked first so the message is ours, not OpenCV's log line on stderr.
-  if (!fs::is_regular_file(file_)) throw InvalidInput(kind_ + " '" + file_ + "' cannot be read");
-  try {
-    storage_.open(file_, cv::FileStorage::READ);
-  } catch (const std::exception& e) {
-    // cv::Exception, and std::length_error from OpenCV's parser on a
-    // crafted file.
-    throw InvalidInput(kind_ + " '" + file_ + "' is not valid YAML: " + e.what());
-  }
-  if (!storage_.isOpened()) throw InvalidInput(kind_ + " '" + file_ + "' cannot be read");
-}
+DataFile::DataFile(std::string kind, std::string file)
+    : kind_(std::move(kind)), file_(std::move(file)), storage_(openYaml(file_, kind_)) {}
 
 void DataFile::bad(const std::string& key, const std::string& what) const {
   throw InvalidInput(kind_ + " '" + file_ + "', key '" + key + "': " + what);

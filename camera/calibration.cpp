@@ -13,6 +13,7 @@
 
 #include "base/errors.hpp"
 #include "base/rect_text.hpp"
+#include "base/yaml_reader.hpp"
 
 namespace fv {
 namespace {
@@ -260,15 +261,7 @@ StereoCalibration loadCalibration(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) {
     throw InvalidInput("calibration file '" + path + "' does not exist");
   }
-  cv::FileStorage fs;
-  try {
-    fs.open(path, cv::FileStorage::READ);
-  } catch (const std::exception& e) {
-    // cv::Exception, and std::length_error from OpenCV's parser on a
-    // crafted file.
-    throw InvalidInput("calibration file '" + path + "' is not valid YAML: " + e.what());
-  }
-  if (!fs.isOpened()) throw InvalidInput("calibration file '" + path + "' cannot be opened");
+  const cv::FileStorage fs = openYaml(path, "calibration file");
   // OpenCV's reader asserts on nodes of the wrong kind (a sequence where a
   // matrix belongs, a matrix without a type): a malformed file, not a bug.
   try {

@@ -123,7 +123,7 @@ void runServe(const ServeRequest& request, std::ostream& out) {
   corba::setWireLimits(request.limits);
   corba::OrbConfig orbConfig = request.orb;
   orbConfig.maxMessageBytes = corba::messageBytesFor(request.limits);
-  corba::blockTerminationSignals();
+  corba::TerminationWatch watch("serve");  // SIGTERM stops it at any stage, the start included
   CORBA::ORB_var orb = corba::initOrb(orbConfig, "friend-vision-serve");
   ProcessParts parts;
   if (needsSource(skills)) {
@@ -145,7 +145,8 @@ void runServe(const ServeRequest& request, std::ostream& out) {
     }
     server.publish();
     out << ready << std::endl;
-    corba::runUntilSignal(orb);
+    watch.serving(orb);
+    orb->run();
     server.stopRebinding();
   }
   parts.remote->stop();  // its follower calls out through the ORB

@@ -2,6 +2,9 @@
 
 #include <pthread.h>
 #include <signal.h>
+#include <unistd.h>
+
+#include <cstdlib>
 
 #include <memory>
 #include <string>
@@ -247,6 +250,41 @@ void waitForTerminationSignal() {
   const sigset_t set = terminationSignals();
   int signal = 0;
   sigwait(&set, &signal);
+}
+
+TerminationWatch::TerminationWatch(std::string program) : program_(std::move(program)) {
+  blockTerminationSignals();  // before the thread: it inherits the mask sigwait needs
+  thread_ = std::thread([this] { watch(); });
+}
+
+TerminationWatch::~TerminationWatch() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  // No signal came (the start failed, or the ORB stopped otherwise): wake
+  // the watcher with one of its own, which it now ignores.
+  pthread_kill(thread_.native_handle(), SIGTERM);
+  thread_.join();
+}
+
+void TerminationWatch::serving(CORBA::ORB_ptr orb) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  orb_ = CORBA::ORB::_duplicate(orb);
+}
+
+void TerminationWatch::watch() {
+  const sigset_t set = terminationSignals();
+  int signal = 0;
+  sigwait(&set, &signal);
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (stopping_) return;
+  if (CORBA::is_nil(orb_)) {
+    const std::string said = program_ + ": stopped by signal " + std::to_string(signal) + " while starting\n";
+    [[maybe_unused]] const ssize_t written = ::write(2, said.data(), said.size());
+    std::_Exit(128 + signal);
+  }
+  orb_->shutdown(false);
 }
 
 void runUntilSignal(CORBA::ORB_ptr orb) {

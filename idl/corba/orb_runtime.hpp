@@ -105,4 +105,28 @@ void waitForTerminationSignal();
 /// Runs the ORB until SIGINT or SIGTERM, then shuts it down cleanly.
 void runUntilSignal(CORBA::ORB_ptr orb);
 
+/// SIGINT and SIGTERM, waited for from the moment this exists (it blocks
+/// them first, in this and every later thread). Before serving(orb) a
+/// signal ends the process at once with 128 + the signal, saying so on
+/// stderr: nothing is served or stored yet, and a start that hangs (a
+/// camera, a file OpenCV's reader loops on) must still stop. After, it
+/// shuts the ORB down, so that orb->run() returns and the caller stops in
+/// order.
+class TerminationWatch {
+ public:
+  explicit TerminationWatch(std::string program);
+  ~TerminationWatch();
+  TerminationWatch(const TerminationWatch&) = delete;
+  TerminationWatch& operator=(const TerminationWatch&) = delete;
+  void serving(CORBA::ORB_ptr orb);
+
+ private:
+  void watch();
+  std::string program_;
+  std::mutex mutex_;
+  CORBA::ORB_var orb_;
+  bool stopping_ = false;
+  std::thread thread_;
+};
+
 }  // namespace fv::corba

@@ -501,5 +501,59 @@ TEST(OneSystem, ACatalogueThatCannotBeServedStopsServeBeforeReady) {
       << r.err;
 }
 
+/// A catalogue folder holding the 120-byte entry OpenCV 4.6's YAML reader
+/// loops on for ever (scripts/fuzz found it, issue 23; also
+/// fuzz/regressions/catalogue).
+std::filesystem::path loopingCatalogue(const test::ScratchDir& scratch) {
+  const std::filesystem::path folder = scratch.path() / "catalogue";
+  std::filesystem::create_directories(folder);
+  std::ofstream(folder / "library.yml") << "%YAML:1.0  image: \"scene:library\"\n  width: 0.20\n  height: 0.15\n"
+                                           "# ene \"\xdd\n0---\n# ont(\"Bng other.\nnime:  # ]\n";
+  return folder;
+}
+
+TEST(OneSystem, ACatalogueFileOpenCVsReaderLoopsOnStopsServeNamingTheFile) {
+  const test::ScratchDir scratch("one-system-looping-catalogue");
+  const std::filesystem::path folder = loopingCatalogue(scratch);
+  NamingService naming(scratch.path() / "names");
+  const test::CliRun r = test::runCli("serve --skills DefineROI --naming " + naming.address() + " --catalogue " +
+                                          folder.string(),
+                                      scratch.path());
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_EQ(r.out.find("READY"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("container catalogue '" + (folder / "library.yml").string() +
+                       "' is not valid YAML: OpenCV's reader did not get to its end within 5000 ms"),
+            std::string::npos)
+      << r.err;
+}
+
+TEST(OneSystem, ServeStopsOnSigtermWhileItIsStillStarting) {
+  // Before, SIGTERM waited, blocked, for a start that never ended. Here the
+  // start reads the looping file with a deadline of ten minutes, and is
+  // told to stop once it is reading it (its reader's process is there).
+  const test::ScratchDir scratch("one-system-sigterm-start");
+  const std::filesystem::path folder = loopingCatalogue(scratch);
+  NamingService naming(scratch.path() / "names");
+  const std::string log = (scratch.path() / "serve.log").string();
+  ChildProcess serve({"/usr/bin/env", "FRIEND_VISION_YAML_DEADLINE_MS=600000", FV_CLI, "serve", "--skills", "DefineROI",
+                      "--naming", naming.address(), "--catalogue", folder.string()},
+                     log);
+  const auto readerStarted = [&] {
+    std::ifstream children("/proc/" + std::to_string(serve.pid()) + "/task/" + std::to_string(serve.pid()) + "/children");
+    std::string any;
+    return static_cast<bool>(children >> any);
+  };
+  // Bounded by what it waits for: the ORB and the catalogue's first files.
+  for (int k = 0; k < 3000 && !readerStarted() && serve.running(); ++k) std::this_thread::sleep_for(10ms);
+  ASSERT_TRUE(readerStarted()) << "serve never read the catalogue";
+  ::kill(serve.pid(), SIGTERM);
+  const std::optional<int> code = serve.waitForExit(30s);  // the deadline it would otherwise wait out: 600 s
+  ASSERT_TRUE(code.has_value()) << "serve did not stop on SIGTERM while starting";
+  EXPECT_EQ(*code, 128 + SIGTERM);
+  std::ifstream in(log);
+  const std::string said((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(said.find("serve: stopped by signal 15 while starting"), std::string::npos) << said;
+}
+
 }  // namespace
 }  // namespace fv
