@@ -284,7 +284,14 @@ CORBA::Boolean AcquireStereoServant::awaitNewer(CORBA::ULongLong after, CORBA::U
                                        "awaitNewer waits at most " + std::to_string(kMaxAwaitMs) + " ms, asked " +
                                            std::to_string(waitMs) + " ms",
                                        "waitMs", std::to_string(kMaxAwaitMs) + " ms"));
-  const std::optional<std::uint64_t> newer = frames_->newestAfter(after, std::chrono::milliseconds(waitMs));
+  struct Waiting {  // counted while held, whatever ends the wait
+    std::atomic<int>& count;
+    const bool held;
+    explicit Waiting(std::atomic<int>& c) : count(c), held(++c <= kMaxWaiters) {}
+    ~Waiting() { --count; }
+  } waiting(waiting_);
+  const std::chrono::milliseconds wait(waiting.held ? waitMs : 0);
+  const std::optional<std::uint64_t> newer = frames_->newestAfter(after, wait);
   frame = new V::FrameRef(refTo(newer.value_or(0)));
   return newer.has_value();
 }

@@ -196,6 +196,7 @@ class AcquireStereoServant : public POA_FRIEND::Vision::AcquireStereo, public Ho
   std::unique_ptr<GrabAhead> grabber_;  ///< reset before source_ closes
   ::FRIEND::Vision::AcquireStereo_var self_;
   std::mutex grabbing_;
+  std::atomic<int> waiting_{0};  ///< awaitNewer callers held now
 
   ::FRIEND::Vision::FrameRef refTo(std::uint64_t handle) const;
 
@@ -203,6 +204,12 @@ class AcquireStereoServant : public POA_FRIEND::Vision::AcquireStereo, public Ho
   /// The longest wait awaitNewer takes (longer is InvalidArgument): a
   /// caller's thread in this server is held that long at most.
   static constexpr CORBA::ULong kMaxAwaitMs = 10000;
+  /// How many awaitNewer callers are held at once (a follower per skill
+  /// process of the robot needs one each). Past them a caller is answered
+  /// at once, with a pair newer than `after` if one is there: a thousand
+  /// callers waiting 10 s each held every thread of the server's pool, and
+  /// good calls waited (issue 23).
+  static constexpr int kMaxWaiters = 8;
 
   /// The held pair `frame` names: FrameGone for another ring's handle.
   std::shared_ptr<const StereoFrame> held(const ::FRIEND::Vision::FrameRef& frame) const;

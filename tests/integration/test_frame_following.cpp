@@ -5,7 +5,9 @@
 // RemoteFrames of this process, as a skills-only `serve` has it.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cstring>
+#include <limits>
 #include <thread>
 
 #include "camera/thread_priority.hpp"
@@ -23,6 +25,10 @@ using namespace std::chrono_literals;
 class FrameFollowing : public testing::Test {
  protected:
   static void SetUpTestSuite() {
+    // This client opens as many connections as it has calls in flight (5
+    // to a server by default), so that many callers reach the server at
+    // once (omniORB reads ORB parameters from the environment).
+    ::setenv("ORBmaxGIOPConnectionPerServer", "64", 1);
     served = new test::ServedSkills("following",
                                     {"--skills", "AcquireStereo", "--source", "synthetic:fridge:neutral:raw",
                                      "--grab-ahead", "10000", "--frames", "4"},
@@ -71,6 +77,32 @@ TEST_F(FrameFollowing, AWaitPastTheLimitIsRefusedWithTheLimit) {
     EXPECT_STREQ(e.info.reason.in(), "awaitNewer waits at most 10000 ms, asked 10001 ms");
   }
   EXPECT_EQ(acquire->state(), V::IDLE);
+}
+
+TEST_F(FrameFollowing, CallersPastTheWaitersLimitAreAnsweredAtOnceAndGoodCallsGoOn) {
+  // A probe (issue 23) held every thread of the server's pool with callers
+  // of awaitNewer(2^64-1, 10 s), which no pair ever answers: good calls
+  // waited. At most kMaxWaiters are held now; the rest are answered at
+  // once, without a pair. The bound below is what it tells apart: a held
+  // call returns after its 10 s, one answered at once well within 8 s.
+  constexpr int kCallers = 40;
+  constexpr int kHeldAtMost = 8;  // AcquireStereoServant::kMaxWaiters
+  V::AcquireStereo_var acquire = acquireStereo();
+  std::atomic<int> answered{0}, withPair{0};
+  std::vector<std::thread> callers;
+  for (int k = 0; k < kCallers; ++k)
+    callers.emplace_back([&] {
+      V::FrameRef_var none;
+      withPair += acquire->awaitNewer(std::numeric_limits<CORBA::ULongLong>::max(), 10000, none.out());
+      ++answered;
+    });
+  const auto until = std::chrono::steady_clock::now() + 8s;
+  while (answered < kCallers - kHeldAtMost && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(5ms);
+  EXPECT_GE(answered.load(), kCallers - kHeldAtMost) << "callers past the limit were held too";
+  V::FrameInfo_var good = acquire->acquire();  // a good call, while the held ones wait
+  EXPECT_GT(good->frame.id, 0u);
+  for (std::thread& t : callers) t.join();
+  EXPECT_EQ(withPair.load(), 0);  // no pair is newer than 2^64-1
 }
 
 TEST_F(FrameFollowing, TheNextPairIsDecodedHereBeforeItIsAskedFor) {
