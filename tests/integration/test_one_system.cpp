@@ -483,48 +483,51 @@ TEST(OneSystem, EveryContainerOfTheCatalogueIsServedByTheDefaultServe) {
   }
 }
 
-TEST(OneSystem, ACatalogueThatCannotBeServedStopsServeBeforeReady) {
-  const test::ScratchDir scratch("one-system-bad-catalogue");
+/// A catalogue folder of `scratch` holding one entry, `file` with `text`.
+std::filesystem::path catalogueOf(const test::ScratchDir& scratch, const std::string& file, const std::string& text) {
   const std::filesystem::path folder = scratch.path() / "catalogue";
   std::filesystem::create_directories(folder);
-  std::ofstream(folder / "cupboard.yml") << "%YAML:1.0\n---\nname: cupboard\nmodel:\n  image: \"no-such-label.png\"\n"
-                                            "  width: 0.2\nbox:\n  min: [0, 0, 0]\n  max: [0.2, 0.2, 0.1]\n";
+  std::ofstream(folder / file) << text;
+  return folder;
+}
+
+/// The 120-byte entry OpenCV 4.6's YAML reader loops on for ever
+/// (scripts/fuzz found it, issue 23; also fuzz/regressions/catalogue).
+std::filesystem::path loopingCatalogue(const test::ScratchDir& scratch) {
+  return catalogueOf(scratch, "library.yml",
+                     "%YAML:1.0  image: \"scene:library\"\n  width: 0.20\n  height: 0.15\n"
+                     "# ene \"\xdd\n0---\n# ont(\"Bng other.\nnime:  # ]\n");
+}
+
+/// `serve` of DefineROI on `folder`'s catalogue, which must not start: exit
+/// 2 without READY, saying `reason` on stderr.
+void expectServeRefuses(const test::ScratchDir& scratch, const std::filesystem::path& folder, const std::string& reason) {
   NamingService naming(scratch.path() / "names");
   const test::CliRun r = test::runCli("serve --skills DefineROI --naming " + naming.address() + " --catalogue " +
                                           folder.string(),
                                       scratch.path());
   EXPECT_EQ(r.code, 2) << r.out << r.err;
   EXPECT_EQ(r.out.find("READY"), std::string::npos) << r.out;
-  EXPECT_NE(r.err.find("the catalogue's container 'cupboard' cannot be served: model image '" +
-                       (folder / "no-such-label.png").string() + "' of container 'cupboard' is missing or not an image"),
-            std::string::npos)
-      << r.err;
+  EXPECT_NE(r.err.find(reason), std::string::npos) << r.err;
 }
 
-/// A catalogue folder holding the 120-byte entry OpenCV 4.6's YAML reader
-/// loops on for ever (scripts/fuzz found it, issue 23; also
-/// fuzz/regressions/catalogue).
-std::filesystem::path loopingCatalogue(const test::ScratchDir& scratch) {
-  const std::filesystem::path folder = scratch.path() / "catalogue";
-  std::filesystem::create_directories(folder);
-  std::ofstream(folder / "library.yml") << "%YAML:1.0  image: \"scene:library\"\n  width: 0.20\n  height: 0.15\n"
-                                           "# ene \"\xdd\n0---\n# ont(\"Bng other.\nnime:  # ]\n";
-  return folder;
+TEST(OneSystem, ACatalogueThatCannotBeServedStopsServeBeforeReady) {
+  const test::ScratchDir scratch("one-system-bad-catalogue");
+  const std::filesystem::path folder =
+      catalogueOf(scratch, "cupboard.yml",
+                  "%YAML:1.0\n---\nname: cupboard\nmodel:\n  image: \"no-such-label.png\"\n"
+                  "  width: 0.2\nbox:\n  min: [0, 0, 0]\n  max: [0.2, 0.2, 0.1]\n");
+  expectServeRefuses(scratch, folder,
+                     "the catalogue's container 'cupboard' cannot be served: model image '" +
+                         (folder / "no-such-label.png").string() + "' of container 'cupboard' is missing or not an image");
 }
 
 TEST(OneSystem, ACatalogueFileOpenCVsReaderLoopsOnStopsServeNamingTheFile) {
   const test::ScratchDir scratch("one-system-looping-catalogue");
   const std::filesystem::path folder = loopingCatalogue(scratch);
-  NamingService naming(scratch.path() / "names");
-  const test::CliRun r = test::runCli("serve --skills DefineROI --naming " + naming.address() + " --catalogue " +
-                                          folder.string(),
-                                      scratch.path());
-  EXPECT_EQ(r.code, 2) << r.out << r.err;
-  EXPECT_EQ(r.out.find("READY"), std::string::npos) << r.out;
-  EXPECT_NE(r.err.find("container catalogue '" + (folder / "library.yml").string() +
-                       "' is not valid YAML: OpenCV's reader did not get to its end within 5000 ms"),
-            std::string::npos)
-      << r.err;
+  expectServeRefuses(scratch, folder,
+                     "container catalogue '" + (folder / "library.yml").string() +
+                         "' is not valid YAML: OpenCV's reader did not get to its end within 5000 ms");
 }
 
 TEST(OneSystem, ServeStopsOnSigtermWhileItIsStillStarting) {
