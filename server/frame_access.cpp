@@ -118,7 +118,7 @@ bool RemoteFrames::holds(const V::FrameRef& ref) {
   const std::string key = keyOf(ref);
   std::lock_guard<std::mutex> lock(mutex_);
   for (const Entry& e : entries_)
-    if (e.key == key) {
+    if (e.names(key, ref)) {
       if (e.whole.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return false;
       try {
         return e.whole.get() != nullptr;
@@ -133,11 +133,12 @@ RemoteFrames::Entry RemoteFrames::fetched(const V::FrameRef& ref) {
   const std::string key = keyOf(ref);
   using Promise = std::promise<std::shared_ptr<const StereoFrame>>;
   Promise left, whole;
-  const Entry entry{key, left.get_future().share(), whole.get_future().share()};
+  const Entry entry{key, V::AcquireStereo::_duplicate(ref.source.in()), left.get_future().share(),
+                    whole.get_future().share()};
   {
     std::lock_guard<std::mutex> lock(mutex_);
     for (const Entry& e : entries_)
-      if (e.key == key) return e;  // held, or on its way: wait for that one only
+      if (e.names(key, ref)) return e;  // held, or on its way: wait for that one only
     entries_.push_back(entry);
     while (entries_.size() > capacity_) entries_.pop_front();
   }
@@ -155,7 +156,7 @@ RemoteFrames::Entry RemoteFrames::fetched(const V::FrameRef& ref) {
   } catch (...) {
     if (!leftSet) left.set_exception(std::current_exception());
     whole.set_exception(std::current_exception());
-    forget(key);  // not remembered: the next asker tries again
+    forget(ref);  // not remembered: the next asker tries again
   }
   return entry;
 }
@@ -200,10 +201,11 @@ std::shared_ptr<const StereoFrame> RemoteFrames::fetchDecoded(const V::FrameRef&
   return frame;
 }
 
-void RemoteFrames::forget(const std::string& key) {
+void RemoteFrames::forget(const V::FrameRef& ref) {
+  const std::string key = keyOf(ref);
   std::lock_guard<std::mutex> lock(mutex_);
   for (auto e = entries_.begin(); e != entries_.end(); ++e)
-    if (e->key == key) {
+    if (e->names(key, ref)) {
       entries_.erase(e);
       return;
     }

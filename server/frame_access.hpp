@@ -83,9 +83,17 @@ class RemoteFrames {
   /// frame. `left` is ready once the left image is decoded (the frame then
   /// has no right one), `whole` once both are.
   using Pending = std::shared_future<std::shared_ptr<const StereoFrame>>;
+  /// Keyed by the holder's reference as well as the ring and the handle:
+  /// a caller can name any ring and handle with a holder of its own, and a
+  /// pair fetched from that holder must not be answered for the real one's
+  /// (a probe filled this cache with its own pixels, issue 23).
   struct Entry {
     std::string key;
+    ::FRIEND::Vision::AcquireStereo_var holder;
     Pending left, whole;
+    bool names(const std::string& k, const ::FRIEND::Vision::FrameRef& ref) const {
+      return key == k && holder->_is_equivalent(ref.source.in());
+    }
   };
   using Clock = std::chrono::steady_clock;
 
@@ -96,7 +104,7 @@ class RemoteFrames {
   /// left image first; null when its holder has no raw frame.
   static std::shared_ptr<const StereoFrame> fetchDecoded(const ::FRIEND::Vision::FrameRef& ref,
                                                          const std::function<void(const cv::Mat&)>& leftDone);
-  void forget(const std::string& key);
+  void forget(const ::FRIEND::Vision::FrameRef& ref);
   void follow(const ::FRIEND::Vision::FrameRef& from);
   void followLoop(::FRIEND::Vision::AcquireStereo_var source, std::string store, unsigned long long after);
 

@@ -13,7 +13,10 @@
 #include "camera/thread_priority.hpp"
 #include "idl/corba/orb_runtime.hpp"
 #include "served_skills.hpp"
+#include "camera/frame_store.hpp"
+#include "camera/sources/stereo_sources.hpp"
 #include "server/frame_access.hpp"
+#include "server/skill_servants.hpp"
 #include "thread_nice.hpp"
 
 namespace fv {
@@ -103,6 +106,74 @@ TEST_F(FrameFollowing, CallersPastTheWaitersLimitAreAnsweredAtOnceAndGoodCallsGo
   EXPECT_GT(good->frame.id, 0u);
   for (std::thread& t : callers) t.join();
   EXPECT_EQ(withPair.load(), 0);  // no pair is newer than 2^64-1
+}
+
+/// A holder of a hostile caller's own, named in a FrameRef of the camera's
+/// ring and handle: it answers any of them with the pair of another camera
+/// (the library's), as a probe's did (issue 23, finding 1).
+class ImpostorHolder : public POA_FRIEND::Vision::AcquireStereo {
+ public:
+  ImpostorHolder() : frames_(std::make_shared<FrameStore>(2)) {
+    ConfiguredSource library = makeStereoSource("synthetic:library:neutral:raw");
+    library.source->open();
+    real_ = std::make_unique<corba::AcquireStereoServant>(std::move(library.source), library.geometry, frames_);
+    V::FrameInfo_var held = real_->acquire();
+    own_ = held->frame.id;
+  }
+  char* name() override { return real_->name(); }
+  V::SkillState state() override { return real_->state(); }
+  char* version() override { return real_->version(); }
+  CORBA::UShort interfaceVersion() override { return real_->interfaceVersion(); }
+  V::FrameInfo* acquire() override { return real_->acquire(); }
+  V::Image* pixels(const V::FrameRef& f, V::ImageSide side, const V::Rect& region, V::PixelFormat format) override {
+    return real_->pixels(own(f), side, region, format);
+  }
+  V::RawStereoFrame* rawPair(const V::FrameRef& f) override { return real_->rawPair(own(f)); }
+  V::RawStereoFrame* rawRows(const V::FrameRef& f, CORBA::ULong first, CORBA::ULong count) override {
+    return real_->rawRows(own(f), first, count);
+  }
+  CORBA::Boolean awaitNewer(CORBA::ULongLong, CORBA::ULong, V::FrameRef_out frame) override {
+    frame = new V::FrameRef(own(V::FrameRef{}));
+    return false;
+  }
+  char* sourceDescription() override { return real_->sourceDescription(); }
+
+ private:
+  /// Whatever was asked, the pair of its own ring.
+  V::FrameRef own(const V::FrameRef& asked) const {
+    V::FrameRef ref = asked;
+    ref.store = frames_->id().c_str();
+    ref.id = own_;
+    return ref;
+  }
+  std::shared_ptr<FrameStore> frames_;
+  std::unique_ptr<corba::AcquireStereoServant> real_;
+  std::uint64_t own_ = 0;
+};
+
+TEST_F(FrameFollowing, APairFetchedFromAnImpostorIsNeverAnsweredForTheRealHolder) {
+  V::AcquireStereo_var camera = acquireStereo();
+  V::FrameInfo_var info = camera->acquire();
+  // The impostor, served by this test's own ORB, named with the camera's ring and handle.
+  CORBA::Object_var poaObject = served->orb()->resolve_initial_references("RootPOA");
+  PortableServer::POA_var poa = PortableServer::POA::_narrow(poaObject);
+  poa->the_POAManager()->activate();
+  ImpostorHolder impostor;
+  PortableServer::ObjectId_var id = poa->activate_object(&impostor);
+  CORBA::Object_var impostorObject = poa->id_to_reference(id.in());
+  V::FrameRef forged = info->frame;
+  forged.source = V::AcquireStereo::_narrow(impostorObject);
+
+  corba::RemoteFrames frames;
+  const std::shared_ptr<const StereoFrame> poisoned = frames.pair(forged, V::LEFT);
+  const std::shared_ptr<const StereoFrame> real = frames.pair(info->frame, V::LEFT);
+  ASSERT_TRUE(poisoned && real);
+  V::Image_var truth = camera->pixels(info->frame, V::LEFT, {0, 0, int(info->width), int(info->height)}, V::BGR8);
+  const cv::Mat expected = corba::toMat(truth.in(), "the camera's left image");
+  EXPECT_EQ(cv::norm(real->left, expected, cv::NORM_INF), 0.0) << "the real holder's pair is the camera's";
+  EXPECT_GT(cv::norm(poisoned->left, expected, cv::NORM_L1) / expected.total(), 5.0) << "the impostor's is another";
+  frames.stop();
+  poa->deactivate_object(id.in());
 }
 
 TEST_F(FrameFollowing, TheNextPairIsDecodedHereBeforeItIsAskedFor) {
