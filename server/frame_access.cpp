@@ -1,5 +1,9 @@
 #include "server/frame_access.hpp"
 
+#include <algorithm>
+#include <chrono>
+#include <algorithm>
+#include <chrono>
 #include <cstring>
 #include <functional>
 
@@ -166,9 +170,28 @@ std::shared_ptr<const StereoFrame> RemoteFrames::fetchDecoded(const V::FrameRef&
   // A holder that stops answering must not hold the skills that wait for
   // this pair (and the follower) for ever; the reference is the one the
   // holder's answer carried, with no timeout of its own.
-  omniORB::setClientCallTimeout(ref.source.in(), kHolderTimeoutMs);
   using Band = std::unique_ptr<V::RawStereoFrame>;
-  const auto fetchRows = [&ref](CORBA::ULong first) { return Band(ref.source->rawRows(ref, first, kBandRows)); };
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(kFrameDeadlineMs);
+  const std::string frameName = "frame " + std::to_string(ref.id) + " of " + ref.store.in();
+  // Each band within what is left of the frame's deadline, not a full
+  // holder timeout of its own.
+  const auto fetchRows = [&ref, until, &frameName](CORBA::ULong first) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
+    if (left.count() <= 0)
+      throw FrameGone(frameName + ": its holder did not give the whole raw frame within " +
+                      std::to_string(kFrameDeadlineMs) + " ms");
+    omniORB::setClientCallTimeout(ref.source.in(),
+                                  static_cast<CORBA::ULong>(std::min<long long>(left.count(), kHolderTimeoutMs)));
+    return Band(ref.source->rawRows(ref, first, kBandRows));
+  };
+  // A band of fewer rows than asked before the frame's end makes the
+  // fetch the holder's to draw out: refused.
+  const auto requireWholeBand = [&frameName](const V::RawStereoFrame& band) {
+    const unsigned long asked = std::min<unsigned long>(kBandRows, band.frameHeight - std::min(band.firstRow, band.frameHeight));
+    if (band.height < asked)
+      throw FrameGone(frameName + ": its holder answered " + std::to_string(band.height) + " rows from row " +
+                      std::to_string(band.firstRow) + " of the " + std::to_string(asked) + " asked");
+  };
   Band band;
   try {
     band = fetchRows(0);
@@ -178,6 +201,7 @@ std::shared_ptr<const StereoFrame> RemoteFrames::fetchDecoded(const V::FrameRef&
   using Side = Raw16Bands::Side;
   Raw16Bands bands = rawBandsFor(*band);
   for (;;) {
+    requireWholeBand(*band);
     addRawBand(bands, *band);
     // The next band crosses the wire while this one is demosaiced; once
     // the frame is whole its left image is handed out before the right one
@@ -191,8 +215,7 @@ std::shared_ptr<const StereoFrame> RemoteFrames::fetchDecoded(const V::FrameRef&
     try {
       band = next.get();
     } catch (const V::NotFound&) {
-      throw FrameGone("frame " + std::to_string(ref.id) + " of " + ref.store.in() + ": its holder gave raw rows up to " +
-                      std::to_string(bands.rowsArrived()) + ", then none");
+      throw FrameGone(frameName + ": its holder gave raw rows up to " + std::to_string(bands.rowsArrived()) + ", then none");
     }
   }
   auto frame = std::make_shared<StereoFrame>();

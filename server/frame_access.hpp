@@ -25,6 +25,10 @@ namespace fv::corba {
 /// How long a skill waits for the holder of its pair to answer (pixels,
 /// raw rows) before the pair counts as gone.
 constexpr unsigned long kHolderTimeoutMs = 10000;
+/// How long a whole raw frame may take from its holder, however it is cut
+/// into bands: a holder that answered 1-row bands every 1.5 s made one
+/// segment take 60 s (issue 23).
+constexpr unsigned long kFrameDeadlineMs = 15000;
 
 /// `region` of one image of the pair `handle` of `store`, in `format`
 /// (GRAY8 converted here). InvalidInput for a region outside the image,

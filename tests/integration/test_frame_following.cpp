@@ -12,7 +12,7 @@
 
 #include "camera/thread_priority.hpp"
 #include "idl/corba/orb_runtime.hpp"
-#include "served_skills.hpp"
+#include "impostorServedskills.hpp"
 #include "camera/frame_store.hpp"
 #include "camera/sources/stereo_sources.hpp"
 #include "server/frame_access.hpp"
@@ -113,7 +113,8 @@ TEST_F(FrameFollowing, CallersPastTheWaitersLimitAreAnsweredAtOnceAndGoodCallsGo
 /// (the library's), as a probe's did (issue 23, finding 1).
 class ImpostorHolder : public POA_FRIEND::Vision::AcquireStereo {
  public:
-  ImpostorHolder() : frames_(std::make_shared<FrameStore>(2)) {
+  /// `bandRows`: at most this many rows a band, whatever was asked (0: as asked).
+  explicit ImpostorHolder(CORBA::ULong bandRows = 0) : frames_(std::make_shared<FrameStore>(2)), bandRows_(bandRows) {
     ConfiguredSource library = makeStereoSource("synthetic:library:neutral:raw");
     library.source->open();
     real_ = std::make_unique<corba::AcquireStereoServant>(std::move(library.source), library.geometry, frames_);
@@ -130,7 +131,7 @@ class ImpostorHolder : public POA_FRIEND::Vision::AcquireStereo {
   }
   V::RawStereoFrame* rawPair(const V::FrameRef& f) override { return real_->rawPair(own(f)); }
   V::RawStereoFrame* rawRows(const V::FrameRef& f, CORBA::ULong first, CORBA::ULong count) override {
-    return real_->rawRows(own(f), first, count);
+    return real_->rawRows(own(f), first, bandRows_ ? std::min(count, bandRows_) : count);
   }
   CORBA::Boolean awaitNewer(CORBA::ULongLong, CORBA::ULong, V::FrameRef_out frame) override {
     frame = new V::FrameRef(own(V::FrameRef{}));
@@ -147,22 +148,35 @@ class ImpostorHolder : public POA_FRIEND::Vision::AcquireStereo {
     return ref;
   }
   std::shared_ptr<FrameStore> frames_;
+  CORBA::ULong bandRows_;
   std::unique_ptr<corba::AcquireStereoServant> real_;
   std::uint64_t own_ = 0;
+};
+
+/// `impostor` served by this test's ORB, as a holder a FrameRef can name.
+struct ServedImpostor {
+  ServedImpostor(CORBA::ORB_ptr orb, ImpostorHolder& impostor) {
+    CORBA::Object_var poaObject = orb->resolve_initial_references("RootPOA");
+    poa = PortableServer::POA::_narrow(poaObject);
+    poa->the_POAManager()->activate();
+    id = poa->activate_object(&impostor);
+    CORBA::Object_var object = poa->id_to_reference(id.in());
+    holder = V::AcquireStereo::_narrow(object);
+  }
+  ~ServedImpostor() { poa->deactivate_object(id.in()); }
+  PortableServer::POA_var poa;
+  PortableServer::ObjectId_var id;
+  V::AcquireStereo_var holder;
 };
 
 TEST_F(FrameFollowing, APairFetchedFromAnImpostorIsNeverAnsweredForTheRealHolder) {
   V::AcquireStereo_var camera = acquireStereo();
   V::FrameInfo_var info = camera->acquire();
   // The impostor, served by this test's own ORB, named with the camera's ring and handle.
-  CORBA::Object_var poaObject = served->orb()->resolve_initial_references("RootPOA");
-  PortableServer::POA_var poa = PortableServer::POA::_narrow(poaObject);
-  poa->the_POAManager()->activate();
   ImpostorHolder impostor;
-  PortableServer::ObjectId_var id = poa->activate_object(&impostor);
-  CORBA::Object_var impostorObject = poa->id_to_reference(id.in());
+  const ServedImpostor impostorServed(served->orb(), impostor);
   V::FrameRef forged = info->frame;
-  forged.source = V::AcquireStereo::_narrow(impostorObject);
+  forged.source = V::AcquireStereo::_duplicate(impostorServed.holder.in());
 
   corba::RemoteFrames frames;
   const std::shared_ptr<const StereoFrame> poisoned = frames.pair(forged, V::LEFT);
@@ -173,7 +187,26 @@ TEST_F(FrameFollowing, APairFetchedFromAnImpostorIsNeverAnsweredForTheRealHolder
   EXPECT_EQ(cv::norm(real->left, expected, cv::NORM_INF), 0.0) << "the real holder's pair is the camera's";
   EXPECT_GT(cv::norm(poisoned->left, expected, cv::NORM_L1) / expected.total(), 5.0) << "the impostor's is another";
   frames.stop();
-  poa->deactivate_object(id.in());
+}
+
+TEST_F(FrameFollowing, AHolderThatCutsItsFrameIntoOneRowBandsIsRefusedAtItsFirstBand) {
+  // A probe's holder answered 1-row bands, each in time: one segment took
+  // 60 s, and a frame of 8192 rows would have taken hours (issue 23).
+  V::AcquireStereo_var camera = acquireStereo();
+  V::FrameInfo_var info = camera->acquire();
+  ImpostorHolder slicer(1);
+  const ServedImpostor impostorServed(served->orb(), slicer);
+  V::FrameRef forged = info->frame;
+  forged.source = V::AcquireStereo::_duplicate(impostorServed.holder.in());
+  corba::RemoteFrames frames;
+  try {
+    frames.pair(forged, V::LEFT);
+    ADD_FAILURE() << "expected FrameGone";
+  } catch (const FrameGone& e) {
+    EXPECT_EQ(std::string(e.what()), "frame " + std::to_string(info->frame.id) + " of " + info->frame.store.in() +
+                                         ": its holder answered 1 rows from row 0 of the 192 asked");
+  }
+  frames.stop();
 }
 
 TEST_F(FrameFollowing, TheNextPairIsDecodedHereBeforeItIsAskedFor) {
