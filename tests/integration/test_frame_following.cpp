@@ -12,7 +12,7 @@
 
 #include "camera/thread_priority.hpp"
 #include "idl/corba/orb_runtime.hpp"
-#include "impostorServedskills.hpp"
+#include "served_skills.hpp"
 #include "camera/frame_store.hpp"
 #include "camera/sources/stereo_sources.hpp"
 #include "server/frame_access.hpp"
