@@ -150,6 +150,7 @@ RemoteFrames::Entry RemoteFrames::fetched(const V::FrameRef& ref) {
   // by the fetch of the next one.
   bool leftSet = false;
   try {
+    const FetchSlot slot(*this, ref);
     std::shared_ptr<const StereoFrame> frame = fetchDecoded(ref, [&](const cv::Mat& leftImage) {
       left.set_value(leftOnly(leftImage));
       leftSet = true;
@@ -163,6 +164,23 @@ RemoteFrames::Entry RemoteFrames::fetched(const V::FrameRef& ref) {
     forget(ref);  // not remembered: the next asker tries again
   }
   return entry;
+}
+
+RemoteFrames::FetchSlot::FetchSlot(RemoteFrames& frames, const V::FrameRef& ref) : frames_(frames) {
+  std::unique_lock<std::mutex> lock(frames_.fetchMutex_);
+  if (!frames_.fetchEnded_.wait_for(lock, std::chrono::milliseconds(kFrameDeadlineMs),
+                                    [&] { return frames_.fetching_ < kMaxFetches; }))
+    throw FrameGone("frame " + std::to_string(ref.id) + " of " + ref.store.in() + ": " + std::to_string(kMaxFetches) +
+                    " other raw frames were being fetched for " + std::to_string(kFrameDeadlineMs) + " ms");
+  ++frames_.fetching_;
+}
+
+RemoteFrames::FetchSlot::~FetchSlot() {
+  {
+    std::lock_guard<std::mutex> lock(frames_.fetchMutex_);
+    --frames_.fetching_;
+  }
+  frames_.fetchEnded_.notify_one();
 }
 
 std::shared_ptr<const StereoFrame> RemoteFrames::fetchDecoded(const V::FrameRef& ref,

@@ -6,6 +6,7 @@
 // before a byte is touched (idl/corba/idl_conversions.hpp).
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <deque>
 #include <functional>
 #include <future>
@@ -71,6 +72,10 @@ class RemoteFrames {
 
   static constexpr std::chrono::milliseconds kIdle{5000};
   static constexpr unsigned long kBandRows = 192;  ///< a quarter of a Bumblebee2 frame
+  /// Raw frames fetched at once by this process; more wait their turn (up
+  /// to a frame's deadline). The skills and the follower need one at a
+  /// time; twelve callers naming 8 Mpx frames took 1.2 GB (issue 23).
+  static constexpr int kMaxFetches = 2;
 
   /// The pair `ref` names, with at least its `side` decoded (the left
   /// image comes first: the right one may still be on its way), or null
@@ -109,12 +114,28 @@ class RemoteFrames {
   static std::shared_ptr<const StereoFrame> fetchDecoded(const ::FRIEND::Vision::FrameRef& ref,
                                                          const std::function<void(const cv::Mat&)>& leftDone);
   void forget(const ::FRIEND::Vision::FrameRef& ref);
+  /// One of the kMaxFetches fetches, held while it lives; FrameGone when
+  /// none came free within a frame's deadline.
+  class FetchSlot {
+   public:
+    FetchSlot(RemoteFrames& frames, const ::FRIEND::Vision::FrameRef& ref);
+    ~FetchSlot();
+    FetchSlot(const FetchSlot&) = delete;
+    FetchSlot& operator=(const FetchSlot&) = delete;
+
+   private:
+    RemoteFrames& frames_;
+  };
   void follow(const ::FRIEND::Vision::FrameRef& from);
   void followLoop(::FRIEND::Vision::AcquireStereo_var source, std::string store, unsigned long long after);
 
   std::size_t capacity_;
   std::mutex mutex_;  ///< guards entries_; a second asker of a pair waits for its fetch, not the lock
   std::deque<Entry> entries_;
+
+  std::mutex fetchMutex_;  ///< guards fetching_
+  std::condition_variable fetchEnded_;
+  int fetching_ = 0;
 
   std::mutex followMutex_;  ///< guards the follower thread's start and stop
   std::thread follower_;

@@ -131,8 +131,16 @@ class ImpostorHolder : public POA_FRIEND::Vision::AcquireStereo {
   }
   V::RawStereoFrame* rawPair(const V::FrameRef& f) override { return real_->rawPair(own(f)); }
   V::RawStereoFrame* rawRows(const V::FrameRef& f, CORBA::ULong first, CORBA::ULong count) override {
-    return real_->rawRows(own(f), first, bandRows_ ? std::min(count, bandRows_) : count);
+    const int now = ++inRawRows;
+    for (int seen = mostInRawRows.load(); now > seen && !mostInRawRows.compare_exchange_weak(seen, now);) {
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(bandDelayMs));  // a slow holder's band
+    V::RawStereoFrame* band = real_->rawRows(own(f), first, bandRows_ ? std::min(count, bandRows_) : count);
+    --inRawRows;
+    return band;
   }
+  std::atomic<int> inRawRows{0}, mostInRawRows{0};  ///< rawRows calls answering now, and the most at once
+  int bandDelayMs = 0;
   CORBA::Boolean awaitNewer(CORBA::ULongLong, CORBA::ULong, V::FrameRef_out frame) override {
     frame = new V::FrameRef(own(V::FrameRef{}));
     return false;
@@ -186,6 +194,32 @@ TEST_F(FrameFollowing, APairFetchedFromAnImpostorIsNeverAnsweredForTheRealHolder
   const cv::Mat expected = corba::toMat(truth.in(), "the camera's left image");
   EXPECT_EQ(cv::norm(real->left, expected, cv::NORM_INF), 0.0) << "the real holder's pair is the camera's";
   EXPECT_GT(cv::norm(poisoned->left, expected, cv::NORM_L1) / expected.total(), 5.0) << "the impostor's is another";
+  frames.stop();
+}
+
+TEST_F(FrameFollowing, AtMostTwoRawFramesAreFetchedAtOnceHoweverManyCallersNameThem) {
+  // Twelve callers naming 8 Mpx frames of a holder made a server take
+  // 1.2 GB (issue 23). Here twelve name twelve frames of a slow holder
+  // at once: at most RemoteFrames::kMaxFetches are on their way together
+  // (each has one band on the wire and the next asked for: two calls).
+  V::AcquireStereo_var camera = acquireStereo();
+  V::FrameInfo_var info = camera->acquire();
+  ImpostorHolder slow;
+  slow.bandDelayMs = 20;
+  const ServedImpostor impostorServed(served->orb(), slow);
+  corba::RemoteFrames frames(16);
+  std::atomic<int> fetched{0};
+  std::vector<std::thread> callers;
+  for (int k = 0; k < 12; ++k)
+    callers.emplace_back([&, k] {
+      V::FrameRef forged = info->frame;
+      forged.id = info->frame.id + 1000 + static_cast<CORBA::ULongLong>(k);  // twelve frames, none cached
+      forged.source = V::AcquireStereo::_duplicate(impostorServed.holder.in());
+      fetched += frames.pair(forged, V::LEFT) != nullptr;
+    });
+  for (std::thread& t : callers) t.join();
+  EXPECT_EQ(fetched.load(), 12);
+  EXPECT_LE(slow.mostInRawRows.load(), 4);  // two frames (RemoteFrames::kMaxFetches), two calls each
   frames.stop();
 }
 
