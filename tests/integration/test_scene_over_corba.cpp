@@ -121,18 +121,7 @@ TEST_P(SceneOverCorba, PlacesTheContainersWallsWithinOneCentimetreAndTheObjectsW
   const ContainerSpec spec = findSpec(loadCatalogue(catalogueDir()), c.container);
   const std::vector<PlacedBox> trueParts = placedParts(spec, test::trueModelToBase(truth));
   ASSERT_EQ(container.parts.size(), trueParts.size());
-  double worstPart = 0;
-  for (std::size_t k = 0; k < trueParts.size(); ++k) {
-    SCOPED_TRACE(trueParts[k].name);
-    const std::vector<cv::Vec3d> found = container.parts[k].corners(), wanted = trueParts[k].corners();
-    double worst = 0;
-    for (std::size_t i = 0; i < found.size(); ++i) worst = std::max(worst, cv::norm(found[i] - wanted[i]));
-    EXPECT_LE(worst, 0.010) << "a corner " << 1000 * worst << " mm from the truth";
-    worstPart = std::max(worstPart, worst);
-    for (const ObjectTruth& o : truth.objects)
-      EXPECT_LE(overlapDepth(container.parts[k], {o.name, cv::Vec3d(o.baseCentre), o.baseRotation, o.size}), 0.001)
-          << "cuts " << o.name;
-  }
+  const double worstPart = test::expectPartsWithinOneCentimetre(container.parts, trueParts, truth);
 
   ASSERT_FALSE(scene.objects.empty());
   const std::vector<ClassModel> models = loadClassModels(classDir());

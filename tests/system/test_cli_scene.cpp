@@ -66,22 +66,13 @@ double expectPartsAtTheTruth(const std::vector<test::MoveItObject>& read, const 
   const ContainerSpec spec = findSpec(loadCatalogue(catalogueDir()), container);
   const std::vector<PlacedBox> parts = placedParts(spec, test::trueModelToBase(truth));
   EXPECT_GT(read.size(), parts.size());
-  double worstOfAll = 0;
+  std::vector<PlacedBox> exported;
   for (std::size_t k = 0; k < parts.size() && k < read.size(); ++k) {
-    SCOPED_TRACE(parts[k].name);
     EXPECT_EQ(read[k].id, planning::moveItId(container + "/" + parts[k].name));
-    const cv::Matx33d r = test::rotationOf(read[k].pose.q);
-    const PlacedBox exported{parts[k].name, read[k].pose.t, r,
-                             {read[k].dimensions[0], read[k].dimensions[1], read[k].dimensions[2]}};
-    double worst = 0;
-    const std::vector<cv::Vec3d> a = exported.corners(), b = parts[k].corners();
-    for (std::size_t c = 0; c < a.size(); ++c) worst = std::max(worst, cv::norm(a[c] - b[c]));
-    EXPECT_LE(worst, 0.010) << "a corner " << 1000 * worst << " mm from the truth";
-    worstOfAll = std::max(worstOfAll, worst);
-    for (const ObjectTruth& o : truth.objects)
-      EXPECT_LE(overlapDepth(exported, {o.name, cv::Vec3d(o.baseCentre), o.baseRotation, o.size}), 0.001)
-          << "cuts " << o.name;
+    exported.push_back({parts[k].name, read[k].pose.t, test::rotationOf(read[k].pose.q),
+                        {read[k].dimensions[0], read[k].dimensions[1], read[k].dimensions[2]}});
   }
+  const double worstOfAll = test::expectPartsWithinOneCentimetre(exported, parts, truth);
   std::printf("[figures] the %s exported: %zu parts, worst corner %.1f mm from the truth\n", container.c_str(),
               parts.size(), 1000 * worstOfAll);
   return worstOfAll;

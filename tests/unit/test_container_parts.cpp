@@ -39,13 +39,6 @@ PlacedBox boxOf(const ScenePrimitive& p, const std::string& name) {
   return {name, toBase.toBase(0.5 * (p.lo + p.hi)), toBase.rotation, size};
 }
 
-double worstCornerDistance(const PlacedBox& a, const PlacedBox& b) {
-  double worst = 0;
-  const std::vector<cv::Vec3d> ca = a.corners(), cb = b.corners();
-  for (std::size_t k = 0; k < ca.size(); ++k) worst = std::max(worst, cv::norm(ca[k] - cb[k]));
-  return worst;
-}
-
 struct Case {
   std::string scene, container;
 };
@@ -76,8 +69,9 @@ TEST_P(ContainerParts, LieWithinOneCentimetreOfTheTruthAndCutNoObject) {
       double worst = 0, deepest = -1;
       for (std::size_t k = 0; k < found.size(); ++k) {
         SCOPED_TRACE(found[k].name);
-        worst = std::max(worst, worstCornerDistance(found[k], truth[k]));
-        EXPECT_LE(worstCornerDistance(found[k], truth[k]), 0.010);
+        const double corner = test::worstCornerDistance(found[k], truth[k]);
+        worst = std::max(worst, corner);
+        EXPECT_LE(corner, 0.010);
         // The part is the scene's: placed by the truth it meets one of its
         // surfaces (a wall, a shelf; the data's only check against the
         // scene file).
@@ -85,14 +79,7 @@ TEST_P(ContainerParts, LieWithinOneCentimetreOfTheTruthAndCutNoObject) {
         for (std::size_t s = 0; s < scene.surfaces.size(); ++s)
           meets = meets || overlapDepth(truth[k], boxOf(scene.surfaces[s], "surface")) > 0;
         EXPECT_TRUE(meets) << "no surface of " << view << " where the catalogue puts it";
-        // No object is cut (the objects stand on the shelves: their boxes
-        // touch, 1 mm is the found pose's error pressing one in).
-        for (const ObjectTruth& o : r.truth.objects) {
-          const PlacedBox object{o.name, cv::Vec3d(o.baseCentre), o.baseRotation, o.size};
-          const double depth = overlapDepth(found[k], object);
-          deepest = std::max(deepest, depth);
-          EXPECT_LE(depth, 0.001) << "cuts " << o.name;
-        }
+        deepest = std::max(deepest, test::expectCutsNoObject(found[k], r.truth));
       }
       std::printf("[figures] %s %-8s model %.1f mm and %.2f deg off, %zu parts' worst corner %.1f mm from the truth, "
                   "deepest into an object %.1f mm; the stereo pose took %.1f ms\n",
