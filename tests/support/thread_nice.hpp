@@ -7,11 +7,11 @@
 #include <unistd.h>
 
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
 
 #include "camera/thread_priority.hpp"
+#include "proc_files.hpp"
 
 namespace fv::test {
 
@@ -19,8 +19,7 @@ namespace fv::test {
 inline int threadsAtNice(int nice) {
   int count = 0;
   for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
-    std::ifstream in(task.path() / "stat");
-    std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string stat = readProcFileOrEmpty(task.path() / "stat");
     const std::size_t afterName = stat.rfind(')');  // the name may hold spaces
     if (afterName == std::string::npos) continue;   // the thread ended while read
     std::istringstream fields(stat.substr(afterName + 2));

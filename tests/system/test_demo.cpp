@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "cli_runner.hpp"
+#include "proc_files.hpp"
 #include "client/processes/local_processes.hpp"
 #include "worldmodel/world_model.hpp"
 
@@ -24,8 +25,7 @@ using namespace std::chrono_literals;
 int processesMentioning(const std::string& text) {
   int found = 0;
   for (const auto& entry : fs::directory_iterator("/proc")) {
-    std::ifstream in(entry.path() / "cmdline");
-    std::string cmdline((std::istreambuf_iterator<char>(in)), {});
+    std::string cmdline = test::readProcFileOrEmpty(entry.path() / "cmdline");
     std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
     if (cmdline.find(text) != std::string::npos && cmdline.find("test_demo") == std::string::npos) ++found;
   }
