@@ -152,7 +152,7 @@ struct CorbaCycle {
 };
 
 void corbaAcquire(Fixture& f, CorbaCycle& c) {
-  c.pair = f.calls->acquire({kAcquireMs, kAcquireAttempts, {}});
+  c.pair = f.calls->acquire({kAcquireMs, kAcquireAttempts, {}}, fv::kCycleLease);
 }
 
 void corbaRoi(Fixture& f, CorbaCycle& c) {

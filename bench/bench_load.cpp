@@ -255,6 +255,25 @@ long untypedOf(const std::map<std::string, long>& errors) {
   return n;
 }
 
+/// The Sequencers' measured cycles: begun (the acquire answered), lost
+/// (ended by FrameGone: the pair or its segmentation left its ring before
+/// the cycle's last read), stored, and the wall time of a stored one.
+nlohmann::json cyclesOf(const Merged& m, double seconds) {
+  const auto op = [&](const std::string& name) {
+    const auto found = m.measured.find("sequencer/" + name);
+    return found == m.measured.end() ? OpTally{} : found->second;
+  };
+  long lost = 0;
+  for (const char* step : {"fromContainer", "segment", "extract", "storeLook"}) {
+    const auto errors = op(step).errors;
+    if (const auto gone = errors.find("FrameGone"); gone != errors.end()) lost += gone->second;
+  }
+  const OpTally cycle = op("cycle");
+  return {{"begun", op("acquire").answered}, {"lost", lost}, {"stored", op("storeLook").answered},
+          {"looks_per_s", op("storeLook").answered / seconds},
+          {"p50_ms", fv::load::quantile(cycle.ms, 0.50)}, {"p99_ms", fv::load::quantile(cycle.ms, 0.99)}};
+}
+
 nlohmann::json LoadRun::report(const Merged& m, const ServeFigures& f, long inFile, pid_t pid) const {
   nlohmann::json ops = nlohmann::json::object();
   std::vector<std::string> examples;
@@ -270,7 +289,7 @@ nlohmann::json LoadRun::report(const Merged& m, const ServeFigures& f, long inFi
                           {"untyped", untypedOf(all.errors)}}}};
     examples.insert(examples.end(), all.untypedExamples.begin(), all.untypedExamples.end());
   }
-  return {{"sequencers", plan_.sequencers}, {"hmis", plan_.hmis}, {"seconds", plan_.seconds}, {"frames", plan_.frames},
+  return {{"sequencers", plan_.sequencers}, {"hmis", plan_.hmis}, {"cycles", cyclesOf(m, plan_.seconds)}, {"seconds", plan_.seconds}, {"frames", plan_.frames},
           {"warmup_s", plan_.warmup}, {"clients", "processes"}, {"folder", dir_.string()},
           {"ops", ops}, {"untyped_examples", examples},
           {"serve", {{"pid", pid}, {"alive", f.alive}, {"before_load", sampleJson(f.beforeLoad)},
@@ -316,6 +335,11 @@ void printTable(const nlohmann::json& r) {
   std::printf("serve VmRSS MiB over the run: %s\n", timeline.c_str());
   std::printf("looks: %ld stored (storeLook answered), %ld in the World Model's file\n",
               r["looks"]["stored"].get<long>(), r["looks"]["in_world_model"].get<long>());
+  const auto& c = r["cycles"];
+  std::printf("cycles measured: %ld begun, %ld lost (FrameGone), %ld stored, %.1f looks/s; a stored cycle p50 %.1f ms, "
+              "p99 %.1f ms\n",
+              c["begun"].get<long>(), c["lost"].get<long>(), c["stored"].get<long>(), c["looks_per_s"].get<double>(),
+              c["p50_ms"].get<double>(), c["p99_ms"].get<double>());
   for (const auto& e : r["untyped_examples"]) std::printf("untyped: %s\n", e.get<std::string>().c_str());
 }
 

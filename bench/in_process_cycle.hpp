@@ -43,7 +43,7 @@ class InProcessCycle {
   std::size_t run(InProcessTimes& times, const std::string& container = "fridge") {
     const CallBudget budget;
     auto t = Clock::now();
-    const CyclePair pair = skills_->acquire(budget);
+    const CyclePair pair = skills_->acquire(budget, kCycleLease);
     times.acquire += msSince(t);
 
     t = Clock::now();

@@ -19,8 +19,6 @@ namespace V = ::FRIEND::Vision;
 using Clock = std::chrono::steady_clock;
 
 const char* const kContainer = "fridge";
-/// An HMI takes a new pair after showing this many images of one.
-constexpr int kImagesPerPair = 5;
 
 /// The client's clock: which tallies a call goes to, and when to stop.
 class Schedule {
@@ -43,27 +41,45 @@ class Schedule {
 /// without it a refused client spins on the camera.
 void backOff() { std::this_thread::sleep_for(std::chrono::milliseconds(2)); }
 
-/// One monitor cycle; stops at the first call that did not answer.
+/// The calls of a monitor cycle on its leased pair; stops at the first
+/// call that did not answer. Whether the look was stored.
+bool cycleOnPair(CorbaSkills& skills, const CallBudget& budget, const Scenario& scenario, Schedule& at,
+                 ClientReport& report, const CyclePair& pair) {
+  ContainerRoi roi;
+  if (!at.op("fromContainer").run([&] { roi = skills.fromContainer(pair, kContainer, std::nullopt, budget); }))
+    return false;
+  CycleSegmentation seg;
+  if (!at.op("segment").run([&] { seg = skills.segment(pair, roi.rect, SegmentationOptions{}, Masks::Held, budget); }))
+    return false;
+  std::vector<ObjectFeatures> features;
+  if (!at.op("extract").run([&] { features = skills.extract(pair, seg, budget); }))
+    return false;
+  std::vector<std::string> classes;
+  for (const ObjectFeatures& f : features) classes.push_back(classOf(f, scenario.classes));
+  if (!at.op("storeLook").run([&] { storeLook(skills.directory(), pair, roi, CorbaSkills::inputOf(seg), features, classes, {}, budget); }))
+    return false;
+  ++report.storedLooks;
+  return true;
+}
+
+/// One monitor cycle, as the Sequencer makes it: a leased pair, released
+/// after its last store (or its first call that did not answer).
 void sequencerCycle(CorbaSkills& skills, const CallBudget& budget, const Scenario& scenario, Schedule& at,
                     ClientReport& report) {
   std::optional<CyclePair> pair;
-  if (!at.op("acquire").run([&] { pair = skills.acquire(budget); })) {
+  if (!at.op("acquire").run([&] { pair = skills.acquire(budget, kCycleLease); })) {
     backOff();
     return;
   }
-  ContainerRoi roi;
-  if (!at.op("fromContainer").run([&] { roi = skills.fromContainer(*pair, kContainer, std::nullopt, budget); }))
-    return;
-  CycleSegmentation seg;
-  if (!at.op("segment").run([&] { seg = skills.segment(*pair, roi.rect, SegmentationOptions{}, Masks::Held, budget); }))
-    return;
-  std::vector<ObjectFeatures> features;
-  if (!at.op("extract").run([&] { features = skills.extract(*pair, seg, budget); }))
-    return;
-  std::vector<std::string> classes;
-  for (const ObjectFeatures& f : features) classes.push_back(classOf(f, scenario.classes));
-  if (at.op("storeLook").run([&] { storeLook(skills.directory(), *pair, roi, CorbaSkills::inputOf(seg), features, classes, {}, budget); }))
-    ++report.storedLooks;
+  const auto started = Clock::now();
+  const bool stored = cycleOnPair(skills, budget, scenario, at, report, *pair);
+  at.op("release").run([&] { skills.release(*pair, budget); });
+  // "cycle": from the answered acquire to the release, of the cycles that stored their look.
+  OpTally& cycle = at.op("cycle");
+  ++cycle.issued;
+  if (!stored) return;
+  ++cycle.answered;
+  cycle.ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - started).count());
 }
 
 void runSequencer(SkillDirectory& directory, const CallBudget& budget, Schedule& at, ClientReport& report) {
@@ -97,21 +113,21 @@ void askWorldModel(SkillDirectory& skills, const CallBudget& budget, Schedule& a
   });
 }
 
+/// The HMI's live image (client/hmi/hmi_server.cpp): the newest pair the
+/// cycles took, a pair of its own (no lease) only while the ring is empty.
 void runHmi(SkillDirectory& skills, const CallBudget& budget, Schedule& at) {
-  std::optional<CyclePair> held;
-  int shown = 0;
+  CorbaSkills calls(skills);
   while (at.running()) {
-    if (!held || shown == kImagesPerPair) {
-      shown = 0;
-      if (!at.op("acquire").run([&] { held = CorbaSkills(skills).acquire(budget); })) {
-        held.reset();
-        backOff();
-        continue;
-      }
+    std::optional<CyclePair> shown;
+    if (!at.op("latest").run([&] { shown = calls.latest(budget); })) {
+      backOff();
+      continue;
     }
-    // A pair that left the ring (FrameGone) is replaced by the next one.
-    if (!at.op("pixels").run([&] { showLeftImage(skills, budget, *held); })) held.reset();
-    ++shown;
+    if (!shown && !at.op("acquire").run([&] { shown = calls.acquire(budget, kNoLease); })) {
+      backOff();
+      continue;
+    }
+    at.op("pixels").run([&] { showLeftImage(skills, budget, *shown); });  // FrameGone: the next round's is newer
     askWorldModel(skills, budget, at);
   }
 }

@@ -21,9 +21,13 @@
 
 namespace fv::load {
 
+/// A SkillBusy because every pair the ring may lease is held
+/// (PAIRS_LEASED), not for a grab in progress.
+constexpr const char* kLeasesBusy = "SkillBusy (all leased)";
+
 /// The IDL exceptions an operation of this load may answer by contract.
 inline bool isTyped(const std::string& kind) {
-  static const std::set<std::string> typed{"SkillBusy", "FrameGone", "CameraFailure", "StoreFailed",
+  static const std::set<std::string> typed{"SkillBusy", kLeasesBusy, "FrameGone", "CameraFailure", "StoreFailed",
                                            "InvalidArgument", "NotFound"};
   return typed.count(kind) != 0;
 }
@@ -32,6 +36,9 @@ inline bool isTyped(const std::string& kind) {
 inline std::string currentErrorKind(std::string& message) {
   try {
     throw;
+  } catch (const PairsLeased& e) {
+    message = e.what();
+    return kLeasesBusy;
   } catch (const SkillFailure& e) {
     message = e.what();
     return e.type();

@@ -66,15 +66,20 @@ CallerScope::~CallerScope() {
 std::string callerAddress() { return currentAddress; }
 
 namespace {
-/// "giop:tcp:198.18.0.3:40112" -> "198.18.0.3" (an IPv6 host keeps its brackets).
+/// "giop:tcp:198.18.0.3:40112" (or giop:ssl:) -> "198.18.0.3" (an IPv6
+/// host keeps its brackets); "" for another transport.
 std::string hostOf(const std::string& address) {
-  const std::string prefix = "giop:tcp:";
-  if (address.rfind(prefix, 0) != 0) return "";
-  const std::string rest = address.substr(prefix.size());
-  const std::size_t colon = rest.rfind(':');
-  return colon == std::string::npos ? rest : rest.substr(0, colon);
+  for (const std::string prefix : {"giop:tcp:", "giop:ssl:"}) {
+    if (address.rfind(prefix, 0) != 0) continue;
+    const std::string rest = address.substr(prefix.size());
+    const std::size_t colon = rest.rfind(':');
+    return colon == std::string::npos ? rest : rest.substr(0, colon);
+  }
+  return "";
 }
 }  // namespace
+
+std::string callerHost() { return callerOnThisHost() ? "this host" : hostOf(currentAddress); }
 
 bool callerOnThisHost() {
   const std::string& a = currentAddress;

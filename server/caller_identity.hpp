@@ -44,6 +44,11 @@ std::string refusalOf(const std::string& operation, const std::string& role);
 /// 198.18.0.3:40112"); "" for a call in process.
 std::string callerAddress();
 
+/// The current caller's host: "this host" for a caller on this host (see
+/// callerOnThisHost), else its address's host ("198.18.0.3"); what a lease
+/// remembers of who took it.
+std::string callerHost();
+
 /// Whether the current caller runs on this host: a call in process, over
 /// a Unix socket, from a loopback address, or from the very address of
 /// this end of its connection.

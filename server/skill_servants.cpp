@@ -1,6 +1,7 @@
 #include "server/skill_servants.hpp"
 
 #include <iostream>
+#include <cstdio>
 
 #include <opencv2/core.hpp>
 
@@ -10,6 +11,7 @@
 #include "camera/errors.hpp"
 #include "idl/corba/idl_conversions.hpp"
 #include "idl/corba/wire_error.hpp"
+#include "server/caller_identity.hpp"
 #include "skills/cycle/vision_cycle.hpp"
 #include "skills/roi/roi.hpp"
 
@@ -227,16 +229,76 @@ AcquireStereoServant::~AcquireStereoServant() {
   source_->close();
 }
 
-V::FrameInfo* AcquireStereoServant::acquire() {
-  return core_.run(SkillCore::kCameraFailure | SkillCore::kBusy, [&] {
+V::FrameInfo* AcquireStereoServant::acquire(CORBA::ULong leaseMs) {
+  return core_.run(SkillCore::kCameraFailure | SkillCore::kBusy | SkillCore::kInvalidArgument, [&] {
+    if (leaseMs > kMaxLeaseMs)
+      throw WireRefusal(V::TOO_LARGE, "leaseMs", std::to_string(kMaxLeaseMs) + " ms",
+                        "a pair is leased for at most " + std::to_string(kMaxLeaseMs) + " ms, asked " +
+                            std::to_string(leaseMs) + " ms");
     std::unique_lock<std::mutex> lock(grabbing_, std::try_to_lock);
     if (!lock.owns_lock())
       throw V::SkillBusy(errorInfo(V::SKILL_BUSY, "AcquireStereo is grabbing a pair for another caller"));
+    if (leaseMs > 0) requireALeaseFree();
     const GrabAhead::Acquired pair = grabber_->acquire();
-    auto* info = new V::FrameInfo(toFrameInfo(*pair.frame, geometry_, frames_->id(), pair.handle, self_.in()));
-    if (mount_) info->cameraMount = toIdl(*mount_);
-    return info;
+    if (leaseMs > 0) leaseTo(pair.handle, std::chrono::milliseconds(leaseMs));
+    return infoOf(*pair.frame, pair.handle);
   });
+}
+
+void AcquireStereoServant::requireALeaseFree() const {
+  const FrameStore::Ring::Leases leases = frames_->leases();
+  if (leases.held < frames_->maxLeases()) return;
+  const double endsInS = std::chrono::duration<double>(leases.firstEndsIn).count();
+  char first[32];
+  std::snprintf(first, sizeof first, "%.1f", endsInS);
+  throw V::SkillBusy(errorInfo(
+      V::PAIRS_LEASED,
+      "busy: " + std::to_string(leases.held) + " pairs held by " + std::to_string(leases.held) + " cycles of " +
+          std::to_string(leases.holders) + (leases.holders == 1 ? " client" : " clients") +
+          "; the first lease ends within " + first + " s (a ring of " + std::to_string(frames_->capacity()) +
+          " pairs leases at most " + std::to_string(frames_->maxLeases()) + ": serve --frames)",
+      "leaseMs", std::to_string(frames_->maxLeases()) + " leased pairs"));
+}
+
+void AcquireStereoServant::leaseTo(std::uint64_t handle, std::chrono::milliseconds length) {
+  // The caller's address, not only its host: two clients of one host are
+  // two holders in the busy answer.
+  const std::string holder = callerHost() + " " + callerAddress();
+  const auto outcome = frames_->lease(handle, length, holder);
+  if (outcome != FrameStore::Ring::LeaseOutcome::Leased)  // only this thread leases, after the check
+    throw RuntimeFailure("frame " + std::to_string(handle) + " could not be leased: " +
+                         (outcome == FrameStore::Ring::LeaseOutcome::NotHeld ? "it left the ring first"
+                                                                             : "every pair is leased"));
+}
+
+CORBA::Boolean AcquireStereoServant::release(const V::FrameRef& frame) {
+  return core_.run(0, [&]() -> CORBA::Boolean {
+    if (frames_->id() != frame.store.in()) return false;
+    const std::string host = callerHost() + " ";
+    return frames_->release(frame.id, [&](const std::string& holder) { return holder.rfind(host, 0) == 0; });
+  });
+}
+
+V::FrameInfo* AcquireStereoServant::latest() {
+  return core_.run(SkillCore::kNotFound, [&] {
+    // The newest may leave between the two looks: then the one after it is newer still.
+    for (;;) {
+      const std::optional<std::uint64_t> newest = frames_->newest();
+      if (!newest) throw V::NotFound(errorInfo(V::NOT_IN_SCENE, "AcquireStereo holds no pair yet: acquire one first"));
+      if (const std::shared_ptr<const StereoFrame> pair = frames_->find(*newest)) return infoOf(*pair, *newest);
+    }
+  });
+}
+
+V::FrameInfo* AcquireStereoServant::infoOf(const StereoFrame& pair, std::uint64_t handle) const {
+  auto* info = new V::FrameInfo(toFrameInfo(pair, geometry_, frames_->id(), handle, self_.in()));
+  if (mount_) info->cameraMount = toIdl(*mount_);
+  return info;
+}
+
+CORBA::Boolean AcquireStereoServant::_dispatch(omniCallHandle& handle) {
+  const CallerScope caller(handle);  // who takes and releases a lease
+  return POA_FRIEND::Vision::AcquireStereo::_dispatch(handle);
 }
 
 V::Image* AcquireStereoServant::pixels(const V::FrameRef& frame, V::ImageSide side, const V::Rect& region,

@@ -177,7 +177,14 @@ class AcquireStereoServant : public POA_FRIEND::Vision::AcquireStereo, public Ho
   ::FRIEND::Vision::SkillState state() override { return core_.state(); }
   char* version() override { return CORBA::string_dup(skillVersion()); }
   CORBA::UShort interfaceVersion() override { return ::FRIEND::Vision::INTERFACE_VERSION; }
-  ::FRIEND::Vision::FrameInfo* acquire() override;
+  ::FRIEND::Vision::FrameInfo* acquire(CORBA::ULong leaseMs) override;
+  CORBA::Boolean release(const ::FRIEND::Vision::FrameRef& frame) override;
+  ::FRIEND::Vision::FrameInfo* latest() override;
+  /// Keeps the caller (server/caller_identity.hpp) for the upcall.
+  CORBA::Boolean _dispatch(omniCallHandle& handle) override;
+  /// The longest lease a caller may ask (the IDL's): what a client that
+  /// dies holds a pair at most.
+  static constexpr CORBA::ULong kMaxLeaseMs = 60000;
   ::FRIEND::Vision::Image* pixels(const ::FRIEND::Vision::FrameRef& frame, ::FRIEND::Vision::ImageSide side,
                                   const ::FRIEND::Vision::Rect& region, ::FRIEND::Vision::PixelFormat format) override;
   ::FRIEND::Vision::RawStereoFrame* rawPair(const ::FRIEND::Vision::FrameRef& frame) override;
@@ -199,6 +206,10 @@ class AcquireStereoServant : public POA_FRIEND::Vision::AcquireStereo, public Ho
   std::atomic<int> waiting_{0};  ///< awaitNewer callers held now
 
   ::FRIEND::Vision::FrameRef refTo(std::uint64_t handle) const;
+  ::FRIEND::Vision::FrameInfo* infoOf(const StereoFrame& pair, std::uint64_t handle) const;
+  /// SkillBusy (PAIRS_LEASED) when the ring leases no more pairs.
+  void requireALeaseFree() const;
+  void leaseTo(std::uint64_t handle, std::chrono::milliseconds length);
 
  public:
   /// The longest wait awaitNewer takes (longer is InvalidArgument): a

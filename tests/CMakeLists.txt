@@ -156,6 +156,8 @@ fv_test_whole(integration test_wire_limits WireLimits 300 fv_corba fv_processes)
 fv_test(integration test_faults fv_processes fv_skill_client)
 # The ErrorInfo of every exception: codes, fields, limits, retries, caps.
 fv_test_whole(integration test_error_codes ErrorCodes 300 fv_processes fv_skill_client)
+# A cycle's lease on its pair: kept, bounded, released, and the viewer's latest.
+fv_test_whole(integration test_frame_leases FrameLeases 300 fv_processes fv_skill_client)
 # Who may call: serve over SSL with certificates of scripts/make-certs; needs openssl.
 fv_test_whole(integration test_ssl Ssl 300 fv_corba fv_processes)
 target_compile_definitions(test_ssl PRIVATE FV_MAKE_CERTS="${PROJECT_SOURCE_DIR}/scripts/make-certs")

@@ -114,9 +114,9 @@ void addServe(CLI::App& app, fv::ServeRequest& request, const fv::ConfigFile& co
                   "level camera at the base's origin)");
   cmd->add_option("--db", request.db, "World Model file: serve the WorldModel too");
   cmd->add_option("--frames", request.frames,
-                  "AcquireStereo's ring: how many pairs it holds for the other skills (1-64)")
+                  "AcquireStereo's ring: how many pairs it holds for the other skills (2-64; cycles lease all but one)")
       ->capture_default_str()
-      ->check(CLI::Range(std::size_t{1}, fv::FrameStore::kMaxCapacity));
+      ->check(CLI::Range(fv::FrameStore::kMinCapacity, fv::FrameStore::kMaxCapacity));
   cmd->add_option_function<long>(
          "--grab-ahead", [&](long ms) { request.grabAhead = std::chrono::milliseconds(ms); },
          "AcquireStereo grabs the next pair as it answers one, and answers it if it is at most MS old "

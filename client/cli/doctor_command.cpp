@@ -91,7 +91,7 @@ class RemoteChecks {
       const std::string description = skills.call<V::AcquireStereo>(
           "AcquireStereo", request_.timeoutMs, 1,
           [](V::AcquireStereo_ptr s) { return std::string(CORBA::String_var(s->sourceDescription()).in()); });
-      AcquiredPair pair = acquirePair(skills, CallBudget{request_.timeoutMs, 1, {}});
+      AcquiredPair pair = acquirePair(skills, CallBudget{request_.timeoutMs, 1, {}}, kNoLease);  // only its facts are used
       const cv::Size size = pair.pixels.size();
       add(what, true, description + " delivered a " + sizeText(size.width, size.height) + " pair" +
                           (pair.frame.calibrationId.empty() ? "" : ", calibration '" + pair.frame.calibrationId + "'"));

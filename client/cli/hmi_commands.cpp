@@ -60,7 +60,9 @@ void runClick(const HmiRequest& r) {
   withOrb(r, [&](SkillDirectory& skills) {
     const CallBudget budget{r.timeoutMs, 3, {}};
     CorbaSkills calls(skills);
-    const ClickResult click = clickObject(calls, calls.acquire(budget), {r.x, r.y}, objectClassesOf(r.classes), budget);
+    const CyclePair pair = calls.acquire(budget, kCycleLease);
+    const ClickResult click = clickObject(calls, pair, {r.x, r.y}, objectClassesOf(r.classes), budget);
+    calls.release(pair, budget);
     const nlohmann::json out = toJson(click);
     if (r.json) {
       std::cout << out.dump() << "\n";

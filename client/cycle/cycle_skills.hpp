@@ -10,6 +10,7 @@
 // work fails; over a network also the types of skill_errors.hpp, and
 // SystemFailure (client/skill_client/skill_directory.hpp) for a CORBA
 // system exception that is neither a timeout nor a connection fault.
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -76,12 +77,27 @@ struct ClickRoi {
   int iterations = 0;
 };
 
+/// A cycle's lease on its pair ends when the cycle releases it, or once
+/// no skill has read the pair for this long: longer than a call of a
+/// cycle takes (10 s timeouts), so a working cycle keeps its pair; short
+/// enough that a Sequencer that died frees it soon.
+constexpr std::chrono::milliseconds kCycleLease{15000};
+/// A pair taken only to be looked at (the HMI's live image): no lease.
+constexpr std::chrono::milliseconds kNoLease{0};
+
 class CycleSkills {
  public:
   virtual ~CycleSkills() = default;
 
-  /// AcquireStereo: a new pair.
-  virtual CyclePair acquire(const CallBudget& budget) = 0;
+  /// AcquireStereo: a new pair, leased to the caller for `lease` (zero:
+  /// none) where another process holds it, so that others' pairs do not
+  /// push it out of the ring before the cycle's last read; in process the
+  /// pair is the caller's own and needs none.
+  virtual CyclePair acquire(const CallBudget& budget, std::chrono::milliseconds lease) = 0;
+  /// Ends the lease `acquire` took on `pair`, if any (none in process):
+  /// after the cycle's last read or store of it. A lease that is not
+  /// released ends in its time.
+  virtual void release(const CyclePair& pair, const CallBudget& budget) = 0;
   /// A pair of this process's own (8-bit BGR, one size; InvalidInput
   /// otherwise), e.g. a rendered scene: its regions are sent inline.
   virtual CyclePair adopt(cv::Mat left, cv::Mat right, const RectifiedGeometry& geometry) = 0;

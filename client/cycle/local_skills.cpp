@@ -27,7 +27,7 @@ LocalSkills::LocalSkills(std::shared_ptr<ContainerLocator> containers, StereoSou
 
 LocalSkills::~LocalSkills() = default;
 
-CyclePair LocalSkills::acquire(const CallBudget&) {
+CyclePair LocalSkills::acquire(const CallBudget&, std::chrono::milliseconds) {
   if (!grabber_) throw InvalidInput("these skills have no stereo source: adopt a pair instead");
   const GrabAhead::Acquired acquired = grabber_->acquire();
   CyclePair out;
@@ -37,6 +37,8 @@ CyclePair LocalSkills::acquire(const CallBudget&) {
   out.source = "AcquireStereo";
   return out;
 }
+
+void LocalSkills::release(const CyclePair&, const CallBudget&) {}  // the pair is a copy: nothing is held
 
 CyclePair LocalSkills::adopt(cv::Mat left, cv::Mat right, const RectifiedGeometry& geometry) {
   requireColourPair(left, right);

@@ -24,7 +24,8 @@ class LocalSkills : public CycleSkills {
               std::chrono::milliseconds grabAhead = {});
   ~LocalSkills() override;
 
-  CyclePair acquire(const CallBudget& budget) override;
+  CyclePair acquire(const CallBudget& budget, std::chrono::milliseconds lease) override;
+  void release(const CyclePair& pair, const CallBudget& budget) override;
   CyclePair adopt(cv::Mat left, cv::Mat right, const RectifiedGeometry& geometry) override;
   ContainerRoi fromContainer(const CyclePair& pair, const std::string& container,
                              const std::optional<ContainerLocator::Corners>& lastSeen,

@@ -36,6 +36,14 @@ class FrameLost : public SkillFailure {
   explicit FrameLost(const std::string& what) : SkillFailure("FrameGone", what) {}
 };
 
+/// Every pair AcquireStereo may lease is held by running cycles (SkillBusy
+/// with PAIRS_LEASED): a lease ends when its cycle releases it, or once
+/// the pair went unread for its length (a cycle that died).
+class PairsLeased : public SkillFailure {
+ public:
+  explicit PairsLeased(const std::string& what) : SkillFailure("SkillBusy", what) {}
+};
+
 /// The skill cannot be reached (its server down, killed during the call or
 /// restarted without its objects, its name not bound): healed by
 /// re-resolving and retrying (client/cycle/healing.hpp). Not a

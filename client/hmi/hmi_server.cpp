@@ -144,6 +144,15 @@ class ShownFrames {
     if (frames_.size() > kKept) frames_.pop_front();
     return next_++;
   }
+  /// Whether `heldKey` names the pair of the last image sent.
+  bool isLast(const std::string& heldKey) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return !heldKey.empty() && heldKey == last_;
+  }
+  void setLast(std::string heldKey) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    last_ = std::move(heldKey);
+  }
   CyclePair get(std::uint64_t id) const {
     std::lock_guard<std::mutex> lock(mutex_);
     for (const auto& [key, pair] : frames_)
@@ -156,6 +165,7 @@ class ShownFrames {
   mutable std::mutex mutex_;
   std::deque<std::pair<std::uint64_t, CyclePair>> frames_;
   std::uint64_t next_ = 1;
+  std::string last_;  ///< the held pair of the last image sent
 };
 
 // ---- server-sent events -----------------------------------------------------
@@ -303,10 +313,34 @@ class Hmi {
 
   CallBudget budget() const { return CallBudget{options_.timeoutMs, 2, {}}; }
 
+  /// The live image: the newest pair the camera took for a cycle when the
+  /// page has not shown it yet, so that a live HMI beside the Sequencer
+  /// takes no pairs of its own; else (no cycle runs, or the newest left
+  /// the ring before its pixels came) one taken now, without a lease.
+  std::pair<CyclePair, cv::Mat> livePair(SkillDirectory& skills) {
+    CorbaSkills calls(skills);
+    if (std::optional<CyclePair> newest = calls.latest(budget()); newest && !shown_.isLast(heldKey(*newest))) {
+      try {
+        cv::Mat left = heldLeftImage(skills, CorbaSkills::pixelsOf(*newest), budget());
+        return {std::move(*newest), std::move(left)};
+      } catch (const FrameLost&) {
+      }
+    }
+    CyclePair taken = calls.acquire(budget(), kNoLease);
+    cv::Mat left = heldLeftImage(skills, CorbaSkills::pixelsOf(taken), budget());
+    return {std::move(taken), std::move(left)};
+  }
+
+  /// Which held pair `pair` is: its ring and handle.
+  static std::string heldKey(const CyclePair& pair) {
+    const auto* info = CorbaSkills::pixelsOf(pair).heldInfo();
+    return info ? std::string(info->frame.store.in()) + "#" + std::to_string(info->frame.id) : "";
+  }
+
   void frame(httplib::Response& res) {
     SkillDirectory skills(orb_, options_.root);
-    CyclePair pair = CorbaSkills(skills).acquire(budget());
-    const cv::Mat left = heldLeftImage(skills, CorbaSkills::pixelsOf(pair), budget());
+    auto [pair, left] = livePair(skills);
+    shown_.setLast(heldKey(pair));
     std::vector<std::uint8_t> jpeg;
     cv::imencode(".jpg", left, jpeg, {cv::IMWRITE_JPEG_QUALITY, 90});
     const std::uint64_t id = shown_.add(std::move(pair));

@@ -45,6 +45,25 @@ struct Blackboard {
 
 namespace {
 
+/// A release waits this long at most: the lease ends in its time anyway.
+constexpr int kReleaseTimeoutMs = 2000;
+
+/// Ends the lease on the board's pair: its cycle has read and stored what
+/// it needed. A release that fails is let go (the lease ends in its time),
+/// and so is the pair.
+void releasePairOf(Blackboard& board, CycleSkills& skills) {
+  if (!board.pair) return;
+  try {
+    skills.release(*board.pair, CallBudget{kReleaseTimeoutMs, 1, {}});
+  } catch (const std::exception&) {
+  }
+  board.pair.reset();
+}
+
+}  // namespace
+
+namespace {
+
 constexpr int kMaxSteps = 200;  ///< a scenario that loops forever is a scenario error
 /// A pair lost with its server is taken again this many times a phase; a
 /// server that keeps losing them is a failure, not a fault to heal.
@@ -111,6 +130,11 @@ PhaseReport Sequencer::runPhase(const Phase& phase, RowId run) {
   const RowId phaseId = world_.beginPhase(run, phase.name);
   progress_ << scenario_.name << " / " << phase.name << (phase.question.empty() ? "" : ": " + phase.question) << std::endl;
   Blackboard board;
+  struct ReleaseAtTheEnd {  // however the phase ends
+    Blackboard& board;
+    CycleSkills& skills;
+    ~ReleaseAtTheEnd() { releasePairOf(board, skills); }
+  } releaseAtTheEnd{board, skills_};
   std::string current = phase.start;
   std::string lastFailure;
   int reacquisitions = 0;
@@ -210,9 +234,11 @@ const CycleSegmentation& requireSegmentation(const Step& s) {
   return *s.board.segmentation;
 }
 
-/// A new pair starts a new look: what was found in the last one goes.
+/// A new pair starts a new look: what was found in the last one goes,
+/// and so does its lease.
 void acquire(Step& s) {
-  s.board.pair = s.skills.acquire(s.budget);
+  releasePairOf(s.board, s.skills);
+  s.board.pair = s.skills.acquire(s.budget, kCycleLease);
   s.board.acquiredBy = s.op.id;
   s.board.frame = frameRecordOf(s.board.pair->frame, s.board.pair->size, s.board.pair->source);
   s.board.roi = cv::Rect(0, 0, s.board.frame.width, s.board.frame.height);

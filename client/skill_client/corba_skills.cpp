@@ -48,7 +48,19 @@ const PairSource& CorbaSkills::pixelsOf(const CyclePair& pair) {
   return here->pixels;
 }
 
-CyclePair CorbaSkills::acquire(const CallBudget& budget) { return toCyclePair(acquirePair(skills_, budget)); }
+CyclePair CorbaSkills::acquire(const CallBudget& budget, std::chrono::milliseconds lease) {
+  return toCyclePair(acquirePair(skills_, budget, lease));
+}
+
+void CorbaSkills::release(const CyclePair& pair, const CallBudget& budget) {
+  if (dynamic_cast<const CorbaPlace*>(pair.place.get())) releasePair(skills_, pixelsOf(pair), budget);
+}
+
+std::optional<CyclePair> CorbaSkills::latest(const CallBudget& budget) {
+  std::optional<AcquiredPair> newest = latestPair(skills_, budget);
+  if (!newest) return std::nullopt;
+  return toCyclePair(std::move(*newest));
+}
 
 CyclePair CorbaSkills::adopt(cv::Mat left, cv::Mat right, const RectifiedGeometry& geometry) {
   return placed(PairSource::local(std::move(left), std::move(right)), geometry);

@@ -13,7 +13,8 @@ class CorbaSkills : public CycleSkills {
  public:
   explicit CorbaSkills(SkillDirectory& skills) : skills_(skills) {}
 
-  CyclePair acquire(const CallBudget& budget) override;
+  CyclePair acquire(const CallBudget& budget, std::chrono::milliseconds lease) override;
+  void release(const CyclePair& pair, const CallBudget& budget) override;
   CyclePair adopt(cv::Mat left, cv::Mat right, const RectifiedGeometry& geometry) override;
   ContainerRoi fromContainer(const CyclePair& pair, const std::string& container,
                              const std::optional<ContainerLocator::Corners>& lastSeen,
@@ -27,6 +28,10 @@ class CorbaSkills : public CycleSkills {
   std::vector<ObjectShape> reconstruct(const CyclePair& pair, const CycleSegmentation& segmentation,
                                        const std::vector<ObjectFeatures>& features, const std::vector<std::string>& classes,
                                        const std::vector<ClassModel>& models, const CallBudget& budget) override;
+
+  /// The newest pair AcquireStereo holds, without taking one or a lease:
+  /// what a viewer shows while cycles acquire; nullopt while none is held.
+  std::optional<CyclePair> latest(const CallBudget& budget);
 
   /// Where a pair of these skills is (InvalidInput for another's).
   static const PairSource& pixelsOf(const CyclePair& pair);

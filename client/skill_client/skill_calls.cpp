@@ -1,5 +1,8 @@
 #include "client/skill_client/skill_calls.hpp"
 
+#include <algorithm>
+#include <thread>
+
 #include <opencv2/imgproc.hpp>
 
 #include "base/rect_text.hpp"
@@ -62,15 +65,53 @@ V::ImageInput PairSource::input(V::ImageSide side, const cv::Rect& region, V::Pi
   return in;
 }
 
-AcquiredPair acquirePair(SkillDirectory& skills, const CallBudget& budget) {
-  V::FrameInfo_var info = skills.call<V::AcquireStereo>(
-      "AcquireStereo", budget.timeoutMs, budget.attempts, [](V::AcquireStereo_ptr s) { return s->acquire(); },
-      budget.onRetry);
+namespace {
+AcquiredPair acquiredFrom(const V::FrameInfo& info) {
   AcquiredPair out;
-  out.frame = corba::toFrameFacts(info.in());
-  out.geometry = corba::toGeometry(info->pairGeometry);
-  out.pixels = PairSource::held(info.in());
+  out.frame = corba::toFrameFacts(info);
+  out.geometry = corba::toGeometry(info.pairGeometry);
+  out.pixels = PairSource::held(info);
   return out;
+}
+}  // namespace
+
+AcquiredPair acquirePair(SkillDirectory& skills, const CallBudget& budget, std::chrono::milliseconds lease) {
+  if (lease.count() < 0 || lease > std::chrono::minutes(1))
+    throw InvalidInput("a pair is leased for 0 to 60000 ms, asked " + std::to_string(lease.count()) + " ms");
+  const auto leaseMs = static_cast<CORBA::ULong>(lease.count());
+  // Every leasable pair held: a lease ends soon (a release, or a dead
+  // cycle's time), so the call is asked again within its own timeout.
+  const auto giveUp = std::chrono::steady_clock::now() + std::chrono::milliseconds(budget.timeoutMs);
+  for (std::chrono::milliseconds pause{20};; pause = std::min(2 * pause, std::chrono::milliseconds(500))) {
+    try {
+      V::FrameInfo_var info = skills.call<V::AcquireStereo>(
+          "AcquireStereo", budget.timeoutMs, budget.attempts,
+          [&](V::AcquireStereo_ptr s) { return s->acquire(leaseMs); }, budget.onRetry);
+      return acquiredFrom(info.in());
+    } catch (const PairsLeased&) {
+      if (std::chrono::steady_clock::now() + pause >= giveUp) throw;
+      std::this_thread::sleep_for(pause);
+    }
+  }
+}
+
+bool releasePair(SkillDirectory& skills, const PairSource& pair, const CallBudget& budget) {
+  const V::FrameInfo* info = pair.heldInfo();
+  if (!info) return false;  // a pair of this process's own holds no lease
+  return skills.call<V::AcquireStereo>(
+      "AcquireStereo", budget.timeoutMs, budget.attempts,
+      [&](V::AcquireStereo_ptr s) { return s->release(info->frame); }, budget.onRetry);
+}
+
+std::optional<AcquiredPair> latestPair(SkillDirectory& skills, const CallBudget& budget) {
+  try {
+    V::FrameInfo_var info = skills.call<V::AcquireStereo>(
+        "AcquireStereo", budget.timeoutMs, budget.attempts, [](V::AcquireStereo_ptr s) { return s->latest(); },
+        budget.onRetry);
+    return acquiredFrom(info.in());
+  } catch (const NotFound&) {
+    return std::nullopt;  // the ring is empty
+  }
 }
 
 cv::Mat heldLeftImage(SkillDirectory& skills, const PairSource& pair, const CallBudget& budget) {

@@ -58,7 +58,17 @@ struct AcquiredPair {
   PairSource pixels;
 };
 
-AcquiredPair acquirePair(SkillDirectory& skills, const CallBudget& budget);
+/// AcquireStereo.acquire: a new pair, leased to this cycle for `lease`
+/// (zero: none; at most a minute), so that newer pairs do not push it out
+/// of the ring while the cycle reads it. SkillFailure "SkillBusy" when
+/// every pair the ring may lease is held ("busy: 7 pairs held by ...").
+AcquiredPair acquirePair(SkillDirectory& skills, const CallBudget& budget, std::chrono::milliseconds lease);
+/// Ends the lease acquirePair took on `pair`: true when one ended (false:
+/// none was held, e.g. its time was up, or the holder restarted).
+bool releasePair(SkillDirectory& skills, const PairSource& pair, const CallBudget& budget);
+/// AcquireStereo.latest: the newest pair its ring holds, without taking
+/// one or a lease (a viewer's); nullopt while the ring is empty.
+std::optional<AcquiredPair> latestPair(SkillDirectory& skills, const CallBudget& budget);
 
 /// The whole left image of a held pair, in colour, from the AcquireStereo
 /// that holds it (AcquireStereo.pixels): what the HMI shows. InvalidInput

@@ -55,7 +55,11 @@ void SkillDirectory::rethrowUserException(const CORBA::UserException& e) {
     throw SkillFailure("CameraFailure", std::string("camera: ") + x->info.reason.in());
   // A certificate without the role: the configuration's fault, not a fault to retry.
   if (const auto* x = V::NotAllowed::_downcast(&e)) throw InvalidInput(std::string("not allowed: ") + x->info.reason.in());
-  if (const auto* x = V::SkillBusy::_downcast(&e)) throw SkillFailure("SkillBusy", std::string("busy: ") + x->info.reason.in());
+  if (const auto* x = V::SkillBusy::_downcast(&e)) {
+    const std::string reason = std::string("busy: ") + x->info.reason.in();
+    if (x->info.code == V::PAIRS_LEASED) throw PairsLeased(reason);
+    throw SkillFailure("SkillBusy", reason);
+  }
   throw RuntimeFailure(std::string("the skill raised ") + e._name());
 }
 

@@ -9,6 +9,7 @@ bool retryable(V::ErrorCode code) {
   switch (code) {
     case V::CAMERA_FAILED:  // a camera that missed a frame may deliver the next
     case V::SKILL_BUSY:     // another caller's grab ends
+    case V::PAIRS_LEASED:   // a cycle releases its pair, or its lease runs out
     case V::STORE_FAILED:   // the file may have room, or be unlocked, later
       return true;
     default:

@@ -131,7 +131,7 @@ TEST_F(DistributedSkills, AcquireAnswersAHandleAndServesRegionsOfTheHeldPair) {
   V::AcquireStereo_var acquire = resolve<V::AcquireStereo>("AcquireStereo");
   V::FrameInfo_var frame;
   try {
-    frame = acquire->acquire();
+    frame = acquire->acquire(0);
   } catch (const CORBA::Exception& e) {
     FAIL() << e._name();
   }
@@ -166,8 +166,8 @@ TEST_F(DistributedSkills, AcquireAnswersAHandleAndServesRegionsOfTheHeldPair) {
 
 TEST_F(DistributedSkills, AHandleThatLeftTheRingIsFrameGoneAndSaysWhatIsHeld) {
   V::AcquireStereo_var acquire = resolve<V::AcquireStereo>("AcquireStereo");
-  V::FrameInfo_var first = acquire->acquire();
-  for (int k = 0; k < 2; ++k) V::FrameInfo_var later = acquire->acquire();  // the ring holds 2
+  V::FrameInfo_var first = acquire->acquire(0);
+  for (int k = 0; k < 2; ++k) V::FrameInfo_var later = acquire->acquire(0);  // the ring holds 2
   const std::string id = std::to_string(first->frame.id);
   try {
     acquire->pixels(first->frame, V::LEFT, {0, 0, 8, 8}, V::BGR8);
@@ -197,7 +197,7 @@ TEST_F(DistributedSkills, AHandleThatLeftTheRingIsFrameGoneAndSaysWhatIsHeld) {
 
 TEST_F(DistributedSkills, ASourceWithoutRawFramesSaysSoWhenAskedForOne) {
   V::AcquireStereo_var acquire = resolve<V::AcquireStereo>("AcquireStereo");
-  V::FrameInfo_var frame = acquire->acquire();
+  V::FrameInfo_var frame = acquire->acquire(0);
   try {
     V::RawStereoFrame_var never = acquire->rawPair(frame->frame);
     FAIL() << "expected NotFound";
@@ -209,7 +209,7 @@ TEST_F(DistributedSkills, ASourceWithoutRawFramesSaysSoWhenAskedForOne) {
 TEST_F(DistributedSkills, SkillsInTheCameraProcessReadTheHeldPairAsAnInlineCopyWouldBeRead) {
   V::AcquireStereo_var acquire = resolve<V::AcquireStereo>("AcquireStereo");
   V::ClosedLoopSegment_var segment = resolve<V::ClosedLoopSegment>("ClosedLoopSegment");
-  V::FrameInfo_var frame = acquire->acquire();
+  V::FrameInfo_var frame = acquire->acquire(0);
   // A grey chessboard: the characteristic is compared sample by sample, no object.
   EXPECT_EQ(test::segmentsHeldAsInline(acquire.in(), segment.in(), frame->frame, {120, 80, 300, 240}), 0u);
 }

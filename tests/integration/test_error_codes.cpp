@@ -88,14 +88,14 @@ TEST_F(ErrorCodes, BadInputSaysItsCodeFieldAndLimitAndThatNoRetryHelps) {
 
 TEST_F(ErrorCodes, HeldPairsAnswerFrameNotHeldNoRawFrameAndTheWaitLimit) {
   V::AcquireStereo_var acquire = served->resolve<V::AcquireStereo>("AcquireStereo");
-  V::FrameInfo_var first = acquire->acquire();
-  for (int k = 0; k < 2; ++k) V::FrameInfo_var later = acquire->acquire();  // the ring holds 2
+  V::FrameInfo_var first = acquire->acquire(0);
+  for (int k = 0; k < 2; ++k) V::FrameInfo_var later = acquire->acquire(0);  // the ring holds 2
   V::ErrorInfo info = infoOf<V::FrameGone>([&] { acquire->pixels(first->frame, V::LEFT, {0, 0, 8, 8}, V::BGR8); });
   EXPECT_EQ(info.code, V::FRAME_NOT_HELD);
   EXPECT_STREQ(info.field.in(), "frame");
   EXPECT_FALSE(info.retryable);
 
-  V::FrameInfo_var last = acquire->acquire();
+  V::FrameInfo_var last = acquire->acquire(0);
   info = infoOf<V::NotFound>([&] { V::RawStereoFrame_var never = acquire->rawPair(last->frame); });
   EXPECT_EQ(info.code, V::NO_RAW_FRAME);
 
@@ -115,7 +115,7 @@ TEST_F(ErrorCodes, HeldPairsAnswerFrameNotHeldNoRawFrameAndTheWaitLimit) {
 
 TEST_F(ErrorCodes, ALongValueIsNeverEchoedWhole) {
   V::AcquireStereo_var acquire = served->resolve<V::AcquireStereo>("AcquireStereo");
-  V::FrameInfo_var frame = acquire->acquire();
+  V::FrameInfo_var frame = acquire->acquire(0);
   V::FrameRef foreign = frame->frame;
   const std::string store(100000, 's');
   foreign.store = store.c_str();
@@ -143,17 +143,17 @@ TEST_F(ErrorCodes, ALongValueIsNeverEchoedWhole) {
 TEST_F(ErrorCodes, TheClientsTypeFollowsTheExceptionsType) {
   SkillDirectory skills(served->orb(), "FRIEND");
   V::FrameInfo_var first =
-      skills.call<V::AcquireStereo>("AcquireStereo", 10000, 1, [](V::AcquireStereo_ptr s) { return s->acquire(); });
+      skills.call<V::AcquireStereo>("AcquireStereo", 10000, 1, [](V::AcquireStereo_ptr s) { return s->acquire(0); });
   for (int k = 0; k < 2; ++k)
     V::FrameInfo_var later =
-        skills.call<V::AcquireStereo>("AcquireStereo", 10000, 1, [](V::AcquireStereo_ptr s) { return s->acquire(); });
+        skills.call<V::AcquireStereo>("AcquireStereo", 10000, 1, [](V::AcquireStereo_ptr s) { return s->acquire(0); });
   EXPECT_THROW(skills.call<V::AcquireStereo>("AcquireStereo", 10000, 1,
                                              [&](V::AcquireStereo_ptr s) {
                                                return s->pixels(first->frame, V::LEFT, {0, 0, 8, 8}, V::BGR8);
                                              }),
                FrameLost);
   V::FrameInfo_var last =
-      skills.call<V::AcquireStereo>("AcquireStereo", 10000, 1, [](V::AcquireStereo_ptr s) { return s->acquire(); });
+      skills.call<V::AcquireStereo>("AcquireStereo", 10000, 1, [](V::AcquireStereo_ptr s) { return s->acquire(0); });
   EXPECT_THROW(skills.call<V::AcquireStereo>("AcquireStereo", 10000, 1,
                                              [&](V::AcquireStereo_ptr s) { return s->rawPair(last->frame); }),
                NotFound);
@@ -163,7 +163,7 @@ TEST_F(ErrorCodes, TheClientsTypeFollowsTheExceptionsType) {
 }
 
 TEST(ErrorInfo, OnlyTheCodesWhereTheSameCallLaterCanSucceedAreRetryable) {
-  for (V::ErrorCode code : {V::CAMERA_FAILED, V::SKILL_BUSY, V::STORE_FAILED}) EXPECT_TRUE(corba::retryable(code));
+  for (V::ErrorCode code : {V::CAMERA_FAILED, V::SKILL_BUSY, V::PAIRS_LEASED, V::STORE_FAILED}) EXPECT_TRUE(corba::retryable(code));
   for (V::ErrorCode code : {V::BAD_VALUE, V::TOO_LARGE, V::SIZE_MISMATCH, V::OUTSIDE_IMAGE, V::INCONSISTENT,
                             V::NOT_IN_SCENE, V::NO_RAW_FRAME, V::FRAME_NOT_HELD, V::HOLDER_UNREACHABLE,
                             V::ROLE_MISSING})

@@ -56,7 +56,7 @@ bool arrives(corba::RemoteFrames& frames, const V::FrameRef& ref) {
 
 TEST_F(FrameFollowing, AwaitNewerAnswersTheLookAheadPairAndTimesOutWithoutOne) {
   V::AcquireStereo_var acquire = acquireStereo();
-  V::FrameInfo_var info = acquire->acquire();
+  V::FrameInfo_var info = acquire->acquire(0);
   V::FrameRef_var next;
   // The look-ahead pair is grabbed as this one is answered.
   ASSERT_TRUE(acquire->awaitNewer(info->frame.id, 10000, next.out()));
@@ -66,7 +66,7 @@ TEST_F(FrameFollowing, AwaitNewerAnswersTheLookAheadPairAndTimesOutWithoutOne) {
   // Nothing newer than it until the next acquire.
   V::FrameRef_var none;
   EXPECT_FALSE(acquire->awaitNewer(next->id, 50, none.out()));
-  V::FrameInfo_var answered = acquire->acquire();
+  V::FrameInfo_var answered = acquire->acquire(0);
   EXPECT_EQ(answered->frame.id, next->id);
 }
 
@@ -102,7 +102,7 @@ TEST_F(FrameFollowing, CallersPastTheWaitersLimitAreAnsweredAtOnceAndGoodCallsGo
   const auto until = std::chrono::steady_clock::now() + 8s;
   while (answered < kCallers - kHeldAtMost && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(5ms);
   EXPECT_GE(answered.load(), kCallers - kHeldAtMost) << "callers past the limit were held too";
-  V::FrameInfo_var good = acquire->acquire();  // a good call, while the held ones wait
+  V::FrameInfo_var good = acquire->acquire(0);  // a good call, while the held ones wait
   EXPECT_GT(good->frame.id, 0u);
   for (std::thread& t : callers) t.join();
   EXPECT_EQ(withPair.load(), 0);  // no pair is newer than 2^64-1
@@ -118,14 +118,16 @@ class ImpostorHolder : public POA_FRIEND::Vision::AcquireStereo {
     ConfiguredSource library = makeStereoSource("synthetic:library:neutral:raw");
     library.source->open();
     real_ = std::make_unique<corba::AcquireStereoServant>(std::move(library.source), library.geometry, frames_);
-    V::FrameInfo_var held = real_->acquire();
+    V::FrameInfo_var held = real_->acquire(0);
     own_ = held->frame.id;
   }
   char* name() override { return real_->name(); }
   V::SkillState state() override { return real_->state(); }
   char* version() override { return real_->version(); }
   CORBA::UShort interfaceVersion() override { return real_->interfaceVersion(); }
-  V::FrameInfo* acquire() override { return real_->acquire(); }
+  V::FrameInfo* acquire(CORBA::ULong leaseMs) override { return real_->acquire(leaseMs); }
+  CORBA::Boolean release(const V::FrameRef& f) override { return real_->release(own(f)); }
+  V::FrameInfo* latest() override { return real_->latest(); }
   V::Image* pixels(const V::FrameRef& f, V::ImageSide side, const V::Rect& region, V::PixelFormat format) override {
     return real_->pixels(own(f), side, region, format);
   }
@@ -179,7 +181,7 @@ struct ServedImpostor {
 
 TEST_F(FrameFollowing, APairFetchedFromAnImpostorIsNeverAnsweredForTheRealHolder) {
   V::AcquireStereo_var camera = acquireStereo();
-  V::FrameInfo_var info = camera->acquire();
+  V::FrameInfo_var info = camera->acquire(0);
   // The impostor, served by this test's own ORB, named with the camera's ring and handle.
   ImpostorHolder impostor;
   const ServedImpostor impostorServed(served->orb(), impostor);
@@ -203,7 +205,7 @@ TEST_F(FrameFollowing, AtMostTwoRawFramesAreFetchedAtOnceHoweverManyCallersNameT
   // at once: at most RemoteFrames::kMaxFetches are on their way together
   // (each has one band on the wire and the next asked for: two calls).
   V::AcquireStereo_var camera = acquireStereo();
-  V::FrameInfo_var info = camera->acquire();
+  V::FrameInfo_var info = camera->acquire(0);
   ImpostorHolder slow;
   slow.bandDelayMs = 20;
   const ServedImpostor impostorServed(served->orb(), slow);
@@ -227,7 +229,7 @@ TEST_F(FrameFollowing, AHolderThatCutsItsFrameIntoOneRowBandsIsRefusedAtItsFirst
   // A probe's holder answered 1-row bands, each in time: one segment took
   // 60 s, and a frame of 8192 rows would have taken hours (issue 23).
   V::AcquireStereo_var camera = acquireStereo();
-  V::FrameInfo_var info = camera->acquire();
+  V::FrameInfo_var info = camera->acquire(0);
   ImpostorHolder slicer(1);
   const ServedImpostor impostorServed(served->orb(), slicer);
   V::FrameRef forged = info->frame;
@@ -246,14 +248,14 @@ TEST_F(FrameFollowing, AHolderThatCutsItsFrameIntoOneRowBandsIsRefusedAtItsFirst
 TEST_F(FrameFollowing, TheNextPairIsDecodedHereBeforeItIsAskedFor) {
   V::AcquireStereo_var acquire = acquireStereo();
   corba::RemoteFrames frames;
-  V::FrameInfo_var first = acquire->acquire();
+  V::FrameInfo_var first = acquire->acquire(0);
   ASSERT_NE(frames.pair(first->frame, V::LEFT), nullptr);  // a raw pair: fetched, and now followed
   V::FrameRef next = first->frame;
   next.id = first->frame.id + 1;  // the look-ahead pair nobody here asked for
   EXPECT_TRUE(arrives(frames, next));
   // It is the pair the next acquire answers, and the same pixels the holder
   // gives for it.
-  V::FrameInfo_var second = acquire->acquire();
+  V::FrameInfo_var second = acquire->acquire(0);
   ASSERT_EQ(second->frame.id, next.id);
   const std::shared_ptr<const StereoFrame> here = frames.pair(second->frame, V::LEFT);
   V::Image_var there = acquire->pixels(second->frame, V::LEFT, {0, 0, 64, 48}, V::BGR8);
@@ -278,13 +280,13 @@ TEST_F(FrameFollowing, TheNextPairIsDecodedHereBeforeItIsAskedFor) {
 TEST_F(FrameFollowing, FollowingEndsWhenNoSkillAsksAndStartsAgainWhenOneDoes) {
   V::AcquireStereo_var acquire = acquireStereo();
   corba::RemoteFrames frames;
-  V::FrameInfo_var first = acquire->acquire();
+  V::FrameInfo_var first = acquire->acquire(0);
   ASSERT_NE(frames.pair(first->frame, V::LEFT), nullptr);
   V::FrameRef next = first->frame;
   next.id = first->frame.id + 1;
   ASSERT_TRUE(arrives(frames, next));
   std::this_thread::sleep_for(corba::RemoteFrames::kIdle + 500ms);  // idle: the follower has ended
-  V::FrameInfo_var second = acquire->acquire();  // its look-ahead pair is not fetched now
+  V::FrameInfo_var second = acquire->acquire(0);  // its look-ahead pair is not fetched now
   V::FrameRef after = second->frame;
   after.id = second->frame.id + 1;
   std::this_thread::sleep_for(500ms);

@@ -18,8 +18,8 @@ namespace {
 
 namespace V = ::FRIEND::Vision;
 
-constexpr const char* kOldDefineRoi = "FRIEND/Vision/DefineROI speaks interface version 1, this client speaks 5";
-constexpr const char* kOldWorldModel = "FRIEND/WorldModel speaks interface version 1, this client speaks 5";
+constexpr const char* kOldDefineRoi = "FRIEND/Vision/DefineROI speaks interface version 1, this client speaks 6";
+constexpr const char* kOldWorldModel = "FRIEND/WorldModel speaks interface version 1, this client speaks 6";
 
 /// A naming service on which a version-1 DefineROI and WorldModel are bound.
 class OldPeer : public ::testing::Test {
@@ -97,7 +97,7 @@ TEST(InterfaceVersion, EveryRepositoryIdCarriesTheVersion) {
                          V::ExtractFeatures::_PD_repoId, V::Reconstruct::_PD_repoId, V::WorldModel::_PD_repoId, V::Skill::_PD_repoId,
                          V::InvalidArgument::_PD_repoId, V::FrameGone::_PD_repoId, V::NotAllowed::_PD_repoId})
     EXPECT_EQ(std::string(id).substr(std::string(id).size() - major.size()), major) << id;
-  EXPECT_STREQ(V::DefineROI::_PD_repoId, "IDL:FRIEND/Vision/DefineROI:5.0");
+  EXPECT_STREQ(V::DefineROI::_PD_repoId, "IDL:FRIEND/Vision/DefineROI:6.0");
 }
 
 TEST(InterfaceVersion, AVersion1ClientFindsNoWorldModelOfItsVersionInANewServer) {

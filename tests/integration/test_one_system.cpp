@@ -321,7 +321,7 @@ TEST(OneSystem, SkillsInAnotherProcessDecodeTheRawPairIntoTheVeryPixelsHeld) {
   {
     V::AcquireStereo_var acquire = camera.resolve<V::AcquireStereo>("AcquireStereo");
     V::ClosedLoopSegment_var segment = camera.resolve<V::ClosedLoopSegment>("ClosedLoopSegment");
-    V::FrameInfo_var frame = acquire->acquire();
+    V::FrameInfo_var frame = acquire->acquire(0);
     V::RawStereoFrame_var raw = acquire->rawPair(frame->frame);
     EXPECT_EQ(raw->data.length(), 2u * 1024u * 768u);  // 1.5 MB against 4.7 MB of BGR
     EXPECT_EQ(raw->tile, V::BGGR);
@@ -419,7 +419,7 @@ TEST(OneSystem, RawRowsAreTheRawPairsRowsAndRowsPastItsEndAreRefused) {
   ServedSkills camera({"--skills", "AcquireStereo", "--source", "synthetic:fridge:neutral:raw"});
   ASSERT_TRUE(camera.ready());
   V::AcquireStereo_var acquire = camera.resolve<V::AcquireStereo>("AcquireStereo");
-  V::FrameInfo_var frame = acquire->acquire();
+  V::FrameInfo_var frame = acquire->acquire(0);
   V::RawStereoFrame_var whole = acquire->rawPair(frame->frame);
   EXPECT_EQ(whole->firstRow, 0u);
   EXPECT_EQ(whole->height, 768u);

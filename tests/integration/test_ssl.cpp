@@ -90,7 +90,7 @@ typename T::_ptr_type resolve(CORBA::ORB_ptr orb, const std::vector<std::string>
 
 std::string acquireFrame(CORBA::ORB_ptr orb) {
   V::AcquireStereo_var camera = resolve<V::AcquireStereo>(orb, corba::skillPath("FRIEND", "AcquireStereo"));
-  const V::FrameInfo_var frame = camera->acquire();
+  const V::FrameInfo_var frame = camera->acquire(0);
   return "frame " + std::to_string(frame->width) + "x" + std::to_string(frame->height);
 }
 

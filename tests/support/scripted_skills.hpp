@@ -70,7 +70,8 @@ class ScriptedSkills : public CycleSkills {
   /// What DefineROI.fromContainer was told of the container's last place.
   const std::optional<ContainerLocator::Corners>& lastSeenGiven() const { return lastSeen_; }
 
-  CyclePair acquire(const CallBudget& budget) override {
+  CyclePair acquire(const CallBudget& budget, std::chrono::milliseconds lease) override {
+    leases_.push_back(lease);
     return run(kAcquire, budget, [&] {
       CyclePair pair = local_.adopt(left_, right_, RectifiedGeometry{500.0, 64.0, 48.0, 0.1});
       pair.frame.sequence = acquired_++;
@@ -78,6 +79,11 @@ class ScriptedSkills : public CycleSkills {
       return pair;
     });
   }
+  /// Each pair released, by its sequence number.
+  void release(const CyclePair& pair, const CallBudget&) override { released_.push_back(pair.frame.sequence); }
+  const std::vector<std::uint64_t>& released() const { return released_; }
+  /// The lease each acquire asked for.
+  const std::vector<std::chrono::milliseconds>& leasesAsked() const { return leases_; }
   CyclePair adopt(cv::Mat left, cv::Mat right, const RectifiedGeometry& geometry) override {
     return local_.adopt(std::move(left), std::move(right), geometry);
   }
@@ -149,6 +155,8 @@ class ScriptedSkills : public CycleSkills {
   cv::Mat left_, right_;
   ContainerRoi fridge_;
   std::uint64_t acquired_ = 0;
+  std::vector<std::uint64_t> released_;
+  std::vector<std::chrono::milliseconds> leases_;
   Healing::Clock::time_point now_{};
   Healing healing_;
   std::map<std::string, std::deque<Scripted>> script_;

@@ -79,11 +79,25 @@ TEST_F(Load, EveryCallIsAnsweredOrATypedErrorAndAccounted) {
 
 TEST_F(Load, EveryClientsOperationsRan) {
   for (const char* name : {"sequencer/acquire", "sequencer/fromContainer", "sequencer/segment", "sequencer/extract",
-                           "sequencer/storeLook", "hmi/acquire", "hmi/pixels", "hmi/latestInContainer",
+                           "sequencer/storeLook", "sequencer/release", "hmi/latest", "hmi/pixels", "hmi/latestInContainer",
                            "hmi/latestOfClass"}) {
     ASSERT_TRUE(ops().contains(name)) << name << " was never called";
     EXPECT_GT(ops()[name]["all"]["answered"].get<long>(), 0) << name << " never answered";
   }
+}
+
+// Each Sequencer-like client leases its pair at acquire and releases it
+// after its store, and the HMI-like ones show the newest pair without
+// taking one: no pair leaves the ring of serve's default 8 while a cycle
+// still reads it (issue 23; before leases, 22 % of the cycles of this load
+// lost theirs).
+TEST_F(Load, NoCycleLosesItsPairWithTheDefaultRing) {
+  const auto& cycles = (*report)["cycles"];
+  EXPECT_GT(cycles["begun"].get<long>(), 0) << cycles.dump();
+  EXPECT_EQ(cycles["lost"].get<long>(), 0) << cycles.dump() << "\n" << ops().dump();
+  const auto& hmiAcquires = ops().value("hmi/acquire", nlohmann::json::object());
+  // Each of the two may have found the ring empty at the start, no more.
+  EXPECT_LE(hmiAcquires.value("/all/answered"_json_pointer, 0L), 2L) << "an HMI takes a pair only while the ring is empty";
 }
 
 TEST_F(Load, ServeIsAliveWithItsMemoryFlatAfterTheWarmUp) {

@@ -3,6 +3,8 @@
 // answered, and a source's error comes from a grab made when asked.
 #include <gtest/gtest.h>
 
+#include "expect_throw_with.hpp"
+
 #include <thread>
 
 #include "base/errors.hpp"
@@ -54,6 +56,12 @@ TEST(FrameStoreFollowing, NewestAfterAnswersTheNewestAndTimesOutWhenNoneCame) {
   });
   EXPECT_EQ(store.newestAfter(3, 10s), std::optional<std::uint64_t>(4));  // woken by the put
   later.join();
+}
+
+TEST(FrameStore, ARingOfOnePairIsRefusedForNoCycleCouldLeaseAPairOfIt) {
+  EXPECT_THROW_WITH(FrameStore(1), InvalidInput,
+                    "a ring of pairs holds 2 to 64 (one for the pair a cycle leases, one that turns over), got 1");
+  EXPECT_EQ(FrameStore(2).maxLeases(), 1u);
 }
 
 TEST(GrabAhead, WithoutLookAheadEachPairIsGrabbedWhenAskedFor) {

@@ -16,7 +16,7 @@ const std::vector<ObjectClass> kClasses{{"box", "green", "height", 1, 1000}};
 
 TEST(HmiClick, TheObjectUnderThePixelIsSegmentedMeasuredAndClassified) {
   ScriptedSkills skills;
-  const CyclePair pair = skills.acquire({});
+  const CyclePair pair = skills.acquire({}, kNoLease);
   const ClickResult click = clickObject(skills, pair, {60, 45}, kClasses, {});
   EXPECT_EQ(skills.calls(ScriptedSkills::kRoi), 1);
   EXPECT_EQ(skills.calls(ScriptedSkills::kSegment), 1);
@@ -31,7 +31,7 @@ TEST(HmiClick, TheObjectUnderThePixelIsSegmentedMeasuredAndClassified) {
 
 TEST(HmiClick, APixelOutsideTheImageIsRefusedBeforeAnySkillIsCalled) {
   ScriptedSkills skills;
-  const CyclePair pair = skills.acquire({});
+  const CyclePair pair = skills.acquire({}, kNoLease);
   EXPECT_THROW(clickObject(skills, pair, {128, 10}, kClasses, {}), InvalidInput);
   EXPECT_EQ(skills.calls(ScriptedSkills::kRoi), 0);
 }
@@ -39,7 +39,7 @@ TEST(HmiClick, APixelOutsideTheImageIsRefusedBeforeAnySkillIsCalled) {
 TEST(HmiClick, ABusyDefineROIIsTheClicksFailure) {
   ScriptedSkills skills;
   skills.fail(ScriptedSkills::kRoi, SkillFailure("SkillBusy", "busy: finding the fridge for another caller"));
-  const CyclePair pair = skills.acquire({});
+  const CyclePair pair = skills.acquire({}, kNoLease);
   EXPECT_THROW(clickObject(skills, pair, {60, 45}, kClasses, {}), SkillFailure);
   EXPECT_EQ(skills.calls(ScriptedSkills::kSegment), 0);
 }

@@ -24,7 +24,7 @@ class LocalSkillsTest : public testing::Test {
 };
 
 TEST_F(LocalSkillsTest, ACycleThroughTheSeamEqualsRunCycleDigitForDigit) {
-  const CyclePair pair = skills.acquire(budget);
+  const CyclePair pair = skills.acquire(budget, kNoLease);
   ASSERT_EQ(pair.size, cv::Size(pair.frame.left.cols, pair.frame.left.rows));
   EXPECT_EQ(pair.source, "AcquireStereo");
   const ContainerRoi fridge = skills.fromContainer(pair, "fridge", std::nullopt, budget);
@@ -50,12 +50,12 @@ TEST_F(LocalSkillsTest, ACycleThroughTheSeamEqualsRunCycleDigitForDigit) {
 }
 
 TEST_F(LocalSkillsTest, EachAcquireIsTheSourcesNextPair) {
-  EXPECT_EQ(skills.acquire(budget).frame.sequence, 0u);
-  EXPECT_EQ(skills.acquire(budget).frame.sequence, 1u);
+  EXPECT_EQ(skills.acquire(budget, kNoLease).frame.sequence, 0u);
+  EXPECT_EQ(skills.acquire(budget, kNoLease).frame.sequence, 1u);
 }
 
 TEST_F(LocalSkillsTest, ARoiOutsideThePairIsInvalidInput) {
-  const CyclePair pair = skills.acquire(budget);
+  const CyclePair pair = skills.acquire(budget, kNoLease);
   EXPECT_THROW(skills.segment(pair, cv::Rect(pair.size.width - 10, 0, 20, 20), SegmentationOptions{}, Masks::Held, budget),
                InvalidInput);
 }
@@ -65,7 +65,7 @@ TEST(LocalSkills, APairWithoutItsPixelsHereIsInvalidInput) {
   CyclePair elsewhere;  // as the skills of a naming service hand one out: a handle, no pixels
   elsewhere.size = cv::Size(64, 48);
   EXPECT_THROW(skills.segment(elsewhere, cv::Rect(0, 0, 8, 8), SegmentationOptions{}, Masks::Held, {}), InvalidInput);
-  EXPECT_THROW(skills.acquire({}), InvalidInput) << "no source: adopted pairs only";
+  EXPECT_THROW(skills.acquire({}, kNoLease), InvalidInput) << "no source: adopted pairs only";
   EXPECT_THROW(skills.adopt(cv::Mat(4, 4, CV_8UC3), cv::Mat(4, 5, CV_8UC3), {}), InvalidInput);
 }
 

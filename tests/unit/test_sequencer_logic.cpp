@@ -205,6 +205,19 @@ TEST_F(SequencerLogic, ALostPairSendsThePhaseBackToItsAcquireAndTheLookIsStoredO
   EXPECT_EQ(world.stats().frames, 1);
 }
 
+// A pair is leased to its cycle (issue 23): each pair the Sequencer
+// acquires is released once, when the next acquire replaces it or the
+// phase ends, however it ends.
+TEST_F(SequencerLogic, EveryPairIsLeasedForACycleAndReleasedOnceByTheNextAcquireOrThePhasesEnd) {
+  skills.fail(ScriptedSkills::kExtract, FrameLost("frame gone: pair 0 left the ring"));
+  ASSERT_TRUE(run().succeeded) << printed.str();
+  EXPECT_EQ(skills.released(), (std::vector<std::uint64_t>{0, 1}));
+  EXPECT_EQ(skills.leasesAsked(), (std::vector<std::chrono::milliseconds>{kCycleLease, kCycleLease}));
+  skills.fail(ScriptedSkills::kSegment, RuntimeFailure("the crop is too complex"), 3);
+  EXPECT_FALSE(run().succeeded);
+  EXPECT_EQ(skills.released(), (std::vector<std::uint64_t>{0, 1, 2})) << "a failed phase releases its pair too";
+}
+
 TEST_F(SequencerLogic, PairsLostMoreThanThreeTimesFailTheOperation) {
   skills.fail(ScriptedSkills::kExtract, FrameLost("frame gone: pair left the ring"), 4);
   EXPECT_FALSE(run().succeeded);
