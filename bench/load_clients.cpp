@@ -139,7 +139,9 @@ ClientReport runClient(const ClientPlan& plan) {
     throw InvalidInput("a load client is a sequencer or an hmi, not '" + plan.role + "'");
   ClientReport report;
   report.role = plan.role;
-  withSkills(plan.naming, "FRIEND", corba::TlsConfig{}, "fv_bench_load", [&](SkillDirectory& skills) {
+  SkillsAddress address{plan.naming};
+  address.healWithin = std::chrono::milliseconds(0);  // no retry may hide an error here
+  withSkills(address, "fv_bench_load", [&](SkillDirectory& skills) {
     const CallBudget budget{plan.timeoutMs, 1, {}};
     Schedule at(plan, report);
     if (plan.role == "sequencer") runSequencer(skills, budget, at, report);

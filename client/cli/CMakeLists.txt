@@ -14,7 +14,7 @@ add_library(fv_cli
   run_command.cpp
   scene_commands.cpp
   segment_command.cpp
-  tls_options.cpp
+  client_options.cpp
 )
 target_include_directories(fv_cli PUBLIC ${PROJECT_SOURCE_DIR})
 # Compiled as two sources of eight files each: CLI11 (2.1, header

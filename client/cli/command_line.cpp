@@ -21,7 +21,7 @@
 #include "client/cli/run_command.hpp"
 #include "client/cli/scene_commands.hpp"
 #include "client/cli/segment_command.hpp"
-#include "client/cli/tls_options.hpp"
+#include "client/cli/client_options.hpp"
 #include "server/serve.hpp"
 
 namespace {

@@ -116,7 +116,7 @@ int runDemo(const DemoRequest& request) {
     progress << "skill servers: AcquireStereo, DefineROI, ClosedLoopSegment, ExtractFeatures, Reconstruct, one process each\n";
     RunRequest run;
     run.scenario = "serve-a-drink";
-    run.naming = naming.address();
+    run.address.naming = naming.address();
     run.db = db.string();
     succeeded = runScenario(run, progress);
     for (ChildProcess& s : servers) s.stop();

@@ -88,6 +88,7 @@ class RemoteChecks {
     const std::string what = request_.source.rfind("synthetic", 0) == 0 ? "camera (synthetic source)" : "camera";
     try {
       SkillDirectory skills(orb_, request_.root);
+      skills.healWithin(std::chrono::milliseconds(0));  // doctor reports what it finds now, it does not wait
       const std::string description = skills.call<V::AcquireStereo>(
           "AcquireStereo", request_.timeoutMs, 1,
           [](V::AcquireStereo_ptr s) { return std::string(CORBA::String_var(s->sourceDescription()).in()); });

@@ -204,12 +204,12 @@ std::vector<ShapeEvaluation> shapesWith(const EvaluateRequest& request, CycleSki
 }  // namespace
 
 std::vector<ShapeEvaluation> evaluateShapes(const EvaluateRequest& request) {
-  if (request.naming.empty()) {
+  if (request.address.naming.empty()) {
     LocalSkills inProcess(loadContainerLocator(catalogueDir()));
     return shapesWith(request, inProcess, CallBudget{});
   }
   std::vector<ShapeEvaluation> out;
-  withSkills(request.naming, request.root, request.tls, "friend-vision-evaluate", [&](SkillDirectory& skills) {
+  withSkills(request.address, "friend-vision-evaluate", [&](SkillDirectory& skills) {
     CorbaSkills distributed(skills);
     out = shapesWith(request, distributed, CallBudget{request.timeoutMs, 3, {}});
   });
@@ -263,12 +263,12 @@ double Evaluation::errorPercent() const {
 }
 
 std::vector<Evaluation> evaluateScenes(const EvaluateRequest& request) {
-  if (request.naming.empty()) {
+  if (request.address.naming.empty()) {
     LocalSkills inProcess(loadContainerLocator(catalogueDir()));
     return evaluateWith(request, inProcess, CallBudget{});
   }
   std::vector<Evaluation> out;
-  withSkills(request.naming, request.root, request.tls, "friend-vision-evaluate", [&](SkillDirectory& skills) {
+  withSkills(request.address, "friend-vision-evaluate", [&](SkillDirectory& skills) {
     CorbaSkills distributed(skills);
     out = evaluateWith(request, distributed, CallBudget{request.timeoutMs, 3, {}});
   });

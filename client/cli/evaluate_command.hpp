@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "idl/corba/tls_transport.hpp"
+#include "client/skill_client/skills_address.hpp"
 
 namespace fv {
 
@@ -23,12 +23,10 @@ struct EvaluateRequest {
   /// Also the JSON into this file ("": none), beside the table: one
   /// evaluation, both forms.
   std::string jsonFile;
-  /// corbaname::HOST:PORT: compute every cycle by the skills served there;
+  /// Its naming service: compute every cycle by the skills served there;
   /// empty: in process.
-  std::string naming;
-  std::string root = "FRIEND";  ///< the naming service's first context
+  SkillsAddress address;
   int timeoutMs = 20000;        ///< per skill call
-  corba::TlsConfig tls;         ///< with `naming`: over SSL
   /// The objects as their classes' shapes in the robot's frame against
   /// the truth (Reconstruct), every scene straight and from the rack,
   /// instead of Table 1.

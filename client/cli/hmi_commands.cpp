@@ -6,7 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "client/cli/tls_options.hpp"
+#include "client/cli/client_options.hpp"
 #include "client/hmi/hmi_actions.hpp"
 #include "client/hmi/hmi_server.hpp"
 #include "client/skill_client/corba_skills.hpp"
@@ -24,10 +24,10 @@ namespace {
 namespace V = ::FRIEND::Vision;
 
 struct HmiRequest {
-  std::string naming, root = "FRIEND", container, objectClass, colour, db, classes = "serve-a-drink";
+  SkillsAddress address;
+  std::string container, objectClass, colour, db, classes = "serve-a-drink";
   int x = -1, y = -1, limit = 10, timeoutMs = 10000;
   bool json = false;
-  corba::TlsConfig tls;
 };
 
 void printObjects(const V::StoredObjects& found, const std::string& where, bool json) {
@@ -42,7 +42,7 @@ void printObjects(const V::StoredObjects& found, const std::string& where, bool 
 
 template <class Work>
 void withOrb(const HmiRequest& r, Work&& work) {
-  withSkills(r.naming, r.root, r.tls, "friend-vision-hmi", std::forward<Work>(work));
+  withSkills(r.address, "friend-vision-hmi", std::forward<Work>(work));
 }
 
 void runAsk(const HmiRequest& r) {
@@ -96,26 +96,21 @@ void addHmiCommands(CLI::App& app) {
   CLI::App* ask = app.add_subcommand("ask", "HMI: is there an object of a class (in a container)? Asks the WorldModel servant");
   ask->add_option("CLASS", r->objectClass, "bottle, glass, handle, book, ...")->required();
   ask->add_option("--container", r->container, "fridge, shelf, ...");
-  ask->add_option("--naming", r->naming, "naming service, corbaname::HOST:PORT")->required();
-  ask->add_option("--root", r->root, "first naming context")->capture_default_str();
+  addSkillsAddressOptions(*ask, r->address);
   ask->add_flag("--json", r->json, "print JSON");
-  addTlsOptions(*ask, r->tls);
   ask->callback([r] { runAsk(*r); });
 
   CLI::App* click = app.add_subcommand("click", "HMI: the object under a pixel of the camera's left image (DefineROI.fromPixel)");
   click->add_option("X", r->x, "column")->required();
   click->add_option("Y", r->y, "row")->required();
-  click->add_option("--naming", r->naming, "naming service, corbaname::HOST:PORT")->required();
-  click->add_option("--root", r->root, "first naming context")->capture_default_str();
+  addSkillsAddressOptions(*click, r->address);
   click->add_flag("--json", r->json, "print JSON");
   click->add_option("--classes", r->classes, "the scenario whose object classes name what is found")->capture_default_str();
-  addTlsOptions(*click, r->tls);
   click->callback([r] { runClick(*r); });
 
   auto h = std::make_shared<HmiOptions>();
   CLI::App* hmi = app.add_subcommand("hmi", "The HMI as a web page: the camera's image, click an object, run phases, ask the World Model (docs/hmi.md)");
-  hmi->add_option("--naming", h->naming, "naming service, corbaname::HOST:PORT")->required();
-  hmi->add_option("--root", h->root, "first naming context")->capture_default_str();
+  addSkillsAddressOptions(*hmi, h->address);
   hmi->add_option("--port", h->port, "HTTP port (0: any free port; the READY line names it)")
       ->check(CLI::Range(0, 65535))->capture_default_str();
   hmi->add_option("--bind", h->bind, "address to listen on (loopback unless told otherwise)")->capture_default_str();
@@ -126,7 +121,6 @@ void addHmiCommands(CLI::App& app) {
   hmi->add_option("--page", h->pageDir, "folder of the page's files (default: share/friend-vision/hmi beside the program)");
   hmi->add_option("--three", h->threeDir, "three.js's folder (Debian's libjs-three), for the 3D view of the scene")
       ->capture_default_str();
-  addTlsOptions(*hmi, h->tls);
   hmi->callback([h] { runHmi(*h, std::cout); });
 
   CLI::App* query = app.add_subcommand("query", "The World Model file: latest objects in a container, of a class or colour");

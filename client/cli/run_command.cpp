@@ -7,7 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "client/cli/config_file.hpp"
-#include "client/cli/tls_options.hpp"
+#include "client/cli/client_options.hpp"
 #include "client/skill_client/corba_skills.hpp"
 #include "client/sequencer/scenario.hpp"
 #include "client/sequencer/sequencer.hpp"
@@ -22,8 +22,7 @@ bool runScenario(const RunRequest& request, std::ostream& out) {
   worldOptions.retention = request.retention;
   WorldModel world(request.db, worldOptions);
   bool succeeded = false;
-  withSkills(request.naming, request.root, request.tls, "friend-vision-run", [&](SkillDirectory& skills) {
-    skills.healWithin(std::chrono::milliseconds(static_cast<long>(request.healWithinS * 1000)));
+  withSkills(request.address, "friend-vision-run", [&](SkillDirectory& skills) {
     CorbaSkills calls(skills);
     Sequencer sequencer(scenario, calls, world, out);
     const RunReport report = sequencer.run(request.phase);
@@ -38,15 +37,9 @@ void addRunCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("run", "Run a scenario's phases on the skills of a naming service");
   cmd->add_option("SCENARIO", request->scenario, "serve-a-drink, library, prepare-a-meal, or a scenario file")->required();
   cmd->add_option("--phase", request->phase, "one phase only (default: all in order)");
-  cmd->add_option("--naming", request->naming, "naming service, corbaname::HOST:PORT")->required();
-  cmd->add_option("--root", request->root, "first naming context")->capture_default_str();
+  addSkillsAddressOptions(*cmd, request->address);
   cmd->add_option("--db", request->db, "World Model file")->capture_default_str();
-  addTlsOptions(*cmd, request->tls);
   addRetentionOptions(*cmd, request->retention);
-  cmd->add_option("--heal-within", request->healWithinS,
-                  "seconds a dead or restarting server or naming service is retried before an operation fails")
-      ->check(CLI::Range(0.0, 3600.0))
-      ->capture_default_str();
   cmd->callback([request] {
     if (!runScenario(*request, std::cout)) throw RuntimeFailure("scenario " + request->scenario + " failed");
   });

@@ -4,7 +4,7 @@
 #include <iosfwd>
 #include <string>
 
-#include "idl/corba/tls_transport.hpp"
+#include "client/skill_client/skills_address.hpp"
 #include "worldmodel/world_model.hpp"
 
 namespace CLI { class App; }
@@ -14,13 +14,8 @@ namespace fv {
 struct RunRequest {
   std::string scenario;  ///< name of a shipped scenario, or a file
   std::string phase;     ///< empty: every phase in order
-  std::string naming;    ///< corbaname::HOST:PORT
-  std::string root = "FRIEND";
+  SkillsAddress address;  ///< the naming service, and how its skills are healed
   std::string db = "friend-vision.db";
-  corba::TlsConfig tls;  ///< empty: plain TCP
-  /// How long a connection fault (a server or the naming service down or
-  /// restarting) is retried before the operation fails (SkillDirectory::healWithin).
-  double healWithinS = 30;
   RetentionPolicy retention;  ///< what the World Model keeps of its looks
 };
 

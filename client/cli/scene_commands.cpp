@@ -13,7 +13,7 @@
 #include "camera/simulator/scene.hpp"
 #include "camera/simulator/synthetic_scene.hpp"
 #include "client/cli/evaluate_command.hpp"
-#include "client/cli/tls_options.hpp"
+#include "client/cli/client_options.hpp"
 #include "client/reports/output_files.hpp"
 #include "client/scene/gltf_scene.hpp"
 #include "client/scene/moveit_scene.hpp"
@@ -38,18 +38,18 @@ void runRender(const RenderRequest& r, std::ostream& out) {
 }
 
 struct ExportRequest {
-  std::string db, moveit, gltf, naming, root = "FRIEND";
+  std::string db, moveit, gltf;
+  SkillsAddress address;  ///< naming empty: from the file `db`
   std::vector<std::string> containers;
   int timeoutMs = 10000;
-  corba::TlsConfig tls;
 };
 
 // The scene from a World Model file, or from the WorldModel of a naming
 // service (its `scene` operation, the same sceneOf on its side).
 planning::Scene sceneFor(const ExportRequest& r) {
-  if (!r.naming.empty()) {
+  if (!r.address.naming.empty()) {
     planning::Scene scene;
-    withSkills(r.naming, r.root, r.tls, "friend-vision-scene", [&](SkillDirectory& skills) {
+    withSkills(r.address, "friend-vision-scene", [&](SkillDirectory& skills) {
       ::FRIEND::Vision::Strings names;
       names.length(static_cast<CORBA::ULong>(r.containers.size()));
       for (std::size_t k = 0; k < r.containers.size(); ++k) names[CORBA::ULong(k)] = r.containers[k].c_str();
@@ -115,18 +115,16 @@ void addSceneCommands(CLI::App& app) {
       "export", "The scene an arm plans in, from a World Model file: containers' parts and objects' shapes in the "
                 "robot's frame, as MoveIt's .scene text and/or glTF 2.0 binary (docs/scene.md)");
   CLI::Option* db = ex->add_option("--db", exported->db, "the World Model file (read only)");
-  CLI::Option* naming = ex->add_option("--naming", exported->naming,
-                                       "corbaname::HOST:PORT: ask the WorldModel of this naming service instead");
+  CLI::Option* naming = addSkillsAddressOptions(*ex, exported->address,
+                                                "corbaname::HOST:PORT: ask the WorldModel of this naming service instead");
   db->excludes(naming);
-  ex->add_option("--root", exported->root, "first naming context")->capture_default_str()->needs(naming);
   ex->add_option("--timeout-ms", exported->timeoutMs, "per call")->capture_default_str()->check(CLI::Range(1, 600000));
-  addTlsOptions(*ex, exported->tls);
-  for (const char* tls : {"--tls-ca", "--tls-cert"}) ex->get_option(tls)->needs(naming);
+  for (const char* option : {"--root", "--tls-ca", "--tls-cert", "--heal-within"}) ex->get_option(option)->needs(naming);
   ex->add_option("--container", exported->containers, "a container (default: every one looked at); repeatable");
   ex->add_option("--moveit", exported->moveit, "write MoveIt's planning scene text (.scene) here");
   ex->add_option("--gltf", exported->gltf, "write glTF 2.0 binary (.glb) here");
   ex->callback([exported] {
-    if (exported->db.empty() && exported->naming.empty())
+    if (exported->db.empty() && exported->address.naming.empty())
       throw InvalidInput("scene export: give --db FILE or --naming corbaname::HOST:PORT");
     runExport(*exported, std::cout);
   });
@@ -140,13 +138,12 @@ void addSceneCommands(CLI::App& app) {
                "the objects as their classes' shapes in the robot's frame against the truth (every scene straight "
                "and @rack unless SCENES are given), instead of Table 1");
   ev->add_option("--json-file", evaluate->jsonFile, "also write the table as JSON into FILE");
-  ev->add_option("--naming", evaluate->naming,
-                 "corbaname::HOST:PORT: compute the cycles by the skills of this naming service (default: in process)");
-  ev->add_option("--root", evaluate->root, "first naming context")->capture_default_str();
+  CLI::Option* evNaming = addSkillsAddressOptions(
+      *ev, evaluate->address,
+      "corbaname::HOST:PORT: compute the cycles by the skills of this naming service (default: in process)");
   ev->add_option("--timeout-ms", evaluate->timeoutMs, "per skill call")->capture_default_str()->check(CLI::Range(1, 600000));
-  addTlsOptions(*ev, evaluate->tls);
   // In process there is no ORB for them to configure.
-  for (const char* tls : {"--tls-ca", "--tls-cert"}) ev->get_option(tls)->needs(ev->get_option("--naming"));
+  for (const char* option : {"--tls-ca", "--tls-cert", "--heal-within"}) ev->get_option(option)->needs(evNaming);
   ev->callback([evaluate] { runEvaluate(*evaluate, std::cout); });
 }
 

@@ -313,6 +313,14 @@ class Hmi {
 
   CallBudget budget() const { return CallBudget{options_.timeoutMs, 2, {}}; }
 
+  /// The skills of the naming service, healed as every client's are.
+  SkillDirectory directory() const {
+    SkillDirectory skills(orb_, options_.address.root);
+    skills.healWithin(options_.address.healWithin);
+    skills.tellRetriesTo([](const std::string& retry) { std::cerr << "hmi: " << retry << std::endl; });
+    return skills;
+  }
+
   /// The live image: the newest pair the camera took for a cycle when the
   /// page has not shown it yet, so that a live HMI beside the Sequencer
   /// takes no pairs of its own; else (no cycle runs, or the newest left
@@ -338,7 +346,7 @@ class Hmi {
   }
 
   void frame(httplib::Response& res) {
-    SkillDirectory skills(orb_, options_.root);
+    SkillDirectory skills = directory();
     auto [pair, left] = livePair(skills);
     shown_.setLast(heldKey(pair));
     std::vector<std::uint8_t> jpeg;
@@ -362,7 +370,7 @@ class Hmi {
       throw InvalidInput("pixel (" + std::to_string(x) + ", " + std::to_string(y) + ") is not inside the " +
                          std::to_string(size.width) + "x" + std::to_string(size.height) + " image");
     const auto started = Clock::now();
-    SkillDirectory skills(orb_, options_.root);
+    SkillDirectory skills = directory();
     CorbaSkills calls(skills);
     nlohmann::json out = toJson(clickObject(calls, pair, {int(x), int(y)}, classes_, budget()));
     out["frame"] = id;
@@ -418,7 +426,7 @@ class Hmi {
     send(sseEvent("phase", {{"scenario", scenario.name}, {"phase", phase.name}, {"question", phase.question}}));
     try {
       WorldModel world(options_.db);
-      SkillDirectory skills(orb_, options_.root);
+      SkillDirectory skills = directory();
       CorbaSkills calls(skills);
       std::ostringstream printed;  // the page gets the events one by one instead
       Sequencer sequencer(scenario, calls, world, printed);
@@ -440,7 +448,7 @@ class Hmi {
   }
 
   void world(httplib::Response& res) {
-    SkillDirectory skills(orb_, options_.root);
+    SkillDirectory skills = directory();
     nlohmann::json list = nlohmann::json::array();
     for (const std::string& container : containers_) {
       V::StoredObjects_var found = skills.call<V::WorldModel>(
@@ -459,7 +467,7 @@ class Hmi {
 
   /// Every container's latest look as the WorldModel answers it.
   planning::Scene scene() {
-    SkillDirectory skills(orb_, options_.root);
+    SkillDirectory skills = directory();
     V::PlanningScene_var answered = skills.call<V::WorldModel>(
         "WorldModel", options_.timeoutMs, 2, [&](V::WorldModel_ptr w) { return w->scene(V::Strings()); });
     return corba::toScene(answered.in());
@@ -472,7 +480,7 @@ class Hmi {
 
   void ask(const httplib::Request& req, httplib::Response& res) {
     const std::string cls = nameParam(req, "class"), container = nameParam(req, "container");
-    SkillDirectory skills(orb_, options_.root);
+    SkillDirectory skills = directory();
     const V::StoredObjects found = storedObjectsOfClass(skills, cls, container, 10, budget());
     nlohmann::json objects = nlohmann::json::array();
     for (CORBA::ULong k = 0; k < found.length(); ++k) objects.push_back(toJson(found[k]));
@@ -539,9 +547,9 @@ void serveHttp(const HmiOptions& options, CORBA::ORB_ptr orb, std::ostream& out)
 void runHmi(const HmiOptions& options, std::ostream& out) {
   corba::blockTerminationSignals();
   corba::OrbConfig config;
-  config.naming = options.naming;
-  config.tls = options.tls;
-  config.root = options.root;
+  config.naming = options.address.naming;
+  config.tls = options.address.tls;
+  config.root = options.address.root;
   CORBA::ORB_var orb = corba::initOrb(config, "friend-vision-hmi");
   try {
     serveHttp(options, orb, out);

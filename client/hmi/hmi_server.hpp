@@ -20,13 +20,12 @@
 #include <iosfwd>
 #include <string>
 
-#include "idl/corba/tls_transport.hpp"
+#include "client/skill_client/skills_address.hpp"
 
 namespace fv {
 
 struct HmiOptions {
-  std::string naming;                 ///< corbaname::HOST:PORT
-  std::string root = "FRIEND";
+  SkillsAddress address;               ///< the naming service, and how its skills are healed
   std::string bind = "127.0.0.1";     ///< loopback unless told otherwise
   int port = 8080;                    ///< 0: any free port (the READY line names it)
   std::string db = "friend-vision.db";  ///< the Sequencer's World Model file (scenario runs)
@@ -34,7 +33,6 @@ struct HmiOptions {
   std::string threeDir = "/usr/share/javascript/three";  ///< three.js (libjs-three), for the 3D view
   std::string classes = "serve-a-drink";  ///< the scenario whose object classes name what a click finds
   int timeoutMs = 5000;               ///< per remote call
-  corba::TlsConfig tls;
 };
 
 /// Serves until SIGTERM or SIGINT; prints "READY http://HOST:PORT/" once

@@ -14,7 +14,9 @@ namespace fv {
 namespace V = ::FRIEND::Vision;
 
 SkillDirectory::SkillDirectory(CORBA::ORB_ptr orb, std::string root)
-    : orb_(CORBA::ORB::_duplicate(orb)), root_(std::move(root)) {}
+    : orb_(CORBA::ORB::_duplicate(orb)), root_(std::move(root)) {
+  healing_.within(kHealWithin);
+}
 
 CORBA::Object_ptr SkillDirectory::resolve(const std::string& skill, const char* repoId, int timeoutMs) {
   auto found = cache_.find(skill);

@@ -10,6 +10,7 @@
 // idempotency key (docs/idl.md).
 #include <chrono>
 #include <functional>
+#include <iostream>
 #include <map>
 #include <stdexcept>
 #include <thread>
@@ -21,6 +22,7 @@
 #include "base/errors.hpp"
 #include "client/cycle/healing.hpp"
 #include "client/cycle/skill_errors.hpp"
+#include "client/skill_client/skills_address.hpp"
 #include "idl/corba/orb_runtime.hpp"
 
 namespace fv {
@@ -39,12 +41,17 @@ class SystemFailure : public RuntimeFailure {
 
 class SkillDirectory {
  public:
+  /// Heals within kHealWithin.
   SkillDirectory(CORBA::ORB_ptr orb, std::string root);
 
   /// Connection faults are retried for at least `window` after a call's
-  /// first one (besides its attempts): long enough for a killed server or
-  /// naming service to be started again. Zero (the default): attempts only.
+  /// first one (besides its attempts). Zero: attempts only (doctor, which
+  /// reports rather than waits; the load benchmark, where no retry may
+  /// hide an error).
   void healWithin(std::chrono::milliseconds window) { healing_.within(window); }
+  /// Who hears of a retry when a call names no one (`onRetry` empty): a
+  /// command's standard error, so that a user sees why it waits.
+  void tellRetriesTo(std::function<void(const std::string&)> notice) { notice_ = std::move(notice); }
 
   /// Runs `call` on the skill's object (narrowed to T) with `timeoutMs`.
   /// Connection faults: re-resolve and retry, `attempts` times and for
@@ -66,7 +73,7 @@ class SkillDirectory {
           omniORB::setClientCallTimeout(object, static_cast<CORBA::ULong>(timeoutMs));
           return translate(skill, timeoutMs, [&] { return call(object.in()); });
         },
-        onRetry, [&] { forget(skill); });
+        onRetry ? onRetry : notice_, [&] { forget(skill); });
   }
 
  private:
@@ -102,20 +109,23 @@ class SkillDirectory {
   std::string root_;
   std::map<std::string, CORBA::Object_var> cache_;
   Healing healing_;
+  std::function<void(const std::string&)> notice_;
 };
 
-/// Runs `work(skills)` with an ORB of this process on the naming service
-/// `naming` (over SSL with `tls`), destroying the ORB after, also when
-/// `work` throws.
+/// Runs `work(skills)` with an ORB of this process on `address`'s naming
+/// service, healing within its window and telling each retry on standard
+/// error as "PROGRAM: ...", destroying the ORB after, also when `work`
+/// throws.
 template <class Work>
-void withSkills(const std::string& naming, const std::string& root, const corba::TlsConfig& tls, const char* program,
-                Work&& work) {
+void withSkills(const SkillsAddress& address, const char* program, Work&& work) {
   corba::OrbConfig config;
-  config.naming = naming;
-  config.tls = tls;
+  config.naming = address.naming;
+  config.tls = address.tls;
   CORBA::ORB_var orb = corba::initOrb(config, program);
   try {
-    SkillDirectory skills(orb, root);
+    SkillDirectory skills(orb, address.root);
+    skills.healWithin(address.healWithin);
+    skills.tellRetriesTo([program](const std::string& retry) { std::cerr << program << ": " << retry << std::endl; });
     work(skills);
   } catch (...) {
     orb->destroy();

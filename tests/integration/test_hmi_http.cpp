@@ -32,8 +32,11 @@ class HmiHttp : public testing::Test {
   static void SetUpTestSuite() {
     served = new test::ServedSkills("hmi-http", {"--skills", kAllSkills, "--db", "{scratch}/world.db"});
     ASSERT_TRUE(served->ready()) << "serve did not start";
+    // A skill that is down is answered after a second of healing (the
+    // default's 30 s would only slow the test of the answer).
     hmi = new ChildProcess({FV_CLI, "hmi", "--naming", served->address(), "--port", "0", "--timeout-ms",
-                            std::to_string(kTimeoutMs), "--db", (served->scratch() / "world.db").string()},
+                            std::to_string(kTimeoutMs), "--heal-within", "1", "--db",
+                            (served->scratch() / "world.db").string()},
                            (served->scratch() / "hmi.log").string());
     const std::string ready = hmi->waitForLine("READY", 30s);
     std::smatch port;
@@ -339,14 +342,17 @@ TEST_F(HmiHttp, ASkillDownOrNoCameraIsSaid503InWords) {
   ASSERT_TRUE(served->ready());
   auto r = postJson("/api/click", clickBody(newFrame(), centreOf(object("bottle").bboxLeft)));
   EXPECT_EQ(r->status, 503) << r->body;
-  EXPECT_EQ(errorOf(r).rfind("DefineROI is unreachable after 2 attempts", 0), 0u) << r->body;
+  const std::regex healedFor(R"(^(DefineROI|AcquireStereo) is unreachable after \d+ attempts in 1\.\d s: TRANSIENT)");
+  EXPECT_TRUE(std::regex_search(errorOf(r), healedFor)) << r->body;
+  EXPECT_EQ(errorOf(r).rfind("DefineROI", 0), 0u) << r->body;
 
   served->restartServer({"--skills", "DefineROI,ClosedLoopSegment,ExtractFeatures,Reconstruct,WorldModel", "--db",
                          "{scratch}/world.db"});
   ASSERT_TRUE(served->ready());
   auto frame = client->Get("/api/frame");
   EXPECT_EQ(frame->status, 503);
-  EXPECT_EQ(errorOf(frame).rfind("AcquireStereo is unreachable after 2 attempts", 0), 0u) << frame->body;
+  EXPECT_TRUE(std::regex_search(errorOf(frame), healedFor)) << frame->body;
+  EXPECT_EQ(errorOf(frame).rfind("AcquireStereo", 0), 0u) << frame->body;
   EXPECT_EQ(client->Get("/api/scenarios")->status, 200);
   EXPECT_TRUE(hmi->running());
   // Every skill back for the tests that come after (in any order).

@@ -107,7 +107,9 @@ class System:
                                         os.path.join(scratch, name + ".log"))
         for name, _ in serve:
             self.children[name].wait_for_line("READY", 60)
-        hmi = Child([cli, "hmi", "--naming", self.naming, "--port", "0", "--db", db], os.path.join(scratch, "hmi.log"))
+        # A skill that is down is said after a second of healing (the default's 30 s would only slow the test).
+        hmi = Child([cli, "hmi", "--naming", self.naming, "--port", "0", "--heal-within", "1", "--db", db],
+                    os.path.join(scratch, "hmi.log"))
         self.children["hmi"] = hmi
         self.url = hmi.wait_for_line("READY", 30).split()[1]
 
@@ -487,7 +489,7 @@ def test_skill_down(driver, check, system, bottle, artifacts, url):
     click_pixel(driver, x + w // 2, y + h // 2)
     wait_for(driver, lambda d: d.find_element(By.ID, "error").is_displayed(), "the error shown")
     error = text(driver, "error")
-    check(re.match(r"The object at \d+, \d+ could not be looked at: DefineROI is unreachable after 2 attempts", error),
+    check(re.match(r"The object at \d+, \d+ could not be looked at: DefineROI is unreachable after \d+ attempts in 1\.\d s", error),
           f"skill down: the error in words {error!r}")
     check(driver.find_element(By.ID, "frame").is_displayed() and text(driver, "answer") == "No answer.",
           "skill down: the image stays, the answer says there is none")
