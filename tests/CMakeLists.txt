@@ -198,6 +198,8 @@ fv_test_whole(system test_cli_scene SceneExportCli 240 fv_simulator fv_scene_exp
 fv_test_whole(system test_doctor Doctor 300 fv_corba fv_processes fv_simulator)
 target_compile_definitions(test_doctor PRIVATE FV_PROJECT_VERSION="${PROJECT_VERSION}")
 # Across hosts: omniNames, skills and Sequencer in network namespaces of their own; needs root.
+# One heal policy: each client of the naming service heals a server or a naming service that was down.
+fv_test_whole(system test_client_healing ClientHealing 600 fv_corba fv_processes fv_simulator PkgConfig::HTTPLIB)
 fv_test(system test_cross_host fv_processes fv_worldmodel)
 # A remote writer for the cross-host test: stores one look into a WorldModel.
 add_executable(fv_store_look tools/store_look.cpp)
