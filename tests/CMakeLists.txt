@@ -86,6 +86,7 @@ endfunction()
 ## Unit
 fv_test(unit test_image_checks fv_base)
 fv_test(unit test_held_ring fv_base)
+fv_test(unit test_server_allow_list fv_skill_client)
 fv_test(unit test_class_models fv_simulator fv_worldmodel)
 # Five of its tests share the 40 pairs they render and run the pipeline on.
 fv_test_whole(unit test_reconstruction Reconstruction 300 fv_simulator fv_skills)
@@ -200,6 +201,8 @@ target_compile_definitions(test_doctor PRIVATE FV_PROJECT_VERSION="${PROJECT_VER
 # Across hosts: omniNames, skills and Sequencer in network namespaces of their own; needs root.
 # One heal policy: each client of the naming service heals a server or a naming service that was down.
 fv_test_whole(system test_client_healing ClientHealing 600 fv_corba fv_processes fv_simulator PkgConfig::HTTPLIB)
+# The naming service guarded: an impostor bound under a skill's name is refused.
+fv_test_whole(system test_naming_guard NamingGuard 300 fv_corba fv_processes PkgConfig::HTTPLIB)
 fv_test(system test_cross_host fv_processes fv_worldmodel)
 # A remote writer for the cross-host test: stores one look into a WorldModel.
 add_executable(fv_store_look tools/store_look.cpp)

@@ -24,6 +24,11 @@ CLI::Option* addSkillsAddressOptions(CLI::App& command, SkillsAddress& address, 
           "seconds a dead or restarting server or naming service is retried before a call fails (default " +
               std::to_string(kHealWithin.count()) + "; 0: the call's attempts only)")
       ->check(CLI::Range(0.0, 3600.0));
+  command
+      .add_option("--allow-servers", address.allowedServers,
+                  "only call servers at these HOST or HOST:PORT (comma-separated; as `serve --endpoint` advertises "
+                  "them): a name the naming service binds to any other is refused (default: any)")
+      ->delimiter(',');
   return naming;
 }
 

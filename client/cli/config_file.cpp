@@ -19,7 +19,8 @@ constexpr const char* kSystemConfig = "/etc/friend-vision/friend-vision.conf";
 
 const std::set<std::string>& optionKeys() {
   static const std::set<std::string> keys{"naming",    "root",      "source",     "calibration", "db",
-                                          "db-max-pages", "keep-days", "keep-looks", "min-free-mb"};
+                                          "db-max-pages", "keep-days", "keep-looks", "min-free-mb",
+                                          "allow-servers"};
   return keys;
 }
 

@@ -193,8 +193,8 @@ class RunSlot {
 class Hmi {
  public:
   Hmi(const HmiOptions& options, CORBA::ORB_ptr orb)
-      : options_(options), orb_(CORBA::ORB::_duplicate(orb)), scenarios_(shippedScenarios()),
-        classes_(objectClassesOf(options.classes)) {
+      : options_(options), allowed_(options.address.allowedServers), orb_(CORBA::ORB::_duplicate(orb)),
+        scenarios_(shippedScenarios()), classes_(objectClassesOf(options.classes)) {
     loadPage();
     for (const Scenario& s : scenarios_)
       for (const Phase& p : s.phases)
@@ -317,6 +317,7 @@ class Hmi {
   SkillDirectory directory() const {
     SkillDirectory skills(orb_, options_.address.root);
     skills.healWithin(options_.address.healWithin);
+    skills.allowOnly(allowed_);
     skills.tellRetriesTo([](const std::string& retry) { std::cerr << "hmi: " << retry << std::endl; });
     return skills;
   }
@@ -492,6 +493,7 @@ class Hmi {
   }
 
   const HmiOptions& options_;
+  const ServerAllowList allowed_;
   CORBA::ORB_var orb_;
   std::vector<Scenario> scenarios_;
   std::vector<ObjectClass> classes_;

@@ -5,6 +5,7 @@
 add_library(fv_skill_client
   corba_skills.cpp
   skill_calls.cpp
+  server_allow_list.cpp
   skill_directory.cpp
 )
 target_include_directories(fv_skill_client PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,5 +1,7 @@
 #include "client/skill_client/skill_directory.hpp"
 
+#include "idl/corba/object_endpoints.hpp"
+
 #include <algorithm>
 #include <cstdio>
 #include <thread>
@@ -31,6 +33,10 @@ CORBA::Object_ptr SkillDirectory::resolve(const std::string& skill, const char* 
     } catch (const RuntimeFailure& e) {
       throw ConnectionFault(e.what());
     }
+    // Before any call: an impostor bound under the name is never spoken to.
+    if (const std::string refusal = allowed_.refusalOf(corba::endpointsOf(object), corba::joinPath(path));
+        !refusal.empty())
+      throw ConnectionFault(refusal);
     // A server that stops answering must not hold the first contact longer
     // than the call it is for.
     omniORB::setClientCallTimeout(object, static_cast<CORBA::ULong>(timeoutMs));

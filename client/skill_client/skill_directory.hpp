@@ -22,6 +22,7 @@
 #include "base/errors.hpp"
 #include "client/cycle/healing.hpp"
 #include "client/cycle/skill_errors.hpp"
+#include "client/skill_client/server_allow_list.hpp"
 #include "client/skill_client/skills_address.hpp"
 #include "idl/corba/orb_runtime.hpp"
 
@@ -49,6 +50,10 @@ class SkillDirectory {
   /// reports rather than waits; the load benchmark, where no retry may
   /// hide an error).
   void healWithin(std::chrono::milliseconds window) { healing_.within(window); }
+  /// Only servers of `allowed` are called: a name bound to another's
+  /// object is refused before any call (and retried as a fault, since a
+  /// genuine server binds its name again every 2 s), saying where it was.
+  void allowOnly(ServerAllowList allowed) { allowed_ = std::move(allowed); }
   /// Who hears of a retry when a call names no one (`onRetry` empty): a
   /// command's standard error, so that a user sees why it waits.
   void tellRetriesTo(std::function<void(const std::string&)> notice) { notice_ = std::move(notice); }
@@ -110,6 +115,7 @@ class SkillDirectory {
   std::map<std::string, CORBA::Object_var> cache_;
   Healing healing_;
   std::function<void(const std::string&)> notice_;
+  ServerAllowList allowed_;
 };
 
 /// Runs `work(skills)` with an ORB of this process on `address`'s naming
@@ -125,6 +131,7 @@ void withSkills(const SkillsAddress& address, const char* program, Work&& work) 
   try {
     SkillDirectory skills(orb, address.root);
     skills.healWithin(address.healWithin);
+    skills.allowOnly(ServerAllowList(address.allowedServers));
     skills.tellRetriesTo([program](const std::string& retry) { std::cerr << program << ": " << retry << std::endl; });
     work(skills);
   } catch (...) {

@@ -4,6 +4,7 @@
 // scene export --naming, the web HMI), docs/operations.md, Faults.
 #include <chrono>
 #include <string>
+#include <vector>
 
 #include "idl/corba/tls_transport.hpp"
 
@@ -21,6 +22,9 @@ struct SkillsAddress {
   std::string root = "FRIEND";  ///< the naming service's first context
   corba::TlsConfig tls;         ///< empty: plain TCP
   std::chrono::milliseconds healWithin = kHealWithin;
+  /// The servers it trusts, "HOST" or "HOST:PORT" (server_allow_list.hpp);
+  /// empty: any the naming service names.
+  std::vector<std::string> allowedServers;
 };
 
 }  // namespace fv

@@ -6,6 +6,7 @@ add_library(fv_corba
   frame_conversions.cpp
   image_conversions.cpp
   interface_version.cpp
+  object_endpoints.cpp
   orb_runtime.cpp
   tls_transport.cpp
   reconstruction_conversions.cpp
