@@ -228,11 +228,12 @@ TEST_F(Ssl, AClientCertificateCannotPoseAsAServer) {
 TEST_F(Ssl, AClientWithoutACertificateIsRefused) {
   // No SSL at all: the reference has no plain TCP address to call.
   EXPECT_EQ(client({}, acquireFrame), "TRANSIENT TRANSIENT_ConnectFailed");
-  const test::CliRun r = served->cli("ask cup --naming " + served->address());
+  // Healed for a second (the default is 30 s), each retry told, then refused.
+  const test::CliRun r = served->cli("ask cup --heal-within 1 --naming " + served->address());
   EXPECT_EQ(r.code, 1);
-  // "... after 3 attempts in 0.6 s: ...": the seconds vary with the machine.
-  EXPECT_TRUE(std::regex_match(r.err, std::regex("friend-vision: WorldModel is unreachable after 3 attempts in "
-                                                  "[0-9.]+ s: TRANSIENT \\(TRANSIENT_ConnectFailed\\)\n")))
+  EXPECT_TRUE(std::regex_search(r.err, std::regex("re-resolving WorldModel and retrying \\(attempt 2, ")));
+  EXPECT_TRUE(std::regex_search(r.err, std::regex("\nfriend-vision: WorldModel is unreachable after [0-9]+ attempts in "
+                                                   "1\\.[0-9] s: TRANSIENT \\(TRANSIENT_ConnectFailed\\)\n$")))
       << r.err;
   // SSL without a certificate: the server ends the handshake.
   EXPECT_EQ(handshakeAlert(""), "tlsv13 alert certificate required");

@@ -138,7 +138,7 @@ TEST(DoctorConfig, AnUnknownKeyIsNamedWithItsLine) {
   const test::CliRun r = test::runCli("--config " + file.string() + " doctor", dir.path());
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err, "friend-vision: config file '" + file.string() +
-                       "' line 3: unknown key 'colour' (known: calibration, db, db-max-pages, keep-days, keep-looks, "
+                       "' line 3: unknown key 'colour' (known: allow-servers, calibration, db, db-max-pages, keep-days, keep-looks, "
                        "min-free-mb, naming, root, source, endpoint.<Skill> (AcquireStereo, DefineROI, "
                        "ClosedLoopSegment, ExtractFeatures, Reconstruct, WorldModel))\n");
 }
