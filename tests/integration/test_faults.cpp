@@ -20,12 +20,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <random>
 #include <thread>
 
 #include "client/skill_client/skill_calls.hpp"
 #include "client/skill_client/skill_directory.hpp"
 #include "scenario_expectations.hpp"
+#include "proc_files.hpp"
 #include "served_skills.hpp"
 #include "smarties_look.hpp"
 #include "test_support.hpp"
@@ -164,7 +164,12 @@ TEST_F(Faults, ASegmentServerKilledDuringItsCallAndTheCameraServerWithThePairAre
   ChildProcess run = sequencer("run.log");
   Transcript out(run);
   ASSERT_TRUE(out.until("  segment         started")) << out.text();
-  std::this_thread::sleep_for(300ms);  // the request is on the frozen server's connection
+  // The moment: the segment request has reached the frozen server (bytes
+  // wait unread on its socket), bounded by the call's own timeout.
+  bool arrived = false;
+  for (auto until = Clock::now() + 20s; !arrived && Clock::now() < until; std::this_thread::sleep_for(5ms))
+    arrived = test::bytesWaitingForProcess(other.pid()) > 0;
+  ASSERT_TRUE(arrived) << "the segment request never reached the frozen server\n" << out.text();
   other.stop(SIGKILL);
   skills->server().stop(SIGKILL);
   const auto killed = Clock::now();
@@ -246,7 +251,7 @@ TEST_F(Faults, ALookWhoseReplyWasLostIsStoredOnceWhenItsWriterStoresItAgain) {
   EXPECT_EQ(test::integrityOf(wm), "ok");
 }
 
-TEST_F(Faults, LooksStoredWhileTheWorldModelServerIsKilledAtRandomAreEachStoredOnce) {
+TEST_F(Faults, LooksStoredWhileTheWorldModelServerIsKilledAndStartedAgainAreEachStoredOnce) {
   skills = std::make_unique<test::ServedSkills>("faults-wm-kills", kWorldModelServer);
   ASSERT_TRUE(skills->ready());
   const std::string wm = (skills->scratch() / "served.db").string();
@@ -254,7 +259,7 @@ TEST_F(Faults, LooksStoredWhileTheWorldModelServerIsKilledAtRandomAreEachStoredO
   directory.healWithin(30s);
 
   // A writer stores looks one after another, each under a key of its own,
-  // while the server is SIGKILLed at random moments and started again.
+  // while the server is SIGKILLed and started again.
   constexpr int kLooks = 200, kKills = 5;
   std::atomic<int> stored{0};
   std::thread writer([&] {
@@ -265,14 +270,14 @@ TEST_F(Faults, LooksStoredWhileTheWorldModelServerIsKilledAtRandomAreEachStoredO
       stored = k;
     }
   });
-  // Each kill at a random look of its share of the writing, and at a
-  // random moment of that look's store (1 ms polls, a store takes a few).
-  std::mt19937 random(std::random_device{}());
+  // The moments come from the writer's progress: kill k right after look
+  // k * share + share / 2 of its share of the writing has been answered,
+  // while the next one's store is on its way (the writer goes on at once).
   constexpr int kShare = kLooks / (kKills + 1);
   int kills = 0;
   double slowestRestart = 0;
   for (; kills < kKills; ++kills) {
-    const int at = kills * kShare + std::uniform_int_distribution<int>(1, kShare)(random);
+    const int at = kills * kShare + kShare / 2;
     while (stored < at) std::this_thread::sleep_for(1ms);
     skills->server().stop(SIGKILL);
     const auto killed = Clock::now();
@@ -302,8 +307,7 @@ TEST_F(Faults, ASequencerStartedWhileOmniNamesIsDownRunsOnceItIsBackOnItsData) {
   skills->naming().stop(SIGKILL);
   ChildProcess run = sequencer("run.log");
   Transcript out(run);
-  ASSERT_TRUE(out.until("  acquire         retry")) << out.text();
-  std::this_thread::sleep_for(1s);
+  ASSERT_TRUE(out.until("  acquire         retry")) << out.text();  // the moment: it has met the fault
   skills->naming().restart();
   const auto back = Clock::now();
   ASSERT_EQ(out.finish(), 0) << out.text();

@@ -351,8 +351,13 @@ TEST_F(HostileInput, ConnectionsDoNotEachGetAThreadPastTheLimit) {
     ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&at), sizeof at), 0) << "connection " << k;
     sockets.push_back(fd);
   }
-  std::this_thread::sleep_for(1s);  // the server accepts them all
-  const int during = threadsOf(server().pid());
+  // Waits for the server to take the connections up (at least 32 threads
+  // more, within the ORB's own accept time), then keeps the most seen.
+  int during = threadsOf(server().pid());
+  for (auto until = std::chrono::steady_clock::now() + 30s;
+       during - before < 32 && std::chrono::steady_clock::now() < until; std::this_thread::sleep_for(10ms))
+    during = threadsOf(server().pid());
+  for (int k = 0; k < 50; ++k, std::this_thread::sleep_for(10ms)) during = std::max(during, threadsOf(server().pid()));
   for (int fd : sockets) ::close(fd);
   // 64 threads for the first 64 connections, then the pool (32 at most).
   EXPECT_LE(during - before, 64 + 32) << before << " threads before, " << during << " with 200 connections";

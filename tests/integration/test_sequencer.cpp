@@ -10,6 +10,7 @@
 
 #include "cli_runner.hpp"
 #include "client/processes/local_processes.hpp"
+#include "proc_files.hpp"
 #include "scenario_expectations.hpp"
 #include "test_support.hpp"
 #include "worldmodel/world_model.hpp"
@@ -106,7 +107,13 @@ TEST_F(Sequencer, AServerKilledDuringACallIsReResolvedAndTheCallRetried) {
                           naming->address(), "--db", db},
                          (scratch->path() / "run.log").string());
   ASSERT_FALSE(sequencer.waitForLine("  acquire", 30s).empty()) << "the acquire operation did not start";
-  std::this_thread::sleep_for(500ms);  // its request is on the wire by now
+  // The moment: its request has reached the frozen server (bytes wait
+  // unread on its socket), within the call's own timeout.
+  bool arrived = false;
+  for (auto until = std::chrono::steady_clock::now() + 20s; !arrived && std::chrono::steady_clock::now() < until;
+       std::this_thread::sleep_for(5ms))
+    arrived = test::bytesWaitingForProcess(server.pid()) > 0;
+  ASSERT_TRUE(arrived) << "the acquire request never reached the frozen server";
   ChildProcess successor({FV_CLI, "serve", "--naming", naming->address()}, (scratch->path() / "server2.log").string());
   ASSERT_FALSE(successor.waitForLine("READY", 30s).empty());
   ASSERT_TRUE(sequencer.running()) << "the Sequencer did not wait for the frozen server";
