@@ -75,7 +75,13 @@ Options orbOptions(const OrbConfig& config, const std::string& endpoint) {
   // Threads are bounded: a thread per connection up to the limit, then a
   // pool (omniORB switches when the connections pass the upper limit and
   // back below the lower one), so 1100 connections do not make 1100
-  // threads. Idle incoming connections are closed after a minute.
+  // threads. Incoming connections idle for 5 s are closed (checked every
+  // second): a connection that sent half a request and no more holds a
+  // thread of the pool until then, and 200 of them kept every new client
+  // waiting past its timeout (slowloris, issue 23). Every ORB of ours
+  // closes its own idle outgoing connections sooner (3 s), so that a
+  // client never sends on a connection the server is closing; it opens
+  // another at its next call.
   Options options{{"endPoint", endpoint},
                   {"giopMaxMsgSize", std::to_string(config.maxMessageBytes)},
                   {"clientCallTimeOutPeriod", std::to_string(config.callTimeoutMs)},
@@ -84,7 +90,9 @@ Options orbOptions(const OrbConfig& config, const std::string& endpoint) {
                   {"threadPerConnectionUpperLimit", std::to_string(config.maxConnectionThreads)},
                   {"threadPerConnectionLowerLimit", std::to_string(config.maxConnectionThreads * 3 / 4)},
                   {"maxServerThreadPoolSize", std::to_string(config.maxPoolThreads)},
-                  {"inConScanPeriod", "60"}};
+                  {"inConScanPeriod", "5"},
+                  {"outConScanPeriod", "3"},
+                  {"scanGranularity", "1"}};
   if (!config.naming.empty()) options.emplace_back("InitRef", "NameService=" + config.naming);
   if (config.tls.enabled())
     for (auto& rule : tlsOrbOptions(config.naming)) options.push_back(std::move(rule));

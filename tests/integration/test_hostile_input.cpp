@@ -365,6 +365,58 @@ TEST_F(HostileInput, ConnectionsDoNotEachGetAThreadPastTheLimit) {
   EXPECT_GE(during - before, 32) << "the connections were not served at all";
 }
 
+/// A GIOP 1.2 Request header that announces `bodyBytes` of body, and the
+/// first `sentBytes` of that body: a request that never ends.
+std::string halfSentRequest(std::uint32_t bodyBytes, std::size_t sentBytes) {
+  std::string message = "GIOP";
+  message += std::string{1, 2, 1 /* little endian */, 0 /* Request */};
+  for (int k = 0; k < 4; ++k) message += static_cast<char>((bodyBytes >> (8 * k)) & 0xff);
+  message += std::string(sentBytes, '\0');
+  return message;
+}
+
+// Slowloris (issue 23, finding 3): 200 connections that each send the
+// start of a request (half a header, or a header and part of its body)
+// and never its rest. A new client's call, on a connection of its own as
+// a freshly started `ask` makes, is answered within its 10 s timeout:
+// the server closes connections idle for 5 s (idl/corba/orb_runtime.cpp).
+// Before, it timed out every time.
+TEST_F(HostileInput, TwoHundredHalfSentRequestsDoNotKeepANewClientsCallFromAnAnswer) {
+  const int kThreadsBefore = threadsOf(server().pid());
+  std::vector<int> sockets;
+  for (int k = 0; k < 200; ++k) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in at{};
+    at.sin_family = AF_INET;
+    at.sin_port = htons(static_cast<std::uint16_t>(port));
+    at.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&at), sizeof at), 0) << "connection " << k;
+    const std::string start = halfSentRequest(1u << 20, 64).substr(0, k % 2 ? 6 : 76);  // in the header, or its body
+    ASSERT_EQ(::send(fd, start.data(), start.size(), MSG_NOSIGNAL), static_cast<ssize_t>(start.size()));
+    sockets.push_back(fd);
+  }
+  // The moment: the server has taken them up, a thread of its own for
+  // each of the first 64 and its pool's for the rest, every one blocked
+  // reading a rest that never comes (the thread count stops growing).
+  int threads = 0;
+  for (int still = 0, k = 0; still < 10 && k < 1500; ++k, std::this_thread::sleep_for(20ms)) {
+    const int now = threadsOf(server().pid());
+    still = now == threads ? still + 1 : 0;
+    threads = now;
+  }
+  RecordProperty("threads_blocked", threads - kThreadsBefore);
+  const auto started = std::chrono::steady_clock::now();
+  const test::CliRun asked = served->cli("ask bottle --heal-within 0 --naming " + served->address());
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  for (int fd : sockets) ::close(fd);
+  RecordProperty("ask_beside_200_half_sent_requests_s", std::to_string(seconds));
+  EXPECT_EQ(asked.err.find("did not answer"), std::string::npos) << asked.err;
+  EXPECT_EQ(asked.err.find("TIMEOUT"), std::string::npos) << asked.err;
+  EXPECT_TRUE(asked.code == 0 || asked.err.find("no bottle") != std::string::npos) << asked.err << " after " << seconds << " s";
+  std::cout << "[ measured ] ask beside 200 half-sent requests answered after " << seconds << " s, "
+            << threads - kThreadsBefore << " threads blocked\n";
+}
+
 TEST_F(HostileInput, ACropOfThousandsOfBlobsAnObjectIsRefusedAsTooComplexWithinBoundedMemory) {
   V::ClosedLoopSegment_var segment = skill<V::ClosedLoopSegment>("ClosedLoopSegment");
   const cv::Mat noise = tiledNoise(2800);  // 7.8 Mpx, under the 8 Mpx limit
