@@ -124,6 +124,17 @@ class HostileInput : public testing::Test {
   template <class T>
   typename T::_ptr_type skill(const std::string& name) { return served->resolve<T>(name); }
   ChildProcess& server() { return served->server(); }
+  /// A plain TCP connection to the server's endpoint; -1 when refused.
+  static int connectToServer() {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in at{};
+    at.sin_family = AF_INET;
+    at.sin_port = htons(static_cast<std::uint16_t>(port));
+    at.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (::connect(fd, reinterpret_cast<sockaddr*>(&at), sizeof at) == 0) return fd;
+    ::close(fd);
+    return -1;
+  }
   /// `call` must raise InvalidArgument with exactly `reason`.
   template <class Call>
   void expectRefused(Call&& call, const std::string& reason) {
@@ -343,12 +354,8 @@ TEST_F(HostileInput, ConnectionsDoNotEachGetAThreadPastTheLimit) {
   const int before = threadsOf(server().pid());
   std::vector<int> sockets;
   for (int k = 0; k < 200; ++k) {
-    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in at{};
-    at.sin_family = AF_INET;
-    at.sin_port = htons(static_cast<std::uint16_t>(port));
-    at.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&at), sizeof at), 0) << "connection " << k;
+    const int fd = connectToServer();
+    ASSERT_GE(fd, 0) << "connection " << k;
     sockets.push_back(fd);
   }
   // Waits for the server to take the connections up (at least 32 threads
@@ -385,12 +392,8 @@ TEST_F(HostileInput, TwoHundredHalfSentRequestsDoNotKeepANewClientsCallFromAnAns
   const int kThreadsBefore = threadsOf(server().pid());
   std::vector<int> sockets;
   for (int k = 0; k < 200; ++k) {
-    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in at{};
-    at.sin_family = AF_INET;
-    at.sin_port = htons(static_cast<std::uint16_t>(port));
-    at.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&at), sizeof at), 0) << "connection " << k;
+    const int fd = connectToServer();
+    ASSERT_GE(fd, 0) << "connection " << k;
     const std::string start = halfSentRequest(1u << 20, 64).substr(0, k % 2 ? 6 : 76);  // in the header, or its body
     ASSERT_EQ(::send(fd, start.data(), start.size(), MSG_NOSIGNAL), static_cast<ssize_t>(start.size()));
     sockets.push_back(fd);

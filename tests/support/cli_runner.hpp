@@ -11,6 +11,12 @@
 
 namespace fv::test {
 
+/// The whole text of `file` ("" when it cannot be read): a log to look in.
+inline std::string fileText(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
 struct CliRun {
   int code = -1;
   std::string out, err;
@@ -30,8 +36,7 @@ inline CliRun runProgram(const std::string& program, const std::string& args,
   while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, n);
   const int status = pclose(pipe);
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream err(errFile);
-  r.err.assign(std::istreambuf_iterator<char>(err), {});
+  r.err = fileText(errFile);
   std::filesystem::remove(errFile);
   return r;
 }

@@ -48,11 +48,6 @@ struct Client {
 
 void PrintTo(const Client& client, std::ostream* os) { *os << client.name; }
 
-std::string slurp(const fs::path& file) {
-  std::ifstream in(file);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
 /// One serve (every skill, a World Model) on a private naming service,
 /// with a look stored for `ask` to find.
 class HealingFixture : public testing::Test {
@@ -130,15 +125,15 @@ TEST_P(ClientHealing, AClientStartedWhileItsPeerIsDownSaysItRetriesAndAnswersOnc
   std::string out;  // a run tells its retries in its event log, on standard output; the others on standard error
   const auto said = [&] {
     for (std::string line; !(line = process.readLine(10ms)).empty();) out += line + "\n";
-    return out + slurp(log);
+    return out + test::fileText(log);
   };
   const bool retried = saysItRetries(said, [&] { return process.running(); });
   mend(fault);
   ASSERT_TRUE(served->ready());
-  EXPECT_TRUE(retried) << client.name << " never said it retries:\n" << out << slurp(log);
+  EXPECT_TRUE(retried) << client.name << " never said it retries:\n" << out << test::fileText(log);
   for (std::string line; !(line = process.readLine(120s)).empty();) out += line + "\n";
-  EXPECT_EQ(process.waitForExit(60s), std::optional<int>(0)) << out << slurp(log);
-  EXPECT_NE(out.find(client.answers), std::string::npos) << out << slurp(log);
+  EXPECT_EQ(process.waitForExit(60s), std::optional<int>(0)) << out << test::fileText(log);
+  EXPECT_NE(out.find(client.answers), std::string::npos) << out << test::fileText(log);
 }
 
 // The web HMI, a server of its own: a page's request while the camera's
@@ -150,7 +145,7 @@ TEST_P(HmiHealing, APagesRequestWhileItsPeerIsDownIsAnsweredOnceItIsBack) {
                     (served->scratch() / "world.db").string()},
                    log.string());
   const std::string ready = hmi.waitForLine("READY", 30s);
-  ASSERT_FALSE(ready.empty()) << slurp(log);
+  ASSERT_FALSE(ready.empty()) << test::fileText(log);
   const int port = std::stoi(ready.substr(ready.rfind(':') + 1));
   breakIt(fault);
   auto frame = std::async(std::launch::async, [port] {
@@ -159,12 +154,12 @@ TEST_P(HmiHealing, APagesRequestWhileItsPeerIsDownIsAnsweredOnceItIsBack) {
     auto r = http.Get("/api/frame");
     return r ? r->status : -1;
   });
-  const bool retried = saysItRetries([&] { return slurp(log); },
+  const bool retried = saysItRetries([&] { return test::fileText(log); },
                                      [&] { return frame.wait_for(0s) != std::future_status::ready; });
   mend(fault);
   ASSERT_TRUE(served->ready());
-  EXPECT_TRUE(retried) << slurp(log);
-  EXPECT_EQ(frame.get(), 200) << slurp(log);
+  EXPECT_TRUE(retried) << test::fileText(log);
+  EXPECT_EQ(frame.get(), 200) << test::fileText(log);
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -58,7 +58,7 @@ class CrossHost : public testing::Test {
                                                  "giop:tcp:" + std::string(kSkillsHost) + ":" +
                                                      std::to_string(kSkillsPort)}),
                           serverLog());
-    ASSERT_FALSE(server.waitForLine("READY", 20s).empty()) << "the skill server did not start: " << slurp(serverLog());
+    ASSERT_FALSE(server.waitForLine("READY", 20s).empty()) << "the skill server did not start: " << test::fileText(serverLog());
     db = (scratch->path() / "world.db").string();
   }
 
@@ -77,10 +77,6 @@ class CrossHost : public testing::Test {
 
   static std::string namingAddress() { return "corbaname::" + std::string(kNamingHost) + ":" + std::to_string(kNamingPort); }
   std::string serverLog() const { return (scratch->path() / "server.log").string(); }
-  static std::string slurp(const std::string& file) {
-    std::ifstream in(file);
-    return {std::istreambuf_iterator<char>(in), {}};
-  }
   std::vector<std::string> leftOver() const {
     const std::string list = test::shell("ip netns list").output;
     std::vector<std::string> left;
@@ -167,7 +163,7 @@ TEST_F(CrossHost, TheScenarioRunsOnTheSequencersHostAgainstTheOtherTwo) {
       "sequencer", std::string(FV_CLI) + " run " + test::fixture("scenario-glass.json") + " --naming " +
                        namingAddress() + " --db " + db);
   const test::ShellResult r = test::shell(command);
-  ASSERT_EQ(r.code, 0) << command << "\n" << r.output << "\nserver log:\n" << slurp(serverLog());
+  ASSERT_EQ(r.code, 0) << command << "\n" << r.output << "\nserver log:\n" << test::fileText(serverLog());
   EXPECT_NE(r.output.find("monitor: succeeded: a blue glass is in the fridge"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("grasp: succeeded: a blue glass is in the fridge"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("searched from the stored interval"), std::string::npos) << r.output;
@@ -180,7 +176,7 @@ TEST_F(CrossHost, AServerAdvertisingLoopbackIsNamedButCannotBeCalledFromAnotherH
   // endpoint (127.0.0.1), under a root of its own so the good one stays.
   ChildProcess loopback(network->on("skills", {FV_CLI, "serve", "--naming", namingAddress(), "--root", "LOOP"}),
                         (scratch->path() / "loopback.log").string());
-  ASSERT_FALSE(loopback.waitForLine("READY", 20s).empty()) << slurp((scratch->path() / "loopback.log").string());
+  ASSERT_FALSE(loopback.waitForLine("READY", 20s).empty()) << test::fileText((scratch->path() / "loopback.log").string());
   const test::ShellResult list = nameclt("list LOOP/Vision");
   EXPECT_NE(list.output.find("AcquireStereo"), std::string::npos) << list.output;
   const test::ShellResult r = test::shell(network->onShell(

@@ -24,11 +24,6 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-std::string slurp(const fs::path& file) {
-  std::ifstream in(file);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
 class NamingGuard : public testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -48,7 +43,7 @@ class NamingGuard : public testing::Test {
     ChildProcess p({FV_CLI, "serve", "--naming", served->address(), "--skills", "DefineROI", "--endpoint",
                     "giop:tcp:127.0.0.1:" + std::to_string(port)},
                    (served->scratch() / "impostor.log").string());
-    EXPECT_FALSE(p.waitForLine("READY", 60s).empty()) << slurp(served->scratch() / "impostor.log");
+    EXPECT_FALSE(p.waitForLine("READY", 60s).empty()) << test::fileText(served->scratch() / "impostor.log");
     return p;
   }
   /// The genuine server with every skill but DefineROI: the name is the impostor's alone.
@@ -110,7 +105,7 @@ TEST_F(NamingGuard, TheWebHmiRefusesAnImpostorWithTheReasonIn503) {
                     "--allow-servers", allowed(), "--db", (served->scratch() / "world.db").string()},
                    log.string());
   const std::string ready = hmi.waitForLine("READY", 30s);
-  ASSERT_FALSE(ready.empty()) << slurp(log);
+  ASSERT_FALSE(ready.empty()) << test::fileText(log);
   httplib::Client http("127.0.0.1", std::stoi(ready.substr(ready.rfind(':') + 1)));
   http.set_read_timeout(60, 0);
   auto frame = http.Get("/api/frame");  // AcquireStereo is genuine: allowed
