@@ -54,6 +54,15 @@ target_compile_definitions(fv_bench_load PRIVATE FV_CLI="$<TARGET_FILE:friend-vi
 add_dependencies(fv_bench_load friend-vision)
 set_target_properties(fv_bench_load PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
+# Good calls to a real serve under attack: none, 1000 awaitNewer callers,
+# 200 slowloris connections (docs/results.md, Good calls under attack):
+#   build/fv_bench_attack --seconds 20
+add_executable(fv_bench_attack bench_attack.cpp)
+target_link_libraries(fv_bench_attack PRIVATE fv_processes fv_skill_client)
+target_compile_definitions(fv_bench_attack PRIVATE FV_CLI="$<TARGET_FILE:friend-vision>")
+add_dependencies(fv_bench_attack friend-vision)
+set_target_properties(fv_bench_attack PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
 # A million looks in a World Model: file size, store and query
 # times at 1k, 10k, 100k, 1M looks (docs/results.md). Run by hand,
 #   build/fv_bench_world_model [LOOKS] [--keep-looks N] [--file PATH]

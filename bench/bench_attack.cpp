@@ -1,0 +1,265 @@
+// Good calls under attack (issue 23): a real `serve` on loopback, on a
+// private omniNames, and good calls made to it while one attack runs at a
+// time, each in a bounded loop:
+//   - none (the reference, the same run);
+//   - 1000 callers of awaitNewer(2^64-1, 10000), from a process of their
+//     own with a connection each (the server holds 8 of them, answers the
+//     rest at once: they call again);
+//   - 200 slowloris connections, each half a request and never its rest,
+//     opened again as soon as the server closes one.
+// Two kinds of good call: over a connection the caller holds (a Sequencer
+// or an HMI that is up), AcquireStereo.acquire(0) and
+// WorldModel.latestOfClass in turn; and a client started afresh, a new
+// process and connection (`friend-vision ask`), timed from its start to
+// its exit. Printed as a table (p50, p99, max and failures per attack and
+// kind). Usage:
+//   build/fv_bench_attack [--seconds 20] [--json]
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "bench/load_tally.hpp"
+#include "client/processes/local_processes.hpp"
+#include "client/skill_client/skill_directory.hpp"
+#include "idl/corba/orb_runtime.hpp"
+#include "idl/friend_vision.hh"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace V = ::FRIEND::Vision;
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+struct Plan {
+  double seconds = 20;  ///< good calls made under each attack, after it has begun
+  bool json = false;
+  // The attacker's role, run as a process of its own.
+  std::string role, naming;
+  int callers = 1000;
+};
+
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+// ---- the attacks ------------------------------------------------------------
+
+/// 1000 awaitNewer callers until `seconds` are up: each waits as long as
+/// the server holds it (10 s for 8 of them), then calls again.
+int runAwaitFlood(const Plan& plan) {
+  fv::corba::OrbConfig config;
+  config.naming = plan.naming;
+  config.callTimeoutMs = 15000;
+  CORBA::ORB_var orb = fv::corba::initOrb(config, "fv_bench_attack");
+  CORBA::Object_var object = fv::corba::resolvePath(orb, fv::corba::skillPath("FRIEND", "AcquireStereo"));
+  V::AcquireStereo_var camera = V::AcquireStereo::_narrow(object);
+  const auto until = Clock::now() + std::chrono::duration<double>(plan.seconds);
+  std::atomic<long> calls{0};
+  std::vector<std::thread> callers;
+  for (int k = 0; k < plan.callers; ++k)
+    callers.emplace_back([&] {
+      while (Clock::now() < until) {
+        try {
+          V::FrameRef_var ref;
+          camera->awaitNewer(~0ull, 10000, ref.out());
+        } catch (const CORBA::Exception&) {
+          std::this_thread::sleep_for(10ms);
+        }
+        ++calls;
+      }
+    });
+  std::cout << "READY" << std::endl;
+  for (std::thread& t : callers) t.join();
+  std::cout << "awaitNewer calls " << calls.load() << std::endl;
+  orb->destroy();
+  return 0;
+}
+
+/// A TCP connection to 127.0.0.1:`port` with half a GIOP request sent
+/// (the first 6 bytes of its 12-byte header); -1 when refused.
+int halfSentConnection(int port) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in at{};
+  at.sin_family = AF_INET;
+  at.sin_port = htons(static_cast<std::uint16_t>(port));
+  at.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&at), sizeof at) != 0 || ::send(fd, "GIOP\x01\x02", 6, MSG_NOSIGNAL) != 6) {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+/// 200 slowloris connections until `stop`: one the server closes is opened again.
+void runSlowloris(int port, const std::atomic<bool>& stop, std::atomic<long>& reopened) {
+  std::vector<pollfd> open;
+  for (int k = 0; k < 200; ++k) open.push_back({halfSentConnection(port), POLLIN, 0});
+  while (!stop) {
+    ::poll(open.data(), open.size(), 100);
+    for (pollfd& p : open) {
+      char byte;
+      if (p.fd >= 0 && !(p.revents & (POLLIN | POLLHUP | POLLERR))) continue;
+      if (p.fd >= 0 && ::recv(p.fd, &byte, 1, MSG_DONTWAIT) > 0) continue;  // a CloseConnection message: closed next
+      if (p.fd >= 0) ::close(p.fd);
+      p.fd = halfSentConnection(port);
+      p.revents = 0;
+      ++reopened;
+    }
+  }
+  for (const pollfd& p : open)
+    if (p.fd >= 0) ::close(p.fd);
+}
+
+// ---- the good calls -----------------------------------------------------------
+
+struct GoodCalls {
+  fv::load::OpTally held, fresh;  ///< over a held connection; a client started afresh
+};
+
+/// Good calls for `seconds`: over `skills`' held connections, and every
+/// second a client started afresh.
+GoodCalls goodCalls(fv::SkillDirectory& skills, const std::string& naming, double seconds, const fs::path& dir) {
+  GoodCalls out;
+  const auto until = Clock::now() + std::chrono::duration<double>(seconds);
+  std::thread fresh([&] {
+    while (Clock::now() < until) {
+      const auto started = Clock::now();
+      out.fresh.run([&] {
+        fv::ChildProcess ask({FV_CLI, "ask", "glass", "--heal-within", "0", "--naming", naming},
+                             (dir / "ask.log").string());
+        const std::optional<int> code = ask.waitForExit(30s);
+        if (!code || (*code != 0 && *code != 1)) throw fv::RuntimeFailure("ask did not answer");
+      });
+      std::this_thread::sleep_until(started + 1s);
+    }
+  });
+  for (int k = 0; Clock::now() < until; ++k) {
+    out.held.run([&] {
+      if (k % 2 == 0)
+        skills.call<V::AcquireStereo>("AcquireStereo", 10000, 1, [](V::AcquireStereo_ptr s) {
+          V::FrameInfo_var pair = s->acquire(0);
+          return 0;
+        });
+      else
+        skills.call<V::WorldModel>("WorldModel", 10000, 1, [](V::WorldModel_ptr w) {
+          V::StoredObjects_var found = w->latestOfClass("glass", 10);
+          return 0;
+        });
+    });
+    std::this_thread::sleep_for(20ms);  // a cycle's pace, not a flood of our own
+  }
+  fresh.join();
+  return out;
+}
+
+nlohmann::json summary(const fv::load::OpTally& t) {
+  return {{"calls", t.issued},
+          {"answered", t.answered},
+          {"p50_ms", fv::load::quantile(t.ms, 0.5)},
+          {"p99_ms", fv::load::quantile(t.ms, 0.99)},
+          {"max_ms", fv::load::quantile(t.ms, 1.0)},
+          {"errors", t.errors}};
+}
+
+int runBench(const Plan& plan) {
+  char folder[] = "/tmp/fv-bench-attack-XXXXXX";
+  if (!::mkdtemp(folder)) throw std::runtime_error("cannot make a temporary folder");
+  const fs::path dir = folder;
+  fv::NamingService naming(dir / "names");
+  const int port = fv::freeLoopbackPort();
+  fv::ChildProcess serve({FV_CLI, "serve", "--naming", naming.address(), "--db", (dir / "world.db").string(),
+                          "--endpoint", "giop:tcp:127.0.0.1:" + std::to_string(port)},
+                         (dir / "serve.log").string());
+  if (serve.waitForLine("READY", 120s).empty()) throw std::runtime_error("serve did not start: " + (dir / "serve.log").string());
+  fv::corba::OrbConfig config;
+  config.naming = naming.address();
+  config.callTimeoutMs = 10000;
+  CORBA::ORB_var orb = fv::corba::initOrb(config, "fv_bench_attack");
+  fv::SkillDirectory skills(orb, "FRIEND");
+  skills.healWithin(0ms);  // a good call that fails is counted, not healed
+
+  nlohmann::json report = nlohmann::json::object();
+  report["none"] = nlohmann::json::object();
+  {
+    const GoodCalls g = goodCalls(skills, naming.address(), plan.seconds, dir);
+    report["none"] = {{"held", summary(g.held)}, {"fresh", summary(g.fresh)}};
+  }
+  {
+    fv::ChildProcess flood({"/usr/bin/env", "ORBmaxGIOPConnectionPerServer=1100",
+                            fs::read_symlink("/proc/self/exe").string(), "--role", "await", "--naming",
+                            naming.address(), "--callers", "1000", "--seconds", std::to_string(plan.seconds + 15)},
+                           (dir / "flood.log").string());
+    if (flood.waitForLine("READY", 60s).empty()) throw std::runtime_error("the awaitNewer flood did not start");
+    std::this_thread::sleep_for(3s);  // its 1000 calls made (bounded: the attack's own start)
+    const GoodCalls g = goodCalls(skills, naming.address(), plan.seconds, dir);
+    report["awaitNewer x1000"] = {{"held", summary(g.held)}, {"fresh", summary(g.fresh)}};
+    flood.stop();
+  }
+  {
+    std::atomic<bool> stop{false};
+    std::atomic<long> reopened{0};
+    std::thread attack([&] { runSlowloris(port, stop, reopened); });
+    std::this_thread::sleep_for(1s);  // its 200 connections sent
+    const GoodCalls g = goodCalls(skills, naming.address(), plan.seconds, dir);
+    stop = true;
+    attack.join();
+    report["slowloris x200"] = {{"held", summary(g.held)}, {"fresh", summary(g.fresh)}, {"reopened", reopened.load()}};
+  }
+  report["serve_alive"] = serve.running();
+  orb->destroy();
+  serve.stop();
+  naming.stop();
+  fs::remove_all(dir);
+  if (plan.json) {
+    std::cout << report.dump() << "\n";
+    return 0;
+  }
+  std::printf("| attack | good call | calls | answered | p50 ms | p99 ms | max ms | errors |\n|---|---|---:|---:|---:|---:|---:|---|\n");
+  for (const auto& [attack, kinds] : report.items()) {
+    if (!kinds.is_object()) continue;
+    for (const char* kind : {"held", "fresh"}) {
+      const auto& k = kinds[kind];
+      std::string errors;
+      for (const auto& [e, n] : k["errors"].items()) errors += (errors.empty() ? "" : ", ") + e + " " + std::to_string(n.get<long>());
+      std::printf("| %s | %s | %ld | %ld | %.1f | %.1f | %.1f | %s |\n", attack.c_str(),
+                  std::string(kind) == "held" ? "over a held connection" : "a client started afresh",
+                  k["calls"].get<long>(), k["answered"].get<long>(), k["p50_ms"].get<double>(),
+                  k["p99_ms"].get<double>(), k["max_ms"].get<double>(), errors.empty() ? "-" : errors.c_str());
+    }
+  }
+  std::printf("\nserve %s at the end\n", report["serve_alive"].get<bool>() ? "alive" : "DEAD");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app("Good calls to a real serve while an attack runs: none, 1000 awaitNewer callers, 200 slowloris connections");
+  Plan plan;
+  app.add_option("--seconds", plan.seconds, "good calls under each attack")->capture_default_str()->check(CLI::Range(1.0, 600.0));
+  app.add_flag("--json", plan.json, "print one JSON object");
+  app.add_option("--role", plan.role, "internal: run as the awaitNewer attacker (await)");
+  app.add_option("--naming", plan.naming, "internal: the attacker's naming service");
+  app.add_option("--callers", plan.callers, "internal: awaitNewer callers")->check(CLI::Range(1, 5000));
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (plan.role == "await") return runAwaitFlood(plan);
+    return runBench(plan);
+  } catch (const std::exception& e) {
+    std::cerr << "fv_bench_attack: " << e.what() << "\n";
+    return 1;
+  }
+}
