@@ -231,9 +231,9 @@ AcquireStereoServant::~AcquireStereoServant() {
 
 V::FrameInfo* AcquireStereoServant::acquire(CORBA::ULong leaseMs) {
   return core_.run(SkillCore::kCameraFailure | SkillCore::kBusy | SkillCore::kInvalidArgument, [&] {
-    if (leaseMs > kMaxLeaseMs)
-      throw WireRefusal(V::TOO_LARGE, "leaseMs", std::to_string(kMaxLeaseMs) + " ms",
-                        "a pair is leased for at most " + std::to_string(kMaxLeaseMs) + " ms, asked " +
+    if (leaseMs > V::MAX_LEASE_MS)
+      throw WireRefusal(V::TOO_LARGE, "leaseMs", std::to_string(V::MAX_LEASE_MS) + " ms",
+                        "a pair is leased for at most " + std::to_string(V::MAX_LEASE_MS) + " ms, asked " +
                             std::to_string(leaseMs) + " ms");
     std::unique_lock<std::mutex> lock(grabbing_, std::try_to_lock);
     if (!lock.owns_lock())

@@ -182,9 +182,7 @@ class AcquireStereoServant : public POA_FRIEND::Vision::AcquireStereo, public Ho
   ::FRIEND::Vision::FrameInfo* latest() override;
   /// Keeps the caller (server/caller_identity.hpp) for the upcall.
   CORBA::Boolean _dispatch(omniCallHandle& handle) override;
-  /// The longest lease a caller may ask (the IDL's): what a client that
-  /// dies holds a pair at most.
-  static constexpr CORBA::ULong kMaxLeaseMs = 60000;
+
   ::FRIEND::Vision::Image* pixels(const ::FRIEND::Vision::FrameRef& frame, ::FRIEND::Vision::ImageSide side,
                                   const ::FRIEND::Vision::Rect& region, ::FRIEND::Vision::PixelFormat format) override;
   ::FRIEND::Vision::RawStereoFrame* rawPair(const ::FRIEND::Vision::FrameRef& frame) override;

@@ -316,9 +316,7 @@ class Hmi {
   /// The skills of the naming service, healed as every client's are.
   SkillDirectory directory() const {
     SkillDirectory skills(orb_, options_.address.root);
-    skills.healWithin(options_.address.healWithin);
-    skills.allowOnly(allowed_);
-    skills.tellRetriesTo([](const std::string& retry) { std::cerr << "hmi: " << retry << std::endl; });
+    followPolicy(skills, options_.address, allowed_, "hmi");
     return skills;
   }
 
@@ -493,7 +491,7 @@ class Hmi {
   }
 
   const HmiOptions& options_;
-  const ServerAllowList allowed_;
+  const ServerAllowList allowed_;  ///< parsed once, at the start: a bad entry stops the HMI there
   CORBA::ORB_var orb_;
   std::vector<Scenario> scenarios_;
   std::vector<ObjectClass> classes_;

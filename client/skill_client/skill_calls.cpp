@@ -76,8 +76,9 @@ AcquiredPair acquiredFrom(const V::FrameInfo& info) {
 }  // namespace
 
 AcquiredPair acquirePair(SkillDirectory& skills, const CallBudget& budget, std::chrono::milliseconds lease) {
-  if (lease.count() < 0 || lease > std::chrono::minutes(1))
-    throw InvalidInput("a pair is leased for 0 to 60000 ms, asked " + std::to_string(lease.count()) + " ms");
+  if (lease.count() < 0 || lease.count() > V::MAX_LEASE_MS)
+    throw InvalidInput("a pair is leased for 0 to " + std::to_string(V::MAX_LEASE_MS) + " ms, asked " +
+                       std::to_string(lease.count()) + " ms");
   const auto leaseMs = static_cast<CORBA::ULong>(lease.count());
   // Every leasable pair held: a lease ends soon (a release, or a dead
   // cycle's time), so the call is asked again within its own timeout.

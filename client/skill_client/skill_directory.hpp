@@ -118,10 +118,19 @@ class SkillDirectory {
   ServerAllowList allowed_;
 };
 
+/// The one policy of every client for `skills`: heals within `address`'s
+/// window, calls only `allowed` servers, and tells each retry on standard
+/// error as "PROGRAM: ...".
+inline void followPolicy(SkillDirectory& skills, const SkillsAddress& address, const ServerAllowList& allowed,
+                         const std::string& program) {
+  skills.healWithin(address.healWithin);
+  skills.allowOnly(allowed);
+  skills.tellRetriesTo([program](const std::string& retry) { std::cerr << program << ": " << retry << std::endl; });
+}
+
 /// Runs `work(skills)` with an ORB of this process on `address`'s naming
-/// service, healing within its window and telling each retry on standard
-/// error as "PROGRAM: ...", destroying the ORB after, also when `work`
-/// throws.
+/// service, its skills following the clients' policy (followPolicy),
+/// destroying the ORB after, also when `work` throws.
 template <class Work>
 void withSkills(const SkillsAddress& address, const char* program, Work&& work) {
   corba::OrbConfig config;
@@ -130,9 +139,7 @@ void withSkills(const SkillsAddress& address, const char* program, Work&& work) 
   CORBA::ORB_var orb = corba::initOrb(config, program);
   try {
     SkillDirectory skills(orb, address.root);
-    skills.healWithin(address.healWithin);
-    skills.allowOnly(ServerAllowList(address.allowedServers));
-    skills.tellRetriesTo([program](const std::string& retry) { std::cerr << program << ": " << retry << std::endl; });
+    followPolicy(skills, address, ServerAllowList(address.allowedServers), program);
     work(skills);
   } catch (...) {
     orb->destroy();
