@@ -7,6 +7,8 @@
 
 #include <algorithm>
 
+#include "idl/corba/giop_address.hpp"
+
 namespace fv::corba {
 namespace {
 
@@ -65,32 +67,13 @@ CallerScope::~CallerScope() {
 
 std::string callerAddress() { return currentAddress; }
 
-namespace {
-/// "giop:tcp:198.18.0.3:40112" (or giop:ssl:) -> "198.18.0.3" (an IPv6
-/// host keeps its brackets); "" for another transport.
-std::string hostOf(const std::string& address) {
-  for (const std::string prefix : {"giop:tcp:", "giop:ssl:"}) {
-    if (address.rfind(prefix, 0) != 0) continue;
-    const std::string rest = address.substr(prefix.size());
-    const std::size_t colon = rest.rfind(':');
-    return colon == std::string::npos ? rest : rest.substr(0, colon);
-  }
-  return "";
+std::string callerHost() {
+  if (callerOnThisHost()) return "this host";
+  GiopAddress from;
+  return parseGiopAddress(currentAddress, from) ? from.host : "";
 }
-}  // namespace
 
-std::string callerHost() { return callerOnThisHost() ? "this host" : hostOf(currentAddress); }
-
-bool callerOnThisHost() {
-  const std::string& a = currentAddress;
-  const auto starts = [&](const char* prefix) { return a.rfind(prefix, 0) == 0; };
-  if (a.empty() || starts("giop:unix:") || starts("giop:tcp:127.") || starts("giop:tcp:[::1]") ||
-      starts("giop:tcp:[::ffff:127."))
-    return true;
-  // A client of this host that reached one of its other addresses.
-  const std::string host = hostOf(a);
-  return !host.empty() && host == hostOf(currentOwnAddress);
-}
+bool callerOnThisHost() { return isOnThisHost(currentAddress, currentOwnAddress); }
 
 std::string refusalOf(const std::string& operation, const std::string& role) {
   if (!current) return operation + " needs a client certificate with OU=" + role + "; the caller presented none";

@@ -203,15 +203,21 @@ target_compile_definitions(test_doctor PRIVATE FV_PROJECT_VERSION="${PROJECT_VER
 fv_test_whole(system test_client_healing ClientHealing 600 fv_corba fv_processes fv_simulator PkgConfig::HTTPLIB)
 # The naming service guarded: an impostor bound under a skill's name is refused.
 fv_test_whole(system test_naming_guard NamingGuard 300 fv_corba fv_processes PkgConfig::HTTPLIB)
-fv_test(system test_cross_host fv_processes fv_worldmodel)
+fv_test(system test_cross_host fv_processes fv_worldmodel fv_corba)
 # A remote writer for the cross-host test: stores one look into a WorldModel.
 add_executable(fv_store_look tools/store_look.cpp)
 target_include_directories(fv_store_look PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(fv_store_look PRIVATE fv_corba fv_skills GTest::gtest)
 fv_test_flags(fv_store_look)
 set_target_properties(fv_store_look PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-add_dependencies(test_cross_host fv_store_look)
-target_compile_definitions(test_cross_host PRIVATE FV_STORE_LOOK="$<TARGET_FILE:fv_store_look>")
+# A slowloris attacker from another host, for the connections-per-host limit.
+add_executable(fv_half_sent_connections tools/half_sent_connections.cpp)
+target_include_directories(fv_half_sent_connections PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+fv_test_flags(fv_half_sent_connections)
+set_target_properties(fv_half_sent_connections PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+add_dependencies(test_cross_host fv_store_look fv_half_sent_connections)
+target_compile_definitions(test_cross_host PRIVATE FV_STORE_LOOK="$<TARGET_FILE:fv_store_look>"
+                                                   FV_HALF_SENT="$<TARGET_FILE:fv_half_sent_connections>")
 # Load: runs the load benchmark briefly and checks its report and World Model
 # (one ctest entry: its tests share one 11 s load).
 if(FV_BUILD_BENCH)

@@ -84,9 +84,13 @@ void addServeLimits(CLI::App* cmd, fv::ServeRequest& request) {
       ->capture_default_str()->group(group);
   cmd->add_option("--max-connection-threads", request.orb.maxConnectionThreads,
                   "a thread per connection up to this many connections, then a pool")
-      ->capture_default_str()->check(CLI::Range(1u, 1024u))->group(group);
+      ->capture_default_str()->check(CLI::Range(1u, 8192u))->group(group);
   cmd->add_option("--max-pool-threads", request.orb.maxPoolThreads, "threads of that pool")
       ->capture_default_str()->check(CLI::Range(1u, 1024u))->group(group);
+  cmd->add_option("--max-connections-per-host", request.orb.maxConnectionsPerHost,
+                  "connections one other host may hold at once; past it, its next is closed when accepted (0: no "
+                  "limit; this host's own clients are not limited by it)")
+      ->capture_default_str()->check(CLI::Range(0u, 8192u))->group(group);
 }
 
 /// `endpoint.<Skill>` of the config file, for a server of that one skill

@@ -97,6 +97,7 @@ void addHmiCommands(CLI::App& app) {
   ask->add_option("CLASS", r->objectClass, "bottle, glass, handle, book, ...")->required();
   ask->add_option("--container", r->container, "fridge, shelf, ...");
   addSkillsAddressOptions(*ask, r->address);
+  ask->add_option("--timeout-ms", r->timeoutMs, "per remote call")->check(CLI::Range(100, 600000))->capture_default_str();
   ask->add_flag("--json", r->json, "print JSON");
   ask->callback([r] { runAsk(*r); });
 
@@ -104,6 +105,7 @@ void addHmiCommands(CLI::App& app) {
   click->add_option("X", r->x, "column")->required();
   click->add_option("Y", r->y, "row")->required();
   addSkillsAddressOptions(*click, r->address);
+  click->add_option("--timeout-ms", r->timeoutMs, "per remote call")->check(CLI::Range(100, 600000))->capture_default_str();
   click->add_flag("--json", r->json, "print JSON");
   click->add_option("--classes", r->classes, "the scenario whose object classes name what is found")->capture_default_str();
   click->callback([r] { runClick(*r); });

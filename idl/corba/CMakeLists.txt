@@ -2,8 +2,10 @@
 # service, the SSL transport, the wire limits, and the IDL <-> core-type
 # conversions that check everything that comes from the wire.
 add_library(fv_corba
+  connection_guard.cpp
   feature_conversions.cpp
   frame_conversions.cpp
+  giop_address.cpp
   image_conversions.cpp
   interface_version.cpp
   object_endpoints.cpp

@@ -1,9 +1,11 @@
 #include "idl/corba/orb_runtime.hpp"
 
 #include <pthread.h>
+#include <sys/resource.h>
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 
 #include <memory>
@@ -11,6 +13,7 @@
 #include <utility>
 
 #include "base/errors.hpp"
+#include "idl/corba/connection_guard.hpp"
 
 namespace fv::corba {
 namespace {
@@ -74,11 +77,14 @@ using Options = std::vector<std::pair<std::string, std::string>>;
 Options orbOptions(const OrbConfig& config, const std::string& endpoint) {
   // Threads are bounded: a thread per connection up to the limit, then a
   // pool (omniORB switches when the connections pass the upper limit and
-  // back below the lower one), so 1100 connections do not make 1100
+  // back below the lower one), so 2000 connections do not make 2000
   // threads. Incoming connections idle for 5 s are closed (checked every
-  // second): a connection that sent half a request and no more holds a
-  // thread of the pool until then, and 200 of them kept every new client
-  // waiting past its timeout (slowloris, issue 23). Every ORB of ours
+  // second): a connection that sent half a request and no more holds its
+  // thread until then (omniORB has no deadline for a request's header).
+  // With 64 threads, 200 of them opened again as fast as they were closed
+  // kept every new client waiting past its timeout (slowloris, issue 23);
+  // with 1024 each blocks only its own thread, and a remote host may hold
+  // maxConnectionsPerHost of them (connection_guard.hpp). Every ORB of ours
   // closes its own idle outgoing connections sooner (3 s), so that a
   // client never sends on a connection the server is closing; it opens
   // another at its next call.
@@ -99,6 +105,18 @@ Options orbOptions(const OrbConfig& config, const std::string& endpoint) {
   return options;
 }
 
+/// Raises this process's soft limit of open files (Debian's is 1024) to
+/// fit a connection for each connection thread and as many again for the
+/// pool, files and outgoing connections, within the hard limit.
+void allowDescriptorsFor(unsigned connectionThreads) {
+  rlimit files{};
+  if (::getrlimit(RLIMIT_NOFILE, &files) != 0) return;
+  const rlim_t wanted = std::min<rlim_t>(files.rlim_max, rlim_t{connectionThreads} * 2 + 256);
+  if (files.rlim_cur >= wanted) return;
+  files.rlim_cur = wanted;
+  ::setrlimit(RLIMIT_NOFILE, &files);
+}
+
 }  // namespace
 
 CORBA::ORB_ptr initOrb(const OrbConfig& config, const char* programName) {
@@ -107,6 +125,7 @@ CORBA::ORB_ptr initOrb(const OrbConfig& config, const char* programName) {
   requireTransportOfTls(endpoint, config.tls);
   configureTls(config.tls);
   const Options options = orbOptions(config, endpoint);
+  allowDescriptorsFor(config.maxConnectionThreads);
   // ORB_init's table of {name, value}, ending in {nullptr, nullptr}.
   std::unique_ptr<const char* [][2]> table(new const char* [options.size() + 1][2]);
   for (std::size_t k = 0; k < options.size(); ++k) {
@@ -117,7 +136,9 @@ CORBA::ORB_ptr initOrb(const OrbConfig& config, const char* programName) {
   int argc = 1;
   char* argv[] = {const_cast<char*>(programName), nullptr};
   try {
-    return CORBA::ORB_init(argc, argv, "omniORB4", table.get());
+    CORBA::ORB_ptr orb = CORBA::ORB_init(argc, argv, "omniORB4", table.get());
+    limitConnectionsPerHost(config.maxConnectionsPerHost);
+    return orb;
   } catch (const CORBA::INITIALIZE& e) {
     throw InvalidInput("cannot start the ORB with endpoint '" + endpoint + "' and naming service '" +
                        config.naming + "': " + e._name());

@@ -35,9 +35,15 @@ struct OrbConfig {
   unsigned long maxMessageBytes = kMaxMessageBytes;
   unsigned long callTimeoutMs = 0;  ///< client side; 0 waits forever
   /// Server threads: one per connection up to this many connections, then
-  /// a pool of at most maxPoolThreads for all of them.
-  unsigned maxConnectionThreads = 64;
+  /// a pool of at most maxPoolThreads for all of them. A thread blocked on
+  /// a connection that sent half a request holds its own, not another
+  /// client's: 1024 leave a new client its thread beside hundreds of them
+  /// (slowloris, issue 23), at about 40 KiB of memory each when used.
+  unsigned maxConnectionThreads = 1024;
   unsigned maxPoolThreads = 32;
+  /// Connections one remote host may hold at once (connection_guard.hpp);
+  /// 0: no limit. This host's own clients are bounded by the threads above.
+  unsigned maxConnectionsPerHost = 64;
   std::chrono::milliseconds rebindEvery{2000};
 };
 

@@ -9,6 +9,7 @@
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -24,6 +25,8 @@
 #include "base/data_paths.hpp"
 #include "idl/corba/idl_conversions.hpp"
 #include "skills/reconstruction/class_model.hpp"
+#include "half_sent_requests.hpp"
+#include "idl/corba/orb_runtime.hpp"
 #include "served_skills.hpp"
 #include "test_support.hpp"
 #include "worldmodel/world_model.hpp"
@@ -125,16 +128,7 @@ class HostileInput : public testing::Test {
   typename T::_ptr_type skill(const std::string& name) { return served->resolve<T>(name); }
   ChildProcess& server() { return served->server(); }
   /// A plain TCP connection to the server's endpoint; -1 when refused.
-  static int connectToServer() {
-    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in at{};
-    at.sin_family = AF_INET;
-    at.sin_port = htons(static_cast<std::uint16_t>(port));
-    at.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (::connect(fd, reinterpret_cast<sockaddr*>(&at), sizeof at) == 0) return fd;
-    ::close(fd);
-    return -1;
-  }
+  static int connectToServer() { return test::connectTcp("127.0.0.1", port); }
   /// `call` must raise InvalidArgument with exactly `reason`.
   template <class Call>
   void expectRefused(Call&& call, const std::string& reason) {
@@ -351,55 +345,56 @@ TEST_F(HostileInput, AnImagePastThePixelLimitIsRefusedBeforeAnyWork) {
 }
 
 TEST_F(HostileInput, ConnectionsDoNotEachGetAThreadPastTheLimit) {
+  const corba::OrbConfig defaults;
+  const int threadLimit = static_cast<int>(defaults.maxConnectionThreads), pool = static_cast<int>(defaults.maxPoolThreads);
+  rlimit files{};
+  ::getrlimit(RLIMIT_NOFILE, &files);
+  files.rlim_cur = files.rlim_max;  // this test's own end of the connections
+  ::setrlimit(RLIMIT_NOFILE, &files);
   const int before = threadsOf(server().pid());
   std::vector<int> sockets;
-  for (int k = 0; k < 200; ++k) {
+  for (int k = 0; k < threadLimit + 100; ++k) {
     const int fd = connectToServer();
     ASSERT_GE(fd, 0) << "connection " << k;
     sockets.push_back(fd);
   }
-  // Waits for the server to take the connections up (at least 32 threads
-  // more, within the ORB's own accept time), then keeps the most seen.
+  // Waits for the server to take the connections up (a thread for each up
+  // to the limit, within the ORB's own accept time: at least the limit at
+  // which omniORB goes back from its pool), then keeps the most seen.
+  const int takenUp = threadLimit * 3 / 4;
   int during = threadsOf(server().pid());
-  for (auto until = std::chrono::steady_clock::now() + 30s;
-       during - before < 32 && std::chrono::steady_clock::now() < until; std::this_thread::sleep_for(10ms))
+  for (auto until = std::chrono::steady_clock::now() + 60s;
+       during - before < takenUp && std::chrono::steady_clock::now() < until; std::this_thread::sleep_for(10ms))
     during = threadsOf(server().pid());
   for (int k = 0; k < 50; ++k, std::this_thread::sleep_for(10ms)) during = std::max(during, threadsOf(server().pid()));
   for (int fd : sockets) ::close(fd);
-  // 64 threads for the first 64 connections, then the pool (32 at most).
-  EXPECT_LE(during - before, 64 + 32) << before << " threads before, " << during << " with 200 connections";
-  RecordProperty("threads_with_200_connections", during - before);
-  EXPECT_GE(during - before, 32) << "the connections were not served at all";
-}
-
-/// A GIOP 1.2 Request header that announces `bodyBytes` of body, and the
-/// first `sentBytes` of that body: a request that never ends.
-std::string halfSentRequest(std::uint32_t bodyBytes, std::size_t sentBytes) {
-  std::string message = "GIOP";
-  message += std::string{1, 2, 1 /* little endian */, 0 /* Request */};
-  for (int k = 0; k < 4; ++k) message += static_cast<char>((bodyBytes >> (8 * k)) & 0xff);
-  message += std::string(sentBytes, '\0');
-  return message;
+  // A thread for each of the first 1024 connections, then the pool's.
+  EXPECT_LE(during - before, threadLimit + pool) << before << " threads before, " << during << " with "
+                                                 << sockets.size() << " connections";
+  RecordProperty("threads_with_connections_past_the_limit", during - before);
+  EXPECT_GE(during - before, takenUp) << before << " threads before, " << during << ": the connections were not served";
 }
 
 // Slowloris (issue 23, finding 3): 200 connections that each send the
 // start of a request (half a header, or a header and part of its body)
 // and never its rest. A new client's call, on a connection of its own as
-// a freshly started `ask` makes, is answered within its 10 s timeout:
-// the server closes connections idle for 5 s (idl/corba/orb_runtime.cpp).
-// Before, it timed out every time.
+// a freshly started `ask` makes, is answered before the server's idle
+// close (5 s) could have freed a thread for it: each half-sent request
+// blocks a connection thread of its own, and there are 1024
+// (idl/corba/orb_runtime.cpp). With 64, the call timed out at 10 s, and
+// with the idle close it was answered after 4-5 s: past this test's 3 s.
 TEST_F(HostileInput, TwoHundredHalfSentRequestsDoNotKeepANewClientsCallFromAnAnswer) {
   const int kThreadsBefore = threadsOf(server().pid());
   std::vector<int> sockets;
   for (int k = 0; k < 200; ++k) {
     const int fd = connectToServer();
     ASSERT_GE(fd, 0) << "connection " << k;
-    const std::string start = halfSentRequest(1u << 20, 64).substr(0, k % 2 ? 6 : 76);  // in the header, or its body
+    const std::string start = test::halfSentRequest(1u << 20, 64).substr(0, k % 2 ? 6 : 76);  // in the header, or its body
     ASSERT_EQ(::send(fd, start.data(), start.size(), MSG_NOSIGNAL), static_cast<ssize_t>(start.size()));
     sockets.push_back(fd);
   }
   // The moment: the server has taken them up, a thread of its own for
-  // each of the first 64 and its pool's for the rest, every one blocked
+  // each, every one blocked
   // reading a rest that never comes (the thread count stops growing).
   int threads = 0;
   for (int still = 0, k = 0; still < 10 && k < 1500; ++k, std::this_thread::sleep_for(20ms)) {
@@ -409,7 +404,7 @@ TEST_F(HostileInput, TwoHundredHalfSentRequestsDoNotKeepANewClientsCallFromAnAns
   }
   RecordProperty("threads_blocked", threads - kThreadsBefore);
   const auto started = std::chrono::steady_clock::now();
-  const test::CliRun asked = served->cli("ask bottle --heal-within 0 --naming " + served->address());
+  const test::CliRun asked = served->cli("ask bottle --heal-within 0 --timeout-ms 3000 --naming " + served->address());
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   for (int fd : sockets) ::close(fd);
   RecordProperty("ask_beside_200_half_sent_requests_s", std::to_string(seconds));

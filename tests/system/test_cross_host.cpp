@@ -15,6 +15,7 @@
 
 #include "cli_runner.hpp"
 #include "client/processes/local_processes.hpp"
+#include "idl/corba/orb_runtime.hpp"
 #include "netns_hosts.hpp"
 #include "scenario_expectations.hpp"
 #include "test_support.hpp"
@@ -169,6 +170,42 @@ TEST_F(CrossHost, TheScenarioRunsOnTheSequencersHostAgainstTheOtherTwo) {
   EXPECT_NE(r.output.find("searched from the stored interval"), std::string::npos) << r.output;
 
   test::expectGlassScenarioStored(db);  // the 1024x768 pairs crossed the bridge intact
+}
+
+// Slowloris from another host (issue 23): 1100 connections, each half a
+// GIOP header and never its rest, more than the server's 1024 connection
+// threads. The server keeps 64 from that host (until its idle close) and
+// closes the rest as it accepts them (idl/corba/connection_guard.hpp); a
+// client of a third host is answered meanwhile. Without the limit all 1100
+// are kept until their idle close ("refused 0, closed idle 1100"), and
+// 2000 such connections keep a new client's call from an answer (the
+// loopback case, which the limit leaves to the connection threads:
+// docs/operations.md).
+TEST_F(CrossHost, AHostPastItsConnectionLimitIsClosedAtAcceptAndAnotherHostIsStillAnswered) {
+  const corba::OrbConfig defaults;
+  const int count = static_cast<int>(defaults.maxConnectionThreads) + 76;
+  const int perHost = static_cast<int>(defaults.maxConnectionsPerHost);
+  ChildProcess attacker(network->on("sequencer", {FV_HALF_SENT, kSkillsHost, std::to_string(kSkillsPort),
+                                                  std::to_string(count), "120"}),
+                        (scratch->path() / "attacker.log").string());
+  ASSERT_EQ(attacker.waitForLine("opened", 60s), "opened " + std::to_string(count));
+  const test::ShellResult clicked = test::shell(network->onShell(
+      "naming", std::string(FV_CLI) + " click 320 240 --heal-within 0 --timeout-ms 3000 --naming " + namingAddress()));
+  // The default scene has nothing at that pixel: the answer after all its
+  // calls (an acquire, a container search, the segmentations).
+  EXPECT_EQ(clicked.code, 1) << clicked.output;
+  EXPECT_NE(clicked.output.find("no object at pixel (320, 240): the nearest segmented object is 90 px away"),
+            std::string::npos)
+      << clicked.output;
+  // Each connection closed: at accept with nothing said (past the limit),
+  // or after its idle time with a GIOP CloseConnection.
+  EXPECT_EQ(attacker.waitForLine("refused", 150s), "refused " + std::to_string(count - perHost) + ", closed idle " +
+                                                       std::to_string(perHost) + ", still open 0");
+  server.stop();
+  EXPECT_NE(test::fileText(serverLog()).find(" from 198.18.0.3: it already holds " + std::to_string(perHost) +
+                                             " (the limit of connections from one host)"),
+            std::string::npos)
+      << test::fileText(serverLog());
 }
 
 TEST_F(CrossHost, AServerAdvertisingLoopbackIsNamedButCannotBeCalledFromAnotherHost) {
