@@ -112,6 +112,11 @@ std::shared_ptr<const StereoFrame> leftOnly(const cv::Mat& left) {
 
 std::shared_ptr<const StereoFrame> RemoteFrames::pair(const V::FrameRef& ref, V::ImageSide side) {
   lastAsked_ = Clock::now().time_since_epoch().count();
+  {
+    std::lock_guard<std::mutex> lock(askedMutex_);
+    ahead_ = 0;
+  }
+  asked_.notify_all();
   const Entry entry = fetched(ref);
   std::shared_ptr<const StereoFrame> frame = (side == V::LEFT ? entry.left : entry.whole).get();
   if (frame) follow(ref);
@@ -268,11 +273,14 @@ void RemoteFrames::followLoop(V::AcquireStereo_var source, std::string store, un
   try {
     while (!stopping_ && Clock::now().time_since_epoch().count() - lastAsked_.load() <
                              std::chrono::duration_cast<Clock::duration>(kIdle).count()) {
+      if (!mayFetchAhead(std::chrono::milliseconds(kWaitMs))) continue;
       V::FrameRef_var next;
       if (!source->awaitNewer(after, kWaitMs, next.out())) continue;
       after = next->id;
       if (store != next->store.in()) break;  // the holder restarted: its pairs are another ring's
       fetched(next.in()).whole.get();
+      std::lock_guard<std::mutex> lock(askedMutex_);
+      ++ahead_;
     }
   } catch (const CORBA::Exception&) {
     // The holder is gone or restarted: the next pair asked for follows anew.
@@ -283,9 +291,18 @@ void RemoteFrames::followLoop(V::AcquireStereo_var source, std::string store, un
   following_ = false;
 }
 
+bool RemoteFrames::mayFetchAhead(std::chrono::milliseconds within) {
+  std::unique_lock<std::mutex> lock(askedMutex_);
+  return asked_.wait_for(lock, within, [&] { return ahead_ < kAhead || stopping_; }) && !stopping_;
+}
+
 void RemoteFrames::stop() {
   std::lock_guard<std::mutex> lock(followMutex_);
-  stopping_ = true;
+  {
+    std::lock_guard<std::mutex> asking(askedMutex_);
+    stopping_ = true;
+  }
+  asked_.notify_all();
   if (follower_.joinable()) follower_.join();
 }
 

@@ -60,7 +60,10 @@ void addRawBand(Raw16Bands& bands, const ::FRIEND::Vision::RawStereoFrame& band)
 /// Once a pair has come from a holder, this follows its ring: each pair
 /// that enters it (AcquireStereo.awaitNewer) is fetched and decoded at
 /// once, so with the camera's look-ahead (camera/grab_ahead.hpp) the next
-/// cycle's pair crosses the wire while this cycle runs. Following ends
+/// cycle's pair crosses the wire while this cycle runs. It fetches at most
+/// kAhead pairs more than the skills asked for: a holder whose ring fills
+/// as fast as it is asked made one request follow it for 5 s, 273
+/// awaitNewer and 1096 rawRows calls (issue 23, finding 6). Following ends
 /// when no skill has asked for a pair for kIdle, when the holder cannot be
 /// reached, or at stop(); the next pair asked for starts it again.
 class RemoteFrames {
@@ -71,6 +74,9 @@ class RemoteFrames {
   RemoteFrames& operator=(const RemoteFrames&) = delete;
 
   static constexpr std::chrono::milliseconds kIdle{5000};
+  /// Pairs fetched by the follower since a skill last asked for one: the
+  /// next cycle's.
+  static constexpr int kAhead = 1;
   static constexpr unsigned long kBandRows = 192;  ///< a quarter of a Bumblebee2 frame
   /// Raw frames fetched at once by this process; more wait their turn (up
   /// to a frame's deadline). The skills and the follower need one at a
@@ -128,6 +134,9 @@ class RemoteFrames {
   };
   void follow(const ::FRIEND::Vision::FrameRef& from);
   void followLoop(::FRIEND::Vision::AcquireStereo_var source, std::string store, unsigned long long after);
+  /// Whether the follower may fetch another pair: fewer than kAhead are
+  /// unasked for, waiting up to `within` for a skill's ask.
+  bool mayFetchAhead(std::chrono::milliseconds within);
 
   std::size_t capacity_;
   std::mutex mutex_;  ///< guards entries_; a second asker of a pair waits for its fetch, not the lock
@@ -142,6 +151,9 @@ class RemoteFrames {
   std::atomic<bool> following_{false};
   std::atomic<bool> stopping_{false};
   std::atomic<Clock::rep> lastAsked_{0};
+  std::mutex askedMutex_;  ///< guards ahead_ with asked_
+  std::condition_variable asked_;  ///< a skill asked for a pair, or stop()
+  int ahead_ = 0;  ///< pairs the follower fetched since a skill last asked for one
 };
 
 class FrameAccess {

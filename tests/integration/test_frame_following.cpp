@@ -17,6 +17,7 @@
 #include "camera/sources/stereo_sources.hpp"
 #include "server/frame_access.hpp"
 #include "server/skill_servants.hpp"
+#include "impostor_holder.hpp"
 #include "thread_nice.hpp"
 
 namespace fv {
@@ -108,76 +109,8 @@ TEST_F(FrameFollowing, CallersPastTheWaitersLimitAreAnsweredAtOnceAndGoodCallsGo
   EXPECT_EQ(withPair.load(), 0);  // no pair is newer than 2^64-1
 }
 
-/// A holder of a hostile caller's own, named in a FrameRef of the camera's
-/// ring and handle: it answers any of them with the pair of another camera
-/// (the library's), as a probe's did (issue 23, finding 1).
-class ImpostorHolder : public POA_FRIEND::Vision::AcquireStereo {
- public:
-  /// `bandRows`: at most this many rows a band, whatever was asked (0: as asked).
-  explicit ImpostorHolder(CORBA::ULong bandRows = 0) : frames_(std::make_shared<FrameStore>(2)), bandRows_(bandRows) {
-    ConfiguredSource library = makeStereoSource("synthetic:library:neutral:raw");
-    library.source->open();
-    real_ = std::make_unique<corba::AcquireStereoServant>(std::move(library.source), library.geometry, frames_);
-    V::FrameInfo_var held = real_->acquire(0);
-    own_ = held->frame.id;
-  }
-  char* name() override { return real_->name(); }
-  V::SkillState state() override { return real_->state(); }
-  char* version() override { return real_->version(); }
-  CORBA::UShort interfaceVersion() override { return real_->interfaceVersion(); }
-  V::FrameInfo* acquire(CORBA::ULong leaseMs) override { return real_->acquire(leaseMs); }
-  CORBA::Boolean release(const V::FrameRef& f) override { return real_->release(own(f)); }
-  V::FrameInfo* latest() override { return real_->latest(); }
-  V::Image* pixels(const V::FrameRef& f, V::ImageSide side, const V::Rect& region, V::PixelFormat format) override {
-    return real_->pixels(own(f), side, region, format);
-  }
-  V::RawStereoFrame* rawPair(const V::FrameRef& f) override { return real_->rawPair(own(f)); }
-  V::RawStereoFrame* rawRows(const V::FrameRef& f, CORBA::ULong first, CORBA::ULong count) override {
-    const int now = ++inRawRows;
-    for (int seen = mostInRawRows.load(); now > seen && !mostInRawRows.compare_exchange_weak(seen, now);) {
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(bandDelayMs));  // a slow holder's band
-    V::RawStereoFrame* band = real_->rawRows(own(f), first, bandRows_ ? std::min(count, bandRows_) : count);
-    --inRawRows;
-    return band;
-  }
-  std::atomic<int> inRawRows{0}, mostInRawRows{0};  ///< rawRows calls answering now, and the most at once
-  int bandDelayMs = 0;
-  CORBA::Boolean awaitNewer(CORBA::ULongLong, CORBA::ULong, V::FrameRef_out frame) override {
-    frame = new V::FrameRef(own(V::FrameRef{}));
-    return false;
-  }
-  char* sourceDescription() override { return real_->sourceDescription(); }
-
- private:
-  /// Whatever was asked, the pair of its own ring.
-  V::FrameRef own(const V::FrameRef& asked) const {
-    V::FrameRef ref = asked;
-    ref.store = frames_->id().c_str();
-    ref.id = own_;
-    return ref;
-  }
-  std::shared_ptr<FrameStore> frames_;
-  CORBA::ULong bandRows_;
-  std::unique_ptr<corba::AcquireStereoServant> real_;
-  std::uint64_t own_ = 0;
-};
-
-/// `impostor` served by this test's ORB, as a holder a FrameRef can name.
-struct ServedImpostor {
-  ServedImpostor(CORBA::ORB_ptr orb, ImpostorHolder& impostor) {
-    CORBA::Object_var poaObject = orb->resolve_initial_references("RootPOA");
-    poa = PortableServer::POA::_narrow(poaObject);
-    poa->the_POAManager()->activate();
-    id = poa->activate_object(&impostor);
-    CORBA::Object_var object = poa->id_to_reference(id.in());
-    holder = V::AcquireStereo::_narrow(object);
-  }
-  ~ServedImpostor() { poa->deactivate_object(id.in()); }
-  PortableServer::POA_var poa;
-  PortableServer::ObjectId_var id;
-  V::AcquireStereo_var holder;
-};
+using test::ImpostorHolder;
+using test::ServedImpostor;
 
 TEST_F(FrameFollowing, APairFetchedFromAnImpostorIsNeverAnsweredForTheRealHolder) {
   V::AcquireStereo_var camera = acquireStereo();
@@ -242,6 +175,29 @@ TEST_F(FrameFollowing, AHolderThatCutsItsFrameIntoOneRowBandsIsRefusedAtItsFirst
     EXPECT_EQ(std::string(e.what()), "frame " + std::to_string(info->frame.id) + " of " + info->frame.store.in() +
                                          ": its holder answered 1 rows from row 0 of the 192 asked");
   }
+  frames.stop();
+}
+
+TEST_F(FrameFollowing, AHolderWhoseRingFillsAsFastAsItIsAskedIsFollowedOnlyOnePairAhead) {
+  // A probe's holder answered awaitNewer at once with an ever newer pair:
+  // one request naming it made the server follow it for 5 s, with 273
+  // awaitNewer and 1096 rawRows calls (issue 23, finding 6). Now the
+  // follower fetches one pair more than the skills asked for, then waits.
+  ImpostorHolder eager;
+  eager.eager = true;
+  const ServedImpostor impostorServed(served->orb(), eager);
+  V::FrameRef named;
+  named.store = eager.ring().c_str();
+  named.id = 1;
+  named.source = V::AcquireStereo::_duplicate(impostorServed.holder.in());
+  corba::RemoteFrames frames;
+  const std::shared_ptr<const StereoFrame> asked = frames.pair(named, V::LEFT);
+  ASSERT_NE(asked, nullptr);
+  const int bands = (asked->left.rows + int(corba::RemoteFrames::kBandRows) - 1) / int(corba::RemoteFrames::kBandRows);
+  // The whole time the follower may follow after that one request.
+  std::this_thread::sleep_for(corba::RemoteFrames::kIdle + 1s);
+  EXPECT_EQ(eager.awaitNewerCalls.load(), 1);
+  EXPECT_EQ(eager.rawRowsCalls.load(), 2 * bands) << "the pair asked for and the one after it, " << bands << " bands each";
   frames.stop();
 }
 

@@ -11,7 +11,9 @@
 #include <thread>
 #include <vector>
 
+#include "cli_runner.hpp"
 #include "client/cycle/cycle_skills.hpp"
+#include "client/processes/local_processes.hpp"
 #include "client/skill_client/corba_skills.hpp"
 #include "client/skill_client/skill_calls.hpp"
 #include "served_skills.hpp"
@@ -121,6 +123,29 @@ TEST_F(FrameLeases, LatestAnswersTheNewestPairWithoutTakingOne) {
   EXPECT_EQ(shown->frameNumber, newest->frameNumber);
   V::FrameInfo_var again = camera->latest();
   EXPECT_EQ(again->frame.id, newest->frame.id) << "latest took a pair";
+}
+
+TEST_F(FrameLeases, LatestOfARingThatHoldsNoPairYetIsNotFoundSayingSo) {
+  // A camera of its own without look-ahead, just started: its ring is empty
+  // until someone acquires. Reached by its naming service's URL from this
+  // process's one ORB.
+  test::ScratchDir dir("frame-leases-empty");
+  NamingService names(dir.path() / "names");
+  ChildProcess camera2({FV_CLI, "serve", "--skills", "AcquireStereo", "--grab-ahead", "0", "--naming", names.address()},
+                       (dir.path() / "serve.log").string());
+  ASSERT_FALSE(camera2.waitForLine("READY", 60s).empty()) << test::fileText((dir.path() / "serve.log").string());
+  CORBA::Object_var object = served->orb()->string_to_object((names.address() + "#FRIEND/Vision/AcquireStereo").c_str());
+  V::AcquireStereo_var empty = V::AcquireStereo::_narrow(object);
+  try {
+    V::FrameInfo_var never = empty->latest();
+    ADD_FAILURE() << "expected NotFound";
+  } catch (const V::NotFound& e) {
+    EXPECT_EQ(e.info.code, V::NOT_IN_SCENE);
+    EXPECT_EQ(std::string(e.info.reason.in()), "AcquireStereo holds no pair yet: acquire one first");
+  }
+  V::FrameInfo_var first = empty->acquire(0);
+  V::FrameInfo_var shown = empty->latest();
+  EXPECT_EQ(shown->frame.id, first->frame.id);
 }
 
 // The client library: a cycle's lease through CorbaSkills, released after
