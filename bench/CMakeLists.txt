@@ -58,7 +58,7 @@ set_target_properties(fv_bench_load PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJEC
 # 200 slowloris connections (docs/results.md, Good calls under attack):
 #   build/fv_bench_attack --seconds 20
 add_executable(fv_bench_attack bench_attack.cpp)
-target_link_libraries(fv_bench_attack PRIVATE fv_processes fv_skill_client)
+target_link_libraries(fv_bench_attack PRIVATE fv_processes fv_skill_client fv_server)
 target_compile_definitions(fv_bench_attack PRIVATE FV_CLI="$<TARGET_FILE:friend-vision>")
 add_dependencies(fv_bench_attack friend-vision)
 set_target_properties(fv_bench_attack PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -33,10 +33,13 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/load_tally.hpp"
+#include "bench/process_status.hpp"
 #include "client/processes/local_processes.hpp"
 #include "client/skill_client/skill_directory.hpp"
 #include "idl/corba/orb_runtime.hpp"
 #include "idl/friend_vision.hh"
+#include "tests/support/half_sent_requests.hpp"
+#include "tests/support/impostor_holder.hpp"
 
 namespace {
 
@@ -51,9 +54,8 @@ struct Plan {
   // The attacker's role, run as a process of its own.
   std::string role, naming;
   int callers = 1000;
+  int connectionThreads = 0;  ///< serve's --max-connection-threads; 0: its default
 };
-
-double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
 // ---- the attacks ------------------------------------------------------------
 
@@ -88,25 +90,55 @@ int runAwaitFlood(const Plan& plan) {
   return 0;
 }
 
-/// A TCP connection to 127.0.0.1:`port` with half a GIOP request sent
-/// (the first 6 bytes of its 12-byte header); -1 when refused.
-int halfSentConnection(int port) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in at{};
-  at.sin_family = AF_INET;
-  at.sin_port = htons(static_cast<std::uint16_t>(port));
-  at.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&at), sizeof at) != 0 || ::send(fd, "GIOP\x01\x02", 6, MSG_NOSIGNAL) != 6) {
-    ::close(fd);
-    return -1;
-  }
-  return fd;
+/// 100 callers of ClosedLoopSegment.segment, each naming a frame of a
+/// holder served here that answers each band of rows 1.5 s late, until
+/// `seconds` are up: the server fetches at most 2 such frames at once,
+/// each within its 15 s, and the rest wait their turn (findings 4 and 5).
+int runSlowHolders(const Plan& plan) {
+  fv::corba::OrbConfig config;
+  config.naming = plan.naming;
+  config.callTimeoutMs = 30000;
+  CORBA::ORB_var orb = fv::corba::initOrb(config, "fv_bench_attack");
+  fv::test::ImpostorHolder slow;
+  slow.bandDelayMs = 1500;
+  const fv::test::ServedImpostor served(orb, slow);
+  CORBA::Object_var object = fv::corba::resolvePath(orb, fv::corba::skillPath("FRIEND", "ClosedLoopSegment"));
+  V::ClosedLoopSegment_var segment = V::ClosedLoopSegment::_narrow(object);
+  const auto until = Clock::now() + std::chrono::duration<double>(plan.seconds);
+  std::atomic<long> calls{0};
+  std::atomic<std::uint64_t> nextFrame{1000};
+  std::vector<std::thread> callers;
+  for (int k = 0; k < plan.callers; ++k)
+    callers.emplace_back([&] {
+      while (Clock::now() < until) {
+        V::HeldRegion held;
+        held.frame.store = "fv-attack-ring";
+        held.frame.id = nextFrame++;  // a frame nobody fetched yet: no cache answers it
+        held.frame.source = V::AcquireStereo::_duplicate(served.holder.in());
+        held.side = V::LEFT;
+        held.region = {0, 0, 64, 64};
+        held.format = V::BGR8;
+        V::ImageInput crop;
+        crop.held(held);
+        try {
+          V::HeldSegmentation_var never = segment->segment(crop, held.region, {V::ROBUST, 20, false, {0, 0}, false});
+        } catch (const CORBA::Exception&) {
+          std::this_thread::sleep_for(10ms);
+        }
+        ++calls;
+      }
+    });
+  std::cout << "READY" << std::endl;
+  for (std::thread& t : callers) t.join();
+  std::cout << "segment calls " << calls.load() << std::endl;
+  orb->destroy();
+  return 0;
 }
 
 /// 200 slowloris connections until `stop`: one the server closes is opened again.
 void runSlowloris(int port, const std::atomic<bool>& stop, std::atomic<long>& reopened) {
   std::vector<pollfd> open;
-  for (int k = 0; k < 200; ++k) open.push_back({halfSentConnection(port), POLLIN, 0});
+  for (int k = 0; k < 200; ++k) open.push_back({fv::test::halfSentConnection("127.0.0.1", port), POLLIN, 0});
   while (!stop) {
     ::poll(open.data(), open.size(), 100);
     for (pollfd& p : open) {
@@ -114,7 +146,7 @@ void runSlowloris(int port, const std::atomic<bool>& stop, std::atomic<long>& re
       if (p.fd >= 0 && !(p.revents & (POLLIN | POLLHUP | POLLERR))) continue;
       if (p.fd >= 0 && ::recv(p.fd, &byte, 1, MSG_DONTWAIT) > 0) continue;  // a CloseConnection message: closed next
       if (p.fd >= 0) ::close(p.fd);
-      p.fd = halfSentConnection(port);
+      p.fd = fv::test::halfSentConnection("127.0.0.1", port);
       p.revents = 0;
       ++reopened;
     }
@@ -174,15 +206,25 @@ nlohmann::json summary(const fv::load::OpTally& t) {
           {"errors", t.errors}};
 }
 
+/// serve's memory and threads as an attack ends.
+nlohmann::json statusJson(pid_t pid) {
+  const fv::bench::ProcessStatus s = fv::bench::readProcessStatus(pid);
+  return {{"rss_mib", s.rssMiB}, {"hwm_mib", s.hwmMiB}, {"threads", s.threads}};
+}
+
 int runBench(const Plan& plan) {
   char folder[] = "/tmp/fv-bench-attack-XXXXXX";
   if (!::mkdtemp(folder)) throw std::runtime_error("cannot make a temporary folder");
   const fs::path dir = folder;
   fv::NamingService naming(dir / "names");
   const int port = fv::freeLoopbackPort();
-  fv::ChildProcess serve({FV_CLI, "serve", "--naming", naming.address(), "--db", (dir / "world.db").string(),
-                          "--endpoint", "giop:tcp:127.0.0.1:" + std::to_string(port)},
-                         (dir / "serve.log").string());
+  std::vector<std::string> serveArgs{FV_CLI, "serve", "--naming", naming.address(), "--db", (dir / "world.db").string(),
+                                     "--endpoint", "giop:tcp:127.0.0.1:" + std::to_string(port)};
+  if (plan.connectionThreads > 0) {
+    serveArgs.push_back("--max-connection-threads");
+    serveArgs.push_back(std::to_string(plan.connectionThreads));
+  }
+  fv::ChildProcess serve(serveArgs, (dir / "serve.log").string());
   if (serve.waitForLine("READY", 120s).empty()) throw std::runtime_error("serve did not start: " + (dir / "serve.log").string());
   fv::corba::OrbConfig config;
   config.naming = naming.address();
@@ -195,19 +237,21 @@ int runBench(const Plan& plan) {
   report["none"] = nlohmann::json::object();
   {
     const GoodCalls g = goodCalls(skills, naming.address(), plan.seconds, dir);
-    report["none"] = {{"held", summary(g.held)}, {"fresh", summary(g.fresh)}};
+    report["none"] = {{"held", summary(g.held)}, {"fresh", summary(g.fresh)}, {"serve", statusJson(serve.pid())}};
   }
-  {
-    fv::ChildProcess flood({"/usr/bin/env", "ORBmaxGIOPConnectionPerServer=1100",
-                            fs::read_symlink("/proc/self/exe").string(), "--role", "await", "--naming",
-                            naming.address(), "--callers", "1000", "--seconds", std::to_string(plan.seconds + 15)},
-                           (dir / "flood.log").string());
-    if (flood.waitForLine("READY", 60s).empty()) throw std::runtime_error("the awaitNewer flood did not start");
-    std::this_thread::sleep_for(3s);  // its 1000 calls made (bounded: the attack's own start)
+  const auto underAttack = [&](const std::string& attack, const std::string& role, int callers) {
+    fv::ChildProcess attacker({"/usr/bin/env", "ORBmaxGIOPConnectionPerServer=1100",
+                               fs::read_symlink("/proc/self/exe").string(), "--role", role, "--naming", naming.address(),
+                               "--callers", std::to_string(callers), "--seconds", std::to_string(plan.seconds + 15)},
+                              (dir / (role + ".log")).string());
+    if (attacker.waitForLine("READY", 60s).empty()) throw std::runtime_error("the " + attack + " attack did not start");
+    std::this_thread::sleep_for(3s);  // its calls made (bounded: the attack's own start)
     const GoodCalls g = goodCalls(skills, naming.address(), plan.seconds, dir);
-    report["awaitNewer x1000"] = {{"held", summary(g.held)}, {"fresh", summary(g.fresh)}};
-    flood.stop();
-  }
+    report[attack] = {{"held", summary(g.held)}, {"fresh", summary(g.fresh)}, {"serve", statusJson(serve.pid())}};
+    attacker.stop();
+  };
+  underAttack("awaitNewer x1000", "await", 1000);
+  underAttack("slow holders x100", "holders", 100);
   {
     std::atomic<bool> stop{false};
     std::atomic<long> reopened{0};
@@ -216,7 +260,10 @@ int runBench(const Plan& plan) {
     const GoodCalls g = goodCalls(skills, naming.address(), plan.seconds, dir);
     stop = true;
     attack.join();
-    report["slowloris x200"] = {{"held", summary(g.held)}, {"fresh", summary(g.fresh)}, {"reopened", reopened.load()}};
+    report["slowloris x200"] = {{"held", summary(g.held)},
+                                {"fresh", summary(g.fresh)},
+                                {"reopened", reopened.load()},
+                                {"serve", statusJson(serve.pid())}};
   }
   report["serve_alive"] = serve.running();
   orb->destroy();
@@ -240,6 +287,11 @@ int runBench(const Plan& plan) {
                   k["p99_ms"].get<double>(), k["max_ms"].get<double>(), errors.empty() ? "-" : errors.c_str());
     }
   }
+  std::printf("\n| attack | serve VmRSS at its end, MiB | peak VmHWM so far, MiB | threads |\n|---|---:|---:|---:|\n");
+  for (const auto& [attack, kinds] : report.items())
+    if (kinds.is_object())
+      std::printf("| %s | %.0f | %.0f | %d |\n", attack.c_str(), kinds["serve"]["rss_mib"].get<double>(),
+                  kinds["serve"]["hwm_mib"].get<double>(), kinds["serve"]["threads"].get<int>());
   std::printf("\nserve %s at the end\n", report["serve_alive"].get<bool>() ? "alive" : "DEAD");
   return 0;
 }
@@ -247,16 +299,21 @@ int runBench(const Plan& plan) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app("Good calls to a real serve while an attack runs: none, 1000 awaitNewer callers, 200 slowloris connections");
+  CLI::App app(
+      "Good calls to a real serve while an attack runs: none, 1000 awaitNewer callers, 100 slow holders, 200 slowloris "
+      "connections");
   Plan plan;
   app.add_option("--seconds", plan.seconds, "good calls under each attack")->capture_default_str()->check(CLI::Range(1.0, 600.0));
   app.add_flag("--json", plan.json, "print one JSON object");
-  app.add_option("--role", plan.role, "internal: run as the awaitNewer attacker (await)");
+  app.add_option("--connection-threads", plan.connectionThreads,
+                 "serve's --max-connection-threads (default: serve's own)")->check(CLI::Range(0, 100000));
+  app.add_option("--role", plan.role, "internal: run as an attacker: await (awaitNewer callers), holders (slow holders)");
   app.add_option("--naming", plan.naming, "internal: the attacker's naming service");
-  app.add_option("--callers", plan.callers, "internal: awaitNewer callers")->check(CLI::Range(1, 5000));
+  app.add_option("--callers", plan.callers, "internal: the attacker's callers")->check(CLI::Range(1, 5000));
   CLI11_PARSE(app, argc, argv);
   try {
     if (plan.role == "await") return runAwaitFlood(plan);
+    if (plan.role == "holders") return runSlowHolders(plan);
     return runBench(plan);
   } catch (const std::exception& e) {
     std::cerr << "fv_bench_attack: " << e.what() << "\n";

@@ -37,6 +37,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/load_clients.hpp"
+#include "bench/process_status.hpp"
 #include "client/processes/local_processes.hpp"
 #include "worldmodel/world_model.hpp"
 
@@ -58,20 +59,14 @@ struct LoadPlan {
 };
 
 /// One reading of serve's /proc/PID/status, `t` seconds after the clients started.
-struct Sample {
-  double t = 0, rssMiB = 0, hwmMiB = 0;
-  int threads = 0;
+struct Sample : fv::bench::ProcessStatus {
+  double t = 0;
 };
 
 Sample readStatus(pid_t pid, double t) {
   Sample s;
+  static_cast<fv::bench::ProcessStatus&>(s) = fv::bench::readProcessStatus(pid);
   s.t = t;
-  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
-  for (std::string line; std::getline(status, line);) {
-    if (line.rfind("VmRSS:", 0) == 0) s.rssMiB = std::stod(line.substr(6)) / 1024.0;
-    if (line.rfind("VmHWM:", 0) == 0) s.hwmMiB = std::stod(line.substr(6)) / 1024.0;
-    if (line.rfind("Threads:", 0) == 0) s.threads = std::stoi(line.substr(8));
-  }
   return s;
 }
 
