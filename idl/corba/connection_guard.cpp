@@ -96,11 +96,24 @@ std::vector<int> incomingPortsFrom(const std::string& host, int localPort) {
   return ports;
 }
 
-/// The connections `host` holds into `localPort`, the one just accepted
-/// included. omniORB closes a connection refused here a little later, so
+/// What the guard knows of one host's connections. Reading a process's
+/// sockets costs a few system calls each, so they are read only when the
+/// count says the host is at its limit, and then at most once a second:
+/// 1100 connections from one host, each counted afresh, took seconds of
+/// the accepting thread while a good client's connection waited behind
+/// them.
+struct HostConnections {
+  int held = 0;  ///< kept: at the last reading, and accepted since
+  std::chrono::steady_clock::time_point read{};  ///< of the last reading
+  std::set<int> refusedPorts;  ///< refused and maybe not yet closed: not held
+};
+constexpr std::chrono::seconds kReadEvery{1};
+
+/// The connections `host` holds into `localPort`, read from this process's
+/// sockets. omniORB closes a connection refused here a little later, so
 /// its socket may still be open: the ports refused and still open are not
 /// counted, and forgotten once closed.
-int heldConnections(const std::string& host, int localPort, std::set<int>& refusedPorts) {
+int readHeld(const std::string& host, int localPort, std::set<int>& refusedPorts) {
   std::set<int> stillOpen;
   int held = 0;
   for (const int port : incomingPortsFrom(host, localPort)) {
@@ -113,16 +126,24 @@ int heldConnections(const std::string& host, int localPort, std::set<int>& refus
   return held;
 }
 
-/// Whether `host` may hold one more connection into `localPort`; when not,
-/// `port`, its new connection's, is remembered as refused.
+/// Whether `host` may hold its new connection, from `port`, into
+/// `localPort`; when not, the port is remembered as refused.
 bool admits(const std::string& host, int port, int localPort, unsigned perHost) {
   static std::mutex mutex;
-  static std::map<std::string, std::set<int>> refusedPorts;  // by host
+  static std::map<std::string, HostConnections> hosts;
   std::lock_guard<std::mutex> lock(mutex);
-  if (refusedPorts.size() > 1024) refusedPorts.clear();  // bounded, whatever the hosts
-  std::set<int>& ofHost = refusedPorts[host];
-  if (heldConnections(host, localPort, ofHost) <= static_cast<int>(perHost)) return true;
-  ofHost.insert(port);
+  if (hosts.size() > 1024) hosts.clear();  // bounded, whatever the hosts
+  HostConnections& h = hosts[host];
+  const auto now = std::chrono::steady_clock::now();
+  if (h.held >= static_cast<int>(perHost) && now - h.read >= kReadEvery) {
+    h.held = readHeld(host, localPort, h.refusedPorts) - 1;  // the reading holds the new one too
+    h.read = now;
+  }
+  if (h.held < static_cast<int>(perHost)) {
+    ++h.held;
+    return true;
+  }
+  if (h.refusedPorts.size() < 65536) h.refusedPorts.insert(port);
   return false;
 }
 
