@@ -12,7 +12,9 @@ add_custom_command(
   OUTPUT ${FV_IDL_GEN}/friend_vision.hh ${FV_IDL_GEN}/friend_visionSK.cc
   COMMAND ${CMAKE_COMMAND} -E make_directory ${FV_IDL_GEN}
   COMMAND ${OMNIIDL} -bcxx -Wbh=.hh -Wbs=SK.cc -Wbinline -I${CMAKE_CURRENT_SOURCE_DIR} -C${FV_IDL_GEN} ${FV_IDL}
-  DEPENDS ${FV_IDL} ${FV_IDL_PARTS}
+  # A union's member cut short on the wire leaked whole (the script says how).
+  COMMAND ${CMAKE_COMMAND} -DFILE=${FV_IDL_GEN}/friend_visionSK.cc -P ${CMAKE_CURRENT_SOURCE_DIR}/patch_union_unmarshal.cmake
+  DEPENDS ${FV_IDL} ${FV_IDL_PARTS} ${CMAKE_CURRENT_SOURCE_DIR}/patch_union_unmarshal.cmake
   COMMENT "omniidl friend_vision.idl")
 
 add_library(fv_idl ${FV_IDL_GEN}/friend_visionSK.cc ${FV_IDL_GEN}/friend_vision.hh)

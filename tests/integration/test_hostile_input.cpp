@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cstring>
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -20,6 +21,8 @@
 #include <thread>
 #include <vector>
 
+#include <omniORB4/CORBA.h>
+#include <omniORB4/callDescriptor.h>
 #include <opencv2/imgproc.hpp>
 
 #include "base/data_paths.hpp"
@@ -161,6 +164,61 @@ TEST_F(HostileInput, ASmallRequestClaimingAHugeRoiAllocatesNothing) {
                 "a segmentation's ROI 46000x46000 at 0,0 is not inside an image of the limits (8192 a side, 8388608 "
                 "pixels)");
   EXPECT_LT(residentMiB(server().pid()) - before, 64.0) << "the server's memory grew";
+}
+
+/// A request to `operation` whose body is `body` byte for byte: what no
+/// stub of ours would send (omniORB's own call descriptor, its arguments
+/// written as raw octets).
+class RawRequest : public omniCallDescriptor {
+ public:
+  RawRequest(const char* operation, std::string body)
+      : omniCallDescriptor(nullptr, operation, std::strlen(operation) + 1, 0, nullptr, 0, 0), body_(std::move(body)) {}
+  void marshalArguments(cdrStream& s) override {
+    s.put_octet_array(reinterpret_cast<const CORBA::Octet*>(body_.data()), static_cast<int>(body_.size()));
+  }
+
+ private:
+  std::string body_;
+};
+
+/// The CDR of an inline segmentation of `samples` characteristic samples,
+/// cut short by its last 4 bytes (the count of its rejected minima): the
+/// ORB reads all of it but the end and answers MARSHAL.
+std::string truncatedSegmentationInput(CORBA::ULong samples) {
+  V::Segmentation s = claimedSegmentation(8, 8);
+  s.characteristic.length(samples);
+  for (CORBA::ULong k = 0; k < samples; ++k) s.characteristic[k] = {1, {0, 20}, 1, 1, 0.0};
+  V::SegmentationInput input;
+  input.whole(s);
+  cdrMemoryStream stream;
+  input >>= stream;
+  std::string bytes(static_cast<const char*>(stream.bufPtr()), stream.bufSize());
+  return bytes.substr(0, bytes.size() - 4);
+}
+
+// omniORB's generated code unmarshals a union's member into a new object
+// and marks the union as holding it only after: a member cut short leaked
+// whole, everything read of it (issue 23: up to a message's 32 MiB each
+// request). 30 requests of 3.2 MB segmentations cut short now leave the
+// server's memory as they found it.
+TEST_F(HostileInput, AUnionMemberCutShortOnTheWireLeaksNothing) {
+  V::ExtractFeatures_var features = skill<V::ExtractFeatures>("ExtractFeatures");
+  const std::string body = truncatedSegmentationInput(100000);
+  const auto send = [&] {
+    RawRequest call("extract", body);
+    try {
+      features->_PR_getobj()->_invoke(call);
+      ADD_FAILURE() << "expected MARSHAL";
+    } catch (const CORBA::MARSHAL&) {
+    }
+  };
+  send();  // the server's buffers for a request of this size, once
+  const double before = residentMiB(server().pid());
+  for (int k = 0; k < 30; ++k) send();
+  const double grown = residentMiB(server().pid()) - before;
+  RecordProperty("rss_growth_mib_after_30", std::to_string(grown));
+  EXPECT_LT(grown, 32.0) << "30 requests of " << body.size() << " bytes, each cut short in a union's member";
+  EXPECT_TRUE(server().running());
 }
 
 TEST_F(HostileInput, ManyObjectsOfALegalRoiCannotDecodeGigabytesOfMasks) {
