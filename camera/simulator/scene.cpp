@@ -1,6 +1,7 @@
 #include "camera/simulator/scene.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -17,6 +18,8 @@ namespace fv {
 namespace {
 
 using nlohmann::json;
+
+constexpr double kMaxSeed = 9007199254740992.0;  // 2^53: every whole number below it is exact in a double
 
 constexpr int kFormatVersion = 1;
 constexpr std::size_t kMaxObjects = 64;  // the renderer keeps one bit per object and pixel
@@ -53,6 +56,16 @@ class Node {
   double number() const {
     if (!value_.is_number()) fail("expected a number, got " + typeName());
     return value_.get<double>();
+  }
+
+  /// A whole number of `lo` to `hi`, checked before it is converted (a
+  /// seed of 3.4e28 as an unsigned long was undefined, scripts/fuzz).
+  double whole(double lo, double hi) const {
+    const double v = number();
+    if (!(v >= lo && v <= hi) || v != std::floor(v))
+      fail("expected a whole number of " + std::to_string(static_cast<long long>(lo)) + " to " +
+           std::to_string(static_cast<long long>(hi)) + ", got " + value_.dump().substr(0, 40));
+    return v;
   }
 
   double positive() const {
@@ -248,9 +261,9 @@ SceneModelImage parseModelImage(const Node& node) {
   if (node.has("pixels")) {
     const std::vector<Node> px = node["pixels"].items();
     if (px.size() != 2) node["pixels"].fail("expected [width, height] in pixels");
-    m.pixels = {static_cast<int>(px[0].positive()), static_cast<int>(px[1].positive())};
+    m.pixels = {static_cast<int>(px[0].whole(1, 8192)), static_cast<int>(px[1].whole(1, 8192))};
   }
-  m.seed = static_cast<std::uint64_t>(node["seed"].number());
+  m.seed = static_cast<std::uint64_t>(node["seed"].whole(0, kMaxSeed));
   return m;
 }
 
@@ -277,12 +290,12 @@ Scene parseScene(const std::string& jsonText, const std::string& source) {
   const Node root(doc, source, "");
   Scene s;
   s.source = source;
-  const int version = static_cast<int>(root["format_version"].number());
+  const int version = static_cast<int>(root["format_version"].whole(1, 1000));
   if (version != kFormatVersion)
     root["format_version"].fail("expected " + std::to_string(kFormatVersion) + ", got " + std::to_string(version));
   s.name = checkedName(root["name"]);
   if (root.has("description")) s.description = root["description"].text();
-  if (root.has("seed")) s.seed = static_cast<std::uint64_t>(root["seed"].number());
+  if (root.has("seed")) s.seed = static_cast<std::uint64_t>(root["seed"].whole(0, kMaxSeed));
   if (root.has("noise_sigma")) s.noiseSigma = root["noise_sigma"].number();
   const Node lamp = root["lamp"];
   s.lamp.position = lamp["position"].vec3();

@@ -1,6 +1,7 @@
 #include "client/sequencer/scenario.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -23,6 +24,29 @@ std::string required(const nlohmann::json& j, const char* key, const std::string
   return j[key].get<std::string>();
 }
 
+/// `key` of `j` as a whole number of `lo` to `hi`, or `fallback` when it
+/// is absent; text, a fraction or a number past the range is refused before
+/// it is converted (a float of 1e102 as an int was undefined, scripts/fuzz).
+int wholeNumber(const nlohmann::json& j, const char* key, int fallback, int lo, int hi, const std::string& file,
+                const std::string& where) {
+  if (!j.contains(key)) return fallback;
+  const nlohmann::json& v = j[key];
+  const double x = v.is_number() ? v.get<double>() : std::nan("");
+  if (!(x >= lo && x <= hi) || x != std::floor(x))
+    bad(file, where + ": " + key + " must be a whole number of " + std::to_string(lo) + " to " + std::to_string(hi) +
+                  ", got " + v.dump().substr(0, 40));
+  return static_cast<int>(x);
+}
+
+/// The operation's own parameters that the Sequencer reads, each of its type.
+void checkParameters(const nlohmann::json& j, const std::string& file, const std::string& where) {
+  for (const char* key : {"container", "class", "colour", "mode", "seed", "where"})
+    if (j.contains(key) && !j[key].is_string()) bad(file, where + ": " + key + " must be a string");
+  for (const char* key : {"metric", "grasp"})
+    if (j.contains(key) && !j[key].is_boolean()) bad(file, where + ": " + key + " must be true or false");
+  wholeNumber(j, "width", 20, 1, 179, file, where);  // a hue interval's width (SweepSpec)
+}
+
 OperationEvent eventFromString(const std::string& text, const std::string& file, const std::string& where) {
   if (text == "success") return OperationEvent::Success;
   if (text == "failure") return OperationEvent::Failure;
@@ -37,9 +61,9 @@ Operation parseOperation(const nlohmann::json& j, const std::string& file, const
   op.action = required(j, "do", file, where);
   if (std::find(knownActions().begin(), knownActions().end(), op.action) == knownActions().end())
     bad(file, where + ": unknown action '" + op.action + "'");
-  op.timeoutMs = j.value("timeout_ms", op.timeoutMs);
-  op.retries = j.value("retries", op.retries);
-  if (op.timeoutMs <= 0 || op.retries < 0) bad(file, where + ": timeout_ms must be above 0 and retries 0 or more");
+  op.timeoutMs = wholeNumber(j, "timeout_ms", op.timeoutMs, 1, 3600000, file, where);
+  op.retries = wholeNumber(j, "retries", op.retries, 0, 100, file, where);
+  checkParameters(j, file, where);
   if (!j.contains("next") || !j["next"].is_object()) bad(file, where + " needs 'next' (event -> operation)");
   for (const auto& [event, target] : j["next"].items()) op.next[eventFromString(event, file, where)] = target.get<std::string>();
   if (!op.next.count(OperationEvent::Success)) bad(file, where + " says nothing of what follows success");

@@ -107,6 +107,19 @@ TEST(SceneLoader, OtherMistakesAreNamed) {
   EXPECT_THROW(loadScene("/nonexistent/scene.json"), InvalidInput);
 }
 
+TEST(SceneLoader, WholeNumbersPastTheirRangeAreRefusedBeforeTheyAreConverted) {
+  // scripts/fuzz: a model image's seed of 3.4e28 converted to an unsigned
+  // long (undefined), and so would a format_version of 1e102 to an int.
+  EXPECT_NE(errorOf(sceneText(kGlass, R"(, "model_image": {"centre": [0, 0, 1], "size": [0.2, 0.1], "seed": 3.4e28})"))
+                .find("key 'model_image.seed': expected a whole number of 0 to 9007199254740992, got 3.4e+28"),
+            std::string::npos);
+  EXPECT_NE(errorOf(R"({"format_version": 1e102})").find("key 'format_version': expected a whole number of 1 to 1000"),
+            std::string::npos);
+  EXPECT_NE(errorOf(sceneText(kGlass, R"(, "model_image": {"centre": [0, 0, 1], "size": [0.2, 0.1], "pixels": [64.5, 48], "seed": 1})"))
+                .find("key 'model_image.pixels[0]': expected a whole number of 1 to 8192, got 64.5"),
+            std::string::npos);
+}
+
 TEST(SceneLoader, LightingNames) {
   for (const std::string& name : lightingNames()) EXPECT_EQ(lightingByName(name).name, name);
   EXPECT_THROW(lightingByName("disco"), InvalidInput);

@@ -127,6 +127,35 @@ TEST_F(SequencerLogic, AnAnswerThatMustGiveTheGraspFrameFailsWithoutAShape) {
   EXPECT_EQ(world.stats().looks, 1) << "the look was stored before the answer";
 }
 
+TEST_F(SequencerLogic, AnOperationsNumbersAndParametersOfTheWrongKindAreRefusedAtLoad) {
+  // scripts/fuzz: a timeout_ms of 1e102 was converted to an int (undefined);
+  // a width or flag of the wrong kind only failed when the phase ran.
+  const auto errorWith = [&](const std::string& from, const std::string& to) {
+    std::string text = kScenario;
+    text.replace(text.find(from), from.size(), to);
+    const std::string file = (scratch.path() / "wrong.json").string();
+    std::ofstream(file) << text;
+    try {
+      loadScenario(file);
+    } catch (const InvalidInput& e) {
+      return std::string(e.what());
+    }
+    return std::string("(loaded)");
+  };
+  const std::string acquire = R"("do": "acquire", "timeout_ms": 100,)", segment = R"("do": "segment", "timeout_ms": 100,)";
+  EXPECT_NE(errorWith(acquire, R"("do": "acquire", "timeout_ms": 1e102,)")
+                .find("operation 'acquire' of phase 'monitor': timeout_ms must be a whole number of 1 to 3600000, got 1e+102"),
+            std::string::npos);
+  EXPECT_NE(errorWith(R"("do": "acquire", "timeout_ms": 100, "retries": 1,)", R"("do": "acquire", "timeout_ms": 100, "retries": 2.5,)").find("retries must be a whole number of 0 to 100, got 2.5"),
+            std::string::npos);
+  EXPECT_NE(errorWith(segment, R"("do": "segment", "width": 400, "timeout_ms": 100,)").find("width must be a whole number of 1 to 179, got 400"),
+            std::string::npos);
+  EXPECT_NE(errorWith(R"("where": "in the fridge",)", R"("where": "in the fridge", "grasp": "yes",)").find("grasp must be true or false"),
+            std::string::npos);
+  EXPECT_NE(errorWith(R"("container": "fridge", "timeout_ms")", R"("container": 7, "timeout_ms")").find("container must be a string"),
+            std::string::npos);
+}
+
 TEST_F(SequencerLogic, AFailedAttemptIsRetriedWithinTheOperationsRetries) {
   skills.fail(ScriptedSkills::kSegment, SkillFailure("SkillBusy", "busy: segmenting for another caller"), 2);
   ASSERT_TRUE(run().succeeded) << printed.str();
