@@ -53,7 +53,7 @@ class HeldRing {
     auto held = std::make_shared<const T>(std::move(value));
     std::lock_guard<std::mutex> lock(mutex_);
     const std::uint64_t handle = next_++;
-    ring_.push_back({handle, std::move(held), weight});
+    ring_.push_back({handle, std::move(held), weight, {}, {}, {}});
     weight_ += weight;
     const Clock::time_point now = Clock::now();
     while (ring_.size() > capacity_ || (ring_.size() > 1 && weight_ > maxWeight_)) {

@@ -24,6 +24,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <string>
 #include <thread>
@@ -59,78 +60,74 @@ struct Plan {
 
 // ---- the attacks ------------------------------------------------------------
 
-/// 1000 awaitNewer callers until `seconds` are up: each waits as long as
-/// the server holds it (10 s for 8 of them), then calls again.
-int runAwaitFlood(const Plan& plan) {
+/// An attacker's ORB on the plan's naming service, its calls bounded by `timeoutMs`.
+CORBA::ORB_ptr attackerOrb(const Plan& plan, unsigned long timeoutMs) {
   fv::corba::OrbConfig config;
   config.naming = plan.naming;
-  config.callTimeoutMs = 15000;
-  CORBA::ORB_var orb = fv::corba::initOrb(config, "fv_bench_attack");
-  CORBA::Object_var object = fv::corba::resolvePath(orb, fv::corba::skillPath("FRIEND", "AcquireStereo"));
-  V::AcquireStereo_var camera = V::AcquireStereo::_narrow(object);
+  config.callTimeoutMs = timeoutMs;
+  return fv::corba::initOrb(config, "fv_bench_attack");
+}
+
+/// `plan.callers` threads each making `call` again until `plan.seconds` are
+/// up (a failed call pauses 10 ms); says READY once they run, and how many
+/// calls were made.
+void callUntilDone(const Plan& plan, const char* what, const std::function<void()>& call) {
   const auto until = Clock::now() + std::chrono::duration<double>(plan.seconds);
   std::atomic<long> calls{0};
   std::vector<std::thread> callers;
   for (int k = 0; k < plan.callers; ++k)
     callers.emplace_back([&] {
-      while (Clock::now() < until) {
+      for (; Clock::now() < until; ++calls) {
         try {
-          V::FrameRef_var ref;
-          camera->awaitNewer(~0ull, 10000, ref.out());
+          call();
         } catch (const CORBA::Exception&) {
           std::this_thread::sleep_for(10ms);
         }
-        ++calls;
       }
     });
   std::cout << "READY" << std::endl;
   for (std::thread& t : callers) t.join();
-  std::cout << "awaitNewer calls " << calls.load() << std::endl;
+  std::cout << what << " calls " << calls.load() << std::endl;
+}
+
+/// 1000 awaitNewer callers: each waits as long as the server holds it (10
+/// s for 8 of them), then calls again.
+int runAwaitFlood(const Plan& plan) {
+  CORBA::ORB_var orb = attackerOrb(plan, 15000);
+  CORBA::Object_var object = fv::corba::resolvePath(orb, fv::corba::skillPath("FRIEND", "AcquireStereo"));
+  V::AcquireStereo_var camera = V::AcquireStereo::_narrow(object);
+  callUntilDone(plan, "awaitNewer", [&] {
+    V::FrameRef_var ref;
+    camera->awaitNewer(~0ull, 10000, ref.out());
+  });
   orb->destroy();
   return 0;
 }
 
 /// 100 callers of ClosedLoopSegment.segment, each naming a frame of a
-/// holder served here that answers each band of rows 1.5 s late, until
-/// `seconds` are up: the server fetches at most 2 such frames at once,
-/// each within its 15 s, and the rest wait their turn (findings 4 and 5).
+/// holder served here that answers each band of rows 1.5 s late: the
+/// server fetches at most 2 such frames at once, each within its 15 s, and
+/// the rest wait their turn (findings 4 and 5).
 int runSlowHolders(const Plan& plan) {
-  fv::corba::OrbConfig config;
-  config.naming = plan.naming;
-  config.callTimeoutMs = 30000;
-  CORBA::ORB_var orb = fv::corba::initOrb(config, "fv_bench_attack");
+  CORBA::ORB_var orb = attackerOrb(plan, 30000);
   fv::test::ImpostorHolder slow;
   slow.bandDelayMs = 1500;
   const fv::test::ServedImpostor served(orb, slow);
   CORBA::Object_var object = fv::corba::resolvePath(orb, fv::corba::skillPath("FRIEND", "ClosedLoopSegment"));
   V::ClosedLoopSegment_var segment = V::ClosedLoopSegment::_narrow(object);
-  const auto until = Clock::now() + std::chrono::duration<double>(plan.seconds);
-  std::atomic<long> calls{0};
   std::atomic<std::uint64_t> nextFrame{1000};
-  std::vector<std::thread> callers;
-  for (int k = 0; k < plan.callers; ++k)
-    callers.emplace_back([&] {
-      while (Clock::now() < until) {
-        V::HeldRegion held;
-        held.frame.store = "fv-attack-ring";
-        held.frame.id = nextFrame++;  // a frame nobody fetched yet: no cache answers it
-        held.frame.source = V::AcquireStereo::_duplicate(served.holder.in());
-        held.side = V::LEFT;
-        held.region = {0, 0, 64, 64};
-        held.format = V::BGR8;
-        V::ImageInput crop;
-        crop.held(held);
-        try {
-          V::HeldSegmentation_var never = segment->segment(crop, held.region, {V::ROBUST, 20, false, {0, 0}, false});
-        } catch (const CORBA::Exception&) {
-          std::this_thread::sleep_for(10ms);
-        }
-        ++calls;
-      }
-    });
-  std::cout << "READY" << std::endl;
-  for (std::thread& t : callers) t.join();
-  std::cout << "segment calls " << calls.load() << std::endl;
+  callUntilDone(plan, "segment", [&] {
+    V::HeldRegion held;
+    held.frame.store = "fv-attack-ring";
+    held.frame.id = nextFrame++;  // a frame nobody fetched yet: no cache answers it
+    held.frame.source = V::AcquireStereo::_duplicate(served.holder.in());
+    held.side = V::LEFT;
+    held.region = {0, 0, 64, 64};
+    held.format = V::BGR8;
+    V::ImageInput crop;
+    crop.held(held);
+    V::HeldSegmentation_var never = segment->segment(crop, held.region, {V::ROBUST, 20, false, {0, 0}, false});
+  });
   orb->destroy();
   return 0;
 }
