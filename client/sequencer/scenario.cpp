@@ -44,7 +44,9 @@ void checkParameters(const nlohmann::json& j, const std::string& file, const std
     if (j.contains(key) && !j[key].is_string()) bad(file, where + ": " + key + " must be a string");
   for (const char* key : {"metric", "grasp"})
     if (j.contains(key) && !j[key].is_boolean()) bad(file, where + ": " + key + " must be true or false");
-  wholeNumber(j, "width", 20, 1, 179, file, where);  // a hue interval's width (SweepSpec)
+  // A hue interval's width travels as a short; the skill says which are
+  // valid (SweepSpec), as for any caller.
+  wholeNumber(j, "width", 20, -32768, 32767, file, where);
 }
 
 OperationEvent eventFromString(const std::string& text, const std::string& file, const std::string& where) {

@@ -148,7 +148,7 @@ TEST_F(SequencerLogic, AnOperationsNumbersAndParametersOfTheWrongKindAreRefusedA
             std::string::npos);
   EXPECT_NE(errorWith(R"("do": "acquire", "timeout_ms": 100, "retries": 1,)", R"("do": "acquire", "timeout_ms": 100, "retries": 2.5,)").find("retries must be a whole number of 0 to 100, got 2.5"),
             std::string::npos);
-  EXPECT_NE(errorWith(segment, R"("do": "segment", "width": 400, "timeout_ms": 100,)").find("width must be a whole number of 1 to 179, got 400"),
+  EXPECT_NE(errorWith(segment, R"("do": "segment", "width": 4e5, "timeout_ms": 100,)").find("width must be a whole number of -32768 to 32767, got 400000.0"),
             std::string::npos);
   EXPECT_NE(errorWith(R"("where": "in the fridge",)", R"("where": "in the fridge", "grasp": "yes",)").find("grasp must be true or false"),
             std::string::npos);
