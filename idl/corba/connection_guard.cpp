@@ -24,7 +24,6 @@ namespace fv::corba {
 namespace {
 
 std::atomic<unsigned> limit{0};
-std::atomic<unsigned long> refused{0};
 
 /// "[::ffff:198.18.0.3]" and "198.18.0.3" alike: brackets and the IPv4
 /// mapping taken off, so that either family's reading compares.
@@ -156,7 +155,6 @@ CORBA::Boolean onAccept(omni::omniInterceptors::serverAcceptConnection_T::info_T
     return true;
   const std::string host = plainHost(from.host);
   if (admits(host, from.port, to.port, perHost)) return true;
-  ++refused;
   info.reject = 1;
   info.why = "too many connections from one host";
   tellRefused(host, perHost);
@@ -170,7 +168,5 @@ void limitConnectionsPerHost(unsigned perHost) {
   limit = perHost;
   std::call_once(installed, [] { omniORB::getInterceptors()->serverAcceptConnection.add(&onAccept); });
 }
-
-unsigned long connectionsRefusedByHostLimit() { return refused.load(); }
 
 }  // namespace fv::corba

@@ -7,8 +7,8 @@
 // accepted. This host's own clients (loopback, a Unix socket, this host's
 // own address) are not limited here: they are bounded by the ORB's
 // connection threads (OrbConfig::maxConnectionThreads), and a process on
-// the robot's own computer is inside its trust (docs/operations.md, The
-// naming service guarded).
+// the robot's own computer is inside its trust (docs/operations.md,
+// Connections that never finish a request).
 #include <string>
 
 namespace fv::corba {
@@ -16,8 +16,5 @@ namespace fv::corba {
 /// Installs the guard on the ORB's accept (once per process; a later call
 /// changes the limit). 0 lifts it.
 void limitConnectionsPerHost(unsigned perHost);
-
-/// Connections the guard has closed at accept since the process started.
-unsigned long connectionsRefusedByHostLimit();
 
 }  // namespace fv::corba
