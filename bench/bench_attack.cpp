@@ -34,8 +34,8 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/load_tally.hpp"
-#include "bench/process_status.hpp"
 #include "client/processes/local_processes.hpp"
+#include "tests/support/proc_files.hpp"
 #include "client/skill_client/skill_directory.hpp"
 #include "idl/corba/orb_runtime.hpp"
 #include "idl/friend_vision.hh"
@@ -205,7 +205,7 @@ nlohmann::json summary(const fv::load::OpTally& t) {
 
 /// serve's memory and threads as an attack ends.
 nlohmann::json statusJson(pid_t pid) {
-  const fv::bench::ProcessStatus s = fv::bench::readProcessStatus(pid);
+  const fv::test::ProcessStatus s = fv::test::processStatus(pid);
   return {{"rss_mib", s.rssMiB}, {"hwm_mib", s.hwmMiB}, {"threads", s.threads}};
 }
 

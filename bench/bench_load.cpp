@@ -37,8 +37,8 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/load_clients.hpp"
-#include "bench/process_status.hpp"
 #include "client/processes/local_processes.hpp"
+#include "tests/support/proc_files.hpp"
 #include "worldmodel/world_model.hpp"
 
 namespace {
@@ -59,13 +59,13 @@ struct LoadPlan {
 };
 
 /// One reading of serve's /proc/PID/status, `t` seconds after the clients started.
-struct Sample : fv::bench::ProcessStatus {
+struct Sample : fv::test::ProcessStatus {
   double t = 0;
 };
 
 Sample readStatus(pid_t pid, double t) {
   Sample s;
-  static_cast<fv::bench::ProcessStatus&>(s) = fv::bench::readProcessStatus(pid);
+  static_cast<fv::test::ProcessStatus&>(s) = fv::test::processStatus(pid);
   s.t = t;
   return s;
 }

@@ -4,6 +4,7 @@
 #include <cctype>
 
 #include "base/errors.hpp"
+#include "idl/corba/giop_address.hpp"
 
 namespace fv {
 
@@ -41,12 +42,11 @@ ServerAllowList::ServerAllowList(const std::vector<std::string>& entries) {
 }
 
 bool ServerAllowList::allows(const std::string& endpoint) const {
-  std::string host;
-  int port = 0;
-  bool known = false;
-  for (const char* prefix : {"giop:tcp:", "giop:ssl:"})
-    if (endpoint.rfind(prefix, 0) == 0) known = splitHostPort(endpoint.substr(std::string(prefix).size()), host, port);
-  if (!known) return false;  // a Unix socket, or a transport the list cannot name
+  corba::GiopAddress at;
+  if (!corba::parseGiopAddress(endpoint, at)) return false;  // a Unix socket, or a transport the list cannot name
+  std::string host = at.host;
+  const int port = at.port;
+  std::transform(host.begin(), host.end(), host.begin(), [](unsigned char c) { return std::tolower(c); });
   return std::any_of(entries_.begin(), entries_.end(),
                      [&](const Entry& e) { return e.host == host && (e.port == 0 || e.port == port); });
 }

@@ -51,24 +51,6 @@ bool readAddress(const sockaddr_storage& a, std::string& host, int& port) {
   return true;
 }
 
-/// Says a host's refusals on standard error, at most once in 10 s a host:
-/// a flood of connections must not become a flood of lines.
-void tellRefused(const std::string& host, unsigned perHost) {
-  static std::mutex mutex;
-  static std::map<std::string, std::pair<std::chrono::steady_clock::time_point, unsigned long>> told;
-  const auto now = std::chrono::steady_clock::now();
-  std::lock_guard<std::mutex> lock(mutex);
-  if (told.size() > 1024) told.clear();  // bounded, whatever the hosts
-  const bool first = told.find(host) == told.end();
-  auto& [last, since] = told[host];
-  ++since;
-  if (!first && now - last < std::chrono::seconds(10)) return;
-  std::cerr << "friend-vision: closed " << since << " connection" << (since == 1 ? "" : "s") << " from " << host
-            << ": it already holds " << perHost << " (the limit of connections from one host)" << std::endl;
-  last = now;
-  since = 0;
-}
-
 /// The peer ports of the connections into this process's listening port
 /// `localPort` from `host`, read from its open sockets.
 std::vector<int> incomingPortsFrom(const std::string& host, int localPort) {
@@ -101,12 +83,28 @@ std::vector<int> incomingPortsFrom(const std::string& host, int localPort) {
 /// 1100 connections from one host, each counted afresh, took seconds of
 /// the accepting thread while a good client's connection waited behind
 /// them.
+///
+/// Its refusals are said on standard error at most once in 10 s: a flood
+/// of connections must not become a flood of lines.
 struct HostConnections {
   int held = 0;  ///< kept: at the last reading, and accepted since
   std::chrono::steady_clock::time_point read{};  ///< of the last reading
   std::set<int> refusedPorts;  ///< refused and maybe not yet closed: not held
+  std::chrono::steady_clock::time_point told{};  ///< when its refusals were last said
+  unsigned long refusedUntold = 0;                ///< refused since
 };
-constexpr std::chrono::seconds kReadEvery{1};
+constexpr std::chrono::seconds kReadEvery{1}, kTellEvery{10};
+
+void tellRefused(const std::string& host, HostConnections& h, unsigned perHost,
+                 std::chrono::steady_clock::time_point now) {
+  ++h.refusedUntold;
+  if (h.told != std::chrono::steady_clock::time_point{} && now - h.told < kTellEvery) return;
+  std::cerr << "friend-vision: closed " << h.refusedUntold << " connection" << (h.refusedUntold == 1 ? "" : "s")
+            << " from " << host << ": it already holds " << perHost << " (the limit of connections from one host)"
+            << std::endl;
+  h.told = now;
+  h.refusedUntold = 0;
+}
 
 /// The connections `host` holds into `localPort`, read from this process's
 /// sockets. omniORB closes a connection refused here a little later, so
@@ -126,7 +124,8 @@ int readHeld(const std::string& host, int localPort, std::set<int>& refusedPorts
 }
 
 /// Whether `host` may hold its new connection, from `port`, into
-/// `localPort`; when not, the port is remembered as refused.
+/// `localPort`; when not, the port is remembered as refused and the
+/// refusal told.
 bool admits(const std::string& host, int port, int localPort, unsigned perHost) {
   static std::mutex mutex;
   static std::map<std::string, HostConnections> hosts;
@@ -143,6 +142,7 @@ bool admits(const std::string& host, int port, int localPort, unsigned perHost) 
     return true;
   }
   if (h.refusedPorts.size() < 65536) h.refusedPorts.insert(port);
+  tellRefused(host, h, perHost, now);
   return false;
 }
 
@@ -157,7 +157,6 @@ CORBA::Boolean onAccept(omni::omniInterceptors::serverAcceptConnection_T::info_T
   if (admits(host, from.port, to.port, perHost)) return true;
   info.reject = 1;
   info.why = "too many connections from one host";
-  tellRefused(host, perHost);
   return true;
 }
 

@@ -29,6 +29,7 @@
 #include "idl/corba/idl_conversions.hpp"
 #include "skills/reconstruction/class_model.hpp"
 #include "half_sent_requests.hpp"
+#include "proc_files.hpp"
 #include "idl/corba/orb_runtime.hpp"
 #include "served_skills.hpp"
 #include "test_support.hpp"
@@ -50,21 +51,8 @@ constexpr double kQuarantineMiB = 256.0;
 constexpr double kQuarantineMiB = 0.0;
 #endif
 
-/// Resident memory of `pid`, MiB.
-double residentMiB(pid_t pid) {
-  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
-  for (std::string line; std::getline(status, line);)
-    if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
-  return 0.0;
-}
-
-/// Peak resident memory of `pid` so far (VmHWM), MiB.
-double peakResidentMiB(pid_t pid) {
-  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
-  for (std::string line; std::getline(status, line);)
-    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
-  return 0.0;
-}
+double residentMiB(pid_t pid) { return test::processStatus(pid).rssMiB; }
+double peakResidentMiB(pid_t pid) { return test::processStatus(pid).hwmMiB; }
 
 /// A `side` x `side` BGR image of 8x8 tiles of random colour: legal, but
 /// thousands of blobs for every hue interval (a legal but expensive crop).
@@ -76,13 +64,7 @@ cv::Mat tiledNoise(int side) {
   return image(cv::Rect(0, 0, side, side)).clone();
 }
 
-/// Threads of `pid`.
-int threadsOf(pid_t pid) {
-  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
-  for (std::string line; std::getline(status, line);)
-    if (line.rfind("Threads:", 0) == 0) return std::stoi(line.substr(8));
-  return 0;
-}
+int threadsOf(pid_t pid) { return test::processStatus(pid).threads; }
 
 /// A segmentation of one object in a `width` x `height` ROI, its mask one
 /// run of background: small on the wire whatever size it claims.

@@ -63,4 +63,22 @@ inline std::size_t bytesWaitingForProcess(pid_t pid) {
   return waiting;
 }
 
+/// A process's memory and threads, from /proc/PID/status (zero when it
+/// has ended): for the tests and benchmarks that watch a real serve.
+struct ProcessStatus {
+  double rssMiB = 0, hwmMiB = 0;  ///< VmRSS, and its peak VmHWM
+  int threads = 0;
+};
+
+inline ProcessStatus processStatus(pid_t pid) {
+  ProcessStatus s;
+  std::istringstream status(readProcFileOrEmpty("/proc/" + std::to_string(pid) + "/status"));
+  for (std::string line; std::getline(status, line);) {
+    if (line.rfind("VmRSS:", 0) == 0) s.rssMiB = std::stod(line.substr(6)) / 1024.0;
+    if (line.rfind("VmHWM:", 0) == 0) s.hwmMiB = std::stod(line.substr(6)) / 1024.0;
+    if (line.rfind("Threads:", 0) == 0) s.threads = std::stoi(line.substr(8));
+  }
+  return s;
+}
+
 }  // namespace fv::test
